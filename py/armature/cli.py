@@ -1,0 +1,146 @@
+"""The ``armature`` command line.
+
+::
+
+    armature joints MODEL [--json]              name, range and default of each joint
+    armature poses MODEL [--poses FILE] [--json] the poses of a model and their values
+    armature plan POSE [--model M] [--poses F]  the models that have POSE (checked), one a line
+    armature export MODEL POSE [--poses F] [--out DIR] [--only openscad|build123d]
+    armature compare MODEL [POSE] [--poses F] [--json] [--no-whole]
+
+Exit codes: 0 success; 1 ``compare`` found a mismatch; 2 refused input or a
+failed run (the one-line message names the file, the pose and the value).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Sequence
+
+from armature import joints, models, poses
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, exit 2, like every other refusal
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _model_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("model", help=f"the model: {', '.join(models.names())}")
+
+
+def _poses_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--poses", type=Path, metavar="FILE",
+                   help="take the parameter sets from FILE instead of poses/<model>.json")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``armature``."""
+    parser = _Parser(prog="armature", description="Armature: articulated models in OpenSCAD and build123d.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("joints", help="name, range and default of each joint of a model")
+    _model_arg(p)
+    p.add_argument("--json", action="store_true", help="print JSON")
+
+    p = sub.add_parser("poses", help="the poses of a model, checked, with their values")
+    _model_arg(p)
+    _poses_arg(p)
+    p.add_argument("--json", action="store_true", help="print JSON")
+
+    p = sub.add_parser("plan", help="check an export request; print the models that have the pose")
+    p.add_argument("pose", help="the pose (parameter set)")
+    p.add_argument("--model", help="only this model")
+    _poses_arg(p)
+
+    p = sub.add_parser("export", help="write the posed model's STL and 3MF from both implementations")
+    _model_arg(p)
+    p.add_argument("pose", help="the pose (parameter set)")
+    _poses_arg(p)
+    p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default exports/)")
+    p.add_argument("--only", choices=("openscad", "build123d"), help="one implementation only")
+
+    p = sub.add_parser("compare", help="compare OpenSCAD's and build123d's meshes, part by part")
+    _model_arg(p)
+    p.add_argument("pose", nargs="?", help="the pose (default: every pose of the file)")
+    _poses_arg(p)
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--no-whole", action="store_true", help="parts only: skip the whole-model render")
+    return parser
+
+
+def _cmd_joints(args: argparse.Namespace) -> int:
+    params = joints.parameters(args.model)
+    if args.json:
+        print(json.dumps([p.as_dict() for p in params], indent=2))
+        return 0
+    print(f"{'joint':<14}{'min':>8}{'max':>8}{'default':>9}  description")
+    for p in params:
+        lo = "" if p.minimum is None else f"{p.minimum:g}"
+        hi = "" if p.maximum is None else f"{p.maximum:g}"
+        print(f"{p.name:<14}{lo:>8}{hi:>8}{p.default:>9g}  {p.description}")
+    return 0
+
+
+def _cmd_poses(args: argparse.Namespace) -> int:
+    table = poses.resolve_all(args.model, args.poses)
+    if args.json:
+        print(json.dumps(table, indent=2))
+        return 0
+    for name, pose in table.items():
+        print(f"{name:<14}" + "  ".join(f"{k}={v:g}" for k, v in pose.items()))
+    return 0
+
+
+def _cmd_plan(args: argparse.Namespace) -> int:
+    from armature import export
+
+    for job in export.plan(args.pose, args.model, args.poses):
+        print(job.model)
+    return 0
+
+
+def _cmd_export(args: argparse.Namespace) -> int:
+    from armature import export
+
+    (job,) = export.plan(args.pose, args.model, args.poses)
+    impls = (args.only,) if args.only else export.IMPLEMENTATIONS
+    for path in export.export(job, args.out, impls):
+        print(path)
+    return 0
+
+
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from armature import compare
+
+    names = [args.pose] if args.pose else poses.available(args.model, args.poses)
+    reports = [compare.compare(args.model, n, poses_file=args.poses, whole=not args.no_whole) for n in names]
+    if args.json:
+        print(json.dumps([r.as_dict() for r in reports], indent=2))
+    else:
+        print("\n\n".join(r.table() for r in reports))
+    return 0 if all(r.ok for r in reports) else 1
+
+
+_COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan,
+             "export": _cmd_export, "compare": _cmd_compare}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit code."""
+    from armature.openscad import OpenSCADError
+
+    args = build_parser().parse_args(argv)
+    try:
+        return _COMMANDS[args.command](args)
+    except (poses.PoseError, OpenSCADError, KeyError, ValueError, OSError) as exc:
+        message = exc.args[0] if isinstance(exc, KeyError) and exc.args else str(exc)
+        print(f"armature: error: {message}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,104 @@
+"""OpenSCAD's own matrices, read back from its evaluated tree (``-o x.csg``).
+
+With ``show_frames = true`` every ``node(name, symbol)`` of the lib writes
+``text(text = "<name>@<symbol>")`` where its geometry would be; the CSG
+export prints the evaluated tree, every translate/rotate/scale as
+``multmatrix([[...]])`` (6 significant digits), in milliseconds. Composing the
+multmatrix blocks around each marker gives OpenSCAD's world matrix of that
+node, computed by OpenSCAD, not by the kit.
+"""
+
+from __future__ import annotations
+
+import ast
+import re
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Mapping
+
+import numpy as np
+
+from armature import models, openscad
+
+_MULTMATRIX = re.compile(r"^multmatrix\((\[.*\])\)\s*\{$")
+_MARKER = re.compile(r'^text\(text = "([A-Za-z0-9_]+)@([A-Za-z0-9_]+)"')
+
+CSG_PRECISION = 6
+"""Significant digits of the numbers in a .csg file."""
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One node's frame as OpenSCAD evaluated it.
+
+    Attributes:
+        name: the node's name.
+        symbol: the symbol it instances.
+        matrix: (4, 4) float world matrix.
+    """
+
+    name: str
+    symbol: str
+    matrix: np.ndarray
+
+
+def parse_frames(text: str) -> list[Frame]:
+    """The node markers of a .csg text and their world matrices, in tree order.
+
+    Raises:
+        ValueError: unbalanced braces or a malformed multmatrix.
+    """
+    stack = [np.eye(4)]
+    frames: list[Frame] = []
+    for lineno, raw in enumerate(text.splitlines(), start=1):
+        line = raw.strip()
+        if not line:
+            continue
+        if line == "}":
+            if len(stack) == 1:
+                raise ValueError(f"csg line {lineno}: unbalanced '}}'")
+            stack.pop()
+            continue
+        if line.endswith("{"):
+            m = _MULTMATRIX.match(line)
+            local = np.array(ast.literal_eval(m.group(1)), dtype=float) if m else np.eye(4)
+            if local.shape != (4, 4):
+                raise ValueError(f"csg line {lineno}: multmatrix is not 4x4")
+            stack.append(stack[-1] @ local)
+            continue
+        m = _MARKER.match(line)
+        if m:
+            frames.append(Frame(m.group(1), m.group(2), stack[-1].copy()))
+    if len(stack) != 1:
+        raise ValueError("csg: unbalanced '{'")
+    return frames
+
+
+def evaluated_tree(model: str, params: Mapping[str, float], show_frames: bool = True) -> str:
+    """The text of OpenSCAD's evaluated tree of ``model`` with ``params``."""
+    with tempfile.TemporaryDirectory(prefix="armature-csg-") as work:
+        out = Path(work) / f"{model}.csg"
+        openscad.run(models.scad(model), out, {**params, "show_frames": show_frames})
+        return out.read_text()
+
+
+def node_frames(model: str, params: Mapping[str, float]) -> dict[str, Frame]:
+    """OpenSCAD's world frame of every node of ``model`` in a pose.
+
+    Args:
+        model: the model.
+        params: its checked pose (:func:`armature.poses.resolve`).
+
+    Returns:
+        Node name -> :class:`Frame`, in OpenSCAD's tree order.
+
+    Raises:
+        ValueError: a node name that appears twice.
+    """
+    out: dict[str, Frame] = {}
+    for frame in parse_frames(evaluated_tree(model, params)):
+        if frame.name in out:
+            raise ValueError(f"{model}: node {frame.name!r} appears twice in OpenSCAD's tree")
+        out[frame.name] = frame
+    return out

@@ -1,0 +1,142 @@
+"""Export a posed model from both implementations, as STL and 3MF.
+
+For a model and a pose, four files, ``<model>-<pose>-<implementation>.<ext>``:
+
+- ``-openscad.stl`` and ``-openscad.3mf``: OpenSCAD's own export of the whole
+  model (2021.01's 3MF holds one object, "OpenSCAD Model").
+- ``-build123d.stl``: the parts fused into one solid by build123d (OCCT),
+  tessellated by ``export_stl``.
+- ``-build123d.3mf``: build123d's ``Mesher``, one named, coloured object per
+  part (the part names of the .scad file).
+
+The pose is checked before anything runs, and every file is written to a
+temporary beside it and renamed into place, so a refused pose or a failed run
+leaves ``exports/`` as it was.
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+from armature import models, openscad, paths, poses
+
+IMPLEMENTATIONS = ("openscad", "build123d")
+FORMATS = ("stl", "3mf")
+
+
+def export_name(model: str, pose: str, implementation: str, ext: str) -> str:
+    """The file name of one export: ``<model>-<pose>-<implementation>.<ext>``."""
+    return f"{model}-{pose}-{implementation}.{ext}"
+
+
+def export_paths(model: str, pose: str, out_dir: Path | str | None = None) -> list[Path]:
+    """The four files :func:`export` writes for ``model`` in ``pose``."""
+    out = Path(out_dir) if out_dir is not None else paths.EXPORTS_DIR
+    return [out / export_name(model, pose, i, e) for i in IMPLEMENTATIONS for e in FORMATS]
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A checked export job: the model, the pose's name and its values."""
+
+    model: str
+    pose_name: str
+    pose: poses.Pose
+    poses_file: Path
+
+
+def plan(pose_name: str, model: str | None = None, poses_file: Path | str | None = None) -> list[Plan]:
+    """Check an export request before anything is written.
+
+    Args:
+        pose_name: the pose (parameter set) to export.
+        model: one model; default every model whose pose file has the pose.
+        poses_file: take the sets from this file instead of ``poses/<model>.json``
+            (needs ``model``).
+
+    Returns:
+        One :class:`Plan` per model to export.
+
+    Raises:
+        PoseError: the pose is refused (unknown, or a bad value) in a model's
+            file, or no model has it.
+        KeyError: an unknown model.
+        ValueError: ``poses_file`` without ``model``.
+    """
+    if poses_file is not None and model is None:
+        raise ValueError("a pose file given with POSES=/--poses needs a model (MODEL=/argument) too")
+    chosen = [model] if model is not None else list(models.names())
+    for name in chosen:
+        models.scad(name)  # KeyError for an unknown model
+    jobs: list[Plan] = []
+    for name in chosen:
+        file = Path(poses_file) if poses_file is not None else paths.pose_file(name)
+        if model is None and pose_name not in poses.read_sets(file):
+            continue
+        jobs.append(Plan(name, pose_name, poses.resolve(name, pose_name, file), file))
+    if not jobs:
+        offered = {m: poses.available(m) for m in chosen}
+        listing = "; ".join(f"{m}: {', '.join(p)}" for m, p in offered.items())
+        raise poses.PoseError(paths.POSES_DIR, f"no model has this pose ({listing})", pose_name)
+    return jobs
+
+
+def export_openscad(job: Plan, out_dir: Path) -> list[Path]:
+    """OpenSCAD's STL and 3MF of the whole posed model (two runs, in parallel)."""
+    scad = models.scad(job.model)
+    targets = [out_dir / export_name(job.model, job.pose_name, "openscad", e) for e in FORMATS]
+    with ThreadPoolExecutor(max_workers=len(targets)) as pool:
+        for fut in [pool.submit(openscad.run, scad, t, job.pose) for t in targets]:
+            fut.result()
+    return targets
+
+
+def export_build123d(job: Plan, out_dir: Path) -> list[Path]:
+    """build123d's STL (one fused solid) and 3MF (one object per part)."""
+    from build123d import Mesher, Unit, export_stl
+
+    from armature.atomic import target as atomic_target
+    from armature.mesh import ANGULAR_TOLERANCE, TESSELLATION_TOLERANCE
+    from armature.shapes import union
+    from armature.tree import posed_parts
+
+    root = models.get(job.model).build(job.pose)
+    parts = posed_parts(root)
+    colors = {n.name: n.color for n in root.walk()}
+    stl, three_mf = (out_dir / export_name(job.model, job.pose_name, "build123d", e) for e in FORMATS)
+    whole = union(list(parts.values()))
+    with atomic_target(stl) as tmp:
+        if not export_stl(whole, tmp, tolerance=TESSELLATION_TOLERANCE, angular_tolerance=ANGULAR_TOLERANCE):
+            raise RuntimeError(f"build123d could not write {stl}")
+    from build123d import Color
+
+    mesher = Mesher(unit=Unit.MM)
+    for name, shape in parts.items():
+        shape.label = name
+        shape.color = Color(colors[name])
+        mesher.add_shape(shape, linear_deflection=TESSELLATION_TOLERANCE,
+                         angular_deflection=ANGULAR_TOLERANCE)
+    with atomic_target(three_mf) as tmp:
+        mesher.write(tmp)
+    return [stl, three_mf]
+
+
+def export(job: Plan, out_dir: Path | str | None = None,
+           implementations: tuple[str, ...] = IMPLEMENTATIONS) -> list[Path]:
+    """Write the files of one checked job; OpenSCAD runs while build123d works.
+
+    Returns:
+        The files written.
+    """
+    out = Path(out_dir) if out_dir is not None else paths.EXPORTS_DIR
+    out.mkdir(parents=True, exist_ok=True)
+    written: list[Path] = []
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        scad_future = pool.submit(export_openscad, job, out) if "openscad" in implementations else None
+        if "build123d" in implementations:
+            written += export_build123d(job, out)
+        if scad_future is not None:
+            written = scad_future.result() + written
+    return written

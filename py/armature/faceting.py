@@ -1,0 +1,49 @@
+"""OpenSCAD's faceting rule, and the error it allows against exact surfaces.
+
+OpenSCAD turns a circle of radius ``r`` into ``fragments(r)`` straight sides
+with their corners ON the circle; build123d keeps the exact circle. The
+comparison holds the two meshes equal within the largest gap that faceting
+can open between them, :func:`sagitta`. The settings are those of
+``scad/lib/armature.scad`` (``$fn = 0; $fa = 6; $fs = 1;``); a test reads
+them back from OpenSCAD's evaluated tree.
+"""
+
+from __future__ import annotations
+
+import math
+
+FN = 0.0
+FA = 6.0
+FS = 1.0
+
+
+def fragments(r: float, fn: float = FN, fa: float = FA, fs: float = FS) -> int:
+    """The number of sides OpenSCAD gives a circle of radius ``r``.
+
+    ``$fn`` wins when positive (at least 3); else
+    ``ceil(max(min(360 / $fa, 2 pi r / $fs), 5))``.
+
+    Raises:
+        ValueError: a negative radius.
+    """
+    if r < 0:
+        raise ValueError(f"radius {r} is negative")
+    if fn > 0:
+        return max(int(fn), 3)
+    return int(math.ceil(max(min(360.0 / fa, 2 * math.pi * r / fs), 5)))
+
+
+def sagitta(r: float, fn: float = FN, fa: float = FA, fs: float = FS) -> float:
+    """Largest distance between a circle of radius ``r`` and OpenSCAD's polygon
+    for it: ``r (1 - cos(pi / n))``."""
+    return r * (1.0 - math.cos(math.pi / fragments(r, fn, fa, fs)))
+
+
+def surface_bound(r: float) -> float:
+    """Largest distance between a curved surface of radius ``r`` (cylinder,
+    sphere, ellipsoid of largest semi-axis ``r``) and its OpenSCAD mesh.
+
+    A sphere's facets bend both ways (along a ring and across rings), so the
+    gap can reach about twice a circle's sagitta; the bound takes twice.
+    """
+    return 2.0 * sagitta(r)

@@ -1,0 +1,153 @@
+"""Joints: the Customizer parameters of a model's .scad file.
+
+The .scad entry file is the one place where a joint's name, default and range
+are written: ``phi = 0; // [-90:1:90]`` under ``/* [Joints] */``. OpenSCAD's
+Customizer shows it as a slider; this module reads the same lines, so the
+Python side, the pose validation and ``armature joints`` can never disagree
+with the GUI.
+
+The rules are OpenSCAD's: parameters are the literal assignments at the top of
+the file before the first module (the first ``{``); the comment line above one
+is its description; a same-line ``// [min:step:max]`` (or ``// [min:max]``)
+comment is its slider; ``/* [Tab] */`` starts a group and ``/* [Hidden] */``
+hides what follows. Joints are the slider parameters of the ``Joints`` tab;
+other visible tabs (``Scene``) hold the rest of a pose's parameters.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import asdict, dataclass
+from functools import lru_cache
+from pathlib import Path
+
+from armature import paths
+
+_TAB = re.compile(r"^\s*/\*\s*\[(?P<tab>[^\]]+)\]\s*\*/\s*$")
+_ASSIGN = re.compile(
+    r"^\s*(?P<name>[A-Za-z_][A-Za-z0-9_]*)\s*=\s*(?P<value>[^;]+?)\s*;\s*(?://\s*(?P<widget>.*))?$"
+)
+_SLIDER = re.compile(r"^\[\s*(?P<a>[-+0-9.eE]+)\s*:\s*(?P<b>[-+0-9.eE]+)\s*(?::\s*(?P<c>[-+0-9.eE]+)\s*)?\]")
+_NUMBER = re.compile(r"^[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$")
+
+JOINT_TAB = "Joints"
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One Customizer parameter of a model.
+
+    Attributes:
+        name: the variable name, the same in the .scad file, the Python model
+            and the pose file.
+        default: the value assigned in the .scad file.
+        minimum: the slider's low end (``None`` when it has no slider).
+        maximum: the slider's high end (``None`` when it has no slider).
+        step: the slider's step (``None`` when it has none).
+        description: the comment line above the assignment.
+        tab: the Customizer tab it sits in.
+    """
+
+    name: str
+    default: float
+    minimum: float | None
+    maximum: float | None
+    step: float | None
+    description: str
+    tab: str
+
+    @property
+    def is_joint(self) -> bool:
+        """True for the slider parameters of the ``Joints`` tab."""
+        return self.tab == JOINT_TAB and self.minimum is not None
+
+    def check(self, value: float) -> None:
+        """Raise ``ValueError`` unless ``value`` is finite and within the slider range.
+
+        The message reads on from the value: ``"is outside the range of phi, [-90, 90]"``.
+        """
+        if not math.isfinite(value):
+            raise ValueError("is not a finite number")
+        if self.minimum is not None and not (self.minimum <= value <= self.maximum):
+            raise ValueError(f"is outside the range of {self.name}, [{self.minimum:g}, {self.maximum:g}]")
+
+    def as_dict(self) -> dict:
+        """The parameter as plain JSON-ready data."""
+        return asdict(self)
+
+
+def parse_parameters(text: str, source: str = "<scad>") -> list[Parameter]:
+    """Read the Customizer parameters from the text of a .scad file.
+
+    Args:
+        text: the file's text.
+        source: a name for error messages.
+
+    Returns:
+        The visible numeric parameters in file order (``Hidden`` ones and
+        non-numeric ones, like ``part = "all"``, are left out).
+
+    Raises:
+        ValueError: a slider whose range is malformed or whose default lies
+            outside it.
+    """
+    params: list[Parameter] = []
+    tab = "Parameters"
+    last_comment = ""
+    for lineno, raw in enumerate(text.splitlines(), start=1):
+        line = raw.strip()
+        if "{" in line.split("//", 1)[0]:
+            break
+        m = _TAB.match(line)
+        if m:
+            tab = m.group("tab").strip()
+            last_comment = ""
+            continue
+        if line.startswith("//"):
+            last_comment = line[2:].strip()
+            continue
+        m = _ASSIGN.match(line)
+        if not m:
+            last_comment = ""
+            continue
+        name, value, widget = m.group("name"), m.group("value").strip(), m.group("widget") or ""
+        if tab == "Hidden" or not _NUMBER.match(value):
+            last_comment = ""
+            continue
+        lo = hi = step = None
+        s = _SLIDER.match(widget.strip())
+        if s:
+            a, b, c = s.group("a"), s.group("b"), s.group("c")
+            lo, hi = float(a), float(c if c is not None else b)
+            step = float(b) if c is not None else 1.0
+            if not lo < hi:
+                raise ValueError(f"{source}:{lineno}: {name}: slider range [{widget}] is empty")
+        p = Parameter(name, float(value), lo, hi, step, last_comment, tab)
+        if lo is not None and not lo <= p.default <= hi:
+            raise ValueError(f"{source}:{lineno}: {name} = {value} lies outside its slider {widget}")
+        params.append(p)
+        last_comment = ""
+    return params
+
+
+@lru_cache(maxsize=None)
+def _parameters_of_file(path: Path, mtime: float) -> tuple[Parameter, ...]:
+    return tuple(parse_parameters(path.read_text(encoding="utf-8"), str(path)))
+
+
+def parameters(model: str) -> tuple[Parameter, ...]:
+    """The visible Customizer parameters of ``model``, read from ``scad/<model>.scad``.
+
+    Raises:
+        KeyError: no such model.
+    """
+    path = paths.scad_file(model)
+    if not path.is_file():
+        raise KeyError(f"unknown model {model!r}: no {path}")
+    return _parameters_of_file(path, path.stat().st_mtime)
+
+
+def joints(model: str) -> tuple[Parameter, ...]:
+    """The joints of ``model`` (sliders of the ``Joints`` tab), in file order."""
+    return tuple(p for p in parameters(model) if p.is_joint)

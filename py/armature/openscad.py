@@ -1,0 +1,160 @@
+"""The one strict OpenSCAD runner of the kit.
+
+Every OpenSCAD call goes through :func:`run`: it finds the binary (``OPENSCAD``
+may name another), passes the pose as a parameter set (``-p``/``-P``) that the
+kit writes itself from checked numbers, bounds the run in time, treats any
+``ERROR:`` or ``WARNING:`` on stderr as failure (``--hardwarnings`` as well),
+and writes to a temporary file beside the target that is renamed into place
+only when the run succeeded. A failed or killed run leaves the earlier file
+untouched and no temporary behind.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+import shutil
+import signal
+import subprocess
+import tempfile
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+from typing import Mapping
+
+from armature import atomic
+
+MIN_VERSION = (2021, 1)
+DEFAULT_TIMEOUT = float(os.environ.get("ARMATURE_OPENSCAD_TIMEOUT", "600"))
+_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+_TEXT = re.compile(r"^[A-Za-z0-9_]*$")
+_FORMATS = {".stl": "binstl", ".3mf": "3mf", ".csg": "csg", ".png": None, ".off": "off"}
+
+Value = float | int | bool | str
+
+
+class OpenSCADError(RuntimeError):
+    """OpenSCAD is missing, too old, failed, warned, or ran out of time."""
+
+
+@dataclass(frozen=True)
+class OpenSCAD:
+    """A located OpenSCAD binary and its version."""
+
+    path: str
+    version: tuple[int, ...]
+
+
+@lru_cache(maxsize=None)
+def find(binary: str | None = None) -> OpenSCAD:
+    """Locate OpenSCAD and check its version.
+
+    Args:
+        binary: a path or command name; default ``$OPENSCAD`` or ``openscad``.
+
+    Raises:
+        OpenSCADError: not found, not runnable, or older than 2021.01; the
+            message says what to do.
+    """
+    name = binary or os.environ.get("OPENSCAD") or "openscad"
+    path = shutil.which(name)
+    if path is None:
+        raise OpenSCADError(
+            f"OpenSCAD not found (looked for {name!r}). Run `make setup` (as root it installs "
+            "Debian's openscad), install OpenSCAD 2021.01 or newer, or set OPENSCAD=/path/to/openscad."
+        )
+    try:
+        proc = subprocess.run([path, "--version"], capture_output=True, text=True, timeout=60,
+                              stdin=subprocess.DEVNULL)
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        raise OpenSCADError(f"{path} --version failed: {exc}") from None
+    m = re.search(r"OpenSCAD version (\d+)\.(\d+)(?:\.(\d+))?", proc.stdout + proc.stderr)
+    if not m:
+        raise OpenSCADError(f"{path} does not look like OpenSCAD: --version printed {(proc.stdout + proc.stderr).strip()[:80]!r}")
+    version = tuple(int(g) for g in m.groups() if g is not None)
+    if version[:2] < MIN_VERSION:
+        raise OpenSCADError(
+            f"{path} is OpenSCAD {'.'.join(map(str, version))}; Armature needs 2021.01 or newer "
+            "(Debian 12's `apt-get install openscad`, or set OPENSCAD to a newer one)."
+        )
+    return OpenSCAD(path, version)
+
+
+def _literal(name: str, value: Value) -> Value:
+    """A parameter value as the kit hands it to OpenSCAD: a checked number,
+    a boolean, or a plain identifier-like string (a part name)."""
+    if not _NAME.match(name):
+        raise ValueError(f"parameter name {name!r} is not an OpenSCAD identifier")
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, (int, float)):
+        if not math.isfinite(value):
+            raise ValueError(f"{name} = {value!r} is not a finite number")
+        return float(value)
+    if isinstance(value, str) and _TEXT.match(value):
+        return value
+    raise ValueError(f"{name} = {value!r}: only numbers, booleans and names reach OpenSCAD")
+
+
+def run(scad: Path | str, out: Path | str, params: Mapping[str, Value] | None = None,
+        *, timeout: float | None = None, extra_args: tuple[str, ...] = ()) -> str:
+    """Run OpenSCAD on ``scad`` and write ``out`` atomically.
+
+    Args:
+        scad: the .scad file.
+        out: the output; its suffix picks the format (.stl is binary STL,
+            .3mf, .csg, .off, .png).
+        params: parameter name -> value, written into a one-set parameter
+            file (``-p``/``-P``). Only finite numbers, booleans and
+            identifier-like strings are accepted.
+        timeout: seconds before the run is killed; default
+            ``$ARMATURE_OPENSCAD_TIMEOUT`` or 600.
+        extra_args: further command-line arguments (``--imgsize=...``).
+
+    Returns:
+        OpenSCAD's stderr (its log).
+
+    Raises:
+        OpenSCADError: non-zero exit, ``ERROR:`` or ``WARNING:`` in the log,
+            no output, or time-out. ``out`` is then left as it was.
+        ValueError: a parameter that is not a plain value.
+    """
+    scad, out = Path(scad), Path(out)
+    suffix = out.suffix.lower()
+    if suffix not in _FORMATS:
+        raise ValueError(f"{out}: OpenSCAD cannot export {suffix or 'a file without suffix'}")
+    checked = {k: _literal(k, v) for k, v in (params or {}).items()}
+    binary = find()
+    with tempfile.TemporaryDirectory(prefix="armature-") as work:
+        set_file = Path(work) / "pose.json"
+        set_file.write_text(json.dumps({"fileFormatVersion": "1",
+                                        "parameterSets": {"armature": checked}}))
+        with atomic.target(out) as tmp:
+            cmd = [binary.path, "--hardwarnings", "-p", str(set_file), "-P", "armature", "-o", str(tmp)]
+            if _FORMATS[suffix] is not None:
+                cmd += ["--export-format", _FORMATS[suffix]]
+            cmd += [*extra_args, str(scad)]
+            log = _execute(cmd, timeout if timeout is not None else DEFAULT_TIMEOUT, scad)
+            if tmp.stat().st_size == 0:
+                raise OpenSCADError(f"{scad}: OpenSCAD wrote nothing to {out.name}")
+    return log
+
+
+def _execute(cmd: list[str], timeout: float, scad: Path) -> str:
+    proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True,
+                            cwd=scad.parent)
+    try:
+        stdout, stderr = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
+        raise OpenSCADError(f"{scad}: OpenSCAD ran longer than {timeout:g} s and was stopped") from None
+    log = (stdout or "") + (stderr or "")
+    bad = [line for line in log.splitlines() if line.startswith(("ERROR:", "WARNING:"))]
+    if proc.returncode != 0 or bad:
+        lines = bad or log.strip().splitlines()[-1:] or [f"exit {proc.returncode}"]
+        raise OpenSCADError(f"{scad}: OpenSCAD failed (exit {proc.returncode}): {'; '.join(lines[:3])}")
+    return log

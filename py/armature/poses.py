@@ -1,0 +1,208 @@
+"""Poses: OpenSCAD Customizer parameter-set files, read strictly.
+
+A pose file is what the OpenSCAD GUI writes next to a model when you press
+"save preset"::
+
+    {"fileFormatVersion": "1",
+     "parameterSets": {"wave": {"theta": "45", "phi": "-15", "psi": "40"}}}
+
+The GUI writes every value as a JSON string; JSON numbers are read too. A
+pose is the mapping joint name -> degrees (or millimetres, for a car's
+``distance``), every parameter of the model present, in the .scad file's
+order; a parameter missing from the set takes its default.
+
+Everything is checked before OpenSCAD or build123d sees it, because OpenSCAD
+2021.01 renders its defaults for an unknown set name and does not clamp a
+value to its slider. Each refusal is a :class:`PoseError` whose one-line
+message names the file, the set, the key and the value.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from pathlib import Path
+from typing import Any
+
+from armature import joints as _joints
+from armature import paths
+
+Pose = dict[str, float]
+"""Joint name -> value, in the model's parameter order."""
+
+SET_NAME = re.compile(r"^[A-Za-z0-9_]+$")
+_NUMBER = re.compile(r"^[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$")
+
+
+class PoseError(ValueError):
+    """A pose file, set, key or value that the kit refuses.
+
+    Attributes:
+        path: the pose file.
+        set_name: the parameter set, or ``None`` for a file-level fault.
+        key: the key at fault, or ``None``.
+        value: the offending value, or ``None``.
+    """
+
+    def __init__(self, path: Path | str, reason: str, set_name: str | None = None,
+                 key: str | None = None, value: Any = None) -> None:
+        self.path, self.set_name, self.key, self.value = Path(path), set_name, key, value
+        where = str(path)
+        if set_name is not None:
+            where += f": set {set_name!r}"
+        if key is not None:
+            where += f": {key} = {_show(value)}"
+        super().__init__(f"{where}: {reason}")
+
+
+def _show(value: Any) -> str:
+    text = json.dumps(value, ensure_ascii=True) if not isinstance(value, str) else repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _no_duplicates(path: Path):
+    def hook(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+        seen: dict[str, Any] = {}
+        for key, value in pairs:
+            if key in seen:
+                raise PoseError(path, f"duplicate key {key!r}")
+            seen[key] = value
+        return seen
+    return hook
+
+
+def _reject_constant(path: Path):
+    def hook(name: str) -> float:
+        raise PoseError(path, f"{name} is not a number JSON allows")
+    return hook
+
+
+def read_sets(path: Path | str) -> dict[str, dict[str, Any]]:
+    """Read a parameter-set file, checking its shape but not its values.
+
+    Args:
+        path: the JSON file.
+
+    Returns:
+        Set name -> {key: raw value}, in file order.
+
+    Raises:
+        PoseError: unreadable, not UTF-8, a byte-order mark, malformed JSON,
+            duplicate keys, or not the Customizer's shape.
+    """
+    path = Path(path)
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise PoseError(path, f"cannot read: {exc.strerror or exc}") from None
+    if data.startswith(b"\xef\xbb\xbf"):
+        raise PoseError(path, "starts with a UTF-8 byte-order mark; save it as plain UTF-8")
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise PoseError(path, f"is not UTF-8 (byte {exc.start})") from None
+    if not text.strip():
+        raise PoseError(path, "is empty")
+    try:
+        doc = json.loads(text, object_pairs_hook=_no_duplicates(path),
+                         parse_constant=_reject_constant(path))
+    except json.JSONDecodeError as exc:
+        raise PoseError(path, f"malformed JSON at line {exc.lineno} column {exc.colno}: {exc.msg}") from None
+    if not isinstance(doc, dict):
+        raise PoseError(path, f"top level is a JSON {type(doc).__name__}, not an object with parameterSets")
+    version = doc.get("fileFormatVersion", "1")
+    if str(version) != "1":
+        raise PoseError(path, f"fileFormatVersion {version!r} is not \"1\"")
+    sets = doc.get("parameterSets")
+    if sets is None:
+        raise PoseError(path, "has no \"parameterSets\"")
+    if not isinstance(sets, dict):
+        raise PoseError(path, f"\"parameterSets\" is a JSON {type(sets).__name__}, not an object")
+    for name, body in sets.items():
+        if not isinstance(body, dict):
+            raise PoseError(path, f"is a JSON {type(body).__name__}, not an object of parameters", name)
+    return sets
+
+
+def parse_value(raw: Any) -> float:
+    """One pose value as a float: a JSON number, or a string holding only a number.
+
+    Raises:
+        ValueError: booleans, lists, objects, null, empty or non-numeric
+            strings (``"30deg"``), and non-finite values (``"nan"``, ``1e999``).
+    """
+    if isinstance(raw, bool) or raw is None or isinstance(raw, (list, dict)):
+        raise ValueError(f"is a JSON {'boolean' if isinstance(raw, bool) else type(raw).__name__}, not a number")
+    if isinstance(raw, str):
+        if not _NUMBER.match(raw):
+            raise ValueError("is not a number" if raw.strip() else "is empty")
+        value = float(raw)
+    elif isinstance(raw, (int, float)):
+        value = float(raw)
+    else:  # pragma: no cover - json gives nothing else
+        raise ValueError(f"is a {type(raw).__name__}, not a number")
+    if not math.isfinite(value):
+        raise ValueError("is not a finite number")
+    return value
+
+
+def available(model: str, path: Path | str | None = None) -> list[str]:
+    """The set names in ``model``'s pose file (or ``path``), in file order."""
+    return list(read_sets(path or paths.pose_file(model)))
+
+
+def validate(model: str, set_name: str, body: dict[str, Any], path: Path | str) -> Pose:
+    """Check one parameter set against ``model``'s parameters; fill defaults.
+
+    Raises:
+        PoseError: an unknown key, a value that is not a number, or a value
+            outside its slider range.
+    """
+    params = {p.name: p for p in _joints.parameters(model)}
+    for key, raw in body.items():
+        if key not in params:
+            raise PoseError(path, f"unknown parameter for {model} (it has: {', '.join(params)})",
+                            set_name, key, raw)
+    pose: Pose = {}
+    for name, param in params.items():
+        if name not in body:
+            pose[name] = param.default
+            continue
+        raw = body[name]
+        try:
+            value = parse_value(raw)
+            param.check(value)
+        except ValueError as exc:
+            raise PoseError(path, str(exc), set_name, name, raw) from None
+        pose[name] = value
+    return pose
+
+
+def resolve(model: str, set_name: str, path: Path | str | None = None) -> Pose:
+    """The pose ``set_name`` of ``model``, checked and complete.
+
+    Args:
+        model: the model's name (``scad/<model>.scad``).
+        set_name: the parameter set.
+        path: the pose file; default ``poses/<model>.json``.
+
+    Returns:
+        Every parameter of the model -> its value.
+
+    Raises:
+        PoseError: the file, the set, a key or a value is refused.
+    """
+    path = Path(path) if path is not None else paths.pose_file(model)
+    sets = read_sets(path)
+    if not SET_NAME.match(set_name):
+        raise PoseError(path, "a pose name may hold only letters, digits and _ (it names files)", set_name)
+    if set_name not in sets:
+        raise PoseError(path, f"no such pose for {model} (it has: {', '.join(sets) or 'none'})", set_name)
+    return validate(model, set_name, sets[set_name], path)
+
+
+def resolve_all(model: str, path: Path | str | None = None) -> dict[str, Pose]:
+    """Every pose of ``model``'s pose file, each checked; the first refusal raises."""
+    path = Path(path) if path is not None else paths.pose_file(model)
+    return {name: resolve(model, name, path) for name in read_sets(path)}

@@ -1,0 +1,131 @@
+"""Symbols: the primitives the models are built from, on the build123d side.
+
+Each function is the build123d twin of an OpenSCAD primitive or of a module
+of ``scad/lib/armature.scad``, with OpenSCAD's conventions, so that a part
+reads the same in both languages (``cylinder`` spans z = 0..h unless
+``center``; ``cube`` sits in the first octant unless ``center``). The solids
+are exact: build123d keeps true cylinders and spheres where OpenSCAD facets
+them (see :mod:`armature.faceting`).
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+from build123d import Align, Box, Cone, Cylinder, Shape, Sphere, scale
+
+from armature.frames import rotate, translate
+
+_MIN = (Align.CENTER, Align.CENTER, Align.MIN)
+_MID = (Align.CENTER, Align.CENTER, Align.CENTER)
+
+
+def cylinder(h: float, r: float | None = None, *, r1: float | None = None,
+             r2: float | None = None, center: bool = False) -> Shape:
+    """OpenSCAD's ``cylinder(h, r, r1, r2, center)``: along Z, from z = 0 to h.
+
+    Args:
+        h: height, mm (> 0).
+        r: radius of both ends; or give ``r1`` (bottom) and ``r2`` (top).
+        center: centre it on z = 0 instead. Default: False.
+
+    Raises:
+        ValueError: a height or radius that is not positive.
+    """
+    r1 = r if r1 is None else r1
+    r2 = r if r2 is None else r2
+    if r1 is None or r2 is None or h <= 0 or r1 < 0 or r2 < 0 or r1 == r2 == 0:
+        raise ValueError(f"cylinder(h={h}, r1={r1}, r2={r2}): need h > 0 and a positive radius")
+    align = _MID if center else _MIN
+    if r1 == r2:
+        return Cylinder(r1, h, align=align)
+    return Cone(r1, r2, h, align=align)
+
+
+def sphere(r: float) -> Shape:
+    """OpenSCAD's ``sphere(r)``, centred on the origin.
+
+    Raises:
+        ValueError: a radius that is not positive.
+    """
+    if r <= 0:
+        raise ValueError(f"sphere(r={r}): the radius must be positive")
+    return Sphere(r)
+
+
+def cube(size: Sequence[float], center: bool = False) -> Shape:
+    """OpenSCAD's ``cube([x, y, z], center)``: from the origin into +X+Y+Z.
+
+    Raises:
+        ValueError: a size that is not positive.
+    """
+    x, y, z = (float(c) for c in size)
+    if min(x, y, z) <= 0:
+        raise ValueError(f"cube({list(size)}): every size must be positive")
+    return Box(x, y, z, align=_MID if center else (Align.MIN, Align.MIN, Align.MIN))
+
+
+def hub(r: float, w: float) -> Shape:
+    """``hub(r, w)`` of the OpenSCAD lib: a cylinder on the Y axis, centred."""
+    return rotate((90, 0, 0)) * cylinder(w, r, center=True)
+
+
+def slab(size: Sequence[float]) -> Shape:
+    """``slab([x, y, z])`` of the OpenSCAD lib: a box centred in X and Y on z = 0."""
+    x, y, z = (float(c) for c in size)
+    return translate((-x / 2, -y / 2, 0)) * cube((x, y, z))
+
+
+def ellipsoid(r: Sequence[float]) -> Shape:
+    """``ellipsoid([rx, ry, rz])`` of the OpenSCAD lib: a scaled sphere of radius max(r)."""
+    rx, ry, rz = (float(c) for c in r)
+    big = max(rx, ry, rz)
+    if min(rx, ry, rz) <= 0:
+        raise ValueError(f"ellipsoid({list(r)}): every semi-axis must be positive")
+    if rx == ry == rz:
+        return sphere(big)
+    return scale(sphere(big), by=(rx / big, ry / big, rz / big))
+
+
+def linear_array(symbol: Shape, count: int, spacing: float,
+                 axis: Sequence[float] = (1, 0, 0)) -> list[Shape]:
+    """The lecture's linear array: ``count`` instances of ``symbol``, the i-th
+    moved by ``i * spacing`` along ``axis``.
+
+    The instances share ``symbol``'s geometry (build123d ``moved`` keeps the
+    same underlying shape). Twin of ``linear_array()`` in the OpenSCAD lib.
+
+    Raises:
+        ValueError: ``count`` below 1.
+    """
+    if count < 1:
+        raise ValueError(f"linear_array: count {count} must be at least 1")
+    ax = tuple(float(c) for c in axis)
+    return [symbol.moved(translate(tuple(i * spacing * c for c in ax))) for i in range(count)]
+
+
+def radial_array(symbol: Shape, count: int, radius: float) -> list[Shape]:
+    """The lecture's radial array: ``count`` instances of ``symbol`` about the
+    local Z axis, each moved out by ``radius`` along +X, then turned by
+    ``360 i / count`` degrees. Twin of ``radial_array()`` in the OpenSCAD lib.
+
+    Raises:
+        ValueError: ``count`` below 1.
+    """
+    if count < 1:
+        raise ValueError(f"radial_array: count {count} must be at least 1")
+    return [symbol.moved(rotate(360.0 * i / count) * translate((radius, 0, 0))) for i in range(count)]
+
+
+def union(*shapes: Shape | Sequence[Shape]) -> Shape:
+    """Fuse shapes (or lists of shapes) into one solid, like OpenSCAD's union()."""
+    flat: list[Shape] = []
+    for s in shapes:
+        flat.extend(s if isinstance(s, (list, tuple)) else [s])
+    if not flat:
+        raise ValueError("union() of nothing")
+    if len(flat) == 1:
+        return flat[0]
+    fused = flat[0].fuse(*flat[1:]).clean()
+    solids = fused.solids()
+    return solids[0] if len(solids) == 1 else fused

@@ -1,0 +1,165 @@
+"""The model tree: nodes, their matrices, and the lecture's two traversals.
+
+A model is a tree of :class:`Node`: a part's name, its local matrix (its
+Location relative to its parent, ``M_local``), its geometry in its own frame,
+and its children. The world matrix of a node is
+``M_world = M_parent_world * M_local``; this module computes it twice, by a
+recursive depth-first traversal and by an explicit matrix stack (push on the
+way down, pop on the way back), as the lecture does with
+``glPushMatrix``/``glPopMatrix``.
+
+:func:`to_assembly` turns the tree into a labelled build123d assembly: one
+Compound per part, named as the part, whose ``location`` is the node's local
+Location, holding the part's geometry (labelled ``<name>_shape``, the name of
+the geometry module in the .scad file) and the child parts.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass, field
+from typing import Iterator
+
+import numpy as np
+from build123d import Color, Compound, Location, Shape
+
+from armature.frames import matrix
+
+
+@dataclass
+class Node:
+    """One part of an articulated model.
+
+    Attributes:
+        name: the part's name, the same as in the .scad file's ``node(name)``.
+        location: the node's placement relative to its parent (``M_local``).
+        shape: the part's geometry in the node's own frame, or ``None`` for a
+            frame without geometry.
+        children: the nodes that hang from this one.
+        color: a display colour name for the 3MF (build123d ``Color``).
+        symbol: the symbol (prototype) the node instances, as the .scad
+            file's ``node(name, symbol)``; default the node's name.
+    """
+
+    name: str
+    location: Location
+    shape: Shape | None = None
+    children: list["Node"] = field(default_factory=list)
+    color: str = "gray"
+    symbol: str = ""
+
+    def __post_init__(self) -> None:
+        if not self.symbol:
+            self.symbol = self.name
+
+    def walk(self) -> Iterator["Node"]:
+        """Every node of the subtree, depth first, parents before children."""
+        yield self
+        for child in self.children:
+            yield from child.walk()
+
+    def find(self, name: str) -> "Node":
+        """The node called ``name`` in this subtree.
+
+        Raises:
+            KeyError: there is none.
+        """
+        for node in self.walk():
+            if node.name == name:
+                return node
+        raise KeyError(f"no node {name!r} under {self.name!r}")
+
+    def local_matrix(self) -> np.ndarray:
+        """``M_local`` as a (4, 4) float array."""
+        return matrix(self.location)
+
+
+def world_matrices_recursive(root: Node, parent: np.ndarray | None = None) -> dict[str, np.ndarray]:
+    """World matrices by recursive depth-first traversal.
+
+    Returns:
+        Node name -> (4, 4) float world matrix, in traversal order.
+    """
+    world = (np.eye(4) if parent is None else parent) @ root.local_matrix()
+    out = {root.name: world}
+    for child in root.children:
+        out.update(world_matrices_recursive(child, world))
+    return out
+
+
+def world_matrices_stack(root: Node) -> dict[str, np.ndarray]:
+    """World matrices by an explicit matrix stack, without recursion.
+
+    The traversal is the lecture's ``traverse(treenode*)``: push the current
+    matrix, multiply by the node's, visit the child, pop, go on to the
+    sibling.
+
+    Returns:
+        Node name -> (4, 4) float world matrix, in traversal order.
+    """
+    out: dict[str, np.ndarray] = {}
+    current = np.eye(4)
+    stack: list[np.ndarray] = []
+    # Work items: ("visit", node) or ("pop", None).
+    todo: list[tuple[str, Node | None]] = [("visit", root)]
+    while todo:
+        action, node = todo.pop()
+        if action == "pop":
+            current = stack.pop()
+            continue
+        stack.append(current)          # glPushMatrix
+        current = current @ node.local_matrix()   # glMultMatrix
+        out[node.name] = current
+        todo.append(("pop", None))     # glPopMatrix once the subtree is done
+        for child in reversed(node.children):
+            todo.append(("visit", child))
+    return out
+
+
+def world_locations(root: Node) -> dict[str, Location]:
+    """World Locations composed by build123d itself (``Location * Location``)."""
+    out: dict[str, Location] = {}
+
+    def visit(node: Node, parent: Location) -> None:
+        world = parent * node.location
+        out[node.name] = world
+        for child in node.children:
+            visit(child, world)
+
+    visit(root, Location())
+    return out
+
+
+def posed_parts(root: Node) -> dict[str, Shape]:
+    """Every part's geometry placed in the world frame, by node name."""
+    worlds = world_locations(root)
+    return {n.name: n.shape.moved(worlds[n.name]) for n in root.walk() if n.shape is not None}
+
+
+def to_assembly(root: Node, label: str | None = None) -> Compound:
+    """A labelled build123d assembly of the tree.
+
+    Args:
+        root: the tree.
+        label: the label of the top Compound; default the root's name.
+
+    Returns:
+        A Compound whose single child is the root part. Each part is a
+        Compound labelled with its name, ``location`` = its local Location;
+        its children are its geometry (``<name>_shape``, sharing the node's
+        shape, an instance) and its child parts.
+    """
+
+    def build(node: Node) -> Compound:
+        kids: list[Shape] = []
+        if node.shape is not None:
+            geometry = copy.copy(node.shape)
+            geometry.label = f"{node.name}_shape"
+            geometry.color = Color(node.color)
+            kids.append(geometry)
+        kids.extend(build(child) for child in node.children)
+        part = Compound(label=node.name, children=kids)
+        part.location = node.location
+        return part
+
+    return Compound(label=label or root.name, children=[build(root)])

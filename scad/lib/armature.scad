@@ -1,0 +1,117 @@
+// LibFile: armature.scad
+//   The machinery every Armature model shares: faceting, named nodes (so that
+//   one part can be rendered alone, or its frame read back from OpenSCAD's
+//   evaluated tree), and the symbols (primitives) the models are built from.
+//   Z is up, lengths are millimetres, angles are degrees.
+// Usage:
+//   Include it AFTER the model's Customizer parameters, so that the Customizer
+//   lists only the model's own parameters:
+//   include <lib/armature.scad>
+// Hidden parameters it reads (set them with -D, or let the kit do it):
+//   part = "all";          // render only the node of this name ("all": every node)
+//   show_frames = false;   // emit a text(name) marker per node instead of geometry
+
+// Faceting. The Python side computes its comparison tolerance from the same
+// rule (py/armature/faceting.py); a test holds the two equal.
+$fn = 0;
+$fa = 6;
+$fs = 1;
+
+// Module: node()
+// Usage:
+//   node(name, [symbol]) geometry();
+// Description:
+//   Marks `children()` as the geometry of the part `name`. The transform chain
+//   around it is untouched, so a part rendered alone (`part = name`) sits
+//   exactly where it sits in the whole model. With `show_frames = true` the
+//   geometry is replaced by `text("<name>@<symbol>")`, which
+//   `openscad -o x.csg` writes inside the node's multmatrix chain: that is how
+//   the kit reads OpenSCAD's own world matrix of every node.
+// Arguments:
+//   name = the node's name, the same in the Python model and the 3MF.
+//   symbol = the symbol (prototype) this node instances. Default: name.
+// Example:
+//   rotate([0, 0, theta]) node("base") cylinder(h = 10, r = 40);
+//   translate([60, 30, 0]) node("front_left_wheel", "wheel") wheel();
+module node(name, symbol = "") {
+    if (show_frames) text(str(name, "@", symbol == "" ? name : symbol));
+    else if (part == "all" || part == name) children();
+}
+
+// Module: hub()
+// Usage:
+//   hub(r, w);
+// Description:
+//   A joint hub: a cylinder of radius `r` and width `w`, centred on the
+//   origin, its axis along Y (the axis the models' hinge joints turn about).
+// Arguments:
+//   r = radius of the hub.
+//   w = width of the hub along Y.
+// Example:
+//   hub(r = 12, w = 22);
+module hub(r, w) {
+    rotate([90, 0, 0]) cylinder(h = w, r = r, center = true);
+}
+
+// Module: slab()
+// Usage:
+//   slab([x, y, z]);
+// Description:
+//   A box centred in X and Y, standing on z = 0: the shape of a link that
+//   rises from its joint.
+// Arguments:
+//   size = [x, y, z] extent of the box.
+// Example:
+//   slab([16, 20, 100]);
+module slab(size) {
+    translate([-size[0] / 2, -size[1] / 2, 0]) cube(size);
+}
+
+// Module: ellipsoid()
+// Usage:
+//   ellipsoid([rx, ry, rz]);
+// Description:
+//   A sphere of radius max(r) scaled to the semi-axes `r`, so that it is
+//   faceted by its largest radius (a scaled unit sphere would get 5 facets).
+// Arguments:
+//   r = [rx, ry, rz] semi-axes.
+// Example:
+//   ellipsoid([20, 12, 35]);
+module ellipsoid(r) {
+    big = max(r);
+    scale([r[0] / big, r[1] / big, r[2] / big]) sphere(r = big);
+}
+
+// Module: linear_array()
+// Usage:
+//   linear_array(count, spacing, axis = [1, 0, 0]) symbol();
+// Description:
+//   The lecture's linear array: `count` instances of `children()`, the i-th
+//   translated by i * spacing along `axis` (a unit vector).
+// Arguments:
+//   count = number of instances (at least 1).
+//   spacing = distance between neighbours, mm.
+//   axis = direction of the array. Default: [1, 0, 0].
+// Example:
+//   linear_array(3, 20) cube(5);
+module linear_array(count, spacing, axis = [1, 0, 0]) {
+    for (i = [0 : count - 1]) translate(i * spacing * axis) children();
+}
+
+// Module: radial_array()
+// Usage:
+//   radial_array(count, radius) symbol();
+// Description:
+//   The lecture's radial array: `count` instances of `children()` spaced
+//   evenly about the local Z axis, the i-th moved out by `radius` along +X
+//   and then turned by 360 * i / count degrees. Orient the whole array with
+//   rotate() to put its axis elsewhere.
+// Arguments:
+//   count = number of instances (at least 1).
+//   radius = distance of each instance from the axis, mm.
+// Example:
+//   radial_array(5, 10) cube([4, 1, 1], center = true);
+module radial_array(count, radius) {
+    for (i = [0 : count - 1])
+        rotate([0, 0, 360 * i / count]) translate([radius, 0, 0]) children();
+}
