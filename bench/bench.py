@@ -1,0 +1,88 @@
+"""Armature benchmarks: prints a table of wall-clock times, never asserts.
+
+    python bench/bench.py [--models robot_arm humanoid] [--repeat 3]
+
+For each model and pose: the OpenSCAD export (STL + 3MF, two runs in
+parallel), the build123d export (build, fuse, STL + 3MF), the comparison
+(every part alone in OpenSCAD, then the whole), and a warm
+``make export POSE=... MODEL=...`` twice: with nothing to rebuild, and
+after the exports were made older than their sources (a full re-export in a
+fresh process, build123d import included). Times are the
+median of ``--repeat`` runs; the first build123d import is reported apart.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "py"))
+
+DEFAULT_POSES = {"robot_arm": "wave", "humanoid": "wave", "car": "cruise", "traffic": "single"}
+
+
+def timed(fn, repeat: int) -> float:
+    """Median wall-clock seconds of ``repeat`` calls of ``fn``."""
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def main() -> int:
+    from armature import models, poses
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--models", nargs="*", default=list(models.names()))
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+
+    start = time.perf_counter()
+    import build123d  # noqa: F401
+    import_s = time.perf_counter() - start
+    from armature import compare, export
+
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="armature-bench-") as work:
+        out = Path(work)
+        for model in args.models:
+            pose = DEFAULT_POSES.get(model) or poses.available(model)[0]
+            (job,) = export.plan(pose, model)
+            scad_s = timed(lambda: export.export_openscad(job, out), args.repeat)
+            b123d_s = timed(lambda: export.export_build123d(job, out), args.repeat)
+            cmp_s = timed(lambda: compare.compare(model, pose), args.repeat)
+            make_args = ["make", "--no-print-directory", "export", f"POSE={pose}", f"MODEL={model}", f"OUT={out}/make"]
+            make = lambda: subprocess.run(make_args, cwd=ROOT, check=True, capture_output=True)
+            make()
+            warm_s = timed(make, args.repeat)
+            target = out / "make" / export.export_name(model, pose, "openscad", "stl")
+
+            def rebuild() -> None:  # as after an edit of the pose file: make redoes the four files
+                stamp = target.stat().st_mtime - 3600
+                for p in export.export_paths(model, pose, out / "make"):
+                    os.utime(p, (stamp, stamp))
+                make()
+
+            rebuild_s = timed(rebuild, args.repeat)
+            rows.append((model, pose, scad_s, b123d_s, cmp_s, warm_s, rebuild_s))
+
+    print(f"import build123d: {import_s:.2f} s (once per process)")
+    print(f"median of {args.repeat} runs, seconds")
+    head = ("model", "pose", "openscad export", "build123d export", "compare", "make, warm", "make, rebuild")
+    print(f"{head[0]:<12}{head[1]:<10}{head[2]:>17}{head[3]:>18}{head[4]:>10}{head[5]:>12}{head[6]:>15}")
+    for model, pose, a, b, c, d, e in rows:
+        print(f"{model:<12}{pose:<10}{a:>17.2f}{b:>18.2f}{c:>10.2f}{d:>12.2f}{e:>15.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,67 @@
+"""Shared fixtures. Tests run the real OpenSCAD and the real build123d, and
+write only below pytest's ``tmp_path``."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from armature import models, poses
+
+ROOT = Path(__file__).resolve().parents[1]
+ARMATURE = [sys.executable, "-m", "armature"]
+
+
+def model_poses() -> list[tuple[str, str]]:
+    """Every (model, pose) of the kit's pose files, for parametrize."""
+    return [(m, p) for m in models.names() for p in poses.available(m)]
+
+
+def snapshot(folder: Path) -> dict[str, str]:
+    """File name -> sha256 of everything in ``folder`` (hidden files too)."""
+    if not folder.exists():
+        return {}
+    return {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(folder.iterdir())}
+
+
+def run_cli(*args: str, cwd: Path = ROOT) -> subprocess.CompletedProcess:
+    """``python -m armature ARGS`` as a user would run it."""
+    return subprocess.run([*ARMATURE, *args], cwd=cwd, capture_output=True, text=True,
+                          stdin=subprocess.DEVNULL, timeout=600)
+
+
+@pytest.fixture
+def pose_file(tmp_path):
+    """Write a pose file: a dict is dumped as JSON, str and bytes are written as they are."""
+
+    def write(content, name: str = "poses.json") -> Path:
+        path = tmp_path / name
+        if isinstance(content, dict):
+            path.write_text(json.dumps(content))
+        elif isinstance(content, bytes):
+            path.write_bytes(content)
+        else:
+            path.write_text(content)
+        return path
+
+    return write
+
+
+@pytest.fixture
+def exports_dir(tmp_path) -> Path:
+    """An exports folder that already holds an earlier export, to show it survives."""
+    out = tmp_path / "exports"
+    out.mkdir()
+    (out / "robot_arm-wave-openscad.stl").write_bytes(b"an earlier export")
+    return out
+
+
+def pose_set(**sets) -> dict:
+    """A Customizer parameter-set document."""
+    return {"fileFormatVersion": "1", "parameterSets": sets}

@@ -1,0 +1,54 @@
+"""armature.cli: the command line as a user runs it."""
+
+import json
+
+import pytest
+
+from armature import cli, frames, joints
+from conftest import run_cli
+
+
+@pytest.mark.parametrize("command", ["joints", "poses", "plan", "export", "compare"])
+def test_every_command_has_help(command):
+    proc = run_cli(command, "--help")
+    assert proc.returncode == 0 and "usage: armature" in proc.stdout
+
+
+def test_joints_json_gives_name_range_default():
+    proc = run_cli("joints", "robot_arm", "--json")
+    assert proc.returncode == 0
+    data = json.loads(proc.stdout)
+    assert [d["name"] for d in data] == ["theta", "phi", "psi"]
+    assert data == [p.as_dict() for p in joints.parameters("robot_arm")]
+    assert {"minimum", "maximum", "default"} <= set(data[0])
+
+
+def test_poses_lists_every_pose():
+    proc = run_cli("poses", "robot_arm")
+    assert proc.returncode == 0
+    assert [line.split()[0] for line in proc.stdout.splitlines()] == ["rest", "reach", "wave", "fold"]
+
+
+def test_compare_prints_each_part_with_distance_and_tolerance():
+    proc = run_cli("compare", "robot_arm", "wave")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "robot_arm wave: PASS" in proc.stdout
+    for part in ("base", "lower_arm", "upper_arm", "gripper"):
+        row = next(line for line in proc.stdout.splitlines() if line.startswith(part + " "))
+        value, tolerance = (float(x) for x in row.split()[1:3])
+        assert 0 <= value <= tolerance
+
+
+def test_compare_exits_1_on_a_mismatch(monkeypatch, capsys):
+    from build123d import Location
+
+    monkeypatch.setattr(frames, "rotate", lambda a: Location((0, 0, 0), tuple(a)))
+    assert cli.main(["compare", "robot_arm", "rest", "--no-whole"]) == 1
+    assert "gripper" in capsys.readouterr().out
+
+
+def test_unknown_model_and_pose_are_one_line_errors():
+    for args in (["poses", "spaceship"], ["export", "robot_arm", "moonwalk"], ["plan", "moonwalk"]):
+        proc = run_cli(*args)
+        assert proc.returncode == 2
+        assert len(proc.stderr.strip().splitlines()) == 1 and "armature: error:" in proc.stderr

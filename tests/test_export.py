@@ -1,0 +1,78 @@
+"""armature.export: four files per model and pose, watertight, named parts, atomic."""
+
+import zipfile
+import xml.etree.ElementTree as ET
+
+import pytest
+import trimesh
+
+from armature import export, poses
+from conftest import snapshot
+
+PARTS = {"base", "lower_arm", "upper_arm", "gripper"}
+
+
+@pytest.fixture(scope="module")
+def robot_arm_wave(tmp_path_factory):
+    out = tmp_path_factory.mktemp("exports")
+    (job,) = export.plan("wave", "robot_arm")
+    return out, export.export(job, out)
+
+
+def _3mf_objects(path):
+    with zipfile.ZipFile(path) as z:
+        model = next(n for n in z.namelist() if n.endswith(".model"))
+        root = ET.fromstring(z.read(model))
+    return [o for o in root.iter() if o.tag.endswith("}object")], root
+
+
+def test_writes_four_named_files(robot_arm_wave):
+    out, written = robot_arm_wave
+    assert sorted(p.name for p in written) == sorted(
+        f"robot_arm-wave-{i}.{e}" for i in ("openscad", "build123d") for e in ("stl", "3mf"))
+    assert sorted(p.name for p in out.iterdir()) == sorted(p.name for p in written)
+
+
+@pytest.mark.parametrize("impl", ["openscad", "build123d"])
+def test_stl_is_watertight_and_one_body(robot_arm_wave, impl):
+    out, _ = robot_arm_wave
+    mesh = trimesh.load(out / f"robot_arm-wave-{impl}.stl", process=True)
+    assert mesh.is_watertight and mesh.is_winding_consistent
+    assert mesh.volume > 0
+    assert len(mesh.split(only_watertight=False)) == 1
+
+
+def test_build123d_3mf_has_one_named_object_per_part(robot_arm_wave):
+    out, _ = robot_arm_wave
+    objects, root = _3mf_objects(out / "robot_arm-wave-build123d.3mf")
+    by_id = {o.get("id"): o for o in objects}
+    built = [by_id[item.get("objectid")] for item in root.iter() if item.tag.endswith("}item")]
+    assert sorted(o.get("name") for o in built) == sorted(PARTS)
+    assert all(any(c.tag.endswith("}mesh") for c in o) for o in built)
+    assert root.get("unit") == "millimeter"
+    scene = trimesh.load(out / "robot_arm-wave-build123d.3mf")
+    assert all(g.is_watertight for g in scene.geometry.values())
+
+
+def test_openscad_3mf_is_readable(robot_arm_wave):
+    out, _ = robot_arm_wave
+    objects, root = _3mf_objects(out / "robot_arm-wave-openscad.3mf")
+    assert len(objects) == 1 and root.get("unit") == "millimeter"
+    mesh = trimesh.load(out / "robot_arm-wave-openscad.3mf", force="mesh")
+    stl = trimesh.load(out / "robot_arm-wave-openscad.stl")
+    assert mesh.volume == pytest.approx(stl.volume, rel=1e-4)
+
+
+def test_plan_refuses_before_anything_is_written(exports_dir, pose_file):
+    before = snapshot(exports_dir)
+    with pytest.raises(poses.PoseError, match="no model has this pose"):
+        export.plan("moonwalk")
+    with pytest.raises(ValueError, match="needs a model"):
+        export.plan("wave", None, pose_file({}))
+    with pytest.raises(KeyError, match="unknown model"):
+        export.plan("wave", "spaceship")
+    assert snapshot(exports_dir) == before
+
+
+def test_plan_finds_every_model_with_the_pose():
+    assert "robot_arm" in [job.model for job in export.plan("wave")]
