@@ -52,3 +52,33 @@ def test_unknown_model_and_pose_are_one_line_errors():
         proc = run_cli(*args)
         assert proc.returncode == 2
         assert len(proc.stderr.strip().splitlines()) == 1 and "armature: error:" in proc.stderr
+
+
+def test_tree_prints_root_children_and_matrices():
+    proc = run_cli("tree", "robot_arm", "--pose", "wave")
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.splitlines()
+    assert lines[0].startswith("base  (root")
+    assert sum("M_world" in line for line in lines) == 4
+    assert any("└── lower_arm  (parent base" in line for line in lines)
+
+
+def test_tree_json_carries_local_and_world_for_both_traversals():
+    a = json.loads(run_cli("tree", "robot_arm", "--pose", "fold", "--json").stdout)
+    b = json.loads(run_cli("tree", "robot_arm", "--pose", "fold", "--json", "--traversal", "stack").stdout)
+    assert [n["name"] for n in a] == ["base", "lower_arm", "upper_arm", "gripper"]
+    assert a == b
+    assert a[0]["parent"] is None and a[1]["parent"] == "base"
+
+
+def test_table_from_python_and_from_openscad(tmp_path):
+    py = json.loads(run_cli("table", "robot_arm", "--pose", "reach", "--json").stdout)
+    scad = json.loads(run_cli("table", "robot_arm", "--pose", "reach", "--json", "--source", "openscad").stdout)
+    assert [r["node"] for r in py] == [r["node"] for r in scad] == ["base", "lower_arm", "upper_arm", "gripper"]
+
+
+def test_render_writes_a_png(tmp_path):
+    out = tmp_path / "arm.png"
+    proc = run_cli("render", "robot_arm", "wave", "--out", str(out), "--size", "200x160")
+    assert proc.returncode == 0, proc.stderr
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -6,6 +6,9 @@
     armature poses MODEL [--poses FILE] [--json] the poses of a model and their values
     armature plan POSE [--model M] [--poses F]  the models that have POSE (checked), one a line
     armature export MODEL POSE [--poses F] [--out DIR] [--only openscad|build123d]
+    armature tree MODEL --pose P [--json]       the tree, each node's local and world matrix
+    armature table MODEL --pose P [--json] [--source python|openscad]   the linear model table
+    armature render MODEL POSE --out F.png [--view front|side|iso]
     armature compare MODEL [POSE] [--poses F] [--json] [--no-whole]
 
 Exit codes: 0 success; 1 ``compare`` found a mismatch; 2 refused input or a
@@ -63,6 +66,30 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default exports/)")
     p.add_argument("--only", choices=("openscad", "build123d"), help="one implementation only")
 
+    p = sub.add_parser("tree", help="the model's tree: each node with its local and world matrix")
+    _model_arg(p)
+    p.add_argument("--pose", required=True, help="the pose (parameter set)")
+    _poses_arg(p)
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--traversal", choices=("recursive", "stack"), default="recursive",
+                   help="which traversal computes the world matrices (they agree)")
+
+    p = sub.add_parser("table", help="the linear model table: symbol, scale, rotate, translate per instance")
+    _model_arg(p)
+    p.add_argument("--pose", required=True, help="the pose (parameter set)")
+    _poses_arg(p)
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--source", choices=("python", "openscad"), default="python",
+                   help="read the matrices from the Python tree or from OpenSCAD's evaluated tree")
+
+    p = sub.add_parser("render", help="render a pose to PNG with OpenSCAD")
+    _model_arg(p)
+    p.add_argument("pose", help="the pose (parameter set)")
+    _poses_arg(p)
+    p.add_argument("--out", type=Path, required=True, metavar="FILE.png", help="the PNG to write")
+    p.add_argument("--view", default="iso", help="front, side or iso (default)")
+    p.add_argument("--size", default="480x480", help="WIDTHxHEIGHT in pixels")
+
     p = sub.add_parser("compare", help="compare OpenSCAD's and build123d's meshes, part by part")
     _model_arg(p)
     p.add_argument("pose", nargs="?", help="the pose (default: every pose of the file)")
@@ -113,6 +140,41 @@ def _cmd_export(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_tree(args: argparse.Namespace) -> int:
+    from armature import tree
+
+    root = models.get(args.model).build(poses.resolve(args.model, args.pose, args.poses))
+    if args.json:
+        print(json.dumps(tree.describe(root, args.traversal), indent=2))
+    else:
+        print(tree.format_tree(root, args.traversal))
+    return 0
+
+
+def _cmd_table(args: argparse.Namespace) -> int:
+    from armature import table
+
+    pose = poses.resolve(args.model, args.pose, args.poses)
+    rows = table.openscad_table(args.model, pose) if args.source == "openscad" \
+        else table.python_table(args.model, pose)
+    if args.json:
+        print(json.dumps([r.as_dict() for r in rows], indent=2))
+    else:
+        print(table.format_table(rows))
+    return 0
+
+
+def _cmd_render(args: argparse.Namespace) -> int:
+    from armature import pictures
+
+    try:
+        width, height = (int(v) for v in args.size.lower().split("x"))
+    except ValueError:
+        raise ValueError(f"--size {args.size!r}: give WIDTHxHEIGHT, like 480x480") from None
+    print(pictures.render(args.model, args.pose, args.out, args.view, (width, height), args.poses))
+    return 0
+
+
 def _cmd_compare(args: argparse.Namespace) -> int:
     from armature import compare
 
@@ -125,8 +187,8 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     return 0 if all(r.ok for r in reports) else 1
 
 
-_COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan,
-             "export": _cmd_export, "compare": _cmd_compare}
+_COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan, "export": _cmd_export,
+             "tree": _cmd_tree, "table": _cmd_table, "render": _cmd_render, "compare": _cmd_compare}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -132,7 +132,7 @@ def run(scad: Path | str, out: Path | str, params: Mapping[str, Value] | None = 
         set_file.write_text(json.dumps({"fileFormatVersion": "1",
                                         "parameterSets": {"armature": checked}}))
         with atomic.target(out) as tmp:
-            cmd = [binary.path, "--hardwarnings", "-p", str(set_file), "-P", "armature", "-o", str(tmp)]
+            cmd = [*_display(suffix), binary.path, "--hardwarnings", "-p", str(set_file), "-P", "armature", "-o", str(tmp)]
             if _FORMATS[suffix] is not None:
                 cmd += ["--export-format", _FORMATS[suffix]]
             cmd += [*extra_args, str(scad)]
@@ -140,6 +140,16 @@ def run(scad: Path | str, out: Path | str, params: Mapping[str, Value] | None = 
             if tmp.stat().st_size == 0:
                 raise OpenSCADError(f"{scad}: OpenSCAD wrote nothing to {out.name}")
     return log
+
+
+def _display(suffix: str) -> list[str]:
+    """A PNG needs an X display: run under ``xvfb-run`` when there is none."""
+    if suffix != ".png" or os.environ.get("DISPLAY"):
+        return []
+    xvfb = shutil.which("xvfb-run")
+    if xvfb is None:
+        raise OpenSCADError("rendering a PNG needs a display or xvfb-run (`make setup` installs xvfb)")
+    return [xvfb, "-a", "-s", "-screen 0 1280x1024x24"]
 
 
 def _execute(cmd: list[str], timeout: float, scad: Path) -> str:

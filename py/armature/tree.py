@@ -163,3 +163,68 @@ def to_assembly(root: Node, label: str | None = None) -> Compound:
         return part
 
     return Compound(label=label or root.name, children=[build(root)])
+
+
+TRAVERSALS = {"recursive": world_matrices_recursive, "stack": world_matrices_stack}
+
+
+def describe(root: Node, traversal: str = "recursive") -> list[dict]:
+    """The tree as data, as the lecture's ``treenode``: per node its parent,
+    first child, next sibling, children, symbol, and local and world matrix.
+
+    Args:
+        root: the tree.
+        traversal: ``"recursive"`` or ``"stack"``: which traversal computes
+            the world matrices (they agree; a test holds it).
+
+    Returns:
+        One dict per node, depth first; matrices as (4, 4) nested lists.
+    """
+    worlds = TRAVERSALS[traversal](root)
+    out: list[dict] = []
+
+    def visit(node: Node, parent: Node | None, sibling: Node | None) -> None:
+        out.append({
+            "name": node.name,
+            "symbol": node.symbol,
+            "parent": parent.name if parent else None,
+            "child": node.children[0].name if node.children else None,
+            "sibling": sibling.name if sibling else None,
+            "children": [c.name for c in node.children],
+            "local": np.round(node.local_matrix(), 9).tolist(),
+            "world": np.round(worlds[node.name], 9).tolist(),
+        })
+        for i, child in enumerate(node.children):
+            visit(child, node, node.children[i + 1] if i + 1 < len(node.children) else None)
+
+    visit(root, None, None)
+    return out
+
+
+def format_tree(root: Node, traversal: str = "recursive") -> str:
+    """The tree as indented text: each node with its local and world matrix."""
+    by_name = {d["name"]: d for d in describe(root, traversal)}
+    lines: list[str] = []
+
+    def rows(m: list[list[float]]) -> list[str]:
+        def num(v: float, width: int, digits: int) -> str:
+            return f"{(v if abs(v) >= 0.5 * 10 ** -digits else 0.0):{width}.{digits}f}"  # no -0
+
+        return ["[" + " ".join(num(v, 9, 4) for v in r[:3]) + f" {num(r[3], 10, 3)}]" for r in m]
+
+    def visit(node: Node, prefix: str, last: bool, is_root: bool) -> None:
+        d = by_name[node.name]
+        branch = "" if is_root else ("└── " if last else "├── ")
+        facts = "root" if is_root else f"parent {d['parent']}"
+        facts += f", children: {', '.join(d['children']) or '-'}, sibling: {d['sibling'] or '-'}"
+        lines.append(f"{prefix}{branch}{node.name}  ({facts})")
+        inner = prefix + ("" if is_root else ("    " if last else "│   "))
+        bar = "│   " if node.children else "    "
+        lines.append(f"{inner}{bar}{'M_local':<48}M_world")
+        for a, b in zip(rows(d["local"]), rows(d["world"])):
+            lines.append(f"{inner}{bar}{a:<48}{b}")
+        for i, child in enumerate(node.children):
+            visit(child, inner, i == len(node.children) - 1, False)
+
+    visit(root, "", True, True)
+    return "\n".join(lines)
