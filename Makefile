@@ -20,7 +20,7 @@ SCAD_LIB := $(wildcard scad/lib/*.scad)
 PY_SOURCES := $(shell find py/armature -name '*.py' 2>/dev/null)
 ARMATURE_OPTS := $(if $(MODEL),--model $(MODEL)) $(if $(POSES),--poses $(POSES))
 
-.PHONY: help setup system export _export test bench gui clean
+.PHONY: help setup system export _export test pictures bench gui clean
 
 help: ## List the targets
 	@echo "Armature: articulated models in OpenSCAD and build123d"
@@ -72,6 +72,9 @@ test: setup ## Run the test suite (every model, every pose, OpenSCAD against bui
 	@rc=0; $(VENV)/bin/pytest $(PYTEST_ARGS) || rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests; that is a failure" >&2; exit 1; fi; \
 	exit $$rc
+
+pictures: setup ## Render every pose of every model to docs/pictures/ (the README's pictures)
+	$(ARMATURE) pictures --out docs/pictures
 
 bench: setup ## Time exports and comparisons; prints a table
 	$(VENV)/bin/python bench/bench.py

@@ -9,6 +9,7 @@
     armature tree MODEL --pose P [--json]       the tree, each node's local and world matrix
     armature table MODEL --pose P [--json] [--source python|openscad]   the linear model table
     armature render MODEL POSE --out F.png [--view front|side|iso]
+    armature pictures [--model M] [--out DIR]   every pose to DIR/<model>-<pose>.png
     armature compare MODEL [POSE] [--poses F] [--json] [--no-whole]
 
 Exit codes: 0 success; 1 ``compare`` found a mismatch; 2 refused input or a
@@ -19,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 from pathlib import Path
 from typing import Sequence
@@ -89,6 +91,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, required=True, metavar="FILE.png", help="the PNG to write")
     p.add_argument("--view", default="iso", help="front, side or iso (default)")
     p.add_argument("--size", default="480x480", help="WIDTHxHEIGHT in pixels")
+
+    p = sub.add_parser("pictures", help="render every pose of every model (or --model) to DIR/<model>-<pose>.png")
+    p.add_argument("--model", help="only this model")
+    p.add_argument("--out", type=Path, default=Path("docs/pictures"), metavar="DIR")
+    p.add_argument("--view", default="iso", help="front, side or iso (default)")
+    p.add_argument("--size", default="360x360", help="WIDTHxHEIGHT in pixels")
 
     p = sub.add_parser("compare", help="compare OpenSCAD's and build123d's meshes, part by part")
     _model_arg(p)
@@ -164,14 +172,28 @@ def _cmd_table(args: argparse.Namespace) -> int:
     return 0
 
 
+def _size(text: str) -> tuple[int, int]:
+    try:
+        width, height = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise ValueError(f"--size {text!r}: give WIDTHxHEIGHT, like 480x480") from None
+    return width, height
+
+
 def _cmd_render(args: argparse.Namespace) -> int:
     from armature import pictures
 
-    try:
-        width, height = (int(v) for v in args.size.lower().split("x"))
-    except ValueError:
-        raise ValueError(f"--size {args.size!r}: give WIDTHxHEIGHT, like 480x480") from None
-    print(pictures.render(args.model, args.pose, args.out, args.view, (width, height), args.poses))
+    print(pictures.render(args.model, args.pose, args.out, args.view, _size(args.size), args.poses))
+    return 0
+
+
+def _cmd_pictures(args: argparse.Namespace) -> int:
+    from armature import pictures
+
+    for model in [args.model] if args.model else models.names():
+        for pose in poses.available(model):
+            out = args.out / f"{model}-{pose}.png"
+            print(pictures.render(model, pose, out, pictures.DEFAULT_VIEWS.get(model, args.view), _size(args.size)))
     return 0
 
 
@@ -188,7 +210,8 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 
 _COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan, "export": _cmd_export,
-             "tree": _cmd_tree, "table": _cmd_table, "render": _cmd_render, "compare": _cmd_compare}
+             "tree": _cmd_tree, "table": _cmd_table, "render": _cmd_render, "pictures": _cmd_pictures,
+             "compare": _cmd_compare}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -196,6 +219,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     from armature.openscad import OpenSCADError
 
     args = build_parser().parse_args(argv)
+    # SIGTERM unwinds like Ctrl-C, so temporaries are removed and OpenSCAD is stopped.
+    signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
     try:
         return _COMMANDS[args.command](args)
     except (poses.PoseError, OpenSCADError, KeyError, ValueError, OSError) as exc:

@@ -11,7 +11,8 @@ For a model and a pose, four files, ``<model>-<pose>-<implementation>.<ext>``:
 
 The pose is checked before anything runs, and every file is written to a
 temporary beside it and renamed into place, so a refused pose or a failed run
-leaves ``exports/`` as it was.
+leaves ``exports/`` as it was. Every file is then rewritten in canonical form
+(:mod:`armature.canonical`): the same pose gives the same bytes.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
-from armature import models, openscad, paths, poses
+from armature import canonical, models, openscad, paths, poses
 
 IMPLEMENTATIONS = ("openscad", "build123d")
 FORMATS = ("stl", "3mf")
@@ -90,6 +91,8 @@ def export_openscad(job: Plan, out_dir: Path) -> list[Path]:
     with ThreadPoolExecutor(max_workers=len(targets)) as pool:
         for fut in [pool.submit(openscad.run, scad, t, job.pose) for t in targets]:
             fut.result()
+    for t in targets:
+        canonical.rewrite(t)
     return targets
 
 
@@ -120,6 +123,8 @@ def export_build123d(job: Plan, out_dir: Path) -> list[Path]:
                          angular_deflection=ANGULAR_TOLERANCE)
     with atomic_target(three_mf) as tmp:
         mesher.write(tmp)
+    canonical.rewrite(stl)
+    canonical.rewrite(three_mf)
     return [stl, three_mf]
 
 

@@ -162,6 +162,10 @@ def _execute(cmd: list[str], timeout: float, scad: Path) -> str:
         os.killpg(proc.pid, signal.SIGKILL)
         proc.communicate()
         raise OpenSCADError(f"{scad}: OpenSCAD ran longer than {timeout:g} s and was stopped") from None
+    except BaseException:  # Ctrl-C or SIGTERM: take OpenSCAD down too; the caller cleans up
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
+        raise
     log = (stdout or "") + (stderr or "")
     bad = [line for line in log.splitlines() if line.startswith(("ERROR:", "WARNING:"))]
     if proc.returncode != 0 or bad:

@@ -14,6 +14,9 @@ VIEWS = {
 }
 """Camera rotations (OpenSCAD's --camera=tx,ty,tz,rx,ry,rz,dist), framed by --viewall."""
 
+DEFAULT_VIEWS = {"humanoid": "front"}
+"""The view ``armature pictures`` takes for a model (else ``iso``)."""
+
 
 def render(model: str, pose_name: str, out: Path | str, view: str = "iso",
            size: tuple[int, int] = (480, 480), poses_file: Path | str | None = None) -> Path:

@@ -1,0 +1,114 @@
+"""Canonical mesh files: the same mesh always gives the same bytes.
+
+OpenSCAD 2021.01's CGAL output lists the same facets in a different order
+from run to run, and 3MF writers stamp random UUIDs. The kit rewrites each
+export into a canonical form without changing its geometry:
+
+- binary STL: facets sorted by their bytes, ``-0`` written as ``0``, a fixed
+  header naming the kit;
+- 3MF: in every mesh, triangles turned to start at their smallest vertex
+  (winding kept) and sorted, vertices numbered in order of first use; every
+  ``UUID`` attribute replaced by one derived from the file's name and the
+  element's place; zip entries in a fixed order with a fixed date.
+"""
+
+from __future__ import annotations
+
+import re
+import struct
+import uuid
+import zipfile
+from pathlib import Path
+
+import numpy as np
+
+from armature import atomic
+
+STL_HEADER = b"Armature canonical binary STL".ljust(80, b" ")
+_NAMESPACE = uuid.UUID("6f1c7f0e-8d1a-4d8e-9d1e-41524d415455")
+_FACET = np.dtype([("normal", "<f4", 3), ("v", "<f4", (3, 3)), ("attr", "<u2")])
+
+
+def stl_bytes(data: bytes) -> bytes:
+    """A binary STL's bytes in canonical form.
+
+    Raises:
+        ValueError: not a binary STL (the size does not match the count).
+    """
+    if len(data) < 84:
+        raise ValueError("not a binary STL: shorter than its header")
+    (count,) = struct.unpack("<I", data[80:84])
+    if len(data) != 84 + 50 * count:
+        raise ValueError(f"not a binary STL: {count} facets but {len(data)} bytes")
+    facets = np.frombuffer(data, dtype=_FACET, count=count, offset=84).copy()
+    for field in ("normal", "v"):
+        facets[field][facets[field] == 0] = 0.0  # -0 -> 0
+    facets["attr"] = 0
+    raw = facets.tobytes()
+    records = sorted(raw[i:i + 50] for i in range(0, len(raw), 50))
+    return STL_HEADER + struct.pack("<I", count) + b"".join(records)
+
+
+_VERTEX = re.compile(rb'<vertex x="([^"]+)" y="([^"]+)" z="([^"]+)"\s*/>')
+_TRIANGLE = re.compile(rb'<triangle v1="(\d+)" v2="(\d+)" v3="(\d+)"([^/]*)/>')
+_MESH = re.compile(rb"(<vertices>)(.*?)(</vertices>\s*<triangles>)(.*?)(</triangles>)", re.S)
+_UUID = re.compile(rb'(UUID=")[0-9a-fA-F-]{36}(")')
+
+
+def _no_negative_zero(v: bytes) -> bytes:
+    return v[1:] if v.startswith(b"-") and float(v) == 0 else v
+
+
+def _canonical_mesh(match: re.Match) -> bytes:
+    vertices = [tuple(_no_negative_zero(c) for c in v) for v in _VERTEX.findall(match.group(2))]
+    triangles = _TRIANGLE.findall(match.group(4))
+    keys = [(float(x), float(y), float(z)) for x, y, z in vertices]
+    tris = []
+    for a, b, c, rest in triangles:
+        t = [int(a), int(b), int(c)]
+        k = min(range(3), key=lambda i: keys[t[i]])
+        t = t[k:] + t[:k]
+        tris.append((tuple(keys[i] for i in t), tuple(t), rest))
+    tris.sort(key=lambda item: item[0])
+    number: dict[int, int] = {}
+    order: list[int] = []
+    for _, t, _ in tris:
+        for i in t:
+            if i not in number:
+                number[i] = len(order)
+                order.append(i)
+    vx = b"".join(b'<vertex x="%s" y="%s" z="%s"/>' % vertices[i] for i in order)
+    tx = b"".join(b'<triangle v1="%d" v2="%d" v3="%d"%s/>' % (number[t[0]], number[t[1]], number[t[2]], rest)
+                  for _, t, rest in tris)
+    return match.group(1) + vx + match.group(3) + tx + match.group(5)
+
+
+def model_bytes(xml: bytes, seed: str) -> bytes:
+    """A 3MF model part's XML in canonical form (meshes sorted, UUIDs fixed)."""
+    xml = _MESH.sub(_canonical_mesh, xml)
+    counter = iter(range(1 << 30))
+    return _UUID.sub(lambda m: m.group(1) + str(uuid.uuid5(_NAMESPACE, f"{seed}/{next(counter)}")).encode()
+                     + m.group(2), xml)
+
+
+def rewrite(path: Path | str) -> Path:
+    """Rewrite an exported ``.stl`` (binary) or ``.3mf`` in canonical form, atomically."""
+    path = Path(path)
+    if path.suffix == ".stl":
+        data = stl_bytes(path.read_bytes())
+        with atomic.target(path) as tmp:
+            tmp.write_bytes(data)
+        return path
+    if path.suffix != ".3mf":
+        raise ValueError(f"{path}: only .stl and .3mf are made canonical")
+    with zipfile.ZipFile(path) as z:
+        entries = {info.filename: z.read(info) for info in z.infolist()}
+    with atomic.target(path) as tmp:
+        with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as z:
+            for name in sorted(entries):
+                body = entries[name]
+                if name.endswith(".model"):
+                    body = model_bytes(body, f"{path.name}/{name}")
+                z.writestr(zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0)), body,
+                           compress_type=zipfile.ZIP_DEFLATED)
+    return path

@@ -1,0 +1,60 @@
+"""armature.canonical: one pose exported twice gives byte-identical files."""
+
+import struct
+
+import numpy as np
+import pytest
+import trimesh
+
+from armature import canonical, export
+from conftest import snapshot
+
+
+@pytest.fixture(scope="module")
+def two_exports(tmp_path_factory):
+    (job,) = export.plan("fold", "robot_arm")
+    outs = [tmp_path_factory.mktemp(f"run{i}") for i in (1, 2)]
+    for out in outs:
+        export.export(job, out)
+    return outs
+
+
+def test_exporting_twice_gives_identical_bytes(two_exports):
+    first, second = (snapshot(d) for d in two_exports)
+    assert len(first) == 4 and first == second
+
+
+def test_canonical_stl_keeps_the_mesh(two_exports, tmp_path):
+    path = two_exports[0] / "robot_arm-fold-openscad.stl"
+    data = path.read_bytes()
+    assert data[:80] == canonical.STL_HEADER
+    (count,) = struct.unpack("<I", data[80:84])
+    records = [data[84 + 50 * i: 134 + 50 * i] for i in range(count)]
+    assert records == sorted(records)
+    floats = np.frombuffer(b"".join(r[:48] for r in records), dtype="<f4")
+    assert not np.any(np.signbit(floats) & (floats == 0)), "a -0 in the STL"
+    assert canonical.stl_bytes(data) == data
+    assert trimesh.load(path).is_watertight
+
+
+def test_canonical_3mf_reads_as_the_same_mesh(two_exports, tmp_path):
+    path = two_exports[0] / "robot_arm-fold-openscad.3mf"
+    stl = trimesh.load(two_exports[0] / "robot_arm-fold-openscad.stl")
+    mesh = trimesh.load(path, force="mesh")
+    assert mesh.is_watertight
+    assert mesh.volume == pytest.approx(stl.volume, rel=1e-5)
+    assert b"-0.000000" not in __import__("zipfile").ZipFile(path).read("3D/3dmodel.model")
+
+
+def test_shuffled_facets_come_back_in_one_order(tmp_path):
+    mesh = trimesh.creation.box((1, 2, 3))
+    a, b = tmp_path / "a.stl", tmp_path / "b.stl"
+    mesh.export(a)
+    trimesh.Trimesh(mesh.vertices, mesh.faces[::-1]).export(b)
+    assert a.read_bytes() != b.read_bytes()
+    assert canonical.rewrite(a).read_bytes() == canonical.rewrite(b).read_bytes()
+
+
+def test_not_a_binary_stl_is_refused():
+    with pytest.raises(ValueError, match="not a binary STL"):
+        canonical.stl_bytes(b"solid ascii\n" * 10)
