@@ -57,25 +57,39 @@ class PoseError(ValueError):
 
 
 def _show(value: Any) -> str:
+    if isinstance(value, _Constant):
+        return str(value)
     text = json.dumps(value, ensure_ascii=True) if not isinstance(value, str) else repr(value)
     return text if len(text) <= 60 else text[:57] + "..."
 
 
-def _no_duplicates(path: Path):
-    def hook(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
-        seen: dict[str, Any] = {}
-        for key, value in pairs:
-            if key in seen:
-                raise PoseError(path, f"duplicate key {key!r}")
-            seen[key] = value
-        return seen
-    return hook
+class _Object(dict):
+    """A JSON object that remembers the keys it saw twice."""
+
+    duplicates: list[tuple[str, Any]]
 
 
-def _reject_constant(path: Path):
-    def hook(name: str) -> float:
-        raise PoseError(path, f"{name} is not a number JSON allows")
-    return hook
+def _object(pairs: list[tuple[str, Any]]) -> _Object:
+    obj = _Object()
+    obj.duplicates = []
+    for key, value in pairs:
+        if key in obj:
+            obj.duplicates.append((key, value))
+        obj[key] = value
+    return obj
+
+
+class _Constant(str):
+    """``NaN``, ``Infinity`` or ``-Infinity``: JSON does not allow them; Python's
+    reader does. Kept as a marker so the refusal can name its set and key."""
+
+
+_JSON_TYPES = {bool: "boolean", list: "array", dict: "object", _Object: "object", str: "string",
+               type(None): "null", int: "number", float: "number"}
+
+
+def _json_type(value: Any) -> str:
+    return _JSON_TYPES.get(type(value), type(value).__name__)
 
 
 def read_sets(path: Path | str) -> dict[str, dict[str, Any]]:
@@ -105,12 +119,13 @@ def read_sets(path: Path | str) -> dict[str, dict[str, Any]]:
     if not text.strip():
         raise PoseError(path, "is empty")
     try:
-        doc = json.loads(text, object_pairs_hook=_no_duplicates(path),
-                         parse_constant=_reject_constant(path))
+        doc = json.loads(text, object_pairs_hook=_object, parse_constant=_Constant)
     except json.JSONDecodeError as exc:
         raise PoseError(path, f"malformed JSON at line {exc.lineno} column {exc.colno}: {exc.msg}") from None
     if not isinstance(doc, dict):
-        raise PoseError(path, f"top level is a JSON {type(doc).__name__}, not an object with parameterSets")
+        raise PoseError(path, f"top level is a JSON {_json_type(doc)}, not an object with parameterSets")
+    if doc.duplicates:
+        raise PoseError(path, f"the key {doc.duplicates[0][0]!r} appears twice at the top level")
     version = doc.get("fileFormatVersion", "1")
     if str(version) != "1":
         raise PoseError(path, f"fileFormatVersion {version!r} is not \"1\"")
@@ -118,10 +133,15 @@ def read_sets(path: Path | str) -> dict[str, dict[str, Any]]:
     if sets is None:
         raise PoseError(path, "has no \"parameterSets\"")
     if not isinstance(sets, dict):
-        raise PoseError(path, f"\"parameterSets\" is a JSON {type(sets).__name__}, not an object")
+        raise PoseError(path, f"\"parameterSets\" is a JSON {_json_type(sets)}, not an object")
+    if sets.duplicates:
+        raise PoseError(path, "appears twice in \"parameterSets\"", sets.duplicates[0][0])
     for name, body in sets.items():
         if not isinstance(body, dict):
-            raise PoseError(path, f"is a JSON {type(body).__name__}, not an object of parameters", name)
+            raise PoseError(path, f"is a JSON {_json_type(body)}, not an object of parameters", name)
+        if body.duplicates:
+            key, value = body.duplicates[0]
+            raise PoseError(path, "the key appears twice in the set", name, key, value)
     return sets
 
 
@@ -132,8 +152,10 @@ def parse_value(raw: Any) -> float:
         ValueError: booleans, lists, objects, null, empty or non-numeric
             strings (``"30deg"``), and non-finite values (``"nan"``, ``1e999``).
     """
+    if isinstance(raw, _Constant):
+        raise ValueError(f"is a bare {raw}, which JSON does not allow and no joint can take")
     if isinstance(raw, bool) or raw is None or isinstance(raw, (list, dict)):
-        raise ValueError(f"is a JSON {'boolean' if isinstance(raw, bool) else type(raw).__name__}, not a number")
+        raise ValueError(f"is a JSON {_json_type(raw)}, not a number")
     if isinstance(raw, str):
         if not _NUMBER.match(raw):
             raise ValueError("is not a number" if raw.strip() else "is empty")
