@@ -3,15 +3,37 @@
 A reader never sees half a file, and a failed or killed writer leaves the
 earlier file in place and no temporary behind (for a killed process, the
 temporary is a dot-file that the next run of the same target removes).
+
+:func:`cancel` (the command line's SIGTERM/SIGINT handler calls it) makes
+every later rename refuse with :class:`Cancelled`: an interrupted export
+finishes no file, whatever it was computing when the signal came.
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
+import shutil
 import tempfile
+import threading
 from pathlib import Path
 from typing import Iterator
+
+_cancelled = threading.Event()
+
+
+class Cancelled(RuntimeError):
+    """The process was told to stop; nothing more is put in place."""
+
+
+def cancel() -> None:
+    """Refuse every rename from now on (for signal handlers)."""
+    _cancelled.set()
+
+
+def is_cancelled() -> bool:
+    """True once :func:`cancel` was called."""
+    return _cancelled.is_set()
 
 
 def _umask() -> int:
@@ -31,6 +53,7 @@ def target(path: Path | str) -> Iterator[Path]:
 
     Raises:
         OSError: the block wrote nothing.
+        Cancelled: :func:`cancel` was called; ``path`` is left as it was.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -44,6 +67,55 @@ def target(path: Path | str) -> Iterator[Path]:
         if not tmp.exists() or tmp.stat().st_size == 0:
             raise OSError(f"nothing was written for {path}")
         os.chmod(tmp, 0o666 & ~_umask())
+        if _cancelled.is_set():
+            raise Cancelled(f"stopped before {path} was replaced")
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def _remove_stale_batches(folder: Path) -> None:
+    for work in folder.glob(".armature-*-*"):
+        try:
+            pid = int(work.name.split("-")[1])
+        except (IndexError, ValueError):
+            continue
+        if work.is_dir() and not _alive(pid):
+            shutil.rmtree(work, ignore_errors=True)
+
+
+@contextlib.contextmanager
+def batch(folder: Path | str) -> Iterator[Path]:
+    """All or nothing for several files: a work folder inside ``folder``.
+
+    Write the files into the yielded folder (under their final names); when
+    the block succeeds they are all moved into ``folder``; when it fails, or
+    the process was told to stop, none is, and the work folder is removed.
+    A work folder left by a killed process (its pid is gone) is removed by
+    the next batch in the same folder.
+
+    Raises:
+        Cancelled: :func:`cancel` was called.
+    """
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    _remove_stale_batches(folder)
+    work = Path(tempfile.mkdtemp(prefix=f".armature-{os.getpid()}-", dir=folder))
+    try:
+        yield work
+        if _cancelled.is_set():
+            raise Cancelled(f"stopped before anything in {folder} was replaced")
+        for made in sorted(work.iterdir()):
+            os.replace(made, folder / made.name)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)

@@ -216,13 +216,30 @@ _COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan, "exp
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
+    from armature import atomic, openscad
     from armature.openscad import OpenSCADError
 
     args = build_parser().parse_args(argv)
-    # SIGTERM unwinds like Ctrl-C, so temporaries are removed and OpenSCAD is stopped.
-    signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
+    stopped: list[int] = []
+
+    def stop(signum: int, frame) -> None:
+        # Kill OpenSCAD and refuse every rename: the command then fails at its
+        # next write, every temporary is removed, no export is replaced. No
+        # exception is raised here: it could land inside a C extension's import.
+        stopped.append(signum)
+        openscad.cancel_all()
+
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        signal.signal(sig, stop)
     try:
-        return _COMMANDS[args.command](args)
+        code = _COMMANDS[args.command](args)
+        if stopped:
+            raise atomic.Cancelled("stopped")
+        return code
+    except atomic.Cancelled:
+        signum = stopped[0] if stopped else signal.SIGTERM
+        print(f"armature: stopped by signal {signum}; exports left as they were", file=sys.stderr)
+        return 128 + signum
     except (poses.PoseError, OpenSCADError, KeyError, ValueError, OSError) as exc:
         message = exc.args[0] if isinstance(exc, KeyError) and exc.args else str(exc)
         print(f"armature: error: {message}", file=sys.stderr)

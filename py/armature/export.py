@@ -21,7 +21,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
-from armature import canonical, models, openscad, paths, poses
+from armature import atomic, canonical, models, openscad, paths, poses
 
 IMPLEMENTATIONS = ("openscad", "build123d")
 FORMATS = ("stl", "3mf")
@@ -132,16 +132,21 @@ def export(job: Plan, out_dir: Path | str | None = None,
            implementations: tuple[str, ...] = IMPLEMENTATIONS) -> list[Path]:
     """Write the files of one checked job; OpenSCAD runs while build123d works.
 
+    All or nothing: the files are made in a work folder inside ``out_dir``
+    and moved into place together when every one succeeded
+    (:func:`armature.atomic.batch`).
+
     Returns:
         The files written.
     """
     out = Path(out_dir) if out_dir is not None else paths.EXPORTS_DIR
-    out.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
-    with ThreadPoolExecutor(max_workers=1) as pool:
-        scad_future = pool.submit(export_openscad, job, out) if "openscad" in implementations else None
-        if "build123d" in implementations:
-            written += export_build123d(job, out)
-        if scad_future is not None:
-            written = scad_future.result() + written
-    return written
+    with atomic.batch(out) as work, ThreadPoolExecutor(max_workers=1) as pool:
+        scad_future = pool.submit(export_openscad, job, work) if "openscad" in implementations else None
+        try:
+            if "build123d" in implementations:
+                written += export_build123d(job, work)
+        finally:
+            if scad_future is not None:
+                written = scad_future.result() + written
+    return [out / p.name for p in written]

@@ -11,6 +11,7 @@ untouched and no temporary behind.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
@@ -19,6 +20,7 @@ import shutil
 import signal
 import subprocess
 import tempfile
+import threading
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -33,6 +35,9 @@ _TEXT = re.compile(r"^[A-Za-z0-9_]*$")
 _FORMATS = {".stl": "binstl", ".3mf": "3mf", ".csg": "csg", ".png": None, ".off": "off"}
 
 Value = float | int | bool | str
+
+_running: set[subprocess.Popen] = set()
+_running_lock = threading.Lock()
 
 
 class OpenSCADError(RuntimeError):
@@ -152,21 +157,52 @@ def _display(suffix: str) -> list[str]:
     return [xvfb, "-a", "-s", "-screen 0 1280x1024x24"]
 
 
+def cancel_all() -> None:
+    """Stop every OpenSCAD run of this process and refuse new ones.
+
+    Called from the command line's SIGTERM/SIGINT handler: the runs' threads
+    then see their OpenSCAD die, raise, and leave no output behind.
+    """
+    atomic.cancel()
+    with _running_lock:
+        for proc in list(_running):
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(proc.pid, signal.SIGKILL)  # its thread reaps it
+
+
 def _execute(cmd: list[str], timeout: float, scad: Path) -> str:
-    proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, start_new_session=True,
-                            cwd=scad.parent)
+    with _running_lock:
+        if atomic.is_cancelled():
+            raise atomic.Cancelled(f"{scad}: not started, stopping")
+        proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True, start_new_session=True,
+                                cwd=scad.parent)
+        _running.add(proc)
+    try:
+        return _wait(proc, timeout, scad)
+    finally:
+        with _running_lock:
+            _running.discard(proc)
+
+
+def _kill(proc: subprocess.Popen) -> None:
+    with contextlib.suppress(ProcessLookupError):
+        os.killpg(proc.pid, signal.SIGKILL)
+    proc.communicate()
+
+
+def _wait(proc: subprocess.Popen, timeout: float, scad: Path) -> str:
     try:
         stdout, stderr = proc.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.communicate()
+        _kill(proc)
         raise OpenSCADError(f"{scad}: OpenSCAD ran longer than {timeout:g} s and was stopped") from None
     except BaseException:  # Ctrl-C or SIGTERM: take OpenSCAD down too; the caller cleans up
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.communicate()
+        _kill(proc)
         raise
     log = (stdout or "") + (stderr or "")
+    if atomic.is_cancelled():
+        raise atomic.Cancelled(f"{scad}: OpenSCAD stopped")
     bad = [line for line in log.splitlines() if line.startswith(("ERROR:", "WARNING:"))]
     if proc.returncode != 0 or bad:
         lines = bad or log.strip().splitlines()[-1:] or [f"exit {proc.returncode}"]
