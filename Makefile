@@ -15,7 +15,6 @@ PYTEST_ARGS ?=
 
 ARMATURE := $(VENV)/bin/armature
 STAMP := $(VENV)/.installed
-APT_PACKAGES := openscad xvfb xauth admesh imagemagick
 SCAD_LIB := $(wildcard scad/lib/*.scad)
 PY_SOURCES := $(shell find py/armature -name '*.py' 2>/dev/null)
 ARMATURE_OPTS := $(if $(MODEL),--model $(MODEL)) $(if $(POSES),--poses $(POSES))
@@ -29,9 +28,10 @@ help: ## List the targets
 
 setup: system $(STAMP) ## Install OpenSCAD (apt-get, as root) and the Python package (.venv); idempotent
 
-system: ## Check for OpenSCAD and the mesh tools; install them with apt-get where missing (root only)
+system: ## Check for OpenSCAD, Xvfb, xdotool, admesh, PrusaSlicer; apt-get them where missing (root only)
 	@missing=""; \
-	for tool in openscad:openscad xvfb-run:xvfb xauth:xauth admesh:admesh convert:imagemagick; do \
+	for tool in openscad:openscad xvfb-run:xvfb xauth:xauth admesh:admesh convert:imagemagick \
+	            prusa-slicer:prusa-slicer xdotool:xdotool; do \
 	  command -v "$${tool%%:*}" >/dev/null 2>&1 || missing="$$missing $${tool##*:}"; \
 	done; \
 	if [ -n "$$missing" ]; then \

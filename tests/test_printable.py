@@ -1,0 +1,82 @@
+"""Printable output: every exported STL and 3MF is watertight with no degenerate
+facets (admesh for STL), and PrusaSlicer slices a 3MF of each model.
+
+One pose of each model; the real admesh and prusa-slicer (``make setup``
+installs them).
+"""
+
+import re
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+import trimesh
+
+from armature import export, models, poses
+
+PRINT_POSE = {"traffic": "single"}
+
+
+def _pose(model):
+    wanted = PRINT_POSE.get(model)
+    return wanted if wanted in poses.available(model) else poses.available(model)[0]
+
+
+@pytest.fixture(scope="module", params=models.names())
+def exported(request, tmp_path_factory):
+    model = request.param
+    out = tmp_path_factory.mktemp(f"print-{model}")
+    (job,) = export.plan(_pose(model), model)
+    return model, {p.suffix + "-" + p.stem.rsplit("-", 1)[1]: p for p in export.export(job, out)}
+
+
+def _tool(name):
+    path = shutil.which(name)
+    assert path, f"{name} is missing: run `make setup` (it installs it with apt-get)"
+    return path
+
+
+def _admesh(path):
+    out = subprocess.run([_tool("admesh"), str(path)], capture_output=True, text=True, timeout=120).stdout
+    figures = {}
+    for key in ("Total disconnected facets", "Degenerate facets", "Backwards edges", "Number of parts"):
+        m = re.search(rf"{key}\s*:\s*(\d+)", out)
+        assert m, f"admesh printed no '{key}' for {path}:\n{out}"
+        figures[key] = int(m.group(1))
+    return figures
+
+
+@pytest.mark.parametrize("impl", ["openscad", "build123d"])
+def test_stl_passes_admesh(exported, impl):
+    model, files = exported
+    figures = _admesh(files[f".stl-{impl}"])
+    assert figures["Total disconnected facets"] == 0, figures
+    assert figures["Degenerate facets"] == 0, figures
+    assert figures["Backwards edges"] == 0, figures
+    assert figures["Number of parts"] >= 1
+
+
+@pytest.mark.parametrize("impl", ["openscad", "build123d"])
+def test_3mf_objects_are_watertight_without_degenerate_facets(exported, impl):
+    model, files = exported
+    scene = trimesh.load(files[f".3mf-{impl}"], process=False)
+    meshes = list(scene.geometry.values()) if isinstance(scene, trimesh.Scene) else [scene]
+    assert meshes
+    for mesh in meshes:
+        merged = mesh.copy()
+        merged.merge_vertices()
+        assert merged.is_watertight and merged.is_winding_consistent, model
+        assert np.all(mesh.area_faces > 1e-12), f"{model}: a degenerate facet"
+
+
+def test_prusaslicer_slices_the_3mf(exported, tmp_path):
+    model, files = exported
+    gcode = tmp_path / f"{model}.gcode"
+    proc = subprocess.run([_tool("prusa-slicer"), "--export-gcode", "--layer-height", "0.3",
+                           "--fill-density", "0", "--perimeters", "1", "--skirts", "0",
+                           "--output", str(gcode), str(files[".3mf-build123d"])],
+                          capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    text = gcode.read_text()
+    assert text.count(";LAYER_CHANGE") > 10
