@@ -224,15 +224,33 @@ def compare_whole(scad_mesh: trimesh.Trimesh, b123d_mesh: trimesh.Trimesh, allow
 
 
 def compare(model: str, pose_name: str, *, poses_file: Path | str | None = None,
-            python_pose: Mapping[str, float] | None = None,
-            openscad_overrides: Mapping[str, float] | None = None,
-            whole: bool = True, parts: list[str] | None = None) -> Report:
-    """Compare the two implementations of ``model`` in one pose.
+            **options) -> Report:
+    """Compare the two implementations of ``model`` in the named pose.
 
     Args:
         model: the model.
         pose_name: the pose (parameter set).
         poses_file: its file; default ``poses/<model>.json``.
+        **options: as :func:`compare_pose`.
+
+    Raises:
+        PoseError: the pose is refused.
+        OpenSCADError: an OpenSCAD run failed.
+    """
+    return compare_pose(model, poses.resolve(model, pose_name, poses_file), pose_name, **options)
+
+
+def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
+                 python_pose: Mapping[str, float] | None = None,
+                 openscad_overrides: Mapping[str, float] | None = None,
+                 whole: bool = True, parts: list[str] | None = None) -> Report:
+    """Compare the two implementations of ``model`` in a checked pose.
+
+    Args:
+        model: the model.
+        pose: every parameter -> value (:func:`armature.poses.resolve`, or
+            :func:`armature.poses.validate` for one made in code).
+        label: the pose's name in the report.
         python_pose: values that the build123d side alone takes instead of the
             pose's (fault injection in the tests: one side's joint off).
         openscad_overrides: constants that the OpenSCAD side alone takes
@@ -244,13 +262,11 @@ def compare(model: str, pose_name: str, *, poses_file: Path | str | None = None,
         The :class:`Report`.
 
     Raises:
-        PoseError: the pose is refused.
         OpenSCADError: an OpenSCAD run failed.
     """
     from armature.tree import posed_parts
     from armature.shapes import union
 
-    pose = poses.resolve(model, pose_name, poses_file)
     scad_params: dict[str, float | str] = dict(pose)
     scad_params.update(openscad_overrides or {})
     py_pose = dict(pose)
@@ -276,4 +292,4 @@ def compare(model: str, pose_name: str, *, poses_file: Path | str | None = None,
             if whole_future is not None:
                 fused = union(list(solids.values()))
                 whole_report = compare_whole(whole_future.result(), tessellate(fused), budget(fused))
-    return Report(model, pose_name, reports, whole_report)
+    return Report(model, label, reports, whole_report)

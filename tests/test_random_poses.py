@@ -1,0 +1,42 @@
+"""Random poses: the two implementations agree on poses nobody wrote by hand.
+
+Hypothesis draws every parameter of a model within its slider range and the
+comparison is ``armature compare``'s (every part, then the whole model). CI
+runs ARMATURE_RANDOM_POSES examples per model (default 5, derandomized so a
+run is repeatable); set it higher for a longer hunt (then examples are
+random and new each run).
+"""
+
+import os
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from armature import compare, joints, models, poses
+
+EXAMPLES = int(os.environ.get("ARMATURE_RANDOM_POSES", "5"))
+
+
+def pose_strategy(model):
+    """A strategy for complete, valid poses of ``model``."""
+    fields = {}
+    for p in joints.parameters(model):
+        if p.tab != joints.JOINT_TAB and p.step is not None and float(p.step).is_integer():
+            fields[p.name] = st.integers(int(p.minimum), int(p.maximum)).map(float)
+        else:
+            fields[p.name] = st.floats(p.minimum, p.maximum, allow_nan=False).map(lambda v: round(v, 3))
+    return st.fixed_dictionaries(fields)
+
+
+@pytest.mark.parametrize("model", models.names())
+def test_random_poses_agree(model):
+    @settings(max_examples=EXAMPLES, deadline=None, database=None, derandomize="ARMATURE_RANDOM_POSES" not in os.environ,
+              suppress_health_check=[HealthCheck.too_slow], print_blob=True)
+    @given(pose_strategy(model))
+    def check(raw):
+        pose = poses.validate(model, "random", raw, "<hypothesis>")
+        report = compare.compare_pose(model, pose, "random")
+        assert report.ok, f"{raw}\n{report.table()}"
+
+    check()
