@@ -42,6 +42,16 @@ def _poses_arg(p: argparse.ArgumentParser) -> None:
                    help="take the parameter sets from FILE instead of poses/<model>.json")
 
 
+def _posed_parser(sub, name: str, help: str) -> argparse.ArgumentParser:
+    """A sub-command that takes MODEL --pose P [--poses F] [--json]."""
+    p = sub.add_parser(name, help=help)
+    _model_arg(p)
+    p.add_argument("--pose", required=True, help="the pose (parameter set)")
+    _poses_arg(p)
+    p.add_argument("--json", action="store_true", help="print JSON")
+    return p
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``armature``."""
     parser = _Parser(prog="armature", description="Armature: articulated models in OpenSCAD and build123d.")
@@ -68,19 +78,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default exports/)")
     p.add_argument("--only", choices=("openscad", "build123d"), help="one implementation only")
 
-    p = sub.add_parser("tree", help="the model's tree: each node with its local and world matrix")
-    _model_arg(p)
-    p.add_argument("--pose", required=True, help="the pose (parameter set)")
-    _poses_arg(p)
-    p.add_argument("--json", action="store_true", help="print JSON")
+    p = _posed_parser(sub, "tree", "the model's tree: each node with its local and world matrix")
     p.add_argument("--traversal", choices=("recursive", "stack"), default="recursive",
                    help="which traversal computes the world matrices (they agree)")
 
-    p = sub.add_parser("table", help="the linear model table: symbol, scale, rotate, translate per instance")
-    _model_arg(p)
-    p.add_argument("--pose", required=True, help="the pose (parameter set)")
-    _poses_arg(p)
-    p.add_argument("--json", action="store_true", help="print JSON")
+    p = _posed_parser(sub, "table", "the linear model table: symbol, scale, rotate, translate per instance")
     p.add_argument("--source", choices=("python", "openscad"), default="python",
                    help="read the matrices from the Python tree or from OpenSCAD's evaluated tree")
 
