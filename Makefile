@@ -34,6 +34,7 @@ system: ## Check for OpenSCAD, Xvfb, xdotool, admesh, PrusaSlicer; apt-get them 
 	            prusa-slicer:prusa-slicer xdotool:xdotool; do \
 	  command -v "$${tool%%:*}" >/dev/null 2>&1 || missing="$$missing $${tool##*:}"; \
 	done; \
+	[ -e /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || missing="$$missing fonts-dejavu-core"; \
 	if [ -n "$$missing" ]; then \
 	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
 	    echo "setup: installing$$missing with apt-get"; \

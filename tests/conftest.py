@@ -65,3 +65,30 @@ def exports_dir(tmp_path) -> Path:
 def pose_set(**sets) -> dict:
     """A Customizer parameter-set document."""
     return {"fileFormatVersion": "1", "parameterSets": sets}
+
+
+PRINT_POSE = {"traffic": "single"}
+"""The pose of each model that the export tests write (default: its first)."""
+
+
+def export_pose(model: str) -> str:
+    wanted = PRINT_POSE.get(model)
+    return wanted if wanted in poses.available(model) else poses.available(model)[0]
+
+
+@pytest.fixture(scope="session")
+def exported(tmp_path_factory):
+    """Export one pose of a model (once a session): {"<impl>.<ext>": path}."""
+    from armature import export
+
+    done: dict[str, dict[str, Path]] = {}
+
+    def get(model: str) -> dict[str, Path]:
+        if model not in done:
+            out = tmp_path_factory.mktemp(f"export-{model}")
+            (job,) = export.plan(export_pose(model), model)
+            files = export.export(job, out)
+            done[model] = {p.name.rsplit("-", 1)[1]: p for p in files}
+        return done[model]
+
+    return get

@@ -53,6 +53,7 @@ EXPECTED = {
     "byte_order_mark.json": ("wave", "starts with a UTF-8 byte-order mark"),
     "not_utf8.json": ("wave", "is not UTF-8"),
     "utf16.json": ("wave", "is not UTF-8"),
+    "fixed_dimension_changed.json": ("wave", SET + "LOWER_ARM_LENGTH = '150': is fixed in robot_arm.scad as 100"),
     "unknown_set.json": ("moonwalk", "set 'moonwalk': no such pose for robot_arm (it has: wave)"),
 }
 

@@ -43,7 +43,7 @@ def test_compare_exits_1_on_a_mismatch(monkeypatch, capsys):
     from build123d import Location
 
     monkeypatch.setattr(frames, "rotate", lambda a: Location((0, 0, 0), tuple(a)))
-    assert cli.main(["compare", "robot_arm", "rest", "--no-whole"]) == 1
+    assert cli.main(["compare", "robot_arm", "rest", "--whole", "none"]) == 1
     assert "gripper" in capsys.readouterr().out
 
 

@@ -13,7 +13,10 @@ from conftest import model_poses
 
 @pytest.mark.parametrize("model, pose_name", model_poses())
 def test_every_model_in_every_pose_agrees(model, pose_name):
-    report = compare.compare(model, pose_name)
+    """Every part, then the whole against the union of OpenSCAD's parts; the
+    whole against OpenSCAD's own render is held in test_export (one pose a
+    model: that render is the slow CGAL union)."""
+    report = compare.compare(model, pose_name, whole="parts")
     assert report.ok, report.table()
     assert report.whole is not None and report.whole.ok
     for part in report.parts:
@@ -23,13 +26,13 @@ def test_every_model_in_every_pose_agrees(model, pose_name):
 
 
 def test_a_one_degree_joint_error_on_one_side_is_found():
-    report = compare.compare("robot_arm", "wave", python_pose={"psi": -49.0})
+    report = compare.compare("robot_arm", "wave", python_pose={"psi": -49.0}, whole="parts")
     assert report.failed == ["upper_arm", "gripper", "whole"], report.table()
     assert "upper_arm" in report.table() and "MISMATCH" in report.table()
 
 
 def test_a_half_millimetre_link_error_on_one_side_is_found():
-    report = compare.compare("robot_arm", "reach", openscad_overrides={"LOWER_ARM_LENGTH": 100.5})
+    report = compare.compare("robot_arm", "reach", openscad_overrides={"LOWER_ARM_LENGTH": 100.5}, whole="parts")
     assert report.failed == ["lower_arm", "upper_arm", "gripper", "whole"], report.table()
     lower = next(p for p in report.parts if p.name == "lower_arm")
     assert lower.distance.value == pytest.approx(0.5, abs=0.05)
@@ -41,17 +44,17 @@ def test_the_swapped_rotation_order_is_found(monkeypatch):
         return Location((0, 0, 0), (0, 0, a) if isinstance(a, (int, float)) else tuple(a))
 
     monkeypatch.setattr(frames, "rotate", intrinsic)
-    report = compare.compare("robot_arm", "rest", whole=False)
+    report = compare.compare("robot_arm", "rest", whole=None)
     assert report.failed == ["gripper"], report.table()
 
 
 def test_the_base_turn_is_seen_on_the_base_itself():
-    report = compare.compare("robot_arm", "wave", python_pose={"theta": -34.0}, whole=False, parts=["base"])
+    report = compare.compare("robot_arm", "wave", python_pose={"theta": -34.0}, whole=None, parts=["base"])
     assert report.failed == ["base"], report.table()
 
 
 def test_report_table_and_json_carry_distance_and_tolerance():
-    report = compare.compare("robot_arm", "rest", whole=False, parts=["gripper"])
+    report = compare.compare("robot_arm", "rest", whole=None, parts=["gripper"])
     data = report.as_dict()
     figures = data["parts"][0]["figures"]
     assert {f["name"] for f in figures} == {"vertex openscad->build123d", "vertex build123d->openscad"}

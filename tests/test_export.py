@@ -6,7 +6,7 @@ import xml.etree.ElementTree as ET
 import pytest
 import trimesh
 
-from armature import export, poses
+from armature import export, models, poses
 from conftest import snapshot
 
 PARTS = {"base", "lower_arm", "upper_arm", "gripper"}
@@ -76,3 +76,21 @@ def test_plan_refuses_before_anything_is_written(exports_dir, pose_file):
 
 def test_plan_finds_every_model_with_the_pose():
     assert "robot_arm" in [job.model for job in export.plan("wave")]
+
+
+@pytest.mark.parametrize("model", models.names())
+def test_exported_whole_meshes_agree(model, exported):
+    """OpenSCAD's own union of the whole model against build123d's fused solid,
+    read back from the exported STL files: the mesh comparison CI prints."""
+    from armature import compare
+    from armature.mesh import read, tessellate
+    from armature.shapes import union
+    from armature.tree import posed_parts
+    from conftest import export_pose
+
+    files = exported(model)
+    fused = union(list(posed_parts(models.get(model).build(poses.resolve(model, export_pose(model)))).values()))
+    tessellate(fused)
+    report = compare.compare_whole(read(files["openscad.stl"]), read(files["build123d.stl"]), compare.budget(fused))
+    print(model, "\n".join(f"  {f.name}: {f.value:.5f} <= {f.tolerance:.5f}" for f in report.figures))
+    assert report.ok, [(f.name, f.value, f.tolerance) for f in report.figures]

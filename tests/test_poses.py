@@ -66,3 +66,14 @@ def test_every_pose_of_every_pose_file_is_valid():
         doc = json.loads(model_file.read_text())
         assert doc["fileFormatVersion"] == "1"
         assert poses.resolve_all(model_file.stem)
+
+
+def test_a_set_saved_by_the_gui_is_read(pose_file):
+    """The GUI writes every assignment before the first '{', as strings: the
+    hidden ones and the dimensions too. They are accepted when unchanged."""
+    from armature import joints
+
+    body = {name: text.strip('"') for name, text in joints.fixed("robot_arm").items()}
+    body.update(theta="12", phi="-15", psi="-50")
+    path = pose_file(pose_set(gui_pose=dict(sorted(body.items()))))
+    assert poses.resolve("robot_arm", "gui_pose", path) == {"theta": 12.0, "phi": -15.0, "psi": -50.0}

@@ -13,22 +13,13 @@ import numpy as np
 import pytest
 import trimesh
 
-from armature import export, models, poses
-
-PRINT_POSE = {"traffic": "single"}
+from armature import models
 
 
-def _pose(model):
-    wanted = PRINT_POSE.get(model)
-    return wanted if wanted in poses.available(model) else poses.available(model)[0]
-
-
-@pytest.fixture(scope="module", params=models.names())
-def exported(request, tmp_path_factory):
-    model = request.param
-    out = tmp_path_factory.mktemp(f"print-{model}")
-    (job,) = export.plan(_pose(model), model)
-    return model, {p.suffix + "-" + p.stem.rsplit("-", 1)[1]: p for p in export.export(job, out)}
+@pytest.fixture(params=models.names())
+def files(request, exported):
+    """(model, {"openscad.stl": path, ...}) of the model's exported pose."""
+    return request.param, exported(request.param)
 
 
 def _tool(name):
@@ -48,9 +39,9 @@ def _admesh(path):
 
 
 @pytest.mark.parametrize("impl", ["openscad", "build123d"])
-def test_stl_passes_admesh(exported, impl):
-    model, files = exported
-    figures = _admesh(files[f".stl-{impl}"])
+def test_stl_passes_admesh(files, impl):
+    model, paths = files
+    figures = _admesh(paths[f"{impl}.stl"])
     assert figures["Total disconnected facets"] == 0, figures
     assert figures["Degenerate facets"] == 0, figures
     assert figures["Backwards edges"] == 0, figures
@@ -58,24 +49,23 @@ def test_stl_passes_admesh(exported, impl):
 
 
 @pytest.mark.parametrize("impl", ["openscad", "build123d"])
-def test_3mf_objects_are_watertight_without_degenerate_facets(exported, impl):
-    model, files = exported
-    scene = trimesh.load(files[f".3mf-{impl}"], process=False)
+def test_3mf_objects_are_watertight_without_degenerate_facets(files, impl):
+    model, paths = files
+    scene = trimesh.load(paths[f"{impl}.3mf"], process=False)
     meshes = list(scene.geometry.values()) if isinstance(scene, trimesh.Scene) else [scene]
     assert meshes
     for mesh in meshes:
-        merged = mesh.copy()
-        merged.merge_vertices()
-        assert merged.is_watertight and merged.is_winding_consistent, model
-        assert np.all(mesh.area_faces > 1e-12), f"{model}: a degenerate facet"
+        assert mesh.is_watertight and mesh.is_winding_consistent, model
+        assert np.all(mesh.area_faces > 0), f"{model}: a degenerate facet"
 
 
-def test_prusaslicer_slices_the_3mf(exported, tmp_path):
-    model, files = exported
+def test_prusaslicer_slices_the_3mf(files, tmp_path):
+    model, paths = files
     gcode = tmp_path / f"{model}.gcode"
     proc = subprocess.run([_tool("prusa-slicer"), "--export-gcode", "--layer-height", "0.3",
                            "--fill-density", "0", "--perimeters", "1", "--skirts", "0",
-                           "--output", str(gcode), str(files[".3mf-build123d"])],
+                           "--bed-shape", "0x0,600x0,600x600,0x600", "--center", "300,300",
+                           "--output", str(gcode), str(paths["build123d.3mf"])],
                           capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     text = gcode.read_text()

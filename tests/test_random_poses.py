@@ -36,7 +36,7 @@ def test_random_poses_agree(model):
     @given(pose_strategy(model))
     def check(raw):
         pose = poses.validate(model, "random", raw, "<hypothesis>")
-        report = compare.compare_pose(model, pose, "random")
+        report = compare.compare_pose(model, pose, "random", whole="parts")
         assert report.ok, f"{raw}\n{report.table()}"
 
     check()

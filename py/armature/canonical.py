@@ -4,10 +4,11 @@ OpenSCAD 2021.01's CGAL output lists the same facets in a different order
 from run to run, and 3MF writers stamp random UUIDs. The kit rewrites each
 export into a canonical form without changing its geometry:
 
-- binary STL: facets sorted by their bytes, ``-0`` written as ``0``, a fixed
-  header naming the kit;
-- 3MF: in every mesh, triangles turned to start at their smallest vertex
-  (winding kept) and sorted, vertices numbered in order of first use; every
+- binary STL: zero-area facets dropped (OCCT's sphere poles), facets sorted
+  by their bytes, ``-0`` written as ``0``, a fixed header naming the kit;
+- 3MF: in every mesh, vertices at one point made one, zero-area triangles
+  dropped, triangles turned to start at their smallest vertex (winding kept)
+  and sorted, vertices numbered in order of first use; every
   ``UUID`` attribute replaced by one derived from the file's name and the
   element's place; zip entries in a fixed order with a fixed date.
 """
@@ -41,12 +42,15 @@ def stl_bytes(data: bytes) -> bytes:
     if len(data) != 84 + 50 * count:
         raise ValueError(f"not a binary STL: {count} facets but {len(data)} bytes")
     facets = np.frombuffer(data, dtype=_FACET, count=count, offset=84).copy()
+    v = facets["v"].astype(np.float64)
+    area2 = np.linalg.norm(np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]), axis=1)
+    facets = facets[area2 > 0]
     for field in ("normal", "v"):
         facets[field][facets[field] == 0] = 0.0  # -0 -> 0
     facets["attr"] = 0
     raw = facets.tobytes()
     records = sorted(raw[i:i + 50] for i in range(0, len(raw), 50))
-    return STL_HEADER + struct.pack("<I", count) + b"".join(records)
+    return STL_HEADER + struct.pack("<I", len(records)) + b"".join(records)
 
 
 _VERTEX = re.compile(rb'<vertex x="([^"]+)" y="([^"]+)" z="([^"]+)"\s*/>')
@@ -63,9 +67,14 @@ def _canonical_mesh(match: re.Match) -> bytes:
     vertices = [tuple(_no_negative_zero(c) for c in v) for v in _VERTEX.findall(match.group(2))]
     triangles = _TRIANGLE.findall(match.group(4))
     keys = [(float(x), float(y), float(z)) for x, y, z in vertices]
+    first: dict[tuple[float, float, float], int] = {}
+    same = [first.setdefault(k, i) for i, k in enumerate(keys)]  # one index per point
     tris = []
     for a, b, c, rest in triangles:
-        t = [int(a), int(b), int(c)]
+        t = [same[int(a)], same[int(b)], same[int(c)]]
+        p, q, r = (np.array(keys[i]) for i in t)
+        if len(set(t)) < 3 or not np.linalg.norm(np.cross(q - p, r - p)) > 0:
+            continue  # a zero-area triangle
         k = min(range(3), key=lambda i: keys[t[i]])
         t = t[k:] + t[:k]
         tris.append((tuple(keys[i] for i in t), tuple(t), rest))

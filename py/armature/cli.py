@@ -10,7 +10,7 @@
     armature table MODEL --pose P [--json] [--source python|openscad]   the linear model table
     armature render MODEL POSE --out F.png [--view front|side|iso]
     armature pictures [--model M] [--out DIR]   every pose to DIR/<model>-<pose>.png
-    armature compare MODEL [POSE] [--poses F] [--json] [--no-whole]
+    armature compare MODEL [POSE] [--poses F] [--json] [--whole openscad|parts|none]
 
 Exit codes: 0 success; 1 ``compare`` found a mismatch; 2 refused input or a
 failed run (the one-line message names the file, the pose and the value).
@@ -105,7 +105,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("pose", nargs="?", help="the pose (default: every pose of the file)")
     _poses_arg(p)
     p.add_argument("--json", action="store_true", help="print JSON")
-    p.add_argument("--no-whole", action="store_true", help="parts only: skip the whole-model render")
+    p.add_argument("--whole", choices=("openscad", "parts", "none"), default="openscad",
+                   help="compare the whole model against OpenSCAD's own render of it (default; the slow "
+                        "CGAL union), against the union of OpenSCAD's part meshes (fast), or not at all")
     return parser
 
 
@@ -203,7 +205,8 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     from armature import compare
 
     names = [args.pose] if args.pose else poses.available(args.model, args.poses)
-    reports = [compare.compare(args.model, n, poses_file=args.poses, whole=not args.no_whole) for n in names]
+    whole = None if args.whole == "none" else args.whole
+    reports = [compare.compare(args.model, n, poses_file=args.poses, whole=whole) for n in names]
     if args.json:
         print(json.dumps([r.as_dict() for r in reports], indent=2))
     else:

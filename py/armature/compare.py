@@ -10,7 +10,8 @@ on it too. So, for each part (OpenSCAD renders the part alone with
 - every build123d vertex lies within the faceting gap of the OpenSCAD mesh,
 
 and the part's tolerance is the faceting bound of its largest curved surface
-(:func:`budget`) plus the deflection plus the precision of the files. The largest of the two vertex distances is
+plus the deflection OCCT reports for its mesh, plus the precision of the
+files (:func:`budget`). The largest of the two vertex distances is
 the part's figure. Then the whole posed model: bounding boxes, both vertex
 distances, the volumes, and the volume of the symmetric difference of the
 two solids (manifold3d), each held to a bound derived from the same
@@ -30,7 +31,7 @@ import numpy as np
 import trimesh
 
 from armature import faceting, models, openscad, poses
-from armature.mesh import TESSELLATION_TOLERANCE, read, tessellate
+from armature.mesh import face_triangulation, read, tessellate
 
 FILE_PRECISION = 2e-3
 """Allowance (mm) for float32 vertices and OpenSCAD's rounding."""
@@ -92,7 +93,7 @@ class Report:
         """Names of the parts (and ``"whole"``) that are out of tolerance."""
         out = [p.name for p in self.parts if not p.ok]
         if self.whole is not None and not self.whole.ok:
-            out.append("whole")
+            out.append("whole")  # the whole model, however it was compared
         return out
 
     def as_dict(self) -> dict:
@@ -109,7 +110,7 @@ class Report:
             rows.append(f"{p.name:<22}{d.value:>20.5f}{d.tolerance:>14.5f}"
                         f"{p.vertices[0]:>9}/{p.vertices[1]:<8}  {'ok' if p.ok else 'MISMATCH'}")
         if self.whole is not None:
-            rows.append("whole model:")
+            rows.append(f"{self.whole.name}:")
             for f in self.whole.figures:
                 rows.append(f"  {f.name:<32}{f.value:>14.5f}  <= {f.tolerance:<12.5f}{'ok' if f.ok else 'MISMATCH'}")
         return "\n".join(rows)
@@ -125,12 +126,13 @@ class Budget:
     """What faceting and tessellation may account for, for one shape.
 
     Attributes:
-        tolerance: the largest distance (mm) between the two meshes: the
-            faceting bound of the largest curved face, plus the tessellation
-            deflection and the file precision.
+        tolerance: the largest distance (mm) the two meshes may lie apart:
+            over the curved faces, the largest sum of the face's faceting
+            bound and the deflection OCCT reports for its triangulation,
+            plus the file precision.
         gap_volume: the volume (mm3) the two meshes may differ by: each
-            curved face's area times its own faceting bound, plus every
-            face's area times the file precision.
+            curved face's area times that sum, plus every face's area times
+            half the file precision.
     """
 
     tolerance: float
@@ -138,11 +140,17 @@ class Budget:
 
 
 def budget(shape) -> Budget:
-    """The comparison :class:`Budget` of one build123d shape.
+    """The comparison :class:`Budget` of one build123d shape, once it is meshed.
 
-    Cylinders are bound by the sagitta of their radius, spheres and other
-    curved faces (scaled spheres) by twice the sagitta of their largest
-    semi-axis, cones by the sagitta of their size; planes by nothing.
+    Faceting bounds (:mod:`armature.faceting`): cylinders by the sagitta of
+    their radius; spheres, and other curved faces (cones, scaled spheres) by
+    their size, by twice the sagitta; planes by nothing. The tessellation's
+    part is what OCCT reports it achieved (:func:`armature.mesh.face_triangulation`),
+    not what was asked: OCCT meshes B-spline faces (an ellipsoid is a scaled
+    sphere, a B-spline in OCCT) well outside the asked deflection.
+
+    Raises:
+        ValueError: the shape is not meshed yet (:func:`armature.mesh.tessellate`).
     """
     from OCP.BRepAdaptor import BRepAdaptor_Surface
     from OCP.GeomAbs import GeomAbs_Cylinder, GeomAbs_Plane, GeomAbs_Sphere
@@ -156,13 +164,14 @@ def budget(shape) -> Budget:
         kind = surface.GetType()
         if kind == GeomAbs_Plane:
             continue
+        deflection, size = face_triangulation(face)
         if kind == GeomAbs_Cylinder:
             bound = faceting.sagitta(surface.Cylinder().Radius())
         elif kind == GeomAbs_Sphere:
             bound = faceting.surface_bound(surface.Sphere().Radius())
-        else:  # cones, scaled spheres (ellipsoids) and the like: by their size
-            bound = faceting.surface_bound(max(face.bounding_box().size) / 2)
-        bound += TESSELLATION_TOLERANCE
+        else:
+            bound = faceting.surface_bound(size / 2)
+        bound += deflection
         worst = max(worst, bound)
         gap += area * bound
     return Budget(worst + FILE_PRECISION, gap)
@@ -176,12 +185,17 @@ def vertex_distances(points: np.ndarray, mesh: trimesh.Trimesh) -> np.ndarray:
         mesh: the surface.
 
     Returns:
-        (n,) float distances, mm.
+        (n,) float distances, mm: exact point-to-triangle distances (libigl's
+        AABB tree).
     """
+    import igl
+
     if len(points) == 0:
         return np.zeros(0)
-    _, dist, _ = trimesh.proximity.closest_point(mesh, points)
-    return np.asarray(dist, dtype=float)
+    squared, _, _ = igl.point_mesh_squared_distance(np.asarray(points, dtype=float),
+                                                     np.asarray(mesh.vertices, dtype=float),
+                                                     np.asarray(mesh.faces, dtype=np.int64))
+    return np.sqrt(np.asarray(squared, dtype=float))
 
 
 def compare_meshes(name: str, scad_mesh: trimesh.Trimesh, b123d_mesh: trimesh.Trimesh,
@@ -193,6 +207,28 @@ def compare_meshes(name: str, scad_mesh: trimesh.Trimesh, b123d_mesh: trimesh.Tr
         Figure("vertex openscad->build123d", float(ab.max(initial=0.0)), tolerance),
         Figure("vertex build123d->openscad", float(ba.max(initial=0.0)), tolerance),
     ], (len(scad_mesh.vertices), len(b123d_mesh.vertices)))
+
+
+def _solid(m: trimesh.Trimesh):
+    import manifold3d
+
+    return manifold3d.Manifold(manifold3d.Mesh(np.asarray(m.vertices, np.float32), np.asarray(m.faces, np.uint32)))
+
+
+def union_meshes(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
+    """The union of closed meshes as one solid (manifold3d).
+
+    Raises:
+        ValueError: a mesh that is not a closed manifold.
+    """
+    import manifold3d
+
+    solids = [_solid(m) for m in meshes]
+    for m in solids:
+        if m.status() != manifold3d.Error.NoError:
+            raise ValueError(f"not a closed manifold: {m.status()}")
+    out = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add).to_mesh()
+    return trimesh.Trimesh(np.asarray(out.vert_properties)[:, :3], np.asarray(out.tri_verts), process=True)
 
 
 def compare_whole(scad_mesh: trimesh.Trimesh, b123d_mesh: trimesh.Trimesh, allowed: Budget) -> PartReport:
@@ -210,13 +246,9 @@ def compare_whole(scad_mesh: trimesh.Trimesh, b123d_mesh: trimesh.Trimesh, allow
     report.figures.append(Figure("volume difference mm3", abs(scad_mesh.volume - b123d_mesh.volume),
                                  allowed.gap_volume))
 
-    def solid(m: trimesh.Trimesh):
-        return manifold3d.Manifold(manifold3d.Mesh(np.asarray(m.vertices, np.float32),
-                                                    np.asarray(m.faces, np.uint32)))
-
-    a, b = solid(scad_mesh), solid(b123d_mesh)
+    a, b = _solid(scad_mesh), _solid(b123d_mesh)
     if a.status() != manifold3d.Error.NoError or b.status() != manifold3d.Error.NoError:
-        sym = math.nan
+        sym = math.nan  # fails the figure: a whole that is not a solid is a mismatch
     else:
         sym = (a - b).volume() + (b - a).volume()
     report.figures.append(Figure("symmetric difference mm3", sym, allowed.gap_volume))
@@ -243,7 +275,7 @@ def compare(model: str, pose_name: str, *, poses_file: Path | str | None = None,
 def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
                  python_pose: Mapping[str, float] | None = None,
                  openscad_overrides: Mapping[str, float] | None = None,
-                 whole: bool = True, parts: list[str] | None = None) -> Report:
+                 whole: str | None = "openscad", parts: list[str] | None = None) -> Report:
     """Compare the two implementations of ``model`` in a checked pose.
 
     Args:
@@ -255,8 +287,12 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
             pose's (fault injection in the tests: one side's joint off).
         openscad_overrides: constants that the OpenSCAD side alone takes
             (``{"LOWER_ARM_LENGTH": 100.5}``: one side's link off).
-        whole: also compare the whole posed model (one full OpenSCAD render).
-        parts: only these parts; default every part.
+        whole: how to compare the whole posed model: ``"openscad"``, against
+            OpenSCAD's own render of it (one full CGAL union, the slow part);
+            ``"parts"``, against the union of OpenSCAD's part meshes
+            (manifold3d, fast); ``None``, not at all.
+        parts: only these parts; default every part (``whole="parts"`` needs
+            them all).
 
     Returns:
         The :class:`Report`.
@@ -281,15 +317,23 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
             openscad.run(scad, out, {**scad_params, "part": part})
             return read(out)
 
+        if whole not in ("openscad", "parts", None):
+            raise ValueError(f"whole={whole!r}: give 'openscad', 'parts' or None")
+        if whole == "parts" and parts is not None:
+            raise ValueError("whole='parts' needs every part")
         with ThreadPoolExecutor(max_workers=WORKERS) as pool:
-            whole_future = pool.submit(render, "all") if whole else None
+            whole_future = pool.submit(render, "all") if whole == "openscad" else None
             futures = {n: pool.submit(render, n) for n in names}
             reports = []
             for n in names:
-                tol = budget(solids[n]).tolerance
-                reports.append(compare_meshes(n, futures[n].result(), tessellate(solids[n]), tol))
+                b123d = tessellate(solids[n])  # meshes the part: budget() reads its deflection
+                reports.append(compare_meshes(n, futures[n].result(), b123d, budget(solids[n]).tolerance))
             whole_report = None
-            if whole_future is not None:
+            if whole is not None:
                 fused = union(list(solids.values()))
-                whole_report = compare_whole(whole_future.result(), tessellate(fused), budget(fused))
+                b123d = tessellate(fused)
+                scad_whole = whole_future.result() if whole_future is not None else \
+                    union_meshes([futures[n].result() for n in names])
+                whole_report = compare_whole(scad_whole, b123d, budget(fused))
+                whole_report.name = f"whole ({whole})"
     return Report(model, label, reports, whole_report)

@@ -5,9 +5,9 @@ For a model and a pose, four files, ``<model>-<pose>-<implementation>.<ext>``:
 - ``-openscad.stl`` and ``-openscad.3mf``: OpenSCAD's own export of the whole
   model (2021.01's 3MF holds one object, "OpenSCAD Model").
 - ``-build123d.stl``: the parts fused into one solid by build123d (OCCT),
-  tessellated by ``export_stl``.
-- ``-build123d.3mf``: build123d's ``Mesher``, one named, coloured object per
-  part (the part names of the .scad file).
+  tessellated by OCCT at the kit's deflection.
+- ``-build123d.3mf``: one named, coloured object per part (the part names of
+  the .scad file).
 
 The pose is checked before anything runs, and every file is written to a
 temporary beside it and renamed into place, so a refused pose or a failed run
@@ -97,11 +97,17 @@ def export_openscad(job: Plan, out_dir: Path) -> list[Path]:
 
 
 def export_build123d(job: Plan, out_dir: Path) -> list[Path]:
-    """build123d's STL (one fused solid) and 3MF (one object per part)."""
-    from build123d import Mesher, Unit, export_stl
+    """build123d's STL (one fused solid) and 3MF (one named, coloured object per part).
 
+    Both come from OCCT's triangulation of the exact solids at the kit's
+    absolute deflection (:func:`armature.mesh.tessellate`), cleaned of the
+    zero-area facets OCCT leaves at a sphere's poles; the STL is written by
+    trimesh, the 3MF by lib3mf (build123d's own ``export_stl`` and ``Mesher``
+    mesh with a deflection relative to the part's size, and the Mesher
+    refuses some of the finer meshes).
+    """
     from armature.atomic import target as atomic_target
-    from armature.mesh import ANGULAR_TOLERANCE, TESSELLATION_TOLERANCE
+    from armature.mesh import tessellate, write_3mf
     from armature.shapes import union
     from armature.tree import posed_parts
 
@@ -109,20 +115,11 @@ def export_build123d(job: Plan, out_dir: Path) -> list[Path]:
     parts = posed_parts(root)
     colors = {n.name: n.color for n in root.walk()}
     stl, three_mf = (out_dir / export_name(job.model, job.pose_name, "build123d", e) for e in FORMATS)
-    whole = union(list(parts.values()))
+    whole = tessellate(union(list(parts.values())))
     with atomic_target(stl) as tmp:
-        if not export_stl(whole, tmp, tolerance=TESSELLATION_TOLERANCE, angular_tolerance=ANGULAR_TOLERANCE):
-            raise RuntimeError(f"build123d could not write {stl}")
-    from build123d import Color
-
-    mesher = Mesher(unit=Unit.MM)
-    for name, shape in parts.items():
-        shape.label = name
-        shape.color = Color(colors[name])
-        mesher.add_shape(shape, linear_deflection=TESSELLATION_TOLERANCE,
-                         angular_deflection=ANGULAR_TOLERANCE)
+        whole.export(tmp, file_type="stl")
     with atomic_target(three_mf) as tmp:
-        mesher.write(tmp)
+        write_3mf(tmp, [(name, colors[name], tessellate(shape)) for name, shape in parts.items()])
     canonical.rewrite(stl)
     canonical.rewrite(three_mf)
     return [stl, three_mf]

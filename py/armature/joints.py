@@ -131,9 +131,48 @@ def parse_parameters(text: str, source: str = "<scad>") -> list[Parameter]:
     return params
 
 
+def parse_fixed(text: str) -> dict[str, str]:
+    """The top-level assignments before the first ``{`` that are NOT pose
+    parameters: the ``Hidden`` ones and the non-numeric ones.
+
+    The OpenSCAD GUI writes every one of them into a preset it saves
+    (``part``, ``show_frames``, the dimension constants), so the pose reader
+    must know them.
+
+    Returns:
+        Name -> the assigned text, as written (``'"all"'``, ``'[26, 6, 44]'``).
+    """
+    fixed: dict[str, str] = {}
+    tab = "Parameters"
+    for raw in text.splitlines():
+        line = raw.strip()
+        if "{" in line.split("//", 1)[0]:
+            break
+        m = _TAB.match(line)
+        if m:
+            tab = m.group("tab").strip()
+            continue
+        m = _ASSIGN.match(line)
+        if m and (tab == "Hidden" or not _NUMBER.match(m.group("value").strip())):
+            fixed[m.group("name")] = m.group("value").strip()
+    return fixed
+
+
 @lru_cache(maxsize=None)
 def _parameters_of_file(path: Path, mtime: float) -> tuple[Parameter, ...]:
     return tuple(parse_parameters(path.read_text(encoding="utf-8"), str(path)))
+
+
+@lru_cache(maxsize=None)
+def _fixed_of_file(path: Path, mtime: float) -> dict[str, str]:
+    return parse_fixed(path.read_text(encoding="utf-8"))
+
+
+def fixed(model: str) -> dict[str, str]:
+    """The fixed (hidden or non-numeric) assignments of ``model``'s .scad file."""
+    parameters(model)  # KeyError for an unknown model
+    path = paths.scad_file(model)
+    return dict(_fixed_of_file(path, path.stat().st_mtime))
 
 
 def parameters(model: str) -> tuple[Parameter, ...]:

@@ -169,6 +169,30 @@ def parse_value(raw: Any) -> float:
     return value
 
 
+def _literal(text: Any) -> Any:
+    """An OpenSCAD literal (or the GUI's string of one) as comparable data."""
+    if not isinstance(text, str):
+        return text
+    text = text.strip()
+    if len(text) >= 2 and text[0] == text[-1] == '"':
+        return text[1:-1]
+    try:
+        return json.loads(text)
+    except ValueError:
+        return text
+
+
+def _same_literal(raw: Any, written: str) -> bool:
+    a, b = _literal(raw), _literal(written)
+    if isinstance(a, bool) or isinstance(b, bool):
+        return a is b
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        return math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-9)
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(_same_literal(x, json.dumps(y)) for x, y in zip(a, b))
+    return a == b
+
+
 def available(model: str, path: Path | str | None = None) -> list[str]:
     """The set names in ``model``'s pose file (or ``path``), in file order."""
     return list(read_sets(path or paths.pose_file(model)))
@@ -177,12 +201,22 @@ def available(model: str, path: Path | str | None = None) -> list[str]:
 def validate(model: str, set_name: str, body: dict[str, Any], path: Path | str) -> Pose:
     """Check one parameter set against ``model``'s parameters; fill defaults.
 
+    A set saved by the OpenSCAD GUI also holds the model's hidden and fixed
+    assignments (``part``, ``show_frames``, the dimensions): they are accepted
+    when they equal the .scad file's, and left out of the pose.
+
     Raises:
-        PoseError: an unknown key, a value that is not a number, or a value
-            outside its slider range.
+        PoseError: an unknown key, a fixed key with another value, a value
+            that is not a number, or a value outside its slider range.
     """
     params = {p.name: p for p in _joints.parameters(model)}
+    fixed = _joints.fixed(model)
     for key, raw in body.items():
+        if key in fixed:
+            if not _same_literal(raw, fixed[key]):
+                raise PoseError(path, f"is fixed in {model}.scad as {fixed[key]}; a pose may not change it",
+                                set_name, key, raw)
+            continue
         if key not in params:
             raise PoseError(path, f"unknown parameter for {model} (it has: {', '.join(params)})",
                             set_name, key, raw)

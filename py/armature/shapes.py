@@ -5,15 +5,19 @@ of ``scad/lib/armature.scad``, with OpenSCAD's conventions, so that a part
 reads the same in both languages (``cylinder`` spans z = 0..h unless
 ``center``; ``cube`` sits in the first octant unless ``center``). The solids
 are exact: build123d keeps true cylinders and spheres where OpenSCAD facets
-them (see :mod:`armature.faceting`).
+them (see :mod:`armature.faceting`); the ellipsoid is the one exception (see
+:func:`ellipsoid`).
 """
 
 from __future__ import annotations
 
+import math
+from functools import lru_cache
 from typing import Sequence
 
-from build123d import Align, Box, Cone, Cylinder, Shape, Sphere, scale
+from build123d import Align, Box, Cone, Cylinder, Face, Shape, Solid, Sphere, Vector, Wire
 
+from armature import faceting
 from armature.frames import rotate, translate
 
 _MIN = (Align.CENTER, Align.CENTER, Align.MIN)
@@ -76,15 +80,68 @@ def slab(size: Sequence[float]) -> Shape:
     return translate((-x / 2, -y / 2, 0)) * cube((x, y, z))
 
 
-def ellipsoid(r: Sequence[float]) -> Shape:
-    """``ellipsoid([rx, ry, rz])`` of the OpenSCAD lib: a scaled sphere of radius max(r)."""
+@lru_cache(maxsize=None)
+def ellipsoid(r: tuple[float, float, float]) -> Shape:
+    """``ellipsoid([rx, ry, rz])`` of the OpenSCAD lib, faceted as OpenSCAD facets it.
+
+    The one primitive here that is not exact, and why: OCCT has no ellipsoid;
+    a non-uniformly scaled sphere becomes a B-spline surface that OCCT meshes
+    up to 0.17 mm off at the kit's 0.02 mm deflection, and not always closed
+    where another solid cuts it. So this is the polyhedron OpenSCAD makes
+    (matched facets, design.md's second method): the sphere of radius
+    ``max(r)`` with ``n = fragments(max(r))`` sides and ``(n + 1) div 2``
+    rings (ring i at polar angle ``180 (i + 0.5) / rings``, point j at
+    azimuth ``360 j / n``), scaled to the semi-axes, with planar faces that
+    share their edges. A sphere (``rx == ry == rz``) stays exact.
+
+    Args:
+        r: the semi-axes (rx, ry, rz), mm, all positive (a tuple: it is cached).
+
+    Raises:
+        ValueError: a semi-axis that is not positive.
+    """
     rx, ry, rz = (float(c) for c in r)
-    big = max(rx, ry, rz)
     if min(rx, ry, rz) <= 0:
         raise ValueError(f"ellipsoid({list(r)}): every semi-axis must be positive")
+    big = max(rx, ry, rz)
     if rx == ry == rz:
         return sphere(big)
-    return scale(sphere(big), by=(rx / big, ry / big, rz / big))
+    n = faceting.fragments(big)
+    rings = (n + 1) // 2
+    ring = []
+    for i in range(rings):
+        polar = math.pi * (i + 0.5) / rings
+        ring.append([(rx * math.sin(polar) * math.cos(2 * math.pi * j / n),
+                      ry * math.sin(polar) * math.sin(2 * math.pi * j / n),
+                      rz * math.cos(polar)) for j in range(n)])
+    polygons = [ring[0]]  # counter-clockwise seen from outside: normals point out
+    for i in range(rings - 1):
+        for j in range(n):
+            k = (j + 1) % n
+            polygons.append([ring[i][j], ring[i + 1][j], ring[i + 1][k], ring[i][k]])
+    polygons.append(list(reversed(ring[-1])))
+    return polyhedron(polygons)
+
+
+def polyhedron(polygons: Sequence[Sequence[tuple[float, float, float]]]) -> Shape:
+    """A closed solid from planar polygons (OpenSCAD's ``polyhedron``), sewn so
+    that neighbours share their edges.
+
+    Raises:
+        ValueError: the polygons do not close into a solid.
+    """
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeSolid, BRepBuilderAPI_Sewing
+    from OCP.TopoDS import TopoDS
+
+    sewing = BRepBuilderAPI_Sewing(1e-6)
+    for poly in polygons:
+        sewing.Add(Face(Wire.make_polygon([Vector(*p) for p in poly], close=True)).wrapped)
+    sewing.Perform()
+    shell = TopoDS.Shell(sewing.SewedShape())
+    solid = Solid(BRepBuilderAPI_MakeSolid(shell).Solid())
+    if not solid.is_valid or solid.volume <= 0:
+        raise ValueError("polyhedron(): the polygons do not close into a solid with outward faces")
+    return solid
 
 
 def linear_array(symbol: Shape, count: int, spacing: float,

@@ -1,0 +1,240 @@
+"""The car of the lecture, in build123d: the twin of ``scad/car.scad``.
+
+::
+
+    M_chassis     = R_z(heading) * T(distance, 0, 0)
+    M_front_wheel = M_chassis * T(pos) * R_z(steer) * R_y(spin)
+    M_rear_wheel  = M_chassis * T(pos) * R_y(spin)
+    spin          = distance / WHEEL_RADIUS radians
+
+A chassis and ONE wheel symbol placed four times: :func:`car` builds the
+wheel's shape once and hands the same object to all four wheel nodes (an
+instance, not a copy), the lecture's DAG. Each node function mirrors the
+OpenSCAD module of the same name: it takes the joint values and the nodes
+that hang from it (OpenSCAD's ``children()``) and returns the node. Joints,
+ranges and defaults come from the .scad file's Customizer parameters
+(``armature joints car``); the dimensions below must equal the .scad file's,
+which the comparison holds. ``prefix`` is put before every node name, so that
+a scene of several cars (:mod:`armature.models.traffic`) has unique names.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Mapping
+
+from build123d import Shape
+
+from armature import frames
+from armature.shapes import cube, cylinder, hub, radial_array, slab, union
+from armature.tree import Node
+
+NAME = "car"
+
+WHEEL_RADIUS = 20
+TYRE_WIDTH = 14
+TYRE_INNER_RADIUS = 14
+RIM_RADIUS = 15
+RIM_INNER_RADIUS = 12
+RIM_WIDTH = 6
+HUB_RADIUS = 5
+HUB_WIDTH = 10
+SPOKE_COUNT = 5
+SPOKE_SIZE = (10, 4, 8)
+SPOKE_CENTRE = 8
+WHEELBASE = 130
+TRACK = 106
+BODY_SIZE = (200, 70, 26)
+BODY_BOTTOM = 12
+CABIN_SIZE = (96, 62, 25)
+CABIN_X = -12
+BUMPER_SIZE = (6, 74, 10)
+BUMPER_BOTTOM = 14
+HEADLIGHT_RADIUS = 6
+HEADLIGHT_DEPTH = 3
+HEADLIGHT_Y = 22
+HEADLIGHT_Z = 31
+TAIL_LIGHT_SIZE = (3, 14, 7)
+TAIL_LIGHT_Y = 24
+TAIL_LIGHT_Z = 27
+
+FRONT_AXLE_X = WHEELBASE / 2
+REAR_AXLE_X = -WHEELBASE / 2
+
+CHASSIS_COLOR = "royalblue"
+WHEEL_COLOR = "dimgray"
+
+
+def build(pose: Mapping[str, float]) -> Node:
+    """The posed car: ``chassis(distance, heading) { four wheels }``.
+
+    Args:
+        pose: joint -> value, with ``distance`` (mm), ``steer`` and
+            ``heading`` (degrees) (:func:`armature.poses.resolve` gives a
+            checked one).
+
+    Returns:
+        The root node, ``chassis``.
+    """
+    return car(pose["distance"], pose["steer"], pose["heading"])
+
+
+def wheel_spin(distance: float) -> float:
+    """The turn of a wheel that has rolled ``distance`` mm without slipping.
+
+    Args:
+        distance: distance driven, mm.
+
+    Returns:
+        ``distance / WHEEL_RADIUS`` radians, in degrees; positive about +Y,
+        so driving forward (+X) moves the top of the wheel forward.
+    """
+    return math.degrees(distance / WHEEL_RADIUS)
+
+
+def car(distance: float = 0, steer: float = 0, heading: float = 0, prefix: str = "", *,
+        chassis_symbol: Shape | None = None, wheel_symbol: Shape | None = None) -> Node:
+    """The whole car: the chassis and its four wheels.
+
+    Args:
+        distance: distance driven along the heading, mm.
+        steer: front wheel steering, degrees; positive turns left (+Y).
+        heading: turn of the whole car about Z at the origin, degrees.
+        prefix: put before every node name (``"car0_"``).
+        chassis_symbol: the chassis geometry to instance; default a new
+            :func:`_chassis_shape`.
+        wheel_symbol: the wheel geometry all four wheels instance; default a
+            new :func:`_wheel_shape` (built once, shared by the four).
+
+    Returns:
+        The root node, ``<prefix>chassis``.
+    """
+    wheel = _wheel_shape() if wheel_symbol is None else wheel_symbol
+    spin = wheel_spin(distance)
+    return chassis(
+        distance, heading,
+        front_left_wheel(steer, spin, wheel, prefix=prefix),
+        front_right_wheel(steer, spin, wheel, prefix=prefix),
+        rear_left_wheel(spin, wheel, prefix=prefix),
+        rear_right_wheel(spin, wheel, prefix=prefix),
+        prefix=prefix, symbol=chassis_symbol,
+    )
+
+
+def chassis(distance: float, heading: float, *children: Node, prefix: str = "",
+            symbol: Shape | None = None) -> Node:
+    """Node ``chassis``: turned by ``heading`` about Z, then moved ``distance`` along its +X.
+
+    Args:
+        distance: distance driven along the heading, mm.
+        heading: turn about Z at the origin, degrees.
+        *children: the nodes that hang from the chassis (the wheels).
+        prefix: node name prefix.
+        symbol: the chassis geometry to instance; default a new one.
+
+    Returns:
+        The node, symbol ``chassis``.
+    """
+    loc = frames.rotate((0, 0, heading)) * frames.translate((distance, 0, 0))
+    shape = _chassis_shape() if symbol is None else symbol
+    return Node(f"{prefix}chassis", loc, shape, list(children), CHASSIS_COLOR, "chassis")
+
+
+def front_left_wheel(steer: float, spin: float, wheel: Shape, *children: Node,
+                     prefix: str = "") -> Node:
+    """Node ``front_left_wheel``: front axle, left (+Y), steered about Z, then spun about Y.
+
+    Args:
+        steer: steering angle, degrees; positive turns left.
+        spin: wheel turn about its axle, degrees (:func:`wheel_spin`).
+        wheel: the wheel symbol's geometry (shared, not copied).
+        *children: nodes that hang from the wheel.
+        prefix: node name prefix.
+
+    Returns:
+        The node, symbol ``wheel``.
+    """
+    loc = (frames.translate((FRONT_AXLE_X, TRACK / 2, WHEEL_RADIUS)) * frames.rotate((0, 0, steer))
+           * frames.rotate((0, spin, 0)))
+    return Node(f"{prefix}front_left_wheel", loc, wheel, list(children), WHEEL_COLOR, "wheel")
+
+
+def front_right_wheel(steer: float, spin: float, wheel: Shape, *children: Node,
+                      prefix: str = "") -> Node:
+    """Node ``front_right_wheel``: front axle, right (-Y), steered about Z, then spun about Y.
+
+    Args:
+        steer: steering angle, degrees; positive turns left.
+        spin: wheel turn about its axle, degrees (:func:`wheel_spin`).
+        wheel: the wheel symbol's geometry (shared, not copied).
+        *children: nodes that hang from the wheel.
+        prefix: node name prefix.
+
+    Returns:
+        The node, symbol ``wheel``.
+    """
+    loc = (frames.translate((FRONT_AXLE_X, -TRACK / 2, WHEEL_RADIUS)) * frames.rotate((0, 0, steer))
+           * frames.rotate((0, spin, 0)))
+    return Node(f"{prefix}front_right_wheel", loc, wheel, list(children), WHEEL_COLOR, "wheel")
+
+
+def rear_left_wheel(spin: float, wheel: Shape, *children: Node, prefix: str = "") -> Node:
+    """Node ``rear_left_wheel``: rear axle, left (+Y), spun about Y.
+
+    Args:
+        spin: wheel turn about its axle, degrees (:func:`wheel_spin`).
+        wheel: the wheel symbol's geometry (shared, not copied).
+        *children: nodes that hang from the wheel.
+        prefix: node name prefix.
+
+    Returns:
+        The node, symbol ``wheel``.
+    """
+    loc = frames.translate((REAR_AXLE_X, TRACK / 2, WHEEL_RADIUS)) * frames.rotate((0, spin, 0))
+    return Node(f"{prefix}rear_left_wheel", loc, wheel, list(children), WHEEL_COLOR, "wheel")
+
+
+def rear_right_wheel(spin: float, wheel: Shape, *children: Node, prefix: str = "") -> Node:
+    """Node ``rear_right_wheel``: rear axle, right (-Y), spun about Y.
+
+    Args:
+        spin: wheel turn about its axle, degrees (:func:`wheel_spin`).
+        wheel: the wheel symbol's geometry (shared, not copied).
+        *children: nodes that hang from the wheel.
+        prefix: node name prefix.
+
+    Returns:
+        The node, symbol ``wheel``.
+    """
+    loc = frames.translate((REAR_AXLE_X, -TRACK / 2, WHEEL_RADIUS)) * frames.rotate((0, spin, 0))
+    return Node(f"{prefix}rear_right_wheel", loc, wheel, list(children), WHEEL_COLOR, "wheel")
+
+
+def _wheel_shape() -> Shape:
+    """The wheel symbol (``wheel_shape()`` of the .scad): centred, axle along Y.
+
+    A tyre, a rim, a hub and ``SPOKE_COUNT`` spokes (a radial array about Z,
+    turned onto Y), symmetric about the mid-plane y = 0.
+    """
+    tyre = hub(WHEEL_RADIUS, TYRE_WIDTH).cut(hub(TYRE_INNER_RADIUS, TYRE_WIDTH + 2))
+    rim = hub(RIM_RADIUS, RIM_WIDTH).cut(hub(RIM_INNER_RADIUS, RIM_WIDTH + 2))
+    spokes = union(radial_array(cube(SPOKE_SIZE, center=True), SPOKE_COUNT, SPOKE_CENTRE))
+    return union(tyre, rim, hub(HUB_RADIUS, HUB_WIDTH), frames.rotate((90, 0, 0)) * spokes)
+
+
+def _chassis_shape() -> Shape:
+    """The chassis symbol (``_chassis_shape()`` of the .scad), frame on the ground."""
+    pieces = [
+        frames.translate((0, 0, BODY_BOTTOM)) * slab(BODY_SIZE),
+        frames.translate((CABIN_X, 0, BODY_BOTTOM + BODY_SIZE[2] - 1)) * slab(CABIN_SIZE),
+    ]
+    for end in (-1, 1):
+        x = end * (BODY_SIZE[0] + BUMPER_SIZE[0]) / 2 - end
+        pieces.append(frames.translate((x, 0, BUMPER_BOTTOM)) * slab(BUMPER_SIZE))
+    for side in (-1, 1):
+        pieces.append(frames.translate((BODY_SIZE[0] / 2 - 1, side * HEADLIGHT_Y, HEADLIGHT_Z))
+                      * frames.rotate((0, 90, 0)) * cylinder(HEADLIGHT_DEPTH, HEADLIGHT_RADIUS))
+        pieces.append(frames.translate((-BODY_SIZE[0] / 2 + 1 - TAIL_LIGHT_SIZE[0],
+                                        side * TAIL_LIGHT_Y - TAIL_LIGHT_SIZE[1] / 2, TAIL_LIGHT_Z))
+                      * cube(TAIL_LIGHT_SIZE))
+    return union(pieces)

@@ -1,0 +1,292 @@
+"""The humanoid of the lecture, in build123d: the twin of ``scad/humanoid.scad``.
+
+Ten nodes, the torso the root; head, upper arms and upper legs hang from the
+torso, each lower limb from its upper limb::
+
+    M_t   = T(0, 0, HIP_HEIGHT) * R_z(torso_turn)
+    M_h   = M_t   * T(0, 0, NECK_HEIGHT) * R_z(head_turn) * R_y(head_nod)
+    M_lua = M_t   * T(0,  SHOULDER_OFFSET, SHOULDER_HEIGHT) * rotate([ left_shoulder_raise,  left_shoulder, 0])
+    M_rua = M_t   * T(0, -SHOULDER_OFFSET, SHOULDER_HEIGHT) * rotate([-right_shoulder_raise, right_shoulder, 0])
+    M_lla = M_lua * T(0, 0, -UPPER_ARM_LENGTH) * R_y(-left_elbow)      (likewise right)
+    M_lul = M_t   * T(0,  HIP_OFFSET, 0) * rotate([ left_hip_raise,  left_hip, 0])
+    M_rul = M_t   * T(0, -HIP_OFFSET, 0) * rotate([-right_hip_raise, right_hip, 0])
+    M_lll = M_lul * T(0, 0, -UPPER_LEG_LENGTH) * R_y(left_knee)        (likewise right)
+
+``rotate([a, b, 0])`` is OpenSCAD's extrinsic order, ``R_y(b) * R_x(a)``
+(:func:`armature.frames.rotate`; never build123d's intrinsic ``Rot``): the
+limb is raised sideways about X first, then swung about the torso's Y.
+
+Sign conventions (the figure faces +X, its left is +Y, Z is up):
+
+- ``torso_turn``: + turns the whole figure to its left (counter-clockwise
+  seen from above).
+- ``head_nod``: + tips the face down, - looks up. ``head_turn``: + looks to
+  the figure's left. The head turns, then nods.
+- ``left_shoulder``, ``right_shoulder``: - swings the arm forward and up
+  (-180 is straight overhead), + back.
+- ``left_shoulder_raise``, ``right_shoulder_raise``: + lifts the arm
+  sideways, away from the body, on both sides (90: level with the shoulder;
+  170: nearly overhead). At a raise of 90 the swing turns the arm about its
+  own length, which sets the plane the elbow bends in.
+- ``left_elbow``, ``right_elbow``: + bends the forearm forward; 0 is straight.
+- ``left_hip``, ``right_hip``: - swings the leg forward (-90: thigh
+  horizontal), + back. ``left_hip_raise``, ``right_hip_raise``: + spreads
+  the leg sideways, on both sides.
+- ``left_knee``, ``right_knee``: + bends the lower leg backwards; 0 is straight.
+
+Each node function mirrors the OpenSCAD module of the same name: it takes
+its joint angles and the nodes that hang from it (OpenSCAD's ``children()``)
+and returns the node. The left and right limbs instance one symbol each
+(``upper_arm``, ``lower_arm``, ``upper_leg``, ``lower_leg``), symmetric about
+the limb's XZ plane. Joints, ranges and defaults come from the .scad file's
+Customizer parameters (``armature joints humanoid``); the dimensions below
+must equal the .scad file's, which the comparison holds. Standing (every
+joint 0) the figure is 180 mm tall with its soles on z = 0.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Mapping
+
+from build123d import Shape
+
+from armature import faceting, frames
+from armature.shapes import cube, cylinder, ellipsoid, hub, sphere, union
+from armature.tree import Node
+
+NAME = "humanoid"
+
+HIP_HEIGHT = 94
+HIP_OFFSET = 9
+PELVIS_RADIUS = 7.5
+PELVIS_WIDTH = 34
+CHEST_CENTER = 28
+CHEST_RADII = (12, 17, 28)
+SHOULDER_HEIGHT = 51
+SHOULDER_OFFSET = 20
+COLLAR_RADIUS = 5
+NECK_BASE = 48
+NECK_HEIGHT = 66
+NECK_RADIUS = 4.5
+HEAD_CENTER = 8
+HEAD_RADII = (10.5, 9, 12)
+NOSE_POSITION = (10.5, 0, 7)
+NOSE_RADIUS = 2
+UPPER_ARM_LENGTH = 34
+SHOULDER_BALL_RADIUS = 5.5
+UPPER_ARM_RADII = (3.6, 4.6)
+ELBOW_BALL_RADIUS = 4
+LOWER_ARM_LENGTH = 27
+LOWER_ARM_RADII = (2.8, 3.5)
+HAND_RADIUS = 4
+HAND_CENTER = 3
+UPPER_LEG_LENGTH = 44
+UPPER_LEG_RADII = (4.6, 6.5)
+KNEE_BALL_RADIUS = 5
+LOWER_LEG_LENGTH = 44
+LOWER_LEG_RADII = (3.4, 4.6)
+FOOT_SIZE = (22, 9, 6)
+FOOT_HEEL = 6
+
+
+def build(pose: Mapping[str, float]) -> Node:
+    """The posed figure: the torso with the head, two arms and two legs.
+
+    The same tree, in the same order, as ``humanoid()`` in the .scad file.
+
+    Args:
+        pose: joint -> degrees, with every joint of the model
+            (:func:`armature.poses.resolve` gives a checked one).
+
+    Returns:
+        The root node, ``torso``.
+    """
+    return torso(
+        pose["torso_turn"],
+        head(pose["head_nod"], pose["head_turn"]),
+        left_upper_arm(pose["left_shoulder"], pose["left_shoulder_raise"],
+                       left_lower_arm(pose["left_elbow"])),
+        right_upper_arm(pose["right_shoulder"], pose["right_shoulder_raise"],
+                        right_lower_arm(pose["right_elbow"])),
+        left_upper_leg(pose["left_hip"], pose["left_hip_raise"], left_lower_leg(pose["left_knee"])),
+        right_upper_leg(pose["right_hip"], pose["right_hip_raise"], right_lower_leg(pose["right_knee"])),
+    )
+
+
+def torso(turn: float, *children: Node) -> Node:
+    """Node ``torso``, the root (``M_t``): lifted to stand on z = 0, turned by ``turn`` about Z.
+
+    Args:
+        turn: turn about the vertical axis, degrees; positive turns left.
+        *children: the nodes that hang from the torso.
+    """
+    loc = frames.translate((0, 0, HIP_HEIGHT)) * frames.rotate((0, 0, turn))
+    return Node("torso", loc, _torso_shape(), list(children), "steelblue")
+
+
+def head(nod: float, turn: float, *children: Node) -> Node:
+    """Node ``head``: on the neck pivot, turned about Z, then nodded about Y.
+
+    Args:
+        nod: nod about Y, degrees; positive tips the face down.
+        turn: turn about Z, degrees; positive looks to the figure's left.
+        *children: the nodes that hang from the head.
+    """
+    loc = (frames.translate((0, 0, NECK_HEIGHT)) * frames.rotate((0, 0, turn))
+           * frames.rotate((0, nod, 0)))
+    return Node("head", loc, _head_shape(), list(children), "bisque")
+
+
+def left_upper_arm(swing: float, raise_: float, *children: Node) -> Node:
+    """Node ``left_upper_arm`` (symbol ``upper_arm``): on the left shoulder, ``rotate([raise, swing, 0])``.
+
+    Args:
+        swing: swing about Y, degrees; negative swings the arm forward.
+        raise_: raise about X, degrees; positive lifts it away from the body.
+        *children: the nodes that hang from it (the lower arm).
+    """
+    loc = frames.translate((0, SHOULDER_OFFSET, SHOULDER_HEIGHT)) * frames.rotate((raise_, swing, 0))
+    return Node("left_upper_arm", loc, _upper_arm_shape(), list(children), "steelblue", "upper_arm")
+
+
+def left_lower_arm(elbow: float, *children: Node) -> Node:
+    """Node ``left_lower_arm`` (symbol ``lower_arm``): at the elbow, bent about Y.
+
+    Args:
+        elbow: elbow bend, degrees; positive bends the forearm forward.
+        *children: the nodes that hang from it.
+    """
+    loc = frames.translate((0, 0, -UPPER_ARM_LENGTH)) * frames.rotate((0, -elbow, 0))
+    return Node("left_lower_arm", loc, _lower_arm_shape(), list(children), "bisque", "lower_arm")
+
+
+def right_upper_arm(swing: float, raise_: float, *children: Node) -> Node:
+    """Node ``right_upper_arm`` (symbol ``upper_arm``): the mirror image, ``rotate([-raise, swing, 0])``.
+
+    Args:
+        swing: swing about Y, degrees; negative swings the arm forward.
+        raise_: raise, degrees; positive lifts it away from the body (towards -Y).
+        *children: the nodes that hang from it (the lower arm).
+    """
+    loc = frames.translate((0, -SHOULDER_OFFSET, SHOULDER_HEIGHT)) * frames.rotate((-raise_, swing, 0))
+    return Node("right_upper_arm", loc, _upper_arm_shape(), list(children), "steelblue", "upper_arm")
+
+
+def right_lower_arm(elbow: float, *children: Node) -> Node:
+    """Node ``right_lower_arm`` (symbol ``lower_arm``): at the elbow, bent about Y.
+
+    Args:
+        elbow: elbow bend, degrees; positive bends the forearm forward.
+        *children: the nodes that hang from it.
+    """
+    loc = frames.translate((0, 0, -UPPER_ARM_LENGTH)) * frames.rotate((0, -elbow, 0))
+    return Node("right_lower_arm", loc, _lower_arm_shape(), list(children), "bisque", "lower_arm")
+
+
+def left_upper_leg(swing: float, raise_: float, *children: Node) -> Node:
+    """Node ``left_upper_leg`` (symbol ``upper_leg``): on the left hip joint, ``rotate([raise, swing, 0])``.
+
+    Args:
+        swing: swing about Y, degrees; negative swings the leg forward.
+        raise_: spread about X, degrees; positive moves the leg away from the body.
+        *children: the nodes that hang from it (the lower leg).
+    """
+    loc = frames.translate((0, HIP_OFFSET, 0)) * frames.rotate((raise_, swing, 0))
+    return Node("left_upper_leg", loc, _upper_leg_shape(), list(children), "navy", "upper_leg")
+
+
+def left_lower_leg(knee: float, *children: Node) -> Node:
+    """Node ``left_lower_leg`` (symbol ``lower_leg``): at the knee, bent about Y.
+
+    Args:
+        knee: knee bend, degrees; positive bends the lower leg backwards.
+        *children: the nodes that hang from it.
+    """
+    loc = frames.translate((0, 0, -UPPER_LEG_LENGTH)) * frames.rotate((0, knee, 0))
+    return Node("left_lower_leg", loc, _lower_leg_shape(), list(children), "navy", "lower_leg")
+
+
+def right_upper_leg(swing: float, raise_: float, *children: Node) -> Node:
+    """Node ``right_upper_leg`` (symbol ``upper_leg``): the mirror image, ``rotate([-raise, swing, 0])``.
+
+    Args:
+        swing: swing about Y, degrees; negative swings the leg forward.
+        raise_: spread, degrees; positive moves the leg away from the body (-Y).
+        *children: the nodes that hang from it (the lower leg).
+    """
+    loc = frames.translate((0, -HIP_OFFSET, 0)) * frames.rotate((-raise_, swing, 0))
+    return Node("right_upper_leg", loc, _upper_leg_shape(), list(children), "navy", "upper_leg")
+
+
+def right_lower_leg(knee: float, *children: Node) -> Node:
+    """Node ``right_lower_leg`` (symbol ``lower_leg``): at the knee, bent about Y.
+
+    Args:
+        knee: knee bend, degrees; positive bends the lower leg backwards.
+        *children: the nodes that hang from it.
+    """
+    loc = frames.translate((0, 0, -UPPER_LEG_LENGTH)) * frames.rotate((0, knee, 0))
+    return Node("right_lower_leg", loc, _lower_leg_shape(), list(children), "navy", "lower_leg")
+
+
+def _limb(length: float, radii: tuple[float, float]) -> Shape:
+    """``_limb(length, [r_low, r_high])`` of the .scad file: a cone from z = -length up to 0."""
+    return frames.translate((0, 0, -length)) * cylinder(length, r1=radii[0], r2=radii[1])
+
+
+@lru_cache(maxsize=None)
+def _torso_shape() -> Shape:
+    """Pelvis cylinder, chest ellipsoid, collar bar and neck, in the torso's frame."""
+    return union(
+        hub(PELVIS_RADIUS, PELVIS_WIDTH),
+        frames.translate((0, 0, CHEST_CENTER)) * ellipsoid(CHEST_RADII),
+        frames.translate((0, 0, SHOULDER_HEIGHT)) * hub(COLLAR_RADIUS, 2 * SHOULDER_OFFSET),
+        frames.translate((0, 0, NECK_BASE)) * cylinder(NECK_HEIGHT - NECK_BASE, NECK_RADIUS),
+    )
+
+
+@lru_cache(maxsize=None)
+def _head_shape() -> Shape:
+    """Skull ellipsoid and nose, in the head's frame (origin on the neck pivot)."""
+    return union(
+        frames.translate((0, 0, HEAD_CENTER)) * ellipsoid(HEAD_RADII),
+        frames.translate(NOSE_POSITION) * sphere(NOSE_RADIUS),
+    )
+
+
+@lru_cache(maxsize=None)
+def _upper_arm_shape() -> Shape:
+    """The symbol ``upper_arm``: shoulder ball, tapered arm, elbow ball, hanging along -Z."""
+    return union(
+        sphere(SHOULDER_BALL_RADIUS),
+        _limb(UPPER_ARM_LENGTH, UPPER_ARM_RADII),
+        frames.translate((0, 0, -UPPER_ARM_LENGTH)) * sphere(ELBOW_BALL_RADIUS),
+    )
+
+
+@lru_cache(maxsize=None)
+def _lower_arm_shape() -> Shape:
+    """The symbol ``lower_arm``: tapered forearm and a ball of a hand, hanging along -Z."""
+    return union(
+        _limb(LOWER_ARM_LENGTH, LOWER_ARM_RADII),
+        frames.translate((0, 0, -(LOWER_ARM_LENGTH + HAND_CENTER))) * sphere(HAND_RADIUS),
+    )
+
+
+@lru_cache(maxsize=None)
+def _upper_leg_shape() -> Shape:
+    """The symbol ``upper_leg``: tapered thigh and the knee ball, hanging along -Z."""
+    return union(
+        _limb(UPPER_LEG_LENGTH, UPPER_LEG_RADII),
+        frames.translate((0, 0, -UPPER_LEG_LENGTH)) * sphere(KNEE_BALL_RADIUS),
+    )
+
+
+@lru_cache(maxsize=None)
+def _lower_leg_shape() -> Shape:
+    """The symbol ``lower_leg``: tapered shin and a block of a foot, pointing forward (+X)."""
+    return union(
+        _limb(LOWER_LEG_LENGTH, LOWER_LEG_RADII),
+        frames.translate((-FOOT_HEEL, -FOOT_SIZE[1] / 2, -(LOWER_LEG_LENGTH + FOOT_SIZE[2]))) * cube(FOOT_SIZE),
+    )

@@ -1,0 +1,75 @@
+"""A traffic queue in build123d: the twin of ``scad/traffic.scad``.
+
+::
+
+    M_car<i>         = T(i * spacing * QUEUE_AXIS)
+    M_car<i>_chassis = M_car<i> * R_z(heading) * T(distance, 0, 0)
+
+The lecture's linear array of one symbol, the car of
+:mod:`armature.models.car`: ``count`` cars in a queue along -X (``car0``
+leads), every one driven by the same joints, every node name prefixed
+``car<i>_``. The cars are built by :func:`armature.models.car.car` (no copy
+of the car's geometry here), and the whole scene instances two shapes: one
+chassis and one wheel, built once and shared by every car.
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+from armature import frames
+from armature.models import car as _car
+from armature.tree import Node
+
+NAME = "traffic"
+
+QUEUE_AXIS = (-1, 0, 0)
+
+
+def build(pose: Mapping[str, float]) -> Node:
+    """The posed queue: ``traffic(count, spacing, distance, steer, heading)``.
+
+    Args:
+        pose: parameter -> value, with ``count`` and ``spacing`` (mm) of the
+            scene and the car's joints ``distance`` (mm), ``steer`` and
+            ``heading`` (degrees) (:func:`armature.poses.resolve` gives a
+            checked one).
+
+    Returns:
+        The root node, ``traffic``.
+    """
+    return traffic(int(pose["count"]), pose["spacing"], pose["distance"], pose["steer"], pose["heading"])
+
+
+def traffic(count: int, spacing: float, distance: float = 0, steer: float = 0,
+            heading: float = 0) -> Node:
+    """Node ``traffic``, the scene's frame, and ``count`` cars in a linear array.
+
+    Node ``car<i>`` (symbol ``car``, no geometry) is the i-th instance
+    transform, ``i * spacing`` along :data:`QUEUE_AXIS`, like
+    ``linear_array`` of the lib; the car hangs from it.
+
+    Args:
+        count: number of cars (at least 1).
+        spacing: distance between neighbouring cars, mm.
+        distance: distance every car has driven along its heading, mm.
+        steer: front wheel steering of every car, degrees; positive turns left.
+        heading: turn of every car about Z at its place, degrees.
+
+    Returns:
+        The root node, ``traffic``.
+
+    Raises:
+        ValueError: ``count`` below 1.
+    """
+    if count < 1:
+        raise ValueError(f"traffic: count {count} must be at least 1")
+    chassis_symbol = _car._chassis_shape()
+    wheel_symbol = _car._wheel_shape()
+    cars = []
+    for i in range(count):
+        offset = frames.translate(tuple(i * spacing * c for c in QUEUE_AXIS))
+        body = _car.car(distance, steer, heading, prefix=f"car{i}_",
+                        chassis_symbol=chassis_symbol, wheel_symbol=wheel_symbol)
+        cars.append(Node(f"car{i}", offset, None, [body], symbol="car"))
+    return Node("traffic", frames.translate((0, 0, 0)), None, cars)
