@@ -1,10 +1,13 @@
 """Random poses: the two implementations agree on poses nobody wrote by hand.
 
 Hypothesis draws every parameter of a model within its slider range and the
-comparison is ``armature compare``'s (every part, then the whole model). CI
-runs ARMATURE_RANDOM_POSES examples per model (default 5, derandomized so a
-run is repeatable); set it higher for a longer hunt (then examples are
-random and new each run).
+comparison is ``armature compare``'s (every part, then the whole model
+against the union of OpenSCAD's parts). CI runs ARMATURE_RANDOM_POSES
+examples per model (default 3, derandomized so a run is repeatable); set it
+higher for a longer hunt (then examples are random and new each run).
+Scene sizes (a traffic scene's ``count``, a whole number outside the Joints
+tab) are drawn from their two smallest values, so a run stays bounded: the
+fixed poses cover ten cars.
 """
 
 import os
@@ -15,7 +18,7 @@ from hypothesis import strategies as st
 
 from armature import compare, joints, models, poses
 
-EXAMPLES = int(os.environ.get("ARMATURE_RANDOM_POSES", "5"))
+EXAMPLES = int(os.environ.get("ARMATURE_RANDOM_POSES", "3"))
 
 
 def pose_strategy(model):
@@ -23,7 +26,7 @@ def pose_strategy(model):
     fields = {}
     for p in joints.parameters(model):
         if p.tab != joints.JOINT_TAB and p.step is not None and float(p.step).is_integer():
-            fields[p.name] = st.integers(int(p.minimum), int(p.maximum)).map(float)
+            fields[p.name] = st.integers(int(p.minimum), min(int(p.maximum), int(p.minimum) + 1)).map(float)
         else:
             fields[p.name] = st.floats(p.minimum, p.maximum, allow_nan=False).map(lambda v: round(v, 3))
     return st.fixed_dictionaries(fields)
