@@ -3,13 +3,14 @@
 //   M_base    = R_z(theta)
 //   M_lower   = M_base  * T(0, 0, SHOULDER_HEIGHT) * R_y(phi)
 //   M_upper   = M_lower * T(0, ELBOW_OFFSET, LOWER_ARM_LENGTH) * R_y(psi)
-//   M_gripper = M_upper * T(0, 0, UPPER_ARM_LENGTH) * rotate([90, -90, 0])
+//   M_gripper = M_upper * T(0, 0, UPPER_ARM_LENGTH + FLANGE_HEIGHT - GRIPPER_INSET) * rotate([90, -90, 0])
 //
 // Each node module turns and places its own frame, draws its part, and hands
 // the frame on to children(): robot_arm() is base() { lower_arm() { ... } }.
 // The same chain, with the same names, is py/armature/models/robot_arm.py;
 // the poses are poses/robot_arm.json (scad/robot_arm.json links to it).
-// Front is +X. Z up, millimetres, degrees.
+// Parts that meet overlap by 0.5 to 1 mm, never just touch, so that their
+// union is one solid in every pose. Front is +X. Z up, millimetres, degrees.
 
 /* [Joints] */
 // Base turn about the vertical axis (theta), degrees
@@ -31,11 +32,13 @@ BASE_PLATE_HEIGHT = 12;
 TURRET_SIZE = [50, 40, 16];
 SHOULDER_HEIGHT = 56;          // shoulder axis above the table
 SHOULDER_HUB_RADIUS = 12;
-SHOULDER_HUB_WIDTH = 22;
+SHOULDER_HUB_WIDTH = 23;       // reaches 0.5 mm into each cheek: parts overlap, never just touch
 CHEEK_SIZE = [26, 6, 44];      // the two yoke cheeks that hold the shoulder
+CHEEK_Y = 14;                  // cheek centre, either side of the shoulder
 LOWER_ARM_LENGTH = 100;        // shoulder axis to elbow axis
 LOWER_ARM_SECTION = [16, 18];
 ELBOW_HUB_RADIUS = 10;
+ELBOW_HUB_WIDTH = 19;          // 0.5 mm into the upper arm's hub
 ELBOW_OFFSET = 14;             // the upper arm runs beside the lower arm, in +Y
 ELBOW_PIN_RADIUS = 4;
 UPPER_ARM_LENGTH = 80;         // elbow axis to the tool flange
@@ -46,6 +49,7 @@ FLANGE_HEIGHT = 6;
 PALM_SIZE = [10, 36, 14];      // gripper frame: X forward (approach), Y opening
 FINGER_SIZE = [28, 5, 10];
 GRIP_OPENING = 16;
+GRIPPER_INSET = 1;             // the palm sits 1 mm into the flange
 
 // Module: robot_arm()
 // Usage:
@@ -115,7 +119,7 @@ module upper_arm(psi) {
 //   X forward and Y across the jaws, so it is mounted with a two-axis
 //   rotate([90, -90, 0]) (R_y(-90) * R_x(90), OpenSCAD's order).
 module gripper() {
-    translate([0, 0, UPPER_ARM_LENGTH + FLANGE_HEIGHT]) rotate([90, -90, 0]) {
+    translate([0, 0, UPPER_ARM_LENGTH + FLANGE_HEIGHT - GRIPPER_INSET]) rotate([90, -90, 0]) {
         node("gripper") _gripper_shape();
         children();
     }
@@ -125,7 +129,7 @@ module _base_shape() {
     cylinder(h = BASE_PLATE_HEIGHT, r = BASE_RADIUS);
     translate([0, 0, BASE_PLATE_HEIGHT + TURRET_SIZE[2] / 2]) cube(TURRET_SIZE, center = true);
     for (side = [-1, 1]) {
-        y = side * (SHOULDER_HUB_WIDTH + CHEEK_SIZE[1]) / 2;
+        y = side * CHEEK_Y;
         translate([0, y, BASE_PLATE_HEIGHT + TURRET_SIZE[2] - 1]) slab(CHEEK_SIZE);
         translate([0, y, SHOULDER_HEIGHT]) hub(r = CHEEK_SIZE[0] / 2, w = CHEEK_SIZE[1]);
     }
@@ -134,7 +138,7 @@ module _base_shape() {
 module _lower_arm_shape() {
     hub(r = SHOULDER_HUB_RADIUS, w = SHOULDER_HUB_WIDTH);
     slab([LOWER_ARM_SECTION[0], LOWER_ARM_SECTION[1], LOWER_ARM_LENGTH]);
-    translate([0, 0, LOWER_ARM_LENGTH]) hub(r = ELBOW_HUB_RADIUS, w = LOWER_ARM_SECTION[1]);
+    translate([0, 0, LOWER_ARM_LENGTH]) hub(r = ELBOW_HUB_RADIUS, w = ELBOW_HUB_WIDTH);
     // The elbow pin runs through the upper arm's hub and shows on its far side.
     pin_w = ELBOW_OFFSET + UPPER_ARM_SECTION[1];
     translate([0, pin_w / 2, LOWER_ARM_LENGTH]) hub(r = ELBOW_PIN_RADIUS, w = pin_w);

@@ -92,3 +92,32 @@ def exported(tmp_path_factory):
         return done[model]
 
     return get
+
+
+COMPARISONS: list = []
+"""Every compare.Report the suite made through ``record``, printed at the end."""
+
+
+@pytest.fixture
+def record():
+    """Keep a comparison report for the summary CI prints after the tests."""
+    def keep(report):
+        COMPARISONS.append(report)
+        return report
+    return keep
+
+
+def pytest_terminal_summary(terminalreporter):
+    """CI's mesh comparisons: per model and pose, the worst part and the whole."""
+    if not COMPARISONS:
+        return
+    tr = terminalreporter
+    tr.section("mesh comparisons: OpenSCAD against build123d (largest vertex distance / tolerance, mm)")
+    tr.write_line(f"{'model':<11}{'pose':<12}{'parts':>6}  {'worst part':<22}{'distance':>10}{'tolerance':>11}"
+                  f"{'whole':>10}{'tolerance':>11}  result")
+    for r in COMPARISONS:
+        worst = max(r.parts, key=lambda p: p.distance.value / p.distance.tolerance)
+        whole = r.whole.distance if r.whole is not None else None
+        tr.write_line(f"{r.model:<11}{r.pose:<12}{len(r.parts):>6}  {worst.name:<22}{worst.distance.value:>10.5f}"
+                      f"{worst.distance.tolerance:>11.5f}" + (f"{whole.value:>10.5f}{whole.tolerance:>11.5f}"
+                      if whole else f"{'-':>10}{'-':>11}") + f"  {'PASS' if r.ok else 'FAIL'}")

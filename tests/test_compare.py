@@ -12,11 +12,11 @@ from conftest import model_poses
 
 
 @pytest.mark.parametrize("model, pose_name", model_poses())
-def test_every_model_in_every_pose_agrees(model, pose_name):
+def test_every_model_in_every_pose_agrees(model, pose_name, record):
     """Every part, then the whole against the union of OpenSCAD's parts; the
     whole against OpenSCAD's own render is held in test_export (one pose a
     model: that render is the slow CGAL union)."""
-    report = compare.compare(model, pose_name, whole="parts")
+    report = record(compare.compare(model, pose_name, whole="parts"))
     assert report.ok, report.table()
     assert report.whole is not None and report.whole.ok
     for part in report.parts:

@@ -20,6 +20,7 @@ a scene of several cars (:mod:`armature.models.traffic`) has unique names.
 
 from __future__ import annotations
 
+from functools import lru_cache
 import math
 from typing import Mapping
 
@@ -101,10 +102,10 @@ def car(distance: float = 0, steer: float = 0, heading: float = 0, prefix: str =
         steer: front wheel steering, degrees; positive turns left (+Y).
         heading: turn of the whole car about Z at the origin, degrees.
         prefix: put before every node name (``"car0_"``).
-        chassis_symbol: the chassis geometry to instance; default a new
-            :func:`_chassis_shape`.
-        wheel_symbol: the wheel geometry all four wheels instance; default a
-            new :func:`_wheel_shape` (built once, shared by the four).
+        chassis_symbol: the chassis geometry to instance; default
+            :func:`_chassis_shape` (built once a process).
+        wheel_symbol: the wheel geometry all four wheels instance; default
+            :func:`_wheel_shape` (built once a process, shared by the four).
 
     Returns:
         The root node, ``<prefix>chassis``.
@@ -210,6 +211,7 @@ def rear_right_wheel(spin: float, wheel: Shape, *children: Node, prefix: str = "
     return Node(f"{prefix}rear_right_wheel", loc, wheel, list(children), WHEEL_COLOR, "wheel")
 
 
+@lru_cache(maxsize=None)
 def _wheel_shape() -> Shape:
     """The wheel symbol (``wheel_shape()`` of the .scad): centred, axle along Y.
 
@@ -222,6 +224,7 @@ def _wheel_shape() -> Shape:
     return union(tyre, rim, hub(HUB_RADIUS, HUB_WIDTH), frames.rotate((90, 0, 0)) * spokes)
 
 
+@lru_cache(maxsize=None)
 def _chassis_shape() -> Shape:
     """The chassis symbol (``_chassis_shape()`` of the .scad), frame on the ground."""
     pieces = [

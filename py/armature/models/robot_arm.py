@@ -5,7 +5,7 @@
     M_base    = R_z(theta)
     M_lower   = M_base  * T(0, 0, SHOULDER_HEIGHT) * R_y(phi)
     M_upper   = M_lower * T(0, ELBOW_OFFSET, LOWER_ARM_LENGTH) * R_y(psi)
-    M_gripper = M_upper * T(0, 0, UPPER_ARM_LENGTH + FLANGE_HEIGHT) * rotate([90, -90, 0])
+    M_gripper = M_upper * T(0, 0, UPPER_ARM_LENGTH + FLANGE_HEIGHT - GRIPPER_INSET) * rotate([90, -90, 0])
 
 Each node function mirrors the OpenSCAD module of the same name: it takes
 the joint angle and the nodes that hang from it (OpenSCAD's ``children()``)
@@ -16,6 +16,7 @@ must equal the .scad file's, which the comparison holds.
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Mapping
 
 from armature import frames
@@ -29,11 +30,13 @@ BASE_PLATE_HEIGHT = 12
 TURRET_SIZE = (50, 40, 16)
 SHOULDER_HEIGHT = 56
 SHOULDER_HUB_RADIUS = 12
-SHOULDER_HUB_WIDTH = 22
+SHOULDER_HUB_WIDTH = 23
 CHEEK_SIZE = (26, 6, 44)
+CHEEK_Y = 14
 LOWER_ARM_LENGTH = 100
 LOWER_ARM_SECTION = (16, 18)
 ELBOW_HUB_RADIUS = 10
+ELBOW_HUB_WIDTH = 19
 ELBOW_OFFSET = 14
 ELBOW_PIN_RADIUS = 4
 UPPER_ARM_LENGTH = 80
@@ -44,6 +47,7 @@ FLANGE_HEIGHT = 6
 PALM_SIZE = (10, 36, 14)
 FINGER_SIZE = (28, 5, 10)
 GRIP_OPENING = 16
+GRIPPER_INSET = 1
 
 
 def build(pose: Mapping[str, float]) -> Node:
@@ -78,32 +82,35 @@ def upper_arm(psi: float, *children: Node) -> Node:
 
 def gripper(*children: Node) -> Node:
     """Node ``gripper``: fixed on the flange; its frame has X forward, Y across the jaws."""
-    loc = frames.translate((0, 0, UPPER_ARM_LENGTH + FLANGE_HEIGHT)) * frames.rotate((90, -90, 0))
+    loc = frames.translate((0, 0, UPPER_ARM_LENGTH + FLANGE_HEIGHT - GRIPPER_INSET)) * frames.rotate((90, -90, 0))
     return Node("gripper", loc, _gripper_shape(), list(children), "dimgray")
 
 
+@lru_cache(maxsize=None)
 def _base_shape():
     pieces = [
         cylinder(BASE_PLATE_HEIGHT, BASE_RADIUS),
         frames.translate((0, 0, BASE_PLATE_HEIGHT + TURRET_SIZE[2] / 2)) * cube(TURRET_SIZE, center=True),
     ]
     for side in (-1, 1):
-        y = side * (SHOULDER_HUB_WIDTH + CHEEK_SIZE[1]) / 2
+        y = side * CHEEK_Y
         pieces.append(frames.translate((0, y, BASE_PLATE_HEIGHT + TURRET_SIZE[2] - 1)) * slab(CHEEK_SIZE))
         pieces.append(frames.translate((0, y, SHOULDER_HEIGHT)) * hub(CHEEK_SIZE[0] / 2, CHEEK_SIZE[1]))
     return union(pieces)
 
 
+@lru_cache(maxsize=None)
 def _lower_arm_shape():
     pin_w = ELBOW_OFFSET + UPPER_ARM_SECTION[1]
     return union(
         hub(SHOULDER_HUB_RADIUS, SHOULDER_HUB_WIDTH),
         slab((LOWER_ARM_SECTION[0], LOWER_ARM_SECTION[1], LOWER_ARM_LENGTH)),
-        frames.translate((0, 0, LOWER_ARM_LENGTH)) * hub(ELBOW_HUB_RADIUS, LOWER_ARM_SECTION[1]),
+        frames.translate((0, 0, LOWER_ARM_LENGTH)) * hub(ELBOW_HUB_RADIUS, ELBOW_HUB_WIDTH),
         frames.translate((0, pin_w / 2, LOWER_ARM_LENGTH)) * hub(ELBOW_PIN_RADIUS, pin_w),
     )
 
 
+@lru_cache(maxsize=None)
 def _upper_arm_shape():
     return union(
         hub(UPPER_HUB_RADIUS, UPPER_ARM_SECTION[1]),
@@ -112,6 +119,7 @@ def _upper_arm_shape():
     )
 
 
+@lru_cache(maxsize=None)
 def _gripper_shape():
     pieces = [frames.translate((0, -PALM_SIZE[1] / 2, -PALM_SIZE[2] / 2)) * cube(PALM_SIZE)]
     for side in (-1, 1):
