@@ -1,6 +1,6 @@
 """Armature benchmarks: prints a table of wall-clock times, never asserts.
 
-    python bench/bench.py [--models robot_arm humanoid] [--repeat 3]
+    python bench/bench.py [--models robot_arm humanoid] [--repeat 3] [--traffic 1 10 30]
 
 For each model and pose: the OpenSCAD export (STL + 3MF, two runs in
 parallel), the build123d export (build, fuse, STL + 3MF), the comparison
@@ -9,6 +9,9 @@ parallel), the build123d export (build, fuse, STL + 3MF), the comparison
 after the exports were made older than their sources (a full re-export in a
 fresh process, build123d import included). Times are the
 median of ``--repeat`` runs; the first build123d import is reported apart.
+Then the traffic scene for each ``--traffic`` count: OpenSCAD's export of
+the whole scene as STL (one CGAL union, bounded by ``--limit`` seconds) and
+build123d's STL and 3MF, once each.
 """
 
 from __future__ import annotations
@@ -44,6 +47,8 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--models", nargs="*", default=list(models.names()))
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--traffic", nargs="*", type=int, default=[1, 10, 30])
+    parser.add_argument("--limit", type=float, default=300, help="seconds an OpenSCAD traffic export may take")
     args = parser.parse_args()
 
     start = time.perf_counter()
@@ -75,13 +80,46 @@ def main() -> int:
             rebuild_s = timed(rebuild, args.repeat)
             rows.append((model, pose, scad_s, b123d_s, cmp_s, warm_s, rebuild_s))
 
+        traffic = traffic_rows(args.traffic, out, args.limit) if args.traffic else []
+
     print(f"import build123d: {import_s:.2f} s (once per process)")
     print(f"median of {args.repeat} runs, seconds")
     head = ("model", "pose", "openscad export", "build123d export", "compare", "make, warm", "make, rebuild")
     print(f"{head[0]:<12}{head[1]:<10}{head[2]:>17}{head[3]:>18}{head[4]:>10}{head[5]:>12}{head[6]:>15}")
     for model, pose, a, b, c, d, e in rows:
         print(f"{model:<12}{pose:<10}{a:>17.2f}{b:>18.2f}{c:>10.2f}{d:>12.2f}{e:>15.2f}")
+    if traffic:
+        print()
+        print("traffic scene, one run each, seconds")
+        print(f"{'cars':>5}{'parts':>7}{'openscad STL (CGAL union)':>28}{'build123d STL+3MF':>18}")
+        for n, parts, a, b in traffic:
+            print(f"{n:>5}{parts:>7}{a:>28}{b:>18.2f}")
     return 0
+
+
+def traffic_rows(counts: list[int], out: Path, limit: float) -> list[tuple]:
+    """Export the traffic scene with each count of cars from both implementations."""
+    import json
+
+    from armature import export, openscad, poses
+
+    path = out / "traffic-bench.json"
+    base = poses.resolve("traffic", "single")
+    path.write_text(json.dumps({"fileFormatVersion": "1", "parameterSets": {
+        f"n{n}": {**{k: str(v) for k, v in base.items()}, "count": str(n)} for n in counts}}))
+    rows = []
+    for n in counts:
+        (job,) = export.plan(f"n{n}", "traffic", path)
+        start = time.perf_counter()
+        try:
+            openscad.run(export.models.scad("traffic"), out / f"n{n}.stl", job.pose, timeout=limit)
+            scad = f"{time.perf_counter() - start:.2f}"
+        except openscad.OpenSCADError:
+            scad = f"> {limit:g} (stopped)"
+        start = time.perf_counter()
+        export.export_build123d(job, out)
+        rows.append((n, 5 * n, scad, time.perf_counter() - start))
+    return rows
 
 
 if __name__ == "__main__":

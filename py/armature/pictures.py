@@ -8,13 +8,15 @@ from pathlib import Path
 from armature import models, openscad, poses
 
 VIEWS = {
-    "front": "0,0,0,75,0,20,0",
-    "side": "0,0,0,75,0,100,0",
-    "iso": "0,0,0,60,0,35,0",
+    "front": "500,0,90,0,0,90",
+    "side": "0,-500,90,0,0,90",
+    "iso": "400,-300,250,0,0,60",
 }
-"""Camera rotations (OpenSCAD's --camera=tx,ty,tz,rx,ry,rz,dist), framed by --viewall."""
+"""Cameras as OpenSCAD's --camera=eye_x,eye_y,eye_z,centre_x,centre_y,centre_z;
+--viewall then frames the model. The models face +X: "front" looks at their
+front, "side" at their right side, "iso" from front right, above."""
 
-DEFAULT_VIEWS = {"humanoid": "front"}
+DEFAULT_VIEWS: dict[str, str] = {}
 """The view ``armature pictures`` takes for a model (else ``iso``)."""
 
 
