@@ -77,6 +77,45 @@ class Parameter:
         return asdict(self)
 
 
+@dataclass(frozen=True)
+class _Assignment:
+    lineno: int
+    tab: str
+    description: str
+    name: str
+    value: str
+    widget: str
+
+    @property
+    def is_parameter(self) -> bool:
+        """A pose parameter: a visible numeric literal."""
+        return self.tab != "Hidden" and bool(_NUMBER.match(self.value))
+
+
+def _assignments(text: str) -> list[_Assignment]:
+    """The literal assignments before the first ``{``, as the Customizer sees them."""
+    out: list[_Assignment] = []
+    tab = "Parameters"
+    last_comment = ""
+    for lineno, raw in enumerate(text.splitlines(), start=1):
+        line = raw.strip()
+        if "{" in line.split("//", 1)[0]:
+            break
+        m = _TAB.match(line)
+        if m:
+            tab, last_comment = m.group("tab").strip(), ""
+            continue
+        if line.startswith("//"):
+            last_comment = line[2:].strip()
+            continue
+        m = _ASSIGN.match(line)
+        if m:
+            out.append(_Assignment(lineno, tab, last_comment, m.group("name"), m.group("value").strip(),
+                                   (m.group("widget") or "").strip()))
+        last_comment = ""
+    return out
+
+
 def parse_parameters(text: str, source: str = "<scad>") -> list[Parameter]:
     """Read the Customizer parameters from the text of a .scad file.
 
@@ -93,41 +132,21 @@ def parse_parameters(text: str, source: str = "<scad>") -> list[Parameter]:
             outside it.
     """
     params: list[Parameter] = []
-    tab = "Parameters"
-    last_comment = ""
-    for lineno, raw in enumerate(text.splitlines(), start=1):
-        line = raw.strip()
-        if "{" in line.split("//", 1)[0]:
-            break
-        m = _TAB.match(line)
-        if m:
-            tab = m.group("tab").strip()
-            last_comment = ""
-            continue
-        if line.startswith("//"):
-            last_comment = line[2:].strip()
-            continue
-        m = _ASSIGN.match(line)
-        if not m:
-            last_comment = ""
-            continue
-        name, value, widget = m.group("name"), m.group("value").strip(), m.group("widget") or ""
-        if tab == "Hidden" or not _NUMBER.match(value):
-            last_comment = ""
+    for a in _assignments(text):
+        if not a.is_parameter:
             continue
         lo = hi = step = None
-        s = _SLIDER.match(widget.strip())
+        s = _SLIDER.match(a.widget)
         if s:
-            a, b, c = s.group("a"), s.group("b"), s.group("c")
-            lo, hi = float(a), float(c if c is not None else b)
-            step = float(b) if c is not None else 1.0
+            first, second, third = s.group("a"), s.group("b"), s.group("c")
+            lo, hi = float(first), float(third if third is not None else second)
+            step = float(second) if third is not None else 1.0
             if not lo < hi:
-                raise ValueError(f"{source}:{lineno}: {name}: slider range [{widget}] is empty")
-        p = Parameter(name, float(value), lo, hi, step, last_comment, tab)
+                raise ValueError(f"{source}:{a.lineno}: {a.name}: slider range [{a.widget}] is empty")
+        p = Parameter(a.name, float(a.value), lo, hi, step, a.description, a.tab)
         if lo is not None and not lo <= p.default <= hi:
-            raise ValueError(f"{source}:{lineno}: {name} = {value} lies outside its slider {widget}")
+            raise ValueError(f"{source}:{a.lineno}: {a.name} = {a.value} lies outside its slider {a.widget}")
         params.append(p)
-        last_comment = ""
     return params
 
 
@@ -142,20 +161,7 @@ def parse_fixed(text: str) -> dict[str, str]:
     Returns:
         Name -> the assigned text, as written (``'"all"'``, ``'[26, 6, 44]'``).
     """
-    fixed: dict[str, str] = {}
-    tab = "Parameters"
-    for raw in text.splitlines():
-        line = raw.strip()
-        if "{" in line.split("//", 1)[0]:
-            break
-        m = _TAB.match(line)
-        if m:
-            tab = m.group("tab").strip()
-            continue
-        m = _ASSIGN.match(line)
-        if m and (tab == "Hidden" or not _NUMBER.match(m.group("value").strip())):
-            fixed[m.group("name")] = m.group("value").strip()
-    return fixed
+    return {a.name: a.value for a in _assignments(text) if not a.is_parameter}
 
 
 @lru_cache(maxsize=None)
