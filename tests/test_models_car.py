@@ -54,6 +54,7 @@ def measured_turn(before, after):
     """The turn (degrees, about +Y, within (-36, 36): five spokes repeat every
     72) that carries the ``before`` wheel's vertices onto the ``after`` wheel."""
     a = before.vertices - before.vertices.mean(axis=0)
+    a = a[:: max(1, len(a) // 400)]  # 400 vertices pin the turn down as well as all
     b = after.copy()
     b.vertices = b.vertices - after.vertices.mean(axis=0)
 
