@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -32,7 +31,7 @@ def snapshot(folder: Path) -> dict[str, str]:
 
 def run_cli(*args: str, cwd: Path = ROOT) -> subprocess.CompletedProcess:
     """``python -m armature ARGS`` as a user would run it."""
-    return subprocess.run([*ARMATURE, *args], cwd=cwd, capture_output=True, text=True,
+    return subprocess.run([*ARMATURE, *args], cwd=cwd, capture_output=True, text=True, encoding="utf-8",
                           stdin=subprocess.DEVNULL, timeout=600)
 
 

@@ -62,7 +62,7 @@ def test_a_batch_is_all_or_nothing(tmp_path):
 
 
 def test_a_stale_batch_of_a_dead_process_is_removed(tmp_path):
-    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True, encoding="utf-8", errors="replace")
     stale = tmp_path / f".armature-{dead.stdout.strip()}-abc"
     stale.mkdir()
     (stale / "a.stl").write_bytes(b"half")
@@ -80,7 +80,7 @@ def test_a_stale_temporary_of_a_killed_run_is_removed_next_time(tmp_path):
 
 def _start_export(out):
     return subprocess.Popen([sys.executable, "-m", "armature", "export", "robot_arm", "wave", "--out", str(out)],
-                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, encoding="utf-8", errors="replace",
                             stdin=subprocess.DEVNULL)
 
 
@@ -95,7 +95,7 @@ def _wait_for_openscad_temporary(out, proc, limit=60):
 
 
 def _openscad_children():
-    out = subprocess.run(["pgrep", "-f", "openscad --hardwarnings .*robot_arm-wave"], capture_output=True, text=True)
+    out = subprocess.run(["pgrep", "-f", "openscad --hardwarnings .*robot_arm-wave"], capture_output=True, text=True, encoding="utf-8", errors="replace")
     return out.stdout.split()
 
 

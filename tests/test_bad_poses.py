@@ -84,7 +84,7 @@ def test_make_export_refuses(name, exports_dir):
     before = snapshot(exports_dir)
     proc = subprocess.run(["make", "--no-print-directory", "export", f"POSE={pose}", "MODEL=robot_arm",
                            f"POSES={CORPUS / name}", f"OUT={exports_dir}"], cwd=ROOT, capture_output=True,
-                          text=True, stdin=subprocess.DEVNULL, timeout=300)
+                          text=True, encoding="utf-8", errors="replace", stdin=subprocess.DEVNULL, timeout=300)
     assert proc.returncode != 0
     assert message in proc.stderr
     assert snapshot(exports_dir) == before

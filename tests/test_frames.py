@@ -1,7 +1,6 @@
 """armature.frames: translate/rotate equal OpenSCAD's, and the rotation-order trap."""
 
 import numpy as np
-import pytest
 from build123d import Rot
 
 from armature import csg, frames, openscad

@@ -219,7 +219,7 @@ class Gui:
         while True:
             proc = subprocess.run(["xdotool", "search", "--onlyvisible", "--name", pattern],
                                   env={**os.environ, "DISPLAY": self.display}, capture_output=True,
-                                  text=True, timeout=self.left(10), stdin=subprocess.DEVNULL)
+                                  text=True, encoding="utf-8", errors="replace", timeout=self.left(10), stdin=subprocess.DEVNULL)
             found = proc.stdout.split()
             if found:
                 return found[0]
@@ -388,7 +388,7 @@ def test_the_kit_reads_and_exports_the_pose_the_gui_saved(round_trip, tmp_path):
     env = {**os.environ, "ARMATURE_ROOT": str(root)}
 
     def armature(*args: str, timeout: float) -> subprocess.CompletedProcess:
-        return subprocess.run([*ARMATURE, *args], cwd=root, env=env, capture_output=True, text=True,
+        return subprocess.run([*ARMATURE, *args], cwd=root, env=env, capture_output=True, text=True, encoding="utf-8", errors="replace",
                               stdin=subprocess.DEVNULL, timeout=timeout)
 
     listed = armature("poses", MODEL, "--json", timeout=60)

@@ -1,15 +1,13 @@
 """The Makefile: make export writes, refuses, and rebuilds only what changed."""
 
-import os
 import subprocess
-import time
 
 from conftest import ROOT, snapshot
 
 
 def make(*args, **kw):
     return subprocess.run(["make", "--no-print-directory", *args], cwd=ROOT, capture_output=True,
-                          text=True, stdin=subprocess.DEVNULL, timeout=900, **kw)
+                          text=True, encoding="utf-8", errors="replace", stdin=subprocess.DEVNULL, timeout=900, **kw)
 
 
 def test_export_writes_then_does_nothing_when_warm(tmp_path):

@@ -29,7 +29,7 @@ def _tool(name):
 
 
 def _admesh(path):
-    out = subprocess.run([_tool("admesh"), str(path)], capture_output=True, text=True, timeout=120).stdout
+    out = subprocess.run([_tool("admesh"), str(path)], capture_output=True, text=True, encoding="utf-8", errors="replace", timeout=120).stdout
     figures = {}
     for key in ("Total disconnected facets", "Degenerate facets", "Backwards edges", "Number of parts"):
         m = re.search(rf"{key}\s*:\s*(\d+)", out)
@@ -66,7 +66,7 @@ def test_prusaslicer_slices_the_3mf(files, tmp_path):
                            "--fill-density", "0", "--perimeters", "1", "--skirts", "0",
                            "--bed-shape", "0x0,600x0,600x600,0x600", "--center", "300,300",
                            "--output", str(gcode), str(paths["build123d.3mf"])],
-                          capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
+                          capture_output=True, text=True, encoding="utf-8", errors="replace", timeout=300, stdin=subprocess.DEVNULL)
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     text = gcode.read_text()
     assert text.count(";LAYER_CHANGE") > 10

@@ -225,6 +225,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     from armature.openscad import OpenSCADError
 
     args = build_parser().parse_args(argv)
+    for stream in (sys.stdout, sys.stderr):  # the tree's box drawing, under LANG=C too
+        if hasattr(stream, "reconfigure") and (stream.encoding or "").lower() in ("ascii", "ansi_x3.4-1968"):
+            stream.reconfigure(encoding="utf-8")
     stopped: list[int] = []
 
     def stop(signum: int, frame) -> None:

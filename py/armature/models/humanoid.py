@@ -51,7 +51,7 @@ from typing import Mapping
 
 from build123d import Shape
 
-from armature import faceting, frames
+from armature import frames
 from armature.shapes import cube, cylinder, ellipsoid, hub, sphere, union
 from armature.tree import Node
 
