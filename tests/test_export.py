@@ -94,3 +94,15 @@ def test_exported_whole_meshes_agree(model, exported):
     report = compare.compare_whole(read(files["openscad.stl"]), read(files["build123d.stl"]), compare.budget(fused))
     print(model, "\n".join(f"  {f.name}: {f.value:.5f} <= {f.tolerance:.5f}" for f in report.figures))
     assert report.ok, [(f.name, f.value, f.tolerance) for f in report.figures]
+
+
+def test_an_unwritable_exports_folder_is_a_clear_error_before_any_work(tmp_path):
+    from conftest import run_cli
+
+    blocker = tmp_path / "exports"
+    blocker.write_text("a file where the folder should be")
+    proc = run_cli("export", "robot_arm", "wave", "--out", str(blocker / "robot"))
+    assert proc.returncode == 2
+    line = proc.stderr.strip()
+    assert line == (f"armature: error: cannot write to {blocker / 'robot'}: Not a directory; choose another "
+                    "folder (--out DIR, or OUT=DIR for make) or make it writable")

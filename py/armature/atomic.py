@@ -106,11 +106,16 @@ def batch(folder: Path | str) -> Iterator[Path]:
 
     Raises:
         Cancelled: :func:`cancel` was called.
+        OSError: ``folder`` cannot be written; the message says what to do.
     """
     folder = Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
-    _remove_stale_batches(folder)
-    work = Path(tempfile.mkdtemp(prefix=f".armature-{os.getpid()}-", dir=folder))
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        _remove_stale_batches(folder)
+        work = Path(tempfile.mkdtemp(prefix=f".armature-{os.getpid()}-", dir=folder))
+    except OSError as exc:
+        raise OSError(f"cannot write to {folder}: {exc.strerror or exc}; choose another folder "
+                      "(--out DIR, or OUT=DIR for make) or make it writable") from None
     try:
         yield work
         if _cancelled.is_set():
