@@ -67,6 +67,18 @@ def test_a_missing_openscad_says_what_to_do(monkeypatch):
         openscad.find.cache_clear()
 
 
+@pytest.mark.parametrize("text, ok", [
+    ("OpenSCAD version 2021.01", True), ("OpenSCAD version 2025.01.19", True),
+    ("OpenSCAD version 2019.05", False), ("OpenSCAD version 2015.03-2", False), ("bash: no such thing", False),
+])
+def test_an_openscad_too_old_says_what_to_do(text, ok):
+    if ok:
+        assert openscad.check_version(text)[:2] >= (2021, 1)
+    else:
+        with pytest.raises(openscad.OpenSCADError, match="2021.01 or newer|does not look like OpenSCAD"):
+            openscad.check_version(text, "/opt/old/openscad")
+
+
 def test_the_binary_is_2021_01_or_newer():
     assert openscad.find().version[:2] >= (2021, 1)
 

@@ -5,11 +5,9 @@ comparison is ``armature compare``'s (every part, then the whole model
 against the union of OpenSCAD's parts). CI runs ARMATURE_RANDOM_POSES
 examples per model (default 3, derandomized so a run is repeatable); set it
 higher for a longer hunt (then examples are random and new each run).
-The traffic scene is left out: its parts are the car's, drawn here, and its
-own work (placing the cars in an array) is covered by its fixed poses, ten
-cars among them; its random poses cost minutes. Scene sizes of other models
-(a whole number outside the Joints tab) are drawn from their two smallest
-values.
+Scene sizes (a traffic scene's ``count``, a whole number outside the Joints
+tab) are drawn from their two smallest values, so a run stays bounded: the
+fixed poses cover ten cars.
 """
 
 import os
@@ -34,10 +32,7 @@ def pose_strategy(model):
     return st.fixed_dictionaries(fields)
 
 
-RANDOM_MODELS = [m for m in models.names() if m != "traffic"]
-
-
-@pytest.mark.parametrize("model", RANDOM_MODELS)
+@pytest.mark.parametrize("model", models.names())
 def test_random_poses_agree(model):
     @settings(max_examples=EXAMPLES, deadline=None, database=None, derandomize="ARMATURE_RANDOM_POSES" not in os.environ,
               suppress_health_check=[HealthCheck.too_slow], print_blob=True)

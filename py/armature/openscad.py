@@ -75,16 +75,26 @@ def find(binary: str | None = None) -> OpenSCAD:
                               stdin=subprocess.DEVNULL)
     except (OSError, subprocess.TimeoutExpired) as exc:
         raise OpenSCADError(f"{path} --version failed: {exc}") from None
-    m = re.search(r"OpenSCAD version (\d+)\.(\d+)(?:\.(\d+))?", proc.stdout + proc.stderr)
+    return OpenSCAD(path, check_version(proc.stdout + proc.stderr, path))
+
+
+def check_version(text: str, path: str = "openscad") -> tuple[int, ...]:
+    """The version in the text ``openscad --version`` printed, if new enough.
+
+    Raises:
+        OpenSCADError: no version in it, or one older than 2021.01; the
+            message says what to do.
+    """
+    m = re.search(r"OpenSCAD version (\d+)\.(\d+)(?:\.(\d+))?", text)
     if not m:
-        raise OpenSCADError(f"{path} does not look like OpenSCAD: --version printed {(proc.stdout + proc.stderr).strip()[:80]!r}")
+        raise OpenSCADError(f"{path} does not look like OpenSCAD: --version printed {text.strip()[:80]!r}")
     version = tuple(int(g) for g in m.groups() if g is not None)
     if version[:2] < MIN_VERSION:
         raise OpenSCADError(
             f"{path} is OpenSCAD {'.'.join(map(str, version))}; Armature needs 2021.01 or newer "
             "(Debian 12's `apt-get install openscad`, or set OPENSCAD to a newer one)."
         )
-    return OpenSCAD(path, version)
+    return version
 
 
 def _literal(name: str, value: Value) -> Value:
