@@ -30,7 +30,7 @@ setup: system $(STAMP) ## Install OpenSCAD (apt-get, as root) and the Python pac
 
 system: ## Check for OpenSCAD, Xvfb, xdotool, admesh, PrusaSlicer; apt-get them where missing (root only)
 	@missing=""; \
-	for tool in openscad:openscad xvfb-run:xvfb xauth:xauth admesh:admesh convert:imagemagick \
+	for tool in openscad:openscad xvfb-run:xvfb xauth:xauth admesh:admesh import:imagemagick \
 	            prusa-slicer:prusa-slicer xdotool:xdotool; do \
 	  command -v "$${tool%%:*}" >/dev/null 2>&1 || missing="$$missing $${tool##*:}"; \
 	done; \
