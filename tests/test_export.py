@@ -7,16 +7,17 @@ import pytest
 import trimesh
 
 from armature import export, models, poses
-from conftest import snapshot
+from conftest import export_pose, snapshot
 
 PARTS = {"base", "lower_arm", "upper_arm", "gripper"}
+POSE = export_pose("robot_arm")
 
 
-@pytest.fixture(scope="module")
-def robot_arm_wave(tmp_path_factory):
-    out = tmp_path_factory.mktemp("exports")
-    (job,) = export.plan("wave", "robot_arm")
-    return out, export.export(job, out)
+@pytest.fixture
+def robot_arm_wave(exported):
+    """The session's export of the robot arm (shared with test_printable): (folder, files)."""
+    files = list(exported("robot_arm").values())
+    return files[0].parent, files
 
 
 def _3mf_objects(path):
@@ -29,14 +30,14 @@ def _3mf_objects(path):
 def test_writes_four_named_files(robot_arm_wave):
     out, written = robot_arm_wave
     assert sorted(p.name for p in written) == sorted(
-        f"robot_arm-wave-{i}.{e}" for i in ("openscad", "build123d") for e in ("stl", "3mf"))
+        f"robot_arm-{POSE}-{i}.{e}" for i in ("openscad", "build123d") for e in ("stl", "3mf"))
     assert sorted(p.name for p in out.iterdir()) == sorted(p.name for p in written)
 
 
 @pytest.mark.parametrize("impl", ["openscad", "build123d"])
 def test_stl_is_watertight_and_one_body(robot_arm_wave, impl):
     out, _ = robot_arm_wave
-    mesh = trimesh.load(out / f"robot_arm-wave-{impl}.stl", process=True)
+    mesh = trimesh.load(out / f"robot_arm-{POSE}-{impl}.stl", process=True)
     assert mesh.is_watertight and mesh.is_winding_consistent
     assert mesh.volume > 0
     assert len(mesh.split(only_watertight=False)) == 1
@@ -44,22 +45,22 @@ def test_stl_is_watertight_and_one_body(robot_arm_wave, impl):
 
 def test_build123d_3mf_has_one_named_object_per_part(robot_arm_wave):
     out, _ = robot_arm_wave
-    objects, root = _3mf_objects(out / "robot_arm-wave-build123d.3mf")
+    objects, root = _3mf_objects(out / f"robot_arm-{POSE}-build123d.3mf")
     by_id = {o.get("id"): o for o in objects}
     built = [by_id[item.get("objectid")] for item in root.iter() if item.tag.endswith("}item")]
     assert sorted(o.get("name") for o in built) == sorted(PARTS)
     assert all(any(c.tag.endswith("}mesh") for c in o) for o in built)
     assert root.get("unit") == "millimeter"
-    scene = trimesh.load(out / "robot_arm-wave-build123d.3mf")
+    scene = trimesh.load(out / f"robot_arm-{POSE}-build123d.3mf")
     assert all(g.is_watertight for g in scene.geometry.values())
 
 
 def test_openscad_3mf_is_readable(robot_arm_wave):
     out, _ = robot_arm_wave
-    objects, root = _3mf_objects(out / "robot_arm-wave-openscad.3mf")
+    objects, root = _3mf_objects(out / f"robot_arm-{POSE}-openscad.3mf")
     assert len(objects) == 1 and root.get("unit") == "millimeter"
-    mesh = trimesh.load(out / "robot_arm-wave-openscad.3mf", force="mesh")
-    stl = trimesh.load(out / "robot_arm-wave-openscad.stl")
+    mesh = trimesh.load(out / f"robot_arm-{POSE}-openscad.3mf", force="mesh")
+    stl = trimesh.load(out / f"robot_arm-{POSE}-openscad.stl")
     assert mesh.volume == pytest.approx(stl.volume, rel=1e-4)
 
 
@@ -86,7 +87,6 @@ def test_exported_whole_meshes_agree(model, exported):
     from armature.mesh import read, tessellate
     from armature.shapes import union
     from armature.tree import posed_parts
-    from conftest import export_pose
 
     files = exported(model)
     fused = union(list(posed_parts(models.get(model).build(poses.resolve(model, export_pose(model)))).values()))

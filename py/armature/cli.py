@@ -197,7 +197,7 @@ def _cmd_pictures(args: argparse.Namespace) -> int:
     for model in [args.model] if args.model else models.names():
         for pose in poses.available(model):
             out = args.out / f"{model}-{pose}.png"
-            print(pictures.render(model, pose, out, pictures.DEFAULT_VIEWS.get(model, args.view), _size(args.size)))
+            print(pictures.render(model, pose, out, args.view, _size(args.size)))
     return 0
 
 

@@ -24,9 +24,6 @@ from armature import models, openscad
 _MULTMATRIX = re.compile(r"^multmatrix\((\[.*\])\)\s*\{$")
 _MARKER = re.compile(r'^text\(text = "([A-Za-z0-9_]+)@([A-Za-z0-9_]+)"')
 
-CSG_PRECISION = 6
-"""Significant digits of the numbers in a .csg file."""
-
 
 @dataclass(frozen=True)
 class Frame:

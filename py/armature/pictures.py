@@ -16,9 +16,6 @@ VIEWS = {
 --viewall then frames the model. The models face +X: "front" looks at their
 front, "side" at their right side, "iso" from front right, above."""
 
-DEFAULT_VIEWS: dict[str, str] = {}
-"""The view ``armature pictures`` takes for a model (else ``iso``)."""
-
 
 def render(model: str, pose_name: str, out: Path | str, view: str = "iso",
            size: tuple[int, int] = (480, 480), poses_file: Path | str | None = None) -> Path:
