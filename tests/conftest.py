@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
+import secrets
 import subprocess
 import sys
 from pathlib import Path
@@ -14,6 +16,14 @@ import pytest
 from armature import models, poses
 
 ROOT = Path(__file__).resolve().parents[1]
+
+SEED = int(os.environ.get("ARMATURE_SEED") or secrets.randbits(32))
+"""The seed of this run's random poses: fresh each run unless ``ARMATURE_SEED`` is set."""
+
+
+def pytest_report_header(config):
+    return f"random poses: ARMATURE_SEED={SEED} (set it to draw the same poses again)"
+
 ARMATURE = [sys.executable, "-m", "armature"]
 
 
@@ -107,16 +117,22 @@ def record():
 
 
 def pytest_terminal_summary(terminalreporter):
-    """CI's mesh comparisons: per model and pose, the worst part and the whole."""
+    """CI's mesh comparisons: per model and pose, the part nearest its
+    tolerance (its largest surface distance) and the whole."""
     if not COMPARISONS:
         return
     tr = terminalreporter
-    tr.section("mesh comparisons: OpenSCAD against build123d (largest vertex distance / tolerance, mm)")
-    tr.write_line(f"{'model':<11}{'pose':<12}{'parts':>6}  {'worst part':<22}{'distance':>10}{'tolerance':>11}"
-                  f"{'whole':>10}{'tolerance':>11}  result")
+    tr.section("mesh comparisons: OpenSCAD against build123d (largest surface distance / its tolerance, mm)")
+    tr.write_line(f"{'model':<11}{'pose':<20}{'parts':>6}  {'worst part':<22}{'distance':>10}{'tolerance':>11}"
+                  f"  {'held by':<27}{'whole':>10}{'tolerance':>11}  result")
     for r in COMPARISONS:
-        worst = max(r.parts, key=lambda p: p.distance.value / p.distance.tolerance)
         whole = r.whole.distance if r.whole is not None else None
-        tr.write_line(f"{r.model:<11}{r.pose:<12}{len(r.parts):>6}  {worst.name:<22}{worst.distance.value:>10.5f}"
-                      f"{worst.distance.tolerance:>11.5f}" + (f"{whole.value:>10.5f}{whole.tolerance:>11.5f}"
-                      if whole else f"{'-':>10}{'-':>11}") + f"  {'PASS' if r.ok else 'FAIL'}")
+        if r.parts:
+            worst = max(r.parts, key=lambda p: p.distance.ratio)
+            part = (f"{worst.name:<22}{worst.distance.value:>10.5f}{worst.distance.tolerance:>11.5f}"
+                    f"  {worst.distance.kind:<27}")
+        else:
+            part = f"{'-':<22}{'-':>10}{'-':>11}  {'-':<27}"
+        tr.write_line(f"{r.model:<11}{r.pose:<20}{len(r.parts):>6}  {part}"
+                      + (f"{whole.value:>10.5f}{whole.tolerance:>11.5f}" if whole else f"{'-':>10}{'-':>11}")
+                      + f"  {'PASS' if r.ok else 'FAIL'}")

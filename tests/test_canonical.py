@@ -1,6 +1,8 @@
 """armature.canonical: one pose exported twice gives byte-identical files."""
 
+import re
 import struct
+import zipfile
 
 import numpy as np
 import pytest
@@ -37,13 +39,31 @@ def test_canonical_stl_keeps_the_mesh(two_exports, tmp_path):
     assert trimesh.load(path).is_watertight
 
 
-def test_canonical_3mf_reads_as_the_same_mesh(two_exports, tmp_path):
-    path = two_exports[0] / "robot_arm-fold-openscad.3mf"
-    stl = trimesh.load(two_exports[0] / "robot_arm-fold-openscad.stl")
+_COORDINATE = re.compile(rb'\s[xyz]="([^"]+)"')
+
+
+def negative_zeros(xml: bytes) -> list[bytes]:
+    """Every vertex coordinate of a 3MF model that is a zero with a minus sign,
+    in whatever form its writer prints it (OpenSCAD ``-0.000000``, lib3mf ``-0``)."""
+    return [v for v in _COORDINATE.findall(xml) if v.startswith(b"-") and float(v) == 0]
+
+
+def test_the_negative_zero_check_sees_both_writers_forms():
+    xml = b'<vertex x="-0.000000" y="0" z="-0"/><vertex x="-0.5" y="-0.000001" z="1"/>'
+    assert negative_zeros(xml) == [b"-0.000000", b"-0"]
+
+
+@pytest.mark.parametrize("impl", ["openscad", "build123d"])
+def test_canonical_3mf_reads_as_the_same_mesh_without_negative_zeros(two_exports, impl):
+    """fold turns the base by 90 degrees: sines and cosines of 0 and 90 give -0s."""
+    path = two_exports[0] / f"robot_arm-fold-{impl}.3mf"
+    stl = trimesh.load(two_exports[0] / f"robot_arm-fold-{impl}.stl")
     mesh = trimesh.load(path, force="mesh")
     assert mesh.is_watertight
-    assert mesh.volume == pytest.approx(stl.volume, rel=1e-5)
-    assert b"-0.000000" not in __import__("zipfile").ZipFile(path).read("3D/3dmodel.model")
+    assert mesh.volume == pytest.approx(stl.volume, rel=1e-4)
+    xml = zipfile.ZipFile(path).read("3D/3dmodel.model")
+    assert len(_COORDINATE.findall(xml)) > 100
+    assert negative_zeros(xml) == []
 
 
 def test_shuffled_facets_come_back_in_one_order(tmp_path):

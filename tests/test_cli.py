@@ -44,7 +44,11 @@ def test_compare_exits_1_on_a_mismatch(monkeypatch, capsys):
 
     monkeypatch.setattr(frames, "rotate", lambda a: Location((0, 0, 0), tuple(a)))
     assert cli.main(["compare", "robot_arm", "rest", "--whole", "none"]) == 1
-    assert "gripper" in capsys.readouterr().out
+    rows = {line.split()[0]: line for line in capsys.readouterr().out.splitlines()
+            if line.split() and line.split()[0] in ("base", "lower_arm", "upper_arm", "gripper")}
+    assert sorted(rows) == ["base", "gripper", "lower_arm", "upper_arm"]
+    assert [p for p, line in rows.items() if "MISMATCH" in line] == ["gripper"]   # exactly the broken part
+    assert all(line.endswith(" ok") for p, line in rows.items() if p != "gripper")
 
 
 def test_unknown_model_and_pose_are_one_line_errors():

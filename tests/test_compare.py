@@ -1,14 +1,33 @@
 """armature.compare: the two implementations agree, and the comparison can fail.
 
 The fault tests change ONE side only and require the comparison to report
-exactly the parts the fault moves, naming them.
+exactly the parts the fault moves, naming them, and, where a test is about
+one figure, exactly that figure. Each figure of the comparison (per part and
+whole: both surface figures and the symmetric difference) has a test in
+which it alone fails.
 """
 
+import json
+import os
+import shutil
+import subprocess
+import sys
+
 import pytest
+import trimesh
 from build123d import Location
 
-from armature import compare, frames
-from conftest import model_poses
+from armature import compare, frames, models, openscad, paths, poses
+from armature.compare import SURFACE_FIGURES, VOLUME_FIGURE
+from armature.mesh import read
+from armature.models import humanoid, robot_arm
+from armature.shapes import cube, union
+from armature.tolerance import FILE_PRECISION
+from conftest import ROOT, model_poses
+
+A_TO_B, B_TO_A = SURFACE_FIGURES
+PLANE_LIMIT = 0.005
+"""A plane that meets no curved edge is held to at most this (mm)."""
 
 
 @pytest.mark.parametrize("model, pose_name", model_poses())
@@ -20,10 +39,17 @@ def test_every_model_in_every_pose_agrees(model, pose_name, record):
     assert report.ok, report.table()
     assert report.whole is not None and report.whole.ok
     for part in report.parts:
-        d = part.distance
-        assert 0 <= d.value <= d.tolerance < 0.5, part.name
-        assert min(part.vertices) > 0
+        assert [f.name for f in part.figures] == [A_TO_B, B_TO_A, VOLUME_FIGURE]
+        for f in part.figures:
+            assert 0 <= f.value <= f.tolerance, (part.name, f)
+        assert part.distance.tolerance < 0.5, part.name
+        assert min(part.samples) > max(part.vertices), "the samples cover more than the vertices"
+        for row in part.kinds:   # a plane that meets no curved edge: the files' precision
+            if row.kind == "plane":
+                assert row.tolerance[1] <= PLANE_LIMIT, (part.name, row)
 
+
+# -- the faults of the earlier versions: joints, links, rotation order -------------------
 
 def test_a_one_degree_joint_error_on_one_side_is_found():
     report = compare.compare("robot_arm", "wave", python_pose={"psi": -49.0}, whole="parts")
@@ -53,10 +79,186 @@ def test_the_base_turn_is_seen_on_the_base_itself():
     assert report.failed == ["base"], report.table()
 
 
-def test_report_table_and_json_carry_distance_and_tolerance():
+# -- features in one implementation only: holes, slots, a removed nose, a moved face -------
+
+def _checkout_copy(tmp_path):
+    """scad/, poses/ and py/ of the checkout in tmp_path: a place to edit one side."""
+    root = tmp_path / "checkout"
+    for name in ("scad", "poses", "py"):
+        shutil.copytree(ROOT / name, root / name, symlinks=True,
+                        ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+    return root
+
+
+def _edit(path, old, new):
+    text = path.read_text()
+    assert text.count(old) == 1, f"{path}: {old!r} is not there once"
+    path.write_text(text.replace(old, new))
+
+
+def _compare_cli(root, *args):
+    """``armature compare`` run from the edited copy (its py/ and its scad/)."""
+    env = {**os.environ, "ARMATURE_ROOT": str(root), "PYTHONPATH": str(root / "py")}
+    return subprocess.run([sys.executable, "-m", "armature", "compare", *args, "--json"], cwd=root, env=env,
+                          capture_output=True, text=True, encoding="utf-8", stdin=subprocess.DEVNULL, timeout=600)
+
+
+def _failed_parts(proc):
+    assert proc.returncode == 1, proc.stdout[-3000:] + proc.stderr[-3000:]
+    (report,) = json.loads(proc.stdout)
+    return [p for p in report["failed"] if p != "whole"], report
+
+
+def test_a_2_mm_hole_through_the_base_plate_in_the_scad_alone_is_found(tmp_path):
+    """The blind spot of a vertex comparison: the hole's vertices lie on faces
+    both meshes have. Drilled in scad/robot_arm.scad only."""
+    root = _checkout_copy(tmp_path)
+    _edit(root / "scad" / "robot_arm.scad", "    cylinder(h = BASE_PLATE_HEIGHT, r = BASE_RADIUS);\n",
+          "    difference() {\n        cylinder(h = BASE_PLATE_HEIGHT, r = BASE_RADIUS);\n"
+          "        translate([35, 0, -1]) cylinder(h = BASE_PLATE_HEIGHT + 2, r = 1);\n    }\n")
+    failed, report = _failed_parts(_compare_cli(root, "robot_arm", "wave"))
+    assert failed == ["base"]
+    base = next(p for p in report["parts"] if p["name"] == "base")
+    bad = {f["name"] for f in base["figures"] if not f["ok"]}
+    assert bad == {A_TO_B, B_TO_A}, base["figures"]   # the walls, and the plate over the hole
+    assert not any(f["name"] == VOLUME_FIGURE and not f["ok"] for f in base["figures"]), \
+        "37.7 mm3 hides in the volume bound: the surfaces find it"
+
+
+def test_a_2_by_2_mm_slot_through_the_car_body_in_car_py_alone_is_found(tmp_path):
+    root = _checkout_copy(tmp_path)
+    _edit(root / "py" / "armature" / "models" / "car.py", "    return union(pieces)\n",
+          "    slot = frames.translate((40, 0, BODY_BOTTOM + BODY_SIZE[2] / 2)) * cube((2, 2, BODY_SIZE[2] + 2),"
+          " center=True)\n    return union(pieces).cut(slot)\n")
+    failed, report = _failed_parts(_compare_cli(root, "car", "cruise", "--whole", "parts"))
+    assert failed == ["chassis"]
+
+
+def test_the_nose_removed_on_one_side_is_found(monkeypatch):
+    monkeypatch.setattr(humanoid, "_head_shape",
+                        lambda: frames.translate((0, 0, humanoid.HEAD_CENTER)) * humanoid.ellipsoid(humanoid.HEAD_RADII))
+    report = compare.compare("humanoid", "stand", whole=None, parts=["head", "torso"])
+    assert report.failed == ["head"], report.table()
+    assert A_TO_B in report.parts[0].failed_figures   # OpenSCAD's nose lies far from build123d's head
+
+
+def test_a_flat_face_moved_by_0_05_mm_on_one_side_is_found():
+    """Each finger 0.05 mm out, in OpenSCAD only: the gripper is all planes,
+    held to the files' precision, not to the worst curved face of the arm."""
+    report = compare.compare("robot_arm", "wave", openscad_overrides={"GRIP_OPENING": robot_arm.GRIP_OPENING + 0.1},
+                             whole=None)
+    assert report.failed == ["gripper"], report.table()
+    gripper = report.parts[-1]
+    assert {A_TO_B, B_TO_A} <= set(gripper.failed_figures)
+    for name in (A_TO_B, B_TO_A):
+        f = gripper.figure(name)
+        assert f.kind == "plane" and f.tolerance <= PLANE_LIMIT
+        assert f.value == pytest.approx(0.05, abs=0.01)
+
+
+def test_the_report_shows_the_tolerance_per_face_kind():
+    report = compare.compare("robot_arm", "wave", whole=None)
+    kinds = {k["kind"]: k for k in report.face_kinds()}
+    assert {"plane", "cylinder", "plane near curved edge"} <= set(kinds)
+    assert kinds["plane"]["tolerance"] == [FILE_PRECISION, FILE_PRECISION]
+    assert kinds["cylinder"]["tolerance"][1] > 10 * FILE_PRECISION
+    gripper = next(p for p in report.parts if p.name == "gripper")
+    assert {r.kind for r in gripper.kinds} == {"plane"}            # a flat-faced part
+    assert all(r.tolerance[1] <= PLANE_LIMIT for r in gripper.kinds)
+    text = report.table()
+    assert "tolerance per face kind" in text and "plane near curved edge" in text
+
+
+# -- each figure alone ---------------------------------------------------------------
+
+def _scad_copy(tmp_path, monkeypatch, old, new, model="robot_arm"):
+    """The model's .scad edited in a copy of scad/ that the kit then reads."""
+    scad_dir = tmp_path / "scad"
+    shutil.copytree(paths.SCAD_DIR, scad_dir, symlinks=True)
+    _edit(scad_dir / f"{model}.scad", old, new)
+    monkeypatch.setattr(paths, "SCAD_DIR", scad_dir)
+    return scad_dir
+
+
+STRAY = "translate([0, 0, 30]) cube(1);"   # 1 mm3, 9 mm off the gripper's jaws
+"""A stray body far from every surface: 1 mm3 is inside every volume bound."""
+
+
+def test_part_surface_openscad_to_build123d_alone_fails(tmp_path, monkeypatch):
+    """A stray 1 mm cube in OpenSCAD's gripper only: build123d's surface is
+    all on OpenSCAD's, the volumes agree within the bound; one figure sees it."""
+    _scad_copy(tmp_path, monkeypatch, "    translate([0, -PALM_SIZE[1] / 2, -PALM_SIZE[2] / 2]) cube(PALM_SIZE);\n",
+               f"    translate([0, -PALM_SIZE[1] / 2, -PALM_SIZE[2] / 2]) cube(PALM_SIZE);\n    {STRAY}\n")
+    report = compare.compare("robot_arm", "wave", whole=None)
+    assert report.failed == ["gripper"], report.table()
+    assert report.parts[-1].failed_figures == [A_TO_B]
+
+
+def test_part_surface_build123d_to_openscad_alone_fails(monkeypatch):
+    stray = frames.translate((0, 0, 30)) * cube((1, 1, 1))
+    shape = robot_arm._gripper_shape()
+    monkeypatch.setattr(robot_arm, "_gripper_shape", lambda: shape.fuse(stray))
+    report = compare.compare("robot_arm", "wave", whole=None)
+    assert report.failed == ["gripper"], report.table()
+    assert report.parts[-1].failed_figures == [B_TO_A]
+
+
+def _rendered(model, pose_name, part, tmp_path):
+    out = tmp_path / f"{part}.stl"
+    openscad.run(models.scad(model), out, {**poses.resolve(model, pose_name), "part": part})
+    return read(out)
+
+
+def _inside_out(mesh):
+    return trimesh.Trimesh(mesh.vertices, mesh.faces[:, ::-1], process=False)
+
+
+def test_part_symmetric_difference_alone_fails(tmp_path):
+    """An inside-out mesh lies exactly on the other surface: only the volume sees it."""
+    from armature.tree import posed_parts
+
+    solid = posed_parts(robot_arm.build(poses.resolve("robot_arm", "wave")))["upper_arm"]
+    report = compare.compare_shape("upper_arm", _inside_out(_rendered("robot_arm", "wave", "upper_arm", tmp_path)),
+                                   solid)
+    assert report.failed_figures == [VOLUME_FIGURE], report.figures
+
+
+def test_whole_surface_openscad_to_build123d_alone_fails(tmp_path, monkeypatch):
+    """Geometry OpenSCAD draws only in the whole model (outside every part):
+    every part agrees; the whole's first figure alone fails."""
+    _scad_copy(tmp_path, monkeypatch, "robot_arm(theta, phi, psi);\n",
+               "robot_arm(theta, phi, psi);\nif (part == \"all\") translate([0, 0, -10]) cube(1);\n")
+    report = compare.compare("robot_arm", "wave", whole="openscad")
+    assert report.failed == ["whole"], report.table()
+    assert report.whole.failed_figures == [A_TO_B]
+
+
+def test_whole_surface_build123d_to_openscad_alone_fails(tmp_path):
+    from armature.tree import posed_parts
+
+    solids = posed_parts(robot_arm.build(poses.resolve("robot_arm", "wave")))
+    scad_whole = compare.union_meshes([_rendered("robot_arm", "wave", n, tmp_path) for n in solids])
+    fused = union(list(solids.values()) + [frames.translate((0, 0, -10)) * cube((1, 1, 1))])
+    report = compare.compare_shape("whole", scad_whole, fused, compare.WHOLE_SAMPLE_SPACING)
+    assert report.failed_figures == [B_TO_A], report.figures
+
+
+def test_whole_symmetric_difference_alone_fails(tmp_path):
+    from armature.tree import posed_parts
+
+    solids = posed_parts(robot_arm.build(poses.resolve("robot_arm", "wave")))
+    scad_whole = compare.union_meshes([_rendered("robot_arm", "wave", n, tmp_path) for n in solids])
+    report = compare.compare_shape("whole", _inside_out(scad_whole), union(list(solids.values())),
+                                   compare.WHOLE_SAMPLE_SPACING)
+    assert report.failed_figures == [VOLUME_FIGURE], report.figures
+
+
+def test_report_table_and_json_carry_every_figure():
     report = compare.compare("robot_arm", "rest", whole=None, parts=["gripper"])
     data = report.as_dict()
     figures = data["parts"][0]["figures"]
-    assert {f["name"] for f in figures} == {"vertex openscad->build123d", "vertex build123d->openscad"}
-    assert all(f["tolerance"] > 0 and f["value"] >= 0 for f in figures)
+    assert [f["name"] for f in figures] == [A_TO_B, B_TO_A, VOLUME_FIGURE]
+    assert all(f["tolerance"] > 0 and f["value"] >= 0 and f["ok"] for f in figures)
+    assert figures[0]["kind"] == "plane" and len(figures[0]["where"]) == 3
+    assert data["tolerance_per_face_kind"][0]["kind"] == "plane"
     assert "tolerance" in report.table() and "gripper" in report.table()

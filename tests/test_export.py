@@ -3,6 +3,7 @@
 import zipfile
 import xml.etree.ElementTree as ET
 
+import numpy as np
 import pytest
 import trimesh
 
@@ -80,20 +81,24 @@ def test_plan_finds_every_model_with_the_pose():
 
 
 @pytest.mark.parametrize("model", models.names())
-def test_exported_whole_meshes_agree(model, exported):
-    """OpenSCAD's own union of the whole model against build123d's fused solid,
-    read back from the exported STL files: the mesh comparison CI prints."""
+def test_exported_whole_meshes_agree(model, exported, record):
+    """OpenSCAD's own union of the whole model, read back from the exported
+    STL, against build123d's fused solid; and build123d's exported STL is
+    that solid's mesh. The mesh comparison CI prints."""
     from armature import compare
-    from armature.mesh import read, tessellate
+    from armature.mesh import read, tessellate_faces
     from armature.shapes import union
     from armature.tree import posed_parts
 
     files = exported(model)
     fused = union(list(posed_parts(models.get(model).build(poses.resolve(model, export_pose(model)))).values()))
-    tessellate(fused)
-    report = compare.compare_whole(read(files["openscad.stl"]), read(files["build123d.stl"]), compare.budget(fused))
+    report = compare.compare_shape("whole (openscad)", read(files["openscad.stl"]), fused, compare.WHOLE_SAMPLE_SPACING)
+    record(compare.Report(model, export_pose(model) + " (export)", [], report))
     print(model, "\n".join(f"  {f.name}: {f.value:.5f} <= {f.tolerance:.5f}" for f in report.figures))
-    assert report.ok, [(f.name, f.value, f.tolerance) for f in report.figures]
+    assert report.ok, [(f.name, f.value, f.tolerance, f.kind, f.where) for f in report.figures]
+    exported_b123d, faced = read(files["build123d.stl"]), tessellate_faces(fused).mesh
+    assert exported_b123d.volume == pytest.approx(faced.volume, rel=1e-6)
+    np.testing.assert_allclose(exported_b123d.bounds, faced.bounds, atol=1e-4)
 
 
 def test_an_unwritable_exports_folder_is_a_clear_error_before_any_work(tmp_path):

@@ -1,45 +1,83 @@
 """Random poses: the two implementations agree on poses nobody wrote by hand.
 
-Hypothesis draws every parameter of a model within its slider range and the
-comparison is ``armature compare``'s (every part, then the whole model
-against the union of OpenSCAD's parts). CI runs ARMATURE_RANDOM_POSES
-examples per model (default 3, derandomized so a run is repeatable); set it
-higher for a longer hunt (then examples are random and new each run).
-Scene sizes (a traffic scene's ``count``, a whole number outside the Joints
-tab) are drawn from their two smallest values, so a run stays bounded: the
-fixed poses cover ten cars.
+Each run draws new poses: the seed is fresh each run (or ``ARMATURE_SEED``),
+printed in pytest's header and in every failure, so a failing pose can be
+drawn again (``ARMATURE_SEED=<seed> make test``). Every parameter is drawn
+uniformly across its whole slider, scene sizes too (a traffic scene's
+``count``, 1 to 30 cars); ``ARMATURE_RANDOM_POSES`` examples per model
+(default 3). The comparison is ``armature compare``'s: every part, then the
+whole model against the union of OpenSCAD's parts. A scene is compared part
+by part on three of its cars (the first, the last and one drawn at random)
+and by the world matrix of every node of every car against OpenSCAD's own
+(its CSG tree, milliseconds for 30 cars): every car's geometry is the same
+two symbols, so that covers the scene while a run stays bounded.
 """
 
 import os
+import zlib
 
+import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
 
-from armature import compare, joints, models, poses
+from armature import compare, csg, joints, models, poses
+from armature.tree import world_matrices_recursive
+from conftest import SEED
 
 EXAMPLES = int(os.environ.get("ARMATURE_RANDOM_POSES", "3"))
 
 
-def pose_strategy(model):
-    """A strategy for complete, valid poses of ``model``."""
-    fields = {}
+def random_pose(model: str, rng: np.random.Generator) -> dict[str, float]:
+    """A complete pose of ``model``: every parameter uniform over its slider
+    (whole numbers where the slider's step is whole and the parameter is a
+    scene's, like ``count``), joints rounded to 1/1000 degree or mm."""
+    pose = {}
     for p in joints.parameters(model):
-        if p.tab != joints.JOINT_TAB and p.step is not None and float(p.step).is_integer():
-            fields[p.name] = st.integers(int(p.minimum), min(int(p.maximum), int(p.minimum) + 1)).map(float)
+        if not p.is_joint and p.step is not None and float(p.step).is_integer():
+            pose[p.name] = float(rng.integers(int(p.minimum), int(p.maximum), endpoint=True))
         else:
-            fields[p.name] = st.floats(p.minimum, p.maximum, allow_nan=False).map(lambda v: round(v, 3))
-    return st.fixed_dictionaries(fields)
+            pose[p.name] = round(float(rng.uniform(p.minimum, p.maximum)), 3)
+    return pose
 
 
+def _is_scene(model: str) -> bool:
+    return any(not p.is_joint for p in joints.parameters(model))
+
+
+def test_random_poses_explore_every_slider():
+    """Never the shipped all-defaults pose; scene sizes across their slider."""
+    rng = np.random.default_rng(SEED)
+    for model in models.names():
+        defaults = {p.name: p.default for p in joints.parameters(model)}
+        drawn = [random_pose(model, rng) for _ in range(200)]
+        assert all(d != defaults for d in drawn)
+        for p in joints.parameters(model):
+            values = [d[p.name] for d in drawn]
+            assert p.minimum <= min(values) and max(values) <= p.maximum
+            span = p.maximum - p.minimum
+            assert max(values) - min(values) > 0.8 * span, f"{model}.{p.name} keeps to a corner of its slider"
+
+
+@pytest.mark.parametrize("example", range(EXAMPLES))
 @pytest.mark.parametrize("model", models.names())
-def test_random_poses_agree(model):
-    @settings(max_examples=EXAMPLES, deadline=None, database=None, derandomize="ARMATURE_RANDOM_POSES" not in os.environ,
-              suppress_health_check=[HealthCheck.too_slow], print_blob=True)
-    @given(pose_strategy(model))
-    def check(raw):
-        pose = poses.validate(model, "random", raw, "<hypothesis>")
-        report = compare.compare_pose(model, pose, "random", whole="parts")
-        assert report.ok, f"{raw}\n{report.table()}"
-
-    check()
+def test_random_poses_agree(model, example, record):
+    rng = np.random.default_rng([SEED, zlib.crc32(model.encode()), example])
+    raw = random_pose(model, rng)
+    pose = poses.validate(model, "random", raw, "<random>")
+    label = f"random {example}"
+    where = f"ARMATURE_SEED={SEED} example {example}: {raw}"
+    if not _is_scene(model):
+        report = record(compare.compare_pose(model, pose, label, whole="parts"))
+        assert report.ok, f"{where}\n{report.table()}"
+        return
+    root = models.get(model).build(pose)
+    ours = world_matrices_recursive(root)
+    theirs = csg.node_frames(model, pose)
+    assert list(theirs) == list(ours), where
+    for name, frame in theirs.items():
+        np.testing.assert_allclose(frame.matrix[:3, :3], ours[name][:3, :3], atol=1e-4, err_msg=f"{where}: {name}")
+        np.testing.assert_allclose(frame.matrix[:3, 3], ours[name][:3, 3], atol=2e-3, err_msg=f"{where}: {name}")
+    count = int(pose["count"])
+    cars = sorted({0, count - 1, int(rng.integers(0, count))})
+    parts = [n.name for n in root.walk() if n.shape is not None and n.name.split("_", 1)[0] in {f"car{i}" for i in cars}]
+    report = record(compare.compare_pose(model, pose, f"{label} ({count} cars, cars {cars})", whole=None, parts=parts))
+    assert report.ok, f"{where}\n{report.table()}"

@@ -1,21 +1,36 @@
 """The comparison: OpenSCAD's mesh against build123d's, part by part, then whole.
 
 OpenSCAD facets every curved surface with its corners ON the exact surface;
-build123d keeps the exact surface and OCCT tessellates it with its vertices
-on it too. So, for each part (OpenSCAD renders the part alone with
-``part = <name>``, the transform chain unchanged):
+build123d keeps the exact surface and OCCT meshes it within a deflection it
+reports. For each part (OpenSCAD renders the part alone with
+``part = <name>``, the transform chain unchanged) and then for the whole
+posed model, three figures (:func:`compare_shape`):
 
-- every OpenSCAD vertex lies within the tessellation deflection of the
-  build123d mesh (more only where faceted surfaces cut each other), and
-- every build123d vertex lies within the faceting gap of the OpenSCAD mesh,
+- **surface openscad->build123d**: points spread over every triangle of
+  OpenSCAD's mesh, at most :data:`armature.mesh.SAMPLE_SPACING` apart
+  (corners included, :func:`armature.mesh.surface_samples`), each at its
+  exact distance from build123d's mesh, held to the tolerance of the
+  build123d face nearest it;
+- **surface build123d->openscad**: the same, the other way, each point held
+  to the tolerance of its own face;
+- **symmetric difference mm3**: the volume in one solid and not in the
+  other (manifold3d), held to the faces' gap volume.
 
-and the part's tolerance is the faceting bound of its largest curved surface
-plus the deflection OCCT reports for its mesh, plus the precision of the
-files (:func:`budget`). The largest of the two vertex distances is
-the part's figure. Then the whole posed model: bounding boxes, both vertex
-distances, the volumes, and the volume of the symmetric difference of the
-two solids (manifold3d), each held to a bound derived from the same
-tolerance.
+A face's tolerance is its own (:mod:`armature.tolerance`): a plane the
+files' precision (0.002 mm), a curved face its faceting bound plus OCCT's
+deflection, and a band along each curved edge (a rim, or the curve where two
+parts or primitives cut each other) the bound of that edge. A figure's value
+is the distance at the point that exceeds its tolerance most (or comes
+closest to it), reported with that tolerance, the face kind that set it and
+the point. A hole, a slot or a pocket in one implementation puts samples on
+its walls far from the other surface, and the other's samples over its
+opening far from any surface: both surface figures see it.
+
+Each figure can fail alone, which the tests prove: a small body in one mesh
+only fails one surface figure, an inside-out mesh only the volume one. The
+vertex distances, bounding box and volume difference of earlier versions are
+gone: the surface samples include every vertex, and the volume difference
+can never exceed the symmetric difference.
 """
 
 from __future__ import annotations
@@ -23,44 +38,108 @@ from __future__ import annotations
 import math
 import tempfile
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Mapping
 
 import numpy as np
 import trimesh
 
-from armature import faceting, models, openscad, poses
-from armature.mesh import face_triangulation, read, tessellate
-
-FILE_PRECISION = 2e-3
-"""Allowance (mm) for float32 vertices and OpenSCAD's rounding."""
+from armature import models, openscad, poses
+from armature.mesh import SAMPLE_SPACING, FacedMesh, read, surface_samples, tessellate_faces
+from armature.tolerance import SurfaceTolerance, surface_tolerance
 
 WORKERS = 2
 """OpenSCAD renders run this many at a time (the CI machine has 2 cores)."""
 
+WHOLE_SAMPLE_SPACING = 2.0
+"""Sample spacing (mm) for the whole model, whose parts were each sampled at
+:data:`armature.mesh.SAMPLE_SPACING` already: the whole adds the union (the
+curves where parts cut each other), and every triangle of it is still
+sampled at its corners and along its longest edge."""
+
+SURFACE_FIGURES = ("surface openscad->build123d", "surface build123d->openscad")
+VOLUME_FIGURE = "symmetric difference mm3"
+
 
 @dataclass
 class Figure:
-    """One measured quantity and the bound it is held to."""
+    """One measured quantity and the bound it is held to.
+
+    Attributes:
+        name: what was measured.
+        value: the measurement (mm, or mm3).
+        tolerance: its bound.
+        where: (3,) float, the world point of the worst sample, or ``None``.
+        kind: the kind of face whose tolerance held the worst sample
+            (``plane``, ``cylinder near curved edge``, ...), or ``""``.
+    """
 
     name: str
     value: float
     tolerance: float
+    where: tuple[float, float, float] | None = None
+    kind: str = ""
 
     @property
     def ok(self) -> bool:
         """Within tolerance (a NaN never is)."""
         return bool(self.value <= self.tolerance)
 
+    @property
+    def ratio(self) -> float:
+        """value / tolerance (NaN counts as infinitely far)."""
+        if math.isnan(self.value):
+            return math.inf
+        return self.value / self.tolerance if self.tolerance > 0 else math.inf
+
+    def as_dict(self) -> dict:
+        return {"name": self.name, "value": self.value, "tolerance": self.tolerance, "ok": self.ok,
+                "where": list(self.where) if self.where is not None else None, "kind": self.kind}
+
+
+@dataclass
+class KindRow:
+    """The samples held to one kind of face, in one direction.
+
+    Attributes:
+        direction: ``openscad->build123d`` or ``build123d->openscad``.
+        kind: the face kind (``plane``, ``plane near curved edge``, ...).
+        samples: how many samples.
+        largest: the largest distance among them, mm.
+        tolerance: (lowest, highest) tolerance among them, mm.
+        ok: every sample within its own tolerance.
+    """
+
+    direction: str
+    kind: str
+    samples: int
+    largest: float
+    tolerance: tuple[float, float]
+    ok: bool
+
+    def as_dict(self) -> dict:
+        return {"direction": self.direction, "kind": self.kind, "samples": self.samples,
+                "largest": self.largest, "tolerance": list(self.tolerance), "ok": self.ok}
+
 
 @dataclass
 class PartReport:
-    """The comparison of one part (or of the whole model, name ``"whole"``)."""
+    """The comparison of one part (or of the whole model, name ``"whole (...)"``).
+
+    Attributes:
+        name: the part.
+        figures: the surface figures, then the volume figure.
+        vertices: (OpenSCAD, build123d) vertex counts.
+        samples: (OpenSCAD, build123d) surface sample counts.
+        kinds: the samples by face kind (:class:`KindRow`).
+    """
 
     name: str
     figures: list[Figure] = field(default_factory=list)
     vertices: tuple[int, int] = (0, 0)
+    samples: tuple[int, int] = (0, 0)
+    kinds: list[KindRow] = field(default_factory=list)
 
     @property
     def ok(self) -> bool:
@@ -68,21 +147,50 @@ class PartReport:
         return all(f.ok for f in self.figures)
 
     @property
+    def worst(self) -> Figure:
+        """The figure nearest its tolerance, or farthest past it."""
+        return max(self.figures, key=lambda f: f.ratio)
+
+    @property
     def distance(self) -> Figure:
-        """The largest vertex distance between the two meshes, either way."""
-        d = [f for f in self.figures if f.name.startswith("vertex")]
-        worst = max(d, key=lambda f: f.value)
-        return Figure("vertex distance", max(f.value for f in d), worst.tolerance)
+        """The surface figure nearest its tolerance (or farthest past it)."""
+        return max((f for f in self.figures if f.name in SURFACE_FIGURES), key=lambda f: f.ratio)
+
+    def figure(self, name: str) -> Figure:
+        """The figure called ``name``.
+
+        Raises:
+            KeyError: there is none.
+        """
+        for f in self.figures:
+            if f.name == name:
+                return f
+        raise KeyError(f"{self.name}: no figure {name!r}")
+
+    @property
+    def failed_figures(self) -> list[str]:
+        """Names of the figures out of tolerance."""
+        return [f.name for f in self.figures if not f.ok]
 
 
 @dataclass
 class Report:
-    """The comparison of one model in one pose."""
+    """The comparison of one model in one pose.
+
+    Attributes:
+        model: the model.
+        pose: the pose's name.
+        parts: one :class:`PartReport` per part.
+        whole: the whole model's, or ``None``.
+        meshes: part name (and ``"whole"``) -> (OpenSCAD mesh, build123d mesh),
+            world coordinates; filled only when asked (``keep_meshes``).
+    """
 
     model: str
     pose: str
     parts: list[PartReport]
     whole: PartReport | None
+    meshes: dict[str, tuple[trimesh.Trimesh, trimesh.Trimesh]] = field(default_factory=dict, repr=False)
 
     @property
     def ok(self) -> bool:
@@ -99,114 +207,77 @@ class Report:
     def as_dict(self) -> dict:
         return {"model": self.model, "pose": self.pose, "ok": self.ok, "failed": self.failed,
                 "parts": [_part_dict(p) for p in self.parts],
-                "whole": _part_dict(self.whole) if self.whole else None}
+                "whole": _part_dict(self.whole) if self.whole else None,
+                "tolerance_per_face_kind": [r for r in self.face_kinds()]}
+
+    def face_kinds(self) -> list[dict]:
+        """Over every part (not the whole): per face kind, the samples, the
+        largest distance and the range of tolerances they were held to."""
+        merged: dict[str, dict] = {}
+        for p in self.parts:
+            for r in p.kinds:
+                m = merged.setdefault(r.kind, {"kind": r.kind, "samples": 0, "largest": 0.0,
+                                               "tolerance": [math.inf, 0.0], "ok": True})
+                m["samples"] += r.samples
+                m["largest"] = max(m["largest"], r.largest)
+                m["tolerance"] = [min(m["tolerance"][0], r.tolerance[0]), max(m["tolerance"][1], r.tolerance[1])]
+                m["ok"] = m["ok"] and r.ok
+        return sorted(merged.values(), key=lambda m: (m["tolerance"][1], m["kind"]))
 
     def table(self) -> str:
-        """The report as a text table, one row per part, then the whole."""
+        """The report as text: one row per part (its worst surface distance
+        and its symmetric difference), the whole model's figures, and the
+        tolerance per face kind."""
         rows = [f"{self.model} {self.pose}: {'PASS' if self.ok else 'FAIL'}",
-                f"{'part':<22}{'max vertex dist mm':>20}{'tolerance mm':>14}{'verts scad/b123d':>18}  result"]
+                f"{'part':<22}{'surface mm':>11}{'tolerance':>11}  {'held by':<27}{'sym diff mm3':>13}"
+                f"{'bound':>10}  result"]
         for p in self.parts:
-            d = p.distance
-            rows.append(f"{p.name:<22}{d.value:>20.5f}{d.tolerance:>14.5f}"
-                        f"{p.vertices[0]:>9}/{p.vertices[1]:<8}  {'ok' if p.ok else 'MISMATCH'}")
+            d, v = p.distance, p.figure(VOLUME_FIGURE)
+            rows.append(f"{p.name:<22}{d.value:>11.5f}{d.tolerance:>11.5f}  {d.kind or '-':<27}{v.value:>13.3f}"
+                        f"{v.tolerance:>10.3f}  {'ok' if p.ok else 'MISMATCH: ' + ', '.join(p.failed_figures)}")
         if self.whole is not None:
             rows.append(f"{self.whole.name}:")
             for f in self.whole.figures:
-                rows.append(f"  {f.name:<32}{f.value:>14.5f}  <= {f.tolerance:<12.5f}{'ok' if f.ok else 'MISMATCH'}")
+                rows.append(f"  {f.name:<30}{f.value:>11.5f}  <= {f.tolerance:<11.5f} {f.kind or '-':<27}"
+                            f"{'ok' if f.ok else 'MISMATCH'}")
+        rows.append("tolerance per face kind (parts):")
+        for k in self.face_kinds():
+            lo, hi = k["tolerance"]
+            span = f"{lo:.4f}" if abs(hi - lo) < 5e-5 else f"{lo:.4f}-{hi:.4f}"
+            rows.append(f"  {k['kind']:<28}{span:>15} mm  largest distance {k['largest']:.5f}  "
+                        f"({k['samples']} samples)")
         return "\n".join(rows)
 
 
 def _part_dict(p: PartReport) -> dict:
-    return {"name": p.name, "ok": p.ok, "vertices": list(p.vertices),
-            "figures": [dict(asdict(f), ok=f.ok) for f in p.figures]}
+    return {"name": p.name, "ok": p.ok, "vertices": list(p.vertices), "samples": list(p.samples),
+            "figures": [f.as_dict() for f in p.figures], "kinds": [k.as_dict() for k in p.kinds]}
 
 
-@dataclass(frozen=True)
-class Budget:
-    """What faceting and tessellation may account for, for one shape.
-
-    Attributes:
-        tolerance: the largest distance (mm) the two meshes may lie apart:
-            over the curved faces, the largest sum of the face's faceting
-            bound and the deflection OCCT reports for its triangulation,
-            plus the file precision.
-        gap_volume: the volume (mm3) the two meshes may differ by: each
-            curved face's area times that sum, plus every face's area times
-            half the file precision.
-    """
-
-    tolerance: float
-    gap_volume: float
-
-
-def budget(shape) -> Budget:
-    """The comparison :class:`Budget` of one build123d shape, once it is meshed.
-
-    Faceting bounds (:mod:`armature.faceting`): cylinders by the sagitta of
-    their radius; spheres, and other curved faces (cones, scaled spheres) by
-    their size, by twice the sagitta; planes by nothing. The tessellation's
-    part is what OCCT reports it achieved (:func:`armature.mesh.face_triangulation`),
-    not what was asked: OCCT meshes B-spline faces (an ellipsoid is a scaled
-    sphere, a B-spline in OCCT) well outside the asked deflection.
-
-    Raises:
-        ValueError: the shape is not meshed yet (:func:`armature.mesh.tessellate`).
-    """
-    from OCP.BRepAdaptor import BRepAdaptor_Surface
-    from OCP.GeomAbs import GeomAbs_Cylinder, GeomAbs_Plane, GeomAbs_Sphere
-
-    worst = 0.0
-    gap = 0.0
-    for face in shape.faces():
-        area = face.area
-        gap += area * FILE_PRECISION / 2
-        surface = BRepAdaptor_Surface(face.wrapped)
-        kind = surface.GetType()
-        if kind == GeomAbs_Plane:
-            continue
-        deflection, size = face_triangulation(face)
-        if kind == GeomAbs_Cylinder:
-            bound = faceting.sagitta(surface.Cylinder().Radius())
-        elif kind == GeomAbs_Sphere:
-            bound = faceting.surface_bound(surface.Sphere().Radius())
-        else:
-            bound = faceting.surface_bound(size / 2)
-        bound += deflection
-        worst = max(worst, bound)
-        gap += area * bound
-    return Budget(worst + FILE_PRECISION, gap)
-
-
-def vertex_distances(points: np.ndarray, mesh: trimesh.Trimesh) -> np.ndarray:
-    """Distance of each point to the surface of ``mesh``.
+def point_distances(points: np.ndarray, mesh: trimesh.Trimesh) -> tuple[np.ndarray, np.ndarray]:
+    """Distance of each point to the surface of ``mesh``, and the nearest triangle.
 
     Args:
         points: (n, 3) float.
         mesh: the surface.
 
     Returns:
-        (n,) float distances, mm: exact point-to-triangle distances (libigl's
-        AABB tree).
+        ((n,) float distances mm, (n,) int triangle indices): exact
+        point-to-triangle distances (libigl's AABB tree).
     """
     import igl
 
     if len(points) == 0:
-        return np.zeros(0)
-    squared, _, _ = igl.point_mesh_squared_distance(np.asarray(points, dtype=float),
-                                                     np.asarray(mesh.vertices, dtype=float),
-                                                     np.asarray(mesh.faces, dtype=np.int64))
-    return np.sqrt(np.asarray(squared, dtype=float))
+        return np.zeros(0), np.zeros(0, dtype=np.int64)
+    squared, triangle, _ = igl.point_mesh_squared_distance(np.asarray(points, dtype=float),
+                                                            np.asarray(mesh.vertices, dtype=float),
+                                                            np.asarray(mesh.faces, dtype=np.int64))
+    return np.sqrt(np.asarray(squared, dtype=float)), np.asarray(triangle, dtype=np.int64)
 
 
-def compare_meshes(name: str, scad_mesh: trimesh.Trimesh, b123d_mesh: trimesh.Trimesh,
-                   tolerance: float) -> PartReport:
-    """Both vertex distances of one part, held to ``tolerance``."""
-    ab = vertex_distances(scad_mesh.vertices, b123d_mesh)
-    ba = vertex_distances(b123d_mesh.vertices, scad_mesh)
-    return PartReport(name, [
-        Figure("vertex openscad->build123d", float(ab.max(initial=0.0)), tolerance),
-        Figure("vertex build123d->openscad", float(ba.max(initial=0.0)), tolerance),
-    ], (len(scad_mesh.vertices), len(b123d_mesh.vertices)))
+def vertex_distances(points: np.ndarray, mesh: trimesh.Trimesh) -> np.ndarray:
+    """Distance of each point to the surface of ``mesh``: (n, 3) float in, (n,) float mm out."""
+    return point_distances(points, mesh)[0]
 
 
 def _solid(m: trimesh.Trimesh):
@@ -231,39 +302,82 @@ def union_meshes(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
     return trimesh.Trimesh(np.asarray(out.vert_properties)[:, :3], np.asarray(out.tri_verts), process=True)
 
 
-INTERSECTION_ALLOWANCE = 4.0
-"""How much farther than a face's bound an OpenSCAD vertex where two parts
-cut each other may lie from build123d's surface. Such a vertex sits on the
-facets of both parts, inside both exact surfaces by up to their bounds; where
-the surfaces cross at a shallow angle the way out of both is longer than
-either bound (about ``bound / sin(angle / 2)``). Each part alone is held to
-its strict tolerance; the whole's other figures are not widened."""
-
-
-def compare_whole(scad_mesh: trimesh.Trimesh, b123d_mesh: trimesh.Trimesh, allowed: Budget) -> PartReport:
-    """The whole posed model: bounding box, vertex distances, volume, symmetric difference.
-
-    Distances are held to ``allowed.tolerance`` (OpenSCAD's vertices, where
-    parts cut each other, to :data:`INTERSECTION_ALLOWANCE` times it), the
-    volume difference and the symmetric difference to ``allowed.gap_volume``.
-    """
-    tolerance = allowed.tolerance
+def symmetric_difference(a: trimesh.Trimesh, b: trimesh.Trimesh) -> float:
+    """The volume (mm3) in one closed mesh and not in the other; NaN when
+    either is not a closed, outward-facing solid (a mismatch by itself)."""
     import manifold3d
 
-    report = compare_meshes("whole", scad_mesh, b123d_mesh, tolerance)
-    report.figures[0].tolerance = tolerance * INTERSECTION_ALLOWANCE
-    report.figures.insert(0, Figure("bounding box corner",
-                                    float(np.abs(scad_mesh.bounds - b123d_mesh.bounds).max()), tolerance))
-    report.figures.append(Figure("volume difference mm3", abs(scad_mesh.volume - b123d_mesh.volume),
-                                 allowed.gap_volume))
+    sa, sb = _solid(a), _solid(b)
+    if sa.status() != manifold3d.Error.NoError or sb.status() != manifold3d.Error.NoError:
+        return math.nan
+    va, vb = sa.volume(), sb.volume()
+    if not (a.volume > 0 and b.volume > 0 and va > 0 and vb > 0):
+        return math.nan  # inside out
+    # vol(A - B) + vol(B - A) = vol(A) + vol(B) - 2 vol(A & B): one boolean, not two.
+    return float(max(va + vb - 2 * (sa ^ sb).volume(), 0.0))
 
-    a, b = _solid(scad_mesh), _solid(b123d_mesh)
-    if a.status() != manifold3d.Error.NoError or b.status() != manifold3d.Error.NoError:
-        sym = math.nan  # fails the figure: a whole that is not a solid is a mismatch
-    else:
-        sym = (a - b).volume() + (b - a).volume()
-    report.figures.append(Figure("symmetric difference mm3", sym, allowed.gap_volume))
-    return report
+
+def _worst(name: str, distance: np.ndarray, tolerance: np.ndarray, points: np.ndarray,
+           kinds: np.ndarray) -> Figure:
+    if len(distance) == 0:
+        return Figure(name, math.nan, 0.0)
+    w = int(np.argmax(distance / tolerance))  # every tolerance is at least the precision
+    return Figure(name, float(distance[w]), float(tolerance[w]), tuple(float(c) for c in points[w]), str(kinds[w]))
+
+
+def _kind_rows(direction: str, distance: np.ndarray, tolerance: np.ndarray, kinds: np.ndarray) -> list[KindRow]:
+    rows = []
+    for kind in sorted(set(kinds.tolist())):
+        sel = kinds == kind
+        rows.append(KindRow(direction, kind, int(sel.sum()), float(distance[sel].max()),
+                            (float(tolerance[sel].min()), float(tolerance[sel].max())),
+                            bool(np.all(distance[sel] <= tolerance[sel]))))
+    return rows
+
+
+def compare_faced(name: str, scad_mesh: trimesh.Trimesh, faced: FacedMesh,
+                  tolerance: SurfaceTolerance, spacing: float = SAMPLE_SPACING) -> PartReport:
+    """Compare OpenSCAD's mesh of one shape against build123d's, both ways.
+
+    Args:
+        name: the part's name (or ``"whole"``).
+        scad_mesh: OpenSCAD's mesh, world coordinates.
+        faced: build123d's mesh of the shape, triangles labelled by face.
+        tolerance: the shape's :class:`~armature.tolerance.SurfaceTolerance`.
+        spacing: the sample spacing, mm (:func:`armature.mesh.surface_samples`).
+
+    Returns:
+        The :class:`PartReport`: both surface figures and the symmetric difference.
+    """
+    b123d = faced.mesh
+    a_points, _ = surface_samples(scad_mesh, spacing)
+    a_dist, nearest = point_distances(a_points, b123d)
+    a_tol, a_kind = tolerance.at(a_points, faced.face_index[nearest])
+    b_points, b_tri = surface_samples(b123d, spacing)
+    b_dist, _ = point_distances(b_points, scad_mesh)
+    b_tol, b_kind = tolerance.at(b_points, faced.face_index[b_tri])
+    figures = [
+        _worst(SURFACE_FIGURES[0], a_dist, a_tol, a_points, a_kind),
+        _worst(SURFACE_FIGURES[1], b_dist, b_tol, b_points, b_kind),
+        Figure(VOLUME_FIGURE, symmetric_difference(scad_mesh, b123d), tolerance.gap_volume),
+    ]
+    kinds = (_kind_rows("openscad->build123d", a_dist, a_tol, a_kind)
+             + _kind_rows("build123d->openscad", b_dist, b_tol, b_kind))
+    return PartReport(name, figures, (len(scad_mesh.vertices), len(b123d.vertices)),
+                      (len(a_points), len(b_points)), kinds)
+
+
+def compare_shape(name: str, scad_mesh: trimesh.Trimesh, shape, spacing: float = SAMPLE_SPACING) -> PartReport:
+    """Compare OpenSCAD's mesh against a build123d shape (meshed here).
+
+    Args:
+        name: the part's name (or ``"whole"``).
+        scad_mesh: OpenSCAD's mesh of it, world coordinates.
+        shape: the exact build123d solid, placed in the world.
+        spacing: the sample spacing, mm.
+    """
+    faced = tessellate_faces(shape)
+    return compare_faced(name, scad_mesh, faced, surface_tolerance(shape, faced), spacing)
 
 
 def compare(model: str, pose_name: str, *, poses_file: Path | str | None = None,
@@ -286,7 +400,8 @@ def compare(model: str, pose_name: str, *, poses_file: Path | str | None = None,
 def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
                  python_pose: Mapping[str, float] | None = None,
                  openscad_overrides: Mapping[str, float] | None = None,
-                 whole: str | None = "openscad", parts: list[str] | None = None) -> Report:
+                 whole: str | None = "openscad", parts: list[str] | None = None,
+                 keep_meshes: bool = False) -> Report:
     """Compare the two implementations of ``model`` in a checked pose.
 
     Args:
@@ -304,6 +419,8 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
             (manifold3d, fast); ``None``, not at all.
         parts: only these parts; default every part (``whole="parts"`` needs
             them all).
+        keep_meshes: keep both meshes of every part (and the whole) on the
+            report (``Report.meshes``), for pictures of a mismatch.
 
     Returns:
         The :class:`Report`.
@@ -311,9 +428,13 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
     Raises:
         OpenSCADError: an OpenSCAD run failed.
     """
-    from armature.tree import posed_parts
     from armature.shapes import union
+    from armature.tree import posed_parts
 
+    if whole not in ("openscad", "parts", None):
+        raise ValueError(f"whole={whole!r}: give 'openscad', 'parts' or None")
+    if whole == "parts" and parts is not None:
+        raise ValueError("whole='parts' needs every part")
     scad_params: dict[str, float | str] = dict(pose)
     scad_params.update(openscad_overrides or {})
     py_pose = dict(pose)
@@ -321,6 +442,7 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
     solids = posed_parts(models.get(model).build(py_pose))
     names = list(solids) if parts is None else parts
     scad = models.scad(model)
+    meshes: dict[str, tuple[trimesh.Trimesh, trimesh.Trimesh]] = {}
 
     with tempfile.TemporaryDirectory(prefix="armature-compare-") as work:
         def render(part: str) -> trimesh.Trimesh:
@@ -328,23 +450,24 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
             openscad.run(scad, out, {**scad_params, "part": part})
             return read(out)
 
-        if whole not in ("openscad", "parts", None):
-            raise ValueError(f"whole={whole!r}: give 'openscad', 'parts' or None")
-        if whole == "parts" and parts is not None:
-            raise ValueError("whole='parts' needs every part")
         with ThreadPoolExecutor(max_workers=WORKERS) as pool:
             whole_future = pool.submit(render, "all") if whole == "openscad" else None
             futures = {n: pool.submit(render, n) for n in names}
             reports = []
             for n in names:
-                b123d = tessellate(solids[n])  # meshes the part: budget() reads its deflection
-                reports.append(compare_meshes(n, futures[n].result(), b123d, budget(solids[n]).tolerance))
+                faced = tessellate_faces(solids[n])
+                scad_mesh = futures[n].result()
+                reports.append(compare_faced(n, scad_mesh, faced, surface_tolerance(solids[n], faced)))
+                if keep_meshes:
+                    meshes[n] = (scad_mesh, faced.mesh)
             whole_report = None
             if whole is not None:
                 fused = union(list(solids.values()))
-                b123d = tessellate(fused)
                 scad_whole = whole_future.result() if whole_future is not None else \
                     union_meshes([futures[n].result() for n in names])
-                whole_report = compare_whole(scad_whole, b123d, budget(fused))
-                whole_report.name = f"whole ({whole})"
-    return Report(model, label, reports, whole_report)
+                faced = tessellate_faces(fused)
+                whole_report = compare_faced(f"whole ({whole})", scad_whole, faced, surface_tolerance(fused, faced),
+                                             WHOLE_SAMPLE_SPACING)
+                if keep_meshes:
+                    meshes["whole"] = (scad_whole, faced.mesh)
+    return Report(model, label, reports, whole_report, meshes)

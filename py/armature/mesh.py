@@ -6,6 +6,7 @@ Mesh arrays follow trimesh: vertices ``(n, 3) float`` in millimetres, faces
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -80,6 +81,139 @@ def tessellate(shape, tolerance: float = TESSELLATION_TOLERANCE,
             raise ValueError("OCCT could not write the shape's triangulation")
         mesh = trimesh.load(path, file_type="stl", process=False)
     return clean(mesh)
+
+
+@dataclass
+class FacedMesh:
+    """A build123d shape's triangulation that remembers which face each triangle meshes.
+
+    Attributes:
+        mesh: the triangles, vertices merged across faces (a closed mesh for
+            a closed solid).
+        face_index: (m,) int, for each triangle of ``mesh`` the index of its
+            face in :func:`faces_of` order.
+    """
+
+    mesh: trimesh.Trimesh
+    face_index: np.ndarray
+
+
+def faces_of(shape) -> list:
+    """The faces of a build123d shape, each once, in OCCT's indexed order.
+
+    The one face order of the comparison: :func:`tessellate_faces` labels
+    triangles with it and :mod:`armature.tolerance` bounds faces by it.
+    """
+    from build123d import Face
+    from OCP.TopAbs import TopAbs_FACE
+    from OCP.TopExp import TopExp
+    from OCP.TopoDS import TopoDS
+    from OCP.collections import IndexedMap_TopoDS_Shape_TopTools_ShapeMapHasher as TopTools_IndexedMapOfShape
+
+    face_map = TopTools_IndexedMapOfShape()
+    TopExp.MapShapes_s(shape.wrapped, TopAbs_FACE, face_map)
+    return [Face(TopoDS.Face(face_map.FindKey(i))) for i in range(1, face_map.Extent() + 1)]
+
+
+def tessellate_faces(shape, tolerance: float = TESSELLATION_TOLERANCE,
+                     angular_tolerance: float = ANGULAR_TOLERANCE) -> FacedMesh:
+    """A build123d shape as a :class:`FacedMesh`: OCCT's triangulation, face by face.
+
+    The same triangles as :func:`tessellate` (every vertex on the exact
+    surface, every facet within ``tolerance`` mm of it), each labelled with
+    the face it belongs to, so that a point's tolerance can be the one of
+    its own face (:mod:`armature.tolerance`).
+    """
+    from OCP.BRep import BRep_Tool
+    from OCP.TopAbs import TopAbs_REVERSED
+    from OCP.TopLoc import TopLoc_Location
+
+    triangulate(shape, tolerance, angular_tolerance)
+    vertices, triangles, labels = [], [], []
+    offset = 0
+    for k, face in enumerate(faces_of(shape)):
+        loc = TopLoc_Location()
+        poly = BRep_Tool.Triangulation_s(face.wrapped, loc)
+        if poly is None:
+            raise ValueError(f"face {k} has no triangulation")
+        trsf = loc.Transformation()
+        nodes = [poly.Node(i).Transformed(trsf) for i in range(1, poly.NbNodes() + 1)]
+        vertices.append(np.array([(p.X(), p.Y(), p.Z()) for p in nodes], dtype=float).reshape(-1, 3))
+        tris = np.array([poly.Triangle(i).Get() for i in range(1, poly.NbTriangles() + 1)],
+                        dtype=np.int64).reshape(-1, 3) - 1
+        if face.wrapped.Orientation() == TopAbs_REVERSED:
+            tris = tris[:, ::-1]
+        triangles.append(tris + offset)
+        labels.append(np.full(len(tris), k, dtype=np.int64))
+        offset += len(nodes)
+    mesh = trimesh.Trimesh(np.vstack(vertices), np.vstack(triangles), process=False)
+    face_index = np.concatenate(labels)
+    mesh.merge_vertices(digits_vertex=6)
+    keep = mesh.nondegenerate_faces()
+    mesh.update_faces(keep)
+    mesh.remove_unreferenced_vertices()
+    return FacedMesh(mesh, face_index[keep])
+
+
+SAMPLE_SPACING = 0.55
+"""Spacing (mm) of the points :func:`surface_samples` spreads over a surface.
+No point of a surface lies farther than about this from a sample (0.545 mm
+measured over every part of the models, tests/test_mesh.py), so any disc of
+1 mm2 (radius 0.564 mm) on any face holds at least one sample."""
+
+
+def surface_samples(mesh: trimesh.Trimesh, spacing: float = SAMPLE_SPACING) -> tuple[np.ndarray, np.ndarray]:
+    """Points spread over every triangle of ``mesh``, at most ``spacing`` apart.
+
+    Deterministic, and even on long thin facets: each triangle is covered
+    by rows parallel to its longest edge, at most ``spacing`` apart, each
+    row holding points at most ``spacing`` apart from end to end; the
+    triangle's corners are samples too, and so is its longest edge (through
+    the inside of a wall). So no point of the surface is farther than about
+    ``spacing`` from a sample: at the default, a feature of 1 mm2 (a hole, a
+    slot, a pocket) cannot fall between them, and the faces of a feature
+    (the walls of the smallest hole) are always sampled.
+
+    Args:
+        mesh: the surface.
+        spacing: mm, > 0.
+
+    Returns:
+        (points (n, 3) float, triangle (n,) int): each sample and the
+        triangle of ``mesh`` it lies on.
+
+    Raises:
+        ValueError: a spacing that is not positive.
+    """
+    if not spacing > 0:
+        raise ValueError(f"spacing {spacing}: must be positive")
+    tri = np.asarray(mesh.triangles, dtype=float)               # (m, 3, 3)
+    if len(tri) == 0:
+        return np.zeros((0, 3)), np.zeros(0, dtype=np.int64)
+    edges = np.stack([tri[:, 2] - tri[:, 1], tri[:, 0] - tri[:, 2], tri[:, 1] - tri[:, 0]], axis=1)
+    longest = np.argmax(np.linalg.norm(edges, axis=2), axis=1)  # the edge opposite corner k
+    m = np.arange(len(tri))
+    apex = tri[m, longest]
+    b = tri[m, (longest + 1) % 3]
+    c = tri[m, (longest + 2) % 3]
+    base = np.linalg.norm(c - b, axis=1)
+    area2 = np.linalg.norm(np.cross(c - b, apex - b), axis=1)
+    height = np.divide(area2, base, out=np.zeros_like(base), where=base > 0)
+    rows = np.ceil(height / spacing).astype(np.int64) + 1     # v = 0, 1/(rows-1), ..., 1
+    row_tri = np.repeat(m, rows)
+    first = np.cumsum(rows) - rows
+    k = np.arange(len(row_tri)) - np.repeat(first, rows)
+    v = np.divide(k, np.repeat(rows - 1, rows), out=np.zeros(len(k)), where=np.repeat(rows, rows) > 1)
+    counts = np.ceil((1 - v) * base[row_tri] / spacing).astype(np.int64) + 1
+    pt_row = np.repeat(np.arange(len(row_tri)), counts)
+    start = np.cumsum(counts) - counts
+    j = np.arange(len(pt_row)) - np.repeat(start, counts)
+    denom = np.repeat(counts - 1, counts)
+    u = np.divide(j, denom, out=np.zeros(len(j)), where=denom > 0) * (1 - v[pt_row])
+    t = row_tri[pt_row]
+    vv = v[pt_row]
+    points = b[t] + u[:, None] * (c[t] - b[t]) + vv[:, None] * (apex[t] - b[t])
+    return points, t
 
 
 def clean(mesh: trimesh.Trimesh) -> trimesh.Trimesh:

@@ -1,0 +1,283 @@
+"""A tolerance per face: how far OpenSCAD's mesh may lie from build123d's, where.
+
+OpenSCAD facets every curved surface with its corners ON the exact surface;
+build123d keeps the exact surface and OCCT meshes it within a deflection. So
+the two meshes of one shape may lie apart by what faceting and tessellation
+account for, and no more, and that differs from face to face. For each face
+of a build123d shape (:func:`surface_tolerance`, once the shape is meshed):
+
+- a **plane** is held to :data:`FILE_PRECISION` (float32 files, OpenSCAD's
+  rounding): both implementations put a flat face in the same place;
+- a **curved face** to its own faceting bound (:mod:`armature.faceting`:
+  the sagitta of a cylinder's or cone's largest radius with OpenSCAD's own
+  fragment count, twice a sphere's; other surfaces by their size) plus the
+  deflection OCCT reports for its triangulation, plus the precision;
+- **near a curved edge**: an edge with a curved face on at least one side
+  (a cylinder's rim on its cap, the line where a plane cuts a cylinder, the
+  curve where two parts cut each other). There OpenSCAD's faceted faces
+  meet a little off the exact edge: by the faceting bounds of the two faces,
+  divided by the sine of the angle between them (capped at
+  :data:`SHALLOW_ANGLE_CAP`), so within :data:`ZONE_FACTOR` times that
+  distance of the edge a point is held to it. A plane bounded by a curved
+  edge is held to the edge's bound near it and to the precision elsewhere.
+
+Every bound is written down (:class:`FaceTolerance`, :class:`EdgeZone`) so a
+report can say which kind of face, and which bound, a distance was held to.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from armature import faceting
+
+FILE_PRECISION = 2e-3
+"""Allowance (mm) for float32 vertices and OpenSCAD's rounding: what a plane
+is held to."""
+
+SHALLOW_ANGLE_CAP = 4.0
+"""Largest factor by which two faces meeting at a shallow angle widen the
+bound near their edge (``1 / sin(angle)``, at most this)."""
+
+ZONE_FACTOR = 2.0
+"""The zone of a curved edge reaches this many times the edge's bound from it."""
+
+EDGE_SAMPLES = 6
+"""Points per edge at which the angle between its two faces is measured."""
+
+
+@dataclass(frozen=True)
+class FaceTolerance:
+    """The bound of one face of a build123d shape.
+
+    Attributes:
+        index: the face's index in :func:`armature.mesh.faces_of` order.
+        kind: ``plane``, ``cylinder``, ``cone``, ``sphere`` or ``curved``
+            (any other surface).
+        bound: mm: faceting bound plus OCCT's deflection (0 for a plane).
+        area: mm2.
+    """
+
+    index: int
+    kind: str
+    bound: float
+    area: float
+
+    @property
+    def tolerance(self) -> float:
+        """The face's tolerance away from curved edges: bound plus precision."""
+        return self.bound + FILE_PRECISION
+
+
+@dataclass(frozen=True)
+class EdgeZone:
+    """Points along the curved edges of a shape, each with its edge's bound.
+
+    Attributes:
+        points: (k, 3) float, spaced along every curved edge.
+        tolerance: (k,) float, mm: the edge's tolerance at each point.
+        reach: (k,) float, mm: how far from the edge the tolerance holds.
+    """
+
+    points: np.ndarray
+    tolerance: np.ndarray
+    reach: np.ndarray
+
+
+@dataclass(frozen=True)
+class SurfaceTolerance:
+    """The tolerance field over one build123d shape's surface.
+
+    Attributes:
+        faces: one :class:`FaceTolerance` per face, by index.
+        zones: the curved edges' zones.
+    """
+
+    faces: tuple[FaceTolerance, ...]
+    zones: EdgeZone
+
+    @property
+    def gap_volume(self) -> float:
+        """mm3 the two meshes' volumes may differ by: each curved face's area
+        times its bound, plus every face's area times half the precision."""
+        return float(sum(f.area * (f.bound + FILE_PRECISION / 2) for f in self.faces))
+
+    @property
+    def largest(self) -> float:
+        """The largest tolerance anywhere on the shape, mm."""
+        edge = float(self.zones.tolerance.max(initial=0.0))
+        return max(edge, max((f.tolerance for f in self.faces), default=FILE_PRECISION))
+
+    def at(self, points: np.ndarray, face_index: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The tolerance at points of the surface, and what set it.
+
+        Args:
+            points: (n, 3) float, on (or next to) the shape's surface.
+            face_index: (n,) int, the face each point lies on (or is nearest).
+
+        Returns:
+            (tolerance (n,) float mm, kind (n,) object): the kind is the
+            face's kind, with `` near curved edge`` where an edge zone set
+            the tolerance.
+        """
+        points = np.asarray(points, dtype=float)
+        face_tol = np.array([f.tolerance for f in self.faces])[face_index]
+        kinds = np.array([f.kind for f in self.faces], dtype=object)[face_index]
+        if len(self.zones.points) == 0 or len(points) == 0:
+            return face_tol, kinds
+        from scipy.spatial import cKDTree
+
+        tree = cKDTree(self.zones.points)
+        reach = float(self.zones.reach.max())
+        edge_tol = np.zeros(len(points))
+        # Any zone point within its reach raises the tolerance; the nearest few suffice.
+        dist, idx = tree.query(points, k=8, distance_upper_bound=reach, workers=-1)
+        valid = idx < len(self.zones.points)
+        safe = np.where(valid, idx, 0)
+        inside = valid & (dist <= self.zones.reach[safe])
+        edge_tol = np.where(inside, self.zones.tolerance[safe], 0.0).max(axis=1)
+        raised = edge_tol > face_tol
+        kinds = kinds.copy()
+        kinds[raised] = np.array([f"{k} near curved edge" for k in kinds[raised]], dtype=object)
+        return np.maximum(face_tol, edge_tol), kinds
+
+
+def _face_bound(face, kind: int) -> tuple[str, float]:
+    """(kind name, faceting bound + OCCT deflection) of one meshed face."""
+    from OCP.BRepAdaptor import BRepAdaptor_Surface
+    from OCP.GeomAbs import GeomAbs_Cone, GeomAbs_Cylinder, GeomAbs_Plane, GeomAbs_Sphere
+
+    from armature.mesh import face_triangulation
+
+    if kind == GeomAbs_Plane:
+        return "plane", 0.0
+    surface = BRepAdaptor_Surface(face.wrapped)
+    deflection, size = face_triangulation(face)
+    if kind == GeomAbs_Cylinder:
+        return "cylinder", faceting.sagitta(surface.Cylinder().Radius()) + deflection
+    if kind == GeomAbs_Sphere:
+        return "sphere", faceting.surface_bound(surface.Sphere().Radius()) + deflection
+    if kind == GeomAbs_Cone:
+        # OpenSCAD facets a cone by its larger radius; the face's own largest
+        # radius gives no more fragments, so its sagitta is never smaller.
+        return "cone", faceting.sagitta(_largest_radius(face, surface.Cone())) + deflection
+    return "curved", faceting.surface_bound(size / 2) + deflection
+
+
+def _largest_radius(face, cone) -> float:
+    """The largest distance of the face's mesh nodes from the cone's axis."""
+    from OCP.BRep import BRep_Tool
+    from OCP.TopLoc import TopLoc_Location
+
+    loc = TopLoc_Location()
+    poly = BRep_Tool.Triangulation_s(face.wrapped, loc)
+    trsf = loc.Transformation()
+    axis = cone.Axis()
+    origin = np.array([axis.Location().X(), axis.Location().Y(), axis.Location().Z()])
+    direction = np.array([axis.Direction().X(), axis.Direction().Y(), axis.Direction().Z()])
+    nodes = np.array([(p.X(), p.Y(), p.Z()) for p in
+                      (poly.Node(i).Transformed(trsf) for i in range(1, poly.NbNodes() + 1))]) - origin
+    radial = nodes - np.outer(nodes @ direction, direction)
+    return float(np.linalg.norm(radial, axis=1).max())
+
+
+def _normal(face, point) -> np.ndarray | None:
+    """The unit normal of ``face`` at the surface point nearest ``point``."""
+    from OCP.BRep import BRep_Tool
+    from OCP.GeomAPI import GeomAPI_ProjectPointOnSurf
+    from OCP.GeomLProp import GeomLProp_SLProps
+
+    surface = BRep_Tool.Surface_s(face.wrapped)
+    projector = GeomAPI_ProjectPointOnSurf(point, surface)
+    if projector.NbPoints() == 0:
+        return None
+    u, v = projector.LowerDistanceParameters()
+    props = GeomLProp_SLProps(surface, u, v, 1, 1e-9)
+    if not props.IsNormalDefined():
+        return None
+    n = props.Normal()
+    return np.array([n.X(), n.Y(), n.Z()])
+
+
+def _edge_points(edge, spacing: float) -> np.ndarray:
+    from OCP.BRepAdaptor import BRepAdaptor_Curve
+    from OCP.GCPnts import GCPnts_AbscissaPoint
+
+    curve = BRepAdaptor_Curve(edge)
+    a, b = curve.FirstParameter(), curve.LastParameter()
+    length = GCPnts_AbscissaPoint.Length_s(curve)
+    count = max(int(math.ceil(length / spacing)) + 1, 2)
+    pts = [curve.Value(a + (b - a) * i / (count - 1)) for i in range(count)]
+    return np.array([(p.X(), p.Y(), p.Z()) for p in pts])
+
+
+def surface_tolerance(shape, faced) -> SurfaceTolerance:
+    """The :class:`SurfaceTolerance` of a build123d shape, once it is meshed.
+
+    Args:
+        shape: a solid (or compound); faces are indexed in
+            :func:`armature.mesh.faces_of` order.
+        faced: its :func:`armature.mesh.tessellate_faces` (the faces' areas
+            are read from it: far faster than OCCT's exact areas for the
+            ellipsoids' thousand facets, and as good for a volume bound).
+
+    Raises:
+        ValueError: the shape is not meshed.
+    """
+    from OCP.BRepAdaptor import BRepAdaptor_Surface
+    from OCP.TopAbs import TopAbs_EDGE, TopAbs_FACE
+    from OCP.TopExp import TopExp
+    from OCP.TopoDS import TopoDS
+    from OCP.gp import gp_Pnt
+    from OCP.collections import IndexedDataMap_TopoDS_Shape_List_TopoDS_Shape_TopTools_ShapeMapHasher as TopTools_IndexedDataMapOfShapeListOfShape
+    from OCP.collections import IndexedMap_TopoDS_Shape_TopTools_ShapeMapHasher as TopTools_IndexedMapOfShape
+
+    from armature.mesh import faces_of
+
+    faces = faces_of(shape)
+    face_map = TopTools_IndexedMapOfShape()
+    TopExp.MapShapes_s(shape.wrapped, TopAbs_FACE, face_map)
+    areas = np.bincount(faced.face_index, weights=faced.mesh.area_faces, minlength=len(faces))
+    bounds: list[FaceTolerance] = []
+    for k, face in enumerate(faces):
+        kind, bound = _face_bound(face, BRepAdaptor_Surface(face.wrapped).GetType())
+        bounds.append(FaceTolerance(k, kind, bound, float(areas[k])))
+
+    edge_faces = TopTools_IndexedDataMapOfShapeListOfShape()
+    TopExp.MapShapesAndAncestors_s(shape.wrapped, TopAbs_EDGE, TopAbs_FACE, edge_faces)
+    points, tolerance, reach = [], [], []
+    for e in range(1, edge_faces.Extent() + 1):
+        edge = TopoDS.Edge(edge_faces.FindKey(e))
+        ancestors = edge_faces.FindFromIndex(e)
+        if ancestors.Size() != 2:
+            continue  # a free or non-manifold edge: no two faces meet on it
+        # First()/Last(): iterating an OCCT list from Python costs ~0.5 ms an edge.
+        around = sorted({face_map.FindIndex(ancestors.First()) - 1, face_map.FindIndex(ancestors.Last()) - 1})
+        if len(around) < 2 or around[0] < 0:
+            continue  # a seam: the face meets itself
+        curved = [bounds[i].bound for i in around if bounds[i].kind != "plane"]
+        if not curved:
+            continue  # two planes meet on a straight line: both held to the precision
+        edge_bound = sum(bounds[i].bound for i in around[:2])
+        spacing = max(edge_bound, 0.02)
+        along = _edge_points(edge, spacing)
+        factor = 1.0
+        for p in along[np.linspace(0, len(along) - 1, EDGE_SAMPLES).round().astype(int)]:
+            at = gp_Pnt(*p)
+            n1, n2 = (_normal(faces[i], at) for i in around[:2])
+            if n1 is None or n2 is None:
+                factor = SHALLOW_ANGLE_CAP
+                break
+            sine = float(np.linalg.norm(np.cross(n1, n2)))
+            factor = max(factor, min(SHALLOW_ANGLE_CAP, 1.0 / sine if sine > 0 else SHALLOW_ANGLE_CAP))
+        tol = FILE_PRECISION + factor * edge_bound
+        points.append(along)
+        tolerance.append(np.full(len(along), tol))
+        reach.append(np.full(len(along), ZONE_FACTOR * factor * edge_bound + FILE_PRECISION + spacing / 2))
+    zones = EdgeZone(np.vstack(points) if points else np.zeros((0, 3)),
+                     np.concatenate(tolerance) if tolerance else np.zeros(0),
+                     np.concatenate(reach) if reach else np.zeros(0))
+    return SurfaceTolerance(tuple(bounds), zones)

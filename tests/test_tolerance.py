@@ -1,0 +1,69 @@
+"""armature.tolerance: a tolerance per face, and near curved edges only where they are."""
+
+import math
+
+import numpy as np
+import pytest
+
+from armature import faceting
+from armature.mesh import tessellate_faces
+from armature.shapes import cube, cylinder, sphere, union
+from armature.frames import translate
+from armature.tolerance import FILE_PRECISION, SHALLOW_ANGLE_CAP, surface_tolerance
+
+
+def _tolerance(shape):
+    faced = tessellate_faces(shape)
+    return faced, surface_tolerance(shape, faced)
+
+
+def test_a_box_is_all_planes_held_to_the_precision():
+    faced, tol = _tolerance(cube((10, 20, 30)))
+    assert [f.kind for f in tol.faces] == ["plane"] * 6
+    assert len(tol.zones.points) == 0
+    values, kinds = tol.at(faced.mesh.vertices[:10], np.zeros(10, dtype=int))
+    assert np.all(values == FILE_PRECISION) and set(kinds) == {"plane"}
+
+
+def test_a_cylinder_is_held_to_its_sagitta_and_its_caps_only_near_the_rim():
+    faced, tol = _tolerance(cylinder(10, 20))
+    kinds = sorted(f.kind for f in tol.faces)
+    assert kinds == ["cylinder", "plane", "plane"]
+    side = next(f for f in tol.faces if f.kind == "cylinder")
+    assert faceting.sagitta(20) < side.bound < faceting.sagitta(20) + 0.03   # plus OCCT's deflection
+    cap = next(f for f in tol.faces if f.kind == "plane")
+    centre, rim = np.array([[0.0, 0, 10], [19.99, 0, 10]]), None
+    values, kinds = tol.at(centre[:1], np.array([cap.index]))
+    assert values[0] == FILE_PRECISION and kinds[0] == "plane"
+    rim = np.array([[20 * math.cos(0.3) - 0.01, 20 * math.sin(0.3), 10.0]])
+    values, kinds = tol.at(rim, np.array([cap.index]))
+    assert values[0] == pytest.approx(side.bound + FILE_PRECISION) and kinds[0] == "plane near curved edge"
+    inside = np.array([[20 * math.cos(0.3) - 1.0, 20 * math.sin(0.3), 10.0]])   # 1 mm in from the rim
+    assert tol.at(inside, np.array([cap.index]))[0][0] == FILE_PRECISION
+
+
+def test_a_sphere_is_held_to_twice_its_sagitta():
+    _, tol = _tolerance(sphere(5))
+    (face,) = tol.faces
+    assert face.kind == "sphere" and face.bound >= faceting.surface_bound(5)
+
+
+def test_a_shallow_cut_widens_the_band_along_it_and_nowhere_else():
+    """Two spheres that barely overlap cut each other at a shallow angle:
+    near that circle the bound is widened (at most SHALLOW_ANGLE_CAP times),
+    away from it each sphere keeps its own."""
+    a, b = sphere(10), translate((19.5, 0, 0)) * sphere(10)
+    faced, tol = _tolerance(union(a, b))
+    bound = max(f.bound for f in tol.faces)
+    assert tol.zones.tolerance.max() > 2 * bound
+    assert tol.zones.tolerance.max() <= FILE_PRECISION + SHALLOW_ANGLE_CAP * 2 * bound + 1e-9
+    far = np.array([[-10.0, 0, 0]])
+    values, kinds = tol.at(far, np.array([0]))
+    assert values[0] == pytest.approx(tol.faces[0].tolerance) and kinds[0] == "sphere"
+
+
+def test_gap_volume_counts_curved_area_times_bound():
+    _, tol = _tolerance(cylinder(10, 20))
+    side = next(f for f in tol.faces if f.kind == "cylinder")
+    assert tol.gap_volume == pytest.approx(sum(f.area * (f.bound + FILE_PRECISION / 2) for f in tol.faces))
+    assert tol.gap_volume > side.area * side.bound
