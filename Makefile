@@ -13,11 +13,101 @@ MODEL ?=
 POSES ?=
 PYTEST_ARGS ?=
 
+# What people type at make is data, never make or shell syntax.
+#
+# Every value that can reach a recipe from the command line or the environment
+# is checked here, while make reads this file: before any recipe runs, and
+# before anything below expands it (a command-line value is make syntax, so
+# `POSE='$(shell ...)'` would run at its first expansion; the checks read
+# $(value VAR), the text as typed, never expanded). A refused value stops make
+# with one line, `Makefile:N: *** VAR='value': why.  Stop.`, exit status 2
+# (make's own for $(error)); nothing has run and nothing is written.
+#
+# - POSE, ANIM, MODEL (and the models in EXPORT_MODELS): the kit's rule for
+#   names (armature.poses.SET_NAME: ASCII letters, digits and _), at most 64
+#   characters; MODEL must be a scad/<name>.scad of the kit.
+# - OUT, POSES, VENV, PYTHON: ASCII letters, digits and _ . / - + @, at most
+#   1024 characters. Make cannot name files with spaces (or : % * ? ~ $ ...);
+#   for such a folder use `armature export MODEL POSE --out DIR`.
+# - FORMAT: a comma list of lowercase format names (stl,3mf). ENGINE: manifold
+#   or cgal.
+# - PYTEST_ARGS: pytest's arguments, split like a shell would (Python's shlex)
+#   but never run by one; no $.
+#
+# Recipes get the checked values through the environment ("$$OUT"), not
+# spliced into their command lines.
+_empty :=
+_space := $(_empty) $(_empty)
+_comma := ,
+define _newline
+
+
+endef
+_LOWER := a b c d e f g h i j k l m n o p q r s t u v w x y z
+_UPPER := A B C D E F G H I J K L M N O P Q R S T U V W X Y Z
+_DIGITS := 0 1 2 3 4 5 6 7 8 9
+_NAME_CHARS := $(_LOWER) $(_UPPER) $(_DIGITS) _
+_PATH_CHARS := $(_NAME_CHARS) . / - + @
+_NAME_MAX := 64
+_PATH_MAX := 1024
+_MODELS := $(sort $(basename $(notdir $(wildcard scad/*.scad))))
+_ENGINES := manifold cgal
+_NAME_RULE = $(1) may hold only ASCII letters, digits and _ (the kit's rule for pose and model names)
+_PATH_RULE = $(1) for make may hold only ASCII letters, digits and _ . / - + @$(if $(2),; for any other$(_comma) use $(2))
+_SPACE_RULE = make cannot name files with spaces$(if $(2),; for $(1) with spaces use $(2))
+_OUT_ADVICE := armature export MODEL POSE --out DIR (and armature clean --out DIR)
+_POSES_ADVICE := armature export MODEL POSE --poses FILE
+
+# $(call _left,TEXT,CHARS): TEXT with every one of CHARS taken out (empty: TEXT holds only CHARS).
+_left = $(if $(2),$(call _left,$(subst $(firstword $(2)),,$(1)),$(wordlist 2,$(words $(2)),$(2))),$(1))
+# $(call _spread,TEXT,CHARS): TEXT with a space after each of CHARS (its words count them).
+_spread = $(if $(2),$(call _spread,$(subst $(firstword $(2)),$(firstword $(2)) ,$(1)),$(wordlist 2,$(words $(2)),$(2))),$(1))
+# $(call _refuse,VAR,WHY): stop, naming VAR and its value as typed (a newline shown as \n).
+_refuse = $(error $(1)='$(subst $(_newline),\n,$(value $(1)))': $(2))
+# $(call _check_chars,VAR,CHARS,MAX,WHAT,RULE): VAR holds only CHARS, at most MAX of them.
+_check_chars = $(if $(call _left,$(value $(1)),$(2)),$(call _refuse,$(1),$(5)),$(if \
+  $(word $(3),x $(call _spread,$(value $(1)),$(2))),$(error $(1)='$(subst $(_space),,$(wordlist 1,24,$(call \
+  _spread,$(value $(1)),$(2))))...' ($(words $(call _spread,$(value $(1)),$(2))) characters): $(4) for make \
+  is at most $(3) characters)))
+# $(call _check_name,VAR,WHAT) and $(call _check_path,VAR,WHAT,ADVICE): an empty VAR passes.
+_check_name = $(if $(value $(1)),$(call _check_chars,$(1),$(_NAME_CHARS),$(_NAME_MAX),$(2),$(call _NAME_RULE,$(2))))
+_check_path = $(if $(value $(1)),$(if $(call _left,$(subst $(_space),,$(value $(1))),$(_PATH_CHARS)),$(call \
+  _refuse,$(1),$(call _PATH_RULE,$(2),$(3))),$(if $(findstring $(_space),$(value $(1))),$(call _refuse,$(1),$(call \
+  _SPACE_RULE,$(2),$(3))),$(call _check_chars,$(1),$(_PATH_CHARS),$(_PATH_MAX),$(2),$(call _PATH_RULE,$(2),$(3))))))
+# $(call _check_models,NAMES,VAR): every one of NAMES is a model of the kit.
+_check_models = $(foreach w,$(firstword $(filter-out $(_MODELS),$(1))),$(error $(2)='$(value $(2))': $(if \
+  $(filter-out $(w),$(value $(2))),'$(w)' is not,not) a model of the kit (models: $(subst $(_space),$(_comma) ,$(_MODELS)))))
+
+$(call _check_name,POSE,a pose name)
+$(call _check_name,ANIM,an animation name)
+$(call _check_name,MODEL,a model name)
+$(call _check_models,$(value MODEL),MODEL)
+$(if $(call _left,$(subst $(_space),,$(value EXPORT_MODELS)),$(_NAME_CHARS)),$(call \
+  _refuse,EXPORT_MODELS,$(call _NAME_RULE,a list of model names)))
+$(call _check_models,$(value EXPORT_MODELS),EXPORT_MODELS)
+$(if $(value OUT),,$(error OUT is empty: give the folder to write to (default exports)))
+$(call _check_path,OUT,a folder,$(_OUT_ADVICE))
+$(call _check_path,POSES,a pose file,$(_POSES_ADVICE))
+$(call _check_path,VENV,a folder)
+$(call _check_path,PYTHON,a program)
+$(if $(value FORMAT),$(if $(or $(call _left,$(value FORMAT),$(_LOWER) $(_DIGITS) $(_comma)),$(filter \
+  $(_comma)% %$(_comma),$(value FORMAT)),$(findstring $(_comma)$(_comma),$(value FORMAT))),$(call _refuse,FORMAT,a \
+  comma list of lowercase format names (like stl$(_comma)3mf) holds only a-z$(_comma) 0-9 and single commas)))
+$(if $(value ENGINE),$(if $(filter-out 1,$(words $(value ENGINE)))$(filter-out $(_ENGINES),$(value ENGINE)),$(call \
+  _refuse,ENGINE,the engine is manifold or cgal)))
+$(if $(findstring $$,$(value PYTEST_ARGS)),$(call _refuse,PYTEST_ARGS,make would expand the $$ (PYTEST_ARGS \
+  are pytest arguments; write them without $$)))
+ifneq ($(filter export _export,$(MAKECMDGOALS)),)
+  ifeq ($(value POSE),)
+    $(error usage: make export POSE=<pose> [MODEL=<model>] [POSES=<file.json>] [OUT=<folder>])
+  endif
+endif
+export POSE MODEL POSES OUT PYTEST_ARGS
+
 ARMATURE := $(VENV)/bin/armature
 STAMP := $(VENV)/.installed
 SCAD_LIB := $(wildcard scad/lib/*.scad)
 PY_SOURCES := $(shell find py/armature -name '*.py' 2>/dev/null)
-ARMATURE_OPTS := $(if $(MODEL),--model $(MODEL)) $(if $(POSES),--poses $(POSES))
 
 .PHONY: help setup system export _export test pictures bench gui clean
 
@@ -52,25 +142,26 @@ $(STAMP): pyproject.toml
 	$(VENV)/bin/pip install --quiet -e '.[test]'
 	touch $@
 
-export: setup ## Write posed STL and 3MF of both implementations to exports/: POSE=wave [MODEL=...] [POSES=file.json]
-	@if [ -z "$(POSE)" ]; then echo "usage: make export POSE=<pose> [MODEL=<model>] [POSES=<file.json>]" >&2; exit 2; fi
-	@models="$$($(ARMATURE) plan $(POSE) $(ARMATURE_OPTS))"; \
+export: setup ## Write posed STL and 3MF of both implementations to OUT (exports/): POSE=wave [MODEL=...] [POSES=file.json]
+	@models="$$($(ARMATURE) plan "$$POSE" $(if $(MODEL),--model "$$MODEL") $(if $(POSES),--poses="$$POSES") | tr '\n' ' ')"; \
 	$(MAKE) --no-print-directory _export EXPORT_MODELS="$$models"
 
 # One grouped rule per model: the four files of a model in POSE are rebuilt
 # together, and only when the model's .scad, the lib, its pose file or the
-# Python package changed.
+# Python package changed. EXPORT_MODELS (checked above: kit models only) is
+# what `armature plan` printed.
 export_files = $(foreach i,openscad build123d,$(foreach e,stl 3mf,$(OUT)/$(1)-$(POSE)-$(i).$(e)))
 define export_rule
 $(call export_files,$(1)) &: scad/$(1).scad $(SCAD_LIB) $(if $(POSES),$(POSES),poses/$(1).json) $(PY_SOURCES) $(STAMP)
-	$(ARMATURE) export $(1) $(POSE) --out $(OUT) $(if $(POSES),--poses $(POSES))
+	$(ARMATURE) export $(1) "$$$$POSE" --out="$$$$OUT" $(if $(POSES),--poses="$$$$POSES")
 endef
-$(foreach m,$(EXPORT_MODELS),$(eval $(call export_rule,$(m))))
+$(foreach m,$(sort $(EXPORT_MODELS)),$(eval $(call export_rule,$(m))))
 
-_export: $(foreach m,$(EXPORT_MODELS),$(call export_files,$(m)))
+_export: $(foreach m,$(sort $(EXPORT_MODELS)),$(call export_files,$(m)))
 
 test: setup ## Run the test suite (every model, every pose, OpenSCAD against build123d)
-	@rc=0; $(VENV)/bin/pytest $(PYTEST_ARGS) || rc=$$?; \
+	@rc=0; $(VENV)/bin/python -c 'import os, shlex, sys, pytest; sys.exit(pytest.main(shlex.split(os.environ["PYTEST_ARGS"])))' \
+	  || rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests; that is a failure" >&2; exit 1; fi; \
 	exit $$rc
 
@@ -81,7 +172,7 @@ bench: setup ## Time exports and comparisons; prints a table
 	$(VENV)/bin/python bench/bench.py
 
 gui: system ## Open MODEL (default robot_arm) in the OpenSCAD GUI; its presets are the poses
-	openscad scad/$(or $(MODEL),robot_arm).scad
+	openscad "scad/$${MODEL:-robot_arm}.scad"
 
-clean: ## Remove generated exports
-	find $(OUT) -mindepth 1 ! -name .gitignore ! -name README.md -delete
+clean: ## Remove from OUT (exports/) the exports and work files the kit wrote there, and nothing else
+	@PYTHONPATH=py $(PYTHON) -m armature clean --out="$$OUT"

@@ -1,17 +1,34 @@
-"""The Makefile: make export writes, refuses, and rebuilds only what changed."""
+"""The Makefile: make export writes, refuses, and rebuilds only what changed;
+what people type at make is data, never make or shell syntax."""
 
+import hashlib
+import os
+import string
 import subprocess
 
+import pytest
+
 from conftest import ROOT, snapshot
+from armature import poses
+
+MAKE_ENV = {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MFLAGS", "MAKELEVEL", "MAKEOVERRIDES")}
+"""The test's environment without an outer make's (under `make test`, its command-line values would reach ours)."""
 
 
-def make(*args, **kw):
+def make(*args, env=None, **kw):
     return subprocess.run(["make", "--no-print-directory", *args], cwd=ROOT, capture_output=True,
-                          text=True, encoding="utf-8", errors="replace", stdin=subprocess.DEVNULL, timeout=900, **kw)
+                          text=True, encoding="utf-8", errors="replace", stdin=subprocess.DEVNULL, timeout=900,
+                          env={**MAKE_ENV, **(env or {})}, **kw)
+
+
+def tree(folder):
+    """Every file and folder below ``folder`` -> sha256 of a file, "dir" for a folder."""
+    return {str(p.relative_to(folder)): "dir" if p.is_dir() else hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(folder.rglob("*"))}
 
 
 def test_export_writes_then_does_nothing_when_warm(tmp_path):
-    out = tmp_path / "exports"
+    out = tmp_path / "my-exports_v1.2+@"  # every punctuation make takes in a folder
     first = make("export", "POSE=wave", "MODEL=robot_arm", f"OUT={out}")
     assert first.returncode == 0, first.stderr
     names = sorted(p.name for p in out.iterdir())
@@ -43,3 +60,127 @@ def test_help_lists_the_targets():
     proc = make("help")
     for target in ("setup", "export", "test", "gui", "clean", "bench"):
         assert f"  {target} " in proc.stdout
+
+
+# Hostile values: (variable, value); {s} is a sentinel file that a command run
+# by the shell (or by make's $(shell)) would create, {tmp} the test's folder.
+HOSTILE = [
+    ("POSE", "wave; touch {s}"),
+    ("POSE", "wave`touch {s}`"),
+    ("POSE", "wave && touch {s}"),
+    ("POSE", "wave | touch {s}"),
+    ("POSE", "$(touch {s})"),  # the shell's command substitution
+    ("POSE", "$(shell touch {s})"),  # make's, which a plain $(POSE) would run
+    ("POSE", "${{shell touch {s}}}"),
+    ("POSE", "wave\ntouch {s}"),
+    ("POSE", "wave touch"),
+    ("POSE", "../../wave"),
+    ("POSE", "a" * 5000),
+    ("POSE", "wave'; touch {s}; echo '"),
+    ("POSE", 'wave"; touch {s}; echo "'),
+    ("POSE", "wave#x"),
+    ("POSE", "wave:x"),
+    ("POSE", "wave%"),
+    ("MODEL", "robot_arm; touch {s}"),
+    ("MODEL", "../scad/robot_arm"),
+    ("MODEL", "$(shell touch {s})"),
+    ("MODEL", "spaceship"),
+    ("POSES", "poses/robot_arm.json; touch {s}"),
+    ("POSES", "$(shell touch {s})"),
+    ("OUT", "{tmp}/My Prints"),
+    ("OUT", "{tmp}/out; touch {s}"),
+    ("OUT", "{tmp}/$(shell touch {s})"),
+    ("OUT", "{tmp}/out`touch {s}`"),
+    ("OUT", "~/prints"),
+    ("OUT", "{tmp}/" + "x/" * 600),
+    ("OUT", ""),
+    ("FORMAT", "stl;touch {s}"),
+    ("FORMAT", "stl,,3mf"),
+    ("FORMAT", "STL"),
+    ("ANIM", "wave; touch {s}"),
+    ("ENGINE", "cgal; touch {s}"),
+    ("ENGINE", "fast"),
+    ("EXPORT_MODELS", "robot_arm; touch {s}"),
+    ("EXPORT_MODELS", "robot_arm spaceship"),
+    ("VENV", ".venv; touch {s}"),
+    ("PYTEST_ARGS", "$(shell touch {s})"),
+]
+
+
+def _refused(proc, var, value):
+    assert proc.returncode == 2, (proc.returncode, proc.stdout, proc.stderr)
+    assert proc.stdout == "", f"something ran: {proc.stdout!r}"
+    lines = proc.stderr.splitlines()
+    assert len(lines) == 1, lines
+    assert f"{var}=" in lines[0] or f"{var} is empty" in lines[0], lines[0]
+    if len(value) <= 1000:  # the corpus's long values are longer than any limit (64 a name, 1024 a path)
+        shown = value.replace("\n", "\\n")
+        assert f"{var}='{shown}'" in lines[0] or not value, lines[0]
+    else:
+        assert f"({len(value)} characters)" in lines[0], lines[0]
+    return lines[0]
+
+
+@pytest.mark.parametrize("via", ["command line", "environment"])
+@pytest.mark.parametrize(("var", "value"), HOSTILE, ids=[f"{v}-{i}" for i, (v, _) in enumerate(HOSTILE)])
+def test_a_hostile_make_value_is_refused_before_anything_runs(tmp_path, exports_dir, var, value, via):
+    sentinel = tmp_path / "sentinel"
+    value = value.format(s=sentinel, tmp=tmp_path)
+    values = {"POSE": "wave", "MODEL": "robot_arm", "OUT": str(exports_dir), var: value}
+    repo_exports = snapshot(ROOT / "exports")
+    before = tree(tmp_path)
+    if via == "command line":
+        proc = make("export", *(f"{k}={v}" for k, v in values.items()))
+    else:
+        proc = make("export", *(f"{k}={v}" for k, v in values.items() if k != var), env={var: value})
+    _refused(proc, var, value)
+    assert not sentinel.exists()
+    assert tree(tmp_path) == before, "something was written"
+    assert snapshot(ROOT / "exports") == repo_exports
+
+
+def test_the_refusals_read_well():
+    """The exact lines people see for the three kinds of the issue."""
+    assert _refused(make("export", "POSE=wave; touch x"), "POSE", "wave; touch x").endswith(
+        "POSE='wave; touch x': a pose name may hold only ASCII letters, digits and _ "
+        "(the kit's rule for pose and model names).  Stop.")
+    assert _refused(make("export", "POSE=wave", "MODEL=spaceship"), "MODEL", "spaceship").endswith(
+        "MODEL='spaceship': not a model of the kit (models: car, humanoid, robot_arm, traffic).  Stop.")
+    line = _refused(make("export", "POSE=wave", "OUT=/tmp/My Prints"), "OUT", "/tmp/My Prints")
+    assert "make cannot name files with spaces" in line and "armature export MODEL POSE --out DIR" in line
+
+
+@pytest.mark.parametrize("value", ["robot_arm; touch {s}", "spaceship", "$(shell touch {s})"])
+def test_gui_refuses_a_hostile_model_before_opening_anything(tmp_path, value):
+    sentinel = tmp_path / "sentinel"
+    value = value.format(s=sentinel)
+    _refused(make("gui", f"MODEL={value}"), "MODEL", value)
+    assert not sentinel.exists()
+
+
+@pytest.mark.parametrize("value", ["{tmp}/My Prints", "{tmp}/x; rm -rf {tmp}/victim", "{tmp}/$(shell rm -rf {tmp}/victim)"])
+def test_clean_refuses_a_hostile_folder_and_removes_nothing(tmp_path, value):
+    victim = tmp_path / "victim"
+    victim.mkdir()
+    (victim / "robot_arm-wave-openscad.stl").write_bytes(b"an export")
+    (tmp_path / "My Prints").mkdir()
+    (tmp_path / "My Prints" / "robot_arm-wave-openscad.stl").write_bytes(b"an export")
+    before = tree(tmp_path)
+    value = value.format(tmp=tmp_path)
+    _refused(make("clean", f"OUT={value}"), "OUT", value)
+    assert tree(tmp_path) == before
+
+
+def test_export_without_a_pose_is_a_usage_line_before_setup():
+    proc = make("export", "MODEL=robot_arm")
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert proc.stderr.splitlines() == [proc.stderr.strip()] and "usage: make export POSE=<pose>" in proc.stderr
+
+
+def test_make_takes_exactly_the_characters_of_the_kits_name_rule():
+    """Every printable ASCII character (and two others) in a pose name: make
+    takes it exactly when ``armature.poses.SET_NAME`` does."""
+    for char in [*string.printable.strip(), "\u00e9", "\u00df"]:
+        name = f"wa{char}ve"
+        proc = make("-n", "help", f"POSE={name}")
+        assert (proc.returncode == 0) == bool(poses.SET_NAME.match(name)), (char, proc.stderr)

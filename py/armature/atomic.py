@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 import shutil
 import tempfile
 import threading
@@ -84,14 +85,26 @@ def _alive(pid: int) -> bool:
     return True
 
 
+_BATCH = re.compile(r"\.armature-(\d+)-[A-Za-z0-9_]+")  # mkdtemp(prefix=".armature-<pid>-")
+
+
+def stale_batches(folder: Path | str) -> list[Path]:
+    """The work folders of :func:`batch` in ``folder`` whose process is gone.
+
+    Only ``.armature-<pid>-<letters, digits, _>`` folders (not links) directly in
+    ``folder``; the work folder of a running process is not listed.
+    """
+    stale: list[Path] = []
+    for work in Path(folder).glob(".armature-*-*"):
+        match = _BATCH.fullmatch(work.name)
+        if match and work.is_dir() and not work.is_symlink() and not _alive(int(match.group(1))):
+            stale.append(work)
+    return sorted(stale)
+
+
 def _remove_stale_batches(folder: Path) -> None:
-    for work in folder.glob(".armature-*-*"):
-        try:
-            pid = int(work.name.split("-")[1])
-        except (IndexError, ValueError):
-            continue
-        if work.is_dir() and not _alive(pid):
-            shutil.rmtree(work, ignore_errors=True)
+    for work in stale_batches(folder):
+        shutil.rmtree(work, ignore_errors=True)
 
 
 @contextlib.contextmanager

@@ -11,6 +11,7 @@
     armature render MODEL POSE --out F.png [--view front|side|iso]
     armature pictures [--model M] [--out DIR]   every pose to DIR/<model>-<pose>.png
     armature compare MODEL [POSE] [--poses F] [--json] [--whole openscad|parts|none]
+    armature clean [--out DIR] [--dry-run]      remove the kit's exports from DIR, nothing else
 
 Exit codes: 0 success; 1 ``compare`` found a mismatch; 2 refused input or a
 failed run (the one-line message names the file, the pose and the value).
@@ -108,6 +109,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--whole", choices=("openscad", "parts", "none"), default="openscad",
                    help="compare the whole model against OpenSCAD's own render of it (default; the slow "
                         "CGAL union), against the union of OpenSCAD's part meshes (fast), or not at all")
+
+    p = sub.add_parser("clean", help="remove the exports (and left-over work files) the kit wrote in a folder, "
+                                     "nothing else")
+    p.add_argument("--out", type=Path, default=None, metavar="DIR", help="the exports folder (default exports/)")
+    p.add_argument("--dry-run", action="store_true", help="only list what would be removed")
     return parser
 
 
@@ -214,9 +220,27 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     return 0 if all(r.ok for r in reports) else 1
 
 
+def _cmd_clean(args: argparse.Namespace) -> int:
+    from armature import clean, paths
+
+    folder = args.out if args.out is not None else paths.EXPORTS_DIR
+    if not folder.exists():
+        print(f"armature clean: {folder} does not exist; nothing to remove")
+        return 0
+    found = clean.clean(folder, dry_run=args.dry_run)
+    verb = "would remove" if args.dry_run else "removed"
+    for item in found:
+        print(f"{verb} {item.path}" + ("/ (work folder of a stopped export)" if item.kind == "work folder" else ""))
+    others = clean.count_others(folder, found)
+    what = (f"{verb} {len(found)} of the kit's exports and work files from {folder}" if found
+            else f"nothing the kit wrote in {folder}")
+    print(f"armature clean: {what}; {others} other {'entry' if others == 1 else 'entries'} left as they were")
+    return 0
+
+
 _COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan, "export": _cmd_export,
              "tree": _cmd_tree, "table": _cmd_table, "render": _cmd_render, "pictures": _cmd_pictures,
-             "compare": _cmd_compare}
+             "compare": _cmd_compare, "clean": _cmd_clean}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -1,0 +1,135 @@
+"""Cleaning an exports folder: remove what the kit wrote there, and nothing else.
+
+An exports folder may be any folder (``--out DIR``, ``make export OUT=DIR``):
+``~/prints`` beside the user's notes, or ``..``. So :func:`clean` never
+removes by a wildcard or by walking the tree; it removes an entry of the
+folder itself (never below it) only when its name is one the kit makes:
+
+- an export, ``<model>-<pose>-<implementation>.<ext>``: ``model`` one of the
+  kit's models (``scad/<model>.scad``), ``pose`` a pose name (letters,
+  digits, ``_``: :data:`armature.poses.SET_NAME`), ``implementation`` one of
+  :data:`IMPLEMENTATIONS`, ``ext`` one of :data:`EXTENSIONS`; a regular file
+  (a link or a folder of that name is not the kit's);
+- a temporary of :func:`armature.atomic.target` left by a killed run,
+  ``.<export stem>.<random>.tmp.<ext>``;
+- a work folder of :func:`armature.atomic.batch`, ``.armature-<pid>-<random>``,
+  whose process is gone (a running export's is kept).
+
+Everything else stays: ``notes.txt``, ``sub/`` and all below it,
+``spaceship-wave-openscad.stl`` (no such model), ``robot_arm-wave-openscad.stl.bak``,
+the ``.gitignore`` and ``README.md`` of ``exports/``.
+
+The names are listed here, not imported from :mod:`armature.export` (which
+loads numpy), so that ``make clean`` runs on the system's Python without the
+virtualenv; ``tests/test_clean.py`` holds the two lists together. A format
+that writes other names (glTF's ``<model>-<pose>.glb``, say) adds its pattern
+here.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+from dataclasses import dataclass
+from pathlib import Path
+
+from armature import atomic, models
+
+IMPLEMENTATIONS: tuple[str, ...] = ("openscad", "build123d")
+"""The implementations an export name may end in (``export.IMPLEMENTATIONS``)."""
+
+EXTENSIONS: tuple[str, ...] = ("stl", "3mf", "step", "glb")
+"""The extensions of the kit's exports: every one of ``export.FORMATS``, and
+the STEP and binary glTF the kit's planned exporters write."""
+
+_NAME = r"[A-Za-z0-9_]+"  # armature.poses.SET_NAME, without the anchors
+_RANDOM = r"[A-Za-z0-9_]+"  # tempfile's random part (8 characters of [a-z0-9_])
+
+
+@dataclass(frozen=True)
+class Found:
+    """One entry of the folder that the kit wrote.
+
+    Attributes:
+        path: the file or folder.
+        kind: ``"export"``, ``"temporary"`` or ``"work folder"``.
+    """
+
+    path: Path
+    kind: str
+
+
+def _patterns() -> list[tuple[str, re.Pattern[str]]]:
+    model = "|".join(re.escape(m) for m in models.names())
+    stem = rf"(?:{model})-{_NAME}-(?:{'|'.join(IMPLEMENTATIONS)})"
+    ext = "|".join(re.escape(e) for e in EXTENSIONS)
+    return [
+        ("export", re.compile(rf"{stem}\.(?:{ext})")),
+        ("temporary", re.compile(rf"\.{stem}\.{_RANDOM}\.tmp\.(?:{ext})")),
+    ]
+
+
+def kind_of(name: str) -> str | None:
+    """What the kit calls a file of this name, or None when the kit never writes it.
+
+    ``kind_of("robot_arm-wave-openscad.stl") == "export"``;
+    ``kind_of("spaceship-wave-openscad.stl") is None`` (not a model of the kit).
+    Work folders are told by :func:`armature.atomic.stale_batches`, not by name alone.
+    """
+    for kind, pattern in _patterns():
+        if pattern.fullmatch(name):
+            return kind
+    return None
+
+
+def find(folder: Path | str) -> list[Found]:
+    """The entries of ``folder`` (not below it) that :func:`clean` removes, sorted by name.
+
+    Raises:
+        NotADirectoryError: ``folder`` exists and is not a folder.
+    """
+    folder = Path(folder)
+    if not folder.exists():
+        return []
+    if not folder.is_dir():
+        raise NotADirectoryError(f"{folder}: not a folder; give the exports folder (OUT=DIR, --out DIR)")
+    found: list[Found] = []
+    for entry in folder.iterdir():
+        kind = kind_of(entry.name)
+        if kind is not None and entry.is_file() and not entry.is_symlink():
+            found.append(Found(entry, kind))
+    found += [Found(work, "work folder") for work in atomic.stale_batches(folder)]
+    return sorted(found, key=lambda f: f.path.name)
+
+
+def clean(folder: Path | str, dry_run: bool = False) -> list[Found]:
+    """Remove the kit's exports, temporaries and stale work folders from ``folder``.
+
+    Args:
+        folder: the exports folder; a folder that does not exist holds nothing.
+        dry_run: only say what would go.
+
+    Returns:
+        What was removed (or would be), as :func:`find` lists it.
+
+    Raises:
+        NotADirectoryError: ``folder`` is a file.
+        OSError: an entry cannot be removed (the ones before it are gone).
+    """
+    found = find(folder)
+    if not dry_run:
+        for item in found:
+            if item.kind == "work folder":
+                shutil.rmtree(item.path)
+            else:
+                item.path.unlink()
+    return found
+
+
+def count_others(folder: Path | str, removed: list[Found]) -> int:
+    """How many entries of ``folder`` are left that the kit did not write."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        return 0
+    gone = {f.path.name for f in removed}
+    return sum(1 for p in folder.iterdir() if p.name not in gone)
