@@ -133,17 +133,19 @@ def test_a_hostile_make_value_is_refused_before_anything_runs(tmp_path, exports_
         proc = make("export", *(f"{k}={v}" for k, v in values.items()))
     else:
         proc = make("export", *(f"{k}={v}" for k, v in values.items() if k != var), env={var: value})
-    _refused(proc, var, value)
-    assert not sentinel.exists()
+    assert not sentinel.exists(), f"{var}={value!r} ran a command"
     assert tree(tmp_path) == before, "something was written"
     assert snapshot(ROOT / "exports") == repo_exports
+    _refused(proc, var, value)
 
 
-def test_the_refusals_read_well():
+def test_the_refusals_read_well(tmp_path):
     """The exact lines people see for the three kinds of the issue."""
-    assert _refused(make("export", "POSE=wave; touch x"), "POSE", "wave; touch x").endswith(
-        "POSE='wave; touch x': a pose name may hold only ASCII letters, digits and _ "
+    bad = f"wave; touch {tmp_path}/x"
+    assert _refused(make("export", f"POSE={bad}"), "POSE", bad).endswith(
+        f"POSE='{bad}': a pose name may hold only ASCII letters, digits and _ "
         "(the kit's rule for pose and model names).  Stop.")
+    assert not (tmp_path / "x").exists()
     assert _refused(make("export", "POSE=wave", "MODEL=spaceship"), "MODEL", "spaceship").endswith(
         "MODEL='spaceship': not a model of the kit (models: car, humanoid, robot_arm, traffic).  Stop.")
     line = _refused(make("export", "POSE=wave", "OUT=/tmp/My Prints"), "OUT", "/tmp/My Prints")
@@ -154,8 +156,9 @@ def test_the_refusals_read_well():
 def test_gui_refuses_a_hostile_model_before_opening_anything(tmp_path, value):
     sentinel = tmp_path / "sentinel"
     value = value.format(s=sentinel)
-    _refused(make("gui", f"MODEL={value}"), "MODEL", value)
+    proc = make("gui", f"MODEL={value}")
     assert not sentinel.exists()
+    _refused(proc, "MODEL", value)
 
 
 @pytest.mark.parametrize("value", ["{tmp}/My Prints", "{tmp}/x; rm -rf {tmp}/victim", "{tmp}/$(shell rm -rf {tmp}/victim)"])
@@ -167,8 +170,9 @@ def test_clean_refuses_a_hostile_folder_and_removes_nothing(tmp_path, value):
     (tmp_path / "My Prints" / "robot_arm-wave-openscad.stl").write_bytes(b"an export")
     before = tree(tmp_path)
     value = value.format(tmp=tmp_path)
-    _refused(make("clean", f"OUT={value}"), "OUT", value)
-    assert tree(tmp_path) == before
+    proc = make("clean", f"OUT={value}")
+    assert tree(tmp_path) == before, "make clean removed something"
+    _refused(proc, "OUT", value)
 
 
 def test_export_without_a_pose_is_a_usage_line_before_setup():
