@@ -43,6 +43,7 @@ define _newline
 
 
 endef
+_cr := $(shell printf '\r')
 _LOWER := a b c d e f g h i j k l m n o p q r s t u v w x y z
 _UPPER := A B C D E F G H I J K L M N O P Q R S T U V W X Y Z
 _DIGITS := 0 1 2 3 4 5 6 7 8 9
@@ -62,11 +63,11 @@ _POSES_ADVICE := armature export MODEL POSE --poses FILE
 _left = $(if $(2),$(call _left,$(subst $(firstword $(2)),,$(1)),$(wordlist 2,$(words $(2)),$(2))),$(1))
 # $(call _spread,TEXT,CHARS): TEXT with a space after each of CHARS (its words count them).
 _spread = $(if $(2),$(call _spread,$(subst $(firstword $(2)),$(firstword $(2)) ,$(1)),$(wordlist 2,$(words $(2)),$(2))),$(1))
-# $(call _refuse,VAR,WHY): stop, naming VAR and its value as typed (a newline shown as \n).
-_refuse = $(error $(1)='$(subst $(_newline),\n,$(value $(1)))': $(2))
+# $(call _refuse,VAR,WHY): stop, naming VAR and its value as typed (a newline shown as \n, a CR as \r).
+_refuse = $(error $(1)='$(subst $(_cr),\r,$(subst $(_newline),\n,$(value $(1))))': $(2))
 # $(call _check_chars,VAR,CHARS,MAX,WHAT,RULE): VAR holds only CHARS, at most MAX of them.
 _check_chars = $(if $(call _left,$(value $(1)),$(2)),$(call _refuse,$(1),$(5)),$(if \
-  $(word $(3),x $(call _spread,$(value $(1)),$(2))),$(error $(1)='$(subst $(_space),,$(wordlist 1,24,$(call \
+  $(word $(3),$(wordlist 2,999999,$(call _spread,$(value $(1)),$(2)))),$(error $(1)='$(subst $(_space),,$(wordlist 1,24,$(call \
   _spread,$(value $(1)),$(2))))...' ($(words $(call _spread,$(value $(1)),$(2))) characters): $(4) for make \
   is at most $(3) characters)))
 # $(call _check_name,VAR,WHAT) and $(call _check_path,VAR,WHAT,ADVICE): an empty VAR passes.

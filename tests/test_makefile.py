@@ -73,6 +73,8 @@ HOSTILE = [
     ("POSE", "$(shell touch {s})"),  # make's, which a plain $(POSE) would run
     ("POSE", "${{shell touch {s}}}"),
     ("POSE", "wave\ntouch {s}"),
+    ("POSE", "wave\r"),  # a line read from a file with Windows line ends
+    ("POSE", "wave\tx"),
     ("POSE", "wave touch"),
     ("POSE", "../../wave"),
     ("POSE", "a" * 5000),
@@ -114,7 +116,7 @@ def _refused(proc, var, value):
     assert len(lines) == 1, lines
     assert f"{var}=" in lines[0] or f"{var} is empty" in lines[0], lines[0]
     if len(value) <= 1000:  # the corpus's long values are longer than any limit (64 a name, 1024 a path)
-        shown = value.replace("\n", "\\n")
+        shown = value.replace("\n", "\\n").replace("\r", "\\r")
         assert f"{var}='{shown}'" in lines[0] or not value, lines[0]
     else:
         assert f"({len(value)} characters)" in lines[0], lines[0]
@@ -188,3 +190,7 @@ def test_make_takes_exactly_the_characters_of_the_kits_name_rule():
         name = f"wa{char}ve"
         proc = make("-n", "help", f"POSE={name}")
         assert (proc.returncode == 0) == bool(poses.SET_NAME.match(name)), (char, proc.stderr)
+    assert make("-n", "help", "POSE=" + "a" * 64).returncode == 0
+    assert make("-n", "help", "POSE=" + "a" * 65).returncode == 2
+    assert make("-n", "help", "OUT=" + "a/" * 512).returncode == 0
+    assert make("-n", "help", "OUT=" + "a/" * 512 + "a").returncode == 2
