@@ -3,6 +3,7 @@ what people type at make is data, never make or shell syntax."""
 
 import hashlib
 import os
+import re
 import string
 import subprocess
 
@@ -114,6 +115,7 @@ def _refused(proc, var, value):
     assert proc.stdout == "", f"something ran: {proc.stdout!r}"
     lines = proc.stderr.splitlines()
     assert len(lines) == 1, lines
+    assert re.fullmatch(r"Makefile:\d+: \*\*\* .*\.  Stop\.", lines[0]), f"not make's parse-time stop: {lines[0]}"
     assert f"{var}=" in lines[0] or f"{var} is empty" in lines[0], lines[0]
     if len(value) <= 1000:  # the corpus's long values are longer than any limit (64 a name, 1024 a path)
         shown = value.replace("\n", "\\n").replace("\r", "\\r")
