@@ -126,10 +126,20 @@ def clean(folder: Path | str, dry_run: bool = False) -> list[Found]:
     return found
 
 
-def count_others(folder: Path | str, removed: list[Found]) -> int:
-    """How many entries of ``folder`` are left that the kit did not write."""
+def report(folder: Path | str, found: list[Found], dry_run: bool = False) -> list[str]:
+    """What ``armature clean`` says: one line per entry :func:`clean` removed, then a count.
+
+    ``folder`` is shown as given; the count is of the entries left that the kit did not write.
+    """
     folder = Path(folder)
-    if not folder.is_dir():
-        return 0
-    gone = {f.path.name for f in removed}
-    return sum(1 for p in folder.iterdir() if p.name not in gone)
+    if not folder.exists():
+        return [f"armature clean: {folder} does not exist; nothing to remove"]
+    verb = "would remove" if dry_run else "removed"
+    lines = [f"{verb} {f.path}" + ("/ (work folder of a stopped export)" if f.kind == "work folder" else "")
+             for f in found]
+    gone = {f.path.name for f in found}
+    others = sum(1 for p in folder.iterdir() if p.name not in gone)
+    what = f"{verb} {len(found)} of the kit's exports and work files from {folder}" if found \
+        else f"nothing the kit wrote in {folder}"
+    lines.append(f"armature clean: {what}; {others} other {'entry' if others == 1 else 'entries'} left as they were")
+    return lines

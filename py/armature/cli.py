@@ -224,17 +224,8 @@ def _cmd_clean(args: argparse.Namespace) -> int:
     from armature import clean, paths
 
     folder = args.out if args.out is not None else paths.EXPORTS_DIR
-    if not folder.exists():
-        print(f"armature clean: {folder} does not exist; nothing to remove")
-        return 0
     found = clean.clean(folder, dry_run=args.dry_run)
-    verb = "would remove" if args.dry_run else "removed"
-    for item in found:
-        print(f"{verb} {item.path}" + ("/ (work folder of a stopped export)" if item.kind == "work folder" else ""))
-    others = clean.count_others(folder, found)
-    what = (f"{verb} {len(found)} of the kit's exports and work files from {folder}" if found
-            else f"nothing the kit wrote in {folder}")
-    print(f"armature clean: {what}; {others} other {'entry' if others == 1 else 'entries'} left as they were")
+    print("\n".join(clean.report(folder, found, dry_run=args.dry_run)))
     return 0
 
 
