@@ -60,7 +60,10 @@ def test_canonical_3mf_reads_as_the_same_mesh_without_negative_zeros(two_exports
     stl = trimesh.load(two_exports[0] / f"robot_arm-fold-{impl}.stl")
     mesh = trimesh.load(path, force="mesh")
     assert mesh.is_watertight
-    assert mesh.volume == pytest.approx(stl.volume, rel=1e-4)
+    if impl == "openscad":   # one object, the union; build123d's parts overlap (their sum is larger)
+        assert mesh.volume == pytest.approx(stl.volume, rel=1e-5)
+    else:
+        assert stl.volume < mesh.volume < 1.1 * stl.volume
     xml = zipfile.ZipFile(path).read("3D/3dmodel.model")
     assert len(_COORDINATE.findall(xml)) > 100
     assert negative_zeros(xml) == []
