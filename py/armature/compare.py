@@ -47,6 +47,8 @@ class Figure:
     name: str
     value: float
     tolerance: float
+    where: tuple[float, float, float] | None = None
+    """The world point (mm) where the value was measured (the worst vertex), if one."""
 
     @property
     def ok(self) -> bool:
@@ -83,6 +85,9 @@ class Report:
     pose: str
     parts: list[PartReport]
     whole: PartReport | None
+    meshes: dict[str, tuple[trimesh.Trimesh, trimesh.Trimesh]] = field(default_factory=dict, repr=False)
+    """Part name -> (OpenSCAD's mesh, build123d's mesh), world coordinates;
+    filled when :func:`compare_pose` is called with ``keep_meshes=True``."""
 
     @property
     def ok(self) -> bool:
@@ -118,7 +123,8 @@ class Report:
 
 def _part_dict(p: PartReport) -> dict:
     return {"name": p.name, "ok": p.ok, "vertices": list(p.vertices),
-            "figures": [dict(asdict(f), ok=f.ok) for f in p.figures]}
+            "figures": [dict(asdict(f), ok=f.ok, where=None if f.where is None else [float(c) for c in f.where])
+                        for f in p.figures]}
 
 
 @dataclass(frozen=True)
@@ -204,9 +210,16 @@ def compare_meshes(name: str, scad_mesh: trimesh.Trimesh, b123d_mesh: trimesh.Tr
     ab = vertex_distances(scad_mesh.vertices, b123d_mesh)
     ba = vertex_distances(b123d_mesh.vertices, scad_mesh)
     return PartReport(name, [
-        Figure("vertex openscad->build123d", float(ab.max(initial=0.0)), tolerance),
-        Figure("vertex build123d->openscad", float(ba.max(initial=0.0)), tolerance),
+        Figure("vertex openscad->build123d", float(ab.max(initial=0.0)), tolerance, _argmax(scad_mesh, ab)),
+        Figure("vertex build123d->openscad", float(ba.max(initial=0.0)), tolerance, _argmax(b123d_mesh, ba)),
     ], (len(scad_mesh.vertices), len(b123d_mesh.vertices)))
+
+
+def _argmax(mesh: trimesh.Trimesh, distances: np.ndarray) -> tuple[float, float, float] | None:
+    """The vertex of ``mesh`` farthest from the other mesh, or None for no vertices."""
+    if len(distances) == 0:
+        return None
+    return tuple(float(c) for c in mesh.vertices[int(np.argmax(distances))])
 
 
 def _solid(m: trimesh.Trimesh):
@@ -286,7 +299,8 @@ def compare(model: str, pose_name: str, *, poses_file: Path | str | None = None,
 def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
                  python_pose: Mapping[str, float] | None = None,
                  openscad_overrides: Mapping[str, float] | None = None,
-                 whole: str | None = "openscad", parts: list[str] | None = None) -> Report:
+                 whole: str | None = "openscad", parts: list[str] | None = None,
+                 keep_meshes: bool = False) -> Report:
     """Compare the two implementations of ``model`` in a checked pose.
 
     Args:
@@ -304,6 +318,9 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
             (manifold3d, fast); ``None``, not at all.
         parts: only these parts; default every part (``whole="parts"`` needs
             them all).
+        keep_meshes: keep each part's two meshes on the report
+            (``Report.meshes``), for pictures of a mismatch
+            (:mod:`armature.report`).
 
     Returns:
         The :class:`Report`.
@@ -336,9 +353,12 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
             whole_future = pool.submit(render, "all") if whole == "openscad" else None
             futures = {n: pool.submit(render, n) for n in names}
             reports = []
+            kept: dict[str, tuple[trimesh.Trimesh, trimesh.Trimesh]] = {}
             for n in names:
                 b123d = tessellate(solids[n])  # meshes the part: budget() reads its deflection
                 reports.append(compare_meshes(n, futures[n].result(), b123d, budget(solids[n]).tolerance))
+                if keep_meshes:
+                    kept[n] = (futures[n].result(), b123d)
             whole_report = None
             if whole is not None:
                 fused = union(list(solids.values()))
@@ -347,4 +367,4 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
                     union_meshes([futures[n].result() for n in names])
                 whole_report = compare_whole(scad_whole, b123d, budget(fused))
                 whole_report.name = f"whole ({whole})"
-    return Report(model, label, reports, whole_report)
+    return Report(model, label, reports, whole_report, kept)
