@@ -10,7 +10,7 @@
     armature table MODEL --pose P [--json] [--source python|openscad]   the linear model table
     armature render MODEL POSE --out F.png [--view front|side|iso]
     armature pictures [--model M] [--out DIR]   every pose to DIR/<model>-<pose>.png
-    armature compare MODEL [POSE] [--poses F] [--json] [--whole openscad|parts|none]
+    armature compare MODEL [POSE] [--poses F] [--json] [--whole openscad|parts|none] [--report DIR]
 
 Exit codes: 0 success; 1 ``compare`` found a mismatch; 2 refused input or a
 failed run (the one-line message names the file, the pose and the value).
@@ -108,6 +108,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--whole", choices=("openscad", "parts", "none"), default="openscad",
                    help="compare the whole model against OpenSCAD's own render of it (default; the slow "
                         "CGAL union), against the union of OpenSCAD's part meshes (fast), or not at all")
+    p.add_argument("--report", type=Path, metavar="DIR",
+                   help="also write DIR/report.md, DIR/report.json and a picture of each part out of "
+                        "tolerance, DIR/<model>-<pose>-<part>.png")
     return parser
 
 
@@ -206,7 +209,13 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
     names = [args.pose] if args.pose else poses.available(args.model, args.poses)
     whole = None if args.whole == "none" else args.whole
-    reports = [compare.compare(args.model, n, poses_file=args.poses, whole=whole) for n in names]
+    keep = args.report is not None
+    reports = [compare.compare(args.model, n, poses_file=args.poses, whole=whole, keep_meshes=keep) for n in names]
+    if keep:
+        from armature import report
+
+        written = report.write(reports, args.report)
+        print("\n".join(str(p) for p in written), file=sys.stderr)
     if args.json:
         print(json.dumps([r.as_dict() for r in reports], indent=2))
     else:

@@ -1,0 +1,441 @@
+"""A comparison report a person can read and CI can show: Markdown, JSON, pictures.
+
+:func:`write` puts, in one folder,
+
+- ``report.md``: per model and pose, the per-part table, the whole-model
+  figures, pass or fail, a picture per part out of tolerance, and the engine
+  and versions that made them (OpenSCAD, build123d, the kit);
+- ``report.json``: the same as data (:meth:`armature.compare.Report.as_dict`
+  per comparison, the picture names, the versions);
+- ``<model>-<pose>-<part>.png`` for every part out of tolerance, and for no
+  other: the part from both implementations overlaid, OpenSCAD's in
+  :data:`COLOURS` ``["openscad"]`` (orange), build123d's in ``["build123d"]``
+  (blue), the rest of the model faint grey. Left, the whole part; right, a
+  zoom on its worst point. A black dot marks the worst vertex and a black rod
+  runs from it to the nearest point of the other mesh; the caption on the
+  picture names the part and writes the distance, its tolerance and the
+  offset vector (build123d's surface relative to OpenSCAD's there).
+
+The pictures are rendered by OpenSCAD's own preview (OpenCSG, under
+``xvfb-run`` where there is no display) of a generated ``.scad`` file that
+``import()``\\ s the two meshes as STL with ``color()``; Pillow only lays out
+the two views and writes the caption. The camera looks perpendicular to
+the offset, so the offset lies in the image plane: along the cross product
+of the offset and the part's longest axis (its extent and the offset both
+show), from the side on which the worst point stands out of the part.
+
+A comparison must be made with ``keep_meshes=True``
+(:func:`armature.compare.compare_pose`) for its pictures.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import platform
+import tempfile
+from importlib import metadata
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+import trimesh
+
+from armature import atomic, openscad
+from armature.compare import Figure, PartReport, Report
+
+COLOURS: dict[str, tuple[float, float, float]] = {
+    "openscad": (0.96, 0.47, 0.05),
+    "build123d": (0.10, 0.42, 0.92),
+    "rest": (0.55, 0.55, 0.55),
+    "marker": (0.05, 0.05, 0.05),
+}
+"""RGB (0..1) of OpenSCAD's part, build123d's part, the rest of the model
+(drawn with alpha :data:`REST_ALPHA`) and the worst-point marker."""
+
+COLOUR_NAMES = {"openscad": "orange", "build123d": "blue", "rest": "faint grey"}
+"""The colours by name, for captions."""
+
+REST_ALPHA = 0.2
+B123D_ALPHA = 0.6
+"""build123d's part is drawn a little translucent: OpenSCAD's shows through where it lies behind."""
+PANEL = (420, 420)
+"""Pixels of each of the two views."""
+FOV_DEGREES = 22.5
+"""OpenSCAD's default field of view (perspective)."""
+NUDGE = 2e-3
+"""build123d's mesh is drawn this fraction of the view's radius nearer the eye."""
+ISO = np.array([1.0, -0.75, 0.6]) / np.linalg.norm([1.0, -0.75, 0.6])
+"""The kit's usual view direction (front right, above), the tie-breaker."""
+
+
+def picture_name(report: Report, part: str) -> str:
+    """``<model>-<pose>-<part>.png``."""
+    return f"{report.model}-{report.pose}-{part}.png"
+
+
+def engine() -> dict[str, str]:
+    """The programs and versions that made a comparison: name -> version.
+
+    Raises:
+        OpenSCADError: OpenSCAD is missing or too old.
+    """
+    scad = openscad.find()
+    v = scad.version
+    return {
+        "OpenSCAD": f"{v[0]}.{v[1]:02d}" + "".join(f".{p}" for p in v[2:]) + f" ({scad.path})",
+        "build123d": metadata.version("build123d"),
+        "armature": metadata.version("armature"),
+        "Python": platform.python_version(),
+        "pictures": "OpenSCAD preview (OpenCSG) of the imported meshes",
+    }
+
+
+def worst(part: PartReport) -> Figure:
+    """The part's largest figure that has a point (``where``).
+
+    Raises:
+        ValueError: no figure of the part has one.
+    """
+    located = [f for f in part.figures if f.where is not None and not math.isnan(f.value)]
+    if not located:
+        raise ValueError(f"{part.name}: no figure says where it was measured")
+    return max(located, key=lambda f: f.value)
+
+
+def _nearest(point: np.ndarray, mesh: trimesh.Trimesh) -> np.ndarray:
+    """(3,) float: the point of ``mesh``'s surface nearest to ``point``."""
+    import igl
+
+    _, _, closest = igl.point_mesh_squared_distance(np.asarray([point], dtype=float),
+                                                     np.asarray(mesh.vertices, dtype=float),
+                                                     np.asarray(mesh.faces, dtype=np.int64))
+    return np.asarray(closest, dtype=float).reshape(3)
+
+
+def offset(part: PartReport, meshes: tuple[trimesh.Trimesh, trimesh.Trimesh]) -> tuple[np.ndarray, np.ndarray]:
+    """Where a part is off, and which way.
+
+    Args:
+        part: the part's comparison.
+        meshes: (OpenSCAD's mesh, build123d's mesh) of the part.
+
+    Returns:
+        ``(worst, other)``, each (3,) float, mm: the worst vertex of the
+        worst figure (on either mesh), and the nearest point to it on the
+        other mesh; their distance is the figure's value.
+    """
+    figure = worst(part)
+    point = np.asarray(figure.where, dtype=float)
+    scad, b123d = meshes
+    other = b123d if "openscad->" in figure.name else scad  # "vertex openscad->build123d": an OpenSCAD vertex
+    return point, _nearest(point, other)
+
+
+def _from_openscad(part: PartReport, point: np.ndarray, other: np.ndarray) -> np.ndarray:
+    """(3,) float: build123d's surface relative to OpenSCAD's, at the worst point."""
+    return other - point if "openscad->" in worst(part).name else point - other
+
+
+def view_direction(points: np.ndarray, vector: np.ndarray, outward: np.ndarray) -> np.ndarray:
+    """The camera's direction (from the scene towards the eye) that shows ``vector``.
+
+    Perpendicular to ``vector`` (it lies in the image plane), along
+    ``vector`` x the points' longest principal axis (the part's extent shows
+    too; the second axis where the longest is parallel to ``vector``), on
+    the side of ``outward``, the tie broken towards :data:`ISO`.
+
+    Args:
+        points: (n, 3) float, the part's vertices.
+        vector: (3,) float, the offset.
+        outward: (3,) float, from the part's centre to the worst point.
+
+    Returns:
+        (3,) float, unit length.
+    """
+    length = float(np.linalg.norm(vector))
+    if not math.isfinite(length) or length < 1e-9:
+        return ISO.copy()
+    u = vector / length
+    centred = points - points.mean(axis=0)
+    _, _, axes = np.linalg.svd(centred, full_matrices=False)
+    d = None
+    for axis in axes[:2]:
+        c = np.cross(u, axis)
+        if np.linalg.norm(c) > 0.3:
+            d = c / np.linalg.norm(c)
+            break
+    if d is None:
+        d = ISO - ISO.dot(u) * u
+        d = d / np.linalg.norm(d) if np.linalg.norm(d) > 1e-6 else np.cross(u, [0.0, 0.0, 1.0])
+        d = d / np.linalg.norm(d)
+    out = np.linalg.norm(outward)
+    score = (d.dot(outward) / out if out > 1e-9 else 0.0) + 0.25 * d.dot(ISO)
+    return -d if score < 0 else d
+
+
+def _vec(v) -> str:
+    return "[" + ", ".join(f"{float(c):.6g}" for c in v) + "]"
+
+
+def _scene(folder: Path, part: str, meshes: tuple[trimesh.Trimesh, trimesh.Trimesh],
+           rest: list[trimesh.Trimesh], point: np.ndarray, other: np.ndarray, towards_eye: np.ndarray) -> Path:
+    """Write the STLs and the ``.scad`` file that draws them; returns the .scad.
+
+    Its parameters: ``marker``, the radius (mm) of the worst-point dot;
+    ``nudge``, how far (mm) build123d's mesh is drawn towards the eye, so
+    that where the two surfaces coincide it is drawn in front (blue) and not
+    in stripes of both, and orange shows where OpenSCAD's part stands out;
+    ``show_rest``, draw the rest of the model.
+    """
+    meshes[0].export(folder / "openscad.stl")
+    meshes[1].export(folder / "build123d.stl")
+    rgb = {k: _vec(v) for k, v in COLOURS.items()}
+    lines = [
+        f"// {part}: OpenSCAD's mesh and build123d's, overlaid (written by armature.report)",
+        "marker = 1;",
+        "nudge = 0;",
+        "show_rest = true;",
+        f'color({rgb["openscad"]}) import("openscad.stl");',
+        f'color({_vec((*COLOURS["build123d"], B123D_ALPHA))}) translate(nudge * {_vec(towards_eye)}) '
+        'import("build123d.stl");',
+        f"color({rgb['marker']}) {{",
+        f"    translate({_vec(point)}) sphere(r = marker, $fn = 24);",
+        f"    hull() {{ translate({_vec(point)}) sphere(r = marker / 3, $fn = 12);"
+        f" translate({_vec(other)}) sphere(r = marker / 3, $fn = 12); }}",
+        "}",
+    ]
+    if rest:
+        trimesh.util.concatenate(rest).export(folder / "rest.stl")
+        lines.append(f'if (show_rest) color({_vec((*COLOURS["rest"], REST_ALPHA))}) import("rest.stl");')
+    scad = folder / "scene.scad"
+    scad.write_text("\n".join(lines) + "\n")
+    return scad
+
+
+def _render(scad: Path, out: Path, centre: np.ndarray, direction: np.ndarray, radius: float,
+            marker: float, show_rest: bool) -> Path:
+    """OpenSCAD's preview of ``scad``, the eye on ``direction`` from ``centre``,
+    framing a sphere of ``radius``."""
+    distance = radius / math.tan(math.radians(FOV_DEGREES / 2))
+    eye = centre + direction * distance
+    camera = ",".join(f"{c:.6f}" for c in (*eye, *centre))
+    params = {"marker": marker, "nudge": radius * NUDGE, "show_rest": show_rest}
+    openscad.run(scad, out, params, extra_args=(
+        f"--camera={camera}", f"--imgsize={PANEL[0]},{PANEL[1]}", "--colorscheme=Tomorrow"))
+    return out
+
+
+def _font(size: int):
+    from PIL import ImageFont
+
+    for name in ("DejaVuSans.ttf", "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"):
+        try:
+            return ImageFont.truetype(name, size)
+        except OSError:
+            continue
+    return ImageFont.load_default(size)
+
+
+def _rgb255(rgb: tuple[float, float, float]) -> tuple[int, int, int]:
+    return tuple(int(round(c * 255)) for c in rgb)
+
+
+def picture(report: Report, part: str, out: Path | str) -> Path:
+    """The picture of one part of ``report``: both meshes overlaid, two views, a caption.
+
+    Args:
+        report: a comparison made with ``keep_meshes=True``.
+        part: the part's name.
+        out: the PNG to write (atomically).
+
+    Returns:
+        ``out``.
+
+    Raises:
+        ValueError: the report has no meshes of the part, or no point for it.
+        OpenSCADError: OpenSCAD's render failed.
+    """
+    from PIL import Image, ImageDraw
+
+    out = Path(out)
+    if part not in report.meshes:
+        raise ValueError(f"{report.model} {report.pose}: no meshes of {part!r} on the report; "
+                         "compare with keep_meshes=True")
+    comparison = next(p for p in report.parts if p.name == part)
+    figure = worst(comparison)
+    meshes = report.meshes[part]
+    point, other = offset(comparison, meshes)
+    vector = _from_openscad(comparison, point, other)
+    points = np.vstack([meshes[0].vertices, meshes[1].vertices])
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    centre = (lo + hi) / 2
+    direction = view_direction(points, vector, point - centre)
+    radius = float(np.linalg.norm(hi - lo) / 2) * 1.1
+    gap = float(np.linalg.norm(vector))
+    zoom = max(4 * gap, 1.0)
+    rest = [m[0] for name, m in report.meshes.items() if name != part]
+
+    with tempfile.TemporaryDirectory(prefix="armature-report-") as work:
+        work = Path(work)
+        scad = _scene(work, part, meshes, rest, point, other, direction)
+        whole = _render(scad, work / "part.png", centre, direction, radius, radius / 40, True)
+        near = _render(scad, work / "zoom.png", (point + other) / 2, direction, zoom, max(gap / 8, zoom / 60), False)
+        panels = [Image.open(whole).convert("RGB"), Image.open(near).convert("RGB")]
+
+        pad, head, foot = 10, 74, 26
+        width = 2 * PANEL[0] + 3 * pad
+        canvas = Image.new("RGB", (width, head + PANEL[1] + foot), "white")
+        for i, panel in enumerate(panels):
+            canvas.paste(panel, (pad + i * (PANEL[0] + pad), head))
+        draw = ImageDraw.Draw(canvas)
+        big, small = _font(17), _font(13)
+        draw.text((pad, 6), f"{report.model} {report.pose}: {part} is off by {figure.value:.3f} mm "
+                            f"(tolerance {figure.tolerance:.3f} mm)", fill="black", font=big)
+        draw.text((pad, 30), "build123d's surface relative to OpenSCAD's at the worst point: "
+                             f"({vector[0]:+.2f}, {vector[1]:+.2f}, {vector[2]:+.2f}) mm", fill="black", font=small)
+        x = pad
+        both = tuple(B123D_ALPHA * b + (1 - B123D_ALPHA) * o * 0.8  # as OpenCSG's shading blends them, roughly
+                     for b, o in zip(COLOURS["build123d"], COLOURS["openscad"]))
+        for rgb, label in ((COLOURS["openscad"], "OpenSCAD"), (COLOURS["build123d"], "build123d"), (both, "both"),
+                           (COLOURS["rest"], "rest of the model"),
+                           (COLOURS["marker"], "worst point, and the way to the other mesh")):
+            draw.rectangle((x, 52, x + 14, 66), fill=_rgb255(rgb))
+            x += 20
+            draw.text((x, 52), label, fill="black", font=small)
+            x += int(draw.textlength(label, font=small)) + 18
+        eye = ", ".join(f"{c:+.2f}" for c in direction)
+        draw.text((pad, head + PANEL[1] + 6), f"{part}, seen from ({eye})", fill="black", font=small)
+        draw.text((2 * pad + PANEL[0], head + PANEL[1] + 6),
+                  f"zoom: {2 * zoom:.1f} mm across, at ({', '.join(f'{c:.1f}' for c in point)})",
+                  fill="black", font=small)
+        with atomic.target(out) as tmp:
+            canvas.save(tmp, format="PNG", optimize=True)
+    return out
+
+
+def _f(value: float) -> str:
+    return "nan" if math.isnan(value) else f"{value:.5f}"
+
+
+def caption(report: Report, part: str) -> str:
+    """The Markdown caption of a part's picture: what each colour is."""
+    return (f"*{part}: OpenSCAD's mesh {COLOUR_NAMES['openscad']}, build123d's {COLOUR_NAMES['build123d']}, "
+            f"both, where they overlap, grey-violet (build123d's is drawn translucent); "
+            f"the rest of the model {COLOUR_NAMES['rest']}; the black dot is the worst vertex, the rod runs "
+            "to the nearest point of the other mesh. Left the part, right a zoom on the worst point.*")
+
+
+def markdown(reports: Sequence[Report], pictures: dict[tuple[str, str, str], str],
+             versions: dict[str, str]) -> str:
+    """``report.md``: every comparison, its pictures, then the engine.
+
+    Args:
+        reports: the comparisons.
+        pictures: (model, pose, part) -> picture file name.
+        versions: :func:`engine`.
+    """
+    out: list[str] = ["# Mesh comparison: OpenSCAD against build123d", ""]
+    for r in reports:
+        out += [f"## {r.model} {r.pose}: {'PASS' if r.ok else 'FAIL'}", ""]
+        if not r.ok:
+            out += [f"Out of tolerance: {', '.join(r.failed)}.", ""]
+        out += ["| part | largest vertex distance, mm | tolerance, mm | vertices OpenSCAD / build123d "
+                "| worst point, mm | result |", "|---|---:|---:|---:|---|---|"]
+        for p in r.parts:
+            d = p.distance
+            where = [f.where for f in p.figures if f.where is not None and f.value == d.value]
+            at = "(" + ", ".join(f"{c:.2f}" for c in where[0]) + ")" if where else ""
+            out.append(f"| {p.name} | {_f(d.value)} | {_f(d.tolerance)} | {p.vertices[0]} / {p.vertices[1]} "
+                       f"| {at} | {'ok' if p.ok else '**MISMATCH**'} |")
+        out.append("")
+        if r.whole is not None:
+            out += [f"### {r.whole.name}", "", "| figure | value | tolerance | result |", "|---|---:|---:|---|"]
+            out += [f"| {f.name} | {_f(f.value)} | {_f(f.tolerance)} | {'ok' if f.ok else '**MISMATCH**'} |"
+                    for f in r.whole.figures]
+            out.append("")
+        for p in r.parts:
+            name = pictures.get((r.model, r.pose, p.name))
+            if name:
+                out += [f"![{r.model} {r.pose} {p.name}]({name})", "", caption(r, p.name), ""]
+    out += ["## Engine", "", "| program | version |", "|---|---|"]
+    out += [f"| {k} | {v} |" for k, v in versions.items()]
+    return "\n".join(out) + "\n"
+
+
+def summary_markdown(reports: Sequence[Report]) -> str:
+    """One Markdown table row per comparison: the worst part and the whole (CI's job summary)."""
+    rows = ["### Mesh comparisons: OpenSCAD against build123d", "",
+            "| model | pose | parts | worst part | distance, mm | tolerance, mm | whole, mm | tolerance, mm | result |",
+            "|---|---|---:|---|---:|---:|---:|---:|---|"]
+    for r in reports:
+        worst_part = max(r.parts, key=lambda p: p.distance.value / p.distance.tolerance)
+        d = worst_part.distance
+        whole = r.whole.distance if r.whole is not None else None
+        rows.append(f"| {r.model} | {r.pose} | {len(r.parts)} | {worst_part.name} | {_f(d.value)} | {_f(d.tolerance)} | "
+                    + (f"{_f(whole.value)} | {_f(whole.tolerance)}" if whole else "- | -")
+                    + f" | {'PASS' if r.ok else '**FAIL**: ' + ', '.join(r.failed)} |")
+    return "\n".join(rows) + "\n"
+
+
+def _clean(value):
+    """NaN and infinities as None: report.json stays strict JSON."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in value]
+    return value
+
+
+def write(reports: Report | Sequence[Report], folder: Path | str) -> list[Path]:
+    """Write ``report.md``, ``report.json`` and a picture per part out of tolerance.
+
+    All or nothing (:func:`armature.atomic.batch`): the files appear together
+    or not at all. Pictures of the same model and pose left in ``folder`` by
+    an earlier run, that this run did not make, are removed: the folder
+    shows this run only.
+
+    Args:
+        reports: one comparison, or several (every pose of a model); those
+            with a part out of tolerance made with ``keep_meshes=True``.
+        folder: where; made if missing.
+
+    Returns:
+        The paths written: report.md, report.json, then the pictures.
+
+    Raises:
+        ValueError: a mismatching comparison without its meshes.
+        OSError: ``folder`` cannot be written.
+        OpenSCADError: a picture's render failed.
+    """
+    reports = [reports] if isinstance(reports, Report) else list(reports)
+    folder = Path(folder)
+    for r in reports:
+        missing = [p.name for p in r.parts if not p.ok and p.name not in r.meshes]
+        if missing:
+            raise ValueError(f"{r.model} {r.pose}: no meshes of {', '.join(missing)} on the report; "
+                             "compare with keep_meshes=True")
+    versions = engine()
+    pictures: dict[tuple[str, str, str], str] = {}
+    with atomic.batch(folder) as work:
+        for r in reports:
+            for p in r.parts:
+                if not p.ok:
+                    name = picture_name(r, p.name)
+                    picture(r, p.name, work / name)
+                    pictures[(r.model, r.pose, p.name)] = name
+        (work / "report.md").write_text(markdown(reports, pictures, versions), encoding="utf-8")
+        data = {"ok": all(r.ok for r in reports), "engine": versions,
+                "comparisons": [dict(r.as_dict(), pictures=[pictures[(r.model, r.pose, p.name)]
+                                                            for p in r.parts if (r.model, r.pose, p.name) in pictures])
+                                for r in reports]}
+        (work / "report.json").write_text(json.dumps(_clean(data), indent=2, allow_nan=False) + "\n",
+                                          encoding="utf-8")
+    made = set(pictures.values())
+    for r in reports:
+        for stale in folder.glob(f"{r.model}-{r.pose}-*.png"):
+            if stale.name not in made:
+                stale.unlink(missing_ok=True)
+    return [folder / "report.md", folder / "report.json", *(folder / n for n in pictures.values())]
