@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -15,6 +16,10 @@ from armature import models, poses
 
 ROOT = Path(__file__).resolve().parents[1]
 ARMATURE = [sys.executable, "-m", "armature"]
+REPORTS = Path(os.environ.get("ARMATURE_REPORTS") or ROOT / "reports")
+"""Where a failing comparison's report and pictures go (``reports/``, ignored by
+git; ``make test`` writes its JUnit XML there too). The one place the suite
+writes outside pytest's temporary folder, and only when a comparison fails."""
 
 
 def model_poses() -> list[tuple[str, str]]:
@@ -107,9 +112,19 @@ def record():
 
 
 def pytest_terminal_summary(terminalreporter):
-    """CI's mesh comparisons: per model and pose, the worst part and the whole."""
+    """CI's mesh comparisons: per model and pose, the worst part and the whole.
+
+    Where ``GITHUB_STEP_SUMMARY`` names a file (GitHub Actions), the same
+    table is appended to it as Markdown: the job's summary page shows it.
+    """
     if not COMPARISONS:
         return
+    summary = os.environ.get("GITHUB_STEP_SUMMARY")
+    if summary:
+        from armature import report
+
+        with open(summary, "a", encoding="utf-8") as f:
+            f.write(report.summary_markdown(COMPARISONS) + "\n")
     tr = terminalreporter
     tr.section("mesh comparisons: OpenSCAD against build123d (largest vertex distance / tolerance, mm)")
     tr.write_line(f"{'model':<11}{'pose':<12}{'parts':>6}  {'worst part':<22}{'distance':>10}{'tolerance':>11}"

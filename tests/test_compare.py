@@ -8,16 +8,22 @@ import pytest
 from build123d import Location
 
 from armature import compare, frames
-from conftest import model_poses
+from conftest import REPORTS, model_poses
 
 
 @pytest.mark.parametrize("model, pose_name", model_poses())
 def test_every_model_in_every_pose_agrees(model, pose_name, record):
     """Every part, then the whole against the union of OpenSCAD's parts; the
     whole against OpenSCAD's own render is held in test_export (one pose a
-    model: that render is the slow CGAL union)."""
-    report = record(compare.compare(model, pose_name, whole="parts"))
-    assert report.ok, report.table()
+    model: that render is the slow CGAL union). A mismatch writes its report
+    and pictures to reports/<model>-<pose>/ and names them."""
+    report = record(compare.compare(model, pose_name, whole="parts", keep_meshes=True))
+    if not report.ok:
+        from armature import report as reports
+
+        written = reports.write(report, REPORTS / f"{model}-{pose_name}")
+        pytest.fail(f"{model} {pose_name}: out of tolerance: {', '.join(report.failed)}\n"
+                    + "\n".join(f"  see {p}" for p in written) + "\n" + report.table(), pytrace=False)
     assert report.whole is not None and report.whole.ok
     for part in report.parts:
         d = part.distance
