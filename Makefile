@@ -93,5 +93,6 @@ bench: setup ## Time exports and comparisons; prints a table
 gui: system ## Open MODEL (default robot_arm) in the OpenSCAD GUI; its presets are the poses
 	openscad scad/$(or $(MODEL),robot_arm).scad
 
-clean: ## Remove generated exports
+clean: ## Remove generated exports and reports/
 	find $(OUT) -mindepth 1 ! -name .gitignore ! -name README.md -delete
+	rm -rf $(REPORTS)

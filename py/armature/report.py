@@ -273,7 +273,7 @@ def picture(report: Report, part: str, out: Path | str) -> Path:
     direction = view_direction(points, vector, point - centre)
     radius = float(np.linalg.norm(hi - lo) / 2) * 1.1
     gap = float(np.linalg.norm(vector))
-    zoom = max(4 * gap, 1.0)
+    zoom = max(8 * gap, 2.0)
     rest = [m[0] for name, m in report.meshes.items() if name != part]
 
     with tempfile.TemporaryDirectory(prefix="armature-report-") as work:
