@@ -56,7 +56,7 @@ def colour_pixels(png: Path) -> dict[str, int]:
     Orange: red well above blue (OpenSCAD's); blue: blue well above red
     (build123d's, translucent, so lighter where it lies over the background).
     """
-    pixels = np.asarray(Image.open(png).convert("RGB"), dtype=float)[90:] / 255
+    pixels = np.asarray(Image.open(png).convert("RGB"), dtype=float)[100:] / 255
     r, g, b = pixels[..., 0], pixels[..., 1], pixels[..., 2]
     return {"openscad": int(((r - b > 0.4) & (r > g)).sum()), "build123d": int(((b - r > 0.3) & (b > g)).sum())}
 
@@ -75,7 +75,15 @@ def test_a_joint_off_in_the_scad_file_shows_in_a_picture_per_mismatching_part(br
     data = json.loads((out / "report.json").read_text())
     (comparison,) = data["comparisons"]
     assert comparison["failed"] == [*MISMATCHING, "whole"] and data["ok"] is False
-    assert comparison["pictures"] == pictures
+    assert [p["file"] for p in comparison["pictures"]] == pictures
+    # which way: build123d's parts are turned 1 degree against OpenSCAD's, about
+    # the elbow's axis (Y turned by theta = -35 about Z)
+    elbow = np.array([np.sin(np.radians(35)), np.cos(np.radians(35)), 0.0])
+    for p in comparison["pictures"]:
+        assert p["turn_degrees"] == pytest.approx(1.0, abs=0.02), p
+        assert abs(np.dot(p["turn_axis"], elbow)) > 0.999, p
+        figures = next(x for x in comparison["parts"] if x["name"] == p["part"])["figures"]
+        assert np.linalg.norm(p["offset"]) == pytest.approx(max(f["value"] for f in figures), rel=1e-3)
     assert re.match(r"\d{4}\.\d{2}", data["engine"]["OpenSCAD"]), data["engine"]
     assert set(data["engine"]) >= {"OpenSCAD", "build123d", "armature"}
     for part in comparison["parts"]:
@@ -89,6 +97,7 @@ def test_a_joint_off_in_the_scad_file_shows_in_a_picture_per_mismatching_part(br
     for name in pictures:
         assert f"]({name})" in md
     assert "orange" in md and "blue" in md  # which colour is which
+    assert md.count("part is turned 1.00\u00b0 against OpenSCAD's") == 2
     assert f"| build123d | {data['engine']['build123d']} |" in md
 
     for name in pictures:
@@ -109,28 +118,53 @@ def test_a_joint_off_in_the_scad_file_shows_in_a_picture_per_mismatching_part(br
 
 def test_the_offset_is_measured_where_it_is_largest_and_points_the_right_way():
     """build123d's elbow 1 degree further than OpenSCAD's: the worst point is
-    at the far end of the arm, and the offset is the rotation's own: about
-    the elbow's axis, as long as the figure."""
+    at the far end of the arm, the offset is the rotation's own (towards +X),
+    the turn is found about the elbow's axis, and the camera looks along it."""
     r = compare.compare("robot_arm", "rest", python_pose={"psi": 1.0}, whole=None, parts=["gripper"],
                         keep_meshes=True)
     (gripper,) = r.parts
-    point, other = report.offset(gripper, r.meshes["gripper"])
-    assert np.linalg.norm(point - other) == pytest.approx(report.worst(gripper).value, rel=1e-3)
-    vector = report._from_openscad(gripper, point, other)
+    where = report.locate(r, "gripper")
+    assert np.linalg.norm(where.point - where.other) == pytest.approx(where.figure.value, rel=1e-3)
+    assert where.figure.value == gripper.distance.value
     # rest pose: the elbow turns about Y; +1 degree moves the far end towards +X
-    assert abs(vector[1]) < 0.05 * np.linalg.norm(vector) and vector[0] > 0, vector
-    direction = report.view_direction(np.vstack([m.vertices for m in r.meshes["gripper"]]), vector,
-                                      point - r.meshes["gripper"][0].vertices.mean(axis=0))
-    assert abs(direction @ vector) < 1e-9 * np.linalg.norm(vector)  # the offset lies in the image plane
-    assert abs(direction[1]) > 0.9  # so the camera looks along the elbow's axis
+    assert abs(where.vector[1]) < 0.05 * np.linalg.norm(where.vector) and where.vector[0] > 0, where.vector
+    assert where.turned and where.angle == pytest.approx(1.0, abs=0.02)
+    assert where.axis @ [0, 1, 0] == pytest.approx(1.0, abs=1e-3)  # +1 degree about +Y, right-handed
+    meshes = r.meshes["gripper"]
+    direction = report.view_direction(np.vstack([m.vertices for m in meshes]), where.vector,
+                                      where.point - meshes[0].vertices.mean(axis=0), where.axis)
+    assert abs(direction @ where.vector) < 1e-9 * np.linalg.norm(where.vector)  # the offset lies in the image
+    assert abs(direction[1]) > 0.999  # the camera looks along the elbow's axis
+
+
+@pytest.mark.parametrize("axis, degrees, shift", [
+    ((0, 0, 1), 1.0, (0, 0, 0)), ((1, 2, 3), 0.5, (0.3, -0.2, 0.1)), ((1, 0, 0), 0.0, (0.5, 0, 0))])
+def test_rotation_axis_finds_the_turn_between_two_meshes(axis, degrees, shift):
+    """Iterative closest points between two meshes of different tessellation
+    (as OpenSCAD's and OCCT's are): a turn is found with its axis, a pure
+    shift is no turn."""
+    import trimesh
+
+    scad = trimesh.creation.box((60, 12, 8))
+    b123d = trimesh.creation.box((60, 12, 8)).subdivide().subdivide()
+    axis = np.asarray(axis, float) / np.linalg.norm(axis)
+    turn = trimesh.transformations.rotation_matrix(np.radians(degrees), axis, point=(-30, 0, 0))
+    turn[:3, 3] += shift
+    b123d.apply_transform(turn)
+    found, angle = report.rotation_axis((scad, b123d))
+    assert angle == pytest.approx(degrees, abs=0.02)
+    if degrees:
+        assert found @ axis == pytest.approx(1.0, abs=1e-3)
+    else:
+        assert angle < report.MIN_TURN_DEGREES
 
 
 @pytest.mark.parametrize("seed", range(20))
 def test_the_view_is_perpendicular_to_the_offset(seed):
     rng = np.random.default_rng(seed)
     points = rng.normal(size=(50, 3)) * [40, 5, 3] @ np.linalg.qr(rng.normal(size=(3, 3)))[0]
-    vector, outward = rng.normal(size=3), rng.normal(size=3)
-    d = report.view_direction(points, vector, outward)
+    vector, outward, turn = rng.normal(size=3), rng.normal(size=3), rng.normal(size=3)
+    d = report.view_direction(points, vector, outward, turn / np.linalg.norm(turn) if seed % 2 else None)
     assert np.linalg.norm(d) == pytest.approx(1)
     assert abs(d @ vector) < 1e-9 * np.linalg.norm(vector)
     assert d @ outward + 0.25 * d @ report.ISO >= 0  # seen from the side the worst point stands out on

@@ -6,23 +6,29 @@
   figures, pass or fail, a picture per part out of tolerance, and the engine
   and versions that made them (OpenSCAD, build123d, the kit);
 - ``report.json``: the same as data (:meth:`armature.compare.Report.as_dict`
-  per comparison, the picture names, the versions);
+  per comparison, and per picture its file, the worst point, the offset and
+  the turn; the versions);
 - ``<model>-<pose>-<part>.png`` for every part out of tolerance, and for no
   other: the part from both implementations overlaid, OpenSCAD's in
   :data:`COLOURS` ``["openscad"]`` (orange), build123d's in ``["build123d"]``
-  (blue), the rest of the model faint grey. Left, the whole part; right, a
-  zoom on its worst point. A black dot marks the worst vertex and a black rod
-  runs from it to the nearest point of the other mesh; the caption on the
-  picture names the part and writes the distance, its tolerance and the
-  offset vector (build123d's surface relative to OpenSCAD's there).
+  (blue, translucent), the rest of the model faint grey. Left, the whole
+  part; right, a zoom on its worst point. A black dot marks the worst vertex
+  and a black rod runs from it to the nearest point of the other mesh; the
+  caption on the picture names the part and writes the distance, its
+  tolerance, the offset vector (build123d's surface relative to OpenSCAD's
+  there) and, for a part that is turned, the angle and axis of the turn.
 
 The pictures are rendered by OpenSCAD's own preview (OpenCSG, under
 ``xvfb-run`` where there is no display) of a generated ``.scad`` file that
 ``import()``\\ s the two meshes as STL with ``color()``; Pillow only lays out
-the two views and writes the caption. The camera looks perpendicular to
-the offset, so the offset lies in the image plane: along the cross product
-of the offset and the part's longest axis (its extent and the offset both
-show), from the side on which the worst point stands out of the part.
+the two views and writes the caption. The camera looks perpendicular to the
+offset at the worst point, so that offset lies in the image plane; of those
+directions, along the axis about which one part is turned against the other
+(iterative closest points find the rigid motion between the two meshes: a
+joint 1 degree off is a turn of 1 degree about the joint's axis), so the
+whole turn shows; for a part moved, not turned, along the cross product of
+the offset and the part's longest axis (its extent and the offset both
+show). The eye is on the side where the worst point stands out of the part.
 
 A comparison must be made with ``keep_meshes=True``
 (:func:`armature.compare.compare_pose`) for its pictures.
@@ -34,6 +40,7 @@ import json
 import math
 import platform
 import tempfile
+from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
 from typing import Sequence
@@ -137,18 +144,115 @@ def _from_openscad(part: PartReport, point: np.ndarray, other: np.ndarray) -> np
     return other - point if "openscad->" in worst(part).name else point - other
 
 
-def view_direction(points: np.ndarray, vector: np.ndarray, outward: np.ndarray) -> np.ndarray:
+def rotation_axis(meshes: tuple[trimesh.Trimesh, trimesh.Trimesh], iterations: int = 40,
+                  limit: int = 3000) -> tuple[np.ndarray, float]:
+    """How build123d's part is turned against OpenSCAD's: the axis and angle of the rigid motion.
+
+    Iterative closest points: OpenSCAD's vertices (at most ``limit``, evenly
+    taken) are moved by the rigid motion that best carries them onto their
+    nearest points of build123d's mesh (Kabsch), ``iterations`` times.
+
+    Args:
+        meshes: (OpenSCAD's mesh, build123d's mesh).
+
+    Returns:
+        ``(axis, angle)``: (3,) float unit vector and degrees (0 and any
+        axis for a pure translation).
+    """
+    import igl
+
+    scad, b123d = meshes
+    source = np.asarray(scad.vertices, dtype=float)[:: max(1, len(scad.vertices) // limit)]
+    target_v, target_f = np.asarray(b123d.vertices, dtype=float), np.asarray(b123d.faces, dtype=np.int64)
+    rotation, shift = np.eye(3), np.zeros(3)
+    centre = source.mean(axis=0)
+    for _ in range(iterations):
+        _, _, closest = igl.point_mesh_squared_distance(source @ rotation.T + shift, target_v, target_f)
+        closest = np.asarray(closest, dtype=float)
+        h = (source - centre).T @ (closest - closest.mean(axis=0))
+        u, _, vt = np.linalg.svd(h)
+        flip = np.diag([1.0, 1.0, np.sign(np.linalg.det(vt.T @ u.T))])
+        rotation = vt.T @ flip @ u.T
+        shift = closest.mean(axis=0) - rotation @ centre
+    angle = math.degrees(math.acos(max(-1.0, min(1.0, (np.trace(rotation) - 1) / 2))))
+    axis = np.array([rotation[2, 1] - rotation[1, 2], rotation[0, 2] - rotation[2, 0], rotation[1, 0] - rotation[0, 1]])
+    norm = np.linalg.norm(axis)
+    return (axis / norm if norm > 1e-12 else np.array([0.0, 0.0, 1.0])), angle
+
+
+MIN_TURN_DEGREES = 0.1
+"""A rigid motion turning less than this is taken for a translation (the view then follows the part's shape)."""
+
+
+@dataclass(frozen=True)
+class Where:
+    """Where and how one part is off (:func:`locate`).
+
+    Attributes:
+        figure: the worst figure.
+        point: (3,) float, its worst vertex, mm.
+        other: (3,) float, the nearest point to it on the other mesh.
+        vector: (3,) float, build123d's surface relative to OpenSCAD's there.
+        axis: (3,) float unit vector, the axis of build123d's part's turn
+            against OpenSCAD's (:func:`rotation_axis`).
+        angle: degrees of that turn; below :data:`MIN_TURN_DEGREES` the part
+            is moved, not turned.
+    """
+
+    figure: Figure
+    point: np.ndarray
+    other: np.ndarray
+    vector: np.ndarray
+    axis: np.ndarray
+    angle: float
+
+    @property
+    def turned(self) -> bool:
+        return self.angle >= MIN_TURN_DEGREES
+
+    def lines(self) -> list[str]:
+        """The offset at the worst point, and the turn if there is one: a line each."""
+        v = ", ".join(f"{c:+.2f}" for c in self.vector)
+        out = [f"build123d's surface relative to OpenSCAD's at the worst point: ({v}) mm"]
+        if self.turned:
+            axis = ", ".join(f"{c:+.2f}" for c in self.axis)
+            out.append(f"build123d's part is turned {self.angle:.2f}\u00b0 against OpenSCAD's, about the axis ({axis})")
+        return out
+
+
+def locate(report: Report, part: str) -> Where:
+    """Where ``part`` of ``report`` is off, and how (needs ``keep_meshes=True``).
+
+    Raises:
+        ValueError: the report has no meshes of the part, or no point for it.
+    """
+    if part not in report.meshes:
+        raise ValueError(f"{report.model} {report.pose}: no meshes of {part!r} on the report; "
+                         "compare with keep_meshes=True")
+    comparison = next(p for p in report.parts if p.name == part)
+    point, other = offset(comparison, report.meshes[part])
+    axis, angle = rotation_axis(report.meshes[part])
+    return Where(worst(comparison), point, other, _from_openscad(comparison, point, other), axis, angle)
+
+
+def view_direction(points: np.ndarray, vector: np.ndarray, outward: np.ndarray,
+                   turn: np.ndarray | None = None) -> np.ndarray:
     """The camera's direction (from the scene towards the eye) that shows ``vector``.
 
-    Perpendicular to ``vector`` (it lies in the image plane), along
-    ``vector`` x the points' longest principal axis (the part's extent shows
-    too; the second axis where the longest is parallel to ``vector``), on
-    the side of ``outward``, the tie broken towards :data:`ISO`.
+    Perpendicular to ``vector``, so that it lies in the image plane. Of those
+    directions: along ``turn``, the axis about which one part is turned
+    against the other (:func:`rotation_axis`), made perpendicular to
+    ``vector``, so that the whole turn lies in the image; for a part that is
+    not turned (``turn`` None, or nearly along ``vector``), along ``vector``
+    x the points' longest principal axis (the part's extent shows too; the
+    second axis where the longest is parallel to ``vector``). Seen from the
+    side of ``outward``, the tie broken towards :data:`ISO`.
 
     Args:
         points: (n, 3) float, the part's vertices.
         vector: (3,) float, the offset.
         outward: (3,) float, from the part's centre to the worst point.
+        turn: (3,) float, the axis of the turn, or None.
 
     Returns:
         (3,) float, unit length.
@@ -157,14 +261,19 @@ def view_direction(points: np.ndarray, vector: np.ndarray, outward: np.ndarray) 
     if not math.isfinite(length) or length < 1e-9:
         return ISO.copy()
     u = vector / length
-    centred = points - points.mean(axis=0)
-    _, _, axes = np.linalg.svd(centred, full_matrices=False)
     d = None
-    for axis in axes[:2]:
-        c = np.cross(u, axis)
-        if np.linalg.norm(c) > 0.3:
-            d = c / np.linalg.norm(c)
-            break
+    if turn is not None:
+        across = turn - (turn @ u) * u
+        if np.linalg.norm(across) > 0.5 * np.linalg.norm(turn):
+            d = across / np.linalg.norm(across)
+    if d is None:
+        centred = points - points.mean(axis=0)
+        _, _, axes = np.linalg.svd(centred, full_matrices=False)
+        for axis in axes[:2]:
+            c = np.cross(u, axis)
+            if np.linalg.norm(c) > 0.3:
+                d = c / np.linalg.norm(c)
+                break
     if d is None:
         d = ISO - ISO.dot(u) * u
         d = d / np.linalg.norm(d) if np.linalg.norm(d) > 1e-6 else np.cross(u, [0.0, 0.0, 1.0])
@@ -241,13 +350,14 @@ def _rgb255(rgb: tuple[float, float, float]) -> tuple[int, int, int]:
     return tuple(int(round(c * 255)) for c in rgb)
 
 
-def picture(report: Report, part: str, out: Path | str) -> Path:
+def picture(report: Report, part: str, out: Path | str, where: Where | None = None) -> Path:
     """The picture of one part of ``report``: both meshes overlaid, two views, a caption.
 
     Args:
         report: a comparison made with ``keep_meshes=True``.
         part: the part's name.
         out: the PNG to write (atomically).
+        where: :func:`locate` of the part, if already known.
 
     Returns:
         ``out``.
@@ -259,18 +369,13 @@ def picture(report: Report, part: str, out: Path | str) -> Path:
     from PIL import Image, ImageDraw
 
     out = Path(out)
-    if part not in report.meshes:
-        raise ValueError(f"{report.model} {report.pose}: no meshes of {part!r} on the report; "
-                         "compare with keep_meshes=True")
-    comparison = next(p for p in report.parts if p.name == part)
-    figure = worst(comparison)
+    where = where or locate(report, part)
+    figure, point, other, vector = where.figure, where.point, where.other, where.vector
     meshes = report.meshes[part]
-    point, other = offset(comparison, meshes)
-    vector = _from_openscad(comparison, point, other)
     points = np.vstack([meshes[0].vertices, meshes[1].vertices])
     lo, hi = points.min(axis=0), points.max(axis=0)
     centre = (lo + hi) / 2
-    direction = view_direction(points, vector, point - centre)
+    direction = view_direction(points, vector, point - centre, where.axis if where.turned else None)
     radius = float(np.linalg.norm(hi - lo) / 2) * 1.1
     gap = float(np.linalg.norm(vector))
     zoom = max(8 * gap, 2.0)
@@ -283,7 +388,7 @@ def picture(report: Report, part: str, out: Path | str) -> Path:
         near = _render(scad, work / "zoom.png", (point + other) / 2, direction, zoom, max(gap / 8, zoom / 60), False)
         panels = [Image.open(whole).convert("RGB"), Image.open(near).convert("RGB")]
 
-        pad, head, foot = 10, 74, 26
+        pad, head, foot = 10, 92, 26
         width = 2 * PANEL[0] + 3 * pad
         canvas = Image.new("RGB", (width, head + PANEL[1] + foot), "white")
         for i, panel in enumerate(panels):
@@ -292,17 +397,17 @@ def picture(report: Report, part: str, out: Path | str) -> Path:
         big, small = _font(17), _font(13)
         draw.text((pad, 6), f"{report.model} {report.pose}: {part} is off by {figure.value:.3f} mm "
                             f"(tolerance {figure.tolerance:.3f} mm)", fill="black", font=big)
-        draw.text((pad, 30), "build123d's surface relative to OpenSCAD's at the worst point: "
-                             f"({vector[0]:+.2f}, {vector[1]:+.2f}, {vector[2]:+.2f}) mm", fill="black", font=small)
+        for i, line in enumerate(where.lines()):
+            draw.text((pad, 30 + 18 * i), line, fill="black", font=small)
         x = pad
         both = tuple(B123D_ALPHA * b + (1 - B123D_ALPHA) * o * 0.8  # as OpenCSG's shading blends them, roughly
                      for b, o in zip(COLOURS["build123d"], COLOURS["openscad"]))
         for rgb, label in ((COLOURS["openscad"], "OpenSCAD"), (COLOURS["build123d"], "build123d"), (both, "both"),
                            (COLOURS["rest"], "rest of the model"),
                            (COLOURS["marker"], "worst point, and the way to the other mesh")):
-            draw.rectangle((x, 52, x + 14, 66), fill=_rgb255(rgb))
+            draw.rectangle((x, 70, x + 14, 84), fill=_rgb255(rgb))
             x += 20
-            draw.text((x, 52), label, fill="black", font=small)
+            draw.text((x, 70), label, fill="black", font=small)
             x += int(draw.textlength(label, font=small)) + 18
         eye = ", ".join(f"{c:+.2f}" for c in direction)
         draw.text((pad, head + PANEL[1] + 6), f"{part}, seen from ({eye})", fill="black", font=small)
@@ -318,21 +423,22 @@ def _f(value: float) -> str:
     return "nan" if math.isnan(value) else f"{value:.5f}"
 
 
-def caption(report: Report, part: str) -> str:
-    """The Markdown caption of a part's picture: what each colour is."""
-    return (f"*{part}: OpenSCAD's mesh {COLOUR_NAMES['openscad']}, build123d's {COLOUR_NAMES['build123d']}, "
+def caption(report: Report, part: str, where: Where) -> str:
+    """The Markdown caption of a part's picture: how it is off, what each colour is."""
+    return (f"*{part}: off by {where.figure.value:.3f} mm (tolerance {where.figure.tolerance:.3f} mm); "
+            f"{'; '.join(where.lines())}. OpenSCAD's mesh {COLOUR_NAMES['openscad']}, build123d's {COLOUR_NAMES['build123d']}, "
             f"both, where they overlap, grey-violet (build123d's is drawn translucent); "
             f"the rest of the model {COLOUR_NAMES['rest']}; the black dot is the worst vertex, the rod runs "
             "to the nearest point of the other mesh. Left the part, right a zoom on the worst point.*")
 
 
-def markdown(reports: Sequence[Report], pictures: dict[tuple[str, str, str], str],
+def markdown(reports: Sequence[Report], pictures: dict[tuple[str, str, str], tuple[str, Where]],
              versions: dict[str, str]) -> str:
     """``report.md``: every comparison, its pictures, then the engine.
 
     Args:
         reports: the comparisons.
-        pictures: (model, pose, part) -> picture file name.
+        pictures: (model, pose, part) -> (picture file name, :func:`locate`).
         versions: :func:`engine`.
     """
     out: list[str] = ["# Mesh comparison: OpenSCAD against build123d", ""]
@@ -355,9 +461,9 @@ def markdown(reports: Sequence[Report], pictures: dict[tuple[str, str, str], str
                     for f in r.whole.figures]
             out.append("")
         for p in r.parts:
-            name = pictures.get((r.model, r.pose, p.name))
-            if name:
-                out += [f"![{r.model} {r.pose} {p.name}]({name})", "", caption(r, p.name), ""]
+            if (r.model, r.pose, p.name) in pictures:
+                name, where = pictures[(r.model, r.pose, p.name)]
+                out += [f"![{r.model} {r.pose} {p.name}]({name})", "", caption(r, p.name, where), ""]
     out += ["## Engine", "", "| program | version |", "|---|---|"]
     out += [f"| {k} | {v} |" for k, v in versions.items()]
     return "\n".join(out) + "\n"
@@ -376,6 +482,14 @@ def summary_markdown(reports: Sequence[Report]) -> str:
                     + (f"{_f(whole.value)} | {_f(whole.tolerance)}" if whole else "- | -")
                     + f" | {'PASS' if r.ok else '**FAIL**: ' + ', '.join(r.failed)} |")
     return "\n".join(rows) + "\n"
+
+
+def _where_dict(name: str, where: Where, part: str) -> dict:
+    """A picture in report.json: its file, its part, where and how the part is off."""
+    return {"file": name, "part": part, "figure": where.figure.name, "point": where.point.tolist(),
+            "other": where.other.tolist(), "offset": where.vector.tolist(),
+            "turn_axis": where.axis.tolist() if where.turned else None,
+            "turn_degrees": where.angle if where.turned else 0.0}
 
 
 def _clean(value):
@@ -418,24 +532,24 @@ def write(reports: Report | Sequence[Report], folder: Path | str) -> list[Path]:
             raise ValueError(f"{r.model} {r.pose}: no meshes of {', '.join(missing)} on the report; "
                              "compare with keep_meshes=True")
     versions = engine()
-    pictures: dict[tuple[str, str, str], str] = {}
+    pictures: dict[tuple[str, str, str], tuple[str, Where]] = {}
     with atomic.batch(folder) as work:
         for r in reports:
             for p in r.parts:
                 if not p.ok:
-                    name = picture_name(r, p.name)
-                    picture(r, p.name, work / name)
-                    pictures[(r.model, r.pose, p.name)] = name
+                    name, where = picture_name(r, p.name), locate(r, p.name)
+                    picture(r, p.name, work / name, where)
+                    pictures[(r.model, r.pose, p.name)] = (name, where)
         (work / "report.md").write_text(markdown(reports, pictures, versions), encoding="utf-8")
         data = {"ok": all(r.ok for r in reports), "engine": versions,
-                "comparisons": [dict(r.as_dict(), pictures=[pictures[(r.model, r.pose, p.name)]
+                "comparisons": [dict(r.as_dict(), pictures=[_where_dict(*pictures[(r.model, r.pose, p.name)], p.name)
                                                             for p in r.parts if (r.model, r.pose, p.name) in pictures])
                                 for r in reports]}
         (work / "report.json").write_text(json.dumps(_clean(data), indent=2, allow_nan=False) + "\n",
                                           encoding="utf-8")
-    made = set(pictures.values())
+    made = {name for name, _ in pictures.values()}
     for r in reports:
         for stale in folder.glob(f"{r.model}-{r.pose}-*.png"):
             if stale.name not in made:
                 stale.unlink(missing_ok=True)
-    return [folder / "report.md", folder / "report.json", *(folder / n for n in pictures.values())]
+    return [folder / "report.md", folder / "report.json", *(folder / n for n, _ in pictures.values())]
