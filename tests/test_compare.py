@@ -8,6 +8,7 @@ import pytest
 from build123d import Location
 
 from armature import compare, frames
+from armature import report as reports
 from conftest import REPORTS, model_poses
 
 
@@ -17,11 +18,13 @@ def test_every_model_in_every_pose_agrees(model, pose_name, record):
     whole against OpenSCAD's own render is held in test_export (one pose a
     model: that render is the slow CGAL union). A mismatch writes its report
     and pictures to reports/<model>-<pose>/ and names them."""
-    report = record(compare.compare(model, pose_name, whole="parts", keep_meshes=True))
+    report = compare.compare(model, pose_name, whole="parts", keep_meshes=True)
+    try:
+        written = [] if report.ok else reports.write(report, REPORTS / f"{model}-{pose_name}")
+    finally:
+        report.meshes = {}  # the session keeps the report for its summary, not the meshes
+        record(report)
     if not report.ok:
-        from armature import report as reports
-
-        written = reports.write(report, REPORTS / f"{model}-{pose_name}")
         pytest.fail(f"{model} {pose_name}: out of tolerance: {', '.join(report.failed)}\n"
                     + "\n".join(f"  see {p}" for p in written) + "\n" + report.table(), pytrace=False)
     assert report.whole is not None and report.whole.ok
