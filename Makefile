@@ -80,7 +80,7 @@ $(foreach m,$(EXPORT_MODELS),$(eval $(call export_rule,$(m))))
 _export: $(foreach m,$(EXPORT_MODELS),$(call export_files,$(m)))
 
 test: setup ## Run the test suite; JUnit XML and the reports of failing comparisons go to reports/
-	@mkdir -p $(REPORTS); rc=0; $(VENV)/bin/pytest --junitxml=$(REPORTS)/junit.xml $(PYTEST_ARGS) || rc=$$?; \
+	@mkdir -p $(REPORTS); rc=0; ARMATURE_REPORTS="$(abspath $(REPORTS))" $(VENV)/bin/pytest --junitxml=$(REPORTS)/junit.xml $(PYTEST_ARGS) || rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests; that is a failure" >&2; exit 1; fi; \
 	exit $$rc
 

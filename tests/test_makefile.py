@@ -43,3 +43,14 @@ def test_help_lists_the_targets():
     proc = make("help")
     for target in ("setup", "export", "test", "gui", "clean", "bench"):
         assert f"  {target} " in proc.stdout
+
+
+def test_make_test_writes_junit_xml_to_reports(tmp_path):
+    """make test's own --junitxml, on one cheap test (REPORTS= points reports/ at tmp_path)."""
+    import xml.etree.ElementTree as ET
+
+    reports = tmp_path / "reports"
+    proc = make("test", f"REPORTS={reports}", "PYTEST_ARGS=-q -p no:cacheprovider tests/test_ci.py -k readmes")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    cases = [c.get("name") for c in ET.parse(reports / "junit.xml").getroot().iter("testcase")]
+    assert cases == ["test_the_workflow_runs_the_readmes_commands"]
