@@ -218,3 +218,13 @@ def test_there_is_one_comparison_case_per_model_and_pose():
     cases = [tuple(v) for v in mark.args[1]]
     assert cases == model_poses() and len(set(cases)) == len(cases)
     assert {m for m, _ in cases} == set(models.names())
+
+
+def test_a_report_folder_that_is_a_file_is_refused_before_any_work(tmp_path):
+    taken = tmp_path / "report"
+    taken.write_text("a file\n")
+    proc = run(*ARMATURE, "compare", "robot_arm", "wave", "--report", str(taken))
+    assert proc.returncode == 2
+    assert proc.stderr == f"armature: error: report folder {taken}: is a file, not a folder; give another\n"
+    assert proc.stdout == ""  # nothing compared
+    assert taken.read_text() == "a file\n"

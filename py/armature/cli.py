@@ -210,10 +210,12 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     names = [args.pose] if args.pose else poses.available(args.model, args.poses)
     whole = None if args.whole == "none" else args.whole
     keep = args.report is not None
-    reports = [compare.compare(args.model, n, poses_file=args.poses, whole=whole, keep_meshes=keep) for n in names]
     if keep:
         from armature import report
 
+        report.check_folder(args.report)  # before the comparisons, which take a while
+    reports = [compare.compare(args.model, n, poses_file=args.poses, whole=whole, keep_meshes=keep) for n in names]
+    if keep:
         written = report.write(reports, args.report)
         print("\n".join(str(p) for p in written), file=sys.stderr)
     if args.json:

@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import platform
 import tempfile
 from dataclasses import dataclass
@@ -503,6 +504,24 @@ def _clean(value):
     return value
 
 
+def check_folder(folder: Path | str) -> Path:
+    """Make sure ``folder`` can take a report (made if missing), before any work.
+
+    Raises:
+        OSError: it is a file, or cannot be made or written; one line naming it.
+    """
+    folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise OSError(f"report folder {folder}: is a file, not a folder; give another")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OSError(f"report folder {folder}: cannot be made: {exc.strerror or exc}") from None
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise OSError(f"report folder {folder}: not writable; give another or make it writable")
+    return folder
+
+
 def write(reports: Report | Sequence[Report], folder: Path | str) -> list[Path]:
     """Write ``report.md``, ``report.json`` and a picture per part out of tolerance.
 
@@ -525,12 +544,12 @@ def write(reports: Report | Sequence[Report], folder: Path | str) -> list[Path]:
         OpenSCADError: a picture's render failed.
     """
     reports = [reports] if isinstance(reports, Report) else list(reports)
-    folder = Path(folder)
     for r in reports:
         missing = [p.name for p in r.parts if not p.ok and p.name not in r.meshes]
         if missing:
             raise ValueError(f"{r.model} {r.pose}: no meshes of {', '.join(missing)} on the report; "
                              "compare with keep_meshes=True")
+    folder = check_folder(folder)
     versions = engine()
     pictures: dict[tuple[str, str, str], tuple[str, Where]] = {}
     with atomic.batch(folder) as work:
