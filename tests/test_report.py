@@ -93,7 +93,7 @@ def test_a_joint_off_in_the_scad_file_shows_in_a_picture_per_mismatching_part(br
     md = (out / "report.md").read_text()
     assert "## robot_arm wave: FAIL" in md and "### whole (parts)" in md
     for name in ("base", "lower_arm", *MISMATCHING):
-        assert re.search(rf"^\| {name} \| [0-9.]+ \| [0-9.]+ \|", md, re.M), name
+        assert re.search(rf"^\| {name} \| vertex [^|]+ \| [0-9.]+ \| [0-9.]+ \| \(", md, re.M), name
     for name in pictures:
         assert f"]({name})" in md
     assert "orange" in md and "blue" in md  # which colour is which
@@ -125,7 +125,7 @@ def test_the_offset_is_measured_where_it_is_largest_and_points_the_right_way():
     (gripper,) = r.parts
     where = report.locate(r, "gripper")
     assert np.linalg.norm(where.point - where.other) == pytest.approx(where.figure.value, rel=1e-3)
-    assert where.figure.value == gripper.distance.value
+    assert where.figure.value == max(f.value for f in gripper.figures)
     # rest pose: the elbow turns about Y; +1 degree moves the far end towards +X
     assert abs(where.vector[1]) < 0.05 * np.linalg.norm(where.vector) and where.vector[0] > 0, where.vector
     assert where.turned and where.angle == pytest.approx(1.0, abs=0.02)
@@ -204,7 +204,7 @@ def test_the_suite_writes_junit_xml_the_failing_reports_and_the_step_summary(bro
     text = summary.read_text()
     assert text.startswith("earlier steps' summary\n")  # appended, not replaced
     assert "| model | pose | parts | worst part |" in text
-    assert re.search(r"^\| robot_arm \| wave \| 4 \| gripper \| [0-9.]+ \| [0-9.]+ \| .*\*\*FAIL\*\*: upper_arm, "
+    assert re.search(r"^\| robot_arm \| wave \| 4 \| gripper \| vertex [^|]+ \| [0-9.]+ \| [0-9.]+ \| .*\*\*FAIL\*\*: upper_arm, "
                      r"gripper, whole \|$", text, re.M), text
 
 

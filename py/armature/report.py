@@ -100,15 +100,33 @@ def engine() -> dict[str, str]:
 
 
 def worst(part: PartReport) -> Figure:
-    """The part's largest figure that has a point (``where``).
+    """The figure a picture shows: of the part's figures that say where
+    (``where``), the largest out of tolerance, else the largest.
 
     Raises:
-        ValueError: no figure of the part has one.
+        ValueError: no figure of the part says where.
     """
     located = [f for f in part.figures if f.where is not None and not math.isnan(f.value)]
     if not located:
         raise ValueError(f"{part.name}: no figure says where it was measured")
-    return max(located, key=lambda f: f.value)
+    return max(located, key=lambda f: (not f.ok, f.value))
+
+
+def _ratio(f: Figure) -> float:
+    if math.isnan(f.value):
+        return math.inf
+    return f.value / f.tolerance if f.tolerance > 0 else (math.inf if f.value > 0 else 0.0)
+
+
+def headline(part: PartReport) -> Figure:
+    """The part's figure farthest out of (or nearest to) its tolerance: value / tolerance largest.
+
+    Raises:
+        ValueError: the part has no figures.
+    """
+    if not part.figures:
+        raise ValueError(f"{part.name}: no figures")
+    return max(part.figures, key=_ratio)
 
 
 def _nearest(point: np.ndarray, mesh: trimesh.Trimesh) -> np.ndarray:
@@ -121,7 +139,7 @@ def _nearest(point: np.ndarray, mesh: trimesh.Trimesh) -> np.ndarray:
     return np.asarray(closest, dtype=float).reshape(3)
 
 
-def offset(part: PartReport, meshes: tuple[trimesh.Trimesh, trimesh.Trimesh]) -> tuple[np.ndarray, np.ndarray]:
+def offset(part: PartReport, meshes: tuple[trimesh.Trimesh, trimesh.Trimesh]) -> tuple[np.ndarray, np.ndarray, bool]:
     """Where a part is off, and which way.
 
     Args:
@@ -129,20 +147,16 @@ def offset(part: PartReport, meshes: tuple[trimesh.Trimesh, trimesh.Trimesh]) ->
         meshes: (OpenSCAD's mesh, build123d's mesh) of the part.
 
     Returns:
-        ``(worst, other)``, each (3,) float, mm: the worst vertex of the
-        worst figure (on either mesh), and the nearest point to it on the
-        other mesh; their distance is the figure's value.
+        ``(worst, other, on_openscad)``: the worst point of the worst figure
+        ((3,) float, mm), the nearest point to it on the other mesh, and
+        whether the worst point is on OpenSCAD's mesh (the mesh it lies
+        nearer to: a vertex lies on its own).
     """
-    figure = worst(part)
-    point = np.asarray(figure.where, dtype=float)
+    point = np.asarray(worst(part).where, dtype=float)
     scad, b123d = meshes
-    other = b123d if "openscad->" in figure.name else scad  # "vertex openscad->build123d": an OpenSCAD vertex
-    return point, _nearest(point, other)
-
-
-def _from_openscad(part: PartReport, point: np.ndarray, other: np.ndarray) -> np.ndarray:
-    """(3,) float: build123d's surface relative to OpenSCAD's, at the worst point."""
-    return other - point if "openscad->" in worst(part).name else point - other
+    to_scad, to_b123d = (float(np.linalg.norm(_nearest(point, m) - point)) for m in meshes)
+    on_openscad = to_scad <= to_b123d
+    return point, _nearest(point, b123d if on_openscad else scad), on_openscad
 
 
 def rotation_axis(meshes: tuple[trimesh.Trimesh, trimesh.Trimesh], iterations: int = 40,
@@ -231,9 +245,10 @@ def locate(report: Report, part: str) -> Where:
         raise ValueError(f"{report.model} {report.pose}: no meshes of {part!r} on the report; "
                          "compare with keep_meshes=True")
     comparison = next(p for p in report.parts if p.name == part)
-    point, other = offset(comparison, report.meshes[part])
+    point, other, on_openscad = offset(comparison, report.meshes[part])
     axis, angle = rotation_axis(report.meshes[part])
-    return Where(worst(comparison), point, other, _from_openscad(comparison, point, other), axis, angle)
+    vector = other - point if on_openscad else point - other  # build123d's relative to OpenSCAD's
+    return Where(worst(comparison), point, other, vector, axis, angle)
 
 
 def view_direction(points: np.ndarray, vector: np.ndarray, outward: np.ndarray,
@@ -447,14 +462,13 @@ def markdown(reports: Sequence[Report], pictures: dict[tuple[str, str, str], tup
         out += [f"## {r.model} {r.pose}: {'PASS' if r.ok else 'FAIL'}", ""]
         if not r.ok:
             out += [f"Out of tolerance: {', '.join(r.failed)}.", ""]
-        out += ["| part | largest vertex distance, mm | tolerance, mm | vertices OpenSCAD / build123d "
-                "| worst point, mm | result |", "|---|---:|---:|---:|---|---|"]
+        out += ["| part | worst figure | value, mm | tolerance, mm | where, mm | result |",
+                "|---|---|---:|---:|---|---|"]
         for p in r.parts:
-            d = p.distance
-            where = [f.where for f in p.figures if f.where is not None and f.value == d.value]
-            at = "(" + ", ".join(f"{c:.2f}" for c in where[0]) + ")" if where else ""
-            out.append(f"| {p.name} | {_f(d.value)} | {_f(d.tolerance)} | {p.vertices[0]} / {p.vertices[1]} "
-                       f"| {at} | {'ok' if p.ok else '**MISMATCH**'} |")
+            d = headline(p)
+            at = "(" + ", ".join(f"{c:.2f}" for c in d.where) + ")" if d.where is not None else ""
+            out.append(f"| {p.name} | {d.name} | {_f(d.value)} | {_f(d.tolerance)} | {at} "
+                       f"| {'ok' if p.ok else '**MISMATCH**'} |")
         out.append("")
         if r.whole is not None:
             out += [f"### {r.whole.name}", "", "| figure | value | tolerance | result |", "|---|---:|---:|---|"]
@@ -473,14 +487,16 @@ def markdown(reports: Sequence[Report], pictures: dict[tuple[str, str, str], tup
 def summary_markdown(reports: Sequence[Report]) -> str:
     """One Markdown table row per comparison: the worst part and the whole (CI's job summary)."""
     rows = ["### Mesh comparisons: OpenSCAD against build123d", "",
-            "| model | pose | parts | worst part | distance, mm | tolerance, mm | whole, mm | tolerance, mm | result |",
-            "|---|---|---:|---|---:|---:|---:|---:|---|"]
+            "| model | pose | parts | worst part | its figure | value | tolerance "
+            "| whole: worst figure | value | tolerance | result |",
+            "|---|---|---:|---|---|---:|---:|---|---:|---:|---|"]
     for r in reports:
-        worst_part = max(r.parts, key=lambda p: p.distance.value / p.distance.tolerance)
-        d = worst_part.distance
-        whole = r.whole.distance if r.whole is not None else None
-        rows.append(f"| {r.model} | {r.pose} | {len(r.parts)} | {worst_part.name} | {_f(d.value)} | {_f(d.tolerance)} | "
-                    + (f"{_f(whole.value)} | {_f(whole.tolerance)}" if whole else "- | -")
+        worst_part = max(r.parts, key=lambda p: _ratio(headline(p)))
+        d = headline(worst_part)
+        whole = headline(r.whole) if r.whole is not None else None
+        rows.append(f"| {r.model} | {r.pose} | {len(r.parts)} | {worst_part.name} | {d.name} | {_f(d.value)} "
+                    f"| {_f(d.tolerance)} | "
+                    + (f"{whole.name} | {_f(whole.value)} | {_f(whole.tolerance)}" if whole else "- | - | -")
                     + f" | {'PASS' if r.ok else '**FAIL**: ' + ', '.join(r.failed)} |")
     return "\n".join(rows) + "\n"
 
