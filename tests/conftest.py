@@ -25,6 +25,10 @@ def pytest_report_header(config):
     return f"random poses: ARMATURE_SEED={SEED} (set it to draw the same poses again)"
 
 ARMATURE = [sys.executable, "-m", "armature"]
+REPORTS = Path(os.environ.get("ARMATURE_REPORTS") or ROOT / "reports")
+"""Where a failing comparison's report and pictures go (``reports/``, ignored by
+git; ``make test`` writes its JUnit XML there too). The one place the suite
+writes outside pytest's temporary folder, and only when a comparison fails."""
 
 
 def model_poses() -> list[tuple[str, str]]:
@@ -118,9 +122,19 @@ def record():
 
 def pytest_terminal_summary(terminalreporter):
     """CI's mesh comparisons: per model and pose, the part nearest its
-    tolerance (its largest surface distance) and the whole."""
+    tolerance (its largest surface distance) and the whole.
+
+    Where ``GITHUB_STEP_SUMMARY`` names a file (GitHub Actions), the same
+    table is appended to it as Markdown: the job's summary page shows it.
+    """
     if not COMPARISONS:
         return
+    summary = os.environ.get("GITHUB_STEP_SUMMARY")
+    if summary:
+        from armature import report
+
+        with open(summary, "a", encoding="utf-8") as f:
+            f.write(report.summary_markdown(COMPARISONS) + "\n")
     tr = terminalreporter
     tr.section("mesh comparisons: OpenSCAD against build123d (largest surface distance / its tolerance, mm)")
     tr.write_line(f"{'model':<11}{'pose':<20}{'parts':>6}  {'worst part':<22}{'distance':>10}{'tolerance':>11}"

@@ -18,12 +18,13 @@ import trimesh
 from build123d import Location
 
 from armature import compare, frames, models, openscad, paths, poses
+from armature import report as reports
 from armature.compare import SURFACE_FIGURES, VOLUME_FIGURE
 from armature.mesh import read
 from armature.models import humanoid, robot_arm
 from armature.shapes import cube, union
 from armature.tolerance import FILE_PRECISION
-from conftest import ROOT, model_poses
+from conftest import REPORTS, ROOT, model_poses
 
 A_TO_B, B_TO_A = SURFACE_FIGURES
 PLANE_LIMIT = 0.005
@@ -34,9 +35,17 @@ PLANE_LIMIT = 0.005
 def test_every_model_in_every_pose_agrees(model, pose_name, record):
     """Every part, then the whole against the union of OpenSCAD's parts; the
     whole against OpenSCAD's own render is held in test_export (one pose a
-    model: that render is the slow CGAL union)."""
-    report = record(compare.compare(model, pose_name, whole="parts"))
-    assert report.ok, report.table()
+    model: that render is the slow CGAL union). A mismatch writes its report
+    and pictures to reports/<model>-<pose>/ and names them."""
+    report = compare.compare(model, pose_name, whole="parts", keep_meshes=True)
+    try:
+        written = [] if report.ok else reports.write(report, REPORTS / f"{model}-{pose_name}")
+    finally:
+        report.meshes = {}  # the session keeps the report for its summary, not the meshes
+        record(report)
+    if not report.ok:
+        pytest.fail(f"{model} {pose_name}: out of tolerance: {', '.join(report.failed)}\n"
+                    + "\n".join(f"  see {p}" for p in written) + "\n" + report.table(), pytrace=False)
     assert report.whole is not None and report.whole.ok
     for part in report.parts:
         assert [f.name for f in part.figures] == [A_TO_B, B_TO_A, VOLUME_FIGURE]

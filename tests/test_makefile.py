@@ -196,3 +196,14 @@ def test_make_takes_exactly_the_characters_of_the_kits_name_rule():
     assert make("-n", "help", "POSE=" + "a" * 65).returncode == 2
     assert make("-n", "help", "OUT=" + "a/" * 512).returncode == 0
     assert make("-n", "help", "OUT=" + "a/" * 512 + "a").returncode == 2
+
+
+def test_make_test_writes_junit_xml_to_reports(tmp_path):
+    """make test's own --junitxml, on one cheap test (REPORTS= points reports/ at tmp_path)."""
+    import xml.etree.ElementTree as ET
+
+    reports = tmp_path / "reports"
+    proc = make("test", f"REPORTS={reports}", "PYTEST_ARGS=-q -p no:cacheprovider tests/test_ci.py -k readmes")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    cases = [c.get("name") for c in ET.parse(reports / "junit.xml").getroot().iter("testcase")]
+    assert cases == ["test_the_workflow_runs_the_readmes_commands"]
