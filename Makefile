@@ -28,10 +28,10 @@ help: ## List the targets
 
 setup: system $(STAMP) ## Install OpenSCAD (apt-get, as root) and the Python package (.venv); idempotent
 
-system: ## Check for OpenSCAD, Xvfb, xdotool, admesh, PrusaSlicer; apt-get them where missing (root only)
+system: ## Check for OpenSCAD, Xvfb, xdotool, admesh, PrusaSlicer, FreeCAD, check_urdf; apt-get them where missing (root only)
 	@missing=""; \
 	for tool in openscad:openscad xvfb-run:xvfb xauth:xauth admesh:admesh import:imagemagick \
-	            prusa-slicer:prusa-slicer xdotool:xdotool; do \
+	            prusa-slicer:prusa-slicer xdotool:xdotool freecadcmd:freecad check_urdf:liburdfdom-tools; do \
 	  command -v "$${tool%%:*}" >/dev/null 2>&1 || missing="$$missing $${tool##*:}"; \
 	done; \
 	[ -e /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || missing="$$missing fonts-dejavu-core"; \

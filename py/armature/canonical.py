@@ -10,7 +10,12 @@ export into a canonical form without changing its geometry:
   dropped, triangles turned to start at their smallest vertex (winding kept)
   and sorted, vertices numbered in order of first use; every
   ``UUID`` attribute replaced by one derived from the file's name and the
-  element's place; zip entries in a fixed order with a fixed date.
+  element's place; zip entries in a fixed order with a fixed date;
+- STEP: the identifiers OCCT's writer gives assembly occurrences
+  (``NEXT_ASSEMBLY_USAGE_OCCURRENCE('8', ...)``, from a counter that runs on
+  through a process) numbered 1, 2, ... in file order, each such entity on
+  one line (the time stamp is
+  fixed by the writer, :data:`armature.step.STEP_TIMESTAMP`).
 """
 
 from __future__ import annotations
@@ -100,16 +105,35 @@ def model_bytes(xml: bytes, seed: str) -> bytes:
                      + m.group(2), xml)
 
 
+_OCCURRENCE = re.compile(rb"NEXT_ASSEMBLY_USAGE_OCCURRENCE\('[^']*'([^;]*);")
+
+
+def step_bytes(data: bytes) -> bytes:
+    """A STEP file's bytes with its occurrence identifiers numbered in file order.
+
+    Each such entity is written on one line: the writer wraps it where the
+    identifier's width puts the 80th column.
+    """
+    counter = iter(range(1, 1 << 30))
+    return _OCCURRENCE.sub(lambda m: b"NEXT_ASSEMBLY_USAGE_OCCURRENCE('%d'%s);"
+                           % (next(counter), re.sub(rb"\r?\n\s*", b"", m.group(1))), data)
+
+
 def rewrite(path: Path | str) -> Path:
-    """Rewrite an exported ``.stl`` (binary) or ``.3mf`` in canonical form, atomically."""
+    """Rewrite an exported ``.stl`` (binary), ``.3mf`` or ``.step`` in canonical form, atomically."""
     path = Path(path)
+    if path.suffix == ".step":
+        data = step_bytes(path.read_bytes())
+        with atomic.target(path) as tmp:
+            tmp.write_bytes(data)
+        return path
     if path.suffix == ".stl":
         data = stl_bytes(path.read_bytes())
         with atomic.target(path) as tmp:
             tmp.write_bytes(data)
         return path
     if path.suffix != ".3mf":
-        raise ValueError(f"{path}: only .stl and .3mf are made canonical")
+        raise ValueError(f"{path}: only .stl, .3mf and .step are made canonical")
     with zipfile.ZipFile(path) as z:
         entries = {info.filename: z.read(info) for info in z.infolist()}
     with atomic.target(path) as tmp:

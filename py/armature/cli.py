@@ -5,7 +5,8 @@
     armature joints MODEL [--json]              name, range and default of each joint
     armature poses MODEL [--poses FILE] [--json] the poses of a model and their values
     armature plan POSE [--model M] [--poses F]  the models that have POSE (checked), one a line
-    armature export MODEL POSE [--poses F] [--out DIR] [--only openscad|build123d]
+    armature export MODEL POSE [--poses F] [--out DIR] [--only openscad|build123d] [--format stl,3mf,step]
+    armature urdf MODEL [--out DIR]             DIR/<model>/<model>.urdf and meshes/<symbol>.stl
     armature tree MODEL --pose P [--json]       the tree, each node's local and world matrix
     armature table MODEL --pose P [--json] [--source python|openscad]   the linear model table
     armature render MODEL POSE --out F.png [--view front|side|iso]
@@ -77,6 +78,13 @@ def build_parser() -> argparse.ArgumentParser:
     _poses_arg(p)
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default exports/)")
     p.add_argument("--only", choices=("openscad", "build123d"), help="one implementation only")
+    p.add_argument("--format", default="stl,3mf", metavar="LIST",
+                   help="comma list of stl, 3mf, step (default stl,3mf; OpenSCAD writes no STEP)")
+
+    p = sub.add_parser("urdf", help="write the model's URDF: links, joints and limits, meshes in metres")
+    _model_arg(p)
+    p.add_argument("--out", type=Path, default=None, metavar="DIR",
+                   help="write DIR/<model>/<model>.urdf and DIR/<model>/meshes/ (default exports/urdf)")
 
     p = _posed_parser(sub, "tree", "the model's tree: each node with its local and world matrix")
     p.add_argument("--traversal", choices=("recursive", "stack"), default="recursive",
@@ -145,10 +153,18 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 def _cmd_export(args: argparse.Namespace) -> int:
     from armature import export
 
+    formats = export.parse_formats(args.format)
     (job,) = export.plan(args.pose, args.model, args.poses)
     impls = (args.only,) if args.only else export.IMPLEMENTATIONS
-    for path in export.export(job, args.out, impls):
+    for path in export.export(job, args.out, impls, formats):
         print(path)
+    return 0
+
+
+def _cmd_urdf(args: argparse.Namespace) -> int:
+    from armature import urdf
+
+    print(urdf.write(args.model, args.out))
     return 0
 
 
@@ -215,6 +231,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 
 _COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan, "export": _cmd_export,
+             "urdf": _cmd_urdf,
              "tree": _cmd_tree, "table": _cmd_table, "render": _cmd_render, "pictures": _cmd_pictures,
              "compare": _cmd_compare}
 

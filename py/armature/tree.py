@@ -10,8 +10,9 @@ way down, pop on the way back), as the lecture does with
 
 :func:`to_assembly` turns the tree into a labelled build123d assembly: one
 Compound per part, named as the part, whose ``location`` is the node's local
-Location, holding the part's geometry (labelled ``<name>_shape``, the name of
-the geometry module in the .scad file) and the child parts.
+Location, holding the part's geometry (labelled ``<symbol>_shape``, the name
+of the geometry module in the .scad file, ``_upper_arm_shape()`` for both
+upper arms) and the child parts.
 """
 
 from __future__ import annotations
@@ -146,7 +147,7 @@ def to_assembly(root: Node, label: str | None = None) -> Compound:
     Returns:
         A Compound whose single child is the root part. Each part is a
         Compound labelled with its name, ``location`` = its local Location;
-        its children are its geometry (``<name>_shape``, sharing the node's
+        its children are its geometry (``<symbol>_shape``, sharing the node's
         shape, an instance) and its child parts.
     """
 
@@ -154,7 +155,7 @@ def to_assembly(root: Node, label: str | None = None) -> Compound:
         kids: list[Shape] = []
         if node.shape is not None:
             geometry = copy.copy(node.shape)
-            geometry.label = f"{node.name}_shape"
+            geometry.label = f"{node.symbol}_shape"
             geometry.color = Color(node.color)
             kids.append(geometry)
         kids.extend(build(child) for child in node.children)

@@ -1,0 +1,56 @@
+"""STEP: a posed model as an assembly of exact solids, nested as its tree.
+
+The file is build123d's labelled assembly of the model tree
+(:func:`armature.tree.to_assembly`), written by OCCT's STEP writer
+(``export_step``): one product per node, named as the node (``base``,
+``lower_arm``, ...), placed by the node's LOCAL matrix, holding the node's
+exact solid (a product named ``<symbol>_shape``, coloured as the node) and
+the child nodes. Instances stay instances: the humanoid's two upper arms, or
+the car's four wheels, refer to one solid each (FreeCAD shows the second and
+later ones as ``App::Link``). Millimetres.
+
+The tree's root is the top product; the wrapper Compound that
+``to_assembly`` puts around it is left out, since a one-child wrapper is
+folded into its child by FreeCAD, which then takes the wrapper's name.
+
+FreeCAD 0.20 (checked with Debian's 0.20.2): with the default preferences
+its STEP importer merges an assembly into ONE shape named after the file
+("Enable STEP Compound merge", ``Mod/Import/hSTEP/ReadShapeCompoundMode``,
+on by default; ``freecadcmd`` even crashes in that merge). With that one
+option off, every node comes in by name; see the README.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from armature import atomic, canonical
+from armature.tree import Node, to_assembly
+
+STEP_TIMESTAMP = "2000-01-01T00:00:00"
+"""The header's time stamp: fixed, so the same pose gives the same bytes."""
+
+
+def write_step(root: Node, path: Path | str) -> Path:
+    """Write the tree as a STEP assembly, atomically.
+
+    Args:
+        root: the posed model's tree.
+        path: the ``.step`` file to write.
+
+    The same tree gives the same bytes (:func:`armature.canonical.step_bytes`).
+
+    Returns:
+        ``path``.
+
+    Raises:
+        RuntimeError: OCCT's writer failed.
+    """
+    from build123d import export_step
+
+    path = Path(path)
+    top = to_assembly(root).children[0]
+    top.parent = None  # the root part alone: OCCT writes a part that has a parent as nothing
+    with atomic.target(path) as tmp:
+        export_step(top, tmp, timestamp=STEP_TIMESTAMP)
+    return canonical.rewrite(path)

@@ -1,0 +1,61 @@
+"""Run by FreeCAD's own Python (``freecadcmd tests/freecad_step_parts.py``), not pytest.
+
+Imports each STEP file of the job list into a new document, as FreeCAD's STEP
+importer does with the preferences the README asks a user to set, and
+writes what FreeCAD made: every object's type, label, volume and, for a
+group, its elements' labels.
+
+Environment: ``ARMATURE_FREECAD_JOBS`` names a JSON file
+``[{"step": path, "prefs": {"hSTEP/ReadShapeCompoundMode": false, ...}}, ...]``
+(preference paths below ``Preferences/Mod/Import``);
+``ARMATURE_FREECAD_OUT`` the JSON file to write, ``{path: [object, ...]}``.
+"""
+
+import json
+import os
+
+import FreeCAD
+import Import
+
+BASE = "User parameter:BaseApp/Preferences/Mod/Import"
+
+
+def _objects(doc):
+    out = []
+    for obj in doc.Objects:
+        shape = getattr(obj, "Shape", None)
+        elements = getattr(obj, "ElementList", None) or getattr(obj, "Group", None) or []
+        out.append({
+            "type": obj.TypeId,
+            "label": obj.Label,
+            "volume": shape.Volume if shape is not None and not shape.isNull() else None,
+            "elements": [e.Label for e in elements],
+        })
+    return out
+
+
+def main():
+    with open(os.environ["ARMATURE_FREECAD_JOBS"]) as f:
+        jobs = json.load(f)
+    result = {}
+    for i, job in enumerate(jobs):
+        for key, value in job["prefs"].items():
+            group, name = (BASE + "/" + key).rsplit("/", 1)
+            FreeCAD.ParamGet(group).SetBool(name, bool(value))
+        doc = FreeCAD.newDocument(f"armature{i}")
+        Import.insert(job["step"], doc.Name)
+        doc.recompute()
+        result[job["step"]] = _objects(doc)
+        FreeCAD.closeDocument(doc.Name)
+    with open(os.environ["ARMATURE_FREECAD_OUT"], "w") as f:
+        json.dump(result, f)
+
+
+try:
+    main()
+except BaseException:
+    import traceback
+
+    traceback.print_exc()
+    os._exit(1)
+os._exit(0)  # at once: freecadcmd would otherwise go on to its prompt and save its preferences
