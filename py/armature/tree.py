@@ -24,7 +24,7 @@ from typing import Iterator
 import numpy as np
 from build123d import Color, Compound, Location, Shape
 
-from armature.frames import matrix
+from armature.frames import Joint, compose, matrix
 
 
 @dataclass
@@ -34,12 +34,17 @@ class Node:
     Attributes:
         name: the part's name, the same as in the .scad file's ``node(name)``.
         location: the node's placement relative to its parent (``M_local``).
+            The constructor also takes it as a chain of Locations and
+            :class:`armature.frames.Joint` s, parent side first; ``location``
+            is then their product and ``chain`` keeps them.
         shape: the part's geometry in the node's own frame, or ``None`` for a
             frame without geometry.
         children: the nodes that hang from this one.
         color: a display colour name for the 3MF (build123d ``Color``).
         symbol: the symbol (prototype) the node instances, as the .scad
             file's ``node(name, symbol)``; default the node's name.
+        chain: the factors of ``location``: fixed Locations and the joints
+            that move the node (a one-Location chain for a fixed node).
     """
 
     name: str
@@ -48,10 +53,21 @@ class Node:
     children: list["Node"] = field(default_factory=list)
     color: str = "gray"
     symbol: str = ""
+    chain: tuple[Location | Joint, ...] = field(default=(), init=False)
 
     def __post_init__(self) -> None:
         if not self.symbol:
             self.symbol = self.name
+        if isinstance(self.location, Location):
+            self.chain = (self.location,)
+        else:
+            self.chain = tuple(self.location)
+            self.location = compose(self.chain)
+
+    @property
+    def joints(self) -> tuple[Joint, ...]:
+        """The joints in the node's chain, parent side first."""
+        return tuple(f for f in self.chain if isinstance(f, Joint))
 
     def walk(self) -> Iterator["Node"]:
         """Every node of the subtree, depth first, parents before children."""

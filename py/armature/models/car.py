@@ -7,6 +7,14 @@
     M_rear_wheel  = M_chassis * T(pos) * R_y(spin)
     spin          = distance / WHEEL_RADIUS radians
 
+Each node's placement is a chain of fixed Locations and named joints
+(:class:`armature.frames.Joint`), from which the URDF takes its joints:
+``heading`` (a turn about Z) and ``distance`` (a slide along the turned X)
+place the chassis; ``steer`` turns the front left wheel and
+``front_right_wheel_steer`` (driven by ``steer`` too) the front right one;
+``<wheel>_spin`` turns each wheel about its axle, ``SPIN_PER_MM`` degrees per
+millimetre of ``distance``.
+
 A chassis and ONE wheel symbol placed four times: :func:`car` builds the
 wheel's shape once and hands the same object to all four wheel nodes (an
 instance, not a copy), the lecture's DAG. Each node function mirrors the
@@ -80,6 +88,19 @@ def build(pose: Mapping[str, float]) -> Node:
     return car(pose["distance"], pose["steer"], pose["heading"])
 
 
+SPIN_PER_MM = math.degrees(1 / WHEEL_RADIUS)
+"""Degrees a wheel turns per millimetre driven (rolling without slipping)."""
+
+X = (1, 0, 0)
+Y = (0, 1, 0)
+Z = (0, 0, 1)
+
+
+def _spin(wheel: str, spin: float) -> frames.Joint:
+    """The continuous joint ``<wheel>_spin`` about the axle (+Y), driven by ``distance``."""
+    return frames.turn(f"{wheel}_spin", spin, Y, parameter="distance", ratio=SPIN_PER_MM, continuous=True)
+
+
 def wheel_spin(distance: float) -> float:
     """The turn of a wheel that has rolled ``distance`` mm without slipping.
 
@@ -90,7 +111,7 @@ def wheel_spin(distance: float) -> float:
         ``distance / WHEEL_RADIUS`` radians, in degrees; positive about +Y,
         so driving forward (+X) moves the top of the wheel forward.
     """
-    return math.degrees(distance / WHEEL_RADIUS)
+    return SPIN_PER_MM * distance
 
 
 def car(distance: float = 0, steer: float = 0, heading: float = 0, prefix: str = "", *,
@@ -136,9 +157,10 @@ def chassis(distance: float, heading: float, *children: Node, prefix: str = "",
     Returns:
         The node, symbol ``chassis``.
     """
-    loc = frames.rotate((0, 0, heading)) * frames.translate((distance, 0, 0))
+    chain = (frames.turn(f"{prefix}heading", heading, Z, parameter="heading"),
+             frames.slide(f"{prefix}distance", distance, X, parameter="distance"))
     shape = _chassis_shape() if symbol is None else symbol
-    return Node(f"{prefix}chassis", loc, shape, list(children), CHASSIS_COLOR, "chassis")
+    return Node(f"{prefix}chassis", chain, shape, list(children), CHASSIS_COLOR, "chassis")
 
 
 def front_left_wheel(steer: float, spin: float, wheel: Shape, *children: Node,
@@ -155,9 +177,9 @@ def front_left_wheel(steer: float, spin: float, wheel: Shape, *children: Node,
     Returns:
         The node, symbol ``wheel``.
     """
-    loc = (frames.translate((FRONT_AXLE_X, TRACK / 2, WHEEL_RADIUS)) * frames.rotate((0, 0, steer))
-           * frames.rotate((0, spin, 0)))
-    return Node(f"{prefix}front_left_wheel", loc, wheel, list(children), WHEEL_COLOR, "wheel")
+    chain = (frames.translate((FRONT_AXLE_X, TRACK / 2, WHEEL_RADIUS)),
+             frames.turn(f"{prefix}steer", steer, Z, parameter="steer"), _spin(f"{prefix}front_left_wheel", spin))
+    return Node(f"{prefix}front_left_wheel", chain, wheel, list(children), WHEEL_COLOR, "wheel")
 
 
 def front_right_wheel(steer: float, spin: float, wheel: Shape, *children: Node,
@@ -174,9 +196,10 @@ def front_right_wheel(steer: float, spin: float, wheel: Shape, *children: Node,
     Returns:
         The node, symbol ``wheel``.
     """
-    loc = (frames.translate((FRONT_AXLE_X, -TRACK / 2, WHEEL_RADIUS)) * frames.rotate((0, 0, steer))
-           * frames.rotate((0, spin, 0)))
-    return Node(f"{prefix}front_right_wheel", loc, wheel, list(children), WHEEL_COLOR, "wheel")
+    chain = (frames.translate((FRONT_AXLE_X, -TRACK / 2, WHEEL_RADIUS)),
+             frames.turn(f"{prefix}front_right_wheel_steer", steer, Z, parameter="steer"),
+             _spin(f"{prefix}front_right_wheel", spin))
+    return Node(f"{prefix}front_right_wheel", chain, wheel, list(children), WHEEL_COLOR, "wheel")
 
 
 def rear_left_wheel(spin: float, wheel: Shape, *children: Node, prefix: str = "") -> Node:
@@ -191,8 +214,8 @@ def rear_left_wheel(spin: float, wheel: Shape, *children: Node, prefix: str = ""
     Returns:
         The node, symbol ``wheel``.
     """
-    loc = frames.translate((REAR_AXLE_X, TRACK / 2, WHEEL_RADIUS)) * frames.rotate((0, spin, 0))
-    return Node(f"{prefix}rear_left_wheel", loc, wheel, list(children), WHEEL_COLOR, "wheel")
+    chain = (frames.translate((REAR_AXLE_X, TRACK / 2, WHEEL_RADIUS)), _spin(f"{prefix}rear_left_wheel", spin))
+    return Node(f"{prefix}rear_left_wheel", chain, wheel, list(children), WHEEL_COLOR, "wheel")
 
 
 def rear_right_wheel(spin: float, wheel: Shape, *children: Node, prefix: str = "") -> Node:
@@ -207,8 +230,8 @@ def rear_right_wheel(spin: float, wheel: Shape, *children: Node, prefix: str = "
     Returns:
         The node, symbol ``wheel``.
     """
-    loc = frames.translate((REAR_AXLE_X, -TRACK / 2, WHEEL_RADIUS)) * frames.rotate((0, spin, 0))
-    return Node(f"{prefix}rear_right_wheel", loc, wheel, list(children), WHEEL_COLOR, "wheel")
+    chain = (frames.translate((REAR_AXLE_X, -TRACK / 2, WHEEL_RADIUS)), _spin(f"{prefix}rear_right_wheel", spin))
+    return Node(f"{prefix}rear_right_wheel", chain, wheel, list(children), WHEEL_COLOR, "wheel")
 
 
 @lru_cache(maxsize=None)

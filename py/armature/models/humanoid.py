@@ -14,7 +14,12 @@ torso, each lower limb from its upper limb::
 
 ``rotate([a, b, 0])`` is OpenSCAD's extrinsic order, ``R_y(b) * R_x(a)``
 (:func:`armature.frames.rotate`; never build123d's intrinsic ``Rot``): the
-limb is raised sideways about X first, then swung about the torso's Y.
+limb is raised sideways about X first, then swung about the torso's Y. Each
+node's placement is written as a chain of a fixed Location and named joints
+in that order (``frames.turn("left_shoulder", swing, Y)``,
+``frames.turn("left_shoulder_raise", raise_, X)``: the product is
+``rotate([raise, swing, 0])``; the right side's raise turns about -X); the
+URDF takes its joints from the chain, a two-axis joint as two.
 
 Sign conventions (the figure faces +X, its left is +Y, Z is up):
 
@@ -89,6 +94,12 @@ LOWER_LEG_RADII = (3.4, 4.6)
 FOOT_SIZE = (22, 9, 6)
 FOOT_HEEL = 6
 
+X = (1, 0, 0)
+MINUS_X = (-1, 0, 0)
+Y = (0, 1, 0)
+MINUS_Y = (0, -1, 0)
+Z = (0, 0, 1)
+
 
 def build(pose: Mapping[str, float]) -> Node:
     """The posed figure: the torso with the head, two arms and two legs.
@@ -121,8 +132,8 @@ def torso(turn: float, *children: Node) -> Node:
         turn: turn about the vertical axis, degrees; positive turns left.
         *children: the nodes that hang from the torso.
     """
-    loc = frames.translate((0, 0, HIP_HEIGHT)) * frames.rotate((0, 0, turn))
-    return Node("torso", loc, _torso_shape(), list(children), "steelblue")
+    chain = (frames.translate((0, 0, HIP_HEIGHT)), frames.turn("torso_turn", turn, Z))
+    return Node("torso", chain, _torso_shape(), list(children), "steelblue")
 
 
 def head(nod: float, turn: float, *children: Node) -> Node:
@@ -133,9 +144,9 @@ def head(nod: float, turn: float, *children: Node) -> Node:
         turn: turn about Z, degrees; positive looks to the figure's left.
         *children: the nodes that hang from the head.
     """
-    loc = (frames.translate((0, 0, NECK_HEIGHT)) * frames.rotate((0, 0, turn))
-           * frames.rotate((0, nod, 0)))
-    return Node("head", loc, _head_shape(), list(children), "bisque")
+    chain = (frames.translate((0, 0, NECK_HEIGHT)), frames.turn("head_turn", turn, Z),
+             frames.turn("head_nod", nod, Y))
+    return Node("head", chain, _head_shape(), list(children), "bisque")
 
 
 def left_upper_arm(swing: float, raise_: float, *children: Node) -> Node:
@@ -146,8 +157,9 @@ def left_upper_arm(swing: float, raise_: float, *children: Node) -> Node:
         raise_: raise about X, degrees; positive lifts it away from the body.
         *children: the nodes that hang from it (the lower arm).
     """
-    loc = frames.translate((0, SHOULDER_OFFSET, SHOULDER_HEIGHT)) * frames.rotate((raise_, swing, 0))
-    return Node("left_upper_arm", loc, _upper_arm_shape(), list(children), "steelblue", "upper_arm")
+    chain = (frames.translate((0, SHOULDER_OFFSET, SHOULDER_HEIGHT)),  # rotate([raise, swing, 0])
+             frames.turn("left_shoulder", swing, Y), frames.turn("left_shoulder_raise", raise_, X))
+    return Node("left_upper_arm", chain, _upper_arm_shape(), list(children), "steelblue", "upper_arm")
 
 
 def left_lower_arm(elbow: float, *children: Node) -> Node:
@@ -157,8 +169,8 @@ def left_lower_arm(elbow: float, *children: Node) -> Node:
         elbow: elbow bend, degrees; positive bends the forearm forward.
         *children: the nodes that hang from it.
     """
-    loc = frames.translate((0, 0, -UPPER_ARM_LENGTH)) * frames.rotate((0, -elbow, 0))
-    return Node("left_lower_arm", loc, _lower_arm_shape(), list(children), "bisque", "lower_arm")
+    chain = (frames.translate((0, 0, -UPPER_ARM_LENGTH)), frames.turn("left_elbow", elbow, MINUS_Y))
+    return Node("left_lower_arm", chain, _lower_arm_shape(), list(children), "bisque", "lower_arm")
 
 
 def right_upper_arm(swing: float, raise_: float, *children: Node) -> Node:
@@ -169,8 +181,9 @@ def right_upper_arm(swing: float, raise_: float, *children: Node) -> Node:
         raise_: raise, degrees; positive lifts it away from the body (towards -Y).
         *children: the nodes that hang from it (the lower arm).
     """
-    loc = frames.translate((0, -SHOULDER_OFFSET, SHOULDER_HEIGHT)) * frames.rotate((-raise_, swing, 0))
-    return Node("right_upper_arm", loc, _upper_arm_shape(), list(children), "steelblue", "upper_arm")
+    chain = (frames.translate((0, -SHOULDER_OFFSET, SHOULDER_HEIGHT)),  # rotate([-raise, swing, 0])
+             frames.turn("right_shoulder", swing, Y), frames.turn("right_shoulder_raise", raise_, MINUS_X))
+    return Node("right_upper_arm", chain, _upper_arm_shape(), list(children), "steelblue", "upper_arm")
 
 
 def right_lower_arm(elbow: float, *children: Node) -> Node:
@@ -180,8 +193,8 @@ def right_lower_arm(elbow: float, *children: Node) -> Node:
         elbow: elbow bend, degrees; positive bends the forearm forward.
         *children: the nodes that hang from it.
     """
-    loc = frames.translate((0, 0, -UPPER_ARM_LENGTH)) * frames.rotate((0, -elbow, 0))
-    return Node("right_lower_arm", loc, _lower_arm_shape(), list(children), "bisque", "lower_arm")
+    chain = (frames.translate((0, 0, -UPPER_ARM_LENGTH)), frames.turn("right_elbow", elbow, MINUS_Y))
+    return Node("right_lower_arm", chain, _lower_arm_shape(), list(children), "bisque", "lower_arm")
 
 
 def left_upper_leg(swing: float, raise_: float, *children: Node) -> Node:
@@ -192,8 +205,9 @@ def left_upper_leg(swing: float, raise_: float, *children: Node) -> Node:
         raise_: spread about X, degrees; positive moves the leg away from the body.
         *children: the nodes that hang from it (the lower leg).
     """
-    loc = frames.translate((0, HIP_OFFSET, 0)) * frames.rotate((raise_, swing, 0))
-    return Node("left_upper_leg", loc, _upper_leg_shape(), list(children), "navy", "upper_leg")
+    chain = (frames.translate((0, HIP_OFFSET, 0)),  # rotate([raise, swing, 0])
+             frames.turn("left_hip", swing, Y), frames.turn("left_hip_raise", raise_, X))
+    return Node("left_upper_leg", chain, _upper_leg_shape(), list(children), "navy", "upper_leg")
 
 
 def left_lower_leg(knee: float, *children: Node) -> Node:
@@ -203,8 +217,8 @@ def left_lower_leg(knee: float, *children: Node) -> Node:
         knee: knee bend, degrees; positive bends the lower leg backwards.
         *children: the nodes that hang from it.
     """
-    loc = frames.translate((0, 0, -UPPER_LEG_LENGTH)) * frames.rotate((0, knee, 0))
-    return Node("left_lower_leg", loc, _lower_leg_shape(), list(children), "navy", "lower_leg")
+    chain = (frames.translate((0, 0, -UPPER_LEG_LENGTH)), frames.turn("left_knee", knee, Y))
+    return Node("left_lower_leg", chain, _lower_leg_shape(), list(children), "navy", "lower_leg")
 
 
 def right_upper_leg(swing: float, raise_: float, *children: Node) -> Node:
@@ -215,8 +229,9 @@ def right_upper_leg(swing: float, raise_: float, *children: Node) -> Node:
         raise_: spread, degrees; positive moves the leg away from the body (-Y).
         *children: the nodes that hang from it (the lower leg).
     """
-    loc = frames.translate((0, -HIP_OFFSET, 0)) * frames.rotate((-raise_, swing, 0))
-    return Node("right_upper_leg", loc, _upper_leg_shape(), list(children), "navy", "upper_leg")
+    chain = (frames.translate((0, -HIP_OFFSET, 0)),  # rotate([-raise, swing, 0])
+             frames.turn("right_hip", swing, Y), frames.turn("right_hip_raise", raise_, MINUS_X))
+    return Node("right_upper_leg", chain, _upper_leg_shape(), list(children), "navy", "upper_leg")
 
 
 def right_lower_leg(knee: float, *children: Node) -> Node:
@@ -226,8 +241,8 @@ def right_lower_leg(knee: float, *children: Node) -> Node:
         knee: knee bend, degrees; positive bends the lower leg backwards.
         *children: the nodes that hang from it.
     """
-    loc = frames.translate((0, 0, -UPPER_LEG_LENGTH)) * frames.rotate((0, knee, 0))
-    return Node("right_lower_leg", loc, _lower_leg_shape(), list(children), "navy", "lower_leg")
+    chain = (frames.translate((0, 0, -UPPER_LEG_LENGTH)), frames.turn("right_knee", knee, Y))
+    return Node("right_lower_leg", chain, _lower_leg_shape(), list(children), "navy", "lower_leg")
 
 
 def _limb(length: float, radii: tuple[float, float]) -> Shape:

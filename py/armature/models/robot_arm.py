@@ -9,7 +9,9 @@
 
 Each node function mirrors the OpenSCAD module of the same name: it takes
 the joint angle and the nodes that hang from it (OpenSCAD's ``children()``)
-and returns the node. Joints, ranges and defaults come from the .scad file's
+and returns the node, its placement written as a chain of fixed Locations
+and named joints (``frames.turn("phi", phi, Y)`` is ``rotate([0, phi, 0])``),
+from which the URDF takes its joints. Joints, ranges and defaults come from the .scad file's
 Customizer parameters (``armature joints robot_arm``); the dimensions below
 must equal the .scad file's, which the comparison holds.
 """
@@ -49,6 +51,9 @@ FINGER_SIZE = (28, 5, 10)
 GRIP_OPENING = 16
 GRIPPER_INSET = 1
 
+Y = (0, 1, 0)
+Z = (0, 0, 1)
+
 
 def build(pose: Mapping[str, float]) -> Node:
     """The posed arm: ``base(theta) lower_arm(phi) upper_arm(psi) gripper()``.
@@ -65,19 +70,19 @@ def build(pose: Mapping[str, float]) -> Node:
 
 def base(theta: float, *children: Node) -> Node:
     """Node ``base``: turned by ``theta`` about Z."""
-    return Node("base", frames.rotate((0, 0, theta)), _base_shape(), list(children), "slategray")
+    return Node("base", (frames.turn("theta", theta, Z),), _base_shape(), list(children), "slategray")
 
 
 def lower_arm(phi: float, *children: Node) -> Node:
     """Node ``lower_arm``: at the shoulder axis on the base, turned by ``phi`` about Y."""
-    loc = frames.translate((0, 0, SHOULDER_HEIGHT)) * frames.rotate((0, phi, 0))
-    return Node("lower_arm", loc, _lower_arm_shape(), list(children), "orange")
+    chain = (frames.translate((0, 0, SHOULDER_HEIGHT)), frames.turn("phi", phi, Y))
+    return Node("lower_arm", chain, _lower_arm_shape(), list(children), "orange")
 
 
 def upper_arm(psi: float, *children: Node) -> Node:
     """Node ``upper_arm``: at the elbow, beside the lower arm, turned by ``psi`` about Y."""
-    loc = frames.translate((0, ELBOW_OFFSET, LOWER_ARM_LENGTH)) * frames.rotate((0, psi, 0))
-    return Node("upper_arm", loc, _upper_arm_shape(), list(children), "gold")
+    chain = (frames.translate((0, ELBOW_OFFSET, LOWER_ARM_LENGTH)), frames.turn("psi", psi, Y))
+    return Node("upper_arm", chain, _upper_arm_shape(), list(children), "gold")
 
 
 def gripper(*children: Node) -> Node:
