@@ -10,7 +10,7 @@
     armature tree MODEL --pose P [--json]       the tree, each node's local and world matrix
     armature table MODEL --pose P [--json] [--source python|openscad]   the linear model table
     armature render MODEL POSE --out F.png [--view front|side|iso]
-    armature pictures [--model M] [--out DIR]   every pose to DIR/<model>-<pose>.png
+    armature pictures [--model M] [--out DIR]   every pose to DIR/<model>-<pose>.png; removes those of gone poses
     armature compare MODEL [POSE] [--poses F] [--json] [--whole openscad|parts|none]
 
 Exit codes: 0 success; 1 ``compare`` found a mismatch; 2 refused input or a
@@ -102,7 +102,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--view", default="iso", help="front, side or iso (default)")
     p.add_argument("--size", default="480x480", help="WIDTHxHEIGHT in pixels")
 
-    p = sub.add_parser("pictures", help="render every pose of every model (or --model) to DIR/<model>-<pose>.png")
+    p = sub.add_parser("pictures", help="render every pose of every model (or --model) to DIR/<model>-<pose>.png "
+                                            "and remove the pictures of poses that no longer exist")
     p.add_argument("--model", help="only this model")
     p.add_argument("--out", type=Path, default=Path("docs/pictures"), metavar="DIR")
     p.add_argument("--view", default="iso", help="front, side or iso (default)")
@@ -210,10 +211,13 @@ def _cmd_render(args: argparse.Namespace) -> int:
 def _cmd_pictures(args: argparse.Namespace) -> int:
     from armature import pictures
 
-    for model in [args.model] if args.model else models.names():
+    chosen = [args.model] if args.model else list(models.names())
+    for model in chosen:
         for pose in poses.available(model):
-            out = args.out / f"{model}-{pose}.png"
+            out = args.out / pictures.picture_name(model, pose)
             print(pictures.render(model, pose, out, args.view, _size(args.size)))
+    for path in pictures.prune(args.out, chosen):
+        print(f"removed {path} (no such pose)")
     return 0
 
 

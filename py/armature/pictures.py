@@ -1,5 +1,6 @@
 """Pictures: a posed model rendered to PNG by OpenSCAD, under Xvfb where
-there is no display. ``make pictures`` makes the README's."""
+there is no display. ``make pictures`` makes the README's, and removes the
+pictures of poses that no longer exist (:func:`prune`)."""
 
 from __future__ import annotations
 
@@ -34,3 +35,39 @@ def render(model: str, pose_name: str, out: Path | str, view: str = "iso",
         f"--camera={VIEWS[view]}", "--viewall", "--autocenter", f"--imgsize={size[0]},{size[1]}",
         "--colorscheme=Tomorrow"))
     return out
+
+
+def picture_name(model: str, pose_name: str) -> str:
+    """The file name of a pose's picture: ``<model>-<pose>.png``."""
+    return f"{model}-{pose_name}.png"
+
+
+def stale(out_dir: Path | str, model_names: tuple[str, ...] | list[str] | None = None) -> list[Path]:
+    """The pictures in ``out_dir`` of poses that no longer exist.
+
+    Only ``<model>-<pose>.png`` of the kit's models (or ``model_names``) is
+    considered, where ``<pose>`` could be a pose name and the model's pose
+    file has no such pose; every other file (a screenshot, a picture of
+    another tool) is left alone.
+
+    Returns:
+        The stale files, sorted.
+    """
+    out = Path(out_dir)
+    chosen = list(model_names) if model_names is not None else list(models.names())
+    found: list[Path] = []
+    for model in chosen:
+        kept = set(poses.available(model))
+        for path in out.glob(f"{model}-*.png"):
+            pose_name = path.name[len(model) + 1:-len(".png")]
+            if poses.SET_NAME.match(pose_name) and pose_name not in kept:
+                found.append(path)
+    return sorted(found)
+
+
+def prune(out_dir: Path | str, model_names: tuple[str, ...] | list[str] | None = None) -> list[Path]:
+    """Remove :func:`stale` pictures; returns what was removed."""
+    removed = stale(out_dir, model_names)
+    for path in removed:
+        path.unlink()
+    return removed
