@@ -11,6 +11,7 @@ OUT ?= exports
 POSE ?=
 MODEL ?=
 POSES ?=
+FORMAT ?=
 PYTEST_ARGS ?=
 
 ARMATURE := $(VENV)/bin/armature
@@ -52,18 +53,20 @@ $(STAMP): pyproject.toml
 	$(VENV)/bin/pip install --quiet -e '.[test]'
 	touch $@
 
-export: setup ## Write posed STL and 3MF of both implementations to exports/: POSE=wave [MODEL=...] [POSES=file.json]
+export: setup ## Write posed STL and 3MF of both implementations to exports/: POSE=wave [MODEL=...] [POSES=file.json] [FORMAT=stl,3mf,step]
 	@if [ -z "$(POSE)" ]; then echo "usage: make export POSE=<pose> [MODEL=<model>] [POSES=<file.json>]" >&2; exit 2; fi
 	@models="$$($(ARMATURE) plan $(POSE) $(ARMATURE_OPTS))"; \
 	$(MAKE) --no-print-directory _export EXPORT_MODELS="$$models"
 
-# One grouped rule per model: the four files of a model in POSE are rebuilt
+# One grouped rule per model: the files of a model in POSE (FORMAT's) are rebuilt
 # together, and only when the model's .scad, the lib, its pose file or the
 # Python package changed.
-export_files = $(foreach i,openscad build123d,$(foreach e,stl 3mf,$(OUT)/$(1)-$(POSE)-$(i).$(e)))
+comma := ,
+EXPORT_FORMATS := $(if $(FORMAT),$(subst $(comma), ,$(FORMAT)),stl 3mf)
+export_files = $(foreach e,$(EXPORT_FORMATS),$(foreach i,$(if $(filter step,$(e)),build123d,openscad build123d),$(OUT)/$(1)-$(POSE)-$(i).$(e)))
 define export_rule
 $(call export_files,$(1)) &: scad/$(1).scad $(SCAD_LIB) $(if $(POSES),$(POSES),poses/$(1).json) $(PY_SOURCES) $(STAMP)
-	$(ARMATURE) export $(1) $(POSE) --out $(OUT) $(if $(POSES),--poses $(POSES))
+	$(ARMATURE) export $(1) $(POSE) --out $(OUT) $(if $(POSES),--poses $(POSES)) $(if $(FORMAT),--format $(FORMAT))
 endef
 $(foreach m,$(EXPORT_MODELS),$(eval $(call export_rule,$(m))))
 

@@ -55,13 +55,58 @@ def test_build123d_3mf_has_one_named_object_per_part(robot_arm_wave):
     assert all(g.is_watertight for g in scene.geometry.values())
 
 
-def test_openscad_3mf_is_readable(robot_arm_wave):
-    out, _ = robot_arm_wave
-    objects, root = _3mf_objects(out / f"robot_arm-{POSE}-openscad.3mf")
-    assert len(objects) == 1 and root.get("unit") == "millimeter"
-    mesh = trimesh.load(out / f"robot_arm-{POSE}-openscad.3mf", force="mesh")
-    stl = trimesh.load(out / f"robot_arm-{POSE}-openscad.stl")
-    assert mesh.volume == pytest.approx(stl.volume, rel=1e-4)
+def _named_colours(path):
+    """Object name -> display colour of every build item of a 3MF."""
+    objects, root = _3mf_objects(path)
+    by_id = {o.get("id"): o for o in objects}
+    colours = {}
+    for group in (e for e in root.iter() if e.tag.endswith("}basematerials")):
+        for i, base in enumerate(c for c in group if c.tag.endswith("}base")):
+            colours[(group.get("id"), str(i))] = base.get("displaycolor")
+    built = [by_id[item.get("objectid")] for item in root.iter() if item.tag.endswith("}item")]
+    return {o.get("name"): colours[(o.get("pid"), o.get("pindex"))] for o in built}
+
+
+@pytest.mark.parametrize("model", models.names())
+def test_openscad_3mf_has_the_parts_named_and_coloured_as_build123d(model, exported):
+    """One object per part, OpenSCAD's own mesh of it, with the build123d 3MF's names and colours."""
+    files = exported(model)
+    root = models.get(model).build(poses.resolve(model, export_pose(model)))
+    parts = [n.name for n in root.walk() if n.shape is not None]
+    ours = _named_colours(files["openscad.3mf"])
+    assert sorted(ours) == sorted(parts)
+    assert ours == _named_colours(files["build123d.3mf"])
+    _, xml = _3mf_objects(files["openscad.3mf"])
+    assert xml.get("unit") == "millimeter"
+    scene = trimesh.load(files["openscad.3mf"], process=False)
+    assert sorted(scene.geometry) == sorted(parts)
+    for name, mesh in scene.geometry.items():
+        mesh.merge_vertices()
+        assert mesh.is_watertight and mesh.is_winding_consistent and mesh.volume > 0, name
+
+
+@pytest.mark.parametrize("model", models.names())
+def test_the_union_of_the_openscad_3mfs_parts_agrees_with_build123d(model, exported):
+    """manifold3d's union of the OpenSCAD 3MF's objects against build123d's fused
+    solid: the comparison the whole STL passes (test_exported_whole_meshes_agree)."""
+    from armature import compare
+    from armature.mesh import read
+    from armature.shapes import union
+    from armature.tree import posed_parts
+
+    files = exported(model)
+    scene = trimesh.load(files["openscad.3mf"], process=False)
+    meshes = []
+    for mesh in scene.geometry.values():
+        mesh.merge_vertices()
+        meshes.append(mesh)
+    fused = union(list(posed_parts(models.get(model).build(poses.resolve(model, export_pose(model)))).values()))
+    from armature.mesh import tessellate
+
+    tessellate(fused)
+    report = compare.compare_whole(compare.union_meshes(meshes), read(files["build123d.stl"]), compare.budget(fused))
+    print(model, "\n".join(f"  {f.name}: {f.value:.5f} <= {f.tolerance:.5f}" for f in report.figures))
+    assert report.ok, [(f.name, f.value, f.tolerance) for f in report.figures]
 
 
 def test_plan_refuses_before_anything_is_written(exports_dir, pose_file):

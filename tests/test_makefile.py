@@ -43,3 +43,12 @@ def test_help_lists_the_targets():
     proc = make("help")
     for target in ("setup", "export", "test", "gui", "clean", "bench"):
         assert f"  {target} " in proc.stdout
+
+
+def test_format_step_writes_only_the_step_file_then_nothing_when_warm(tmp_path):
+    out = tmp_path / "exports"
+    first = make("export", "POSE=wave", "MODEL=robot_arm", "FORMAT=step", f"OUT={out}")
+    assert first.returncode == 0, first.stderr
+    assert [p.name for p in out.iterdir()] == ["robot_arm-wave-build123d.step"]
+    again = make("export", "POSE=wave", "MODEL=robot_arm", "FORMAT=step", f"OUT={out}")
+    assert again.returncode == 0 and "Nothing to be done" in again.stdout

@@ -1,5 +1,6 @@
 """Printable output: every exported STL and 3MF is watertight with no degenerate
-facets (admesh for STL), and PrusaSlicer slices a 3MF of each model.
+facets (admesh for STL), and PrusaSlicer slices both 3MFs of each model and
+names their parts.
 
 One pose of each model; the real admesh and prusa-slicer (``make setup``
 installs them).
@@ -13,7 +14,8 @@ import numpy as np
 import pytest
 import trimesh
 
-from armature import models
+from armature import models, poses
+from conftest import export_pose
 
 
 @pytest.fixture(params=models.names())
@@ -58,14 +60,20 @@ def test_3mf_objects_are_watertight_without_degenerate_facets(files, impl):
         assert np.all(mesh.area_faces > 0), f"{model}: a degenerate facet"
 
 
-def test_prusaslicer_slices_the_3mf(files, tmp_path):
+@pytest.mark.parametrize("impl", ["openscad", "build123d"])
+def test_prusaslicer_slices_the_3mf_and_names_its_parts(files, impl, tmp_path):
+    """PrusaSlicer slices each 3MF; with --gcode-label-objects its G-code names
+    every object it printed (``; printing object <name> id:<n> copy 0``)."""
     model, paths = files
     gcode = tmp_path / f"{model}.gcode"
-    proc = subprocess.run([_tool("prusa-slicer"), "--export-gcode", "--layer-height", "0.3",
+    proc = subprocess.run([_tool("prusa-slicer"), "--export-gcode", "--gcode-label-objects", "--layer-height", "0.3",
                            "--fill-density", "0", "--perimeters", "1", "--skirts", "0",
                            "--bed-shape", "0x0,600x0,600x600,0x600", "--center", "300,300",
-                           "--output", str(gcode), str(paths["build123d.3mf"])],
+                           "--output", str(gcode), str(paths[f"{impl}.3mf"])],
                           capture_output=True, text=True, encoding="utf-8", errors="replace", timeout=300, stdin=subprocess.DEVNULL)
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     text = gcode.read_text()
     assert text.count(";LAYER_CHANGE") > 10
+    printed = set(re.findall(r"^; printing object (\S+) id:\d+ copy \d+$", text, re.M))
+    root = models.get(model).build(poses.resolve(model, export_pose(model)))
+    assert printed == {n.name for n in root.walk() if n.shape is not None}
