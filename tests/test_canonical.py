@@ -38,11 +38,13 @@ def test_canonical_stl_keeps_the_mesh(two_exports, tmp_path):
 
 
 def test_canonical_3mf_reads_as_the_same_mesh(two_exports, tmp_path):
+    from armature.compare import union_meshes
+
     path = two_exports[0] / "robot_arm-fold-openscad.3mf"
     stl = trimesh.load(two_exports[0] / "robot_arm-fold-openscad.stl")
-    mesh = trimesh.load(path, force="mesh")
-    assert mesh.is_watertight
-    assert mesh.volume == pytest.approx(stl.volume, rel=1e-5)
+    parts = list(trimesh.load(path).geometry.values())  # one object per part, OpenSCAD's meshes
+    assert len(parts) == 4 and all(p.is_watertight for p in parts)
+    assert union_meshes(parts).volume == pytest.approx(stl.volume, rel=1e-5)
     assert b"-0.000000" not in __import__("zipfile").ZipFile(path).read("3D/3dmodel.model")
 
 

@@ -90,9 +90,9 @@ def test_the_four_wheels_are_instances_of_one_shape():
     posed = posed_parts(root)
     assert all(posed[w].wrapped.IsPartner(posed[WHEELS[0]].wrapped) for w in WHEELS)
     assembly = to_assembly(root, "car")
-    geometry = {c.label: c for c in assembly.descendants if c.label.endswith("wheel_shape")}
-    assert len(geometry) == 4
-    first = geometry["front_left_wheel_shape"].wrapped
+    geometry = {c.parent.label: c for c in assembly.descendants if c.label == "wheel_shape"}
+    assert sorted(geometry) == sorted(WHEELS)  # each wheel holds the symbol's geometry, labelled as the symbol
+    first = geometry["front_left_wheel"].wrapped
     assert all(g.wrapped.IsPartner(first) for g in geometry.values())
 
 
