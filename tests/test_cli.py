@@ -8,7 +8,7 @@ from armature import cli, frames, joints
 from conftest import run_cli
 
 
-@pytest.mark.parametrize("command", ["joints", "poses", "plan", "export", "compare"])
+@pytest.mark.parametrize("command", ["joints", "poses", "plan", "export", "urdf", "compare"])
 def test_every_command_has_help(command):
     proc = run_cli(command, "--help")
     assert proc.returncode == 0 and "usage: armature" in proc.stdout
