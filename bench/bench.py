@@ -71,7 +71,7 @@ def main() -> int:
             warm_s = timed(make, args.repeat)
             target = out / "make" / export.export_name(model, pose, "openscad", "stl")
 
-            def rebuild() -> None:  # as after an edit of the pose file: make redoes the four files
+            def rebuild() -> None:  # as after an edit of the pose file: make redoes the files
                 stamp = target.stat().st_mtime - 3600
                 for p in export.export_paths(model, pose, out / "make"):
                     os.utime(p, (stamp, stamp))

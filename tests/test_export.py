@@ -1,4 +1,4 @@
-"""armature.export: four files per model and pose, watertight, named parts, atomic."""
+"""armature.export: the files per model and pose, watertight, named parts, atomic."""
 
 import zipfile
 import xml.etree.ElementTree as ET

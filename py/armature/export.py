@@ -121,19 +121,21 @@ def plan(pose_name: str, model: str | None = None, poses_file: Path | str | None
     return jobs
 
 
-def export_openscad(job: Plan, out_dir: Path, root: Node,
+def export_openscad(job: Plan, out_dir: Path, root: Node | None = None,
                     formats: tuple[str, ...] = DEFAULT_FORMATS) -> list[Path]:
     """OpenSCAD's STL of the whole posed model and 3MF of its parts.
 
     The STL is one run of the whole model (CGAL's union); the 3MF is one run
     per part (``part = <name>``), each part's mesh named and coloured as the
     node of the Python tree of the same name (the comparison holds the names
-    equal). The runs share two workers.
+    equal). The runs share two workers. ``root`` is the posed tree (built
+    here when not given).
     """
     from armature.atomic import target as atomic_target
     from armature.mesh import clean, read, write_3mf
 
     scad = models.scad(job.model)
+    root = root if root is not None else models.get(job.model).build(job.pose)
     stl = out_dir / export_name(job.model, job.pose_name, "openscad", "stl")
     three_mf = out_dir / export_name(job.model, job.pose_name, "openscad", "3mf")
     parts = [(n.name, n.color) for n in root.walk() if n.shape is not None]
@@ -158,7 +160,7 @@ def export_openscad(job: Plan, out_dir: Path, root: Node,
     return written
 
 
-def export_build123d(job: Plan, out_dir: Path, root: Node,
+def export_build123d(job: Plan, out_dir: Path, root: Node | None = None,
                      formats: tuple[str, ...] = DEFAULT_FORMATS) -> list[Path]:
     """build123d's STL (one fused solid), 3MF (one named, coloured object per
     part) and STEP (the exact solids, nested as the tree).
@@ -176,6 +178,7 @@ def export_build123d(job: Plan, out_dir: Path, root: Node,
     from armature.step import write_step
     from armature.tree import posed_parts
 
+    root = root if root is not None else models.get(job.model).build(job.pose)
     parts = posed_parts(root)
     colors = {n.name: n.color for n in root.walk()}
     stl, three_mf, step = (out_dir / export_name(job.model, job.pose_name, "build123d", e) for e in FORMATS)
