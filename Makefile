@@ -12,6 +12,7 @@ REPORTS ?= reports
 POSE ?=
 MODEL ?=
 POSES ?=
+FORMAT ?=
 PYTEST_ARGS ?=
 
 # What people type at make is data, never make or shell syntax.
@@ -105,7 +106,7 @@ ifneq ($(filter export _export,$(MAKECMDGOALS)),)
     $(error usage: make export POSE=<pose> [MODEL=<model>] [POSES=<file.json>] [OUT=<folder>])
   endif
 endif
-export POSE MODEL POSES OUT PYTEST_ARGS REPORTS
+export POSE MODEL POSES OUT PYTEST_ARGS REPORTS FORMAT ANIM ENGINE
 
 ARMATURE := $(VENV)/bin/armature
 STAMP := $(VENV)/.installed
@@ -127,10 +128,11 @@ help: ## List the targets
 
 setup: system $(STAMP) $(ACTIONLINT) ## Install OpenSCAD (apt-get, as root) and the Python package (.venv); idempotent
 
-system: ## Check for OpenSCAD, Xvfb, xdotool, admesh, PrusaSlicer, Go; apt-get them where missing (root only)
+system: ## Check for OpenSCAD, Xvfb, xdotool, admesh, PrusaSlicer, Go, FreeCAD, check_urdf; apt-get them where missing (root only)
 	@missing=""; \
 	for tool in openscad:openscad xvfb-run:xvfb xauth:xauth admesh:admesh import:imagemagick \
-	            prusa-slicer:prusa-slicer xdotool:xdotool go:golang-go; do \
+	            prusa-slicer:prusa-slicer xdotool:xdotool go:golang-go \
+	            freecadcmd:freecad check_urdf:liburdfdom-tools; do \
 	  command -v "$${tool%%:*}" >/dev/null 2>&1 || missing="$$missing $${tool##*:}"; \
 	done; \
 	[ -e /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || missing="$$missing fonts-dejavu-core"; \
@@ -154,18 +156,19 @@ $(STAMP): pyproject.toml
 $(ACTIONLINT): | $(STAMP)
 	GOBIN="$(abspath $(VENV)/bin)" GOFLAGS=-modcacherw go install github.com/rhysd/actionlint/cmd/actionlint@$(ACTIONLINT_VERSION)
 
-export: setup ## Write posed STL and 3MF of both implementations to OUT (exports/): POSE=wave [MODEL=...] [POSES=file.json]
+export: setup ## Write posed STL and 3MF of both implementations to OUT (exports/): POSE=wave [MODEL=...] [POSES=file.json] [FORMAT=stl,3mf,step]
 	@models="$$($(ARMATURE) plan "$$POSE" $(if $(MODEL),--model "$$MODEL") $(if $(POSES),--poses="$$POSES") | tr '\n' ' ')"; \
 	$(MAKE) --no-print-directory _export EXPORT_MODELS="$$models"
 
-# One grouped rule per model: the four files of a model in POSE are rebuilt
+# One grouped rule per model: the files of a model in POSE (FORMAT's) are rebuilt
 # together, and only when the model's .scad, the lib, its pose file or the
 # Python package changed. EXPORT_MODELS (checked above: kit models only) is
-# what `armature plan` printed.
-export_files = $(foreach i,openscad build123d,$(foreach e,stl 3mf,$(OUT)/$(1)-$(POSE)-$(i).$(e)))
+# what `armature plan` printed; FORMAT (checked above) picks the files.
+EXPORT_FORMATS := $(if $(FORMAT),$(subst $(_comma), ,$(FORMAT)),stl 3mf)
+export_files = $(foreach e,$(EXPORT_FORMATS),$(foreach i,$(if $(filter step,$(e)),build123d,openscad build123d),$(OUT)/$(1)-$(POSE)-$(i).$(e)))
 define export_rule
 $(call export_files,$(1)) &: scad/$(1).scad $(SCAD_LIB) $(if $(POSES),$(POSES),poses/$(1).json) $(PY_SOURCES) $(STAMP)
-	$(ARMATURE) export $(1) "$$$$POSE" --out="$$$$OUT" $(if $(POSES),--poses="$$$$POSES")
+	$(ARMATURE) export $(1) "$$$$POSE" --out="$$$$OUT" $(if $(POSES),--poses="$$$$POSES") $(if $(FORMAT),--format="$$$$FORMAT")
 endef
 $(foreach m,$(sort $(EXPORT_MODELS)),$(eval $(call export_rule,$(m))))
 

@@ -9,6 +9,7 @@ import pytest
 import trimesh
 
 from armature import canonical, export
+from armature.compare import union_meshes
 from conftest import snapshot
 
 
@@ -58,12 +59,9 @@ def test_canonical_3mf_reads_as_the_same_mesh_without_negative_zeros(two_exports
     """fold turns the base by 90 degrees: sines and cosines of 0 and 90 give -0s."""
     path = two_exports[0] / f"robot_arm-fold-{impl}.3mf"
     stl = trimesh.load(two_exports[0] / f"robot_arm-fold-{impl}.stl")
-    mesh = trimesh.load(path, force="mesh")
-    assert mesh.is_watertight
-    if impl == "openscad":   # one object, the union; build123d's parts overlap (their sum is larger)
-        assert mesh.volume == pytest.approx(stl.volume, rel=1e-5)
-    else:
-        assert stl.volume < mesh.volume < 1.1 * stl.volume
+    parts = list(trimesh.load(path).geometry.values())   # one object per part, both writers
+    assert len(parts) == 4 and all(p.is_watertight for p in parts)
+    assert union_meshes(parts).volume == pytest.approx(stl.volume, rel=1e-4)
     xml = zipfile.ZipFile(path).read("3D/3dmodel.model")
     assert len(_COORDINATE.findall(xml)) > 100
     assert negative_zeros(xml) == []

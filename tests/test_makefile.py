@@ -207,3 +207,12 @@ def test_make_test_writes_junit_xml_to_reports(tmp_path):
     assert proc.returncode == 0, proc.stdout + proc.stderr
     cases = [c.get("name") for c in ET.parse(reports / "junit.xml").getroot().iter("testcase")]
     assert cases == ["test_the_workflow_runs_the_readmes_commands"]
+
+
+def test_format_step_writes_only_the_step_file_then_nothing_when_warm(tmp_path):
+    out = tmp_path / "exports"
+    first = make("export", "POSE=wave", "MODEL=robot_arm", "FORMAT=step", f"OUT={out}")
+    assert first.returncode == 0, first.stderr
+    assert [p.name for p in out.iterdir()] == ["robot_arm-wave-build123d.step"]
+    again = make("export", "POSE=wave", "MODEL=robot_arm", "FORMAT=step", f"OUT={out}")
+    assert again.returncode == 0 and "Nothing to be done" in again.stdout

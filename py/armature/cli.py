@@ -5,11 +5,12 @@
     armature joints MODEL [--json]              name, range and default of each joint
     armature poses MODEL [--poses FILE] [--json] the poses of a model and their values
     armature plan POSE [--model M] [--poses F]  the models that have POSE (checked), one a line
-    armature export MODEL POSE [--poses F] [--out DIR] [--only openscad|build123d]
+    armature export MODEL POSE [--poses F] [--out DIR] [--only openscad|build123d] [--format stl,3mf,step]
+    armature urdf MODEL [--out DIR]             DIR/<model>/<model>.urdf and meshes/<symbol>.stl
     armature tree MODEL --pose P [--json]       the tree, each node's local and world matrix
     armature table MODEL --pose P [--json] [--source python|openscad]   the linear model table
     armature render MODEL POSE --out F.png [--view front|side|iso]
-    armature pictures [--model M] [--out DIR]   every pose to DIR/<model>-<pose>.png
+    armature pictures [--model M] [--out DIR]   every pose to DIR/<model>-<pose>.png; removes those of gone poses
     armature compare MODEL [POSE] [--poses F] [--json] [--whole openscad|parts|none] [--report DIR]
     armature clean [--out DIR] [--dry-run]      remove the kit's exports from DIR, nothing else
 
@@ -78,6 +79,13 @@ def build_parser() -> argparse.ArgumentParser:
     _poses_arg(p)
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default exports/)")
     p.add_argument("--only", choices=("openscad", "build123d"), help="one implementation only")
+    p.add_argument("--format", default="stl,3mf", metavar="LIST",
+                   help="comma list of stl, 3mf, step (default stl,3mf; OpenSCAD writes no STEP)")
+
+    p = sub.add_parser("urdf", help="write the model's URDF: links, joints and limits, meshes in metres")
+    _model_arg(p)
+    p.add_argument("--out", type=Path, default=None, metavar="DIR",
+                   help="write DIR/<model>/<model>.urdf and DIR/<model>/meshes/ (default exports/urdf)")
 
     p = _posed_parser(sub, "tree", "the model's tree: each node with its local and world matrix")
     p.add_argument("--traversal", choices=("recursive", "stack"), default="recursive",
@@ -95,7 +103,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--view", default="iso", help="front, side or iso (default)")
     p.add_argument("--size", default="480x480", help="WIDTHxHEIGHT in pixels")
 
-    p = sub.add_parser("pictures", help="render every pose of every model (or --model) to DIR/<model>-<pose>.png")
+    p = sub.add_parser("pictures", help="render every pose of every model (or --model) to DIR/<model>-<pose>.png "
+                                            "and remove the pictures of poses that no longer exist")
     p.add_argument("--model", help="only this model")
     p.add_argument("--out", type=Path, default=Path("docs/pictures"), metavar="DIR")
     p.add_argument("--view", default="iso", help="front, side or iso (default)")
@@ -154,10 +163,18 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 def _cmd_export(args: argparse.Namespace) -> int:
     from armature import export
 
+    formats = export.parse_formats(args.format)
     (job,) = export.plan(args.pose, args.model, args.poses)
     impls = (args.only,) if args.only else export.IMPLEMENTATIONS
-    for path in export.export(job, args.out, impls):
+    for path in export.export(job, args.out, impls, formats):
         print(path)
+    return 0
+
+
+def _cmd_urdf(args: argparse.Namespace) -> int:
+    from armature import urdf
+
+    print(urdf.write(args.model, args.out))
     return 0
 
 
@@ -203,10 +220,13 @@ def _cmd_render(args: argparse.Namespace) -> int:
 def _cmd_pictures(args: argparse.Namespace) -> int:
     from armature import pictures
 
-    for model in [args.model] if args.model else models.names():
+    chosen = [args.model] if args.model else list(models.names())
+    for model in chosen:
         for pose in poses.available(model):
-            out = args.out / f"{model}-{pose}.png"
+            out = args.out / pictures.picture_name(model, pose)
             print(pictures.render(model, pose, out, args.view, _size(args.size)))
+    for path in pictures.prune(args.out, chosen):
+        print(f"removed {path} (no such pose)")
     return 0
 
 
@@ -241,6 +261,7 @@ def _cmd_clean(args: argparse.Namespace) -> int:
 
 
 _COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan, "export": _cmd_export,
+             "urdf": _cmd_urdf,
              "tree": _cmd_tree, "table": _cmd_table, "render": _cmd_render, "pictures": _cmd_pictures,
              "compare": _cmd_compare, "clean": _cmd_clean}
 

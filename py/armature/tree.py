@@ -10,8 +10,9 @@ way down, pop on the way back), as the lecture does with
 
 :func:`to_assembly` turns the tree into a labelled build123d assembly: one
 Compound per part, named as the part, whose ``location`` is the node's local
-Location, holding the part's geometry (labelled ``<name>_shape``, the name of
-the geometry module in the .scad file) and the child parts.
+Location, holding the part's geometry (labelled ``<symbol>_shape``, the name
+of the geometry module in the .scad file, ``_upper_arm_shape()`` for both
+upper arms) and the child parts.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from typing import Iterator
 import numpy as np
 from build123d import Color, Compound, Location, Shape
 
-from armature.frames import matrix
+from armature.frames import Joint, compose, matrix
 
 
 @dataclass
@@ -33,12 +34,17 @@ class Node:
     Attributes:
         name: the part's name, the same as in the .scad file's ``node(name)``.
         location: the node's placement relative to its parent (``M_local``).
+            The constructor also takes it as a chain of Locations and
+            :class:`armature.frames.Joint` s, parent side first; ``location``
+            is then their product and ``chain`` keeps them.
         shape: the part's geometry in the node's own frame, or ``None`` for a
             frame without geometry.
         children: the nodes that hang from this one.
         color: a display colour name for the 3MF (build123d ``Color``).
         symbol: the symbol (prototype) the node instances, as the .scad
             file's ``node(name, symbol)``; default the node's name.
+        chain: the factors of ``location``: fixed Locations and the joints
+            that move the node (a one-Location chain for a fixed node).
     """
 
     name: str
@@ -47,10 +53,21 @@ class Node:
     children: list["Node"] = field(default_factory=list)
     color: str = "gray"
     symbol: str = ""
+    chain: tuple[Location | Joint, ...] = field(default=(), init=False)
 
     def __post_init__(self) -> None:
         if not self.symbol:
             self.symbol = self.name
+        if isinstance(self.location, Location):
+            self.chain = (self.location,)
+        else:
+            self.chain = tuple(self.location)
+            self.location = compose(self.chain)
+
+    @property
+    def joints(self) -> tuple[Joint, ...]:
+        """The joints in the node's chain, parent side first."""
+        return tuple(f for f in self.chain if isinstance(f, Joint))
 
     def walk(self) -> Iterator["Node"]:
         """Every node of the subtree, depth first, parents before children."""
@@ -146,7 +163,7 @@ def to_assembly(root: Node, label: str | None = None) -> Compound:
     Returns:
         A Compound whose single child is the root part. Each part is a
         Compound labelled with its name, ``location`` = its local Location;
-        its children are its geometry (``<name>_shape``, sharing the node's
+        its children are its geometry (``<symbol>_shape``, sharing the node's
         shape, an instance) and its child parts.
     """
 
@@ -154,7 +171,7 @@ def to_assembly(root: Node, label: str | None = None) -> Compound:
         kids: list[Shape] = []
         if node.shape is not None:
             geometry = copy.copy(node.shape)
-            geometry.label = f"{node.name}_shape"
+            geometry.label = f"{node.symbol}_shape"
             geometry.color = Color(node.color)
             kids.append(geometry)
         kids.extend(build(child) for child in node.children)
