@@ -11,6 +11,11 @@
     armature render MODEL POSE --out F.png [--view front|side|iso]
     armature pictures [--model M] [--out DIR]   every pose to DIR/<model>-<pose>.png
     armature compare MODEL [POSE] [--poses F] [--json] [--whole openscad|parts|none]
+    armature engines [--json]                   the OpenSCAD engines found, and which one renders
+
+The commands that run OpenSCAD (export, table --source openscad, render,
+pictures, compare) take ``--engine manifold|cgal``, as
+``ARMATURE_ENGINE`` does (:mod:`armature.engines`).
 
 Exit codes: 0 success; 1 ``compare`` found a mismatch; 2 refused input or a
 failed run (the one-line message names the file, the pose and the value).
@@ -40,6 +45,12 @@ def _model_arg(p: argparse.ArgumentParser) -> None:
 def _poses_arg(p: argparse.ArgumentParser) -> None:
     p.add_argument("--poses", type=Path, metavar="FILE",
                    help="take the parameter sets from FILE instead of poses/<model>.json")
+
+
+def _engine_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--engine", choices=("manifold", "cgal"), default=None,
+                   help="the OpenSCAD backend: manifold (fast, OpenSCAD 2025) or cgal (2021.01's, the GUI's); "
+                        "default $ARMATURE_ENGINE, else the fastest found")
 
 
 def _posed_parser(sub, name: str, help: str) -> argparse.ArgumentParser:
@@ -77,6 +88,7 @@ def build_parser() -> argparse.ArgumentParser:
     _poses_arg(p)
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default exports/)")
     p.add_argument("--only", choices=("openscad", "build123d"), help="one implementation only")
+    _engine_arg(p)
 
     p = _posed_parser(sub, "tree", "the model's tree: each node with its local and world matrix")
     p.add_argument("--traversal", choices=("recursive", "stack"), default="recursive",
@@ -85,6 +97,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = _posed_parser(sub, "table", "the linear model table: symbol, scale, rotate, translate per instance")
     p.add_argument("--source", choices=("python", "openscad"), default="python",
                    help="read the matrices from the Python tree or from OpenSCAD's evaluated tree")
+    _engine_arg(p)
 
     p = sub.add_parser("render", help="render a pose to PNG with OpenSCAD")
     _model_arg(p)
@@ -93,12 +106,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, required=True, metavar="FILE.png", help="the PNG to write")
     p.add_argument("--view", default="iso", help="front, side or iso (default)")
     p.add_argument("--size", default="480x480", help="WIDTHxHEIGHT in pixels")
+    _engine_arg(p)
 
     p = sub.add_parser("pictures", help="render every pose of every model (or --model) to DIR/<model>-<pose>.png")
     p.add_argument("--model", help="only this model")
     p.add_argument("--out", type=Path, default=Path("docs/pictures"), metavar="DIR")
     p.add_argument("--view", default="iso", help="front, side or iso (default)")
     p.add_argument("--size", default="360x360", help="WIDTHxHEIGHT in pixels")
+    _engine_arg(p)
 
     p = sub.add_parser("compare", help="compare OpenSCAD's and build123d's meshes, part by part")
     _model_arg(p)
@@ -108,6 +123,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--whole", choices=("openscad", "parts", "none"), default="openscad",
                    help="compare the whole model against OpenSCAD's own render of it (default; the slow "
                         "CGAL union), against the union of OpenSCAD's part meshes (fast), or not at all")
+    _engine_arg(p)
+
+    p = sub.add_parser("engines", help="the OpenSCAD engines found (version, Manifold or CGAL) and which one renders")
+    p.add_argument("--json", action="store_true", help="print JSON")
     return parser
 
 
@@ -214,9 +233,17 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     return 0 if all(r.ok for r in reports) else 1
 
 
+def _cmd_engines(args: argparse.Namespace) -> int:
+    from armature import engines
+
+    data = engines.report()
+    print(json.dumps(data, indent=2) if args.json else engines.format_report(data))
+    return 0
+
+
 _COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan, "export": _cmd_export,
              "tree": _cmd_tree, "table": _cmd_table, "render": _cmd_render, "pictures": _cmd_pictures,
-             "compare": _cmd_compare}
+             "compare": _cmd_compare, "engines": _cmd_engines}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -240,6 +267,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     for sig in (signal.SIGTERM, signal.SIGINT):
         signal.signal(sig, stop)
     try:
+        openscad.engines.select(getattr(args, "engine", None))
+        openscad.engines.forced()  # a bad ARMATURE_ENGINE: one line, exit 2, before any work
         code = _COMMANDS[args.command](args)
         if stopped:
             raise atomic.Cancelled("stopped")

@@ -164,6 +164,21 @@ def parse_fixed(text: str) -> dict[str, str]:
     return {a.name: a.value for a in _assignments(text) if not a.is_parameter}
 
 
+_LITERAL = re.compile(r'^(?:[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|"[^"\\]*"|true|false)$')
+
+
+def customizer_names(text: str) -> set[str]:
+    """The names a Customizer parameter set can set in a .scad file.
+
+    OpenSCAD 2025 applies a set's value only to a parameter its Customizer
+    shows: a literal (number, string, boolean) assigned at the top of the
+    file, before the first ``{``, outside ``/* [Hidden] */``. (2021.01 applied
+    it to any such assignment, hidden ones too.) The runner passes the other
+    values with ``-D`` (:func:`armature.openscad.run`).
+    """
+    return {a.name for a in _assignments(text) if a.tab != "Hidden" and _LITERAL.match(a.value)}
+
+
 @lru_cache(maxsize=None)
 def _parameters_of_file(path: Path, mtime: float) -> tuple[Parameter, ...]:
     return tuple(parse_parameters(path.read_text(encoding="utf-8"), str(path)))

@@ -1,11 +1,14 @@
 """The one strict OpenSCAD runner of the kit.
 
-Every OpenSCAD call goes through :func:`run`: it finds the binary (``OPENSCAD``
-may name another), passes the pose as a parameter set (``-p``/``-P``) that the
-kit writes itself from checked numbers, bounds the run in time, treats any
-``ERROR:`` or ``WARNING:`` on stderr as failure (``--hardwarnings`` as well),
-and writes to a temporary file beside the target that is renamed into place
-only when the run succeeded. A failed or killed run leaves the earlier file
+Every OpenSCAD call goes through :func:`run`: it asks :mod:`armature.engines`
+which engine renders the output (the Manifold one for meshes where there is
+one, a native binary for PNG; ``OPENSCAD`` may name the binary,
+``ARMATURE_ENGINE`` or ``--engine`` force a backend), passes the pose as a
+parameter set (``-p``/``-P``) that the kit writes itself from checked
+numbers, bounds the run in time, treats any ``ERROR:`` or ``WARNING:`` in the
+log as failure (``--hardwarnings`` as well) on every engine, and writes to a
+temporary file beside the target that is renamed into place only when the
+run succeeded. A failed or killed run leaves the earlier file
 untouched and no temporary behind.
 """
 
@@ -21,80 +24,23 @@ import signal
 import subprocess
 import tempfile
 import threading
-from dataclasses import dataclass
-from functools import lru_cache
 from pathlib import Path
 from typing import Mapping
 
-from armature import atomic
+from armature import atomic, engines
+from armature.joints import customizer_names
+from armature.engines import MIN_VERSION, OpenSCAD, OpenSCADError, check_version, find  # noqa: F401
 
-MIN_VERSION = (2021, 1)
 DEFAULT_TIMEOUT = float(os.environ.get("ARMATURE_OPENSCAD_TIMEOUT", "600"))
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 _TEXT = re.compile(r"^[A-Za-z0-9_]*$")
 _FORMATS = {".stl": "binstl", ".3mf": "3mf", ".csg": "csg", ".png": None, ".off": "off"}
+_OUTPUTS = {".csg": "csg", ".png": "png"}  # what engines.choose() is asked for; the rest are meshes
 
 Value = float | int | bool | str
 
 _running: set[subprocess.Popen] = set()
 _running_lock = threading.Lock()
-
-
-class OpenSCADError(RuntimeError):
-    """OpenSCAD is missing, too old, failed, warned, or ran out of time."""
-
-
-@dataclass(frozen=True)
-class OpenSCAD:
-    """A located OpenSCAD binary and its version."""
-
-    path: str
-    version: tuple[int, ...]
-
-
-@lru_cache(maxsize=None)
-def find(binary: str | None = None) -> OpenSCAD:
-    """Locate OpenSCAD and check its version.
-
-    Args:
-        binary: a path or command name; default ``$OPENSCAD`` or ``openscad``.
-
-    Raises:
-        OpenSCADError: not found, not runnable, or older than 2021.01; the
-            message says what to do.
-    """
-    name = binary or os.environ.get("OPENSCAD") or "openscad"
-    path = shutil.which(name)
-    if path is None:
-        raise OpenSCADError(
-            f"OpenSCAD not found (looked for {name!r}). Run `make setup` (as root it installs "
-            "Debian's openscad), install OpenSCAD 2021.01 or newer, or set OPENSCAD=/path/to/openscad."
-        )
-    try:
-        proc = subprocess.run([path, "--version"], capture_output=True, text=True, timeout=60,
-                              stdin=subprocess.DEVNULL)
-    except (OSError, subprocess.TimeoutExpired) as exc:
-        raise OpenSCADError(f"{path} --version failed: {exc}") from None
-    return OpenSCAD(path, check_version(proc.stdout + proc.stderr, path))
-
-
-def check_version(text: str, path: str = "openscad") -> tuple[int, ...]:
-    """The version in the text ``openscad --version`` printed, if new enough.
-
-    Raises:
-        OpenSCADError: no version in it, or one older than 2021.01; the
-            message says what to do.
-    """
-    m = re.search(r"OpenSCAD version (\d+)\.(\d+)(?:\.(\d+))?", text)
-    if not m:
-        raise OpenSCADError(f"{path} does not look like OpenSCAD: --version printed {text.strip()[:80]!r}")
-    version = tuple(int(g) for g in m.groups() if g is not None)
-    if version[:2] < MIN_VERSION:
-        raise OpenSCADError(
-            f"{path} is OpenSCAD {'.'.join(map(str, version))}; Armature needs 2021.01 or newer "
-            "(Debian 12's `apt-get install openscad`, or set OPENSCAD to a newer one)."
-        )
-    return version
 
 
 def _literal(name: str, value: Value) -> Value:
@@ -113,6 +59,15 @@ def _literal(name: str, value: Value) -> Value:
     raise ValueError(f"{name} = {value!r}: only numbers, booleans and names reach OpenSCAD")
 
 
+def _scad_value(value: Value) -> str:
+    """A checked value (:func:`_literal`) as OpenSCAD source, for ``-D``."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    return f'"{value}"'
+
+
 def run(scad: Path | str, out: Path | str, params: Mapping[str, Value] | None = None,
         *, timeout: float | None = None, extra_args: tuple[str, ...] = ()) -> str:
     """Run OpenSCAD on ``scad`` and write ``out`` atomically.
@@ -121,9 +76,13 @@ def run(scad: Path | str, out: Path | str, params: Mapping[str, Value] | None = 
         scad: the .scad file.
         out: the output; its suffix picks the format (.stl is binary STL,
             .3mf, .csg, .off, .png).
-        params: parameter name -> value, written into a one-set parameter
-            file (``-p``/``-P``). Only finite numbers, booleans and
-            identifier-like strings are accepted.
+        params: parameter name -> value. The ones the file's Customizer
+            shows go into a one-set parameter file (``-p``/``-P``), as the
+            GUI's presets do; the others (``part``, ``show_frames``, a
+            dimension) as ``-D name=value``, because OpenSCAD 2025 applies a
+            set to the Customizer's parameters only
+            (:func:`armature.joints.customizer_names`). Only finite numbers,
+            booleans and identifier-like strings are accepted.
         timeout: seconds before the run is killed; default
             ``$ARMATURE_OPENSCAD_TIMEOUT`` or 600.
         extra_args: further command-line arguments (``--imgsize=...``).
@@ -141,17 +100,21 @@ def run(scad: Path | str, out: Path | str, params: Mapping[str, Value] | None = 
     if suffix not in _FORMATS:
         raise ValueError(f"{out}: OpenSCAD cannot export {suffix or 'a file without suffix'}")
     checked = {k: _literal(k, v) for k, v in (params or {}).items()}
-    binary = find()
+    shown = customizer_names(scad.read_text(encoding="utf-8")) if scad.is_file() else set()
+    in_set = {k: v for k, v in checked.items() if k in shown}
+    defines = [arg for k, v in checked.items() if k not in shown for arg in ("-D", f"{k}={_scad_value(v)}")]
+    choice = engines.choose(_OUTPUTS.get(suffix, "mesh"))
     with tempfile.TemporaryDirectory(prefix="armature-") as work:
         set_file = Path(work) / "pose.json"
         set_file.write_text(json.dumps({"fileFormatVersion": "1",
-                                        "parameterSets": {"armature": checked}}))
+                                        "parameterSets": {"armature": in_set}}))
         with atomic.target(out) as tmp:
-            cmd = [*_display(suffix), binary.path, "--hardwarnings", "-p", str(set_file), "-P", "armature", "-o", str(tmp)]
+            cmd = [*_display(suffix), *choice.argv(), "-p", str(set_file), "-P", "armature", *defines,
+                   "-o", str(tmp)]
             if _FORMATS[suffix] is not None:
                 cmd += ["--export-format", _FORMATS[suffix]]
             cmd += [*extra_args, str(scad)]
-            log = _execute(cmd, timeout if timeout is not None else DEFAULT_TIMEOUT, scad)
+            log = _execute(cmd, timeout if timeout is not None else DEFAULT_TIMEOUT, scad, choice.environment())
             if tmp.stat().st_size == 0:
                 raise OpenSCADError(f"{scad}: OpenSCAD wrote nothing to {out.name}")
     return log
@@ -180,13 +143,13 @@ def cancel_all() -> None:
                 os.killpg(proc.pid, signal.SIGKILL)  # its thread reaps it
 
 
-def _execute(cmd: list[str], timeout: float, scad: Path) -> str:
+def _execute(cmd: list[str], timeout: float, scad: Path, env: dict[str, str] | None = None) -> str:
     with _running_lock:
         if atomic.is_cancelled():
             raise atomic.Cancelled(f"{scad}: not started, stopping")
         proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
                                 stderr=subprocess.PIPE, text=True, start_new_session=True,
-                                cwd=scad.parent)
+                                cwd=scad.parent, env=env)
         _running.add(proc)
     try:
         return _wait(proc, timeout, scad)
