@@ -162,10 +162,12 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 
 def _cmd_export(args: argparse.Namespace) -> int:
-    from armature import export
+    from armature import export, openscad
 
     (job,) = export.plan(args.pose, args.model, args.poses)
     impls = (args.only,) if args.only else export.IMPLEMENTATIONS
+    if "openscad" in impls:
+        openscad.engines.choose("mesh")  # no engine for it: one line before any folder is made
     for path in export.export(job, args.out, impls):
         print(path)
     return 0
