@@ -7,8 +7,13 @@ exactly the parts the fault moves, naming them.
 import pytest
 from build123d import Location
 
-from armature import compare, frames
-from conftest import model_poses
+from armature import compare, engines, frames, models
+from conftest import export_pose, model_poses
+
+CGAL_WHOLE = {"robot_arm": "openscad", "car": "openscad"}
+"""Where 2021.01's whole CGAL union is cheap enough for the suite (a few
+seconds); the humanoid's takes 30-70 s and a scene's more: their wholes are
+held against the union of the CGAL part meshes."""
 
 
 @pytest.mark.parametrize("model, pose_name", model_poses())
@@ -23,6 +28,20 @@ def test_every_model_in_every_pose_agrees(model, pose_name, record):
         d = part.distance
         assert 0 <= d.value <= d.tolerance < 0.5, part.name
         assert min(part.vertices) > 0
+
+
+@pytest.mark.parametrize("model", models.names())
+def test_the_gui_engine_agrees_too(model, record):
+    """The suite renders with the fast engine; here OpenSCAD 2021.01's CGAL, the
+    GUI's engine, draws every model in one pose, held to the same comparison,
+    so the GUI never drifts from the exports."""
+    pose_name = export_pose(model)
+    with engines.using("cgal"):
+        assert engines.choose().engine.version[:2] == (2021, 1)
+        report = record(compare.compare(model, pose_name, whole=CGAL_WHOLE.get(model, "parts")))
+    report.pose = f"{pose_name} (CGAL)"
+    assert report.ok, report.table()
+    assert report.whole is not None and report.whole.ok
 
 
 def test_a_one_degree_joint_error_on_one_side_is_found():
