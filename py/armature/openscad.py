@@ -108,16 +108,26 @@ def run(scad: Path | str, out: Path | str, params: Mapping[str, Value] | None = 
         set_file = Path(work) / "pose.json"
         set_file.write_text(json.dumps({"fileFormatVersion": "1",
                                         "parameterSets": {"armature": in_set}}))
+        via_stl = suffix == ".3mf" and not choice.engine.three_mf
         with atomic.target(out) as tmp:
+            rendered = Path(work) / "model.stl" if via_stl else tmp
+            fmt = _FORMATS[rendered.suffix]
             cmd = [*_display(suffix), *choice.argv(), "-p", str(set_file), "-P", "armature", *defines,
-                   "-o", str(tmp)]
-            if _FORMATS[suffix] is not None:
-                cmd += ["--export-format", _FORMATS[suffix]]
-            cmd += [*extra_args, str(scad)]
+                   "-o", str(rendered), *(["--export-format", fmt] if fmt else []), *extra_args, str(scad)]
             log = _execute(cmd, timeout if timeout is not None else DEFAULT_TIMEOUT, scad, choice.environment())
-            if tmp.stat().st_size == 0:
+            if rendered.stat().st_size == 0:
                 raise OpenSCADError(f"{scad}: OpenSCAD wrote nothing to {out.name}")
+            if via_stl:
+                _stl_to_3mf(rendered, tmp)
     return log
+
+
+def _stl_to_3mf(stl: Path, out: Path) -> None:
+    """OpenSCAD's mesh as a 3MF as 2021.01 writes it: one object, "OpenSCAD
+    Model", millimetres (for an engine whose 3MF export is broken)."""
+    from armature.mesh import clean, read, write_3mf
+
+    write_3mf(out, [("OpenSCAD Model", "gold", clean(read(stl)))])
 
 
 def _display(suffix: str) -> list[str]:
