@@ -110,8 +110,9 @@ test: setup ## Run the test suite (every model, every pose, OpenSCAD against bui
 pictures: setup ## Render every pose of every model to docs/pictures/ (the README's pictures)
 	$(ARMATURE) pictures --out docs/pictures
 
-bench: setup ## Time exports and comparisons; prints a table
+bench: setup ## Time exports and comparisons (and each OpenSCAD engine); prints tables
 	$(VENV)/bin/python bench/bench.py
+	$(VENV)/bin/python bench/engines.py
 
 gui: system ## Open MODEL (default robot_arm) in the OpenSCAD GUI; its presets are the poses
 	openscad scad/$(or $(MODEL),robot_arm).scad

@@ -3,7 +3,8 @@
 For a model and a pose, four files, ``<model>-<pose>-<implementation>.<ext>``:
 
 - ``-openscad.stl`` and ``-openscad.3mf``: OpenSCAD's own export of the whole
-  model (2021.01's 3MF holds one object, "OpenSCAD Model").
+  model (2021.01's 3MF holds one object, "OpenSCAD Model"; the wasm engine's
+  3MF is its STL's mesh, written so).
 - ``-build123d.stl``: the parts fused into one solid by build123d (OCCT),
   tessellated by OCCT at the kit's deflection.
 - ``-build123d.3mf``: one named, coloured object per part (the part names of
@@ -21,7 +22,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
-from armature import atomic, canonical, models, openscad, paths, poses
+from armature import atomic, canonical, engines, models, openscad, paths, poses
 
 IMPLEMENTATIONS = ("openscad", "build123d")
 FORMATS = ("stl", "3mf")
@@ -85,12 +86,23 @@ def plan(pose_name: str, model: str | None = None, poses_file: Path | str | None
 
 
 def export_openscad(job: Plan, out_dir: Path) -> list[Path]:
-    """OpenSCAD's STL and 3MF of the whole posed model (two runs, in parallel)."""
+    """OpenSCAD's STL and 3MF of the whole posed model.
+
+    Two runs in parallel; on an engine that cannot write 3MF (the wasm one),
+    one run, the STL, whose mesh is then written as the 3MF
+    (:func:`armature.openscad.stl_to_3mf`).
+    """
     scad = models.scad(job.model)
     targets = [out_dir / export_name(job.model, job.pose_name, "openscad", e) for e in FORMATS]
-    with ThreadPoolExecutor(max_workers=len(targets)) as pool:
-        for fut in [pool.submit(openscad.run, scad, t, job.pose) for t in targets]:
-            fut.result()
+    if not engines.choose("mesh").engine.three_mf:
+        stl, three_mf = targets
+        openscad.run(scad, stl, job.pose)
+        with atomic.target(three_mf) as tmp:
+            openscad.stl_to_3mf(stl, tmp)
+    else:
+        with ThreadPoolExecutor(max_workers=len(targets)) as pool:
+            for fut in [pool.submit(openscad.run, scad, t, job.pose) for t in targets]:
+                fut.result()
     for t in targets:
         canonical.rewrite(t)
     return targets

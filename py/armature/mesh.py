@@ -102,7 +102,7 @@ def read(path: Path | str) -> trimesh.Trimesh:
     return loaded
 
 
-def write_3mf(path, objects: list[tuple[str, str, trimesh.Trimesh]]) -> None:
+def write_3mf(path, objects: list[tuple[str, str | None, trimesh.Trimesh]]) -> None:
     """Write a multi-object 3MF with lib3mf (the library build123d's Mesher uses).
 
     Args:
@@ -110,7 +110,8 @@ def write_3mf(path, objects: list[tuple[str, str, trimesh.Trimesh]]) -> None:
             :func:`armature.atomic.target`).
         objects: (name, colour name, mesh) per object; the name becomes the
             object's name, the colour its base material (build123d ``Color``
-            names). Meshes should be :func:`clean`: closed, no zero-area facets.
+            names; ``None``: no material, and build123d is not imported).
+            Meshes should be :func:`clean`: closed, no zero-area facets.
 
     Raises:
         ValueError: a mesh that lib3mf finds invalid.
@@ -118,7 +119,6 @@ def write_3mf(path, objects: list[tuple[str, str, trimesh.Trimesh]]) -> None:
     import ctypes
 
     import lib3mf
-    from build123d import Color
 
     wrapper = lib3mf.get_wrapper()
     model = wrapper.CreateModel()
@@ -129,11 +129,19 @@ def write_3mf(path, objects: list[tuple[str, str, trimesh.Trimesh]]) -> None:
         vertices = [lib3mf.Position((ctypes.c_float * 3)(*map(float, v))) for v in mesh.vertices]
         triangles = [lib3mf.Triangle((ctypes.c_uint * 3)(*map(int, f))) for f in mesh.faces]
         obj.SetGeometry(vertices, triangles)
-        group = model.AddBaseMaterialGroup()
-        rgba = tuple(Color(color))
-        index = group.AddMaterial(Name=color, DisplayColor=wrapper.FloatRGBAToColor(*rgba))
-        obj.SetObjectLevelProperty(group.GetResourceID(), index)
+        if color is not None:
+            _set_color(wrapper, model, obj, color)
         if not obj.IsValid():
             raise ValueError(f"{path}: lib3mf finds the mesh of {name!r} invalid")
         model.AddBuildItem(obj, wrapper.GetIdentityTransform())
     model.QueryWriter("3mf").WriteToFile(str(path))
+
+
+def _set_color(wrapper, model, obj, color: str) -> None:
+    """Give a lib3mf mesh object a base material of a build123d colour name."""
+    from build123d import Color
+
+    group = model.AddBaseMaterialGroup()
+    rgba = tuple(Color(color))
+    index = group.AddMaterial(Name=color, DisplayColor=wrapper.FloatRGBAToColor(*rgba))
+    obj.SetObjectLevelProperty(group.GetResourceID(), index)

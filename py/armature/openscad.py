@@ -118,16 +118,19 @@ def run(scad: Path | str, out: Path | str, params: Mapping[str, Value] | None = 
             if rendered.stat().st_size == 0:
                 raise OpenSCADError(f"{scad}: OpenSCAD wrote nothing to {out.name}")
             if via_stl:
-                _stl_to_3mf(rendered, tmp)
+                stl_to_3mf(rendered, tmp)
     return log
 
 
-def _stl_to_3mf(stl: Path, out: Path) -> None:
-    """OpenSCAD's mesh as a 3MF as 2021.01 writes it: one object, "OpenSCAD
-    Model", millimetres (for an engine whose 3MF export is broken)."""
+def stl_to_3mf(stl: Path | str, out: Path | str) -> None:
+    """OpenSCAD's mesh as 2021.01 writes a 3MF: one object, "OpenSCAD Model",
+    millimetres, no colour (for an engine whose 3MF export is broken).
+
+    ``out`` is written as it is: wrap it in :func:`armature.atomic.target`.
+    """
     from armature.mesh import clean, read, write_3mf
 
-    write_3mf(out, [("OpenSCAD Model", "gold", clean(read(stl)))])
+    write_3mf(out, [("OpenSCAD Model", None, clean(read(stl)))])
 
 
 def _display(suffix: str) -> list[str]:
