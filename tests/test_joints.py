@@ -72,3 +72,9 @@ def test_every_model_has_joints_each_with_a_slider(model):
 def test_unknown_model():
     with pytest.raises(KeyError, match="unknown model 'nope'"):
         joints.parameters("nope")
+
+
+def test_customizer_names_are_the_shown_literals():
+    text = ('a = 1; // [0:5]\nb = "x";\nc = 2 * a;\nd = true;\n/* [Hidden] */\npart = "all";\n'
+            "module m() {}\ne = 3;\n")
+    assert joints.customizer_names(text) == {"a", "b", "d"}

@@ -86,3 +86,17 @@ def test_the_binary_is_2021_01_or_newer():
 def test_unknown_output_format_is_refused(tmp_path):
     with pytest.raises(ValueError, match=".xyz"):
         openscad.run(_scad(tmp_path, CUBE), tmp_path / "m.xyz")
+
+
+@pytest.mark.parametrize("backend", ["manifold", "cgal"])
+def test_hidden_and_shown_parameters_reach_both_engines(tmp_path, backend):
+    """A Customizer parameter goes in the parameter set; a hidden one (``part``)
+    as ``-D``, since OpenSCAD 2025 applies a set to shown parameters only."""
+    from armature import engines
+
+    scad = _scad(tmp_path, 'size = 10; // [1:20]\n/* [Hidden] */\npart = "all";\n'
+                           'if (part == "box") cube(size); else sphere(size);\n')
+    out = tmp_path / "m.csg"
+    with engines.using(backend):
+        openscad.run(scad, out, {"size": 7, "part": "box"})
+    assert "cube(size = [7, 7, 7]" in out.read_text()
