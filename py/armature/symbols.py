@@ -1,0 +1,218 @@
+"""Symbols meshed once, instances placed: the lecture's symbol/instance idea at scale.
+
+A node's geometry depends on its symbol, not on the pose: ``node("left_upper_arm",
+"upper_arm") _upper_arm_shape();`` draws the symbol ``upper_arm`` in the
+node's frame. So each symbol is meshed once and cached:
+
+- on the OpenSCAD side, OpenSCAD renders the symbol's shape module alone, at
+  the origin (``use <model.scad>`` then ``_<symbol>_shape();``, with the
+  lib's faceting), on the engine that renders meshes;
+- on the build123d side, OCCT meshes the symbol's solid (the shape of a node
+  of that symbol, in its own frame).
+
+A posed model is then each node's symbol mesh times the node's world matrix
+(on the OpenSCAD side OpenSCAD's own, read from its CSG tree:
+:func:`armature.csg.node_frames`), unioned as meshes with manifold3d, the
+library OpenSCAD's Manifold backend is built on: a pose edit costs one CSG
+evaluation and one mesh union.
+
+Cached symbol meshes live in ``<cache>/symbols/`` (:func:`armature.engines.cache_dir`,
+outside ``exports/``), keyed by the content of every file the symbol comes
+from (the model's .scad and what it includes and uses, recursively; the
+Python package's model and shape modules on the build123d side), the
+engine, and the faceting and tessellation settings: an edit of any of them
+is a new key, so a cached mesh is never stale.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+import tempfile
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Mapping
+
+import numpy as np
+import trimesh
+
+from armature import engines, faceting, models, openscad
+
+_INCLUDE = re.compile(r"\b(?:include|use)\s*<([^>]+)>")
+_COMMENTS = re.compile(r"/\*.*?\*/|//[^\n]*", re.S)
+WORKERS = 2
+"""Symbols render this many at a time (the CI machine has 2 cores)."""
+
+
+@dataclass(frozen=True)
+class Instance:
+    """One node placed: its name, the symbol it instances and its world matrix.
+
+    Attributes:
+        name: the node's name.
+        symbol: the symbol it instances.
+        matrix: (4, 4) float world matrix.
+    """
+
+    name: str
+    symbol: str
+    matrix: np.ndarray
+
+
+def scad_sources(scad: Path | str) -> list[Path]:
+    """The .scad file and every file it includes or uses, recursively (as the
+    wasm launcher copies them: relative to the including file), sorted.
+
+    Raises:
+        OSError: the file cannot be read.
+    """
+    found: dict[Path, None] = {}
+
+    def visit(path: Path) -> None:
+        path = path.resolve()
+        if path in found:
+            return
+        found[path] = None
+        text = _COMMENTS.sub(" ", path.read_text(encoding="utf-8"))
+        for name in _INCLUDE.findall(text):
+            child = path.parent / name.strip()
+            if child.is_file():
+                visit(child)
+
+    visit(Path(scad))
+    return sorted(found)
+
+
+def _digest(files: list[Path], *extra: str) -> str:
+    h = hashlib.sha256()
+    for f in files:
+        h.update(str(f.name).encode() + b"\0" + f.read_bytes() + b"\0")
+    for e in extra:
+        h.update(e.encode() + b"\0")
+    return h.hexdigest()[:32]
+
+
+def shape_module(model: str, symbol: str) -> str:
+    """The name of the module that draws ``symbol`` in the model's .scad files
+    (``_<symbol>_shape``, or ``<symbol>_shape`` for a public one).
+
+    Raises:
+        KeyError: no such module.
+    """
+    text = "\n".join(p.read_text(encoding="utf-8") for p in scad_sources(models.scad(model)))
+    for name in (f"_{symbol}_shape", f"{symbol}_shape"):
+        if re.search(rf"^\s*module\s+{name}\s*\(", text, re.M):
+            return name
+    raise KeyError(f"{model}: no module _{symbol}_shape() draws the symbol {symbol!r}")
+
+
+def openscad_key(model: str, symbol: str, scad: Path | str | None = None) -> str:
+    """The cache key of the OpenSCAD mesh of ``symbol``: the content of its
+    files (``scad``, default the model's, and what it includes and uses), the
+    engine that renders, the faceting."""
+    choice = engines.choose("mesh")
+    return _digest(scad_sources(scad or models.scad(model)), "openscad", symbol, choice.engine.version_text,
+                   choice.backend, f"{faceting.FN}/{faceting.FA}/{faceting.FS}")
+
+
+def _cache(key: str) -> Path:
+    return engines.cache_dir() / "symbols" / f"{key}.npz"
+
+
+def _load(path: Path) -> trimesh.Trimesh | None:
+    try:
+        with np.load(path) as data:
+            return trimesh.Trimesh(data["vertices"], data["faces"], process=False)
+    except (OSError, ValueError, KeyError):
+        return None
+
+
+def _store(path: Path, mesh: trimesh.Trimesh) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.{id(mesh)}.tmp.npz")
+    np.savez(tmp, vertices=np.asarray(mesh.vertices, dtype=np.float64), faces=np.asarray(mesh.faces, dtype=np.int64))
+    tmp.replace(path)
+
+
+def openscad_symbol(model: str, symbol: str) -> trimesh.Trimesh:
+    """OpenSCAD's mesh of ``symbol`` at the origin, rendered once and cached.
+
+    Raises:
+        KeyError: the model has no shape module for the symbol.
+        OpenSCADError: the render failed.
+    """
+    path = _cache(openscad_key(model, symbol))
+    cached = _load(path)
+    if cached is not None:
+        return cached
+    from armature.mesh import read
+
+    module = shape_module(model, symbol)
+    with tempfile.TemporaryDirectory(prefix="armature-symbol-") as work:
+        scad = Path(work) / f"{symbol}.scad"
+        scad.write_text(f"use <{models.scad(model).resolve()}>\n"
+                        f"$fn = {faceting.FN:g}; $fa = {faceting.FA:g}; $fs = {faceting.FS:g};\n{module}();\n")
+        out = Path(work) / f"{symbol}.stl"
+        openscad.run(scad, out)
+        mesh = read(out)
+    _store(path, mesh)
+    return mesh
+
+
+def openscad_instances(model: str, pose: Mapping[str, float]) -> list[Instance]:
+    """Every node of ``model`` that draws a symbol, with OpenSCAD's own world
+    matrix of it (its CSG tree: one evaluation, no geometry).
+
+    Nodes that only carry a frame (a scene's root, a car's frame) are left out:
+    they have no shape module.
+    """
+    from armature import csg
+
+    frames = csg.node_frames(model, pose)
+    drawn = {f.symbol for f in frames.values() if _has_shape(model, f.symbol)}
+    return [Instance(f.name, f.symbol, f.matrix) for f in frames.values() if f.symbol in drawn]
+
+
+def _has_shape(model: str, symbol: str) -> bool:
+    try:
+        shape_module(model, symbol)
+    except KeyError:
+        return False
+    return True
+
+
+def place(mesh: trimesh.Trimesh, matrix: np.ndarray) -> trimesh.Trimesh:
+    """``mesh`` moved by the (4, 4) ``matrix`` (a copy)."""
+    vertices = np.asarray(mesh.vertices) @ matrix[:3, :3].T + matrix[:3, 3]
+    faces = np.asarray(mesh.faces)
+    if np.linalg.det(matrix[:3, :3]) < 0:  # a mirror turns the facets inside out
+        faces = faces[:, ::-1]
+    return trimesh.Trimesh(vertices, faces, process=False)
+
+
+def instanced_openscad(model: str, pose: Mapping[str, float]) -> trimesh.Trimesh:
+    """The posed model as OpenSCAD draws it, made of cached symbol meshes:
+    each node's symbol mesh times OpenSCAD's world matrix of the node, unioned
+    with manifold3d.
+
+    Raises:
+        OpenSCADError: an OpenSCAD run failed.
+        ValueError: a symbol mesh that is not a closed manifold.
+    """
+    from armature.compare import union_meshes
+
+    instances = openscad_instances(model, pose)
+    symbols = sorted({i.symbol for i in instances})
+    with ThreadPoolExecutor(max_workers=WORKERS) as pool:
+        meshes = dict(zip(symbols, pool.map(lambda s: openscad_symbol(model, s), symbols)))
+    return union_meshes([place(meshes[i.symbol], i.matrix) for i in instances])
+
+
+def clear(cache: Path | None = None) -> None:
+    """Remove the cached symbol meshes (of ``cache``, default the kit's cache)."""
+    folder = (cache or engines.cache_dir()) / "symbols"
+    for f in folder.glob("*.npz") if folder.is_dir() else []:
+        f.unlink()
+

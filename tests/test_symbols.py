@@ -1,0 +1,76 @@
+"""armature.symbols: symbol meshes rendered once, placed by OpenSCAD's own matrices,
+equal to OpenSCAD's own render of the whole model."""
+
+import shutil
+
+import numpy as np
+import pytest
+
+from armature import compare, models, openscad, poses, symbols
+from armature.mesh import read
+from conftest import ROOT
+
+
+@pytest.fixture(scope="module", autouse=True)
+def cache(tmp_path_factory):
+    """A cache of this module's own, below pytest's temporary folder."""
+    folder = tmp_path_factory.mktemp("cache")
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("ARMATURE_CACHE", str(folder))
+        yield folder
+
+
+def _last_pose(model: str) -> str:
+    return poses.available(model)[-1]  # turned joints: cheer, fold, turning
+
+
+@pytest.mark.parametrize("model", models.names())
+def test_the_instanced_mesh_is_openscads_own_render(model, tmp_path):
+    """Each node's symbol mesh times OpenSCAD's world matrix of the node,
+    unioned with manifold3d, against OpenSCAD's render of the whole posed
+    model: the same surface to 1e-3 mm, the same volume to 1e-6."""
+    pose = poses.resolve(model, _last_pose(model))
+    instanced = symbols.instanced_openscad(model, pose)
+    out = tmp_path / "whole.stl"
+    openscad.run(models.scad(model), out, pose)
+    whole = read(out)
+    assert instanced.is_watertight
+    assert compare.vertex_distances(instanced.vertices, whole).max() < 1e-3
+    assert compare.vertex_distances(whole.vertices, instanced).max() < 1e-3
+    assert np.abs(instanced.bounds - whole.bounds).max() < 1e-3
+    assert instanced.volume == pytest.approx(whole.volume, rel=1e-6)
+    a, b = compare._solid(instanced), compare._solid(whole)
+    sym = (a - b).volume() + (b - a).volume()
+    assert sym < 1e-4 * whole.area  # a mean gap under 0.1 um
+
+
+def test_a_cached_symbol_is_not_rendered_again(monkeypatch):
+    first = symbols.openscad_symbol("car", "wheel")
+
+    def no_openscad(*args, **kwargs):
+        raise AssertionError("OpenSCAD ran for a cached symbol")
+
+    monkeypatch.setattr(openscad, "run", no_openscad)
+    again = symbols.openscad_symbol("car", "wheel")
+    assert np.array_equal(again.vertices, first.vertices) and np.array_equal(again.faces, first.faces)
+
+
+def test_the_key_follows_the_content_of_every_file_a_symbol_comes_from(tmp_path):
+    copy = tmp_path / "scad"
+    shutil.copytree(ROOT / "scad", copy)
+    scad = copy / "traffic.scad"
+    assert {p.name for p in symbols.scad_sources(scad)} == {"traffic.scad", "car.scad", "armature.scad"}
+    before = symbols.openscad_key("traffic", "wheel", scad)
+    assert symbols.openscad_key("traffic", "wheel", scad) == before
+    lib = copy / "lib" / "armature.scad"
+    lib.write_text(lib.read_text() + "\n// an edit two includes away\n")
+    assert symbols.openscad_key("traffic", "wheel", scad) != before
+    assert symbols.openscad_key("traffic", "chassis", scad) != symbols.openscad_key("traffic", "wheel", scad)
+
+
+def test_frame_only_nodes_have_no_symbol_mesh():
+    instances = symbols.openscad_instances("traffic", poses.resolve("traffic", "single"))
+    assert {i.symbol for i in instances} == {"chassis", "wheel"}
+    assert len(instances) == 5
+    with pytest.raises(KeyError, match="car"):
+        symbols.shape_module("traffic", "car")
