@@ -210,6 +210,48 @@ def instanced_openscad(model: str, pose: Mapping[str, float]) -> trimesh.Trimesh
     return union_meshes([place(meshes[i.symbol], i.matrix) for i in instances])
 
 
+_PYTHON_SOURCES = ("models", "shapes.py", "frames.py", "tree.py", "mesh.py")
+"""What a symbol's build123d mesh comes from, in this package."""
+
+
+def build123d_key(model: str, symbol: str) -> str:
+    """The cache key of the build123d mesh of ``symbol``: the content of the
+    package's model, shape, frame, tree and mesh modules, build123d's version,
+    the tessellation settings (no build123d import)."""
+    from importlib.metadata import version
+
+    from armature import mesh
+
+    package = Path(__file__).parent
+    files = sorted(f for name in _PYTHON_SOURCES for f in
+                   ((package / name).glob("*.py") if (package / name).is_dir() else [package / name]))
+    return _digest(files, "build123d", model, symbol, version("build123d"),
+                   f"{mesh.TESSELLATION_TOLERANCE}/{mesh.ANGULAR_TOLERANCE}")
+
+
+def build123d_symbol(model: str, symbol: str) -> trimesh.Trimesh:
+    """build123d's mesh of ``symbol`` in its own frame (the solid of a node of
+    that symbol, OCCT at the kit's deflection), meshed once and cached.
+
+    Raises:
+        KeyError: no node of the model draws the symbol.
+    """
+    path = _cache(build123d_key(model, symbol))
+    cached = _load(path)
+    if cached is not None:
+        return cached
+    from armature import joints
+    from armature.mesh import tessellate
+
+    root = models.get(model).build({p.name: p.default for p in joints.parameters(model)})
+    node = next((n for n in root.walk() if n.symbol == symbol and n.shape is not None), None)
+    if node is None:
+        raise KeyError(f"{model}: no node draws the symbol {symbol!r}")
+    mesh = tessellate(node.shape)
+    _store(path, mesh)
+    return mesh
+
+
 def clear(cache: Path | None = None) -> None:
     """Remove the cached symbol meshes (of ``cache``, default the kit's cache)."""
     folder = (cache or engines.cache_dir()) / "symbols"
