@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -15,6 +16,20 @@ from armature import models, poses
 
 ROOT = Path(__file__).resolve().parents[1]
 ARMATURE = [sys.executable, "-m", "armature"]
+
+
+@pytest.fixture(scope="session", autouse=True)
+def kit_cache(tmp_path_factory):
+    """The kit's cache (engine probes, symbol meshes) below pytest's temporary
+    folder for the whole session, for this process and the ones it starts."""
+    folder = tmp_path_factory.mktemp("kit-cache")
+    before = os.environ.get("ARMATURE_CACHE")
+    os.environ["ARMATURE_CACHE"] = str(folder)
+    yield folder
+    if before is None:
+        os.environ.pop("ARMATURE_CACHE", None)
+    else:
+        os.environ["ARMATURE_CACHE"] = before
 
 
 def model_poses() -> list[tuple[str, str]]:

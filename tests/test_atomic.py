@@ -86,9 +86,12 @@ def _start_export(out):
 
 
 def _wait_for_openscad_temporary(out, proc, limit=60):
+    # Two runs (STL and 3MF) in parallel; one where the engine cannot write 3MF
+    # (the export then writes the STL's mesh as the 3MF).
+    runs = 2 if engines.choose("mesh", note=False).engine.three_mf else 1
     deadline = time.monotonic() + limit
     while time.monotonic() < deadline:
-        if len(_openscad_children()) == 2:
+        if len(_openscad_children()) == runs:
             return
         assert proc.poll() is None, proc.communicate()
         time.sleep(0.02)

@@ -313,13 +313,6 @@ def survey() -> tuple[list[Engine], list[Missing]]:
     return list(engines), list(missing)
 
 
-def clear_caches() -> None:
-    """Forget the engines found and the choice noted (tests change the settings)."""
-    find.cache_clear()
-    _survey.cache_clear()
-    _noted.clear()
-
-
 _selected: list[str] = []
 _select_lock = threading.Lock()
 
