@@ -162,12 +162,12 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 
 def _cmd_export(args: argparse.Namespace) -> int:
-    from armature import export, openscad
+    from armature import engines, export
 
     (job,) = export.plan(args.pose, args.model, args.poses)
     impls = (args.only,) if args.only else export.IMPLEMENTATIONS
     if "openscad" in impls:
-        openscad.engines.choose("mesh")  # no engine for it: one line before any folder is made
+        engines.choose("mesh")  # no engine for it: one line before any folder is made
     for path in export.export(job, args.out, impls):
         print(path)
     return 0
@@ -250,7 +250,7 @@ _COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan, "exp
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
-    from armature import atomic, openscad
+    from armature import atomic, engines, openscad
     from armature.openscad import OpenSCADError
 
     args = build_parser().parse_args(argv)
@@ -269,8 +269,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     for sig in (signal.SIGTERM, signal.SIGINT):
         signal.signal(sig, stop)
     try:
-        openscad.engines.select(getattr(args, "engine", None))
-        openscad.engines.forced()  # a bad ARMATURE_ENGINE: one line, exit 2, before any work
+        engines.select(getattr(args, "engine", None))
+        engines.forced()  # a bad ARMATURE_ENGINE: one line, exit 2, before any work
         code = _COMMANDS[args.command](args)
         if stopped:
             raise atomic.Cancelled("stopped")
