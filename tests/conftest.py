@@ -31,6 +31,20 @@ git; ``make test`` writes its JUnit XML there too). The one place the suite
 writes outside pytest's temporary folder, and only when a comparison fails."""
 
 
+@pytest.fixture(scope="session", autouse=True)
+def kit_cache(tmp_path_factory):
+    """The kit's cache (engine probes, symbol meshes) below pytest's temporary
+    folder for the whole session, for this process and the ones it starts."""
+    folder = tmp_path_factory.mktemp("kit-cache")
+    before = os.environ.get("ARMATURE_CACHE")
+    os.environ["ARMATURE_CACHE"] = str(folder)
+    yield folder
+    if before is None:
+        os.environ.pop("ARMATURE_CACHE", None)
+    else:
+        os.environ["ARMATURE_CACHE"] = before
+
+
 def model_poses() -> list[tuple[str, str]]:
     """Every (model, pose) of the kit's pose files, for parametrize."""
     return [(m, p) for m in models.names() for p in poses.available(m)]

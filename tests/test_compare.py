@@ -17,18 +17,23 @@ import pytest
 import trimesh
 from build123d import Location
 
-from armature import compare, frames, models, openscad, paths, poses
+from armature import compare, engines, frames, models, openscad, paths, poses
 from armature import report as reports
 from armature.compare import SURFACE_FIGURES, VOLUME_FIGURE
 from armature.mesh import read
 from armature.models import humanoid, robot_arm
 from armature.shapes import cube, union
 from armature.tolerance import FILE_PRECISION
-from conftest import REPORTS, ROOT, model_poses
+from conftest import REPORTS, ROOT, export_pose, model_poses
 
 A_TO_B, B_TO_A = SURFACE_FIGURES
 PLANE_LIMIT = 0.005
 """A plane that meets no curved edge is held to at most this (mm)."""
+
+CGAL_WHOLE = {"robot_arm": "openscad", "car": "openscad"}
+"""Where 2021.01's whole CGAL union is cheap enough for the suite (a few
+seconds); the humanoid's takes 30-70 s and a scene's more: their wholes are
+held against the union of the CGAL part meshes."""
 
 
 @pytest.mark.parametrize("model, pose_name", model_poses())
@@ -56,6 +61,20 @@ def test_every_model_in_every_pose_agrees(model, pose_name, record):
         for row in part.kinds:   # a plane that meets no curved edge: the files' precision
             if row.kind == "plane":
                 assert row.tolerance[1] <= PLANE_LIMIT, (part.name, row)
+
+
+@pytest.mark.parametrize("model", models.names())
+def test_the_gui_engine_agrees_too(model, record):
+    """The suite renders with the fast engine; here OpenSCAD 2021.01's CGAL, the
+    GUI's engine, draws every model in one pose, held to the same comparison,
+    so the GUI never drifts from the exports."""
+    pose_name = export_pose(model)
+    with engines.using("cgal"):
+        assert engines.choose().engine.version[:2] == (2021, 1)
+        report = record(compare.compare(model, pose_name, whole=CGAL_WHOLE.get(model, "parts")))
+    report.pose = f"{pose_name} (CGAL)"
+    assert report.ok, report.table()
+    assert report.whole is not None and report.whole.ok
 
 
 # -- the faults of the earlier versions: joints, links, rotation order -------------------

@@ -13,6 +13,11 @@
     armature pictures [--model M] [--out DIR]   every pose to DIR/<model>-<pose>.png; removes those of gone poses
     armature compare MODEL [POSE] [--poses F] [--json] [--whole openscad|parts|none] [--report DIR]
     armature clean [--out DIR] [--dry-run]      remove the kit's exports from DIR, nothing else
+    armature engines [--json]                   the OpenSCAD engines found, and which one renders
+
+The commands that run OpenSCAD (export, table --source openscad, render,
+pictures, compare) take ``--engine manifold|cgal``, as
+``ARMATURE_ENGINE`` does (:mod:`armature.engines`).
 
 Exit codes: 0 success; 1 ``compare`` found a mismatch; 2 refused input or a
 failed run (the one-line message names the file, the pose and the value).
@@ -42,6 +47,12 @@ def _model_arg(p: argparse.ArgumentParser) -> None:
 def _poses_arg(p: argparse.ArgumentParser) -> None:
     p.add_argument("--poses", type=Path, metavar="FILE",
                    help="take the parameter sets from FILE instead of poses/<model>.json")
+
+
+def _engine_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--engine", choices=("manifold", "cgal"), default=None,
+                   help="the OpenSCAD backend: manifold (fast, OpenSCAD 2025) or cgal (2021.01's, the GUI's); "
+                        "default $ARMATURE_ENGINE, else the fastest found")
 
 
 def _posed_parser(sub, name: str, help: str) -> argparse.ArgumentParser:
@@ -79,6 +90,7 @@ def build_parser() -> argparse.ArgumentParser:
     _poses_arg(p)
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default exports/)")
     p.add_argument("--only", choices=("openscad", "build123d"), help="one implementation only")
+    _engine_arg(p)
     p.add_argument("--format", default="stl,3mf", metavar="LIST",
                    help="comma list of stl, 3mf, step (default stl,3mf; OpenSCAD writes no STEP)")
 
@@ -94,6 +106,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = _posed_parser(sub, "table", "the linear model table: symbol, scale, rotate, translate per instance")
     p.add_argument("--source", choices=("python", "openscad"), default="python",
                    help="read the matrices from the Python tree or from OpenSCAD's evaluated tree")
+    _engine_arg(p)
 
     p = sub.add_parser("render", help="render a pose to PNG with OpenSCAD")
     _model_arg(p)
@@ -102,6 +115,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, required=True, metavar="FILE.png", help="the PNG to write")
     p.add_argument("--view", default="iso", help="front, side or iso (default)")
     p.add_argument("--size", default="480x480", help="WIDTHxHEIGHT in pixels")
+    _engine_arg(p)
 
     p = sub.add_parser("pictures", help="render every pose of every model (or --model) to DIR/<model>-<pose>.png "
                                             "and remove the pictures of poses that no longer exist")
@@ -109,6 +123,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=Path("docs/pictures"), metavar="DIR")
     p.add_argument("--view", default="iso", help="front, side or iso (default)")
     p.add_argument("--size", default="360x360", help="WIDTHxHEIGHT in pixels")
+    _engine_arg(p)
 
     p = sub.add_parser("compare", help="compare OpenSCAD's and build123d's meshes, part by part")
     _model_arg(p)
@@ -118,6 +133,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--whole", choices=("openscad", "parts", "none"), default="openscad",
                    help="compare the whole model against OpenSCAD's own render of it (default; the slow "
                         "CGAL union), against the union of OpenSCAD's part meshes (fast), or not at all")
+    _engine_arg(p)
+
+    p = sub.add_parser("engines", help="the OpenSCAD engines found (version, Manifold or CGAL) and which one renders")
+    p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--report", type=Path, metavar="DIR",
                    help="also write DIR/report.md, DIR/report.json and a picture of each part out of "
                         "tolerance, DIR/<model>-<pose>-<part>.png")
@@ -161,11 +180,13 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 
 def _cmd_export(args: argparse.Namespace) -> int:
-    from armature import export
+    from armature import engines, export
 
     formats = export.parse_formats(args.format)
     (job,) = export.plan(args.pose, args.model, args.poses)
     impls = (args.only,) if args.only else export.IMPLEMENTATIONS
+    if "openscad" in impls:
+        engines.choose("mesh")  # no engine for it: one line before any folder is made
     for path in export.export(job, args.out, impls, formats):
         print(path)
     return 0
@@ -260,15 +281,23 @@ def _cmd_clean(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_engines(args: argparse.Namespace) -> int:
+    from armature import engines
+
+    data = engines.report()
+    print(json.dumps(data, indent=2) if args.json else engines.format_report(data))
+    return 0
+
+
 _COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan, "export": _cmd_export,
              "urdf": _cmd_urdf,
              "tree": _cmd_tree, "table": _cmd_table, "render": _cmd_render, "pictures": _cmd_pictures,
-             "compare": _cmd_compare, "clean": _cmd_clean}
+             "compare": _cmd_compare, "clean": _cmd_clean, "engines": _cmd_engines}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
-    from armature import atomic, openscad
+    from armature import atomic, engines, openscad
     from armature.openscad import OpenSCADError
 
     args = build_parser().parse_args(argv)
@@ -287,6 +316,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     for sig in (signal.SIGTERM, signal.SIGINT):
         signal.signal(sig, stop)
     try:
+        engines.select(getattr(args, "engine", None))
+        engines.forced()  # a bad ARMATURE_ENGINE: one line, exit 2, before any work
         code = _COMMANDS[args.command](args)
         if stopped:
             raise atomic.Cancelled("stopped")

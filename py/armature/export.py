@@ -32,7 +32,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from armature import atomic, canonical, models, openscad, paths, poses
+from armature import atomic, canonical, engines, models, openscad, paths, poses
 
 if TYPE_CHECKING:  # armature.tree imports build123d; `armature plan` must stay quick
     from armature.tree import Node
