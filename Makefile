@@ -224,6 +224,5 @@ bench: setup ## Time exports and comparisons (and each OpenSCAD engine); prints 
 gui: system ## Open MODEL (default robot_arm) in the OpenSCAD GUI; its presets are the poses
 	openscad "scad/$${MODEL:-robot_arm}.scad"
 
-clean: ## Remove from OUT (exports/) the exports and work files the kit wrote there, and nothing else; and reports/
+clean: ## Remove from OUT (exports/) the exports and work files the kit wrote there, and nothing else
 	@PYTHONPATH=py $(PYTHON) -m armature clean --out="$$OUT"
-	@if [ -d reports ]; then rm -rf reports && echo "removed reports/ (the suite's reports)"; fi

@@ -36,7 +36,7 @@ def test_actionlint_passes_on_the_workflow():
     ("hashFiles('pyproject.toml')", "hashFiles('pyproject.toml'", "unexpected end of input"),  # a broken expression
 ])
 def test_actionlint_fails_a_broken_copy(tmp_path, old, new, complaint):
-    text = WORKFLOW.read_text()
+    text = WORKFLOW.read_text(encoding="utf-8")
     assert text.count(old) == 1, f"{WORKFLOW} no longer has {old!r}"
     broken = tmp_path / ".github" / "workflows" / "ci.yml"
     broken.parent.mkdir(parents=True)
@@ -49,10 +49,10 @@ def test_actionlint_fails_a_broken_copy(tmp_path, old, new, complaint):
 def test_the_workflow_runs_the_readmes_commands():
     """`sudo make system` then `make test`, as the README says; the virtualenv
     cached on pyproject.toml; reports/ uploaded when the job fails."""
-    text = WORKFLOW.read_text()
+    text = WORKFLOW.read_text(encoding="utf-8")
     runs = re.findall(r"^\s+run: (.+)$", text, re.M)
     assert runs == ["sudo make system", "make test"]
-    readme = (ROOT / "README.md").read_text()
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
     for command in runs:
         assert re.search(rf"^{re.escape(command)}(\s|$)", readme, re.M), f"the README does not show `{command}`"
     assert re.search(r"uses: actions/cache@v\d+\n\s+with:\n\s+path: \.venv\n\s+key: .*hashFiles\('pyproject\.toml'\)",

@@ -133,13 +133,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--whole", choices=("openscad", "parts", "none"), default="openscad",
                    help="compare the whole model against OpenSCAD's own render of it (default; the slow "
                         "CGAL union), against the union of OpenSCAD's part meshes (fast), or not at all")
+    p.add_argument("--report", type=Path, metavar="DIR",
+                   help="also write DIR/report.md, DIR/report.json and a picture of each part out of "
+                        "tolerance, DIR/<model>-<pose>-<part>.png")
     _engine_arg(p)
 
     p = sub.add_parser("engines", help="the OpenSCAD engines found (version, Manifold or CGAL) and which one renders")
     p.add_argument("--json", action="store_true", help="print JSON")
-    p.add_argument("--report", type=Path, metavar="DIR",
-                   help="also write DIR/report.md, DIR/report.json and a picture of each part out of "
-                        "tolerance, DIR/<model>-<pose>-<part>.png")
 
     p = sub.add_parser("clean", help="remove the exports (and left-over work files) the kit wrote in a folder, "
                                      "nothing else")

@@ -38,14 +38,14 @@ FILE_PRECISION = 2e-3
 """Allowance (mm) for float32 vertices and OpenSCAD's rounding: what a plane
 is held to."""
 
-SHALLOW_ANGLE_CAP = 4.0
+SHALLOW_ANGLE_CAP = 10.0
 """Largest factor by which two faces meeting at a shallow angle widen the
 bound near their edge (``1 / sin(angle)``, at most this)."""
 
 ZONE_FACTOR = 2.0
 """The zone of a curved edge reaches this many times the edge's bound from it."""
 
-EDGE_SAMPLES = 6
+EDGE_SAMPLES = 16
 """Points per edge at which the angle between its two faces is measured."""
 
 
