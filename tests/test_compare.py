@@ -53,7 +53,7 @@ def test_every_model_in_every_pose_agrees(model, pose_name, record):
                     + "\n".join(f"  see {p}" for p in written) + "\n" + report.table(), pytrace=False)
     assert report.whole is not None and report.whole.ok
     for part in report.parts:
-        assert [f.name for f in part.figures] == [A_TO_B, B_TO_A, VOLUME_FIGURE]
+        assert [f.name for f in part.figures] == [A_TO_B, B_TO_A, VOLUME_FIGURE, compare.PLACEMENT_FIGURE]
         for f in part.figures:
             assert 0 <= f.value <= f.tolerance, (part.name, f)
         assert part.distance.tolerance < 0.5, part.name
@@ -80,9 +80,14 @@ def test_the_gui_engine_agrees_too(model, record):
 # -- the faults of the earlier versions: joints, links, rotation order -------------------
 
 def test_a_one_degree_joint_error_on_one_side_is_found():
+    """The placement alone fails: the symbols agree, the upper arm and the
+    gripper are placed 1 degree apart."""
     report = compare.compare("robot_arm", "wave", python_pose={"psi": -49.0}, whole="parts")
     assert report.failed == ["upper_arm", "gripper", "whole"], report.table()
     assert "upper_arm" in report.table() and "MISMATCH" in report.table()
+    for part in report.parts[2:]:
+        assert part.failed_figures == [compare.PLACEMENT_FIGURE], part.figures
+        assert part.figure(compare.PLACEMENT_FIGURE).value > 0.5   # about 80 mm x 1 degree
 
 
 def test_a_half_millimetre_link_error_on_one_side_is_found():
@@ -285,7 +290,7 @@ def test_report_table_and_json_carry_every_figure():
     report = compare.compare("robot_arm", "rest", whole=None, parts=["gripper"])
     data = report.as_dict()
     figures = data["parts"][0]["figures"]
-    assert [f["name"] for f in figures] == [A_TO_B, B_TO_A, VOLUME_FIGURE]
+    assert [f["name"] for f in figures] == [A_TO_B, B_TO_A, VOLUME_FIGURE, compare.PLACEMENT_FIGURE]
     assert all(f["tolerance"] > 0 and f["value"] >= 0 and f["ok"] for f in figures)
     assert figures[0]["kind"] == "plane" and len(figures[0]["where"]) == 3
     assert data["tolerance_per_face_kind"][0]["kind"] == "plane"

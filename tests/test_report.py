@@ -35,7 +35,7 @@ def broken_root(tmp_path_factory) -> Path:
     for name in ("scad", "poses"):
         shutil.copytree(ROOT / name, root / name, symlinks=True)
     scad = root / "scad" / "robot_arm.scad"
-    text = scad.read_text()
+    text = scad.read_text(encoding="utf-8")
     assert text.count(ELBOW) == 1, f"{scad}: the elbow's rotate() moved; update ELBOW"
     scad.write_text(text.replace(ELBOW, ELBOW.replace("psi", "psi + 1")))
     return root
@@ -72,7 +72,7 @@ def test_a_joint_off_in_the_scad_file_shows_in_a_picture_per_mismatching_part(br
     pictures = [f"robot_arm-wave-{p}.png" for p in MISMATCHING]
     assert sorted(p.name for p in out.iterdir()) == sorted(["report.md", "report.json", *pictures])
 
-    data = json.loads((out / "report.json").read_text())
+    data = json.loads((out / "report.json").read_text(encoding="utf-8"))
     (comparison,) = data["comparisons"]
     assert comparison["failed"] == [*MISMATCHING, "whole"] and data["ok"] is False
     assert [p["file"] for p in comparison["pictures"]] == pictures
@@ -91,7 +91,7 @@ def test_a_joint_off_in_the_scad_file_shows_in_a_picture_per_mismatching_part(br
         for figure in part["figures"]:   # the surface figures say where; a volume is everywhere
             assert (figure["where"] is not None and len(figure["where"]) == 3) == figure["name"].startswith("surface")
 
-    md = (out / "report.md").read_text()
+    md = (out / "report.md").read_text(encoding="utf-8")
     assert "## robot_arm wave: FAIL" in md and "### whole (parts)" in md
     for name in ("base", "lower_arm", *MISMATCHING):
         assert re.search(rf"^\| {name} \| surface [^|]+ \| [0-9.]+ \| [0-9.]+ \| \(", md, re.M), name
@@ -112,9 +112,9 @@ def test_a_joint_off_in_the_scad_file_shows_in_a_picture_per_mismatching_part(br
     restored = run(*ARMATURE, "compare", "robot_arm", "wave", "--whole", "parts", "--report", str(out))
     assert restored.returncode == 0, restored.stderr + restored.stdout
     assert sorted(p.name for p in out.iterdir()) == ["report.json", "report.md"]
-    data = json.loads((out / "report.json").read_text())
+    data = json.loads((out / "report.json").read_text(encoding="utf-8"))
     assert data["ok"] is True and data["comparisons"][0]["pictures"] == []
-    assert "## robot_arm wave: PASS" in (out / "report.md").read_text()
+    assert "## robot_arm wave: PASS" in (out / "report.md").read_text(encoding="utf-8")
 
 
 def test_the_offset_is_measured_where_it_is_largest_and_points_the_right_way():
@@ -184,7 +184,7 @@ def test_the_suite_writes_junit_xml_the_failing_reports_and_the_step_summary(bro
     message names its pictures, the pictures are there, and the file
     GITHUB_STEP_SUMMARY names receives the comparison table."""
     reports, summary, junit = tmp_path / "reports", tmp_path / "summary.md", tmp_path / "junit.xml"
-    summary.write_text("earlier steps' summary\n")
+    summary.write_text("earlier steps' summary\n", encoding="utf-8")
     proc = run(sys.executable, "-m", "pytest", "-p", "no:cacheprovider", "-q", f"--junitxml={junit}",
                "tests/test_compare.py", "-k", "every_model and robot_arm-wave",
                root=broken_root, ARMATURE_REPORTS=str(reports), GITHUB_STEP_SUMMARY=str(summary))
@@ -202,7 +202,7 @@ def test_the_suite_writes_junit_xml_the_failing_reports_and_the_step_summary(bro
         assert picture.is_file()
     assert sorted(p.name for p in reports.iterdir()) == ["robot_arm-wave"]
 
-    text = summary.read_text()
+    text = summary.read_text(encoding="utf-8")
     assert text.startswith("earlier steps' summary\n")  # appended, not replaced
     assert "| model | pose | parts | worst part |" in text
     assert re.search(r"^\| robot_arm \| wave \| 4 \| gripper \| surface [^|]+ \| [0-9.]+ \| [0-9.]+ \| .*\*\*FAIL\*\*: upper_arm, "
@@ -223,9 +223,9 @@ def test_there_is_one_comparison_case_per_model_and_pose():
 
 def test_a_report_folder_that_is_a_file_is_refused_before_any_work(tmp_path):
     taken = tmp_path / "report"
-    taken.write_text("a file\n")
+    taken.write_text("a file\n", encoding="utf-8")
     proc = run(*ARMATURE, "compare", "robot_arm", "wave", "--report", str(taken))
     assert proc.returncode == 2
     assert proc.stderr == f"armature: error: report folder {taken}: is a file, not a folder; give another\n"
     assert proc.stdout == ""  # nothing compared
-    assert taken.read_text() == "a file\n"
+    assert taken.read_text(encoding="utf-8") == "a file\n"

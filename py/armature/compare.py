@@ -2,9 +2,20 @@
 
 OpenSCAD facets every curved surface with its corners ON the exact surface;
 build123d keeps the exact surface and OCCT meshes it within a deflection it
-reports. For each part (OpenSCAD renders the part alone with
-``part = <name>``, the transform chain unchanged) and then for the whole
-posed model, three figures (:func:`compare_shape`):
+reports. A part is a symbol (its shape in its own frame) placed by its
+node's world matrix, so a pose is compared as the lecture builds it:
+
+- each **symbol** once (:mod:`armature.symbols`: OpenSCAD renders the
+  shape module at the origin, cached by the content of its files; build123d
+  meshes the node's solid), by the three figures below;
+- each **node's placement**: OpenSCAD's own world matrix (its CSG tree,
+  :mod:`armature.csg`) against the Python tree's, as the farthest any vertex
+  of the symbol lies between the two placements (``placement mm``, held to
+  :data:`PLACEMENT_TOLERANCE`);
+- and the **whole** posed model, against OpenSCAD's own render of it or the
+  union of its placed symbols, by the same three figures.
+
+The three figures of a shape (:func:`compare_shape`):
 
 - **surface openscad->build123d**: points spread over every triangle of
   OpenSCAD's mesh, at most :data:`armature.mesh.SAMPLE_SPACING` apart
@@ -27,7 +38,11 @@ its walls far from the other surface, and the other's samples over its
 opening far from any surface: both surface figures see it.
 
 Each figure can fail alone, which the tests prove: a small body in one mesh
-only fails one surface figure, an inside-out mesh only the volume one. The
+only fails one surface figure, an inside-out mesh only the volume one, a
+joint off only the placement. A part's report holds its symbol's figures
+(their worst points carried into the world) and its placement. That the
+placed symbols are what OpenSCAD draws is held by tests/test_symbols.py
+(the instanced mesh against OpenSCAD's whole render, every model). The
 vertex distances, bounding box and volume difference of earlier versions are
 gone: the surface samples include every vertex, and the volume difference
 can never exceed the symmetric difference.
@@ -414,9 +429,9 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
         openscad_overrides: constants that the OpenSCAD side alone takes
             (``{"LOWER_ARM_LENGTH": 100.5}``: one side's link off).
         whole: how to compare the whole posed model: ``"openscad"``, against
-            OpenSCAD's own render of it (one full CGAL union, the slow part);
-            ``"parts"``, against the union of OpenSCAD's part meshes
-            (manifold3d, fast); ``None``, not at all.
+            OpenSCAD's own render of it; ``"parts"``, against the union of
+            OpenSCAD's placed symbol meshes (manifold3d, fast); ``None``, not
+            at all.
         parts: only these parts; default every part (``whole="parts"`` needs
             them all).
         keep_meshes: keep both meshes of every part (and the whole) on the
@@ -428,46 +443,115 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
     Raises:
         OpenSCADError: an OpenSCAD run failed.
     """
+    from armature import csg, symbols
     from armature.shapes import union
-    from armature.tree import posed_parts
+    from armature.tree import world_matrices_recursive
 
     if whole not in ("openscad", "parts", None):
         raise ValueError(f"whole={whole!r}: give 'openscad', 'parts' or None")
     if whole == "parts" and parts is not None:
         raise ValueError("whole='parts' needs every part")
-    scad_params: dict[str, float | str] = dict(pose)
-    scad_params.update(openscad_overrides or {})
+    overrides = dict(openscad_overrides or {})
+    scad_params: dict[str, float | str] = {**pose, **overrides}
     py_pose = dict(pose)
     py_pose.update(python_pose or {})
-    solids = posed_parts(models.get(model).build(py_pose))
-    names = list(solids) if parts is None else parts
-    scad = models.scad(model)
+    root = models.get(model).build(py_pose)
+    nodes = {n.name: n for n in root.walk() if n.shape is not None}
+    names = list(nodes) if parts is None else parts
+    py_world = world_matrices_recursive(root)
+    frames = csg.node_frames(model, scad_params)    # OpenSCAD's own world matrices (its CSG tree)
     meshes: dict[str, tuple[trimesh.Trimesh, trimesh.Trimesh]] = {}
 
-    with tempfile.TemporaryDirectory(prefix="armature-compare-") as work:
-        def render(part: str) -> trimesh.Trimesh:
-            out = Path(work) / f"{part}.stl"
-            openscad.run(scad, out, {**scad_params, "part": part})
-            return read(out)
-
-        with ThreadPoolExecutor(max_workers=WORKERS) as pool:
-            whole_future = pool.submit(render, "all") if whole == "openscad" else None
-            futures = {n: pool.submit(render, n) for n in names}
-            reports = []
-            for n in names:
-                faced = tessellate_faces(solids[n])
-                scad_mesh = futures[n].result()
-                reports.append(compare_faced(n, scad_mesh, faced, surface_tolerance(solids[n], faced)))
-                if keep_meshes:
-                    meshes[n] = (scad_mesh, faced.mesh)
-            whole_report = None
-            if whole is not None:
-                fused = union(list(solids.values()))
-                scad_whole = whole_future.result() if whole_future is not None else \
-                    union_meshes([futures[n].result() for n in names])
-                faced = tessellate_faces(fused)
-                whole_report = compare_faced(f"whole ({whole})", scad_whole, faced, surface_tolerance(fused, faced),
-                                             WHOLE_SAMPLE_SPACING)
-                if keep_meshes:
-                    meshes["whole"] = (scad_whole, faced.mesh)
+    with ThreadPoolExecutor(max_workers=WORKERS) as pool:
+        whole_future = pool.submit(_render_whole, model, scad_params) if whole == "openscad" else None
+        wanted = sorted({nodes[n].symbol for n in names})
+        scad_symbols = dict(zip(wanted, pool.map(lambda sym: symbols.openscad_symbol(model, sym, overrides), wanted)))
+        reports = []
+        placed_scad = {}
+        for n in names:
+            node = nodes[n]
+            symbol_report, faced = _symbol_report(model, node.symbol, node.shape, scad_symbols[node.symbol], overrides)
+            frame = frames.get(n)
+            report = _placed(n, symbol_report, scad_symbols[node.symbol], py_world[n], frame, node.symbol)
+            reports.append(report)
+            if frame is not None:
+                placed_scad[n] = symbols.place(scad_symbols[node.symbol], frame.matrix)
+            if keep_meshes:
+                meshes[n] = (placed_scad.get(n, scad_symbols[node.symbol]), symbols.place(faced.mesh, py_world[n]))
+        whole_report = None
+        if whole is not None:
+            fused = union([nodes[n].shape.moved(_location(py_world[n])) for n in nodes])
+            scad_whole = whole_future.result() if whole_future is not None else \
+                union_meshes([placed_scad[n] for n in names if n in placed_scad])
+            faced = tessellate_faces(fused)
+            whole_report = compare_faced(f"whole ({whole})", scad_whole, faced, surface_tolerance(fused, faced),
+                                         WHOLE_SAMPLE_SPACING)
+            if keep_meshes:
+                meshes["whole"] = (scad_whole, faced.mesh)
     return Report(model, label, reports, whole_report, meshes)
+
+
+PLACEMENT_FIGURE = "placement mm"
+PLACEMENT_TOLERANCE = 2e-3
+"""How far (mm) a part's OpenSCAD placement may move its symbol's vertices from
+the Python one's: OpenSCAD's CSG tree prints its matrices to 6 significant
+digits (measured: at most 0.00013 mm in the shipped poses)."""
+
+_SYMBOLS: dict[tuple, tuple] = {}
+"""(OpenSCAD symbol key, the build123d shape's id) -> (shape, PartReport,
+FacedMesh): each symbol compared once a process, in its own frame."""
+
+
+def _symbol_report(model: str, symbol: str, shape, scad_mesh: trimesh.Trimesh,
+                   overrides: Mapping[str, float]) -> tuple[PartReport, FacedMesh]:
+    """One symbol's comparison in its own frame (OpenSCAD's mesh of its shape
+    module against the build123d solid), made once and kept."""
+    from armature import symbols
+
+    key = (symbols.openscad_key(model, symbol, overrides=overrides), id(shape))
+    hit = _SYMBOLS.get(key)
+    if hit is None or hit[0] is not shape:
+        faced = tessellate_faces(shape)
+        hit = (shape, compare_faced(symbol, scad_mesh, faced, surface_tolerance(shape, faced)), faced)
+        _SYMBOLS[key] = hit
+    return hit[1], hit[2]
+
+
+def _location(matrix: np.ndarray):
+    from build123d import Location
+    from OCP.gp import gp_Trsf
+
+    t = gp_Trsf()
+    t.SetValues(*matrix[0, :4], *matrix[1, :4], *matrix[2, :4])
+    return Location(t)
+
+
+def _placed(name: str, symbol: PartReport, scad_mesh: trimesh.Trimesh, py_matrix: np.ndarray,
+            frame, symbol_name: str) -> PartReport:
+    """A part's report: its symbol's figures (their worst points carried into
+    the world by the Python matrix) and the placement figure: the farthest
+    any vertex of the symbol lies between OpenSCAD's placement and Python's."""
+    def carried(f: Figure) -> Figure:
+        where = None if f.where is None else tuple(float(c) for c in py_matrix[:3, :3] @ f.where + py_matrix[:3, 3])
+        return Figure(f.name, f.value, f.tolerance, where, f.kind)
+
+    figures = [carried(f) for f in symbol.figures]
+    if frame is None or frame.symbol != symbol_name:
+        why = "no such node in OpenSCAD's tree" if frame is None else f"OpenSCAD's node draws {frame.symbol!r}"
+        figures.append(Figure(PLACEMENT_FIGURE, math.nan, PLACEMENT_TOLERANCE, None, why))
+    else:
+        v = np.asarray(scad_mesh.vertices, dtype=float)
+        a = v @ frame.matrix[:3, :3].T + frame.matrix[:3, 3]
+        b = v @ py_matrix[:3, :3].T + py_matrix[:3, 3]
+        d = np.linalg.norm(a - b, axis=1)
+        w = int(np.argmax(d))
+        figures.append(Figure(PLACEMENT_FIGURE, float(d[w]), PLACEMENT_TOLERANCE, tuple(float(c) for c in b[w]),
+                              "placement"))
+    return PartReport(name, figures, symbol.vertices, symbol.samples, symbol.kinds)
+
+
+def _render_whole(model: str, params: Mapping[str, float | str]) -> trimesh.Trimesh:
+    with tempfile.TemporaryDirectory(prefix="armature-compare-") as work:
+        out = Path(work) / "all.stl"
+        openscad.run(models.scad(model), out, {**params, "part": "all"})
+        return read(out)

@@ -334,7 +334,7 @@ def _scene(folder: Path, part: str, meshes: tuple[trimesh.Trimesh, trimesh.Trime
         trimesh.util.concatenate(rest).export(folder / "rest.stl")
         lines.append(f'if (show_rest) color({_vec((*COLOURS["rest"], REST_ALPHA))}) import("rest.stl");')
     scad = folder / "scene.scad"
-    scad.write_text("\n".join(lines) + "\n")
+    scad.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return scad
 
 

@@ -108,13 +108,15 @@ def shape_module(model: str, symbol: str) -> str:
     raise KeyError(f"{model}: no module _{symbol}_shape() draws the symbol {symbol!r}")
 
 
-def openscad_key(model: str, symbol: str, scad: Path | str | None = None) -> str:
+def openscad_key(model: str, symbol: str, scad: Path | str | None = None,
+                 overrides: Mapping[str, float] | None = None) -> str:
     """The cache key of the OpenSCAD mesh of ``symbol``: the content of its
     files (``scad``, default the model's, and what it includes and uses), the
-    engine that renders, the faceting."""
+    engine that renders, the faceting, and any dimension ``overrides``."""
     choice = engines.choose("mesh")
+    extra = ";".join(f"{k}={float(v)!r}" for k, v in sorted((overrides or {}).items()))
     return _digest(scad_sources(scad or models.scad(model)), "openscad", symbol, choice.engine.version_text,
-                   choice.backend, f"{faceting.FN}/{faceting.FA}/{faceting.FS}")
+                   choice.backend, f"{faceting.FN}/{faceting.FA}/{faceting.FS}", extra)
 
 
 def _cache(key: str) -> Path:
@@ -136,14 +138,29 @@ def _store(path: Path, mesh: trimesh.Trimesh) -> None:
     tmp.replace(path)
 
 
-def openscad_symbol(model: str, symbol: str) -> trimesh.Trimesh:
+NO_PART = "__symbol__"
+"""The ``part`` a symbol render sets: no node draws, only the shape module called."""
+
+
+def openscad_symbol(model: str, symbol: str, overrides: Mapping[str, float] | None = None) -> trimesh.Trimesh:
     """OpenSCAD's mesh of ``symbol`` at the origin, rendered once and cached.
+
+    The render file ``include``s the model (its dimensions, the lib's
+    faceting, and ``overrides`` of its constants, which a ``use`` would not
+    see), sets ``part`` to a name no node has, so the model itself draws
+    nothing, and calls the symbol's shape module.
+
+    Args:
+        model: the model.
+        symbol: the symbol.
+        overrides: constants of the .scad file the render takes instead
+            (``{"GRIP_OPENING": 16.1}``: one side's dimension off, in the tests).
 
     Raises:
         KeyError: the model has no shape module for the symbol.
         OpenSCADError: the render failed.
     """
-    path = _cache(openscad_key(model, symbol))
+    path = _cache(openscad_key(model, symbol, overrides=overrides))
     cached = _load(path)
     if cached is not None:
         return cached
@@ -152,10 +169,10 @@ def openscad_symbol(model: str, symbol: str) -> trimesh.Trimesh:
     module = shape_module(model, symbol)
     with tempfile.TemporaryDirectory(prefix="armature-symbol-") as work:
         scad = Path(work) / f"{symbol}.scad"
-        scad.write_text(f"use <{models.scad(model).resolve()}>\n"
-                        f"$fn = {faceting.FN:g}; $fa = {faceting.FA:g}; $fs = {faceting.FS:g};\n{module}();\n")
+        scad.write_text(f"include <{models.scad(model).resolve()}>\npart = \"{NO_PART}\";\n{module}();\n",
+                        encoding="utf-8")
         out = Path(work) / f"{symbol}.stl"
-        openscad.run(scad, out)
+        openscad.run(scad, out, dict(overrides or {}))
         mesh = read(out)
     _store(path, mesh)
     return mesh
