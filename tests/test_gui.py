@@ -39,7 +39,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import ARMATURE, ROOT
+from conftest import ARMATURE, ROOT, run_cli
 
 MODEL = "robot_arm"
 POSE = "gui_pose"
@@ -380,6 +380,9 @@ def test_the_customizer_lists_applies_and_saves_presets(round_trip):
     assert list(saved["parameterSets"]) == [*original, POSE]
     for name, body in original.items():
         assert saved["parameterSets"][name] == body, name
+    # The kit's animations, a top-level key the GUI does not know, are kept as they were
+    # (the GUI writes every number as a string; the kit's file holds strings already).
+    assert saved["animations"] == round_trip["original"]["animations"], round_trip["saved"]
     assert round_trip["seconds"] < BUDGET
 
 
@@ -396,6 +399,10 @@ def test_the_kit_reads_and_exports_the_pose_the_gui_saved(round_trip, tmp_path):
         f"armature poses {MODEL} refuses the file the GUI wrote:\n{listed.stderr}\n"
         f"the file:\n{round_trip['saved']}")
     assert json.loads(listed.stdout)[POSE] == {k: float(v) for k, v in EDITED.items()}
+
+    animations = armature("animations", MODEL, "--json", timeout=60)
+    assert animations.returncode == 0, animations.stderr
+    assert json.loads(animations.stdout) == json.loads(run_cli("animations", MODEL, "--json").stdout)
 
     out = tmp_path / "exports"
     done = armature("export", MODEL, POSE, "--out", str(out), timeout=120)

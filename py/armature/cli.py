@@ -12,6 +12,8 @@
     armature pictures [--model M] [--out DIR]   every pose to DIR/<model>-<pose>.png
     armature compare MODEL [POSE] [--poses F] [--json] [--whole openscad|parts|none] [--report DIR]
     armature clean [--out DIR] [--dry-run]      remove the kit's exports from DIR, nothing else
+    armature animations MODEL [--poses F] [--json]   the animations of a model and their keyframes
+    armature animate MODEL ANIM [--fps N] [--out DIR] [--scad F.scad] [--poses F]   <model>-<anim>.glb
 
 Exit codes: 0 success; 1 ``compare`` found a mismatch; 2 refused input or a
 failed run (the one-line message names the file, the pose and the value).
@@ -117,7 +119,50 @@ def build_parser() -> argparse.ArgumentParser:
                                      "nothing else")
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="the exports folder (default exports/)")
     p.add_argument("--dry-run", action="store_true", help="only list what would be removed")
+    p = sub.add_parser("animations", help="the animations of a model, checked, with their keyframes")
+    _model_arg(p)
+    _poses_arg(p)
+    p.add_argument("--json", action="store_true", help="print JSON")
+
+    p = sub.add_parser("animate", help="write an animation as an animated glTF (<model>-<animation>.glb), "
+                                       "or as an OpenSCAD file driven by $t (--scad)")
+    _model_arg(p)
+    p.add_argument("animation", help="the animation")
+    _poses_arg(p)
+    p.add_argument("--fps", type=float, default=24.0, help="frames per second of the glTF's samples (default 24)")
+    p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default exports/)")
+    p.add_argument("--scad", type=Path, metavar="FILE.scad",
+                   help="write the OpenSCAD animation file (View > Animate in the GUI) instead of the glTF")
     return parser
+
+
+def _cmd_animations(args: argparse.Namespace) -> int:
+    from armature import animation
+
+    table = animation.resolve_all(args.model, args.poses)
+    if args.json:
+        print(json.dumps([a.as_dict() for a in table.values()], indent=2))
+        return 0
+    for name, anim in table.items():
+        keys = ", ".join(f"{k.pose}@{k.time:g}s {k.easing}" for k in anim.keyframes)
+        print(f"{name:<16}{anim.duration:>6g} s  {keys}")
+    return 0
+
+
+def _cmd_animate(args: argparse.Namespace) -> int:
+    from armature import animation
+
+    anim = animation.resolve(args.model, args.animation, args.poses)
+    if args.scad is not None:
+        from armature import animation_scad
+
+        print(animation_scad.write(anim, args.scad))
+        return 0
+    from armature import gltf, paths
+
+    out = args.out if args.out is not None else paths.EXPORTS_DIR
+    print(gltf.write_animation(anim, out / f"{anim.model}-{anim.name}.glb", args.fps))
+    return 0
 
 
 def _cmd_joints(args: argparse.Namespace) -> int:
@@ -242,7 +287,8 @@ def _cmd_clean(args: argparse.Namespace) -> int:
 
 _COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan, "export": _cmd_export,
              "tree": _cmd_tree, "table": _cmd_table, "render": _cmd_render, "pictures": _cmd_pictures,
-             "compare": _cmd_compare, "clean": _cmd_clean}
+             "compare": _cmd_compare, "clean": _cmd_clean, "animations": _cmd_animations,
+             "animate": _cmd_animate}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

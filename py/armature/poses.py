@@ -105,6 +105,20 @@ def read_sets(path: Path | str) -> dict[str, dict[str, Any]]:
         PoseError: unreadable, not UTF-8, a byte-order mark, malformed JSON,
             duplicate keys, or not the Customizer's shape.
     """
+    return read_document(path)["parameterSets"]
+
+
+def read_document(path: Path | str) -> dict[str, Any]:
+    """The whole parameter-set file, its shape checked as :func:`read_sets` does.
+
+    Other top-level keys (the kit's ``"animations"``) are returned as read:
+    JSON objects as dicts that remember duplicate keys (``.duplicates``, a
+    list of (key, value)), a bare ``NaN``/``Infinity`` as a marker string
+    that :func:`parse_value` refuses by name.
+
+    Raises:
+        PoseError: as :func:`read_sets`.
+    """
     path = Path(path)
     try:
         data = path.read_bytes()
@@ -142,7 +156,7 @@ def read_sets(path: Path | str) -> dict[str, dict[str, Any]]:
         if body.duplicates:
             key, value = body.duplicates[0]
             raise PoseError(path, "the key appears twice in the set", name, key, value)
-    return sets
+    return doc
 
 
 def parse_value(raw: Any) -> float:

@@ -1,0 +1,143 @@
+"""armature.animation: keyframes read strictly, the pose at any time, in joint space."""
+
+import json
+import random
+
+import numpy as np
+import pytest
+
+from armature import animation, joints, models, poses
+from armature.animation import Animation, Keyframe, blend, ease, sample_times
+from conftest import SEED, run_cli
+
+
+def test_every_model_ships_an_animation():
+    for model in models.names():
+        table = animation.resolve_all(model)
+        assert table, f"{model} has no animation"
+
+
+@pytest.mark.parametrize("model", models.names())
+def test_at_each_keyframe_the_pose_is_the_keyframes(model):
+    for anim in animation.resolve_all(model).values():
+        for k in anim.keyframes:
+            assert anim.pose_at(k.time) == poses.resolve(model, k.pose), (anim.name, k)
+
+
+def test_easings():
+    assert ease("linear", 0.25) == 0.25
+    assert ease("smooth", 0.0) == 0.0 and ease("smooth", 1.0) == 1.0 and ease("smooth", 0.5) == 0.5
+    # smooth in and out: the rate is zero at both ends, 1.5 in the middle
+    h = 1e-6
+    assert ease("smooth", h) / h < 1e-5 and (1 - ease("smooth", 1 - h)) / h < 1e-5
+    assert (ease("smooth", 0.5 + h) - ease("smooth", 0.5 - h)) / (2 * h) == pytest.approx(1.5)
+    with pytest.raises(ValueError, match="unknown easing 'bounce'"):
+        ease("bounce", 0.5)
+
+
+def test_a_segment_is_eased_as_its_first_keyframe_says():
+    anim = Animation("robot_arm", "t", (Keyframe("a", 0, "smooth"), Keyframe("b", 2, "linear"),
+                                        Keyframe("c", 3, "linear")),
+                     {"a": {"theta": 0.0}, "b": {"theta": 100.0}, "c": {"theta": 0.0}}, None)
+    assert anim.pose_at(0.5)["theta"] == pytest.approx(100 * ease("smooth", 0.25))
+    assert anim.pose_at(1.0)["theta"] == pytest.approx(50)
+    assert anim.pose_at(2.5)["theta"] == pytest.approx(50)   # linear from b to c
+    assert anim.pose_at(-1)["theta"] == 0 and anim.pose_at(9)["theta"] == 0
+    with pytest.raises(ValueError, match="not a finite number"):
+        anim.pose_at(float("nan"))
+
+
+def test_a_joint_between_two_in_range_values_stays_in_range():
+    """Random keyframes over the humanoid's joints, their ends often exactly at a
+    slider's ends, sampled at random times: every value lies between its
+    segment's two keyframe values, hence within the joint's range."""
+    rng = random.Random(SEED)
+    params = joints.parameters("humanoid")
+    for trial in range(40):
+        count = rng.randint(2, 6)
+        times = [0.0] + sorted(rng.uniform(0.01, 10) for _ in range(count - 1))
+        if len(set(times)) < count:
+            continue
+        sets = {}
+        for i in range(count):
+            sets[f"k{i}"] = {p.name: rng.choice([p.minimum, p.maximum, rng.uniform(p.minimum, p.maximum)])
+                             for p in params}
+        frames = tuple(Keyframe(f"k{i}", t, rng.choice(animation.EASINGS)) for i, t in enumerate(times))
+        anim = Animation("humanoid", "random", frames, sets, None)
+        for t in [rng.uniform(-1, 11) for _ in range(200)] + times:
+            pose = anim.pose_at(t)
+            i = min(max(np.searchsorted(times, t, side="right") - 1, 0), count - 2)
+            a, b = sets[f"k{i}"], sets[f"k{i + 1}"]
+            for p in params:
+                v = pose[p.name]
+                p.check(v)  # within the slider
+                if 0 <= t <= times[-1]:
+                    assert min(a[p.name], b[p.name]) <= v <= max(a[p.name], b[p.name]), (SEED, trial, t, p.name)
+
+
+def test_blend_never_leaves_its_ends():
+    rng = random.Random(SEED)
+    for _ in range(10000):
+        a, b, e = rng.uniform(-180, 180), rng.uniform(-180, 180), rng.random()
+        assert min(a, b) <= blend(a, b, e) <= max(a, b)
+    assert blend(0.1, 0.3, 1.0) == 0.3 and blend(0.1, 0.3, 0.0) == 0.1
+
+
+def test_sample_times():
+    t = sample_times(2.0, 24)
+    assert len(t) == 49 and t[0] == 0 and t[-1] == 2.0
+    np.testing.assert_allclose(np.diff(t), 1 / 24)
+    t = sample_times(4.6, 24)
+    assert t[-1] == 4.6 and np.all(np.diff(t) > 0) and len(t) == 112
+    with pytest.raises(ValueError, match="positive"):
+        sample_times(2, 0)
+
+
+def _series(model, name, n=97):
+    anim = animation.resolve(model, name)
+    return anim, [anim.pose_at(t) for t in np.linspace(0, anim.duration, n)]
+
+
+def test_the_robot_arm_picks_something_up_and_puts_it_down():
+    from armature.tree import world_matrices_recursive
+
+    anim = animation.resolve("robot_arm", "pick_and_place")
+    build = models.get("robot_arm").build
+    tip = lambda pose: (world_matrices_recursive(build(pose))["gripper"] @ [38, 0, 0, 1])[:3]
+    at = {k.pose: tip(anim.pose_at(k.time)) for k in anim.keyframes}
+    assert at["pick"][2] < 15 and at["place"][2] < 15          # down to the table, twice
+    assert at["lift"][2] > 60                                 # lifted in between
+    assert np.linalg.norm(at["pick"][:2] - at["place"][:2]) > 100   # put down somewhere else
+
+
+def test_the_car_drives_off_and_turns():
+    anim, series = _series("car", "drive_off")
+    distance = [p["distance"] for p in series]
+    assert all(b > a for a, b in zip(distance, distance[1:]))  # always forward
+    assert series[0]["steer"] == 0 and series[-1]["steer"] > 10 and series[-1]["heading"] > 10
+
+
+def test_the_humanoid_waves_hello():
+    anim, series = _series("humanoid", "wave_hello", 361)
+    raise_ = [p["right_shoulder_raise"] for p in series]
+    elbow = np.array([p["right_elbow"] for p in series])
+    assert raise_[0] == 0 and max(raise_) >= 80 and raise_[-1] == 0   # the arm goes up and down again
+    turns = np.sum(np.diff(np.sign(np.diff(elbow[np.abs(np.diff(elbow, prepend=elbow[0])) > 1e-9]))) != 0)
+    assert turns >= 4, turns                                          # the forearm swings to and fro
+
+
+def test_the_traffic_moves_off():
+    anim, series = _series("traffic", "move_off")
+    assert series[0]["distance"] == 0 and series[-1]["distance"] > 300
+    assert {p["count"] for p in series} == {10}
+
+
+def test_the_cli_lists_animations_as_json():
+    proc = run_cli("animations", "robot_arm", "--json")
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(proc.stdout)
+    assert [a["name"] for a in data] == ["pick_and_place"]
+    assert data[0]["keyframes"][0] == {"pose": "rest", "time": 0.0, "easing": "smooth"}
+    assert all(set(k) == {"pose", "time", "easing"} for k in data[0]["keyframes"])
+    text = run_cli("animations", "robot_arm").stdout
+    assert text.startswith("pick_and_place") and "pick@1s smooth" in text

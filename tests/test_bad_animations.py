@@ -1,0 +1,88 @@
+"""Hostile animations: every one is refused in one line that names the file,
+the animation, the keyframe and the value; exit status 2, nothing written and
+no earlier export changed.
+
+The corpus is ``tests/bad_animations/``, whole pose files (poses and
+animations). EXPECTED holds, for each file, the model and the animation asked
+for and what the message must say after the file's path. A file in the folder
+without an entry here fails the suite, so the two cannot drift.
+"""
+
+import pytest
+
+from conftest import ROOT, run_cli, snapshot
+
+CORPUS = ROOT / "tests" / "bad_animations"
+
+NOD = "animation 'nod': "
+K2 = NOD + "keyframe 2: "
+EXPECTED = {
+    "unknown_pose.json": ("robot_arm", "nod", K2 + "pose = 'dance': no such pose for robot_arm (it has: rest, pick)"),
+    "pose_not_a_string.json": ("robot_arm", "nod", K2 + "pose = 3: is a JSON number, not a pose name"),
+    "times_not_increasing.json": ("robot_arm", "nod", NOD + "keyframe 3: time = '1': times must increase "
+                                                            "(keyframe 2 is at 1.5 s)"),
+    "times_equal.json": ("robot_arm", "nod", NOD + "keyframe 3: time = '1': times must increase"),
+    "time_negative.json": ("robot_arm", "nod", K2 + "time = '-1': times must increase (keyframe 1 is at 0 s)"),
+    "first_time_not_zero.json": ("robot_arm", "nod", NOD + "keyframe 1: time = '0.5': the first keyframe is at time 0"),
+    "one_keyframe.json": ("robot_arm", "nod", NOD + "has 1 keyframe; an animation needs at least 2"),
+    "no_keyframes.json": ("robot_arm", "nod", NOD + "has 0 keyframes; an animation needs at least 2"),
+    "keyframes_object.json": ("robot_arm", "nod", NOD + '"keyframes" is a JSON object, not an array'),
+    "keyframes_missing.json": ("robot_arm", "nod", NOD + 'has no "keyframes"'),
+    "keyframe_is_a_string.json": ("robot_arm", "nod", K2 + "is a JSON string, not an object"),
+    "bad_easing.json": ("robot_arm", "nod", K2 + "easing = 'bounce': is not an easing (easings: linear, smooth)"),
+    "easing_number.json": ("robot_arm", "nod", K2 + "easing = 1: is not an easing"),
+    "easing_missing.json": ("robot_arm", "nod", K2 + 'has no "easing"'),
+    "time_missing.json": ("robot_arm", "nod", K2 + 'has no "time"'),
+    "time_with_units.json": ("robot_arm", "nod", K2 + "time = '1s': is not a number"),
+    "time_nan_string.json": ("robot_arm", "nod", K2 + "time = 'NaN': is not a number"),
+    "time_nan_literal.json": ("robot_arm", "nod", K2 + "time = NaN: is a bare NaN"),
+    "time_boolean.json": ("robot_arm", "nod", K2 + "time = true: is a JSON boolean, not a number"),
+    "time_too_long.json": ("robot_arm", "nod", NOD + "keyframe 3: time = '1e6': is past 600 s"),
+    "unknown_keyframe_key.json": ("robot_arm", "nod", K2 + "speed = '2': unknown key in a keyframe"),
+    "duplicate_keyframe_key.json": ("robot_arm", "nod", K2 + "pose = 'rest': the key appears twice in the keyframe"),
+    "unknown_animation_key.json": ("robot_arm", "nod", NOD + "loop = 'true': unknown key in an animation"),
+    "duplicate_animation.json": ("robot_arm", "nod", NOD + 'appears twice in "animations"'),
+    "animations_array.json": ("robot_arm", "nod", '"animations" is a JSON array, not an object of animations'),
+    "animation_is_a_string.json": ("robot_arm", "nod", NOD + 'is a JSON string, not an object with "keyframes"'),
+    "animation_name_with_space.json": ("robot_arm", "my nod", "animation 'my nod': an animation name may hold only "
+                                                              "letters, digits and _"),
+    "unknown_animation.json": ("robot_arm", "moonwalk", "animation 'moonwalk': no such animation for robot_arm "
+                                                        "(it has: nod)"),
+    "pose_out_of_range.json": ("robot_arm", "nod", K2 + "set 'pick': psi = '500': is outside the range of psi, "
+                                                        "[-150, 150]"),
+    "another_models_animation.json": ("robot_arm", "nod", NOD + "keyframe 1: set 'parked': distance = '0': "
+                                                                "unknown parameter for robot_arm"),
+    "traffic_count_changes.json": ("traffic", "nod", K2 + "pose 'few' has count = 3, keyframe 1's 10: the scene's "
+                                                          "layout (count, spacing) cannot change during an animation"),
+}
+
+
+def test_every_corpus_file_has_an_expectation():
+    assert sorted(p.name for p in CORPUS.iterdir()) == sorted(EXPECTED)
+
+
+SCAD_CASES = ["unknown_pose.json", "times_not_increasing.json", "bad_easing.json", "one_keyframe.json"]
+
+
+@pytest.mark.parametrize("name, output", [(n, "glb") for n in sorted(EXPECTED)] + [(n, "scad") for n in SCAD_CASES])
+def test_animate_refuses(name, output, exports_dir):
+    model, anim, message = EXPECTED[name]
+    path = CORPUS / name
+    before = snapshot(exports_dir)
+    extra = ["--scad", str(exports_dir / "a.scad")] if output == "scad" else []
+    proc = run_cli("animate", model, anim, "--poses", str(path), "--out", str(exports_dir), *extra)
+    assert proc.returncode == 2
+    assert proc.stdout == ""
+    lines = proc.stderr.splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert lines[0].startswith(f"armature: error: {path}: "), lines[0]
+    assert message in lines[0], lines[0]
+    assert snapshot(exports_dir) == before
+
+
+@pytest.mark.parametrize("name", ["unknown_pose.json", "times_not_increasing.json", "bad_easing.json"])
+def test_animations_refuses(name):
+    model, _, message = EXPECTED[name]
+    proc = run_cli("animations", model, "--poses", str(CORPUS / name), "--json")
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert len(proc.stderr.splitlines()) == 1 and message in proc.stderr
