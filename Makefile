@@ -100,12 +100,22 @@ $(if $(value ENGINE),$(if $(filter-out 1,$(words $(value ENGINE)))$(filter-out $
   _refuse,ENGINE,the engine is manifold or cgal)))
 $(if $(findstring $$,$(value PYTEST_ARGS)),$(call _refuse,PYTEST_ARGS,make would expand the $$ (PYTEST_ARGS \
   are pytest arguments; write them without $$)))
+ifneq ($(filter animate,$(MAKECMDGOALS)),)
+  ifeq ($(or $(value MODEL),$(value ANIM)),)
+    $(error usage: make animate MODEL=<model> ANIM=<animation> [FPS=24] [OUT=<folder>])
+  endif
+  ifeq ($(and $(value MODEL),$(value ANIM)),)
+    $(error make animate needs both MODEL=<model> and ANIM=<animation> (armature animations MODEL lists them))
+  endif
+endif
 ifneq ($(filter export _export,$(MAKECMDGOALS)),)
   ifeq ($(value POSE),)
     $(error usage: make export POSE=<pose> [MODEL=<model>] [POSES=<file.json>] [OUT=<folder>])
   endif
 endif
-export POSE MODEL POSES OUT PYTEST_ARGS REPORTS
+$(if $(value FPS),$(if $(call _left,$(value FPS),$(_DIGITS) .),$(call _refuse,FPS,frames per second is a \
+  number like 24 or 29.97)))
+export POSE MODEL POSES OUT PYTEST_ARGS REPORTS ANIM FPS
 
 ARMATURE := $(VENV)/bin/armature
 STAMP := $(VENV)/.installed
@@ -118,7 +128,7 @@ ACTIONLINT := $(VENV)/bin/actionlint
 SCAD_LIB := $(wildcard scad/lib/*.scad)
 PY_SOURCES := $(shell find py/armature -name '*.py' 2>/dev/null)
 
-.PHONY: help setup system export _export test pictures bench gui clean
+.PHONY: help setup system export _export test pictures bench gui clean animations animate
 
 help: ## List the targets
 	@echo "Armature: articulated models in OpenSCAD and build123d"
@@ -178,8 +188,14 @@ test: setup ## Run the test suite; JUnit XML and the reports of failing comparis
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests; that is a failure" >&2; exit 1; fi; \
 	exit $$rc
 
-pictures: setup ## Render every pose of every model to docs/pictures/ (the README's pictures)
+pictures: setup animations ## Render every pose of every model to docs/pictures/ (the README's pictures)
 	$(ARMATURE) pictures --out docs/pictures
+
+animations: setup ## Write scad/animations/<model>-<animation>.scad (open one in the GUI, View > Animate)
+	$(ARMATURE) scad-animations
+
+animate: setup ## Write OUT/<model>-<animation>.glb, an animated glTF: MODEL=... ANIM=... [FPS=24] [POSES=file.json]
+	$(ARMATURE) animate "$$MODEL" "$$ANIM" --out="$$OUT" $(if $(FPS),--fps="$$FPS") $(if $(POSES),--poses="$$POSES")
 
 bench: setup ## Time exports and comparisons; prints a table
 	$(VENV)/bin/python bench/bench.py

@@ -13,6 +13,7 @@
     armature compare MODEL [POSE] [--poses F] [--json] [--whole openscad|parts|none] [--report DIR]
     armature clean [--out DIR] [--dry-run]      remove the kit's exports from DIR, nothing else
     armature animations MODEL [--poses F] [--json]   the animations of a model and their keyframes
+    armature scad-animations [--out DIR]        scad/animations/<model>-<anim>.scad, played by $t
     armature animate MODEL ANIM [--fps N] [--out DIR] [--scad F.scad] [--poses F]   <model>-<anim>.glb
 
 Exit codes: 0 success; 1 ``compare`` found a mismatch; 2 refused input or a
@@ -133,7 +134,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default exports/)")
     p.add_argument("--scad", type=Path, metavar="FILE.scad",
                    help="write the OpenSCAD animation file (View > Animate in the GUI) instead of the glTF")
+    p = sub.add_parser("scad-animations", help="write every model's OpenSCAD animation files "
+                                               "(scad/animations/<model>-<animation>.scad)")
+    p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default scad/animations/)")
     return parser
+
+
+def _cmd_scad_animations(args: argparse.Namespace) -> int:
+    from armature import animation_scad
+
+    for path in animation_scad.write_all(args.out):
+        print(path)
+    return 0
 
 
 def _cmd_animations(args: argparse.Namespace) -> int:
@@ -288,7 +300,7 @@ def _cmd_clean(args: argparse.Namespace) -> int:
 _COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan, "export": _cmd_export,
              "tree": _cmd_tree, "table": _cmd_table, "render": _cmd_render, "pictures": _cmd_pictures,
              "compare": _cmd_compare, "clean": _cmd_clean, "animations": _cmd_animations,
-             "animate": _cmd_animate}
+             "animate": _cmd_animate, "scad-animations": _cmd_scad_animations}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

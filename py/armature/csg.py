@@ -99,3 +99,68 @@ def node_frames(model: str, params: Mapping[str, float]) -> dict[str, Frame]:
             raise ValueError(f"{model}: node {frame.name!r} appears twice in OpenSCAD's tree")
         out[frame.name] = frame
     return out
+
+
+def animated_trees(scad: Path | str, steps: int, params: Mapping[str, float | bool | str] | None = None) -> list[str]:
+    """The evaluated tree of every frame of ``openscad --animate steps``.
+
+    OpenSCAD sets ``$t = i / steps`` for frame i and writes
+    ``<name>00000.csg``, ``<name>00001.csg``, ... (not the ``-o`` name), so
+    this call does not go through :func:`armature.openscad.run`, which writes
+    one file; it uses the runner's own checks (its parameter literals, its
+    time-out and cancelling, ``--hardwarnings``, and any ``ERROR:`` or
+    ``WARNING:`` a failure) through ``openscad._literal`` and
+    ``openscad._execute``.
+
+    Args:
+        scad: the .scad file (an animation file of ``scad/animations/``).
+        steps: the number of frames, at least 1.
+        params: parameters set by a parameter file (``show_frames``).
+
+    Returns:
+        The .csg text of each frame, frame 0 first.
+
+    Raises:
+        OpenSCADError: the run failed or warned, or a frame is missing.
+        ValueError: ``steps`` below 1, or a parameter that is not a plain value.
+    """
+    import json
+
+    scad = Path(scad).resolve()
+    if steps < 1:
+        raise ValueError(f"--animate {steps}: at least 1 frame")
+    checked = {k: openscad._literal(k, v) for k, v in (params or {}).items()}
+    with tempfile.TemporaryDirectory(prefix="armature-csg-") as work:
+        set_file = Path(work) / "pose.json"
+        set_file.write_text(json.dumps({"fileFormatVersion": "1", "parameterSets": {"armature": checked}}))
+        out = Path(work) / "frame.csg"
+        cmd = [openscad.find().path, "--hardwarnings", "-p", str(set_file), "-P", "armature", "-o", str(out),
+               "--animate", str(steps), str(scad)]
+        openscad._execute(cmd, openscad.DEFAULT_TIMEOUT, scad)
+        texts = []
+        for i in range(steps):
+            frame = Path(work) / f"frame{i:05d}.csg"
+            if not frame.is_file():
+                raise openscad.OpenSCADError(f"{scad}: OpenSCAD wrote no frame {i} ({frame.name})")
+            texts.append(frame.read_text())
+    return texts
+
+
+def animated_frames(scad: Path | str, steps: int) -> list[dict[str, Frame]]:
+    """OpenSCAD's world frame of every node in every frame of an animation file.
+
+    Returns:
+        For frame i (``$t = i / steps``), node name -> :class:`Frame`.
+
+    Raises:
+        ValueError: a node name that appears twice in a frame.
+    """
+    out = []
+    for i, text in enumerate(animated_trees(scad, steps, {"show_frames": True})):
+        frames: dict[str, Frame] = {}
+        for frame in parse_frames(text):
+            if frame.name in frames:
+                raise ValueError(f"{scad} frame {i}: node {frame.name!r} appears twice in OpenSCAD's tree")
+            frames[frame.name] = frame
+        out.append(frames)
+    return out
