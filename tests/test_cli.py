@@ -26,7 +26,7 @@ def test_joints_json_gives_name_range_default():
 def test_poses_lists_every_pose():
     proc = run_cli("poses", "robot_arm")
     assert proc.returncode == 0
-    assert [line.split()[0] for line in proc.stdout.splitlines()] == ["rest", "reach", "wave", "fold"]
+    assert [line.split()[0] for line in proc.stdout.splitlines()] == ["rest", "reach", "wave", "fold", "pick", "lift", "place"]
 
 
 def test_compare_prints_each_part_with_distance_and_tolerance():
