@@ -191,6 +191,19 @@ class Animation:
         a, b = self.poses[start.pose], self.poses[end.pose]
         return {name: blend(a[name], b[name], e) for name in a}
 
+    def sample_times(self, fps: float) -> np.ndarray:
+        """The times an output samples the animation at: every frame at ``fps``
+        (:func:`sample_times`) and every keyframe's time, so each keyframe's
+        pose is met exactly, not only approached between two frames.
+
+        Returns:
+            (n,) float seconds, increasing, from 0 to the duration.
+        """
+        frames = sample_times(self.duration, fps)
+        keys = np.array([k.time for k in self.keyframes])
+        extra = keys[np.min(np.abs(keys[:, None] - frames[None, :]), axis=1) > 1e-9]
+        return np.sort(np.concatenate([frames, extra]))
+
     def moving(self) -> tuple[str, ...]:
         """The parameters whose value differs between some two keyframes."""
         values = [self.poses[k.pose] for k in self.keyframes]

@@ -13,6 +13,7 @@
     armature compare MODEL [POSE] [--poses F] [--json] [--whole openscad|parts|none] [--report DIR]
     armature clean [--out DIR] [--dry-run]      remove the kit's exports from DIR, nothing else
     armature animations MODEL [--poses F] [--json]   the animations of a model and their keyframes
+    armature gltf MODEL POSE [--poses F] [--out DIR]   a still pose as <model>-<pose>.glb
     armature scad-animations [--out DIR]        scad/animations/<model>-<anim>.scad, played by $t
     armature animate MODEL ANIM [--fps N] [--out DIR] [--scad F.scad] [--poses F]   <model>-<anim>.glb
 
@@ -134,10 +135,26 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default exports/)")
     p.add_argument("--scad", type=Path, metavar="FILE.scad",
                    help="write the OpenSCAD animation file (View > Animate in the GUI) instead of the glTF")
+    p = sub.add_parser("gltf", help="write a still pose as glTF (<model>-<pose>.glb): the tree's hierarchy, "
+                                    "no animation")
+    _model_arg(p)
+    p.add_argument("pose", help="the pose (parameter set)")
+    _poses_arg(p)
+    p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default exports/)")
+
     p = sub.add_parser("scad-animations", help="write every model's OpenSCAD animation files "
                                                "(scad/animations/<model>-<animation>.scad)")
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default scad/animations/)")
     return parser
+
+
+def _cmd_gltf(args: argparse.Namespace) -> int:
+    from armature import gltf, paths
+
+    pose = poses.resolve(args.model, args.pose, args.poses)
+    out = args.out if args.out is not None else paths.EXPORTS_DIR
+    print(gltf.write_pose(args.model, pose, out / f"{args.model}-{args.pose}.glb"))
+    return 0
 
 
 def _cmd_scad_animations(args: argparse.Namespace) -> int:
@@ -300,7 +317,8 @@ def _cmd_clean(args: argparse.Namespace) -> int:
 _COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan, "export": _cmd_export,
              "tree": _cmd_tree, "table": _cmd_table, "render": _cmd_render, "pictures": _cmd_pictures,
              "compare": _cmd_compare, "clean": _cmd_clean, "animations": _cmd_animations,
-             "animate": _cmd_animate, "scad-animations": _cmd_scad_animations}
+             "animate": _cmd_animate, "scad-animations": _cmd_scad_animations,
+             "gltf": _cmd_gltf}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
