@@ -125,6 +125,17 @@ STAMP := $(VENV)/.installed
 # while it builds, which not every machine can reach.
 ACTIONLINT_VERSION := v1.7.12
 ACTIONLINT := $(VENV)/bin/actionlint
+# The Khronos glTF validator (the suite checks every .glb with it): npm's
+# gltf-validator, a JS library, installed into the virtualenv's node/ folder.
+GLTF_VALIDATOR_VERSION := 2.0.0-dev.3.10
+GLTF_VALIDATOR := $(VENV)/node/node_modules/gltf-validator/package.json
+# Blender as a Python module (the suite imports every .glb with it): PyPI's bpy,
+# Blender 4.5 LTS for CPython 3.11 only, about 900 MB, in a virtualenv of its own
+# inside the kit's (bpy pins its own numpy). Debian's Blender 3.4 cannot import
+# glTF (its importer calls np.bool, gone from Debian's numpy).
+BPY_VERSION := 4.5.15
+BLENDER_PYTHON ?= python3.11
+BLENDER_STAMP := $(VENV)/blender/.installed
 SCAD_LIB := $(wildcard scad/lib/*.scad)
 PY_SOURCES := $(shell find py/armature -name '*.py' 2>/dev/null)
 
@@ -135,12 +146,12 @@ help: ## List the targets
 	@echo "usage: make export POSE=wave [MODEL=robot_arm] [POSES=file.json]; make test"
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | sort | awk 'BEGIN {FS = ":.*## "} {printf "  %-10s %s\n", $$1, $$2}'
 
-setup: system $(STAMP) $(ACTIONLINT) ## Install OpenSCAD (apt-get, as root) and the Python package (.venv); idempotent
+setup: system $(STAMP) $(ACTIONLINT) $(GLTF_VALIDATOR) $(BLENDER_STAMP) ## Install OpenSCAD (apt-get, as root), the Python package (.venv), the glTF validator and bpy; idempotent
 
 system: ## Check for OpenSCAD, Xvfb, xdotool, admesh, PrusaSlicer, Go; apt-get them where missing (root only)
 	@missing=""; \
 	for tool in openscad:openscad xvfb-run:xvfb xauth:xauth admesh:admesh import:imagemagick \
-	            prusa-slicer:prusa-slicer xdotool:xdotool go:golang-go; do \
+	            prusa-slicer:prusa-slicer xdotool:xdotool go:golang-go node:nodejs npm:npm; do \
 	  command -v "$${tool%%:*}" >/dev/null 2>&1 || missing="$$missing $${tool##*:}"; \
 	done; \
 	[ -e /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || missing="$$missing fonts-dejavu-core"; \
@@ -159,6 +170,15 @@ $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(VENV)/bin/pip install --quiet --upgrade pip
 	$(VENV)/bin/pip install --quiet -e '.[test]'
+	touch $@
+
+$(GLTF_VALIDATOR): | $(STAMP)
+	npm install --silent --no-audit --no-fund --prefix "$(VENV)/node" gltf-validator@$(GLTF_VALIDATOR_VERSION)
+
+$(BLENDER_STAMP): | $(STAMP)
+	$(BLENDER_PYTHON) -m venv $(VENV)/blender
+	$(VENV)/blender/bin/python -m pip install --quiet --upgrade pip
+	$(VENV)/blender/bin/python -m pip install --quiet bpy==$(BPY_VERSION)
 	touch $@
 
 $(ACTIONLINT): | $(STAMP)

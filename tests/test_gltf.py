@@ -4,7 +4,7 @@ The kit writes glTF with its own code (json, struct, numpy); here it is read
 by pygltflib, evaluated by this file's own sampler interpolation (LINEAR:
 lerp for translations, slerp for rotations), checked by the Khronos validator
 (npm gltf-validator) and imported by Blender 4.5 (PyPI's bpy, in its own
-virtualenv, ``make setup`` installs both).
+virtualenv ``.venv/blender``; ``make setup`` installs both).
 """
 
 from __future__ import annotations
@@ -13,6 +13,8 @@ import json
 import math
 import os
 import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pygltflib
@@ -26,8 +28,8 @@ from conftest import ROOT, run_cli, snapshot
 
 FPS = 24
 ANIMATIONS = {m: animation.available(m)[0] for m in models.names()}
-NODE_MODULES = ROOT / ".venv" / "node" / "node_modules"
-BLENDER_PYTHON = ROOT / ".venv-blender" / "bin" / "python"
+NODE_MODULES = Path(sys.prefix) / "node" / "node_modules"   # make setup: npm install --prefix .venv/node
+BLENDER_PYTHON = Path(sys.prefix) / "blender" / "bin" / "python"  # make setup: bpy in .venv/blender
 TRANSLATION_ATOL = 1e-3   # mm, the issue's bound
 ROTATION_ATOL = 1e-6
 
