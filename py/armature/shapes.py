@@ -130,12 +130,25 @@ def polyhedron(polygons: Sequence[Sequence[tuple[float, float, float]]]) -> Shap
     Raises:
         ValueError: the polygons do not close into a solid.
     """
-    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeSolid, BRepBuilderAPI_Sewing
+    from OCP.BRepBuilderAPI import (BRepBuilderAPI_MakeFace, BRepBuilderAPI_MakePolygon, BRepBuilderAPI_MakeSolid,
+                                    BRepBuilderAPI_Sewing)
+    from OCP.gp import gp_Pnt
     from OCP.TopoDS import TopoDS
 
+    # OCCT's own polygon and planar face makers: the same faces as build123d's
+    # Face(Wire.make_polygon(...)) without its per-face ShapeFix, about 3x
+    # faster for the humanoid's 1742-facet ellipsoids (the first build of the
+    # humanoid, hence its cold glTF export, is mostly these).
     sewing = BRepBuilderAPI_Sewing(1e-6)
     for poly in polygons:
-        sewing.Add(Face(Wire.make_polygon([Vector(*p) for p in poly], close=True)).wrapped)
+        wire = BRepBuilderAPI_MakePolygon()
+        for p in poly:
+            wire.Add(gp_Pnt(*(float(c) for c in p)))
+        wire.Close()
+        face = BRepBuilderAPI_MakeFace(wire.Wire(), True)
+        if not face.IsDone():
+            raise ValueError(f"polyhedron(): the polygon {list(poly)[:4]}... is not planar")
+        sewing.Add(face.Face())
     sewing.Perform()
     shell = TopoDS.Shell(sewing.SewedShape())
     solid = Solid(BRepBuilderAPI_MakeSolid(shell).Solid())
