@@ -9,10 +9,11 @@
     armature tree MODEL --pose P [--json]       the tree, each node's local and world matrix
     armature table MODEL --pose P [--json] [--source python|openscad]   the linear model table
     armature render MODEL POSE --out F.png [--view front|side|iso]
-    armature pictures [--model M] [--out DIR]   every pose to DIR/<model>-<pose>.png
+    armature pictures [--model M] [--out DIR]   every pose to DIR/<model>-<pose>.png, every animation to .gif
     armature compare MODEL [POSE] [--poses F] [--json] [--whole openscad|parts|none] [--report DIR]
     armature clean [--out DIR] [--dry-run]      remove the kit's exports from DIR, nothing else
     armature animations MODEL [--poses F] [--json]   the animations of a model and their keyframes
+    armature preview MODEL ANIM --out F.gif [--fps 8] [--size 240x240]   an animated GIF, by OpenSCAD
     armature gltf MODEL POSE [--poses F] [--out DIR]   a still pose as <model>-<pose>.glb
     armature scad-animations [--out DIR]        scad/animations/<model>-<anim>.scad, played by $t
     armature animate MODEL ANIM [--fps N] [--out DIR] [--scad F.scad] [--poses F]   <model>-<anim>.glb
@@ -99,7 +100,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--view", default="iso", help="front, side or iso (default)")
     p.add_argument("--size", default="480x480", help="WIDTHxHEIGHT in pixels")
 
-    p = sub.add_parser("pictures", help="render every pose of every model (or --model) to DIR/<model>-<pose>.png")
+    p = sub.add_parser("pictures", help="render every pose of every model (or --model) to DIR/<model>-<pose>.png, "
+                                        "and every animation to DIR/<model>-<animation>.gif")
     p.add_argument("--model", help="only this model")
     p.add_argument("--out", type=Path, default=Path("docs/pictures"), metavar="DIR")
     p.add_argument("--view", default="iso", help="front, side or iso (default)")
@@ -135,6 +137,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default exports/)")
     p.add_argument("--scad", type=Path, metavar="FILE.scad",
                    help="write the OpenSCAD animation file (View > Animate in the GUI) instead of the glTF")
+    p = sub.add_parser("preview", help="render an animation frame by frame with OpenSCAD into an animated GIF")
+    _model_arg(p)
+    p.add_argument("animation", help="the animation")
+    _poses_arg(p)
+    p.add_argument("--out", type=Path, required=True, metavar="FILE.gif", help="the GIF to write")
+    p.add_argument("--fps", type=float, default=8.0, help="frames per second (default 8)")
+    p.add_argument("--size", default="240x240", help="WIDTHxHEIGHT in pixels")
+
     p = sub.add_parser("gltf", help="write a still pose as glTF (<model>-<pose>.glb): the tree's hierarchy, "
                                     "no animation")
     _model_arg(p)
@@ -146,6 +156,14 @@ def build_parser() -> argparse.ArgumentParser:
                                                "(scad/animations/<model>-<animation>.scad)")
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default scad/animations/)")
     return parser
+
+
+def _cmd_preview(args: argparse.Namespace) -> int:
+    from armature import animation, preview
+
+    anim = animation.resolve(args.model, args.animation, args.poses)
+    print(preview.write_gif(anim, args.out, args.fps, _size(args.size)))
+    return 0
 
 
 def _cmd_gltf(args: argparse.Namespace) -> int:
@@ -277,10 +295,14 @@ def _cmd_render(args: argparse.Namespace) -> int:
 def _cmd_pictures(args: argparse.Namespace) -> int:
     from armature import pictures
 
+    from armature import animation, preview
+
     for model in [args.model] if args.model else models.names():
         for pose in poses.available(model):
             out = args.out / f"{model}-{pose}.png"
             print(pictures.render(model, pose, out, args.view, _size(args.size)))
+        for anim in animation.resolve_all(model).values():
+            print(preview.write_gif(anim, args.out / f"{model}-{anim.name}.gif"))
     return 0
 
 
@@ -318,7 +340,7 @@ _COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan, "exp
              "tree": _cmd_tree, "table": _cmd_table, "render": _cmd_render, "pictures": _cmd_pictures,
              "compare": _cmd_compare, "clean": _cmd_clean, "animations": _cmd_animations,
              "animate": _cmd_animate, "scad-animations": _cmd_scad_animations,
-             "gltf": _cmd_gltf}
+             "gltf": _cmd_gltf, "preview": _cmd_preview}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
