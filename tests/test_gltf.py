@@ -294,14 +294,10 @@ def test_a_still_pose_as_glb(tmp_path):
     assert validate(path)["errors"] == 0
 
 
-def test_animate_writes_one_glb_and_refuses_a_bad_fps(tmp_path, exports_dir):
+def test_animate_refuses_a_bad_fps(exports_dir):
+    """The written file itself: test_animation_frames runs `armature animate` end to end."""
     before = snapshot(exports_dir)
-    proc = run_cli("animate", "robot_arm", "pick_and_place", "--fps", "0", "--out", str(exports_dir))
-    assert proc.returncode == 2 and len(proc.stderr.splitlines()) == 1 and "--fps" in proc.stderr
+    for fps in ("0", "-24", "nan"):
+        proc = run_cli("animate", "robot_arm", "pick_and_place", "--fps", fps, "--out", str(exports_dir))
+        assert proc.returncode == 2 and len(proc.stderr.splitlines()) == 1 and "--fps" in proc.stderr, proc.stderr
     assert snapshot(exports_dir) == before
-    proc = run_cli("animate", "robot_arm", "pick_and_place", "--fps", "12", "--out", str(exports_dir))
-    assert proc.returncode == 0, proc.stderr
-    assert sorted(snapshot(exports_dir)) == sorted([*before, "robot_arm-pick_and_place.glb"])  # no temporary
-    doc = pygltflib.GLTF2().load_binary(str(exports_dir / "robot_arm-pick_and_place.glb"))
-    times = accessor(doc, doc.animations[0].samplers[0].input)
-    np.testing.assert_allclose(times, animation.resolve("robot_arm", "pick_and_place").sample_times(12), atol=1e-6)

@@ -16,7 +16,7 @@
     armature preview MODEL ANIM --out F.gif [--fps 8] [--size 240x240]   an animated GIF, by OpenSCAD
     armature gltf MODEL POSE [--poses F] [--out DIR]   a still pose as <model>-<pose>.glb
     armature scad-animations [--out DIR]        scad/animations/<model>-<anim>.scad, played by $t
-    armature animate MODEL ANIM [--fps N] [--out DIR] [--scad F.scad] [--poses F]   <model>-<anim>.glb
+    armature animate MODEL ANIM [--fps N] [--out DIR] [--scad F.scad] [--frames] [--poses F]   <model>-<anim>.glb
 
 Exit codes: 0 success; 1 ``compare`` found a mismatch; 2 refused input or a
 failed run (the one-line message names the file, the pose and the value).
@@ -137,6 +137,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default exports/)")
     p.add_argument("--scad", type=Path, metavar="FILE.scad",
                    help="write the OpenSCAD animation file (View > Animate in the GUI) instead of the glTF")
+    p.add_argument("--frames", action="store_true",
+                   help="also write every frame's STL and 3MF from both implementations "
+                        "(<model>-<animation>_f<i>-<implementation>.<ext>) and compare them like poses: "
+                        "every frame's world matrices, the meshes of the first, middle and last; exit 1 on a mismatch")
     p = sub.add_parser("preview", help="render an animation frame by frame with OpenSCAD into an animated GIF")
     _model_arg(p)
     p.add_argument("animation", help="the animation")
@@ -200,6 +204,7 @@ def _cmd_animate(args: argparse.Namespace) -> int:
     from armature import animation
 
     anim = animation.resolve(args.model, args.animation, args.poses)
+    animation.sample_times(anim.duration, args.fps)  # a bad --fps is refused before build123d loads
     if args.scad is not None:
         from armature import animation_scad
 
@@ -209,7 +214,28 @@ def _cmd_animate(args: argparse.Namespace) -> int:
 
     out = args.out if args.out is not None else paths.EXPORTS_DIR
     print(gltf.write_animation(anim, out / f"{anim.model}-{anim.name}.glb", args.fps))
-    return 0
+    if not args.frames:
+        return 0
+    from armature import animation_frames
+
+    every = animation_frames.frames(anim, args.fps)
+    for i, frame in enumerate(every, start=1):
+        if sys.stderr.isatty():
+            print(f"\rframe {i}/{len(every)}", end="", file=sys.stderr, flush=True)
+        from armature import export
+
+        for path in export.export(export.Plan(anim.model, frame.name, frame.pose, anim.path), out):
+            print(path)
+    if sys.stderr.isatty():
+        print(file=sys.stderr)
+    errors = animation_frames.matrix_errors(anim, args.fps)
+    worst = max(range(len(errors)), key=errors.__getitem__)
+    matrices_ok = errors[worst] <= 2e-3
+    print(f"world matrices of {len(errors)} frames: largest difference {errors[worst]:.6f} "
+          f"(frame {worst}) {'ok' if matrices_ok else 'MISMATCH'}")
+    reports = animation_frames.compare_frames(anim, args.fps)
+    print("\n\n".join(r.table() for r in reports))
+    return 0 if matrices_ok and all(r.ok for r in reports) else 1
 
 
 def _cmd_joints(args: argparse.Namespace) -> int:

@@ -1,0 +1,109 @@
+"""An animation's frames from both implementations, compared like poses.
+
+Frame i is the pose at ``i / fps`` seconds (and the last at the end), by
+:meth:`armature.animation.Animation.pose_at`: the same motion the glTF and
+the ``scad/animations/`` files carry. Each frame is a pose named
+``<animation>_f<iiii>``, exported like any pose (:func:`armature.export.export`:
+OpenSCAD's and build123d's STL and 3MF) and compared like any pose: every
+frame's world matrices (OpenSCAD's evaluated tree against the kit's tree),
+and the meshes of the first, the middle and the last frame
+(:func:`armature.compare.compare_pose`).
+
+For fault injection, the OpenSCAD side may play another animation than the
+build123d side (``openscad_animation``): one keyframe's time shifted on one
+side only must fail the comparison.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from armature import animation as _animation
+from armature.animation import Animation
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One frame of an animation.
+
+    Attributes:
+        index: its number, from 0.
+        time: seconds.
+        name: its pose name, ``<animation>_f<iiii>``.
+        pose: the interpolated pose.
+    """
+
+    index: int
+    time: float
+    name: str
+    pose: dict[str, float]
+
+
+def frames(anim: Animation, fps: float) -> list[Frame]:
+    """The frames of ``anim`` at ``fps``: every ``1/fps`` s from 0, and the end."""
+    times = _animation.sample_times(anim.duration, fps)
+    return [Frame(i, float(t), f"{anim.name}_f{i:04d}", anim.pose_at(float(t))) for i, t in enumerate(times)]
+
+
+def chosen(all_frames: list[Frame]) -> list[Frame]:
+    """The first, the middle and the last frame (each once)."""
+    picks = sorted({0, len(all_frames) // 2, len(all_frames) - 1})
+    return [all_frames[i] for i in picks]
+
+
+def export_frames(anim: Animation, out_dir: Path | str, fps: float) -> list[Path]:
+    """Every frame's files from both implementations (as :func:`armature.export.export`).
+
+    Returns:
+        The files written, frame by frame.
+    """
+    from armature import export
+
+    written: list[Path] = []
+    for frame in frames(anim, fps):
+        job = export.Plan(anim.model, frame.name, frame.pose, anim.path)
+        written += export.export(job, out_dir)
+    return written
+
+
+def matrix_errors(anim: Animation, fps: float, openscad_animation: Animation | None = None) -> list[float]:
+    """Per frame, the largest difference between OpenSCAD's and the kit's world
+    matrices (translations in mm, rotations unitless; their maximum).
+
+    Raises:
+        ValueError: the two trees have other nodes.
+    """
+    from armature import csg, models
+    from armature.tree import world_matrices_recursive
+
+    scad_anim = openscad_animation or anim
+    build = models.get(anim.model).build
+    errors = []
+    for frame in frames(anim, fps):
+        theirs = csg.node_frames(anim.model, scad_anim.pose_at(frame.time))
+        ours = world_matrices_recursive(build(frame.pose))
+        if list(theirs) != list(ours):
+            raise ValueError(f"{anim.model} {frame.name}: OpenSCAD's nodes {list(theirs)} are not {list(ours)}")
+        errors.append(max(float(np.abs(theirs[n].matrix - ours[n]).max()) for n in ours))
+    return errors
+
+
+def compare_frames(anim: Animation, fps: float, openscad_animation: Animation | None = None,
+                   which: list[int] | None = None) -> list:
+    """Mesh comparisons (:func:`armature.compare.compare_pose`) of the first,
+    middle and last frame (or the frames ``which``), the whole against the
+    union of OpenSCAD's parts.
+
+    Returns:
+        One :class:`armature.compare.Report` per frame.
+    """
+    from armature import compare
+
+    scad_anim = openscad_animation or anim
+    every = frames(anim, fps)
+    picked = chosen(every) if which is None else [every[i] for i in which]
+    return [compare.compare_pose(anim.model, scad_anim.pose_at(f.time), f.name, python_pose=f.pose, whole="parts")
+            for f in picked]
