@@ -11,7 +11,13 @@ times scaled, so the motion is the same, faster or slower) at ``--fps``:
 - ``glb warm``: :func:`armature.gltf.animation_bytes` again in this process,
   the shapes already built (the median of ``--repeat``);
 - ``scad frames``: OpenSCAD's evaluated tree of every frame of the model's
-  OpenSCAD animation file (``--animate N`` to .csg, markers on).
+  OpenSCAD animation file (``--animate N`` to .csg, markers on);
+- ``preview``: the GIF, every frame rendered to PNG by OpenSCAD
+  (:func:`armature.preview.write_gif` at ``--fps``);
+- ``frame export``: with ``--frames``, the export of the first, middle and
+  last frame from both implementations (STL and 3MF, OpenSCAD's whole CGAL
+  union), the mean per frame, and that times the number of frames
+  (``--frames`` writes every one).
 """
 
 from __future__ import annotations
@@ -51,7 +57,10 @@ def main() -> int:
     parser.add_argument("--seconds", type=float, default=2.0)
     parser.add_argument("--fps", type=float, default=24.0)
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--no-preview", action="store_true", help="skip the GIF")
+    parser.add_argument("--frames", action="store_true", help="also time the frames' export (slow: CGAL unions)")
     args = parser.parse_args()
+    from armature import animation_frames, export, preview
 
     rows = []
     with tempfile.TemporaryDirectory(prefix="armature-bench-") as work:
@@ -77,13 +86,26 @@ def main() -> int:
             start = time.perf_counter()
             csg.animated_frames(scad, steps)
             frames = time.perf_counter() - start
+            gif = per_frame = None
+            if not args.no_preview:
+                start = time.perf_counter()
+                preview.write_gif(anim, work / f"{model}.gif", args.fps, progress=False)
+                gif = time.perf_counter() - start
+            every = animation_frames.frames(anim, args.fps)
+            if args.frames:
+                start = time.perf_counter()
+                for frame in animation_frames.chosen(every):
+                    export.export(export.Plan(model, frame.name, frame.pose, pose_file), work / "frames")
+                per_frame = (time.perf_counter() - start) / len(animation_frames.chosen(every))
             rows.append((model, name, len(anim.sample_times(args.fps)), cold, statistics.median(warm), size, steps,
-                         frames))
+                         frames, gif, per_frame, len(every)))
     print(f"animation re-timed to {args.seconds:g} s at {args.fps:g} fps")
     print(f"{'model':<11}{'animation':<16}{'samples':>8}{'glb cold s':>11}{'glb warm s':>11}{'glb KB':>8}"
-          f"{'frames':>8}{'scad frames s':>14}")
-    for model, name, samples, cold, warm, size, steps, frames in rows:
-        print(f"{model:<11}{name:<16}{samples:>8}{cold:>11.2f}{warm:>11.2f}{size / 1024:>8.0f}{steps:>8}{frames:>14.2f}")
+          f"{'frames':>8}{'scad frames s':>14}{'preview s':>10}{'export s/frame':>15}{'all frames s':>13}")
+    show = lambda v, w: f"{v:>{w}.2f}" if v is not None else f"{'-':>{w}}"
+    for model, name, samples, cold, warm, size, steps, frames, gif, per_frame, count in rows:
+        print(f"{model:<11}{name:<16}{samples:>8}{cold:>11.2f}{warm:>11.2f}{size / 1024:>8.0f}{steps:>8}{frames:>14.2f}"
+              f"{show(gif, 10)}{show(per_frame, 15)}{show(per_frame * count if per_frame else None, 13)}")
     return 0
 
 
