@@ -8,8 +8,11 @@ for and what the message must say after the file's path. A file in the folder
 without an entry here fails the suite, so the two cannot drift.
 """
 
+import signal
+
 import pytest
 
+from armature import cli
 from conftest import ROOT, run_cli, snapshot
 
 CORPUS = ROOT / "tests" / "bad_animations"
@@ -61,28 +64,60 @@ def test_every_corpus_file_has_an_expectation():
     assert sorted(p.name for p in CORPUS.iterdir()) == sorted(EXPECTED)
 
 
-SCAD_CASES = ["unknown_pose.json", "times_not_increasing.json", "bad_easing.json", "one_keyframe.json"]
+SUBPROCESS_CASES = ["unknown_pose.json", "times_not_increasing.json", "bad_easing.json", "time_nan_literal.json"]
+"""Run as a user runs them (a fresh ``python -m armature``); the rest in this
+process (``cli.main``, the same code, about 0.4 s cheaper each)."""
 
 
-@pytest.mark.parametrize("name, output", [(n, "glb") for n in sorted(EXPECTED)] + [(n, "scad") for n in SCAD_CASES])
-def test_animate_refuses(name, output, exports_dir):
+def main(*argv: str) -> int:
+    """``cli.main`` in this process, pytest's signal handlers put back afterwards."""
+    saved = {sig: signal.getsignal(sig) for sig in (signal.SIGTERM, signal.SIGINT)}
+    try:
+        return cli.main(list(argv))
+    finally:
+        for sig, handler in saved.items():
+            signal.signal(sig, handler)
+
+
+def refused(capsys, model, anim, path, *extra):
+    code = main("animate", model, anim, "--poses", str(path), *extra)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+@pytest.mark.parametrize("output", ["glb", "scad"])
+def test_animate_refuses(name, output, exports_dir, capsys):
     model, anim, message = EXPECTED[name]
     path = CORPUS / name
     before = snapshot(exports_dir)
-    extra = ["--scad", str(exports_dir / "a.scad")] if output == "scad" else []
-    proc = run_cli("animate", model, anim, "--poses", str(path), "--out", str(exports_dir), *extra)
-    assert proc.returncode == 2
-    assert proc.stdout == ""
-    lines = proc.stderr.splitlines()
-    assert len(lines) == 1, proc.stderr
+    extra = ["--out", str(exports_dir)] + (["--scad", str(exports_dir / "a.scad")] if output == "scad" else [])
+    code, out, err = refused(capsys, model, anim, path, *extra)
+    assert code == 2
+    assert out == ""
+    lines = err.splitlines()
+    assert len(lines) == 1, err
     assert lines[0].startswith(f"armature: error: {path}: "), lines[0]
     assert message in lines[0], lines[0]
     assert snapshot(exports_dir) == before
 
 
-@pytest.mark.parametrize("name", ["unknown_pose.json", "times_not_increasing.json", "bad_easing.json"])
-def test_animations_refuses(name):
-    model, _, message = EXPECTED[name]
-    proc = run_cli("animations", model, "--poses", str(CORPUS / name), "--json")
+@pytest.mark.parametrize("name", SUBPROCESS_CASES)
+def test_the_command_refuses(name, exports_dir):
+    model, anim, message = EXPECTED[name]
+    path = CORPUS / name
+    before = snapshot(exports_dir)
+    proc = run_cli("animate", model, anim, "--poses", str(path), "--out", str(exports_dir))
     assert proc.returncode == 2 and proc.stdout == ""
-    assert len(proc.stderr.splitlines()) == 1 and message in proc.stderr
+    assert proc.stderr.splitlines() == [proc.stderr.strip()] and message in proc.stderr
+    assert proc.stderr.startswith(f"armature: error: {path}: ")
+    assert snapshot(exports_dir) == before
+
+
+@pytest.mark.parametrize("name", ["unknown_pose.json", "times_not_increasing.json", "bad_easing.json"])
+def test_animations_refuses(name, capsys):
+    model, _, message = EXPECTED[name]
+    code = main("animations", model, "--poses", str(CORPUS / name), "--json")
+    out, err = capsys.readouterr()
+    assert code == 2 and out == ""
+    assert len(err.splitlines()) == 1 and message in err
