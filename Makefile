@@ -176,6 +176,8 @@ $(GLTF_VALIDATOR): | $(STAMP)
 	npm install --silent --no-audit --no-fund --prefix "$(VENV)/node" gltf-validator@$(GLTF_VALIDATOR_VERSION)
 
 $(BLENDER_STAMP): | $(STAMP)
+	@$(BLENDER_PYTHON) -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11))' 2>/dev/null || { echo "setup: PyPI's bpy" \
+	  "4.5 is built for CPython 3.11 only; install python3.11 or set BLENDER_PYTHON=/path/to/python3.11" >&2; exit 1; }
 	$(BLENDER_PYTHON) -m venv $(VENV)/blender
 	$(VENV)/blender/bin/python -m pip install --quiet --upgrade pip
 	$(VENV)/blender/bin/python -m pip install --quiet bpy==$(BPY_VERSION)
