@@ -14,6 +14,11 @@
     armature compare MODEL [POSE] [--poses F] [--json] [--whole openscad|parts|none] [--report DIR]
     armature clean [--out DIR] [--dry-run]      remove the kit's exports from DIR, nothing else
     armature engines [--json]                   the OpenSCAD engines found, and which one renders
+    armature animations MODEL [--poses F] [--json]   the animations of a model and their keyframes
+    armature preview MODEL ANIM --out F.gif [--fps 8] [--size 240x240]   an animated GIF, by OpenSCAD
+    armature gltf MODEL POSE [--poses F] [--out DIR]   a still pose as <model>-<pose>.glb
+    armature scad-animations [--out DIR]        scad/animations/<model>-<anim>.scad, played by $t
+    armature animate MODEL ANIM [--fps N] [--out DIR] [--scad F.scad] [--frames] [--poses F]   <model>-<anim>.glb
 
 The commands that run OpenSCAD (export, table --source openscad, render,
 pictures, compare) take ``--engine manifold|cgal``, as
@@ -117,8 +122,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--size", default="480x480", help="WIDTHxHEIGHT in pixels")
     _engine_arg(p)
 
-    p = sub.add_parser("pictures", help="render every pose of every model (or --model) to DIR/<model>-<pose>.png "
-                                            "and remove the pictures of poses that no longer exist")
+    p = sub.add_parser("pictures", help="render every pose of every model (or --model) to DIR/<model>-<pose>.png, "
+                                        "every animation to DIR/<model>-<animation>.gif, and remove the "
+                                        "pictures of poses that no longer exist")
     p.add_argument("--model", help="only this model")
     p.add_argument("--out", type=Path, default=Path("docs/pictures"), metavar="DIR")
     p.add_argument("--view", default="iso", help="front, side or iso (default)")
@@ -145,7 +151,119 @@ def build_parser() -> argparse.ArgumentParser:
                                      "nothing else")
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="the exports folder (default exports/)")
     p.add_argument("--dry-run", action="store_true", help="only list what would be removed")
+    p = sub.add_parser("animations", help="the animations of a model, checked, with their keyframes")
+    _model_arg(p)
+    _poses_arg(p)
+    p.add_argument("--json", action="store_true", help="print JSON")
+
+    p = sub.add_parser("animate", help="write an animation as an animated glTF (<model>-<animation>.glb), "
+                                       "or as an OpenSCAD file driven by $t (--scad)")
+    _model_arg(p)
+    p.add_argument("animation", help="the animation")
+    _poses_arg(p)
+    p.add_argument("--fps", type=float, default=24.0, help="frames per second of the glTF's samples (default 24)")
+    p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default exports/)")
+    p.add_argument("--scad", type=Path, metavar="FILE.scad",
+                   help="write the OpenSCAD animation file (View > Animate in the GUI) instead of the glTF")
+    p.add_argument("--frames", action="store_true",
+                   help="also write every frame's STL and 3MF from both implementations "
+                        "(<model>-<animation>_f<i>-<implementation>.<ext>) and compare them like poses: "
+                        "every frame's world matrices, the meshes of the first, middle and last; exit 1 on a mismatch")
+    p = sub.add_parser("preview", help="render an animation frame by frame with OpenSCAD into an animated GIF")
+    _model_arg(p)
+    p.add_argument("animation", help="the animation")
+    _poses_arg(p)
+    p.add_argument("--out", type=Path, required=True, metavar="FILE.gif", help="the GIF to write")
+    p.add_argument("--fps", type=float, default=8.0, help="frames per second (default 8)")
+    p.add_argument("--size", default="240x240", help="WIDTHxHEIGHT in pixels")
+
+    p = sub.add_parser("gltf", help="write a still pose as glTF (<model>-<pose>.glb): the tree's hierarchy, "
+                                    "no animation")
+    _model_arg(p)
+    p.add_argument("pose", help="the pose (parameter set)")
+    _poses_arg(p)
+    p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default exports/)")
+
+    p = sub.add_parser("scad-animations", help="write every model's OpenSCAD animation files "
+                                               "(scad/animations/<model>-<animation>.scad)")
+    p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default scad/animations/)")
     return parser
+
+
+def _cmd_preview(args: argparse.Namespace) -> int:
+    from armature import animation, preview
+
+    anim = animation.resolve(args.model, args.animation, args.poses)
+    print(preview.write_gif(anim, args.out, args.fps, _size(args.size)))
+    return 0
+
+
+def _cmd_gltf(args: argparse.Namespace) -> int:
+    from armature import gltf, paths
+
+    pose = poses.resolve(args.model, args.pose, args.poses)
+    out = args.out if args.out is not None else paths.EXPORTS_DIR
+    print(gltf.write_pose(args.model, pose, out / f"{args.model}-{args.pose}.glb"))
+    return 0
+
+
+def _cmd_scad_animations(args: argparse.Namespace) -> int:
+    from armature import animation_scad
+
+    for path in animation_scad.write_all(args.out):
+        print(path)
+    return 0
+
+
+def _cmd_animations(args: argparse.Namespace) -> int:
+    from armature import animation
+
+    table = animation.resolve_all(args.model, args.poses)
+    if args.json:
+        print(json.dumps([a.as_dict() for a in table.values()], indent=2))
+        return 0
+    for name, anim in table.items():
+        keys = ", ".join(f"{k.pose}@{k.time:g}s {k.easing}" for k in anim.keyframes)
+        print(f"{name:<16}{anim.duration:>6g} s  {keys}")
+    return 0
+
+
+def _cmd_animate(args: argparse.Namespace) -> int:
+    from armature import animation
+
+    anim = animation.resolve(args.model, args.animation, args.poses)
+    animation.sample_times(anim.duration, args.fps)  # a bad --fps is refused before build123d loads
+    if args.scad is not None:
+        from armature import animation_scad
+
+        print(animation_scad.write(anim, args.scad))
+        return 0
+    from armature import gltf, paths
+
+    out = args.out if args.out is not None else paths.EXPORTS_DIR
+    print(gltf.write_animation(anim, out / f"{anim.model}-{anim.name}.glb", args.fps))
+    if not args.frames:
+        return 0
+    from armature import animation_frames
+
+    every = animation_frames.frames(anim, args.fps)
+    for i, frame in enumerate(every, start=1):
+        if sys.stderr.isatty():
+            print(f"\rframe {i}/{len(every)}", end="", file=sys.stderr, flush=True)
+        from armature import export
+
+        for path in export.export(export.Plan(anim.model, frame.name, frame.pose, anim.path), out):
+            print(path)
+    if sys.stderr.isatty():
+        print(file=sys.stderr)
+    errors = animation_frames.matrix_errors(anim, args.fps)
+    worst = max(range(len(errors)), key=errors.__getitem__)
+    matrices_ok = errors[worst] <= 2e-3
+    print(f"world matrices of {len(errors)} frames: largest difference {errors[worst]:.6f} "
+          f"(frame {worst}) {'ok' if matrices_ok else 'MISMATCH'}")
+    reports = animation_frames.compare_frames(anim, args.fps)
+    print("\n\n".join(r.table() for r in reports))
+    return 0 if matrices_ok and all(r.ok for r in reports) else 1
 
 
 def _cmd_joints(args: argparse.Namespace) -> int:
@@ -241,11 +359,15 @@ def _cmd_render(args: argparse.Namespace) -> int:
 def _cmd_pictures(args: argparse.Namespace) -> int:
     from armature import pictures
 
+    from armature import animation, preview
+
     chosen = [args.model] if args.model else list(models.names())
     for model in chosen:
         for pose in poses.available(model):
             out = args.out / pictures.picture_name(model, pose)
             print(pictures.render(model, pose, out, args.view, _size(args.size)))
+        for anim in animation.resolve_all(model).values():
+            print(preview.write_gif(anim, args.out / f"{model}-{anim.name}.gif"))
     for path in pictures.prune(args.out, chosen):
         print(f"removed {path} (no such pose)")
     return 0
@@ -292,7 +414,9 @@ def _cmd_engines(args: argparse.Namespace) -> int:
 _COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan, "export": _cmd_export,
              "urdf": _cmd_urdf,
              "tree": _cmd_tree, "table": _cmd_table, "render": _cmd_render, "pictures": _cmd_pictures,
-             "compare": _cmd_compare, "clean": _cmd_clean, "engines": _cmd_engines}
+             "compare": _cmd_compare, "clean": _cmd_clean, "animations": _cmd_animations,
+             "animate": _cmd_animate, "scad-animations": _cmd_scad_animations,
+             "gltf": _cmd_gltf, "preview": _cmd_preview, "engines": _cmd_engines}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
