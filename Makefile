@@ -241,7 +241,7 @@ _export: $(foreach m,$(sort $(EXPORT_MODELS)),$(call export_files,$(m)))
 
 test: setup ## Run the test suite; JUnit XML and the reports of failing comparisons go to REPORTS (reports/)
 	@mkdir -p "$$REPORTS"; rc=0; ARMATURE_REPORTS="$$(cd "$$REPORTS" && pwd)" $(VENV)/bin/python -c \
-	  'import os, shlex, sys, pytest; sys.exit(pytest.main(["--junitxml=" + os.path.join(os.environ["ARMATURE_REPORTS"], "junit.xml"), *shlex.split(os.environ["PYTEST_ARGS"])]))' \
+	  'import os, shlex, sys, pytest; sys.exit(pytest.main(["--junitxml=" + os.path.join(os.environ["ARMATURE_REPORTS"], "junit.xml"), "-n", os.environ.get("ARMATURE_TEST_WORKERS", "2"), "--dist", "loadgroup", *shlex.split(os.environ["PYTEST_ARGS"])]))' \
 	  || rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests; that is a failure" >&2; exit 1; fi; \
 	exit $$rc

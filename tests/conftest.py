@@ -3,11 +3,15 @@ write only below pytest's ``tmp_path``."""
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import json
 import os
+import pickle
 import secrets
 import subprocess
+import tempfile
+import time
 import sys
 from pathlib import Path
 
@@ -23,6 +27,28 @@ SEED = int(os.environ.get("ARMATURE_SEED") or secrets.randbits(32))
 
 def pytest_report_header(config):
     return f"random poses: ARMATURE_SEED={SEED} (set it to draw the same poses again)"
+
+
+def pytest_configure(config):
+    """In the controlling process (not an xdist worker): hand the workers, which
+    start after this, the run's seed and a folder for their comparisons (a
+    fresh one, even where a pytest run by a test inherited its parent's)."""
+    if hasattr(config, "workerinput"):   # an xdist worker: its controller set these
+        return
+    os.environ["ARMATURE_SEED"] = str(SEED)
+    os.environ["ARMATURE_COMPARISONS"] = tempfile.mkdtemp(prefix="armature-comparisons-")
+
+
+SINGLE_WORKER = {"test_compare.py", "test_random_poses.py"}
+"""Files whose tests xdist may spread over its workers one by one; every other
+file keeps to one worker (`--dist loadgroup`), so its module fixtures (a GUI,
+FreeCAD, an export) run once."""
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if item.path.name not in SINGLE_WORKER:
+            item.add_marker(pytest.mark.xdist_group(item.path.stem))
 
 ARMATURE = [sys.executable, "-m", "armature"]
 REPORTS = Path(os.environ.get("ARMATURE_REPORTS") or ROOT / "reports")
@@ -127,11 +153,27 @@ COMPARISONS: list = []
 
 @pytest.fixture
 def record():
-    """Keep a comparison report for the summary CI prints after the tests."""
+    """Keep a comparison report for the summary CI prints after the tests
+    (pickled into the run's folder: xdist's workers are other processes)."""
     def keep(report):
         COMPARISONS.append(report)
+        folder = os.environ.get("ARMATURE_COMPARISONS")
+        if folder:
+            kept = copy.copy(report)
+            kept.meshes = {}
+            name = f"{time.time_ns()}-{os.environ.get('PYTEST_XDIST_WORKER', 'main')}-{len(COMPARISONS)}.pickle"
+            Path(folder, name).write_bytes(pickle.dumps(kept))
         return report
     return keep
+
+
+def _comparisons() -> list:
+    """Every report recorded in this run, by any process, in the order made."""
+    folder = os.environ.get("ARMATURE_COMPARISONS")
+    if not folder or not Path(folder).is_dir():
+        return list(COMPARISONS)
+    files = sorted(Path(folder).glob("*.pickle"), key=lambda p: int(p.name.split("-")[0]))
+    return [pickle.loads(p.read_bytes()) for p in files]
 
 
 def pytest_terminal_summary(terminalreporter):
@@ -141,19 +183,22 @@ def pytest_terminal_summary(terminalreporter):
     Where ``GITHUB_STEP_SUMMARY`` names a file (GitHub Actions), the same
     table is appended to it as Markdown: the job's summary page shows it.
     """
-    if not COMPARISONS:
+    if hasattr(terminalreporter.config, "workerinput"):
+        return
+    comparisons = _comparisons()
+    if not comparisons:
         return
     summary = os.environ.get("GITHUB_STEP_SUMMARY")
     if summary:
         from armature import report
 
         with open(summary, "a", encoding="utf-8") as f:
-            f.write(report.summary_markdown(COMPARISONS) + "\n")
+            f.write(report.summary_markdown(comparisons) + "\n")
     tr = terminalreporter
     tr.section("mesh comparisons: OpenSCAD against build123d (largest surface distance / its tolerance, mm)")
     tr.write_line(f"{'model':<11}{'pose':<20}{'parts':>6}  {'worst part':<22}{'distance':>10}{'tolerance':>11}"
                   f"  {'held by':<27}{'whole':>10}{'tolerance':>11}  result")
-    for r in COMPARISONS:
+    for r in comparisons:
         whole = r.whole.distance if r.whole is not None else None
         if r.parts:
             worst = max(r.parts, key=lambda p: p.distance.ratio)

@@ -86,22 +86,22 @@ def _start_export(out):
 
 
 def _wait_for_openscad_temporary(out, proc, limit=60):
-    # Two runs (STL and 3MF) in parallel; one where the engine cannot write 3MF
-    # (the export then writes the STL's mesh as the 3MF).
-    runs = 2 if engines.choose("mesh", note=False).engine.three_mf else 1
     deadline = time.monotonic() + limit
     while time.monotonic() < deadline:
-        if len(_openscad_children()) == runs:
+        if _openscad_children(out):
             return
         assert proc.poll() is None, proc.communicate()
         time.sleep(0.02)
     raise AssertionError("OpenSCAD never started writing")
 
 
-def _openscad_children():
-    """The OpenSCAD runs of an export: the engine in use, as the runner starts it
-    (``openscad --hardwarnings ...`` or ``node openscad_wasm.mjs --hardwarnings ...``)."""
-    pattern = re.escape(" ".join(engines.choose("mesh", note=False).argv())) + ".*robot_arm-wave"
+def _openscad_children(out):
+    """The OpenSCAD runs of an export into ``out`` (its whole model, written
+    into a work folder there): the engine in use, as the runner starts it
+    (``openscad --hardwarnings ...`` or ``node openscad_wasm.mjs --hardwarnings ...``).
+    Other tests' runs, in another xdist worker, write elsewhere."""
+    pattern = (re.escape(" ".join(engines.choose("mesh", note=False).argv())) + ".*"
+               + re.escape(str(out)) + ".*robot_arm-wave")
     out = subprocess.run(["pgrep", "-f", pattern], capture_output=True, text=True, encoding="utf-8", errors="replace")
     return out.stdout.split()
 
@@ -115,14 +115,14 @@ def test_sigterm_mid_export_leaves_the_earlier_export_and_no_temporary(exports_d
     assert proc.returncode == 128 + signal.SIGTERM
     assert "stopped by signal" in err
     assert snapshot(exports_dir) == before
-    assert _openscad_children() == []
+    assert _openscad_children(exports_dir) == []
 
 
 def test_openscad_killed_mid_run_fails_the_export_and_leaves_no_temporary(exports_dir):
     before = snapshot(exports_dir)
     proc = _start_export(exports_dir)
     _wait_for_openscad_temporary(exports_dir, proc)
-    for pid in _openscad_children():
+    for pid in _openscad_children(exports_dir):
         os.kill(int(pid), signal.SIGKILL)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 2

@@ -35,8 +35,11 @@ def test_the_command_renders_then_prunes(tmp_path):
     proc = run_cli("pictures", "--model", "robot_arm", "--out", str(tmp_path), "--size", "64x64")
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.splitlines()[-1] == f"removed {tmp_path / 'robot_arm-ghost.png'} (no such pose)"
+    from armature import animation, poses
+
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
-        ["car-ghost.png", "notes.png"] + [f"robot_arm-{p}.png" for p in ("rest", "reach", "wave", "fold")])
+        ["car-ghost.png", "notes.png"] + [f"robot_arm-{p}.png" for p in poses.available("robot_arm")]
+        + [f"robot_arm-{a}.gif" for a in animation.resolve_all("robot_arm")])
 
 
 def test_the_readmes_pictures_are_all_of_existing_poses():

@@ -89,12 +89,12 @@ def test_a_joint_off_in_the_scad_file_shows_in_a_picture_per_mismatching_part(br
     assert set(data["engine"]) >= {"OpenSCAD", "build123d", "armature"}
     for part in comparison["parts"]:
         for figure in part["figures"]:   # the surface figures say where; a volume is everywhere
-            assert (figure["where"] is not None and len(figure["where"]) == 3) == figure["name"].startswith("surface")
+            assert (figure["where"] is not None and len(figure["where"]) == 3) == (figure["name"] != "symmetric difference mm3")
 
     md = (out / "report.md").read_text(encoding="utf-8")
     assert "## robot_arm wave: FAIL" in md and "### whole (parts)" in md
     for name in ("base", "lower_arm", *MISMATCHING):
-        assert re.search(rf"^\| {name} \| surface [^|]+ \| [0-9.]+ \| [0-9.]+ \| \(", md, re.M), name
+        assert re.search(rf"^\| {name} \| (?:surface|placement)[^|]+ \| [0-9.]+ \| [0-9.]+ \| \(", md, re.M), name
     for name in pictures:
         assert f"]({name})" in md
     assert "orange" in md and "blue" in md  # which colour is which
@@ -205,7 +205,7 @@ def test_the_suite_writes_junit_xml_the_failing_reports_and_the_step_summary(bro
     text = summary.read_text(encoding="utf-8")
     assert text.startswith("earlier steps' summary\n")  # appended, not replaced
     assert "| model | pose | parts | worst part |" in text
-    assert re.search(r"^\| robot_arm \| wave \| 4 \| gripper \| surface [^|]+ \| [0-9.]+ \| [0-9.]+ \| .*\*\*FAIL\*\*: upper_arm, "
+    assert re.search(r"^\| robot_arm \| wave \| 4 \| gripper \| (?:surface|placement)[^|]+ \| [0-9.]+ \| [0-9.]+ \| .*\*\*FAIL\*\*: upper_arm, "
                      r"gripper, whole \|$", text, re.M), text
 
 

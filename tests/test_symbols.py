@@ -20,8 +20,14 @@ def cache(tmp_path_factory):
         yield folder
 
 
+TURNED = {"robot_arm": "fold", "car": "turn_left", "humanoid": "cheer", "traffic": "turning"}
+"""A pose of each model with its joints well turned. (Not the car's and the
+traffic's far drives: OpenSCAD's CSG tree prints 6 significant digits, so a
+car 1000 mm out is placed to 0.005 mm, and the instanced mesh drifts by that.)"""
+
+
 def _last_pose(model: str) -> str:
-    return poses.available(model)[-1]  # turned joints: cheer, fold, turning
+    return TURNED.get(model) or poses.available(model)[-1]
 
 
 @pytest.mark.parametrize("model", models.names())

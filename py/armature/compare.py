@@ -88,6 +88,9 @@ class Figure:
         where: (3,) float, the world point of the worst sample, or ``None``.
         kind: the kind of face whose tolerance held the worst sample
             (``plane``, ``cylinder near curved edge``, ...), or ``""``.
+        other: (3,) float, where the same point is on the other side, when
+            the figure knows it (a placement: the vertex as OpenSCAD places
+            it), else ``None``.
     """
 
     name: str
@@ -95,6 +98,7 @@ class Figure:
     tolerance: float
     where: tuple[float, float, float] | None = None
     kind: str = ""
+    other: tuple[float, float, float] | None = None
 
     @property
     def ok(self) -> bool:
@@ -110,7 +114,8 @@ class Figure:
 
     def as_dict(self) -> dict:
         return {"name": self.name, "value": self.value, "tolerance": self.tolerance, "ok": self.ok,
-                "where": list(self.where) if self.where is not None else None, "kind": self.kind}
+                "where": list(self.where) if self.where is not None else None, "kind": self.kind,
+                "other": list(self.other) if self.other is not None else None}
 
 
 @dataclass
@@ -494,8 +499,19 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
 PLACEMENT_FIGURE = "placement mm"
 PLACEMENT_TOLERANCE = 2e-3
 """How far (mm) a part's OpenSCAD placement may move its symbol's vertices from
-the Python one's: OpenSCAD's CSG tree prints its matrices to 6 significant
-digits (measured: at most 0.00013 mm in the shipped poses)."""
+the Python one's, near the origin (measured: at most 0.00013 mm in the shipped
+poses), plus :data:`PLACEMENT_RELATIVE` of the distance from the origin:
+OpenSCAD's CSG tree prints its matrices to 6 significant digits, so a car
+1000 mm out is placed only to about 0.005 mm."""
+
+PLACEMENT_RELATIVE = 1e-5
+"""The relative part of the placement tolerance: twice the 6 significant
+digits' rounding (5e-6)."""
+
+
+def placement_tolerance(points: np.ndarray) -> float:
+    """The placement tolerance (mm) for a symbol placed at ``points`` ((n, 3) float, world)."""
+    return PLACEMENT_TOLERANCE + PLACEMENT_RELATIVE * float(np.linalg.norm(points, axis=1).max(initial=0.0))
 
 _SYMBOLS: dict[tuple, tuple] = {}
 """(OpenSCAD symbol key, the build123d shape's id) -> (shape, PartReport,
@@ -533,7 +549,7 @@ def _placed(name: str, symbol: PartReport, scad_mesh: trimesh.Trimesh, py_matrix
     any vertex of the symbol lies between OpenSCAD's placement and Python's."""
     def carried(f: Figure) -> Figure:
         where = None if f.where is None else tuple(float(c) for c in py_matrix[:3, :3] @ f.where + py_matrix[:3, 3])
-        return Figure(f.name, f.value, f.tolerance, where, f.kind)
+        return Figure(f.name, f.value, f.tolerance, where, f.kind)  # no other: nearest point of the other mesh
 
     figures = [carried(f) for f in symbol.figures]
     if frame is None or frame.symbol != symbol_name:
@@ -545,8 +561,8 @@ def _placed(name: str, symbol: PartReport, scad_mesh: trimesh.Trimesh, py_matrix
         b = v @ py_matrix[:3, :3].T + py_matrix[:3, 3]
         d = np.linalg.norm(a - b, axis=1)
         w = int(np.argmax(d))
-        figures.append(Figure(PLACEMENT_FIGURE, float(d[w]), PLACEMENT_TOLERANCE, tuple(float(c) for c in b[w]),
-                              "placement"))
+        figures.append(Figure(PLACEMENT_FIGURE, float(d[w]), placement_tolerance(b), tuple(float(c) for c in b[w]),
+                              "placement", tuple(float(c) for c in a[w])))
     return PartReport(name, figures, symbol.vertices, symbol.samples, symbol.kinds)
 
 

@@ -152,7 +152,10 @@ def offset(part: PartReport, meshes: tuple[trimesh.Trimesh, trimesh.Trimesh]) ->
         whether the worst point is on OpenSCAD's mesh (the mesh it lies
         nearer to: a vertex lies on its own).
     """
-    point = np.asarray(worst(part).where, dtype=float)
+    figure = worst(part)
+    point = np.asarray(figure.where, dtype=float)
+    if figure.other is not None:  # a placement: the same vertex, placed by build123d's tree and by OpenSCAD's
+        return np.asarray(figure.other, dtype=float), point, True
     scad, b123d = meshes
     to_scad, to_b123d = (float(np.linalg.norm(_nearest(point, m) - point)) for m in meshes)
     on_openscad = to_scad <= to_b123d
@@ -491,11 +494,14 @@ def summary_markdown(reports: Sequence[Report]) -> str:
             "| whole: worst figure | value | tolerance | result |",
             "|---|---|---:|---|---|---:|---:|---|---:|---:|---|"]
     for r in reports:
-        worst_part = max(r.parts, key=lambda p: _ratio(headline(p)))
-        d = headline(worst_part)
         whole = headline(r.whole) if r.whole is not None else None
-        rows.append(f"| {r.model} | {r.pose} | {len(r.parts)} | {worst_part.name} | {d.name} | {_f(d.value)} "
-                    f"| {_f(d.tolerance)} | "
+        if r.parts:
+            worst_part = max(r.parts, key=lambda p: _ratio(headline(p)))
+            d = headline(worst_part)
+            part = f"{worst_part.name} | {d.name} | {_f(d.value)} | {_f(d.tolerance)}"
+        else:   # the whole alone (an export read back)
+            part = "- | - | - | -"
+        rows.append(f"| {r.model} | {r.pose} | {len(r.parts)} | {part} | "
                     + (f"{whole.name} | {_f(whole.value)} | {_f(whole.tolerance)}" if whole else "- | - | -")
                     + f" | {'PASS' if r.ok else '**FAIL**: ' + ', '.join(r.failed)} |")
     return "\n".join(rows) + "\n"
