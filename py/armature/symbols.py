@@ -31,7 +31,6 @@ import os
 import re
 import tempfile
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping
 
@@ -39,6 +38,7 @@ import numpy as np
 import trimesh
 
 from armature import engines, faceting, models, openscad
+from armature.csg import Frame
 
 _INCLUDE = re.compile(r"\b(?:include|use)\s*<([^>]+)>")
 _COMMENTS = re.compile(r"/\*.*?\*/|//[^\n]*", re.S)
@@ -46,19 +46,9 @@ WORKERS = 2
 """Symbols render this many at a time (the CI machine has 2 cores)."""
 
 
-@dataclass(frozen=True)
-class Instance:
-    """One node placed: its name, the symbol it instances and its world matrix.
-
-    Attributes:
-        name: the node's name.
-        symbol: the symbol it instances.
-        matrix: (4, 4) float world matrix.
-    """
-
-    name: str
-    symbol: str
-    matrix: np.ndarray
+Instance = Frame
+"""One node placed: its name, the symbol it instances and its world matrix
+(OpenSCAD's, from its CSG tree: :class:`armature.csg.Frame`)."""
 
 
 def scad_sources(scad: Path | str) -> list[Path]:
@@ -189,7 +179,7 @@ def openscad_instances(model: str, pose: Mapping[str, float]) -> list[Instance]:
 
     frames = csg.node_frames(model, pose)
     drawn = {f.symbol for f in frames.values() if _has_shape(model, f.symbol)}
-    return [Instance(f.name, f.symbol, f.matrix) for f in frames.values() if f.symbol in drawn]
+    return [f for f in frames.values() if f.symbol in drawn]
 
 
 def _has_shape(model: str, symbol: str) -> bool:
