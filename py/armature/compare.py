@@ -13,7 +13,11 @@ node's world matrix, so a pose is compared as the lecture builds it:
   of the symbol lies between the two placements (``placement mm``, held to
   :data:`PLACEMENT_TOLERANCE`);
 - and the **whole** posed model, against OpenSCAD's own render of it or the
-  union of its placed symbols, by the same three figures.
+  union of its placed symbols, by the same three figures; build123d's whole
+  is the union of its placed symbol meshes, each triangle keeping its part
+  and face (:mod:`armature.whole`), so each point keeps its face's
+  tolerance and the seams where parts cut each other are zoned as OCCT's
+  fuse zoned them.
 
 The three figures of a shape (:func:`compare_shape`):
 
@@ -449,8 +453,8 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
         OpenSCADError: an OpenSCAD run failed.
     """
     from armature import csg, symbols
-    from armature.shapes import union
     from armature.tree import world_matrices_recursive
+    from armature.whole import PlacedSymbol, union_faced
 
     if whole not in ("openscad", "parts", None):
         raise ValueError(f"whole={whole!r}: give 'openscad', 'parts' or None")
@@ -485,14 +489,13 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
                 meshes[n] = (placed_scad.get(n, scad_symbols[node.symbol]), symbols.place(faced.mesh, py_world[n]))
         whole_report = None
         if whole is not None:
-            fused = union([nodes[n].shape.moved(_location(py_world[n])) for n in nodes])
+            py_whole = union_faced([PlacedSymbol(n, *symbol_mesh(nodes[n].shape), py_world[n]) for n in nodes])
             scad_whole = whole_future.result() if whole_future is not None else \
                 union_meshes([placed_scad[n] for n in names if n in placed_scad])
-            faced = tessellate_faces(fused)
-            whole_report = compare_faced(f"whole ({whole})", scad_whole, faced, surface_tolerance(fused, faced),
+            whole_report = compare_faced(f"whole ({whole})", scad_whole, py_whole.faced, py_whole.tolerance,
                                          WHOLE_SAMPLE_SPACING)
             if keep_meshes:
-                meshes["whole"] = (scad_whole, faced.mesh)
+                meshes["whole"] = (scad_whole, py_whole.faced.mesh)
     return Report(model, label, reports, whole_report, meshes)
 
 
@@ -514,8 +517,24 @@ def placement_tolerance(points: np.ndarray) -> float:
     return PLACEMENT_TOLERANCE + PLACEMENT_RELATIVE * float(np.linalg.norm(points, axis=1).max(initial=0.0))
 
 _SYMBOLS: dict[tuple, tuple] = {}
-"""(OpenSCAD symbol key, the build123d shape's id) -> (shape, PartReport,
-FacedMesh): each symbol compared once a process, in its own frame."""
+"""(OpenSCAD symbol key, the build123d shape's id) -> (shape, PartReport):
+each symbol compared once a process, in its own frame."""
+
+_SYMBOL_MESHES: dict[int, tuple] = {}
+"""The build123d shape's id -> (shape, FacedMesh, SurfaceTolerance): each
+symbol's solid meshed and bounded once a process."""
+
+
+def symbol_mesh(shape) -> tuple[FacedMesh, SurfaceTolerance]:
+    """A symbol's solid (its own frame) meshed face by face, and its tolerance
+    field; made once a process and kept (the models build a symbol's solid
+    once, so every pose's nodes share it)."""
+    hit = _SYMBOL_MESHES.get(id(shape))
+    if hit is None or hit[0] is not shape:
+        faced = tessellate_faces(shape)
+        hit = (shape, faced, surface_tolerance(shape, faced))
+        _SYMBOL_MESHES[id(shape)] = hit
+    return hit[1], hit[2]
 
 
 def _symbol_report(model: str, symbol: str, shape, scad_mesh: trimesh.Trimesh,
@@ -524,22 +543,13 @@ def _symbol_report(model: str, symbol: str, shape, scad_mesh: trimesh.Trimesh,
     module against the build123d solid), made once and kept."""
     from armature import symbols
 
+    faced, tolerance = symbol_mesh(shape)
     key = (symbols.openscad_key(model, symbol, overrides=overrides), id(shape))
     hit = _SYMBOLS.get(key)
     if hit is None or hit[0] is not shape:
-        faced = tessellate_faces(shape)
-        hit = (shape, compare_faced(symbol, scad_mesh, faced, surface_tolerance(shape, faced)), faced)
+        hit = (shape, compare_faced(symbol, scad_mesh, faced, tolerance))
         _SYMBOLS[key] = hit
-    return hit[1], hit[2]
-
-
-def _location(matrix: np.ndarray):
-    from build123d import Location
-    from OCP.gp import gp_Trsf
-
-    t = gp_Trsf()
-    t.SetValues(*matrix[0, :4], *matrix[1, :4], *matrix[2, :4])
-    return Location(t)
+    return hit[1], faced
 
 
 def _placed(name: str, symbol: PartReport, scad_mesh: trimesh.Trimesh, py_matrix: np.ndarray,

@@ -145,6 +145,31 @@ class SurfaceTolerance:
         return np.maximum(face_tol, edge_tol), kinds
 
 
+def edge_factor(sine):
+    """How much two faces meeting at an angle of this sine widen the bound near
+    their edge: ``1 / sine``, at most :data:`SHALLOW_ANGLE_CAP`. Floats or arrays."""
+    sine = np.asarray(sine, dtype=float)
+    return np.minimum(SHALLOW_ANGLE_CAP, 1.0 / np.maximum(sine, 1.0 / SHALLOW_ANGLE_CAP))
+
+
+def edge_tolerance(bound, factor):
+    """The tolerance (mm) near a curved edge: the precision plus ``factor``
+    (``1 / sin`` of the angle between its faces, capped) times ``bound`` (the
+    sum of its two faces' bounds). Floats or arrays."""
+    return FILE_PRECISION + factor * bound
+
+
+def edge_reach(bound, factor, spacing):
+    """How far (mm) from a curved edge its tolerance holds, for zone points
+    ``spacing`` apart along it. Floats or arrays."""
+    return ZONE_FACTOR * factor * bound + FILE_PRECISION + spacing / 2
+
+
+def edge_spacing(bound):
+    """The spacing (mm) of zone points along an edge of ``bound``."""
+    return np.maximum(bound, 0.02)
+
+
 def _face_bound(face, kind: int) -> tuple[str, float]:
     """(kind name, faceting bound + OCCT deflection) of one meshed face."""
     from OCP.BRepAdaptor import BRepAdaptor_Surface
@@ -262,7 +287,7 @@ def surface_tolerance(shape, faced) -> SurfaceTolerance:
         if not curved:
             continue  # two planes meet on a straight line: both held to the precision
         edge_bound = sum(bounds[i].bound for i in around[:2])
-        spacing = max(edge_bound, 0.02)
+        spacing = float(edge_spacing(edge_bound))
         along = _edge_points(edge, spacing)
         factor = 1.0
         for p in along[np.linspace(0, len(along) - 1, EDGE_SAMPLES).round().astype(int)]:
@@ -272,11 +297,10 @@ def surface_tolerance(shape, faced) -> SurfaceTolerance:
                 factor = SHALLOW_ANGLE_CAP
                 break
             sine = float(np.linalg.norm(np.cross(n1, n2)))
-            factor = max(factor, min(SHALLOW_ANGLE_CAP, 1.0 / sine if sine > 0 else SHALLOW_ANGLE_CAP))
-        tol = FILE_PRECISION + factor * edge_bound
+            factor = max(factor, float(edge_factor(sine)))
         points.append(along)
-        tolerance.append(np.full(len(along), tol))
-        reach.append(np.full(len(along), ZONE_FACTOR * factor * edge_bound + FILE_PRECISION + spacing / 2))
+        tolerance.append(np.full(len(along), edge_tolerance(edge_bound, factor)))
+        reach.append(np.full(len(along), edge_reach(edge_bound, factor, spacing)))
     zones = EdgeZone(np.vstack(points) if points else np.zeros((0, 3)),
                      np.concatenate(tolerance) if tolerance else np.zeros(0),
                      np.concatenate(reach) if reach else np.zeros(0))
