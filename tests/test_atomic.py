@@ -80,9 +80,15 @@ def test_a_stale_temporary_of_a_killed_run_is_removed_next_time(tmp_path):
 
 
 def _start_export(out):
+    """``armature export robot_arm wave`` into ``out``, with a cache and a
+    temporary folder of its own beside it: its symbols are rendered, by
+    OpenSCAD runs whose files are in that folder alone."""
+    work = out.parent / "export-work"
+    (work / "cache").mkdir(parents=True, exist_ok=True)
+    env = {**os.environ, "TMPDIR": str(work), "ARMATURE_CACHE": str(work / "cache")}
     return subprocess.Popen([sys.executable, "-m", "armature", "export", "robot_arm", "wave", "--out", str(out)],
                             cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, encoding="utf-8", errors="replace",
-                            stdin=subprocess.DEVNULL)
+                            stdin=subprocess.DEVNULL, env=env)
 
 
 def _wait_for_openscad_temporary(out, proc, limit=60):
@@ -96,14 +102,20 @@ def _wait_for_openscad_temporary(out, proc, limit=60):
 
 
 def _openscad_children(out):
-    """The OpenSCAD runs of an export into ``out`` (its whole model, written
-    into a work folder there): the engine in use, as the runner starts it
-    (``openscad --hardwarnings ...`` or ``node openscad_wasm.mjs --hardwarnings ...``).
-    Other tests' runs, in another xdist worker, write elsewhere."""
+    """The OpenSCAD runs of an export into ``out`` (its symbols and its CSG
+    tree, written into the export's own temporary folder): the engine in
+    use, as the runner starts it (``openscad --hardwarnings ...`` or
+    ``node openscad_wasm.mjs --hardwarnings ...``). Other tests' runs, in
+    another xdist worker, write elsewhere."""
     pattern = (re.escape(" ".join(engines.choose("mesh", note=False).argv())) + ".*"
-               + re.escape(str(out)) + ".*robot_arm-wave")
+               + re.escape(str(out.parent / "export-work")))
     out = subprocess.run(["pgrep", "-f", pattern], capture_output=True, text=True, encoding="utf-8", errors="replace")
     return out.stdout.split()
+
+
+def _no_temporary_in_the_cache(out):
+    """The symbol cache holds whole meshes only: none half-written."""
+    return [p.name for p in (out.parent / "export-work" / "cache").rglob("*") if ".tmp" in p.name]
 
 
 def test_sigterm_mid_export_leaves_the_earlier_export_and_no_temporary(exports_dir):
@@ -116,6 +128,7 @@ def test_sigterm_mid_export_leaves_the_earlier_export_and_no_temporary(exports_d
     assert "stopped by signal" in err
     assert snapshot(exports_dir) == before
     assert _openscad_children(exports_dir) == []
+    assert _no_temporary_in_the_cache(exports_dir) == []
 
 
 def test_openscad_killed_mid_run_fails_the_export_and_leaves_no_temporary(exports_dir):
@@ -128,3 +141,4 @@ def test_openscad_killed_mid_run_fails_the_export_and_leaves_no_temporary(export
     assert proc.returncode == 2
     assert "OpenSCAD failed" in err and len(err.strip().splitlines()) == 1
     assert snapshot(exports_dir) == before
+    assert _no_temporary_in_the_cache(exports_dir) == []

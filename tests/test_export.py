@@ -123,11 +123,15 @@ def test_plan_finds_every_model_with_the_pose():
 
 @pytest.mark.parametrize("model", models.names())
 def test_exported_whole_meshes_agree(model, exported, record):
-    """OpenSCAD's own union of the whole model, read back from the exported
-    STL, against build123d's fused solid; and build123d's exported STL is
-    that solid's mesh. The mesh comparison CI prints."""
+    """OpenSCAD's union of the whole model, read back from the exported STL,
+    against build123d's fused solid (OCCT); and build123d's exported STL is
+    that solid's mesh: two meshes of one exact surface, each within OCCT's
+    deflection of it, so every point of one within twice that of the other
+    (plus the float32 file's precision), both ways, and the volume to 1e-4.
+    The mesh comparison CI prints."""
     from armature import compare
-    from armature.mesh import read, tessellate_faces
+    from armature.mesh import TESSELLATION_TOLERANCE, read, surface_samples, tessellate_faces
+    from armature.tolerance import FILE_PRECISION
     from armature.shapes import union
     from armature.tree import posed_parts
 
@@ -138,8 +142,11 @@ def test_exported_whole_meshes_agree(model, exported, record):
     print(model, "\n".join(f"  {f.name}: {f.value:.5f} <= {f.tolerance:.5f}" for f in report.figures))
     assert report.ok, [(f.name, f.value, f.tolerance, f.kind, f.where) for f in report.figures]
     exported_b123d, faced = read(files["build123d.stl"]), tessellate_faces(fused).mesh
-    assert exported_b123d.volume == pytest.approx(faced.volume, rel=1e-6)
-    np.testing.assert_allclose(exported_b123d.bounds, faced.bounds, atol=1e-4)
+    assert exported_b123d.is_watertight
+    assert exported_b123d.volume == pytest.approx(faced.volume, rel=1e-4)
+    np.testing.assert_allclose(exported_b123d.bounds, faced.bounds, atol=TESSELLATION_TOLERANCE)
+    for a, b in ((exported_b123d, faced), (faced, exported_b123d)):
+        assert compare.vertex_distances(surface_samples(a, 1.0)[0], b).max() <= 2 * TESSELLATION_TOLERANCE + FILE_PRECISION
 
 
 def test_an_unwritable_exports_folder_is_a_clear_error_before_any_work(tmp_path):

@@ -32,14 +32,15 @@ def _without_seams(whole) -> SurfaceTolerance:
 
 @pytest.mark.parametrize("model, pose_name", [("robot_arm", "wave"), ("humanoid", "wave")])
 def test_the_union_is_occts_fuse_to_within_the_deflection(model, pose_name):
-    """Both ways, every point of one within OCCT's deflection of the other;
-    the volumes to 1e-4 (measured: 1e-5)."""
+    """Two meshes of one exact surface, each within OCCT's deflection of it:
+    every point of one within twice that of the other, both ways (measured:
+    0.017 mm); the volumes to 1e-4 (measured: 1e-5)."""
     root, _, whole = _whole(model, pose_name)
     fused = tessellate(union(list(posed_parts(root).values())))
     a, _ = surface_samples(whole.faced.mesh, 1.0)
     b, _ = surface_samples(fused, 1.0)
-    assert compare.vertex_distances(a, fused).max() <= TESSELLATION_TOLERANCE
-    assert compare.vertex_distances(b, whole.faced.mesh).max() <= TESSELLATION_TOLERANCE
+    assert compare.vertex_distances(a, fused).max() <= 2 * TESSELLATION_TOLERANCE
+    assert compare.vertex_distances(b, whole.faced.mesh).max() <= 2 * TESSELLATION_TOLERANCE
     assert whole.faced.mesh.volume == pytest.approx(fused.volume, rel=1e-4)
     assert whole.faced.mesh.is_watertight
 

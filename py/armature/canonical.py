@@ -69,31 +69,42 @@ def _no_negative_zero(v: bytes) -> bytes:
 
 
 def _canonical_mesh(match: re.Match) -> bytes:
+    """One ``<mesh>``'s vertices and triangles in canonical order (numpy, so a
+    figure's 80,000 triangles take a fraction of a second).
+
+    Equal points become one vertex; zero-area triangles go; each triangle is
+    rotated to start at its least corner (by x, then y, then z), the
+    triangles sorted by their corners, and the vertices numbered in the order
+    the sorted triangles first use them.
+    """
     vertices = [tuple(_no_negative_zero(c) for c in v) for v in _VERTEX.findall(match.group(2))]
     triangles = _TRIANGLE.findall(match.group(4))
-    keys = [(float(x), float(y), float(z)) for x, y, z in vertices]
-    first: dict[tuple[float, float, float], int] = {}
-    same = [first.setdefault(k, i) for i, k in enumerate(keys)]  # one index per point
-    tris = []
-    for a, b, c, rest in triangles:
-        t = [same[int(a)], same[int(b)], same[int(c)]]
-        p, q, r = (np.array(keys[i]) for i in t)
-        if len(set(t)) < 3 or not np.linalg.norm(np.cross(q - p, r - p)) > 0:
-            continue  # a zero-area triangle
-        k = min(range(3), key=lambda i: keys[t[i]])
-        t = t[k:] + t[:k]
-        tris.append((tuple(keys[i] for i in t), tuple(t), rest))
-    tris.sort(key=lambda item: item[0])
-    number: dict[int, int] = {}
-    order: list[int] = []
-    for _, t, _ in tris:
-        for i in t:
-            if i not in number:
-                number[i] = len(order)
-                order.append(i)
-    vx = b"".join(b'<vertex x="%s" y="%s" z="%s"/>' % vertices[i] for i in order)
-    tx = b"".join(b'<triangle v1="%d" v2="%d" v3="%d"%s/>' % (number[t[0]], number[t[1]], number[t[2]], rest)
-                  for _, t, rest in tris)
+    if not vertices or not triangles:
+        return match.group(1) + match.group(3) + match.group(5)
+    keys = np.array([(float(x), float(y), float(z)) for x, y, z in vertices])
+    # rank: each point's place in (x, y, z) order, equal points equal; first: a point's first vertex
+    _, first, rank = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    rank = rank.reshape(-1)
+    tri = first[rank][np.array([(int(a), int(b), int(c)) for a, b, c, _ in triangles], dtype=np.int64)]
+    rest = [t[3] for t in triangles]
+    r = rank[tri]
+    p, q, w = (keys[tri[:, i]] for i in range(3))
+    area = np.linalg.norm(np.cross(q - p, w - p), axis=1)
+    keep = (r[:, 0] != r[:, 1]) & (r[:, 1] != r[:, 2]) & (r[:, 0] != r[:, 2]) & (area > 0)
+    tri, r, kept = tri[keep], r[keep], np.flatnonzero(keep)
+    shift = np.argmin(r, axis=1)[:, None]
+    roll = (shift + np.arange(3)) % 3
+    tri = np.take_along_axis(tri, roll, axis=1)
+    r = np.take_along_axis(r, roll, axis=1)
+    order = np.lexsort((r[:, 2], r[:, 1], r[:, 0]))      # stable: equal triangles keep their order
+    tri, kept = tri[order], kept[order]
+    used, at = np.unique(tri.reshape(-1), return_index=True)
+    in_order = used[np.argsort(at)]
+    number = np.empty(len(keys), dtype=np.int64)
+    number[in_order] = np.arange(len(in_order))
+    vx = b"".join(b'<vertex x="%s" y="%s" z="%s"/>' % vertices[i] for i in in_order.tolist())
+    tx = b"".join(b'<triangle v1="%d" v2="%d" v3="%d"%s/>' % (a, b, c, rest[k])
+                  for (a, b, c), k in zip(number[tri].tolist(), kept.tolist()))
     return match.group(1) + vx + match.group(3) + tx + match.group(5)
 
 

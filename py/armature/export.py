@@ -2,15 +2,24 @@
 
 For a model and a pose, ``<model>-<pose>-<implementation>.<ext>``:
 
-- ``-openscad.stl``: OpenSCAD's own export of the whole model (its CGAL
-  union).
-- ``-openscad.3mf``: one named, coloured object per part, each OpenSCAD's
-  own mesh of that part rendered alone (``part = <name>``, the transform
-  chain unchanged, as the comparison renders it), written by lib3mf with the
-  names and colours of the build123d 3MF. OpenSCAD 2021.01's own 3MF is one
-  object, "OpenSCAD Model": it cannot name parts.
-- ``-build123d.stl``: the parts fused into one solid by build123d (OCCT),
-  tessellated by OCCT at the kit's deflection.
+Every mesh is made of the model's symbols, as the lecture draws a scene: each
+symbol meshed once (cached, :mod:`armature.symbols`), each node's mesh that
+symbol placed by the node's world matrix, so a pose edit costs one CSG
+evaluation and one mesh union:
+
+- ``-openscad.stl``: the whole posed model: OpenSCAD's own mesh of each
+  symbol (its shape module rendered alone) placed by OpenSCAD's own world
+  matrix of each node (its CSG tree), unioned by manifold3d, the library
+  OpenSCAD's Manifold backend is built on (tests/test_symbols.py holds it
+  equal to OpenSCAD's render of the whole model, every model).
+- ``-openscad.3mf``: one named, coloured object per part, each its placed
+  OpenSCAD symbol mesh, written by lib3mf with the names and colours of the
+  build123d 3MF. OpenSCAD 2021.01's own 3MF is one object, "OpenSCAD
+  Model": it cannot name parts.
+- ``-build123d.stl``: the same from build123d: each symbol's solid meshed by
+  OCCT at the kit's deflection, placed by the Python tree's world matrix,
+  unioned (OCCT's fuse of the solids to within the deflection,
+  tests/test_whole.py).
 - ``-build123d.3mf``: one named, coloured object per part (the part names of
   the .scad file).
 - ``-build123d.step``: the exact solids as an assembly nested as the tree
@@ -35,6 +44,8 @@ from typing import TYPE_CHECKING
 from armature import atomic, canonical, engines, models, openscad, paths, poses
 
 if TYPE_CHECKING:  # armature.tree imports build123d; `armature plan` must stay quick
+    import trimesh
+
     from armature.tree import Node
 
 OPENSCAD_WORKERS = 2
@@ -123,38 +134,50 @@ def plan(pose_name: str, model: str | None = None, poses_file: Path | str | None
 
 def export_openscad(job: Plan, out_dir: Path, root: Node | None = None,
                     formats: tuple[str, ...] = DEFAULT_FORMATS) -> list[Path]:
-    """OpenSCAD's STL of the whole posed model and 3MF of its parts.
+    """OpenSCAD's STL of the whole posed model and 3MF of its parts, made of its symbols.
 
-    The STL is one run of the whole model (CGAL's union); the 3MF is one run
-    per part (``part = <name>``), each part's mesh named and coloured as the
-    node of the Python tree of the same name (the comparison holds the names
-    equal). The runs share two workers. ``root`` is the posed tree (built
-    here when not given).
+    Each node's mesh is OpenSCAD's own mesh of the node's symbol (its shape
+    module rendered alone at the origin, once, cached:
+    :func:`armature.symbols.openscad_symbol`) placed by OpenSCAD's own world
+    matrix of the node (its CSG tree, one evaluation): the STL is their
+    union (manifold3d), the 3MF one object per node, named and coloured as
+    the node of the Python tree of the same name (the comparison holds the
+    names equal). tests/test_symbols.py holds the union equal to OpenSCAD's
+    render of the whole model, for every model. ``root`` is the posed tree
+    (built here when not given).
     """
-    from armature.atomic import target as atomic_target
-    from armature.mesh import clean, read, write_3mf
+    from armature import symbols
 
-    scad = models.scad(job.model)
     root = root if root is not None else models.get(job.model).build(job.pose)
-    stl = out_dir / export_name(job.model, job.pose_name, "openscad", "stl")
-    three_mf = out_dir / export_name(job.model, job.pose_name, "openscad", "3mf")
-    parts = [(n.name, n.color) for n in root.walk() if n.shape is not None]
+    colors = {n.name: n.color for n in root.walk()}
+    instances = symbols.openscad_instances(job.model, job.pose)
+    wanted = sorted({i.symbol for i in instances})
+    with ThreadPoolExecutor(max_workers=OPENSCAD_WORKERS) as pool:
+        meshes = dict(zip(wanted, pool.map(lambda s: symbols.openscad_symbol(job.model, s), wanted)))
+    placed = [(i.name, symbols.place(meshes[i.symbol], i.matrix)) for i in instances]
+    return _write_meshes(job, out_dir, "openscad", formats, placed, colors)
+
+
+def _write_meshes(job: Plan, out_dir: Path, implementation: str, formats: tuple[str, ...],
+                  placed: list[tuple[str, trimesh.Trimesh]], colors: dict[str, str | None]) -> list[Path]:
+    """Write the STL (the union of the placed meshes) and the 3MF (one named,
+    coloured object per part) of one implementation, each through a
+    temporary, in canonical form."""
+    from armature.atomic import target as atomic_target
+    from armature.compare import union_meshes
+    from armature.mesh import clean, write_3mf
+
     written: list[Path] = []
-    with tempfile.TemporaryDirectory(prefix="armature-parts-") as work, \
-            ThreadPoolExecutor(max_workers=OPENSCAD_WORKERS) as pool:
-        whole = pool.submit(openscad.run, scad, stl, job.pose) if "stl" in formats else None
-        renders = {name: pool.submit(openscad.run, scad, Path(work) / f"{name}.stl", {**job.pose, "part": name})
-                   for name, _ in parts} if "3mf" in formats else {}
-        for fut in renders.values():
-            fut.result()
-        if renders:
-            objects = [(name, color, clean(read(Path(work) / f"{name}.stl"))) for name, color in parts]
-            with atomic_target(three_mf) as tmp:
-                write_3mf(tmp, objects)
-            written.append(three_mf)
-        if whole is not None:
-            whole.result()
-            written.insert(0, stl)
+    if "stl" in formats:
+        stl = out_dir / export_name(job.model, job.pose_name, implementation, "stl")
+        with atomic_target(stl) as tmp:
+            union_meshes([m for _, m in placed]).export(tmp, file_type="stl")
+        written.append(stl)
+    if "3mf" in formats:
+        three_mf = out_dir / export_name(job.model, job.pose_name, implementation, "3mf")
+        with atomic_target(three_mf) as tmp:
+            write_3mf(tmp, [(name, colors.get(name), clean(mesh)) for name, mesh in placed])
+        written.append(three_mf)
     for t in written:
         canonical.rewrite(t)
     return written
@@ -162,40 +185,33 @@ def export_openscad(job: Plan, out_dir: Path, root: Node | None = None,
 
 def export_build123d(job: Plan, out_dir: Path, root: Node | None = None,
                      formats: tuple[str, ...] = DEFAULT_FORMATS) -> list[Path]:
-    """build123d's STL (one fused solid), 3MF (one named, coloured object per
-    part) and STEP (the exact solids, nested as the tree).
+    """build123d's STL (the whole posed model), 3MF (one named, coloured object
+    per part) and STEP (the exact solids, nested as the tree).
 
-    The meshes come from OCCT's triangulation of the exact solids at the
-    kit's absolute deflection (:func:`armature.mesh.tessellate`), cleaned of
-    the zero-area facets OCCT leaves at a sphere's poles; the STL is written
-    by trimesh, the 3MF by lib3mf (build123d's own ``export_stl`` and
-    ``Mesher`` mesh with a deflection relative to the part's size, and the
-    Mesher refuses some of the finer meshes).
+    The meshes are made as OpenSCAD's are: each symbol's solid meshed once
+    by OCCT at the kit's absolute deflection (:func:`armature.symbols.build123d_symbol`,
+    cached; every vertex on the exact surface), placed by the Python tree's
+    world matrix of each node; the STL is their union (manifold3d: OCCT's
+    fuse of the solids to within the deflection, tests/test_whole.py), the
+    3MF one object per part (the part names of the .scad file), written by
+    lib3mf. The STEP holds the exact solids.
     """
-    from armature.atomic import target as atomic_target
-    from armature.mesh import tessellate, write_3mf
-    from armature.shapes import union
+    from armature import symbols
     from armature.step import write_step
-    from armature.tree import posed_parts
+    from armature.tree import world_matrices_recursive
 
     root = root if root is not None else models.get(job.model).build(job.pose)
-    parts = posed_parts(root)
     colors = {n.name: n.color for n in root.walk()}
-    stl, three_mf, step = (out_dir / export_name(job.model, job.pose_name, "build123d", e) for e in FORMATS)
+    world = world_matrices_recursive(root)
     written: list[Path] = []
-    if "stl" in formats:
-        whole = tessellate(union(list(parts.values())))
-        with atomic_target(stl) as tmp:
-            whole.export(tmp, file_type="stl")
-        canonical.rewrite(stl)
-        written.append(stl)
-    if "3mf" in formats:
-        with atomic_target(three_mf) as tmp:
-            write_3mf(tmp, [(name, colors[name], tessellate(shape)) for name, shape in parts.items()])
-        canonical.rewrite(three_mf)
-        written.append(three_mf)
+    mesh_formats = tuple(f for f in formats if f in ("stl", "3mf"))
+    if mesh_formats:
+        nodes = [n for n in root.walk() if n.shape is not None]
+        meshes = {s: symbols.build123d_symbol(job.model, s, root) for s in sorted({n.symbol for n in nodes})}
+        placed = [(n.name, symbols.place(meshes[n.symbol], world[n.name])) for n in nodes]
+        written += _write_meshes(job, out_dir, "build123d", mesh_formats, placed, colors)
     if "step" in formats:
-        written.append(write_step(root, step))
+        written.append(write_step(root, out_dir / export_name(job.model, job.pose_name, "build123d", "step")))
     return written
 
 

@@ -250,7 +250,6 @@ def write_3mf(path, objects: list[tuple[str, str | None, trimesh.Trimesh]]) -> N
     Raises:
         ValueError: a mesh that lib3mf finds invalid.
     """
-    import ctypes
 
     import lib3mf
 
@@ -260,15 +259,33 @@ def write_3mf(path, objects: list[tuple[str, str | None, trimesh.Trimesh]]) -> N
     for name, color, mesh in objects:
         obj = model.AddMeshObject()
         obj.SetName(name)
-        vertices = [lib3mf.Position((ctypes.c_float * 3)(*map(float, v))) for v in mesh.vertices]
-        triangles = [lib3mf.Triangle((ctypes.c_uint * 3)(*map(int, f))) for f in mesh.faces]
-        obj.SetGeometry(vertices, triangles)
+        _set_geometry(wrapper, obj, mesh)
         if color is not None:
             _set_color(wrapper, model, obj, color)
         if not obj.IsValid():
             raise ValueError(f"{path}: lib3mf finds the mesh of {name!r} invalid")
         model.AddBuildItem(obj, wrapper.GetIdentityTransform())
     model.QueryWriter("3mf").WriteToFile(str(path))
+
+
+def _set_geometry(wrapper, obj, mesh: trimesh.Trimesh) -> None:
+    """``obj.SetGeometry`` with the arrays handed over whole.
+
+    lib3mf's Python ``SetGeometry`` builds one ctypes object per vertex and
+    per triangle (2.5 s for a figure's 80,000 triangles); its C call takes
+    two packed arrays (``Position``: 3 float32, ``Triangle``: 3 uint32), which
+    numpy's bytes fill at once.
+    """
+    import ctypes
+
+    import lib3mf
+
+    v = np.ascontiguousarray(mesh.vertices, dtype=np.float32)
+    f = np.ascontiguousarray(mesh.faces, dtype=np.uint32)
+    vertices = (lib3mf.Position * len(v)).from_buffer_copy(v.tobytes())
+    triangles = (lib3mf.Triangle * len(f)).from_buffer_copy(f.tobytes())
+    wrapper.checkError(obj, wrapper.lib.lib3mf_meshobject_setgeometry(
+        obj._handle, ctypes.c_uint64(len(v)), vertices, ctypes.c_uint64(len(f)), triangles))
 
 
 def _set_color(wrapper, model, obj, color: str) -> None:

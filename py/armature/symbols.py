@@ -236,12 +236,18 @@ def build123d_key(model: str, symbol: str) -> str:
                    f"{mesh.TESSELLATION_TOLERANCE}/{mesh.ANGULAR_TOLERANCE}")
 
 
-def build123d_symbol(model: str, symbol: str) -> trimesh.Trimesh:
+def build123d_symbol(model: str, symbol: str, root=None) -> trimesh.Trimesh:
     """build123d's mesh of ``symbol`` in its own frame (the solid of a node of
     that symbol, OCCT at the kit's deflection), meshed once and cached.
 
+    Args:
+        model: the model.
+        symbol: the symbol.
+        root: a built tree of the model to take the solid from; default the
+            model in its default pose (a symbol's solid is the same in every pose).
+
     Raises:
-        KeyError: no node of the model draws the symbol.
+        KeyError: no node of the tree draws the symbol.
     """
     path = _cache(build123d_key(model, symbol))
     cached = _load(path)
@@ -250,7 +256,8 @@ def build123d_symbol(model: str, symbol: str) -> trimesh.Trimesh:
     from armature import joints
     from armature.mesh import tessellate
 
-    root = models.get(model).build({p.name: p.default for p in joints.parameters(model)})
+    if root is None:
+        root = models.get(model).build({p.name: p.default for p in joints.parameters(model)})
     node = next((n for n in root.walk() if n.symbol == symbol and n.shape is not None), None)
     if node is None:
         raise KeyError(f"{model}: no node draws the symbol {symbol!r}")
