@@ -21,7 +21,10 @@ def test_samples_leave_no_disc_of_1_mm2_without_a_sample(model):
     for name, shape in parts.items():
         mesh = tessellate_faces(shape).mesh
         points, triangles = surface_samples(mesh)
-        assert np.all(np.isin(np.arange(len(mesh.faces)), triangles)), f"{name}: a triangle without a sample"
+        inside = np.isin(np.arange(len(mesh.faces)), triangles)    # a sample labelled with the triangle
+        vertex_sampled = cKDTree(points).query(mesh.vertices)[0] == 0
+        assert np.all(vertex_sampled), f"{name}: a vertex without a sample"
+        assert np.all(inside | vertex_sampled[mesh.faces].all(axis=1)), f"{name}: a triangle without a sample"
         probe, _ = trimesh.sample.sample_surface(mesh, 200_000, seed=7)
         gap, _ = cKDTree(points).query(probe)
         assert gap.max() < DISC_OF_1_MM2, (name, gap.max())

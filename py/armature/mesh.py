@@ -167,10 +167,11 @@ def surface_samples(mesh: trimesh.Trimesh, spacing: float = SAMPLE_SPACING) -> t
 
     Deterministic, and even on long thin facets: each triangle is covered
     by rows parallel to its longest edge, at most ``spacing`` apart, each
-    row holding points at most ``spacing`` apart from end to end; the
-    triangle's corners are samples too, and so is its longest edge (through
-    the inside of a wall). So no point of the surface is farther than about
-    ``spacing`` from a sample: at the default, a feature of 1 mm2 (a hole, a
+    row holding points at most ``spacing`` apart from end to end; every
+    vertex of the mesh is a sample (once, not once per triangle around it),
+    and so is every triangle's longest edge (through the inside of a wall).
+    So no point of the surface is farther than about ``spacing`` from a
+    sample: at the default, a feature of 1 mm2 (a hole, a
     slot, a pocket) cannot fall between them, and the faces of a feature
     (the walls of the smallest hole) are always sampled.
 
@@ -212,8 +213,18 @@ def surface_samples(mesh: trimesh.Trimesh, spacing: float = SAMPLE_SPACING) -> t
     u = np.divide(j, denom, out=np.zeros(len(j)), where=denom > 0) * (1 - v[pt_row])
     t = row_tri[pt_row]
     vv = v[pt_row]
+    # A triangle's corners are vertices its neighbours share: each vertex is
+    # sampled once, below, not once per triangle around it (half the samples).
+    first_row = k[pt_row] == 0
+    last_row = (k[pt_row] == rows[t] - 1) & (rows[t] > 1)
+    corner = (first_row & ((j == 0) | (j == counts[pt_row] - 1))) | last_row
+    t, u, vv = t[~corner], u[~corner], vv[~corner]
     points = b[t] + u[:, None] * (c[t] - b[t]) + vv[:, None] * (apex[t] - b[t])
-    return points, t
+    faces = np.asarray(mesh.faces, dtype=np.int64)
+    owner = np.full(len(mesh.vertices), -1, dtype=np.int64)
+    owner[faces.reshape(-1)] = np.repeat(m, 3)                 # a triangle each vertex is a corner of
+    used = np.flatnonzero(owner >= 0)
+    return np.vstack([np.asarray(mesh.vertices, dtype=float)[used], points]), np.concatenate([owner[used], t])
 
 
 def clean(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
