@@ -103,9 +103,13 @@ def union_faced(placed: list[PlacedSymbol]) -> FacedWhole:
         mesh = manifold3d.Mesh64(np.ascontiguousarray(_moved(p.faced.mesh.vertices, p.matrix)),
                                  np.ascontiguousarray(faces),
                                  face_id=np.ascontiguousarray(p.faced.face_index + offsets[k], dtype=np.uint64))
-        solid = manifold3d.Manifold(mesh)
-        if solid.status() != manifold3d.Error.NoError:
-            raise ValueError(f"{p.name}: its symbol mesh is not a closed manifold ({solid.status()})")
+        try:
+            solid = manifold3d.Manifold(mesh)
+            status = solid.status()
+        except Exception as error:  # later manifold3d versions raise where 3.5 reports a status
+            status = error
+        if status != manifold3d.Error.NoError:
+            raise ValueError(f"{p.name}: its symbol mesh is not a closed manifold ({status})")
         solids.append(solid)
     out = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add).to_mesh64()
     mesh = trimesh.Trimesh(np.asarray(out.vert_properties)[:, :3], np.asarray(out.tri_verts, dtype=np.int64),
