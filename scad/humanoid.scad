@@ -131,19 +131,21 @@ FOOT_HEEL = 6;                 // the foot reaches this far behind the ankle
 //   right_hip = right leg swing, degrees. Default: 0
 //   right_hip_raise = right leg sideways spread, degrees. Default: 0
 //   right_knee = right knee bend, degrees. Default: 0
+//   prefix = put before every node name (`"figure0_"`), so that a scene of
+//     several figures has unique node names. Default: ""
 // Example:
 //   humanoid(right_shoulder = -90, right_shoulder_raise = 90, right_elbow = 60);
 module humanoid(torso_turn = 0, head_nod = 0, head_turn = 0,
                 left_shoulder = 0, left_shoulder_raise = 0, left_elbow = 0,
                 right_shoulder = 0, right_shoulder_raise = 0, right_elbow = 0,
                 left_hip = 0, left_hip_raise = 0, left_knee = 0,
-                right_hip = 0, right_hip_raise = 0, right_knee = 0) {
-    torso(torso_turn) {
-        head(head_nod, head_turn);
-        left_upper_arm(left_shoulder, left_shoulder_raise) left_lower_arm(left_elbow);
-        right_upper_arm(right_shoulder, right_shoulder_raise) right_lower_arm(right_elbow);
-        left_upper_leg(left_hip, left_hip_raise) left_lower_leg(left_knee);
-        right_upper_leg(right_hip, right_hip_raise) right_lower_leg(right_knee);
+                right_hip = 0, right_hip_raise = 0, right_knee = 0, prefix = "") {
+    torso(torso_turn, prefix) {
+        head(head_nod, head_turn, prefix);
+        left_upper_arm(left_shoulder, left_shoulder_raise, prefix) left_lower_arm(left_elbow, prefix);
+        right_upper_arm(right_shoulder, right_shoulder_raise, prefix) right_lower_arm(right_elbow, prefix);
+        left_upper_leg(left_hip, left_hip_raise, prefix) left_lower_leg(left_knee, prefix);
+        right_upper_leg(right_hip, right_hip_raise, prefix) right_lower_leg(right_knee, prefix);
     }
 }
 
@@ -157,9 +159,10 @@ module humanoid(torso_turn = 0, head_nod = 0, head_turn = 0,
 //   neck. children() hang from the torso's frame.
 // Arguments:
 //   turn = turn about the vertical axis, degrees; positive turns left.
-module torso(turn) {
+//   prefix = put before the node's name (a scene's "figure0_"). Default: ""
+module torso(turn, prefix = "") {
     translate([0, 0, HIP_HEIGHT]) rotate([0, 0, turn]) {
-        node("torso") _torso_shape();
+        node(str(prefix, "torso"), "torso") _torso_shape();
         children();
     }
 }
@@ -174,9 +177,10 @@ module torso(turn) {
 // Arguments:
 //   nod = nod about Y, degrees; positive tips the face down.
 //   turn = turn about Z, degrees; positive looks to the figure's left.
-module head(nod, turn) {
+//   prefix = put before the node's name (a scene's "figure0_"). Default: ""
+module head(nod, turn, prefix = "") {
     translate([0, 0, NECK_HEIGHT]) rotate([0, 0, turn]) rotate([0, nod, 0]) {
-        node("head") _head_shape();
+        node(str(prefix, "head"), "head") _head_shape();
         children();
     }
 }
@@ -191,9 +195,10 @@ module head(nod, turn) {
 // Arguments:
 //   swing = swing about Y, degrees; negative swings the arm forward.
 //   raise = raise about X, degrees; positive lifts it away from the body.
-module left_upper_arm(swing, raise) {
+//   prefix = put before the node's name (a scene's "figure0_"). Default: ""
+module left_upper_arm(swing, raise, prefix = "") {
     translate([0, SHOULDER_OFFSET, SHOULDER_HEIGHT]) rotate([raise, swing, 0]) {
-        node("left_upper_arm", "upper_arm") _upper_arm_shape();
+        node(str(prefix, "left_upper_arm"), "upper_arm") _upper_arm_shape();
         children();
     }
 }
@@ -207,9 +212,10 @@ module left_upper_arm(swing, raise) {
 //   its frame.
 // Arguments:
 //   elbow = elbow bend, degrees; positive bends the forearm forward.
-module left_lower_arm(elbow) {
+//   prefix = put before the node's name (a scene's "figure0_"). Default: ""
+module left_lower_arm(elbow, prefix = "") {
     translate([0, 0, -UPPER_ARM_LENGTH]) rotate([0, -elbow, 0]) {
-        node("left_lower_arm", "lower_arm") _lower_arm_shape();
+        node(str(prefix, "left_lower_arm"), "lower_arm") _lower_arm_shape();
         children();
     }
 }
@@ -224,9 +230,10 @@ module left_lower_arm(elbow) {
 // Arguments:
 //   swing = swing about Y, degrees; negative swings the arm forward.
 //   raise = raise, degrees; positive lifts it away from the body (towards -Y).
-module right_upper_arm(swing, raise) {
+//   prefix = put before the node's name (a scene's "figure0_"). Default: ""
+module right_upper_arm(swing, raise, prefix = "") {
     translate([0, -SHOULDER_OFFSET, SHOULDER_HEIGHT]) rotate([-raise, swing, 0]) {
-        node("right_upper_arm", "upper_arm") _upper_arm_shape();
+        node(str(prefix, "right_upper_arm"), "upper_arm") _upper_arm_shape();
         children();
     }
 }
@@ -239,9 +246,10 @@ module right_upper_arm(swing, raise) {
 //   at the elbow, bent about Y. children() hang from its frame.
 // Arguments:
 //   elbow = elbow bend, degrees; positive bends the forearm forward.
-module right_lower_arm(elbow) {
+//   prefix = put before the node's name (a scene's "figure0_"). Default: ""
+module right_lower_arm(elbow, prefix = "") {
     translate([0, 0, -UPPER_ARM_LENGTH]) rotate([0, -elbow, 0]) {
-        node("right_lower_arm", "lower_arm") _lower_arm_shape();
+        node(str(prefix, "right_lower_arm"), "lower_arm") _lower_arm_shape();
         children();
     }
 }
@@ -257,9 +265,10 @@ module right_lower_arm(elbow) {
 // Arguments:
 //   swing = swing about Y, degrees; negative swings the leg forward.
 //   raise = spread about X, degrees; positive moves the leg away from the body.
-module left_upper_leg(swing, raise) {
+//   prefix = put before the node's name (a scene's "figure0_"). Default: ""
+module left_upper_leg(swing, raise, prefix = "") {
     translate([0, HIP_OFFSET, 0]) rotate([raise, swing, 0]) {
-        node("left_upper_leg", "upper_leg") _upper_leg_shape();
+        node(str(prefix, "left_upper_leg"), "upper_leg") _upper_leg_shape();
         children();
     }
 }
@@ -273,9 +282,10 @@ module left_upper_leg(swing, raise) {
 //   frame.
 // Arguments:
 //   knee = knee bend, degrees; positive bends the lower leg backwards.
-module left_lower_leg(knee) {
+//   prefix = put before the node's name (a scene's "figure0_"). Default: ""
+module left_lower_leg(knee, prefix = "") {
     translate([0, 0, -UPPER_LEG_LENGTH]) rotate([0, knee, 0]) {
-        node("left_lower_leg", "lower_leg") _lower_leg_shape();
+        node(str(prefix, "left_lower_leg"), "lower_leg") _lower_leg_shape();
         children();
     }
 }
@@ -289,9 +299,10 @@ module left_lower_leg(knee) {
 // Arguments:
 //   swing = swing about Y, degrees; negative swings the leg forward.
 //   raise = spread, degrees; positive moves the leg away from the body (-Y).
-module right_upper_leg(swing, raise) {
+//   prefix = put before the node's name (a scene's "figure0_"). Default: ""
+module right_upper_leg(swing, raise, prefix = "") {
     translate([0, -HIP_OFFSET, 0]) rotate([-raise, swing, 0]) {
-        node("right_upper_leg", "upper_leg") _upper_leg_shape();
+        node(str(prefix, "right_upper_leg"), "upper_leg") _upper_leg_shape();
         children();
     }
 }
@@ -304,9 +315,10 @@ module right_upper_leg(swing, raise) {
 //   the knee, bent about Y. children() hang from its frame.
 // Arguments:
 //   knee = knee bend, degrees; positive bends the lower leg backwards.
-module right_lower_leg(knee) {
+//   prefix = put before the node's name (a scene's "figure0_"). Default: ""
+module right_lower_leg(knee, prefix = "") {
     translate([0, 0, -UPPER_LEG_LENGTH]) rotate([0, knee, 0]) {
-        node("right_lower_leg", "lower_leg") _lower_leg_shape();
+        node(str(prefix, "right_lower_leg"), "lower_leg") _lower_leg_shape();
         children();
     }
 }
@@ -395,8 +407,10 @@ module _limb(length, radii) {
     translate([0, 0, -length]) cylinder(h = length, r1 = radii[0], r2 = radii[1]);
 }
 
-humanoid(torso_turn, head_nod, head_turn,
-         left_shoulder, left_shoulder_raise, left_elbow,
-         right_shoulder, right_shoulder_raise, right_elbow,
-         left_hip, left_hip_raise, left_knee,
-         right_hip, right_hip_raise, right_knee);
+// Drawn only when this is the file opened, not when a scene includes it.
+if (is_undef(scene))
+    humanoid(torso_turn, head_nod, head_turn,
+             left_shoulder, left_shoulder_raise, left_elbow,
+             right_shoulder, right_shoulder_raise, right_elbow,
+             left_hip, left_hip_raise, left_knee,
+             right_hip, right_hip_raise, right_knee);

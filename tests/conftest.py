@@ -71,9 +71,18 @@ def kit_cache(tmp_path_factory):
         os.environ["ARMATURE_CACHE"] = before
 
 
+LARGE_POSES = {("crowd", "stadium")}
+"""Poses too big for every per-pose test of the suite: the 1000-figure
+stadium is held by tests/test_models_crowd.py (every figure's frames, one
+joint of one figure off) and by ``make bench``; ``ARMATURE_LARGE=1`` puts it
+in every per-pose test too."""
+
+
 def model_poses() -> list[tuple[str, str]]:
-    """Every (model, pose) of the kit's pose files, for parametrize."""
-    return [(m, p) for m in models.names() for p in poses.available(m)]
+    """Every (model, pose) of the kit's pose files, for parametrize (without
+    :data:`LARGE_POSES` unless ``ARMATURE_LARGE=1``)."""
+    large = os.environ.get("ARMATURE_LARGE") == "1"
+    return [(m, p) for m in models.names() for p in poses.available(m) if large or (m, p) not in LARGE_POSES]
 
 
 def snapshot(folder: Path) -> dict[str, str]:
@@ -120,7 +129,7 @@ def pose_set(**sets) -> dict:
     return {"fileFormatVersion": "1", "parameterSets": sets}
 
 
-PRINT_POSE = {"traffic": "single"}
+PRINT_POSE = {"traffic": "single", "crowd": "single"}
 """The pose of each model that the export tests write (default: its first)."""
 
 

@@ -43,9 +43,8 @@ def test_every_model_in_every_pose_agrees(model, pose_name, record):
     model: that render is the slow CGAL union). A mismatch writes its report
     and pictures to reports/<model>-<pose>/ and names them."""
     scene = any(not p.is_joint for p in joints.parameters(model))
-    # A scene's whole is its cars, apart (never touching): each car's whole is
-    # compared in the car's own poses; fusing 50 parts would cost 30 s a pose.
-    report = compare.compare(model, pose_name, whole=None if scene else "parts", keep_meshes=True)
+    # A scene's whole is compared instance pose by instance pose (armature.scene).
+    report = compare.compare(model, pose_name, whole="parts", keep_meshes=True)
     try:
         written = [] if report.ok else reports.write(report, REPORTS / f"{model}-{pose_name}")
     finally:
@@ -54,7 +53,8 @@ def test_every_model_in_every_pose_agrees(model, pose_name, record):
     if not report.ok:
         pytest.fail(f"{model} {pose_name}: out of tolerance: {', '.join(report.failed)}\n"
                     + "\n".join(f"  see {p}" for p in written) + "\n" + report.table(), pytrace=False)
-    assert scene or (report.whole is not None and report.whole.ok)
+    assert report.whole is not None and report.whole.ok
+    assert report.whole.name.startswith("whole (by instance pose") == scene, report.whole.name
     for part in report.parts:
         assert [f.name for f in part.figures] == [A_TO_B, B_TO_A, VOLUME_FIGURE, compare.PLACEMENT_FIGURE]
         for f in part.figures:

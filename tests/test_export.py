@@ -125,10 +125,11 @@ def test_plan_finds_every_model_with_the_pose():
 def test_exported_whole_meshes_agree(model, exported, record):
     """OpenSCAD's union of the whole model, read back from the exported STL,
     against build123d's fused solid (OCCT); and build123d's exported STL is
-    that solid's mesh: two meshes of one exact surface, each within OCCT's
-    deflection of it, so every point of one within twice that of the other
-    (plus the float32 file's precision), both ways, and the volume to 1e-4.
-    The mesh comparison CI prints."""
+    that solid's mesh: two meshes of one exact surface, the export's within
+    its deflection of it (0.1 mm) and the comparison's within 0.02 mm, so
+    every point of one within the sum of the other (plus the float32 file's
+    precision), both ways, and the volumes apart by at most the area times
+    the export's deflection. The mesh comparison CI prints."""
     from armature import compare
     from armature.mesh import TESSELLATION_TOLERANCE, read, surface_samples, tessellate_faces
     from armature.tolerance import FILE_PRECISION
@@ -142,11 +143,38 @@ def test_exported_whole_meshes_agree(model, exported, record):
     print(model, "\n".join(f"  {f.name}: {f.value:.5f} <= {f.tolerance:.5f}" for f in report.figures))
     assert report.ok, [(f.name, f.value, f.tolerance, f.kind, f.where) for f in report.figures]
     exported_b123d, faced = read(files["build123d.stl"]), tessellate_faces(fused).mesh
+    bound = TESSELLATION_TOLERANCE + export.EXPORT_DEFLECTION[0] + FILE_PRECISION
     assert exported_b123d.is_watertight
-    assert exported_b123d.volume == pytest.approx(faced.volume, rel=1e-4)
-    np.testing.assert_allclose(exported_b123d.bounds, faced.bounds, atol=TESSELLATION_TOLERANCE)
+    assert abs(exported_b123d.volume - faced.volume) <= faced.area * export.EXPORT_DEFLECTION[0]
+    np.testing.assert_allclose(exported_b123d.bounds, faced.bounds, atol=bound)
     for a, b in ((exported_b123d, faced), (faced, exported_b123d)):
-        assert compare.vertex_distances(surface_samples(a, 1.0)[0], b).max() <= 2 * TESSELLATION_TOLERANCE + FILE_PRECISION
+        assert compare.vertex_distances(surface_samples(a, 1.0)[0], b).max() <= bound
+
+
+@pytest.mark.parametrize("model", models.names())
+def test_build123d_exports_are_about_as_fine_as_openscads(model, exported):
+    """The exports' own tessellation: build123d's 3MF has at most twice the
+    triangles of OpenSCAD's (the comparison's 0.02 mm mesh has five times)."""
+    files = exported(model)
+    count = {impl: sum(len(m.faces) for m in trimesh.load(files[f"{impl}.3mf"], process=False).geometry.values())
+             for impl in ("openscad", "build123d")}
+    assert count["build123d"] <= 2 * count["openscad"], count
+
+
+def test_a_finer_deflection_is_asked_for_by_option_and_a_bad_one_refused(tmp_path):
+    from conftest import run_cli
+
+    fine = run_cli("export", "robot_arm", "rest", "--only", "build123d", "--deflection", "0.02",
+                   "--out", str(tmp_path / "fine"))
+    assert fine.returncode == 0, fine.stderr
+    coarse = run_cli("export", "robot_arm", "rest", "--only", "build123d", "--out", str(tmp_path / "coarse"))
+    assert coarse.returncode == 0, coarse.stderr
+    faces = {k: len(trimesh.load(tmp_path / k / "robot_arm-rest-build123d.stl").faces) for k in ("fine", "coarse")}
+    assert faces["fine"] > 1.5 * faces["coarse"], faces
+    for bad in ("0", "nan", "ten"):
+        proc = run_cli("export", "robot_arm", "rest", "--deflection", bad, "--out", str(tmp_path / "bad"))
+        assert proc.returncode == 2 and "--deflection" in proc.stderr, proc.stderr
+        assert not (tmp_path / "bad").exists()
 
 
 def test_an_unwritable_exports_folder_is_a_clear_error_before_any_work(tmp_path):

@@ -151,7 +151,7 @@ def test_the_refusals_read_well(tmp_path):
         "(the kit's rule for pose and model names).  Stop.")
     assert not (tmp_path / "x").exists()
     assert _refused(make("export", "POSE=wave", "MODEL=spaceship"), "MODEL", "spaceship").endswith(
-        "MODEL='spaceship': not a model of the kit (models: car, humanoid, robot_arm, traffic).  Stop.")
+        "MODEL='spaceship': not a model of the kit (models: car, crowd, humanoid, robot_arm, traffic).  Stop.")
     line = _refused(make("export", "POSE=wave", "OUT=/tmp/My Prints"), "OUT", "/tmp/My Prints")
     assert "make cannot name files with spaces" in line and "armature export MODEL POSE --out DIR" in line
 

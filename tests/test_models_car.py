@@ -11,6 +11,7 @@ import math
 import tempfile
 from pathlib import Path
 
+import igl
 import numpy as np
 import pytest
 
@@ -55,11 +56,14 @@ def measured_turn(before, after):
     72) that carries the ``before`` wheel's vertices onto the ``after`` wheel."""
     a = before.vertices - before.vertices.mean(axis=0)
     a = a[:: max(1, len(a) // 400)]  # 400 vertices pin the turn down as well as all
-    b = after.copy()
-    b.vertices = b.vertices - after.vertices.mean(axis=0)
+    v = np.ascontiguousarray(after.vertices - after.vertices.mean(axis=0), dtype=float)
+    f = np.ascontiguousarray(after.faces, dtype=np.int64)
+    tree = igl.AABB()   # built once: the search below asks about a hundred turns
+    tree.init(v, f)
 
     def misfit(deg):
-        return float(vertex_distances(a @ _rotation_y(deg).T, b).mean())
+        squared = tree.squared_distance(v, f, np.ascontiguousarray(a @ _rotation_y(deg).T))[0]
+        return float(np.sqrt(squared).mean())
 
     grid = np.arange(-36.0, 36.0, 1.0)
     best = grid[int(np.argmin([misfit(d) for d in grid]))]

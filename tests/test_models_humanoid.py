@@ -87,10 +87,10 @@ def test_a_one_degree_left_elbow_on_one_side_is_found():
 
 
 def test_the_head_turned_about_the_wrong_axis_is_found(monkeypatch):
-    def head(nod, turn, *children):
+    def head(nod, turn, *children, prefix=""):
         loc = (frames.translate((0, 0, humanoid.NECK_HEIGHT)) * frames.rotate((turn, 0, 0))
                * frames.rotate((0, nod, 0)))
-        return Node("head", loc, humanoid._head_shape(), list(children), "bisque")
+        return Node(f"{prefix}head", loc, humanoid._head_shape(), list(children), "bisque", "head")
 
     monkeypatch.setattr(humanoid, "head", head)
     report = compare.compare("humanoid", "wave", whole=None)

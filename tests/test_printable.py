@@ -18,7 +18,14 @@ from armature import models, poses
 from conftest import export_pose
 
 
-@pytest.fixture(params=models.names())
+PRINTED = [m for m in models.names() if m != "crowd"]
+"""The models printed here: not the crowd, whose one-figure export pose is the
+humanoid's ten parts under prefixed names (the humanoid is printed, and the
+traffic scene shows a scene's objects named), so that the suite keeps under
+five minutes (PrusaSlicer took 17 s for the crowd's two 3MFs)."""
+
+
+@pytest.fixture(params=PRINTED)
 def files(request, exported):
     """(model, {"openscad.stl": path, ...}) of the model's exported pose."""
     return request.param, exported(request.param)

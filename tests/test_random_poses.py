@@ -4,13 +4,13 @@ Each run draws new poses: the seed is fresh each run (or ``ARMATURE_SEED``),
 printed in pytest's header and in every failure, so a failing pose can be
 drawn again (``ARMATURE_SEED=<seed> make test``). Every parameter is drawn
 uniformly across its whole slider, scene sizes too (a traffic scene's
-``count``, 1 to 30 cars); ``ARMATURE_RANDOM_POSES`` examples per model
-(default 3). The comparison is ``armature compare``'s: every part, then the
+``count``, 1 to 30 cars, a crowd's 1 to 1000 figures); ``ARMATURE_RANDOM_POSES``
+examples per model (default 3). The comparison is ``armature compare``'s: every part, then the
 whole model against the union of OpenSCAD's parts. A scene is compared part
-by part on three of its cars (the first, the last and one drawn at random)
-and by the world matrix of every node of every car against OpenSCAD's own
-(its CSG tree, milliseconds for 30 cars): every car's geometry is the same
-two symbols, so that covers the scene while a run stays bounded.
+by part on three of its instances (cars or figures: the first, the last and
+one drawn at random) and by the world matrix of every node of every
+instance against OpenSCAD's own (its CSG tree): every instance's geometry
+is the same few symbols, so that covers the scene while a run stays bounded.
 """
 
 import os
@@ -76,8 +76,11 @@ def test_random_poses_agree(model, example, record):
     for name, frame in theirs.items():
         np.testing.assert_allclose(frame.matrix[:3, :3], ours[name][:3, :3], atol=1e-4, err_msg=f"{where}: {name}")
         np.testing.assert_allclose(frame.matrix[:3, 3], ours[name][:3, 3], atol=2e-3, err_msg=f"{where}: {name}")
-    count = int(pose["count"])
-    cars = sorted({0, count - 1, int(rng.integers(0, count))})
-    parts = [n.name for n in root.walk() if n.shape is not None and n.name.split("_", 1)[0] in {f"car{i}" for i in cars}]
-    report = record(compare.compare_pose(model, pose, f"{label} ({count} cars, cars {cars})", whole=None, parts=parts))
+    instances = [n.name for n in root.children]      # car0, car1, ... or figure0, figure1, ...
+    count = len(instances)
+    chosen = sorted({0, count - 1, int(rng.integers(0, count))})
+    names = {instances[i] for i in chosen}
+    parts = [n.name for n in root.walk() if n.shape is not None and n.name.split("_", 1)[0] in names]
+    report = record(compare.compare_pose(model, pose, f"{label} ({count} instances: {chosen})", whole=None,
+                                         parts=parts))
     assert report.ok, f"{where}\n{report.table()}"

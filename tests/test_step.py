@@ -19,10 +19,12 @@ MERGE_OFF = {"hSTEP/ReadShapeCompoundMode": False, "ReduceObjects": True}
 KEEP_EVERY_NODE = {"hSTEP/ReadShapeCompoundMode": False, "ReduceObjects": False}
 """The traffic scene's frames without geometry need "Reduce number of objects" off too (README)."""
 PREFS = {"traffic": KEEP_EVERY_NODE}
-STEP_POSES = [(m, p) for m, p in model_poses() if m != "humanoid" or p == "wave"]
-"""Every shipped pose, but one of the humanoid: its polyhedral ellipsoids make a
-9.7 MB STEP that takes 7 s to write and 11-19 s for FreeCAD to read; the
-other models' take under 1 s each."""
+STEP_POSES = [(m, p) for m, p in model_poses() if m != "crowd" and (m != "humanoid" or p == "wave")]
+"""Every shipped pose, but one of the humanoid and none of the crowd: the
+humanoid's polyhedral ellipsoids make a 9.7 MB STEP that takes 7 s to write
+and 11-19 s for FreeCAD to read, and a crowd's holds one per figure (the
+fixture took 56 s with the crowd's poses, 15 s without); the other models'
+take under 1 s each."""
 
 
 def _tree(model, pose_name):

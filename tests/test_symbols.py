@@ -20,7 +20,7 @@ def cache(tmp_path_factory):
         yield folder
 
 
-TURNED = {"robot_arm": "fold", "car": "turn_left", "humanoid": "cheer", "traffic": "turning"}
+TURNED = {"robot_arm": "fold", "car": "turn_left", "humanoid": "cheer", "traffic": "turning", "crowd": "single"}
 """A pose of each model with its joints well turned. (Not the car's and the
 traffic's far drives: OpenSCAD's CSG tree prints 6 significant digits, so a
 car 1000 mm out is placed to 0.005 mm, and the instanced mesh drifts by that.)"""

@@ -54,6 +54,17 @@ def _poses_arg(p: argparse.ArgumentParser) -> None:
                    help="take the parameter sets from FILE instead of poses/<model>.json")
 
 
+def _deflection(text: str) -> float:
+    """``--deflection``: a number of millimetres, 0.001 to 5."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--deflection {text!r}: not a number of millimetres") from None
+    if not 0.001 <= value <= 5:
+        raise argparse.ArgumentTypeError(f"--deflection {text!r}: give 0.001 to 5 mm")
+    return value
+
+
 def _engine_arg(p: argparse.ArgumentParser) -> None:
     p.add_argument("--engine", choices=("manifold", "cgal"), default=None,
                    help="the OpenSCAD backend: manifold (fast, OpenSCAD 2025) or cgal (2021.01's, the GUI's); "
@@ -95,6 +106,9 @@ def build_parser() -> argparse.ArgumentParser:
     _poses_arg(p)
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default exports/)")
     p.add_argument("--only", choices=("openscad", "build123d"), help="one implementation only")
+    p.add_argument("--deflection", type=_deflection, default=None, metavar="MM",
+                   help="how far build123d's exported facets may lie from the exact surface, mm "
+                        "(default 0.1: about OpenSCAD's triangle count; the comparison meshes at 0.02)")
     _engine_arg(p)
     p.add_argument("--format", default="stl,3mf", metavar="LIST",
                    help="comma list of stl, 3mf, step (default stl,3mf; OpenSCAD writes no STEP)")
@@ -136,9 +150,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("pose", nargs="?", help="the pose (default: every pose of the file)")
     _poses_arg(p)
     p.add_argument("--json", action="store_true", help="print JSON")
-    p.add_argument("--whole", choices=("openscad", "parts", "none"), default="openscad",
-                   help="compare the whole model against OpenSCAD's own render of it (default; the slow "
-                        "CGAL union), against the union of OpenSCAD's part meshes (fast), or not at all")
+    p.add_argument("--whole", choices=("auto", "openscad", "parts", "none"), default="auto",
+                   help="compare the whole model against OpenSCAD's own render of it, against the union of "
+                        "OpenSCAD's placed symbol meshes (fast; a scene instance pose by instance pose), or not "
+                        "at all; auto (default): openscad for a model, parts for a scene")
     p.add_argument("--report", type=Path, metavar="DIR",
                    help="also write DIR/report.md, DIR/report.json and a picture of each part out of "
                         "tolerance, DIR/<model>-<pose>-<part>.png")
@@ -305,7 +320,9 @@ def _cmd_export(args: argparse.Namespace) -> int:
     impls = (args.only,) if args.only else export.IMPLEMENTATIONS
     if "openscad" in impls:
         engines.choose("mesh")  # no engine for it: one line before any folder is made
-    for path in export.export(job, args.out, impls, formats):
+    deflection = export.EXPORT_DEFLECTION if args.deflection is None else (args.deflection,
+                                                                            export.EXPORT_DEFLECTION[1])
+    for path in export.export(job, args.out, impls, formats, deflection):
         print(path)
     return 0
 
@@ -377,7 +394,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     from armature import compare
 
     names = [args.pose] if args.pose else poses.available(args.model, args.poses)
-    whole = None if args.whole == "none" else args.whole
+    whole = {"none": None, "auto": "parts" if joints.is_scene(args.model) else "openscad"}.get(args.whole, args.whole)
     keep = args.report is not None
     if keep:
         from armature import report

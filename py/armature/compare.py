@@ -439,8 +439,9 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
             (``{"LOWER_ARM_LENGTH": 100.5}``: one side's link off).
         whole: how to compare the whole posed model: ``"openscad"``, against
             OpenSCAD's own render of it; ``"parts"``, against the union of
-            OpenSCAD's placed symbol meshes (manifold3d, fast); ``None``, not
-            at all.
+            OpenSCAD's placed symbol meshes (manifold3d, fast; a scene of
+            instances apart instance pose by instance pose,
+            :mod:`armature.scene`); ``None``, not at all.
         parts: only these parts; default every part (``whole="parts"`` needs
             them all).
         keep_meshes: keep both meshes of every part (and the whole) on the
@@ -452,7 +453,7 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
     Raises:
         OpenSCADError: an OpenSCAD run failed.
     """
-    from armature import csg, symbols
+    from armature import csg, scene, symbols
     from armature.tree import world_matrices_recursive
     from armature.whole import PlacedSymbol, union_faced
 
@@ -474,12 +475,14 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
     with ThreadPoolExecutor(max_workers=WORKERS) as pool:
         whole_future = pool.submit(_render_whole, model, scad_params) if whole == "openscad" else None
         wanted = sorted({nodes[n].symbol for n in names})
-        scad_symbols = dict(zip(wanted, pool.map(lambda sym: symbols.openscad_symbol(model, sym, overrides), wanted)))
+        keys = {sym: symbols.openscad_key(model, sym, overrides=overrides) for sym in wanted}  # read the files once
+        scad_symbols = dict(zip(wanted, pool.map(lambda sym: symbols.openscad_symbol(model, sym, overrides, keys[sym]),
+                                                 wanted)))
         reports = []
         placed_scad = {}
         for n in names:
             node = nodes[n]
-            symbol_report, faced = _symbol_report(model, node.symbol, node.shape, scad_symbols[node.symbol], overrides)
+            symbol_report, faced = _symbol_report(keys[node.symbol], node.symbol, node.shape, scad_symbols[node.symbol])
             frame = frames.get(n)
             report = _placed(n, symbol_report, scad_symbols[node.symbol], py_world[n], frame, node.symbol)
             reports.append(report)
@@ -488,7 +491,13 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
             if keep_meshes:
                 meshes[n] = (placed_scad.get(n, scad_symbols[node.symbol]), symbols.place(faced.mesh, py_world[n]))
         whole_report = None
-        if whole is not None:
+        groups = scene.instance_poses(root, py_world) if whole == "parts" else None
+        if groups is not None and all(n in frames for g in groups for n in g.instances):
+            whole_report = scene.compare_instances(
+                groups, root, py_world, {n: f.matrix for n, f in frames.items()},
+                lambda n: scad_symbols[nodes[n].symbol], lambda n: symbol_mesh(nodes[n].shape),
+                WHOLE_SAMPLE_SPACING)
+        if whole is not None and whole_report is None:
             py_whole = union_faced([PlacedSymbol(n, *symbol_mesh(nodes[n].shape), py_world[n]) for n in nodes])
             scad_whole = whole_future.result() if whole_future is not None else \
                 union_meshes([placed_scad[n] for n in names if n in placed_scad])
@@ -537,14 +546,12 @@ def symbol_mesh(shape) -> tuple[FacedMesh, SurfaceTolerance]:
     return hit[1], hit[2]
 
 
-def _symbol_report(model: str, symbol: str, shape, scad_mesh: trimesh.Trimesh,
-                   overrides: Mapping[str, float]) -> tuple[PartReport, FacedMesh]:
+def _symbol_report(scad_key: str, symbol: str, shape, scad_mesh: trimesh.Trimesh) -> tuple[PartReport, FacedMesh]:
     """One symbol's comparison in its own frame (OpenSCAD's mesh of its shape
-    module against the build123d solid), made once and kept."""
-    from armature import symbols
-
+    module, cache key ``scad_key``, against the build123d solid), made once
+    and kept."""
     faced, tolerance = symbol_mesh(shape)
-    key = (symbols.openscad_key(model, symbol, overrides=overrides), id(shape))
+    key = (scad_key, id(shape))
     hit = _SYMBOLS.get(key)
     if hit is None or hit[0] is not shape:
         hit = (shape, compare_faced(symbol, scad_mesh, faced, tolerance))

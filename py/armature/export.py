@@ -54,6 +54,12 @@ OPENSCAD_WORKERS = 2
 IMPLEMENTATIONS = ("openscad", "build123d")
 FORMATS = ("stl", "3mf", "step")
 """Every format the kit exports."""
+EXPORT_DEFLECTION = (0.1, 0.3)
+"""(linear mm, angular radians) of OCCT's mesh of build123d's exports: a
+humanoid is 12,798 triangles (OpenSCAD's: 10,158; the comparison's 0.02 mm
+mesh: 47,526), its facets within 0.1 mm of the exact surface. ``armature
+export --deflection MM`` sets the linear one."""
+
 DEFAULT_FORMATS = ("stl", "3mf")
 """What ``armature export`` and ``make export`` write unless told otherwise."""
 MAKES = {"openscad": ("stl", "3mf"), "build123d": ("stl", "3mf", "step")}
@@ -184,17 +190,20 @@ def _write_meshes(job: Plan, out_dir: Path, implementation: str, formats: tuple[
 
 
 def export_build123d(job: Plan, out_dir: Path, root: Node | None = None,
-                     formats: tuple[str, ...] = DEFAULT_FORMATS) -> list[Path]:
+                     formats: tuple[str, ...] = DEFAULT_FORMATS,
+                     deflection: tuple[float, float] = EXPORT_DEFLECTION) -> list[Path]:
     """build123d's STL (the whole posed model), 3MF (one named, coloured object
     per part) and STEP (the exact solids, nested as the tree).
 
     The meshes are made as OpenSCAD's are: each symbol's solid meshed once
-    by OCCT at the kit's absolute deflection (:func:`armature.symbols.build123d_symbol`,
-    cached; every vertex on the exact surface), placed by the Python tree's
-    world matrix of each node; the STL is their union (manifold3d: OCCT's
-    fuse of the solids to within the deflection, tests/test_whole.py), the
-    3MF one object per part (the part names of the .scad file), written by
-    lib3mf. The STEP holds the exact solids.
+    by OCCT at ``deflection`` (:data:`EXPORT_DEFLECTION`: as many triangles
+    as OpenSCAD's, not the comparison's five times as many;
+    :func:`armature.symbols.build123d_symbol`, cached; every vertex on the
+    exact surface), placed by the Python tree's world matrix of each node;
+    the STL is their union (manifold3d: OCCT's fuse of the solids to within
+    the deflection, tests/test_export.py), the 3MF one object per part (the
+    part names of the .scad file), written by lib3mf. The STEP holds the
+    exact solids.
     """
     from armature import symbols
     from armature.step import write_step
@@ -207,7 +216,8 @@ def export_build123d(job: Plan, out_dir: Path, root: Node | None = None,
     mesh_formats = tuple(f for f in formats if f in ("stl", "3mf"))
     if mesh_formats:
         nodes = [n for n in root.walk() if n.shape is not None]
-        meshes = {s: symbols.build123d_symbol(job.model, s, root) for s in sorted({n.symbol for n in nodes})}
+        meshes = {s: symbols.build123d_symbol(job.model, s, root, deflection)
+                  for s in sorted({n.symbol for n in nodes})}
         placed = [(n.name, symbols.place(meshes[n.symbol], world[n.name])) for n in nodes]
         written += _write_meshes(job, out_dir, "build123d", mesh_formats, placed, colors)
     if "step" in formats:
@@ -217,7 +227,8 @@ def export_build123d(job: Plan, out_dir: Path, root: Node | None = None,
 
 def export(job: Plan, out_dir: Path | str | None = None,
            implementations: tuple[str, ...] = IMPLEMENTATIONS,
-           formats: tuple[str, ...] = DEFAULT_FORMATS) -> list[Path]:
+           formats: tuple[str, ...] = DEFAULT_FORMATS,
+           deflection: tuple[float, float] = EXPORT_DEFLECTION) -> list[Path]:
     """Write the files of one checked job; OpenSCAD runs while build123d works.
 
     All or nothing: the files are made in a work folder inside ``out_dir``
@@ -230,6 +241,8 @@ def export(job: Plan, out_dir: Path | str | None = None,
         implementations: ``"openscad"``, ``"build123d"`` or both.
         formats: some of :data:`FORMATS`; an implementation writes those it
             makes (:data:`MAKES`).
+        deflection: (linear mm, angular radians) of build123d's meshes
+            (:data:`EXPORT_DEFLECTION`).
 
     Returns:
         The files written, as :func:`export_paths` names them.
@@ -243,7 +256,7 @@ def export(job: Plan, out_dir: Path | str | None = None,
             if "openscad" in implementations and scad_formats else None
         try:
             if "build123d" in implementations:
-                written += export_build123d(job, work, root, formats)
+                written += export_build123d(job, work, root, formats, deflection)
         finally:
             if scad_future is not None:
                 written = scad_future.result() + written

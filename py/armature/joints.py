@@ -32,6 +32,7 @@ _SLIDER = re.compile(r"^\[\s*(?P<a>[-+0-9.eE]+)\s*:\s*(?P<b>[-+0-9.eE]+)\s*(?::\
 _NUMBER = re.compile(r"^[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$")
 
 JOINT_TAB = "Joints"
+SCENE_TAB = "Scene"
 
 
 @dataclass(frozen=True)
@@ -211,3 +212,9 @@ def parameters(model: str) -> tuple[Parameter, ...]:
 def joints(model: str) -> tuple[Parameter, ...]:
     """The joints of ``model`` (sliders of the ``Joints`` tab), in file order."""
     return tuple(p for p in parameters(model) if p.is_joint)
+
+
+def is_scene(model: str) -> bool:
+    """True for a model whose Customizer has a ``Scene`` tab (the traffic, the
+    crowd): an array of instances of one compound symbol, many models in one."""
+    return any(p.tab == SCENE_TAB for p in parameters(model))

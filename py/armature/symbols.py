@@ -132,7 +132,8 @@ NO_PART = "__symbol__"
 """The ``part`` a symbol render sets: no node draws, only the shape module called."""
 
 
-def openscad_symbol(model: str, symbol: str, overrides: Mapping[str, float] | None = None) -> trimesh.Trimesh:
+def openscad_symbol(model: str, symbol: str, overrides: Mapping[str, float] | None = None,
+                    key: str | None = None) -> trimesh.Trimesh:
     """OpenSCAD's mesh of ``symbol`` at the origin, rendered once and cached.
 
     The render file ``include``s the model (its dimensions, the lib's
@@ -145,12 +146,14 @@ def openscad_symbol(model: str, symbol: str, overrides: Mapping[str, float] | No
         symbol: the symbol.
         overrides: constants of the .scad file the render takes instead
             (``{"GRIP_OPENING": 16.1}``: one side's dimension off, in the tests).
+        key: its :func:`openscad_key`, when the caller has it already (the
+            key reads every source file).
 
     Raises:
         KeyError: the model has no shape module for the symbol.
         OpenSCADError: the render failed.
     """
-    path = _cache(openscad_key(model, symbol, overrides=overrides))
+    path = _cache(key or openscad_key(model, symbol, overrides=overrides))
     cached = _load(path)
     if cached is not None:
         return cached
@@ -221,10 +224,11 @@ _PYTHON_SOURCES = ("models", "shapes.py", "frames.py", "tree.py", "mesh.py")
 """What a symbol's build123d mesh comes from, in this package."""
 
 
-def build123d_key(model: str, symbol: str) -> str:
+def build123d_key(model: str, symbol: str, deflection: tuple[float, float] | None = None) -> str:
     """The cache key of the build123d mesh of ``symbol``: the content of the
     package's model, shape, frame, tree and mesh modules, build123d's version,
-    the tessellation settings (no build123d import)."""
+    the tessellation's (linear, angular) deflection (default the
+    comparison's; no build123d import)."""
     from importlib.metadata import version
 
     from armature import mesh
@@ -232,24 +236,30 @@ def build123d_key(model: str, symbol: str) -> str:
     package = Path(__file__).parent
     files = sorted(f for name in _PYTHON_SOURCES for f in
                    ((package / name).glob("*.py") if (package / name).is_dir() else [package / name]))
-    return _digest(files, "build123d", model, symbol, version("build123d"),
-                   f"{mesh.TESSELLATION_TOLERANCE}/{mesh.ANGULAR_TOLERANCE}")
+    linear, angular = deflection or (mesh.TESSELLATION_TOLERANCE, mesh.ANGULAR_TOLERANCE)
+    return _digest(files, "build123d", model, symbol, version("build123d"), f"{linear}/{angular}")
 
 
-def build123d_symbol(model: str, symbol: str, root=None) -> trimesh.Trimesh:
+def build123d_symbol(model: str, symbol: str, root=None,
+                     deflection: tuple[float, float] | None = None) -> trimesh.Trimesh:
     """build123d's mesh of ``symbol`` in its own frame (the solid of a node of
-    that symbol, OCCT at the kit's deflection), meshed once and cached.
+    that symbol, meshed by OCCT), meshed once and cached.
 
     Args:
         model: the model.
         symbol: the symbol.
         root: a built tree of the model to take the solid from; default the
             model in its default pose (a symbol's solid is the same in every pose).
+        deflection: (linear mm, angular radians) of OCCT's mesh; default the
+            comparison's (:data:`armature.mesh.TESSELLATION_TOLERANCE`,
+            :data:`armature.mesh.ANGULAR_TOLERANCE`). Another deflection
+            meshes a copy of the solid, so the comparison's fine mesh, which
+            lives on the solid, is kept.
 
     Raises:
         KeyError: no node of the tree draws the symbol.
     """
-    path = _cache(build123d_key(model, symbol))
+    path = _cache(build123d_key(model, symbol, deflection))
     cached = _load(path)
     if cached is not None:
         return cached
@@ -261,7 +271,14 @@ def build123d_symbol(model: str, symbol: str, root=None) -> trimesh.Trimesh:
     node = next((n for n in root.walk() if n.symbol == symbol and n.shape is not None), None)
     if node is None:
         raise KeyError(f"{model}: no node draws the symbol {symbol!r}")
-    mesh = tessellate(node.shape)
+    if deflection is None:
+        mesh = tessellate(node.shape)
+    else:
+        from build123d import Shape
+        from OCP.BRepBuilderAPI import BRepBuilderAPI_Copy
+
+        bare = Shape.cast(BRepBuilderAPI_Copy(node.shape.wrapped, True, False).Shape())  # geometry, no mesh
+        mesh = tessellate(bare, *deflection)
     _store(path, mesh)
     return mesh
 

@@ -52,17 +52,13 @@ DEG = math.pi / 180
 ROOT_LINK = "world"
 EFFORT = 1.0
 VELOCITY = 1.0
-SCENE_TAB = "Scene"
+SCENE_TAB = joints.SCENE_TAB
+is_scene = joints.is_scene
 
 
 def unit(kind: str) -> float:
     """The URDF (SI) units per kit unit of a joint of ``kind``: radians per degree, metres per mm."""
     return MM if kind == "prismatic" else DEG
-
-
-def is_scene(model: str) -> bool:
-    """True for a model whose Customizer has a ``Scene`` tab (many robots, no URDF)."""
-    return any(p.tab == SCENE_TAB for p in joints.parameters(model))
 
 
 def rpy(rotation: np.ndarray) -> tuple[float, float, float]:

@@ -113,136 +113,172 @@ def build(pose: Mapping[str, float]) -> Node:
     Returns:
         The root node, ``torso``.
     """
+    return humanoid(pose)
+
+
+def humanoid(pose: Mapping[str, float], prefix: str = "") -> Node:
+    """``humanoid(..., prefix)`` of the .scad file: the figure, every node and
+    joint name prefixed (a scene's ``"figure0_"``; the joints keep the
+    humanoid's names as their parameters).
+
+    Args:
+        pose: joint -> degrees, every joint of the humanoid.
+        prefix: put before every node and joint name.
+
+    Returns:
+        The root node, ``<prefix>torso``.
+    """
     return torso(
         pose["torso_turn"],
-        head(pose["head_nod"], pose["head_turn"]),
+        head(pose["head_nod"], pose["head_turn"], prefix=prefix),
         left_upper_arm(pose["left_shoulder"], pose["left_shoulder_raise"],
-                       left_lower_arm(pose["left_elbow"])),
+                       left_lower_arm(pose["left_elbow"], prefix=prefix), prefix=prefix),
         right_upper_arm(pose["right_shoulder"], pose["right_shoulder_raise"],
-                        right_lower_arm(pose["right_elbow"])),
-        left_upper_leg(pose["left_hip"], pose["left_hip_raise"], left_lower_leg(pose["left_knee"])),
-        right_upper_leg(pose["right_hip"], pose["right_hip_raise"], right_lower_leg(pose["right_knee"])),
+                        right_lower_arm(pose["right_elbow"], prefix=prefix), prefix=prefix),
+        left_upper_leg(pose["left_hip"], pose["left_hip_raise"], left_lower_leg(pose["left_knee"], prefix=prefix),
+                       prefix=prefix),
+        right_upper_leg(pose["right_hip"], pose["right_hip_raise"], right_lower_leg(pose["right_knee"], prefix=prefix),
+                        prefix=prefix),
+        prefix=prefix,
     )
 
 
-def torso(turn: float, *children: Node) -> Node:
+def torso(turn: float, *children: Node, prefix: str = "") -> Node:
     """Node ``torso``, the root (``M_t``): lifted to stand on z = 0, turned by ``turn`` about Z.
 
     Args:
         turn: turn about the vertical axis, degrees; positive turns left.
         *children: the nodes that hang from the torso.
+        prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
-    chain = (frames.translate((0, 0, HIP_HEIGHT)), frames.turn("torso_turn", turn, Z))
-    return Node("torso", chain, _torso_shape(), list(children), "steelblue")
+    chain = (frames.translate((0, 0, HIP_HEIGHT)), frames.turn(f"{prefix}torso_turn", turn, Z, parameter="torso_turn"))
+    return Node(f"{prefix}torso", chain, _torso_shape(), list(children), "steelblue", "torso")
 
 
-def head(nod: float, turn: float, *children: Node) -> Node:
+def head(nod: float, turn: float, *children: Node, prefix: str = "") -> Node:
     """Node ``head``: on the neck pivot, turned about Z, then nodded about Y.
 
     Args:
         nod: nod about Y, degrees; positive tips the face down.
         turn: turn about Z, degrees; positive looks to the figure's left.
         *children: the nodes that hang from the head.
+        prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
-    chain = (frames.translate((0, 0, NECK_HEIGHT)), frames.turn("head_turn", turn, Z),
-             frames.turn("head_nod", nod, Y))
-    return Node("head", chain, _head_shape(), list(children), "bisque")
+    chain = (frames.translate((0, 0, NECK_HEIGHT)), frames.turn(f"{prefix}head_turn", turn, Z, parameter="head_turn"),
+             frames.turn(f"{prefix}head_nod", nod, Y, parameter="head_nod"))
+    return Node(f"{prefix}head", chain, _head_shape(), list(children), "bisque", "head")
 
 
-def left_upper_arm(swing: float, raise_: float, *children: Node) -> Node:
+def left_upper_arm(swing: float, raise_: float, *children: Node, prefix: str = "") -> Node:
     """Node ``left_upper_arm`` (symbol ``upper_arm``): on the left shoulder, ``rotate([raise, swing, 0])``.
 
     Args:
         swing: swing about Y, degrees; negative swings the arm forward.
         raise_: raise about X, degrees; positive lifts it away from the body.
         *children: the nodes that hang from it (the lower arm).
+        prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
     chain = (frames.translate((0, SHOULDER_OFFSET, SHOULDER_HEIGHT)),  # rotate([raise, swing, 0])
-             frames.turn("left_shoulder", swing, Y), frames.turn("left_shoulder_raise", raise_, X))
-    return Node("left_upper_arm", chain, _upper_arm_shape(), list(children), "steelblue", "upper_arm")
+             frames.turn(f"{prefix}left_shoulder", swing, Y, parameter="left_shoulder"),
+             frames.turn(f"{prefix}left_shoulder_raise", raise_, X, parameter="left_shoulder_raise"))
+    return Node(f"{prefix}left_upper_arm", chain, _upper_arm_shape(), list(children), "steelblue", "upper_arm")
 
 
-def left_lower_arm(elbow: float, *children: Node) -> Node:
+def left_lower_arm(elbow: float, *children: Node, prefix: str = "") -> Node:
     """Node ``left_lower_arm`` (symbol ``lower_arm``): at the elbow, bent about Y.
 
     Args:
         elbow: elbow bend, degrees; positive bends the forearm forward.
         *children: the nodes that hang from it.
+        prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
-    chain = (frames.translate((0, 0, -UPPER_ARM_LENGTH)), frames.turn("left_elbow", elbow, MINUS_Y))
-    return Node("left_lower_arm", chain, _lower_arm_shape(), list(children), "bisque", "lower_arm")
+    chain = (frames.translate((0, 0, -UPPER_ARM_LENGTH)),
+             frames.turn(f"{prefix}left_elbow", elbow, MINUS_Y, parameter="left_elbow"))
+    return Node(f"{prefix}left_lower_arm", chain, _lower_arm_shape(), list(children), "bisque", "lower_arm")
 
 
-def right_upper_arm(swing: float, raise_: float, *children: Node) -> Node:
+def right_upper_arm(swing: float, raise_: float, *children: Node, prefix: str = "") -> Node:
     """Node ``right_upper_arm`` (symbol ``upper_arm``): the mirror image, ``rotate([-raise, swing, 0])``.
 
     Args:
         swing: swing about Y, degrees; negative swings the arm forward.
         raise_: raise, degrees; positive lifts it away from the body (towards -Y).
         *children: the nodes that hang from it (the lower arm).
+        prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
     chain = (frames.translate((0, -SHOULDER_OFFSET, SHOULDER_HEIGHT)),  # rotate([-raise, swing, 0])
-             frames.turn("right_shoulder", swing, Y), frames.turn("right_shoulder_raise", raise_, MINUS_X))
-    return Node("right_upper_arm", chain, _upper_arm_shape(), list(children), "steelblue", "upper_arm")
+             frames.turn(f"{prefix}right_shoulder", swing, Y, parameter="right_shoulder"),
+             frames.turn(f"{prefix}right_shoulder_raise", raise_, MINUS_X, parameter="right_shoulder_raise"))
+    return Node(f"{prefix}right_upper_arm", chain, _upper_arm_shape(), list(children), "steelblue", "upper_arm")
 
 
-def right_lower_arm(elbow: float, *children: Node) -> Node:
+def right_lower_arm(elbow: float, *children: Node, prefix: str = "") -> Node:
     """Node ``right_lower_arm`` (symbol ``lower_arm``): at the elbow, bent about Y.
 
     Args:
         elbow: elbow bend, degrees; positive bends the forearm forward.
         *children: the nodes that hang from it.
+        prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
-    chain = (frames.translate((0, 0, -UPPER_ARM_LENGTH)), frames.turn("right_elbow", elbow, MINUS_Y))
-    return Node("right_lower_arm", chain, _lower_arm_shape(), list(children), "bisque", "lower_arm")
+    chain = (frames.translate((0, 0, -UPPER_ARM_LENGTH)),
+             frames.turn(f"{prefix}right_elbow", elbow, MINUS_Y, parameter="right_elbow"))
+    return Node(f"{prefix}right_lower_arm", chain, _lower_arm_shape(), list(children), "bisque", "lower_arm")
 
 
-def left_upper_leg(swing: float, raise_: float, *children: Node) -> Node:
+def left_upper_leg(swing: float, raise_: float, *children: Node, prefix: str = "") -> Node:
     """Node ``left_upper_leg`` (symbol ``upper_leg``): on the left hip joint, ``rotate([raise, swing, 0])``.
 
     Args:
         swing: swing about Y, degrees; negative swings the leg forward.
         raise_: spread about X, degrees; positive moves the leg away from the body.
         *children: the nodes that hang from it (the lower leg).
+        prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
     chain = (frames.translate((0, HIP_OFFSET, 0)),  # rotate([raise, swing, 0])
-             frames.turn("left_hip", swing, Y), frames.turn("left_hip_raise", raise_, X))
-    return Node("left_upper_leg", chain, _upper_leg_shape(), list(children), "navy", "upper_leg")
+             frames.turn(f"{prefix}left_hip", swing, Y, parameter="left_hip"),
+             frames.turn(f"{prefix}left_hip_raise", raise_, X, parameter="left_hip_raise"))
+    return Node(f"{prefix}left_upper_leg", chain, _upper_leg_shape(), list(children), "navy", "upper_leg")
 
 
-def left_lower_leg(knee: float, *children: Node) -> Node:
+def left_lower_leg(knee: float, *children: Node, prefix: str = "") -> Node:
     """Node ``left_lower_leg`` (symbol ``lower_leg``): at the knee, bent about Y.
 
     Args:
         knee: knee bend, degrees; positive bends the lower leg backwards.
         *children: the nodes that hang from it.
+        prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
-    chain = (frames.translate((0, 0, -UPPER_LEG_LENGTH)), frames.turn("left_knee", knee, Y))
-    return Node("left_lower_leg", chain, _lower_leg_shape(), list(children), "navy", "lower_leg")
+    chain = (frames.translate((0, 0, -UPPER_LEG_LENGTH)),
+             frames.turn(f"{prefix}left_knee", knee, Y, parameter="left_knee"))
+    return Node(f"{prefix}left_lower_leg", chain, _lower_leg_shape(), list(children), "navy", "lower_leg")
 
 
-def right_upper_leg(swing: float, raise_: float, *children: Node) -> Node:
+def right_upper_leg(swing: float, raise_: float, *children: Node, prefix: str = "") -> Node:
     """Node ``right_upper_leg`` (symbol ``upper_leg``): the mirror image, ``rotate([-raise, swing, 0])``.
 
     Args:
         swing: swing about Y, degrees; negative swings the leg forward.
         raise_: spread, degrees; positive moves the leg away from the body (-Y).
         *children: the nodes that hang from it (the lower leg).
+        prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
     chain = (frames.translate((0, -HIP_OFFSET, 0)),  # rotate([-raise, swing, 0])
-             frames.turn("right_hip", swing, Y), frames.turn("right_hip_raise", raise_, MINUS_X))
-    return Node("right_upper_leg", chain, _upper_leg_shape(), list(children), "navy", "upper_leg")
+             frames.turn(f"{prefix}right_hip", swing, Y, parameter="right_hip"),
+             frames.turn(f"{prefix}right_hip_raise", raise_, MINUS_X, parameter="right_hip_raise"))
+    return Node(f"{prefix}right_upper_leg", chain, _upper_leg_shape(), list(children), "navy", "upper_leg")
 
 
-def right_lower_leg(knee: float, *children: Node) -> Node:
+def right_lower_leg(knee: float, *children: Node, prefix: str = "") -> Node:
     """Node ``right_lower_leg`` (symbol ``lower_leg``): at the knee, bent about Y.
 
     Args:
         knee: knee bend, degrees; positive bends the lower leg backwards.
         *children: the nodes that hang from it.
+        prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
-    chain = (frames.translate((0, 0, -UPPER_LEG_LENGTH)), frames.turn("right_knee", knee, Y))
-    return Node("right_lower_leg", chain, _lower_leg_shape(), list(children), "navy", "lower_leg")
+    chain = (frames.translate((0, 0, -UPPER_LEG_LENGTH)),
+             frames.turn(f"{prefix}right_knee", knee, Y, parameter="right_knee"))
+    return Node(f"{prefix}right_lower_leg", chain, _lower_leg_shape(), list(children), "navy", "lower_leg")
 
 
 def _limb(length: float, radii: tuple[float, float]) -> Shape:
