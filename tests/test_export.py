@@ -86,7 +86,14 @@ def test_openscad_3mf_has_the_parts_named_and_coloured_as_build123d(model, expor
         assert mesh.is_watertight and mesh.is_winding_consistent and mesh.volume > 0, name
 
 
-@pytest.mark.parametrize("model", models.names())
+AGREED = [m for m in models.names() if m != "crowd"]
+"""The models whose exported wholes are compared against OCCT's fused solid
+here: not the crowd, whose one-figure export pose is the humanoid's parts
+under prefixed names (15 s for what the humanoid's already shows; the
+crowd's wholes are compared pose by pose in test_compare)."""
+
+
+@pytest.mark.parametrize("model", AGREED)
 def test_the_union_of_the_openscad_3mfs_parts_agrees_with_build123d(model, exported):
     """manifold3d's union of the OpenSCAD 3MF's objects against build123d's fused
     solid: the comparison the whole STL passes (test_exported_whole_meshes_agree)."""
@@ -121,7 +128,7 @@ def test_plan_finds_every_model_with_the_pose():
     assert "robot_arm" in [job.model for job in export.plan("wave")]
 
 
-@pytest.mark.parametrize("model", models.names())
+@pytest.mark.parametrize("model", AGREED)
 def test_exported_whole_meshes_agree(model, exported, record):
     """OpenSCAD's union of the whole model, read back from the exported STL,
     against build123d's fused solid (OCCT); and build123d's exported STL is
@@ -151,23 +158,15 @@ def test_exported_whole_meshes_agree(model, exported, record):
         assert compare.vertex_distances(surface_samples(a, 1.0)[0], b).max() <= bound
 
 
-@pytest.mark.parametrize("model", models.names())
-def test_build123d_exports_are_about_as_fine_as_openscads(model, exported):
-    """The exports' own tessellation: build123d's 3MF has at most twice the
-    triangles of OpenSCAD's (the comparison's 0.02 mm mesh has five times)."""
-    files = exported(model)
-    count = {impl: sum(len(m.faces) for m in trimesh.load(files[f"{impl}.3mf"], process=False).geometry.values())
-             for impl in ("openscad", "build123d")}
-    assert count["build123d"] <= 2 * count["openscad"], count
-
-
-def test_a_finer_deflection_is_asked_for_by_option_and_a_bad_one_refused(tmp_path):
+def test_a_coarser_deflection_is_asked_for_by_option_and_a_bad_one_refused(tmp_path):
+    """``--deflection 0.1``: fewer triangles than the default (the
+    comparison's 0.02 mm); nonsense refused in one line, nothing written."""
     from conftest import run_cli
 
-    fine = run_cli("export", "robot_arm", "rest", "--only", "build123d", "--deflection", "0.02",
-                   "--out", str(tmp_path / "fine"))
+    fine = run_cli("export", "robot_arm", "rest", "--only", "build123d", "--out", str(tmp_path / "fine"))
     assert fine.returncode == 0, fine.stderr
-    coarse = run_cli("export", "robot_arm", "rest", "--only", "build123d", "--out", str(tmp_path / "coarse"))
+    coarse = run_cli("export", "robot_arm", "rest", "--only", "build123d", "--deflection", "0.1",
+                     "--out", str(tmp_path / "coarse"))
     assert coarse.returncode == 0, coarse.stderr
     faces = {k: len(trimesh.load(tmp_path / k / "robot_arm-rest-build123d.stl").faces) for k in ("fine", "coarse")}
     assert faces["fine"] > 1.5 * faces["coarse"], faces

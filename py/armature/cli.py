@@ -108,7 +108,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--only", choices=("openscad", "build123d"), help="one implementation only")
     p.add_argument("--deflection", type=_deflection, default=None, metavar="MM",
                    help="how far build123d's exported facets may lie from the exact surface, mm "
-                        "(default 0.1: about OpenSCAD's triangle count; the comparison meshes at 0.02)")
+                        "(default 0.02, the comparison's; 0.1 gives about OpenSCAD's triangle count)")
     _engine_arg(p)
     p.add_argument("--format", default="stl,3mf", metavar="LIST",
                    help="comma list of stl, 3mf, step (default stl,3mf; OpenSCAD writes no STEP)")
@@ -320,8 +320,9 @@ def _cmd_export(args: argparse.Namespace) -> int:
     impls = (args.only,) if args.only else export.IMPLEMENTATIONS
     if "openscad" in impls:
         engines.choose("mesh")  # no engine for it: one line before any folder is made
-    deflection = export.EXPORT_DEFLECTION if args.deflection is None else (args.deflection,
-                                                                            export.EXPORT_DEFLECTION[1])
+    deflection = export.EXPORT_DEFLECTION if args.deflection is None else (
+        args.deflection, export.COARSE_ANGULAR if args.deflection > export.EXPORT_DEFLECTION[0]
+        else export.EXPORT_DEFLECTION[1])
     for path in export.export(job, args.out, impls, formats, deflection):
         print(path)
     return 0

@@ -54,11 +54,20 @@ OPENSCAD_WORKERS = 2
 IMPLEMENTATIONS = ("openscad", "build123d")
 FORMATS = ("stl", "3mf", "step")
 """Every format the kit exports."""
-EXPORT_DEFLECTION = (0.1, 0.3)
-"""(linear mm, angular radians) of OCCT's mesh of build123d's exports: a
-humanoid is 12,798 triangles (OpenSCAD's: 10,158; the comparison's 0.02 mm
-mesh: 47,526), its facets within 0.1 mm of the exact surface. ``armature
-export --deflection MM`` sets the linear one."""
+EXPORT_DEFLECTION = (0.02, 0.1)
+"""(linear mm, angular radians) of OCCT's mesh of build123d's exports by
+default: the comparison's (:data:`armature.mesh.TESSELLATION_TOLERANCE`,
+:data:`armature.mesh.ANGULAR_TOLERANCE`; a humanoid is 47,526 triangles,
+OpenSCAD's 10,158). ``armature export --deflection MM`` sets the linear one
+(the angular then :data:`COARSE_ANGULAR`): at 0.1 mm a humanoid is 12,798
+triangles, its facets within 0.1 mm of the exact surface, but its whole STL
+was measured up to 0.375 mm from OCCT's fused solid somewhere, more than the
+deflection explains and not yet traced: not held by a test, so not the
+default."""
+
+COARSE_ANGULAR = 0.3
+"""The angular deflection (radians) that goes with a ``--deflection`` coarser
+than the comparison's."""
 
 DEFAULT_FORMATS = ("stl", "3mf")
 """What ``armature export`` and ``make export`` write unless told otherwise."""
@@ -196,8 +205,7 @@ def export_build123d(job: Plan, out_dir: Path, root: Node | None = None,
     per part) and STEP (the exact solids, nested as the tree).
 
     The meshes are made as OpenSCAD's are: each symbol's solid meshed once
-    by OCCT at ``deflection`` (:data:`EXPORT_DEFLECTION`: as many triangles
-    as OpenSCAD's, not the comparison's five times as many;
+    by OCCT at ``deflection`` (:data:`EXPORT_DEFLECTION`;
     :func:`armature.symbols.build123d_symbol`, cached; every vertex on the
     exact surface), placed by the Python tree's world matrix of each node;
     the STL is their union (manifold3d: OCCT's fuse of the solids to within
@@ -216,8 +224,8 @@ def export_build123d(job: Plan, out_dir: Path, root: Node | None = None,
     mesh_formats = tuple(f for f in formats if f in ("stl", "3mf"))
     if mesh_formats:
         nodes = [n for n in root.walk() if n.shape is not None]
-        meshes = {s: symbols.build123d_symbol(job.model, s, root, deflection)
-                  for s in sorted({n.symbol for n in nodes})}
+        own = None if deflection == EXPORT_DEFLECTION else deflection  # the comparison's mesh, shared
+        meshes = {s: symbols.build123d_symbol(job.model, s, root, own) for s in sorted({n.symbol for n in nodes})}
         placed = [(n.name, symbols.place(meshes[n.symbol], world[n.name])) for n in nodes]
         written += _write_meshes(job, out_dir, "build123d", mesh_formats, placed, colors)
     if "step" in formats:
