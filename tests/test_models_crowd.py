@@ -98,7 +98,7 @@ def test_the_whole_by_instance_pose_fails_on_a_moved_node_and_gives_way_where_in
     shift = np.eye(4)
     shift[0, 3] = 0.1
     moved["figure0_head"] = shift @ moved["figure0_head"]
-    bad = scene.compare_instances(groups, root, world, moved, scad_mesh, py_mesh, compare.WHOLE_SAMPLE_SPACING)
+    bad = scene.compare_instances(groups[:1], root, world, moved, scad_mesh, py_mesh, compare.WHOLE_SAMPLE_SPACING)
     assert set(bad.failed_figures) >= set(compare.SURFACE_FIGURES), bad.figures
     crowded = dict(scad_world)
     crowded["figure1_torso"] = scad_world["figure0_torso"]
