@@ -9,9 +9,9 @@ parallel), the build123d export (build, fuse, STL + 3MF), the comparison
 after the exports were made older than their sources (a full re-export in a
 fresh process, build123d import included). Times are the
 median of ``--repeat`` runs; the first build123d import is reported apart.
-Then the traffic scene for each ``--traffic`` count: OpenSCAD's export of
-the whole scene as STL (one CGAL union, bounded by ``--limit`` seconds) and
-build123d's STL and 3MF, once each.
+Then the traffic scene for each ``--traffic`` count: OpenSCAD's render of
+the whole scene as STL (one run on the engine in use, ``armature engines``;
+bounded by ``--limit`` seconds) and build123d's STL and 3MF, once each.
 """
 
 from __future__ import annotations
@@ -91,7 +91,7 @@ def main() -> int:
     if traffic:
         print()
         print("traffic scene, one run each, seconds")
-        print(f"{'cars':>5}{'parts':>7}{'openscad STL (CGAL union)':>28}{'build123d STL+3MF':>18}")
+        print(f"{'cars':>5}{'parts':>7}{'openscad STL (whole render)':>28}{'build123d STL+3MF':>18}")
         for n, parts, a, b in traffic:
             print(f"{n:>5}{parts:>7}{a:>28}{b:>18.2f}")
     return 0

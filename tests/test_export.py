@@ -158,21 +158,34 @@ def test_exported_whole_meshes_agree(model, exported, record):
         assert compare.vertex_distances(surface_samples(a, 1.0)[0], b).max() <= bound
 
 
-def test_a_coarser_deflection_is_asked_for_by_option_and_a_bad_one_refused(tmp_path):
+def test_a_coarser_deflection_is_asked_for_by_option_and_a_bad_one_refused(tmp_path, capsys):
     """``--deflection 0.1``: fewer triangles than the default (the
-    comparison's 0.02 mm); nonsense refused in one line, nothing written."""
-    from conftest import run_cli
+    comparison's 0.02 mm); nonsense refused in one line, exit 2, nothing
+    written. (``cli.main`` in this process: the same code as the command.)"""
+    import signal
 
-    fine = run_cli("export", "robot_arm", "rest", "--only", "build123d", "--out", str(tmp_path / "fine"))
-    assert fine.returncode == 0, fine.stderr
-    coarse = run_cli("export", "robot_arm", "rest", "--only", "build123d", "--deflection", "0.1",
-                     "--out", str(tmp_path / "coarse"))
-    assert coarse.returncode == 0, coarse.stderr
+    from armature import cli
+
+    def main(*argv):
+        saved = {sig: signal.getsignal(sig) for sig in (signal.SIGTERM, signal.SIGINT)}
+        try:
+            return cli.main(list(argv))
+        except SystemExit as stop:   # argparse's refusal
+            return stop.code
+        finally:
+            for sig, handler in saved.items():
+                signal.signal(sig, handler)
+
+    base = ("export", "robot_arm", "rest", "--only", "build123d", "--out")
+    assert main(*base, str(tmp_path / "fine")) == 0
+    assert main(*base, str(tmp_path / "coarse"), "--deflection", "0.1") == 0
     faces = {k: len(trimesh.load(tmp_path / k / "robot_arm-rest-build123d.stl").faces) for k in ("fine", "coarse")}
     assert faces["fine"] > 1.5 * faces["coarse"], faces
+    capsys.readouterr()
     for bad in ("0", "nan", "ten"):
-        proc = run_cli("export", "robot_arm", "rest", "--deflection", bad, "--out", str(tmp_path / "bad"))
-        assert proc.returncode == 2 and "--deflection" in proc.stderr, proc.stderr
+        assert main(*base, str(tmp_path / "bad"), "--deflection", bad) == 2
+        err = capsys.readouterr().err
+        assert "--deflection" in err and len(err.strip().splitlines()) <= 2, err   # usage line, then the error
         assert not (tmp_path / "bad").exists()
 
 

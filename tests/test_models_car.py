@@ -1,23 +1,20 @@
 """The car: one wheel symbol, four instances, wheels that roll with the distance.
 
 Rolling is measured from the meshes, not from the formula that made them:
-each wheel is rendered alone at two distances (OpenSCAD) and tessellated at
-both (build123d), and the turn between the two vertex sets is found by
-fitting a rotation about the axle.
+each wheel is placed at two distances (OpenSCAD: its wheel mesh by its own
+matrices; build123d: tessellated at both), and the turn between the two
+vertex sets is found by fitting a rotation about the axle.
 """
 
 import copy
 import math
-import tempfile
-from pathlib import Path
 
 import igl
 import numpy as np
 import pytest
 
-from armature import compare, frames, models, openscad, poses
-from armature.compare import vertex_distances
-from armature.mesh import read, tessellate
+from armature import compare, frames, poses
+from armature.mesh import tessellate
 from armature.models import car
 from armature.shapes import cube
 from armature.tree import Node, posed_parts, to_assembly, world_matrices_recursive
@@ -32,13 +29,14 @@ def _pose(**values):
 
 
 def _openscad_wheels(distance):
-    with tempfile.TemporaryDirectory() as work:
-        out = {}
-        for wheel in WHEELS:
-            path = Path(work) / f"{wheel}.stl"
-            openscad.run(models.scad("car"), path, {**_pose(distance=distance), "part": wheel})
-            out[wheel] = read(path)
-        return out
+    """Each wheel as OpenSCAD places it: OpenSCAD's own mesh of the wheel
+    symbol times OpenSCAD's world matrix of the wheel's node (its CSG tree;
+    tests/test_symbols.py holds that equal to OpenSCAD's render)."""
+    from armature import csg, symbols
+
+    frames = csg.node_frames("car", _pose(distance=distance))
+    wheel = symbols.openscad_symbol("car", "wheel")
+    return {w: symbols.place(wheel, frames[w].matrix) for w in WHEELS}
 
 
 def _build123d_wheels(distance):
