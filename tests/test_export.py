@@ -199,3 +199,4 @@ def test_an_unwritable_exports_folder_is_a_clear_error_before_any_work(tmp_path)
     line = proc.stderr.strip()
     assert line == (f"armature: error: cannot write to {blocker / 'robot'}: Not a directory; choose another "
                     "folder (--out DIR, or OUT=DIR for make) or make it writable")
+

@@ -233,6 +233,30 @@ def export_build123d(job: Plan, out_dir: Path, root: Node | None = None,
     return written
 
 
+MAX_EXPORT_PARTS = 2000
+"""The most parts an export takes on. The stadium's 10,000 (1000 figures)
+as one union of placed meshes passed 8.7 GB of memory after 2 min 15 s of
+CPU, unfinished, when I stopped it: a scene that large needs an export that
+unions each instance pose once and streams the file, which is not built
+yet. 2000 parts are 200 figures, or 13 times the largest traffic scene."""
+
+
+def check_size(job: Plan, root: Node) -> None:
+    """Refuse, before anything is written, an export of more than
+    :data:`MAX_EXPORT_PARTS` parts.
+
+    Raises:
+        PoseError: naming the file, the pose and the scene's values.
+    """
+    parts = sum(1 for n in root.walk() if n.shape is not None)
+    if parts > MAX_EXPORT_PARTS:
+        count = job.pose.get("count")
+        raise poses.PoseError(job.poses_file, f"that makes {parts} parts; an export takes at most {MAX_EXPORT_PARTS} "
+                              "(a larger scene's export is not built yet: use a smaller count; `armature compare` "
+                              "takes it whole)", job.pose_name, "count" if count is not None else None,
+                              int(count) if count is not None else None)
+
+
 def export(job: Plan, out_dir: Path | str | None = None,
            implementations: tuple[str, ...] = IMPLEMENTATIONS,
            formats: tuple[str, ...] = DEFAULT_FORMATS,
@@ -257,6 +281,7 @@ def export(job: Plan, out_dir: Path | str | None = None,
     """
     out = Path(out_dir) if out_dir is not None else paths.EXPORTS_DIR
     root = models.get(job.model).build(job.pose)  # built once, before the threads start
+    check_size(job, root)
     written: list[Path] = []
     scad_formats = tuple(f for f in formats if f in MAKES["openscad"])
     with atomic.batch(out) as work, ThreadPoolExecutor(max_workers=1) as pool:
