@@ -208,7 +208,7 @@ $(BLENDER_STAMP): | $(STAMP)
 $(ACTIONLINT): | $(STAMP)
 	GOBIN="$(abspath $(VENV)/bin)" GOFLAGS=-modcacherw go install github.com/rhysd/actionlint/cmd/actionlint@$(ACTIONLINT_VERSION)
 
-export: setup ## Write posed STL and 3MF of both implementations to OUT (exports/): POSE=wave [MODEL=...] [POSES=file.json] [FORMAT=stl,3mf,step]
+export: setup ## Write posed STL and 3MF of both implementations to OUT (exports/): POSE=wave [MODEL=...] [POSES=file.json] [FORMAT=stl,3mf,step,glb]
 	@models="$$($(ARMATURE) plan "$$POSE" $(if $(MODEL),--model "$$MODEL") $(if $(POSES),--poses="$$POSES") | tr '\n' ' ')"; \
 	$(MAKE) --no-print-directory _export EXPORT_MODELS="$$models"
 
@@ -217,7 +217,7 @@ export: setup ## Write posed STL and 3MF of both implementations to OUT (exports
 # Python package changed. EXPORT_MODELS (checked above: kit models only) is
 # what `armature plan` printed; FORMAT (checked above) picks the files.
 EXPORT_FORMATS := $(if $(FORMAT),$(subst $(_comma), ,$(FORMAT)),stl 3mf)
-export_files = $(foreach e,$(EXPORT_FORMATS),$(foreach i,$(if $(filter step,$(e)),build123d,openscad build123d),$(OUT)/$(1)-$(POSE)-$(i).$(e)))
+export_files = $(foreach e,$(EXPORT_FORMATS),$(if $(filter glb,$(e)),$(OUT)/$(1)-$(POSE).glb,$(foreach i,$(if $(filter step,$(e)),build123d,openscad build123d),$(OUT)/$(1)-$(POSE)-$(i).$(e))))
 define export_rule
 $(call export_files,$(1)) &: scad/$(1).scad $(SCAD_LIB) $(if $(POSES),$(POSES),poses/$(1).json) $(PY_SOURCES) $(STAMP)
 	$(ARMATURE) export $(1) "$$$$POSE" --out="$$$$OUT" $(if $(POSES),--poses="$$$$POSES") $(if $(FORMAT),--format="$$$$FORMAT")

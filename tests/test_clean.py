@@ -106,7 +106,7 @@ def test_clean_knows_every_name_export_writes():
     assert set(export.FORMATS) <= set(clean.EXTENSIONS)
     for model in models.names():
         for pose in poses.available(model):
-            for path in export.export_paths(model, pose):
+            for path in export.export_paths(model, pose, formats=export.FORMATS):
                 assert clean.kind_of(path.name) == "export", path.name
     assert clean.kind_of("spaceship-wave-openscad.stl") is None
 

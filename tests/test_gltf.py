@@ -301,3 +301,21 @@ def test_animate_refuses_a_bad_fps(exports_dir):
         proc = run_cli("animate", "robot_arm", "pick_and_place", "--fps", fps, "--out", str(exports_dir))
         assert proc.returncode == 2 and len(proc.stderr.splitlines()) == 1 and "--fps" in proc.stderr, proc.stderr
     assert snapshot(exports_dir) == before
+
+
+def test_export_format_glb_writes_the_still_glb_alone(tmp_path):
+    """``armature export robot_arm wave --format glb``: exactly
+    ``robot_arm-wave.glb``, the bytes ``armature gltf`` writes, read back by
+    pygltflib with the tree's node names; the make rule names the same file."""
+    out = tmp_path / "out"
+    proc = run_cli("export", "robot_arm", "wave", "--format", "glb", "--out", str(out))
+    assert proc.returncode == 0, proc.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["robot_arm-wave.glb"]
+    assert proc.stdout.split() == [str(out / "robot_arm-wave.glb")]
+    assert (out / "robot_arm-wave.glb").read_bytes() == gltf.pose_bytes("robot_arm", poses.resolve("robot_arm", "wave"))
+    doc = pygltflib.GLTF2().load(str(out / "robot_arm-wave.glb"))
+    names = {n.name for n in doc.nodes}
+    assert {"base", "lower_arm", "upper_arm", "gripper"} <= names, names
+    from armature import export
+
+    assert [p.name for p in export.export_paths("robot_arm", "wave", out, ("glb",))] == ["robot_arm-wave.glb"]

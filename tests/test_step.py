@@ -131,5 +131,5 @@ def test_an_unknown_format_is_one_line_and_writes_nothing(tmp_path):
     proc = run_cli("export", "robot_arm", "wave", "--format", "stl,obj", "--out", str(tmp_path / "out"))
     assert proc.returncode == 2
     assert proc.stderr.strip() == ("armature: error: --format 'stl,obj': unknown format 'obj' "
-                                   "(formats: stl, 3mf, step)")
+                                   "(formats: stl, 3mf, step, glb)")
     assert not (tmp_path / "out").exists()

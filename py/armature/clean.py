@@ -10,6 +10,8 @@ folder itself (never below it) only when its name is one the kit makes:
   digits, ``_``: :data:`armature.poses.SET_NAME`), ``implementation`` one of
   :data:`IMPLEMENTATIONS`, ``ext`` one of :data:`EXTENSIONS`; a regular file
   (a link or a folder of that name is not the kit's);
+- a glTF, ``<model>-<name>.glb``: a pose's (``export --format glb``,
+  ``armature gltf``) or an animation's (``armature animate``);
 - a temporary of :func:`armature.atomic.target` left by a killed run,
   ``.<export stem>.<random>.tmp.<ext>``;
 - a work folder of :func:`armature.atomic.batch`, ``.armature-<pid>-<random>``,
@@ -21,9 +23,9 @@ the ``.gitignore`` and ``README.md`` of ``exports/``.
 
 The names are listed here, not imported from :mod:`armature.export` (which
 loads numpy), so that ``make clean`` runs on the system's Python without the
-virtualenv; ``tests/test_clean.py`` holds the two lists together. A format
-that writes other names (glTF's ``<model>-<pose>.glb``, say) adds its pattern
-here.
+virtualenv; ``tests/test_clean.py`` holds the two lists together. The glTF
+(``<model>-<pose>.glb`` of ``export --format glb`` and ``armature gltf``,
+``<model>-<animation>.glb`` of ``armature animate``) has a pattern of its own.
 """
 
 from __future__ import annotations
@@ -63,9 +65,12 @@ def _patterns() -> list[tuple[str, re.Pattern[str]]]:
     model = "|".join(re.escape(m) for m in models.names())
     stem = rf"(?:{model})-{_NAME}-(?:{'|'.join(IMPLEMENTATIONS)})"
     ext = "|".join(re.escape(e) for e in EXTENSIONS)
+    tree = rf"(?:{model})-{_NAME}"  # the glTF of a pose or an animation: one tree, no implementation
     return [
         ("export", re.compile(rf"{stem}\.(?:{ext})")),
+        ("export", re.compile(rf"{tree}\.glb")),
         ("temporary", re.compile(rf"\.{stem}\.{_RANDOM}\.tmp\.(?:{ext})")),
+        ("temporary", re.compile(rf"\.{tree}\.{_RANDOM}\.tmp\.glb")),
     ]
 
 

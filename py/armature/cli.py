@@ -5,7 +5,7 @@
     armature joints MODEL [--json]              name, range and default of each joint
     armature poses MODEL [--poses FILE] [--json] the poses of a model and their values
     armature plan POSE [--model M] [--poses F]  the models that have POSE (checked), one a line
-    armature export MODEL POSE [--poses F] [--out DIR] [--only openscad|build123d] [--format stl,3mf,step]
+    armature export MODEL POSE [--poses F] [--out DIR] [--only openscad|build123d] [--format stl,3mf,step,glb]
     armature urdf MODEL [--out DIR]             DIR/<model>/<model>.urdf and meshes/<symbol>.stl
     armature tree MODEL --pose P [--json]       the tree, each node's local and world matrix
     armature table MODEL --pose P [--json] [--source python|openscad]   the linear model table
@@ -111,7 +111,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "(default 0.02, the comparison's; 0.1 gives about OpenSCAD's triangle count)")
     _engine_arg(p)
     p.add_argument("--format", default="stl,3mf", metavar="LIST",
-                   help="comma list of stl, 3mf, step (default stl,3mf; OpenSCAD writes no STEP)")
+                   help="comma list of stl, 3mf, step, glb (default stl,3mf; OpenSCAD writes no STEP; glb: the tree, <model>-<pose>.glb)")
 
     p = sub.add_parser("urdf", help="write the model's URDF: links, joints and limits, meshes in metres")
     _model_arg(p)

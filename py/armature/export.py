@@ -24,6 +24,8 @@ evaluation and one mesh union:
   the .scad file).
 - ``-build123d.step``: the exact solids as an assembly nested as the tree
   (:mod:`armature.step`); only with ``formats`` naming ``step``.
+- ``<model>-<pose>.glb``: the tree as a still binary glTF (:mod:`armature.gltf`,
+  as ``armature gltf`` writes it); only with ``formats`` naming ``glb``.
 
 ``formats`` picks the extensions (default STL and 3MF); OpenSCAD writes no
 STEP. The pose is checked before anything runs, and every file is written to
@@ -52,7 +54,7 @@ OPENSCAD_WORKERS = 2
 """OpenSCAD runs at once during an export (the whole STL and the part renders)."""
 
 IMPLEMENTATIONS = ("openscad", "build123d")
-FORMATS = ("stl", "3mf", "step")
+FORMATS = ("stl", "3mf", "step", "glb")
 """Every format the kit exports."""
 EXPORT_DEFLECTION = (0.02, 0.1)
 """(linear mm, angular radians) of OCCT's mesh of build123d's exports by
@@ -71,12 +73,17 @@ than the comparison's."""
 
 DEFAULT_FORMATS = ("stl", "3mf")
 """What ``armature export`` and ``make export`` write unless told otherwise."""
-MAKES = {"openscad": ("stl", "3mf"), "build123d": ("stl", "3mf", "step")}
-"""The formats each implementation writes."""
+MAKES = {"openscad": ("stl", "3mf"), "build123d": ("stl", "3mf", "step", "glb")}
+"""The formats each implementation writes (the glTF is the kit's tree with
+build123d's meshes, :mod:`armature.gltf`)."""
 
 
 def export_name(model: str, pose: str, implementation: str, ext: str) -> str:
-    """The file name of one export: ``<model>-<pose>-<implementation>.<ext>``."""
+    """The file name of one export: ``<model>-<pose>-<implementation>.<ext>``,
+    but ``<model>-<pose>.glb`` for the glTF (one tree, as ``armature gltf``
+    names it)."""
+    if ext == "glb":
+        return f"{model}-{pose}.glb"
     return f"{model}-{pose}-{implementation}.{ext}"
 
 
@@ -230,6 +237,10 @@ def export_build123d(job: Plan, out_dir: Path, root: Node | None = None,
         written += _write_meshes(job, out_dir, "build123d", mesh_formats, placed, colors)
     if "step" in formats:
         written.append(write_step(root, out_dir / export_name(job.model, job.pose_name, "build123d", "step")))
+    if "glb" in formats:
+        from armature import gltf
+
+        written.append(gltf.write_pose(job.model, job.pose, out_dir / export_name(job.model, job.pose_name, "", "glb")))
     return written
 
 
