@@ -66,7 +66,12 @@ def test_every_model_in_every_pose_agrees(model, pose_name, record):
                 assert row.tolerance[1] <= PLANE_LIMIT, (part.name, row)
 
 
-@pytest.mark.parametrize("model", models.names())
+GUI_MODELS = [m for m in models.names() if m != "crowd"]
+"""Every model but the crowd, whose shape modules are the humanoid's (held
+here) and whose frames come from 2021.01's CSG tree in every comparison."""
+
+
+@pytest.mark.parametrize("model", GUI_MODELS)
 def test_the_gui_engine_agrees_too(model, record):
     """The suite renders with the fast engine; here OpenSCAD 2021.01's CGAL, the
     GUI's engine, draws every model in one pose, held to the same comparison,

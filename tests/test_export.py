@@ -93,13 +93,25 @@ under prefixed names (15 s for what the humanoid's already shows; the
 crowd's wholes are compared pose by pose in test_compare)."""
 
 
+def _build123d_whole(model: str):
+    """build123d's whole of the model's export pose: its placed symbols' union."""
+    from armature import compare
+    from armature.tree import world_matrices_recursive
+    from armature.whole import PlacedSymbol, union_faced
+
+    root = models.get(model).build(poses.resolve(model, export_pose(model)))
+    world = world_matrices_recursive(root)
+    return union_faced([PlacedSymbol(n.name, *compare.symbol_mesh(n.shape), world[n.name])
+                        for n in root.walk() if n.shape is not None])
+
+
 @pytest.mark.parametrize("model", AGREED)
 def test_the_union_of_the_openscad_3mfs_parts_agrees_with_build123d(model, exported):
-    """manifold3d's union of the OpenSCAD 3MF's objects against build123d's fused
-    solid: the comparison the whole STL passes (test_exported_whole_meshes_agree)."""
+    """manifold3d's union of the OpenSCAD 3MF's objects against build123d's
+    whole (the union of its placed symbols, :mod:`armature.whole`, OCCT's
+    fused solid to within the deflection: test_whole): the comparison the
+    whole STL passes (test_exported_whole_meshes_agree)."""
     from armature import compare
-    from armature.shapes import union
-    from armature.tree import posed_parts
 
     files = exported(model)
     scene = trimesh.load(files["openscad.3mf"], process=False)
@@ -107,9 +119,9 @@ def test_the_union_of_the_openscad_3mfs_parts_agrees_with_build123d(model, expor
     for mesh in scene.geometry.values():
         mesh.merge_vertices()
         meshes.append(mesh)
-    fused = union(list(posed_parts(models.get(model).build(poses.resolve(model, export_pose(model)))).values()))
-    report = compare.compare_shape("whole (openscad 3mf)", compare.union_meshes(meshes), fused,
-                                   compare.WHOLE_SAMPLE_SPACING)
+    whole = _build123d_whole(model)
+    report = compare.compare_faced("whole (openscad 3mf)", compare.union_meshes(meshes), whole.faced,
+                                   whole.tolerance, compare.WHOLE_SAMPLE_SPACING)
     assert report.ok, [(f.name, f.value, f.tolerance, f.kind) for f in report.figures]
 
 
@@ -131,25 +143,27 @@ def test_plan_finds_every_model_with_the_pose():
 @pytest.mark.parametrize("model", AGREED)
 def test_exported_whole_meshes_agree(model, exported, record):
     """OpenSCAD's union of the whole model, read back from the exported STL,
-    against build123d's fused solid (OCCT); and build123d's exported STL is
-    that solid's mesh: two meshes of one exact surface, the export's within
-    its deflection of it (0.1 mm) and the comparison's within 0.02 mm, so
-    every point of one within the sum of the other (plus the float32 file's
-    precision), both ways, and the volumes apart by at most the area times
-    the export's deflection. The mesh comparison CI prints."""
+    against build123d's whole (as the per-pose comparison makes it); and
+    build123d's exported STL is OCCT's fused solid's mesh: two meshes of one
+    exact surface, each within its deflection of it, so every point of one
+    within the sum of the other (plus the float32 file's precision), both
+    ways, and the volumes apart by at most the area times the export's
+    deflection. The mesh comparison CI prints."""
     from armature import compare
-    from armature.mesh import TESSELLATION_TOLERANCE, read, surface_samples, tessellate_faces
+    from armature.mesh import TESSELLATION_TOLERANCE, read, surface_samples, tessellate
     from armature.tolerance import FILE_PRECISION
     from armature.shapes import union
     from armature.tree import posed_parts
 
     files = exported(model)
-    fused = union(list(posed_parts(models.get(model).build(poses.resolve(model, export_pose(model)))).values()))
-    report = compare.compare_shape("whole (openscad)", read(files["openscad.stl"]), fused, compare.WHOLE_SAMPLE_SPACING)
+    whole = _build123d_whole(model)
+    report = compare.compare_faced("whole (openscad)", read(files["openscad.stl"]), whole.faced, whole.tolerance,
+                                   compare.WHOLE_SAMPLE_SPACING)
     record(compare.Report(model, export_pose(model) + " (export)", [], report))
     print(model, "\n".join(f"  {f.name}: {f.value:.5f} <= {f.tolerance:.5f}" for f in report.figures))
     assert report.ok, [(f.name, f.value, f.tolerance, f.kind, f.where) for f in report.figures]
-    exported_b123d, faced = read(files["build123d.stl"]), tessellate_faces(fused).mesh
+    fused = union(list(posed_parts(models.get(model).build(poses.resolve(model, export_pose(model)))).values()))
+    exported_b123d, faced = read(files["build123d.stl"]), tessellate(fused)
     bound = TESSELLATION_TOLERANCE + export.EXPORT_DEFLECTION[0] + FILE_PRECISION
     assert exported_b123d.is_watertight
     assert abs(exported_b123d.volume - faced.volume) <= faced.area * export.EXPORT_DEFLECTION[0]

@@ -303,15 +303,23 @@ def test_animate_refuses_a_bad_fps(exports_dir):
     assert snapshot(exports_dir) == before
 
 
-def test_export_format_glb_writes_the_still_glb_alone(tmp_path):
-    """``armature export robot_arm wave --format glb``: exactly
-    ``robot_arm-wave.glb``, the bytes ``armature gltf`` writes, read back by
-    pygltflib with the tree's node names; the make rule names the same file."""
+def test_export_format_glb_writes_the_still_glb_alone(tmp_path, capsys):
+    """``armature export robot_arm wave --format glb`` (``cli.main`` in this
+    process): exactly ``robot_arm-wave.glb``, the bytes ``armature gltf``
+    writes, read back by pygltflib with the tree's node names."""
+    import signal
+
+    from armature import cli
+
     out = tmp_path / "out"
-    proc = run_cli("export", "robot_arm", "wave", "--format", "glb", "--out", str(out))
-    assert proc.returncode == 0, proc.stderr
+    saved = {sig: signal.getsignal(sig) for sig in (signal.SIGTERM, signal.SIGINT)}
+    try:
+        assert cli.main(["export", "robot_arm", "wave", "--format", "glb", "--out", str(out)]) == 0
+    finally:
+        for sig, handler in saved.items():
+            signal.signal(sig, handler)
     assert sorted(p.name for p in out.iterdir()) == ["robot_arm-wave.glb"]
-    assert proc.stdout.split() == [str(out / "robot_arm-wave.glb")]
+    assert capsys.readouterr().out.split() == [str(out / "robot_arm-wave.glb")]
     assert (out / "robot_arm-wave.glb").read_bytes() == gltf.pose_bytes("robot_arm", poses.resolve("robot_arm", "wave"))
     doc = pygltflib.GLTF2().load(str(out / "robot_arm-wave.glb"))
     names = {n.name for n in doc.nodes}

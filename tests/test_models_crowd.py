@@ -83,23 +83,20 @@ def _instances(raw):
 
 
 def test_the_whole_by_instance_pose_fails_on_a_moved_node_and_gives_way_where_instances_meet():
-    """The scene's whole, pose by pose: it passes as shipped; OpenSCAD's head of
-    the first figure of a pose moved 0.1 mm (its placement figure aside)
-    fails both surface figures; and two figures' boxes meeting hand the
-    whole back to one union (``None``)."""
+    """The scene's whole, pose by pose (as shipped it passes: test_compare's
+    crowd poses): OpenSCAD's head of the first figure of a pose moved
+    0.1 mm (its placement figure aside) fails both surface figures; and two
+    figures' boxes meeting hand the whole back to one union (``None``)."""
     root, world, scad_world, scad_mesh, py_mesh = _instances({"count": 3, "spacing": 100, "phase": 20})
     groups = scene.instance_poses(root, world)
     assert [len(g.instances) for g in groups] == [1, 2]     # figure 0 on the wave, 1 and 2 at rest
-    args = (root, world, scad_world, scad_mesh, py_mesh, compare.WHOLE_SAMPLE_SPACING)
-    whole = scene.compare_instances(groups, *args)
-    assert whole is not None and whole.ok, whole.figures
-    assert whole.name == "whole (by instance pose: 2 of 3 instances)"
     moved = dict(scad_world)
     shift = np.eye(4)
     shift[0, 3] = 0.1
     moved["figure0_head"] = shift @ moved["figure0_head"]
     bad = scene.compare_instances(groups[:1], root, world, moved, scad_mesh, py_mesh, compare.WHOLE_SAMPLE_SPACING)
     assert set(bad.failed_figures) >= set(compare.SURFACE_FIGURES), bad.figures
+    assert bad.name == "whole (by instance pose: 1 of 1 instances)"
     crowded = dict(scad_world)
     crowded["figure1_torso"] = scad_world["figure0_torso"]
     assert scene.compare_instances(groups, root, world, crowded, scad_mesh, py_mesh,
