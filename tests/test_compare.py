@@ -42,7 +42,7 @@ def test_every_model_in_every_pose_agrees(model, pose_name, record):
     whole against OpenSCAD's own render is held in test_export (one pose a
     model: that render is the slow CGAL union). A mismatch writes its report
     and pictures to reports/<model>-<pose>/ and names them."""
-    scene = any(not p.is_joint for p in joints.parameters(model))
+    scene = joints.is_scene(model)
     # A scene's whole is compared instance pose by instance pose (armature.scene).
     report = compare.compare(model, pose_name, whole="parts", keep_meshes=True)
     try:

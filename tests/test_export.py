@@ -214,3 +214,14 @@ def test_an_unwritable_exports_folder_is_a_clear_error_before_any_work(tmp_path)
     assert line == (f"armature: error: cannot write to {blocker / 'robot'}: Not a directory; choose another "
                     "folder (--out DIR, or OUT=DIR for make) or make it writable")
 
+
+
+def test_the_default_deflection_is_the_comparisons():
+    """The exports' default mesh is the comparison's (so the two share it), a
+    coarser ``--deflection`` takes the coarse angle, a finer one the default's."""
+    from armature import mesh
+
+    assert export.deflection(None) == export.EXPORT_DEFLECTION == (mesh.TESSELLATION_TOLERANCE,
+                                                                   mesh.ANGULAR_TOLERANCE)
+    assert export.deflection(0.1) == (0.1, export.COARSE_ANGULAR)
+    assert export.deflection(0.01) == (0.01, mesh.ANGULAR_TOLERANCE)

@@ -39,10 +39,6 @@ def random_pose(model: str, rng: np.random.Generator) -> dict[str, float]:
     return pose
 
 
-def _is_scene(model: str) -> bool:
-    return any(not p.is_joint for p in joints.parameters(model))
-
-
 def test_random_poses_explore_every_slider():
     """Never the shipped all-defaults pose; scene sizes across their slider."""
     rng = np.random.default_rng(SEED)
@@ -65,7 +61,7 @@ def test_random_poses_agree(model, example, record):
     pose = poses.validate(model, "random", raw, "<random>")
     label = f"random {example}"
     where = f"ARMATURE_SEED={SEED} example {example}: {raw}"
-    if not _is_scene(model):
+    if not joints.is_scene(model):
         report = record(compare.compare_pose(model, pose, label, whole="parts"))
         assert report.ok, f"{where}\n{report.table()}"
         return

@@ -11,7 +11,7 @@ import pytest
 import trimesh
 
 from armature import joints, models, poses, tree, urdf
-from armature.urdf import is_scene
+from armature.joints import is_scene
 from conftest import run_cli
 
 ROBOTS = [m for m in models.names() if not is_scene(m)]

@@ -320,10 +320,7 @@ def _cmd_export(args: argparse.Namespace) -> int:
     impls = (args.only,) if args.only else export.IMPLEMENTATIONS
     if "openscad" in impls:
         engines.choose("mesh")  # no engine for it: one line before any folder is made
-    deflection = export.EXPORT_DEFLECTION if args.deflection is None else (
-        args.deflection, export.COARSE_ANGULAR if args.deflection > export.EXPORT_DEFLECTION[0]
-        else export.EXPORT_DEFLECTION[1])
-    for path in export.export(job, args.out, impls, formats, deflection):
+    for path in export.export(job, args.out, impls, formats, export.deflection(args.deflection)):
         print(path)
     return 0
 

@@ -479,17 +479,18 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
         scad_symbols = dict(zip(wanted, pool.map(lambda sym: symbols.openscad_symbol(model, sym, overrides, keys[sym]),
                                                  wanted)))
         reports = []
-        placed_scad = {}
+
+        def placed_scad(n: str) -> trimesh.Trimesh:  # OpenSCAD's symbol mesh of n where OpenSCAD puts it
+            return symbols.place(scad_symbols[nodes[n].symbol], frames[n].matrix)
         for n in names:
             node = nodes[n]
             symbol_report, faced = _symbol_report(keys[node.symbol], node.symbol, node.shape, scad_symbols[node.symbol])
             frame = frames.get(n)
             report = _placed(n, symbol_report, scad_symbols[node.symbol], py_world[n], frame, node.symbol)
             reports.append(report)
-            if frame is not None:
-                placed_scad[n] = symbols.place(scad_symbols[node.symbol], frame.matrix)
             if keep_meshes:
-                meshes[n] = (placed_scad.get(n, scad_symbols[node.symbol]), symbols.place(faced.mesh, py_world[n]))
+                meshes[n] = (placed_scad(n) if frame is not None else scad_symbols[node.symbol],
+                             symbols.place(faced.mesh, py_world[n]))
         whole_report = None
         groups = scene.instance_poses(root, py_world) if whole == "parts" else None
         if groups is not None and all(n in frames for g in groups for n in g.instances):
@@ -500,7 +501,7 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
         if whole is not None and whole_report is None:
             py_whole = union_faced([PlacedSymbol(n, *symbol_mesh(nodes[n].shape), py_world[n]) for n in nodes])
             scad_whole = whole_future.result() if whole_future is not None else \
-                union_meshes([placed_scad[n] for n in names if n in placed_scad])
+                union_meshes([placed_scad(n) for n in names if n in frames])
             whole_report = compare_faced(f"whole ({whole})", scad_whole, py_whole.faced, py_whole.tolerance,
                                          WHOLE_SAMPLE_SPACING)
             if keep_meshes:

@@ -37,21 +37,17 @@ bytes.
 
 from __future__ import annotations
 
-import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from armature import atomic, canonical, engines, models, openscad, paths, poses
+from armature import atomic, canonical, models, paths, poses
 
 if TYPE_CHECKING:  # armature.tree imports build123d; `armature plan` must stay quick
     import trimesh
 
     from armature.tree import Node
-
-OPENSCAD_WORKERS = 2
-"""OpenSCAD runs at once during an export (the whole STL and the part renders)."""
 
 IMPLEMENTATIONS = ("openscad", "build123d")
 FORMATS = ("stl", "3mf", "step", "glb")
@@ -70,6 +66,15 @@ default."""
 COARSE_ANGULAR = 0.3
 """The angular deflection (radians) that goes with a ``--deflection`` coarser
 than the comparison's."""
+
+
+def deflection(linear: float | None) -> tuple[float, float]:
+    """(linear mm, angular radians) for ``--deflection linear``: the default
+    (:data:`EXPORT_DEFLECTION`) for ``None``; a coarser one takes
+    :data:`COARSE_ANGULAR` with it, a finer one the default's angle."""
+    if linear is None:
+        return EXPORT_DEFLECTION
+    return linear, COARSE_ANGULAR if linear > EXPORT_DEFLECTION[0] else EXPORT_DEFLECTION[1]
 
 DEFAULT_FORMATS = ("stl", "3mf")
 """What ``armature export`` and ``make export`` write unless told otherwise."""
@@ -172,12 +177,7 @@ def export_openscad(job: Plan, out_dir: Path, root: Node | None = None,
 
     root = root if root is not None else models.get(job.model).build(job.pose)
     colors = {n.name: n.color for n in root.walk()}
-    instances = symbols.openscad_instances(job.model, job.pose)
-    wanted = sorted({i.symbol for i in instances})
-    with ThreadPoolExecutor(max_workers=OPENSCAD_WORKERS) as pool:
-        meshes = dict(zip(wanted, pool.map(lambda s: symbols.openscad_symbol(job.model, s), wanted)))
-    placed = [(i.name, symbols.place(meshes[i.symbol], i.matrix)) for i in instances]
-    return _write_meshes(job, out_dir, "openscad", formats, placed, colors)
+    return _write_meshes(job, out_dir, "openscad", formats, symbols.placed_openscad(job.model, job.pose), colors)
 
 
 def _write_meshes(job: Plan, out_dir: Path, implementation: str, formats: tuple[str, ...],
@@ -231,8 +231,8 @@ def export_build123d(job: Plan, out_dir: Path, root: Node | None = None,
     mesh_formats = tuple(f for f in formats if f in ("stl", "3mf"))
     if mesh_formats:
         nodes = [n for n in root.walk() if n.shape is not None]
-        own = None if deflection == EXPORT_DEFLECTION else deflection  # the comparison's mesh, shared
-        meshes = {s: symbols.build123d_symbol(job.model, s, root, own) for s in sorted({n.symbol for n in nodes})}
+        meshes = {s: symbols.build123d_symbol(job.model, s, root, deflection)
+                  for s in sorted({n.symbol for n in nodes})}
         placed = [(n.name, symbols.place(meshes[n.symbol], world[n.name])) for n in nodes]
         written += _write_meshes(job, out_dir, "build123d", mesh_formats, placed, colors)
     if "step" in formats:

@@ -202,10 +202,23 @@ def place(mesh: trimesh.Trimesh, matrix: np.ndarray) -> trimesh.Trimesh:
     return trimesh.Trimesh(vertices, faces, process=False)
 
 
+def placed_openscad(model: str, pose: Mapping[str, float]) -> list[tuple[str, trimesh.Trimesh]]:
+    """(node, mesh) of every node that draws a symbol: OpenSCAD's cached mesh of
+    the node's symbol times OpenSCAD's world matrix of the node, in tree order.
+
+    Raises:
+        OpenSCADError: an OpenSCAD run failed.
+    """
+    instances = openscad_instances(model, pose)
+    symbols = sorted({i.symbol for i in instances})
+    with ThreadPoolExecutor(max_workers=WORKERS) as pool:
+        meshes = dict(zip(symbols, pool.map(lambda s: openscad_symbol(model, s), symbols)))
+    return [(i.name, place(meshes[i.symbol], i.matrix)) for i in instances]
+
+
 def instanced_openscad(model: str, pose: Mapping[str, float]) -> trimesh.Trimesh:
-    """The posed model as OpenSCAD draws it, made of cached symbol meshes:
-    each node's symbol mesh times OpenSCAD's world matrix of the node, unioned
-    with manifold3d.
+    """The posed model as OpenSCAD draws it, made of cached symbol meshes: the
+    :func:`placed_openscad` meshes unioned with manifold3d.
 
     Raises:
         OpenSCADError: an OpenSCAD run failed.
@@ -213,11 +226,7 @@ def instanced_openscad(model: str, pose: Mapping[str, float]) -> trimesh.Trimesh
     """
     from armature.compare import union_meshes
 
-    instances = openscad_instances(model, pose)
-    symbols = sorted({i.symbol for i in instances})
-    with ThreadPoolExecutor(max_workers=WORKERS) as pool:
-        meshes = dict(zip(symbols, pool.map(lambda s: openscad_symbol(model, s), symbols)))
-    return union_meshes([place(meshes[i.symbol], i.matrix) for i in instances])
+    return union_meshes([mesh for _, mesh in placed_openscad(model, pose)])
 
 
 _PYTHON_SOURCES = ("models", "shapes.py", "frames.py", "tree.py", "mesh.py")
@@ -264,15 +273,15 @@ def build123d_symbol(model: str, symbol: str, root=None,
     if cached is not None:
         return cached
     from armature import joints
-    from armature.mesh import tessellate
+    from armature.mesh import ANGULAR_TOLERANCE, TESSELLATION_TOLERANCE, tessellate
 
     if root is None:
         root = models.get(model).build({p.name: p.default for p in joints.parameters(model)})
     node = next((n for n in root.walk() if n.symbol == symbol and n.shape is not None), None)
     if node is None:
         raise KeyError(f"{model}: no node draws the symbol {symbol!r}")
-    if deflection is None:
-        mesh = tessellate(node.shape)
+    if deflection is None or deflection == (TESSELLATION_TOLERANCE, ANGULAR_TOLERANCE):
+        mesh = tessellate(node.shape)  # the comparison's mesh, which lives on the solid
     else:
         from build123d import Shape
         from OCP.BRepBuilderAPI import BRepBuilderAPI_Copy

@@ -52,8 +52,6 @@ DEG = math.pi / 180
 ROOT_LINK = "world"
 EFFORT = 1.0
 VELOCITY = 1.0
-SCENE_TAB = joints.SCENE_TAB
-is_scene = joints.is_scene
 
 
 def unit(kind: str) -> float:
@@ -123,8 +121,8 @@ def robot(model: str) -> tuple[ET.Element, dict[str, object]]:
         KeyError: an unknown model.
     """
     params = {p.name: p for p in joints.parameters(model)}
-    if is_scene(model):
-        raise ValueError(f"{model} is a scene (its Customizer has a {SCENE_TAB} tab), many models in one: "
+    if joints.is_scene(model):
+        raise ValueError(f"{model} is a scene (its Customizer has a {joints.SCENE_TAB} tab), many models in one: "
                          "it has no URDF meaning; write the URDF of the model it places")
     root = models.get(model).build({name: p.default for name, p in params.items()})
     from build123d import Color
