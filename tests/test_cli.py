@@ -42,7 +42,7 @@ def test_compare_prints_each_part_with_distance_and_tolerance():
 def test_compare_exits_1_on_a_mismatch(monkeypatch, capsys):
     from build123d import Location
 
-    monkeypatch.setattr(frames, "rotate", lambda a: Location((0, 0, 0), tuple(a)))
+    monkeypatch.setattr(frames, "rotate", lambda a: frames.from_location(Location((0, 0, 0), tuple(a))))
     assert cli.main(["compare", "robot_arm", "rest", "--whole", "none"]) == 1
     rows = {line.split()[0]: line for line in capsys.readouterr().out.splitlines()
             if line.split() and line.split()[0] in ("base", "lower_arm", "upper_arm", "gripper")}

@@ -108,7 +108,7 @@ def test_a_half_millimetre_link_error_on_one_side_is_found():
 def test_the_swapped_rotation_order_is_found(monkeypatch):
     """build123d's default Rot(x, y, z) is intrinsic XYZ, OpenSCAD's rotate() extrinsic."""
     def intrinsic(a):
-        return Location((0, 0, 0), (0, 0, a) if isinstance(a, (int, float)) else tuple(a))
+        return frames.from_location(Location((0, 0, 0), (0, 0, a) if isinstance(a, (int, float)) else tuple(a)))
 
     monkeypatch.setattr(frames, "rotate", intrinsic)
     report = compare.compare("robot_arm", "rest", whole=None)

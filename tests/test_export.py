@@ -146,9 +146,10 @@ def test_exported_whole_meshes_agree(model, exported, record):
     against build123d's whole (as the per-pose comparison makes it); and
     build123d's exported STL is OCCT's fused solid's mesh: two meshes of one
     exact surface, each within its deflection of it, so every point of one
-    within the sum of the other (plus the float32 file's precision), both
-    ways, and the volumes apart by at most the area times the export's
-    deflection. The mesh comparison CI prints."""
+    within the sum of the other (plus the float32 file's precision and
+    export.EXPORT_SEAM, where the union's seams stray), both ways, and the
+    volumes apart by at most the area times the export's deflection. The
+    mesh comparison CI prints."""
     from armature import compare
     from armature.mesh import TESSELLATION_TOLERANCE, read, surface_samples, tessellate
     from armature.tolerance import FILE_PRECISION
@@ -164,7 +165,7 @@ def test_exported_whole_meshes_agree(model, exported, record):
     assert report.ok, [(f.name, f.value, f.tolerance, f.kind, f.where) for f in report.figures]
     fused = union(list(posed_parts(models.get(model).build(poses.resolve(model, export_pose(model)))).values()))
     exported_b123d, faced = read(files["build123d.stl"]), tessellate(fused)
-    bound = TESSELLATION_TOLERANCE + export.EXPORT_DEFLECTION[0] + FILE_PRECISION
+    bound = TESSELLATION_TOLERANCE + export.EXPORT_DEFLECTION[0] + export.EXPORT_SEAM + FILE_PRECISION
     assert exported_b123d.is_watertight
     assert abs(exported_b123d.volume - faced.volume) <= faced.area * export.EXPORT_DEFLECTION[0]
     np.testing.assert_allclose(exported_b123d.bounds, faced.bounds, atol=bound)
@@ -173,9 +174,10 @@ def test_exported_whole_meshes_agree(model, exported, record):
 
 
 def test_a_coarser_deflection_is_asked_for_by_option_and_a_bad_one_refused(tmp_path, capsys):
-    """``--deflection 0.1``: fewer triangles than the default (the
-    comparison's 0.02 mm); nonsense refused in one line, exit 2, nothing
-    written. (``cli.main`` in this process: the same code as the command.)"""
+    """``--deflection 0.5``: fewer triangles than the default (0.1 mm),
+    ``--deflection 0.02`` (the comparison's) more; nonsense refused in one
+    line, exit 2, nothing written. (``cli.main`` in this process: the same
+    code as the command.)"""
     import signal
 
     from armature import cli
@@ -191,10 +193,12 @@ def test_a_coarser_deflection_is_asked_for_by_option_and_a_bad_one_refused(tmp_p
                 signal.signal(sig, handler)
 
     base = ("export", "robot_arm", "rest", "--only", "build123d", "--out")
-    assert main(*base, str(tmp_path / "fine")) == 0
-    assert main(*base, str(tmp_path / "coarse"), "--deflection", "0.1") == 0
-    faces = {k: len(trimesh.load(tmp_path / k / "robot_arm-rest-build123d.stl").faces) for k in ("fine", "coarse")}
-    assert faces["fine"] > 1.5 * faces["coarse"], faces
+    assert main(*base, str(tmp_path / "default")) == 0
+    assert main(*base, str(tmp_path / "coarse"), "--deflection", "0.5") == 0
+    assert main(*base, str(tmp_path / "fine"), "--deflection", "0.02") == 0
+    faces = {k: len(trimesh.load(tmp_path / k / "robot_arm-rest-build123d.stl").faces)
+             for k in ("default", "coarse", "fine")}
+    assert faces["fine"] > 1.5 * faces["default"] and faces["default"] > faces["coarse"], faces
     capsys.readouterr()
     for bad in ("0", "nan", "ten"):
         assert main(*base, str(tmp_path / "bad"), "--deflection", bad) == 2
@@ -216,12 +220,23 @@ def test_an_unwritable_exports_folder_is_a_clear_error_before_any_work(tmp_path)
 
 
 
-def test_the_default_deflection_is_the_comparisons():
-    """The exports' default mesh is the comparison's (so the two share it), a
-    coarser ``--deflection`` takes the coarse angle, a finer one the default's."""
+def test_the_default_deflection_is_the_exports_own_and_a_finer_one_the_comparisons():
+    """The exports' default mesh is coarser than the comparison's; a
+    ``--deflection`` at least as coarse takes the exports' angle, a finer one
+    the comparison's (``0.02`` is the comparison's own mesh)."""
     from armature import mesh
 
-    assert export.deflection(None) == export.EXPORT_DEFLECTION == (mesh.TESSELLATION_TOLERANCE,
-                                                                   mesh.ANGULAR_TOLERANCE)
-    assert export.deflection(0.1) == (0.1, export.COARSE_ANGULAR)
-    assert export.deflection(0.01) == (0.01, mesh.ANGULAR_TOLERANCE)
+    assert export.deflection(None) == export.EXPORT_DEFLECTION == (0.1, export.COARSE_ANGULAR)
+    assert export.EXPORT_DEFLECTION[0] > mesh.TESSELLATION_TOLERANCE
+    assert export.deflection(0.5) == (0.5, export.COARSE_ANGULAR)
+    assert export.deflection(0.02) == (mesh.TESSELLATION_TOLERANCE, mesh.ANGULAR_TOLERANCE)
+
+
+@pytest.mark.parametrize("model", models.names())
+def test_the_build123d_export_has_at_most_twice_openscads_triangles(model, exported):
+    """The exports' own tessellation (export.EXPORT_DEFLECTION) is within twice
+    OpenSCAD's triangle count for the same model and pose (the comparison's
+    0.02 mm mesh is 5.2 times a humanoid's), and no coarser than half of it."""
+    files = exported(model)
+    counts = {impl: len(trimesh.load(files[f"{impl}.stl"]).faces) for impl in ("openscad", "build123d")}
+    assert 0.5 * counts["openscad"] <= counts["build123d"] <= 2 * counts["openscad"], counts

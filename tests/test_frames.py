@@ -29,3 +29,17 @@ def test_reference_values_and_the_trap():
 
 def test_single_number_turns_about_z():
     np.testing.assert_allclose(frames.matrix(frames.rotate(90)) @ (1, 0, 0, 1), (0, 1, 0, 1), atol=1e-12)
+
+
+def test_numpy_placements_equal_the_locations_build123d_makes_of_them():
+    """A :class:`frames.Place` is numpy; its :meth:`to_location` is build123d's
+    own Location of the same factors (and a joint's, OCCT's gp_Trsf): the
+    two agree to 1e-12, so a tree needs no build123d for its matrices."""
+    chain = [frames.translate((1, -2, 3))] + [frames.rotate(a) for a in ANGLES] + [
+        frames.turn("j", 37, (0, 0.6, 0.8)).place, frames.slide("s", 12.5, (1, 0, 0)).place]
+    place = frames.compose(chain)
+    np.testing.assert_allclose(place.matrix, frames.matrix(place.to_location()), atol=1e-12)
+    for factor in chain:
+        np.testing.assert_allclose(factor.matrix, frames.matrix(factor.to_location()), atol=1e-12)
+    joint = frames.turn("k", -71, (0, 1, 0))
+    np.testing.assert_allclose(joint.place.matrix, frames.matrix(joint.location), atol=1e-12)

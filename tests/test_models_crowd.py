@@ -101,25 +101,3 @@ def test_the_whole_by_instance_pose_fails_on_a_moved_node_and_gives_way_where_in
     crowded["figure1_torso"] = scad_world["figure0_torso"]
     assert scene.compare_instances(groups, root, world, crowded, scad_mesh, py_mesh,
                                    compare.WHOLE_SAMPLE_SPACING) is None
-
-
-def test_an_export_too_large_is_refused_by_name_before_anything_is_written(tmp_path, capsys):
-    """``armature export crowd stadium`` (10,000 parts, more than
-    export.MAX_EXPORT_PARTS): one line naming the file, the pose and the
-    count, exit 2, no folder made. (Here, not in test_export: this file's
-    worker has built the stadium already.)"""
-    import signal
-
-    from armature import cli
-
-    saved = {sig: signal.getsignal(sig) for sig in (signal.SIGTERM, signal.SIGINT)}
-    try:
-        code = cli.main(["export", "crowd", "stadium", "--out", str(tmp_path / "out")])
-    finally:
-        for sig, handler in saved.items():
-            signal.signal(sig, handler)
-    err = capsys.readouterr().err.strip()
-    assert code == 2
-    assert len(err.splitlines()) == 1, err
-    assert "crowd.json: set 'stadium': count = 1000: that makes 10000 parts" in err, err
-    assert not (tmp_path / "out").exists()

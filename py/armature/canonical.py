@@ -32,7 +32,8 @@ from armature import atomic
 
 STL_HEADER = b"Armature canonical binary STL".ljust(80, b" ")
 _NAMESPACE = uuid.UUID("6f1c7f0e-8d1a-4d8e-9d1e-41524d415455")
-_FACET = np.dtype([("normal", "<f4", 3), ("v", "<f4", (3, 3)), ("attr", "<u2")])
+FACET = np.dtype([("normal", "<f4", 3), ("v", "<f4", (3, 3)), ("attr", "<u2")])
+"""One binary STL facet: its normal, its three corners and the attribute word."""
 
 
 def stl_bytes(data: bytes) -> bytes:
@@ -46,16 +47,15 @@ def stl_bytes(data: bytes) -> bytes:
     (count,) = struct.unpack("<I", data[80:84])
     if len(data) != 84 + 50 * count:
         raise ValueError(f"not a binary STL: {count} facets but {len(data)} bytes")
-    facets = np.frombuffer(data, dtype=_FACET, count=count, offset=84).copy()
+    facets = np.frombuffer(data, dtype=FACET, count=count, offset=84).copy()
     v = facets["v"].astype(np.float64)
     area2 = np.linalg.norm(np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]), axis=1)
     facets = facets[area2 > 0]
     for field in ("normal", "v"):
         facets[field][facets[field] == 0] = 0.0  # -0 -> 0
     facets["attr"] = 0
-    raw = facets.tobytes()
-    records = sorted(raw[i:i + 50] for i in range(0, len(raw), 50))
-    return STL_HEADER + struct.pack("<I", len(records)) + b"".join(records)
+    records = np.sort(facets.view("V50"))  # numpy orders void records by their bytes
+    return STL_HEADER + struct.pack("<I", len(records)) + records.tobytes()
 
 
 _VERTEX = re.compile(rb'<vertex x="([^"]+)" y="([^"]+)" z="([^"]+)"\s*/>')

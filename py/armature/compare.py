@@ -466,7 +466,7 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
     py_pose = dict(pose)
     py_pose.update(python_pose or {})
     root = models.get(model).build(py_pose)
-    nodes = {n.name: n for n in root.walk() if n.shape is not None}
+    nodes = {n.name: n for n in root.walk() if n.drawn}
     names = list(nodes) if parts is None else parts
     py_world = world_matrices_recursive(root)
     frames = csg.node_frames(model, scad_params)    # OpenSCAD's own world matrices (its CSG tree)

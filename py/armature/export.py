@@ -52,29 +52,41 @@ if TYPE_CHECKING:  # armature.tree imports build123d; `armature plan` must stay 
 IMPLEMENTATIONS = ("openscad", "build123d")
 FORMATS = ("stl", "3mf", "step", "glb")
 """Every format the kit exports."""
-EXPORT_DEFLECTION = (0.02, 0.1)
+EXPORT_DEFLECTION = (0.1, 0.25)
 """(linear mm, angular radians) of OCCT's mesh of build123d's exports by
-default: the comparison's (:data:`armature.mesh.TESSELLATION_TOLERANCE`,
-:data:`armature.mesh.ANGULAR_TOLERANCE`; a humanoid is 47,526 triangles,
-OpenSCAD's 10,158). ``armature export --deflection MM`` sets the linear one
-(the angular then :data:`COARSE_ANGULAR`): at 0.1 mm a humanoid is 12,798
-triangles, its facets within 0.1 mm of the exact surface, but its whole STL
-was measured up to 0.375 mm from OCCT's fused solid somewhere, more than the
-deflection explains and not yet traced: not held by a test, so not the
-default."""
+default: the exports' own tessellation, coarser than the comparison's
+(:data:`armature.faceting.TESSELLATION_TOLERANCE`, 0.02 mm and 0.1 rad, which
+the comparison keeps). Every facet is within 0.1 mm of the exact surface; a
+humanoid is 20,744 triangles, 1.56 times OpenSCAD's 13,324 (0.02 mm: 69,342),
+a robot arm 0.82 times, a car 0.99 times: within twice OpenSCAD's
+(tests/test_export.py), so the stadium's build123d STL is 1.04 GB, not 3.47.
+Where two parts cut each other at a grazing angle the union's seam moves
+further than the facets: the build123d STL was measured up to 0.126 mm from
+OCCT's fused solid (the humanoid's shoulders, standing), against 0.05 mm
+elsewhere (:data:`EXPORT_SEAM`)."""
 
-COARSE_ANGULAR = 0.3
-"""The angular deflection (radians) that goes with a ``--deflection`` coarser
-than the comparison's."""
+EXPORT_SEAM = 0.05
+"""How much further than the deflection (mm) the union's seams may stray from
+OCCT's fused solid at :data:`EXPORT_DEFLECTION`: measured 0.126 - 0.1 + the
+fused solid's own 0.02 mesh, over every shipped pose; tests/test_export.py
+holds the exported STL to the sum."""
+
+COARSE_ANGULAR = 0.25
+"""The angular deflection (radians) of the exports' own tessellation, which a
+``--deflection`` at least :data:`EXPORT_DEFLECTION`'s takes with it (a finer
+one takes the comparison's 0.1)."""
 
 
 def deflection(linear: float | None) -> tuple[float, float]:
     """(linear mm, angular radians) for ``--deflection linear``: the default
-    (:data:`EXPORT_DEFLECTION`) for ``None``; a coarser one takes
-    :data:`COARSE_ANGULAR` with it, a finer one the default's angle."""
+    (:data:`EXPORT_DEFLECTION`) for ``None``; one at least as coarse takes
+    :data:`COARSE_ANGULAR` with it, a finer one the comparison's angle (so
+    ``--deflection 0.02`` is the comparison's own mesh)."""
+    from armature.faceting import ANGULAR_TOLERANCE
+
     if linear is None:
         return EXPORT_DEFLECTION
-    return linear, COARSE_ANGULAR if linear > EXPORT_DEFLECTION[0] else EXPORT_DEFLECTION[1]
+    return linear, COARSE_ANGULAR if linear >= EXPORT_DEFLECTION[0] else ANGULAR_TOLERANCE
 
 DEFAULT_FORMATS = ("stl", "3mf")
 """What ``armature export`` and ``make export`` write unless told otherwise."""
@@ -167,41 +179,74 @@ def export_openscad(job: Plan, out_dir: Path, root: Node | None = None,
     module rendered alone at the origin, once, cached:
     :func:`armature.symbols.openscad_symbol`) placed by OpenSCAD's own world
     matrix of the node (its CSG tree, one evaluation): the STL is their
-    union (manifold3d), the 3MF one object per node, named and coloured as
-    the node of the Python tree of the same name (the comparison holds the
-    names equal). tests/test_symbols.py holds the union equal to OpenSCAD's
-    render of the whole model, for every model. ``root`` is the posed tree
-    (built here when not given).
+    union (manifold3d; a scene's by instance pose, :mod:`armature.posed`),
+    the 3MF one object per node, named and coloured as the node of the
+    Python tree of the same name (the comparison holds the names equal).
+    tests/test_symbols.py holds the union equal to OpenSCAD's render of the
+    whole model, for every model. ``root`` is the posed tree (built here
+    when not given; no solid is built).
     """
-    from armature import symbols
+    from armature import csg, symbols
 
     root = root if root is not None else models.get(job.model).build(job.pose)
-    colors = {n.name: n.color for n in root.walk()}
-    return _write_meshes(job, out_dir, "openscad", formats, symbols.placed_openscad(job.model, job.pose), colors)
+    world = {name: f.matrix for name, f in csg.node_frames(job.model, job.pose).items()}
+    meshes = symbols.openscad_meshes(job.model, (n.symbol for n in root.walk() if n.drawn))
+    return _write_meshes(job, out_dir, "openscad", formats, root, world, meshes.__getitem__)
 
 
-def _write_meshes(job: Plan, out_dir: Path, implementation: str, formats: tuple[str, ...],
-                  placed: list[tuple[str, trimesh.Trimesh]], colors: dict[str, str | None]) -> list[Path]:
-    """Write the STL (the union of the placed meshes) and the 3MF (one named,
-    coloured object per part) of one implementation, each through a
-    temporary, in canonical form."""
+MESH_PARTS = 2000
+"""The most parts a 3MF holds as one mesh object each (placed in the world).
+A larger scene's 3MF holds each symbol's mesh once and each part as a
+components object that places it (:func:`armature.threemf.write_components`):
+the stadium's 10,000 parts would otherwise be 13.7 million triangles of XML."""
+
+MAX_EXPORT_PARTS = 2000
+"""The most parts an export unions whole. A scene of instances whose boxes
+are apart is unioned instance pose by instance pose (:mod:`armature.posed`)
+at any size; the stadium's 10,000 parts unioned whole passed 8.7 GB of
+memory, unfinished, so a larger model or scene whose instances meet is
+refused."""
+
+
+def _write_meshes(job: Plan, out_dir: Path, implementation: str, formats: tuple[str, ...], root: Node,
+                  world: dict, symbol_mesh) -> list[Path]:
+    """Write the STL (the union of the placed symbol meshes, streamed) and
+    the 3MF (one named, coloured object per part) of one implementation,
+    each through a temporary, in canonical form.
+
+    Args:
+        world: node name -> (4, 4) float, this implementation's world matrices.
+        symbol_mesh: symbol -> :class:`armature.posed.Mesh` in its own frame.
+    """
+    from armature import posed, progress, threemf
     from armature.atomic import target as atomic_target
-    from armature.compare import union_meshes
-    from armature.mesh import clean, write_3mf
 
+    mesh = posed.cleaned(symbol_mesh)
+    drawn = [n for n in root.walk() if n.drawn]
+    lay = posed.layout(root, world, lambda s: mesh(s).bounds)
+    if len(lay.groups) == 1 and len(lay.groups[0]) > MAX_EXPORT_PARTS:
+        count = job.pose.get("count")
+        raise poses.PoseError(job.poses_file, f"that makes {len(drawn)} parts unioned whole (its instances meet); "
+                              f"an export unions at most {MAX_EXPORT_PARTS} whole", job.pose_name,
+                              "count" if count is not None else None, int(count) if count is not None else None)
+    label = f"{job.model} {job.pose_name} ({implementation})"
     written: list[Path] = []
     if "stl" in formats:
         stl = out_dir / export_name(job.model, job.pose_name, implementation, "stl")
         with atomic_target(stl) as tmp:
-            union_meshes([m for _, m in placed]).export(tmp, file_type="stl")
+            unions = posed.group_unions(lay, mesh, progress.reporter(f"{label}: instance poses unioned"))
+            posed.write_stl(tmp, lay, unions, progress.reporter(f"{label}: instances written to the STL"))
         written.append(stl)
     if "3mf" in formats:
         three_mf = out_dir / export_name(job.model, job.pose_name, implementation, "3mf")
         with atomic_target(three_mf) as tmp:
-            write_3mf(tmp, [(name, colors.get(name), clean(mesh)) for name, mesh in placed])
+            if len(drawn) <= MESH_PARTS:
+                threemf.write(tmp, ((n.name, n.color, posed.place(mesh(n.symbol), world[n.name])) for n in drawn))
+            else:
+                threemf.write_components(tmp, {(n.symbol, n.color): mesh(n.symbol) for n in drawn},
+                                         [(n.name, (n.symbol, n.color), world[n.name]) for n in drawn])
+        canonical.rewrite(three_mf)  # (the STL is written canonical: armature.posed)
         written.append(three_mf)
-    for t in written:
-        canonical.rewrite(t)
     return written
 
 
@@ -215,57 +260,31 @@ def export_build123d(job: Plan, out_dir: Path, root: Node | None = None,
     by OCCT at ``deflection`` (:data:`EXPORT_DEFLECTION`;
     :func:`armature.symbols.build123d_symbol`, cached; every vertex on the
     exact surface), placed by the Python tree's world matrix of each node;
-    the STL is their union (manifold3d: OCCT's fuse of the solids to within
-    the deflection, tests/test_export.py), the 3MF one object per part (the
-    part names of the .scad file), written by lib3mf. The STEP holds the
-    exact solids.
+    the STL is their union (manifold3d, a scene's by instance pose: OCCT's
+    fuse of the solids to within the deflection, tests/test_export.py), the
+    3MF one object per part (the part names of the .scad file), written by
+    lib3mf. The STEP holds the exact solids. With every symbol's mesh
+    cached, no solid is built and build123d is not imported for STL and 3MF.
     """
     from armature import symbols
-    from armature.step import write_step
     from armature.tree import world_matrices_recursive
 
     root = root if root is not None else models.get(job.model).build(job.pose)
-    colors = {n.name: n.color for n in root.walk()}
     world = world_matrices_recursive(root)
     written: list[Path] = []
     mesh_formats = tuple(f for f in formats if f in ("stl", "3mf"))
     if mesh_formats:
-        nodes = [n for n in root.walk() if n.shape is not None]
-        meshes = {s: symbols.build123d_symbol(job.model, s, root, deflection)
-                  for s in sorted({n.symbol for n in nodes})}
-        placed = [(n.name, symbols.place(meshes[n.symbol], world[n.name])) for n in nodes]
-        written += _write_meshes(job, out_dir, "build123d", mesh_formats, placed, colors)
+        written += _write_meshes(job, out_dir, "build123d", mesh_formats, root, world,
+                                 lambda s: symbols.build123d_mesh(job.model, s, root, deflection))
     if "step" in formats:
+        from armature.step import write_step
+
         written.append(write_step(root, out_dir / export_name(job.model, job.pose_name, "build123d", "step")))
     if "glb" in formats:
         from armature import gltf
 
         written.append(gltf.write_pose(job.model, job.pose, out_dir / export_name(job.model, job.pose_name, "", "glb")))
     return written
-
-
-MAX_EXPORT_PARTS = 2000
-"""The most parts an export takes on. The stadium's 10,000 (1000 figures)
-as one union of placed meshes passed 8.7 GB of memory after 2 min 15 s of
-CPU, unfinished, when I stopped it: a scene that large needs an export that
-unions each instance pose once and streams the file, which is not built
-yet. 2000 parts are 200 figures, or 13 times the largest traffic scene."""
-
-
-def check_size(job: Plan, root: Node) -> None:
-    """Refuse, before anything is written, an export of more than
-    :data:`MAX_EXPORT_PARTS` parts.
-
-    Raises:
-        PoseError: naming the file, the pose and the scene's values.
-    """
-    parts = sum(1 for n in root.walk() if n.shape is not None)
-    if parts > MAX_EXPORT_PARTS:
-        count = job.pose.get("count")
-        raise poses.PoseError(job.poses_file, f"that makes {parts} parts; an export takes at most {MAX_EXPORT_PARTS} "
-                              "(a larger scene's export is not built yet: use a smaller count; `armature compare` "
-                              "takes it whole)", job.pose_name, "count" if count is not None else None,
-                              int(count) if count is not None else None)
 
 
 def export(job: Plan, out_dir: Path | str | None = None,
@@ -291,8 +310,7 @@ def export(job: Plan, out_dir: Path | str | None = None,
         The files written, as :func:`export_paths` names them.
     """
     out = Path(out_dir) if out_dir is not None else paths.EXPORTS_DIR
-    root = models.get(job.model).build(job.pose)  # built once, before the threads start
-    check_size(job, root)
+    root = models.get(job.model).build(job.pose)  # built once (frames only), before the threads start
     written: list[Path] = []
     scad_formats = tuple(f for f in formats if f in MAKES["openscad"])
     with atomic.batch(out) as work, ThreadPoolExecutor(max_workers=1) as pool:

@@ -16,6 +16,14 @@ FN = 0.0
 FA = 6.0
 FS = 1.0
 
+TESSELLATION_TOLERANCE = 0.02
+"""Linear deflection (mm, absolute) asked of every build123d tessellation
+(build123d's side of the faceting; :mod:`armature.mesh` tessellates)."""
+
+ANGULAR_TOLERANCE = 0.1
+"""Angular deflection (radians) of every build123d tessellation: about 63
+segments a circle, as OpenSCAD's 60 at ``$fa = 6``."""
+
 
 def fragments(r: float, fn: float = FN, fa: float = FA, fs: float = FS) -> int:
     """The number of sides OpenSCAD gives a circle of radius ``r``.

@@ -1,10 +1,20 @@
-"""Frames: OpenSCAD's translate() and rotate() as build123d Locations.
+"""Frames: OpenSCAD's translate() and rotate() as placements, numpy first.
 
 A model's chain is written with these two, so that each line of a Python
 model reads like the line of its .scad file::
 
     translate([0, 0, SHOULDER_HEIGHT]) rotate([0, phi, 0])       // OpenSCAD
     translate((0, 0, SHOULDER_HEIGHT)) * rotate((0, phi, 0))     # Python
+
+Each is a :class:`Place`: its (4, 4) matrix computed with numpy, so that a
+tree's frames (names, symbols, world matrices) need no build123d import
+(``import build123d`` alone takes 2 to 4 s; an export whose symbol meshes
+are cached never imports it). Where a solid is moved (``place * shape``) or
+an assembly built, :meth:`Place.to_location` makes the build123d Location
+the way build123d itself does (``Location(v)``, ``Location(..., angles,
+Extrinsic.XYZ)``), factor by factor: tests/test_frames.py holds the two
+equal, and tests/test_tree.py holds world matrices composed by build123d
+equal to the numpy traversals.
 
 The classic trap (reference.md): OpenSCAD's ``rotate([x, y, z])`` is extrinsic
 X then Y then Z, the matrix ``Rz(z) Ry(y) Rx(x)``; build123d's ``Rot(x, y, z)``
@@ -16,19 +26,98 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
-from build123d import Extrinsic, Location
+
+if TYPE_CHECKING:
+    from build123d import Location
 
 
-def translate(v: Sequence[float]) -> Location:
-    """OpenSCAD's ``translate(v)``: a Location moved by ``v`` = (x, y, z) mm."""
+def _rx(a: float) -> np.ndarray:
+    c, s = math.cos(math.radians(a)), math.sin(math.radians(a))
+    return np.array([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1.0]])
+
+
+def _ry(a: float) -> np.ndarray:
+    c, s = math.cos(math.radians(a)), math.sin(math.radians(a))
+    return np.array([[c, 0, s, 0], [0, 1, 0, 0], [-s, 0, c, 0], [0, 0, 0, 1.0]])
+
+
+def _rz(a: float) -> np.ndarray:
+    c, s = math.cos(math.radians(a)), math.sin(math.radians(a))
+    return np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
+
+
+def axis_matrix(axis: Sequence[float], degrees: float) -> np.ndarray:
+    """(4, 4) float: a turn of ``degrees`` about the unit ``axis`` through the origin (Rodrigues)."""
+    k = np.asarray(axis, dtype=float)
+    k = k / np.linalg.norm(k)
+    a = math.radians(degrees)
+    cross = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    m = np.eye(4)
+    m[:3, :3] = np.eye(3) + math.sin(a) * cross + (1 - math.cos(a)) * cross @ cross
+    return m
+
+
+@dataclass(frozen=True, eq=False)
+class Place:
+    """A rigid placement: OpenSCAD's ``translate``/``rotate`` (or a product of them).
+
+    Attributes:
+        matrix: (4, 4) float, the homogeneous matrix (numpy).
+        factors: how build123d makes it: ``("translate", (x, y, z))``,
+            ``("rotate", (x, y, z))``, ``("joint", Joint)`` and
+            ``("location", Location)`` steps, parent side first
+            (:meth:`to_location`).
+    """
+
+    matrix: np.ndarray
+    factors: tuple[tuple[str, Any], ...] = ()
+
+    def __mul__(self, other: Any) -> Any:
+        """``place * place`` is their product; ``place * shape`` the shape moved
+        (as build123d's ``Location * Shape``); ``place * [shapes]`` each moved."""
+        if isinstance(other, Place):
+            return Place(self.matrix @ other.matrix, self.factors + other.factors)
+        if isinstance(other, (list, tuple)):
+            return [self * s for s in other]
+        return other.moved(self.to_location())
+
+    def to_location(self) -> Location:
+        """The build123d Location, made by build123d from :attr:`factors`."""
+        from build123d import Extrinsic, Location
+
+        out = Location()
+        for kind, v in self.factors:
+            if kind == "translate":
+                out = out * Location(v)
+            elif kind == "rotate":
+                out = out * Location((0.0, 0.0, 0.0), v, Extrinsic.XYZ)
+            elif kind == "location":
+                out = out * v
+            else:
+                out = out * v.location
+        return out
+
+
+IDENTITY = Place(np.eye(4))
+
+
+def from_location(location: Location) -> Place:
+    """A :class:`Place` of a build123d Location (its matrix read from OCCT)."""
+    return Place(matrix(location), (("location", location),))
+
+
+def translate(v: Sequence[float]) -> Place:
+    """OpenSCAD's ``translate(v)``: a placement moved by ``v`` = (x, y, z) mm."""
     x, y, z = (float(c) for c in v)
-    return Location((x, y, z))
+    m = np.eye(4)
+    m[:3, 3] = (x, y, z)
+    return Place(m, (("translate", (x, y, z)),))
 
 
-def rotate(a: Sequence[float] | float) -> Location:
+def rotate(a: Sequence[float] | float) -> Place:
     """OpenSCAD's ``rotate(a)``: about X, then Y, then Z (fixed axes), degrees.
 
     A single number turns about Z, as ``rotate(a)`` does in OpenSCAD.
@@ -36,15 +125,17 @@ def rotate(a: Sequence[float] | float) -> Location:
     if isinstance(a, (int, float)):
         a = (0.0, 0.0, float(a))
     x, y, z = (float(c) for c in a)
-    return Location((0.0, 0.0, 0.0), (x, y, z), Extrinsic.XYZ)
+    return Place(_rz(z) @ _ry(y) @ _rx(x), (("rotate", (x, y, z)),))
 
 
-def matrix(location: Location) -> np.ndarray:
-    """The 4x4 homogeneous matrix of a Location.
+def matrix(location: Place | Location) -> np.ndarray:
+    """The 4x4 homogeneous matrix of a :class:`Place` or a build123d Location.
 
     Returns:
         (4, 4) float array; the last row is (0, 0, 0, 1).
     """
+    if isinstance(location, Place):
+        return location.matrix.copy()
     t = location.wrapped.Transformation()
     m = np.eye(4)
     for i in range(3):
@@ -97,8 +188,19 @@ class Joint:
             object.__setattr__(self, "parameter", self.name)
 
     @property
+    def place(self) -> Place:
+        """The joint's motion at its value, as a :class:`Place`."""
+        if self.kind == "prismatic":
+            m = np.eye(4)
+            m[:3, 3] = [float(self.value) * float(c) for c in self.axis]
+        else:
+            m = axis_matrix(self.axis, self.value)
+        return Place(m, (("joint", self),))
+
+    @property
     def location(self) -> Location:
-        """The joint's motion at its value, as a Location."""
+        """The joint's motion at its value, as a build123d Location (OCCT's gp_Trsf)."""
+        from build123d import Location
         from OCP.gp import gp_Ax1, gp_Dir, gp_Pnt, gp_Trsf, gp_Vec
         from OCP.TopLoc import TopLoc_Location
 
@@ -122,9 +224,9 @@ def slide(name: str, value: float, axis: Sequence[float], *, parameter: str = ""
     return Joint(name, "prismatic", tuple(float(c) for c in axis), float(value), parameter)
 
 
-def compose(chain: Sequence[Location | Joint]) -> Location:
-    """The product of a chain of Locations and Joints, parent side first."""
-    out = Location()
+def compose(chain: Sequence[Place | Joint]) -> Place:
+    """The product of a chain of Places and Joints, parent side first."""
+    out = IDENTITY
     for factor in chain:
-        out = out * (factor.location if isinstance(factor, Joint) else factor)
+        out = out * (factor.place if isinstance(factor, Joint) else factor)
     return out

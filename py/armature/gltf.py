@@ -166,7 +166,7 @@ def _document(root: Node, model: str, buffer: _Buffer) -> tuple[dict[str, Any], 
         entry: dict[str, Any] = {"name": node.name, "translation": translation, "rotation": rotation}
         if node.children:
             entry["children"] = [index[id(c)] for c in node.children]
-        if node.shape is not None:
+        if node.drawn:
             key = (id(node.shape), node.color)
             if key not in mesh_of:
                 if node.color not in material_of:

@@ -12,12 +12,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-TESSELLATION_TOLERANCE = 0.02
-"""Linear deflection (mm, absolute) asked of every build123d tessellation."""
-
-ANGULAR_TOLERANCE = 0.1
-"""Angular deflection (radians) of every build123d tessellation: about 63
-segments a circle, as OpenSCAD's 60 at ``$fa = 6``."""
+from armature.faceting import ANGULAR_TOLERANCE, TESSELLATION_TOLERANCE  # noqa: E402,F401 (their home is faceting)
 
 
 def face_triangulation(face) -> tuple[float, float]:
@@ -247,63 +242,8 @@ def read(path: Path | str) -> trimesh.Trimesh:
     return loaded
 
 
-def write_3mf(path, objects: list[tuple[str, str | None, trimesh.Trimesh]]) -> None:
-    """Write a multi-object 3MF with lib3mf (the library build123d's Mesher uses).
+def write_3mf(path, objects) -> None:
+    """:func:`armature.threemf.write` (kept here for its old callers)."""
+    from armature import threemf
 
-    Args:
-        path: the .3mf file to write (as it is: wrap it in
-            :func:`armature.atomic.target`).
-        objects: (name, colour name, mesh) per object; the name becomes the
-            object's name, the colour its base material (build123d ``Color``
-            names; ``None``: no material, and build123d is not imported).
-            Meshes should be :func:`clean`: closed, no zero-area facets.
-
-    Raises:
-        ValueError: a mesh that lib3mf finds invalid.
-    """
-
-    import lib3mf
-
-    wrapper = lib3mf.get_wrapper()
-    model = wrapper.CreateModel()
-    model.SetUnit(lib3mf.ModelUnit.MilliMeter)
-    for name, color, mesh in objects:
-        obj = model.AddMeshObject()
-        obj.SetName(name)
-        _set_geometry(wrapper, obj, mesh)
-        if color is not None:
-            _set_color(wrapper, model, obj, color)
-        if not obj.IsValid():
-            raise ValueError(f"{path}: lib3mf finds the mesh of {name!r} invalid")
-        model.AddBuildItem(obj, wrapper.GetIdentityTransform())
-    model.QueryWriter("3mf").WriteToFile(str(path))
-
-
-def _set_geometry(wrapper, obj, mesh: trimesh.Trimesh) -> None:
-    """``obj.SetGeometry`` with the arrays handed over whole.
-
-    lib3mf's Python ``SetGeometry`` builds one ctypes object per vertex and
-    per triangle (2.5 s for a figure's 80,000 triangles); its C call takes
-    two packed arrays (``Position``: 3 float32, ``Triangle``: 3 uint32), which
-    numpy's bytes fill at once.
-    """
-    import ctypes
-
-    import lib3mf
-
-    v = np.ascontiguousarray(mesh.vertices, dtype=np.float32)
-    f = np.ascontiguousarray(mesh.faces, dtype=np.uint32)
-    vertices = (lib3mf.Position * len(v)).from_buffer_copy(v.tobytes())
-    triangles = (lib3mf.Triangle * len(f)).from_buffer_copy(f.tobytes())
-    wrapper.checkError(obj, wrapper.lib.lib3mf_meshobject_setgeometry(
-        obj._handle, ctypes.c_uint64(len(v)), vertices, ctypes.c_uint64(len(f)), triangles))
-
-
-def _set_color(wrapper, model, obj, color: str) -> None:
-    """Give a lib3mf mesh object a base material of a build123d colour name."""
-    from build123d import Color
-
-    group = model.AddBaseMaterialGroup()
-    rgba = tuple(Color(color))
-    index = group.AddMaterial(Name=color, DisplayColor=wrapper.FloatRGBAToColor(*rgba))
-    obj.SetObjectLevelProperty(group.GetResourceID(), index)
+    threemf.write(path, objects)

@@ -29,10 +29,12 @@ scene is compared as one union instead.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Mapping
+from typing import TYPE_CHECKING, Callable, Mapping
 
 import numpy as np
-import trimesh
+
+if TYPE_CHECKING:
+    import trimesh
 
 DIGITS = 6
 """Matrices of two instances' nodes that agree to this many decimals (mm) are one pose."""
@@ -62,8 +64,8 @@ def instance_poses(root, world: Mapping[str, np.ndarray]) -> list[InstancePose] 
     """
     groups: dict[tuple, list[tuple[str, tuple[str, ...]]]] = {}
     for inst in root.children:
-        shaped = [n for n in inst.walk() if n.shape is not None]
-        if inst.shape is not None or not shaped:
+        shaped = [n for n in inst.walk() if n.drawn]
+        if inst.drawn or not shaped:
             return None
         to_local = np.linalg.inv(world[inst.name])
         key = tuple((n.symbol, tuple(np.round(to_local @ world[n.name], DIGITS).ravel().tolist())) for n in shaped)
@@ -114,7 +116,7 @@ def compare_instances(poses_: list[InstancePose], root, py_world: Mapping[str, n
     boxes = []
     for group in poses_:
         for inst in group.instances:
-            prefix_nodes = [n.name for n in nodes[inst].walk() if n.shape is not None]
+            prefix_nodes = [n.name for n in nodes[inst].walk() if n.drawn]
             corners = []
             for name in prefix_nodes:
                 for matrix, mesh in ((py_world[name], py_mesh(name)[0].mesh), (scad_world.get(name), scad_mesh(name))):

@@ -13,15 +13,23 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
-from typing import Sequence
-
-from build123d import Align, Box, Cone, Cylinder, Face, Shape, Solid, Sphere, Vector, Wire
+from typing import TYPE_CHECKING, Sequence
 
 from armature import faceting
 from armature.frames import rotate, translate
 
-_MIN = (Align.CENTER, Align.CENTER, Align.MIN)
-_MID = (Align.CENTER, Align.CENTER, Align.CENTER)
+if TYPE_CHECKING:  # build123d is imported where a solid is made: a tree's frames need none
+    from build123d import Shape
+
+
+def _align(center: bool, z_min: bool = True):
+    """build123d's alignment: centred, or centred in X and Y on z = 0 (``z_min``),
+    or in the first octant (neither)."""
+    from build123d import Align
+
+    if center:
+        return (Align.CENTER, Align.CENTER, Align.CENTER)
+    return (Align.CENTER, Align.CENTER, Align.MIN) if z_min else (Align.MIN, Align.MIN, Align.MIN)
 
 
 def cylinder(h: float, r: float | None = None, *, r1: float | None = None,
@@ -40,7 +48,9 @@ def cylinder(h: float, r: float | None = None, *, r1: float | None = None,
     r2 = r if r2 is None else r2
     if r1 is None or r2 is None or h <= 0 or r1 < 0 or r2 < 0 or r1 == r2 == 0:
         raise ValueError(f"cylinder(h={h}, r1={r1}, r2={r2}): need h > 0 and a positive radius")
-    align = _MID if center else _MIN
+    from build123d import Cone, Cylinder
+
+    align = _align(center)
     if r1 == r2:
         return Cylinder(r1, h, align=align)
     return Cone(r1, r2, h, align=align)
@@ -54,6 +64,8 @@ def sphere(r: float) -> Shape:
     """
     if r <= 0:
         raise ValueError(f"sphere(r={r}): the radius must be positive")
+    from build123d import Sphere
+
     return Sphere(r)
 
 
@@ -66,7 +78,9 @@ def cube(size: Sequence[float], center: bool = False) -> Shape:
     x, y, z = (float(c) for c in size)
     if min(x, y, z) <= 0:
         raise ValueError(f"cube({list(size)}): every size must be positive")
-    return Box(x, y, z, align=_MID if center else (Align.MIN, Align.MIN, Align.MIN))
+    from build123d import Box
+
+    return Box(x, y, z, align=_align(center, z_min=False))
 
 
 def hub(r: float, w: float) -> Shape:
@@ -130,6 +144,7 @@ def polyhedron(polygons: Sequence[Sequence[tuple[float, float, float]]]) -> Shap
     Raises:
         ValueError: the polygons do not close into a solid.
     """
+    from build123d import Solid
     from OCP.BRepBuilderAPI import (BRepBuilderAPI_MakeFace, BRepBuilderAPI_MakePolygon, BRepBuilderAPI_MakeSolid,
                                     BRepBuilderAPI_Sewing)
     from OCP.gp import gp_Pnt
@@ -171,7 +186,7 @@ def linear_array(symbol: Shape, count: int, spacing: float,
     if count < 1:
         raise ValueError(f"linear_array: count {count} must be at least 1")
     ax = tuple(float(c) for c in axis)
-    return [symbol.moved(translate(tuple(i * spacing * c for c in ax))) for i in range(count)]
+    return [symbol.moved(translate(tuple(i * spacing * c for c in ax)).to_location()) for i in range(count)]
 
 
 def radial_array(symbol: Shape, count: int, radius: float) -> list[Shape]:
@@ -184,7 +199,8 @@ def radial_array(symbol: Shape, count: int, radius: float) -> list[Shape]:
     """
     if count < 1:
         raise ValueError(f"radial_array: count {count} must be at least 1")
-    return [symbol.moved(rotate(360.0 * i / count) * translate((radius, 0, 0))) for i in range(count)]
+    return [symbol.moved((rotate(360.0 * i / count) * translate((radius, 0, 0))).to_location())
+            for i in range(count)]
 
 
 def union(*shapes: Shape | Sequence[Shape]) -> Shape:

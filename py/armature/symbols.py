@@ -32,13 +32,16 @@ import re
 import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
-from typing import Mapping
+from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
-import trimesh
 
 from armature import engines, faceting, models, openscad
 from armature.csg import Frame
+from armature.posed import Mesh
+
+if TYPE_CHECKING:  # trimesh takes 0.7 s to import: an export whose symbols are cached needs none
+    import trimesh
 
 _INCLUDE = re.compile(r"\b(?:include|use)\s*<([^>]+)>")
 _COMMENTS = re.compile(r"/\*.*?\*/|//[^\n]*", re.S)
@@ -113,12 +116,21 @@ def _cache(key: str) -> Path:
     return engines.cache_dir() / "symbols" / f"{key}.npz"
 
 
-def _load(path: Path) -> trimesh.Trimesh | None:
+def _load_arrays(path: Path) -> Mesh | None:
     try:
         with np.load(path) as data:
-            return trimesh.Trimesh(data["vertices"], data["faces"], process=False)
+            return Mesh(data["vertices"], data["faces"])
     except (OSError, ValueError, KeyError):
         return None
+
+
+def _load(path: Path) -> trimesh.Trimesh | None:
+    arrays = _load_arrays(path)
+    if arrays is None:
+        return None
+    import trimesh
+
+    return trimesh.Trimesh(arrays.vertices, arrays.faces, process=False)
 
 
 def _store(path: Path, mesh: trimesh.Trimesh) -> None:
@@ -181,7 +193,7 @@ def openscad_instances(model: str, pose: Mapping[str, float]) -> list[Instance]:
     from armature import csg
 
     frames = csg.node_frames(model, pose)
-    drawn = {f.symbol for f in frames.values() if _has_shape(model, f.symbol)}
+    drawn = {s for s in {f.symbol for f in frames.values()} if _has_shape(model, s)}
     return [f for f in frames.values() if f.symbol in drawn]
 
 
@@ -194,39 +206,62 @@ def _has_shape(model: str, symbol: str) -> bool:
 
 
 def place(mesh: trimesh.Trimesh, matrix: np.ndarray) -> trimesh.Trimesh:
-    """``mesh`` moved by the (4, 4) ``matrix`` (a copy)."""
-    vertices = np.asarray(mesh.vertices) @ matrix[:3, :3].T + matrix[:3, 3]
-    faces = np.asarray(mesh.faces)
-    if np.linalg.det(matrix[:3, :3]) < 0:  # a mirror turns the facets inside out
-        faces = faces[:, ::-1]
-    return trimesh.Trimesh(vertices, faces, process=False)
+    """``mesh`` moved by the (4, 4) ``matrix`` (a copy; a mirror turns the facets back out)."""
+    import trimesh
+
+    from armature import posed
+
+    moved = posed.place(posed.Mesh(np.asarray(mesh.vertices), np.asarray(mesh.faces)), matrix)
+    return trimesh.Trimesh(moved.vertices, moved.faces, process=False)
 
 
-def placed_openscad(model: str, pose: Mapping[str, float]) -> list[tuple[str, trimesh.Trimesh]]:
-    """(node, mesh) of every node that draws a symbol: OpenSCAD's cached mesh of
-    the node's symbol times OpenSCAD's world matrix of the node, in tree order.
+def openscad_mesh(model: str, symbol: str) -> Mesh:
+    """:func:`openscad_symbol` as arrays (a cached one read without trimesh)."""
+    cached = _load_arrays(_cache(openscad_key(model, symbol)))
+    if cached is not None:
+        return cached
+    m = openscad_symbol(model, symbol)
+    return Mesh(np.asarray(m.vertices), np.asarray(m.faces))
 
-    Raises:
-        OpenSCADError: an OpenSCAD run failed.
-    """
-    instances = openscad_instances(model, pose)
-    symbols = sorted({i.symbol for i in instances})
+
+def openscad_meshes(model: str, names) -> dict[str, Mesh]:
+    """:func:`openscad_mesh` of each symbol of ``names``, those not cached
+    rendered :data:`WORKERS` at a time."""
+    names = sorted(set(names))
     with ThreadPoolExecutor(max_workers=WORKERS) as pool:
-        meshes = dict(zip(symbols, pool.map(lambda s: openscad_symbol(model, s), symbols)))
-    return [(i.name, place(meshes[i.symbol], i.matrix)) for i in instances]
+        return dict(zip(names, pool.map(lambda s: openscad_mesh(model, s), names)))
+
+
+def build123d_mesh(model: str, symbol: str, root=None, deflection: tuple[float, float] | None = None) -> Mesh:
+    """:func:`build123d_symbol` as arrays (a cached one read without trimesh nor build123d)."""
+    cached = _load_arrays(_cache(build123d_key(model, symbol, deflection)))
+    if cached is not None:
+        return cached
+    m = build123d_symbol(model, symbol, root, deflection)
+    return Mesh(np.asarray(m.vertices), np.asarray(m.faces))
 
 
 def instanced_openscad(model: str, pose: Mapping[str, float]) -> trimesh.Trimesh:
-    """The posed model as OpenSCAD draws it, made of cached symbol meshes: the
-    :func:`placed_openscad` meshes unioned with manifold3d.
+    """The posed model as OpenSCAD draws it, made of cached symbol meshes, as
+    ``armature export`` makes its OpenSCAD STL: OpenSCAD's symbol meshes placed
+    by OpenSCAD's matrices (its CSG tree), unioned by manifold3d instance pose
+    by instance pose (:mod:`armature.posed`), held whole.
 
     Raises:
         OpenSCADError: an OpenSCAD run failed.
         ValueError: a symbol mesh that is not a closed manifold.
     """
-    from armature.compare import union_meshes
+    import trimesh
 
-    return union_meshes([mesh for _, mesh in placed_openscad(model, pose)])
+    from armature import csg, posed
+
+    root = models.get(model).build(pose)
+    world = {name: f.matrix for name, f in csg.node_frames(model, pose).items()}
+    meshes = openscad_meshes(model, (n.symbol for n in root.walk() if n.drawn))
+    mesh = posed.cleaned(meshes.__getitem__)
+    lay = posed.layout(root, world, lambda s: mesh(s).bounds)
+    out = posed.whole(lay, posed.group_unions(lay, mesh))
+    return trimesh.Trimesh(out.vertices, out.faces, process=True)
 
 
 _PYTHON_SOURCES = ("models", "shapes.py", "frames.py", "tree.py", "mesh.py")
@@ -240,12 +275,10 @@ def build123d_key(model: str, symbol: str, deflection: tuple[float, float] | Non
     comparison's; no build123d import)."""
     from importlib.metadata import version
 
-    from armature import mesh
-
     package = Path(__file__).parent
     files = sorted(f for name in _PYTHON_SOURCES for f in
                    ((package / name).glob("*.py") if (package / name).is_dir() else [package / name]))
-    linear, angular = deflection or (mesh.TESSELLATION_TOLERANCE, mesh.ANGULAR_TOLERANCE)
+    linear, angular = deflection or (faceting.TESSELLATION_TOLERANCE, faceting.ANGULAR_TOLERANCE)
     return _digest(files, "build123d", model, symbol, version("build123d"), f"{linear}/{angular}")
 
 
@@ -277,7 +310,7 @@ def build123d_symbol(model: str, symbol: str, root=None,
 
     if root is None:
         root = models.get(model).build({p.name: p.default for p in joints.parameters(model)})
-    node = next((n for n in root.walk() if n.symbol == symbol and n.shape is not None), None)
+    node = next((n for n in root.walk() if n.symbol == symbol and n.drawn), None)
     if node is None:
         raise KeyError(f"{model}: no node draws the symbol {symbol!r}")
     if deflection is None or deflection == (TESSELLATION_TOLERANCE, ANGULAR_TOLERANCE):

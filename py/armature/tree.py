@@ -19,50 +19,68 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass, field
-from typing import Iterator
+from typing import TYPE_CHECKING, Callable, Iterator
 
 import numpy as np
-from build123d import Color, Compound, Location, Shape
 
-from armature.frames import Joint, compose, matrix
+from armature.frames import Joint, Place, compose, matrix
+
+if TYPE_CHECKING:  # the tree itself needs no build123d: its frames are numpy (armature.frames)
+    from build123d import Compound, Location, Shape
 
 
-@dataclass
+@dataclass(eq=False)
 class Node:
     """One part of an articulated model.
 
     Attributes:
         name: the part's name, the same as in the .scad file's ``node(name)``.
-        location: the node's placement relative to its parent (``M_local``).
-            The constructor also takes it as a chain of Locations and
-            :class:`armature.frames.Joint` s, parent side first; ``location``
-            is then their product and ``chain`` keeps them.
-        shape: the part's geometry in the node's own frame, or ``None`` for a
-            frame without geometry.
+        location: the node's placement relative to its parent (``M_local``),
+            a :class:`armature.frames.Place`. The constructor also takes it as
+            a chain of Places and :class:`armature.frames.Joint` s, parent
+            side first; ``location`` is then their product and ``chain``
+            keeps them.
+        geometry: the part's geometry in the node's own frame: a build123d
+            Shape, or a function that makes it (``_torso_shape``, called the
+            first time :attr:`shape` is asked for, so that a tree whose
+            meshes are cached never builds a solid nor imports build123d), or
+            ``None`` for a frame without geometry.
         children: the nodes that hang from this one.
         color: a display colour name for the 3MF (build123d ``Color``).
         symbol: the symbol (prototype) the node instances, as the .scad
             file's ``node(name, symbol)``; default the node's name.
-        chain: the factors of ``location``: fixed Locations and the joints
-            that move the node (a one-Location chain for a fixed node).
+        chain: the factors of ``location``: fixed Places and the joints
+            that move the node (a one-Place chain for a fixed node).
     """
 
     name: str
-    location: Location
-    shape: Shape | None = None
+    location: Place
+    geometry: Shape | Callable[[], Shape] | None = None
     children: list["Node"] = field(default_factory=list)
     color: str = "gray"
     symbol: str = ""
-    chain: tuple[Location | Joint, ...] = field(default=(), init=False)
+    chain: tuple[Place | Joint, ...] = field(default=(), init=False)
 
     def __post_init__(self) -> None:
         if not self.symbol:
             self.symbol = self.name
-        if isinstance(self.location, Location):
+        if isinstance(self.location, Place):
             self.chain = (self.location,)
         else:
             self.chain = tuple(self.location)
             self.location = compose(self.chain)
+
+    @property
+    def drawn(self) -> bool:
+        """Whether the node has geometry (without building it)."""
+        return self.geometry is not None
+
+    @property
+    def shape(self) -> Shape | None:
+        """The part's geometry in its own frame (built on first use), or ``None``."""
+        if callable(self.geometry) and not hasattr(self.geometry, "wrapped"):
+            self.geometry = self.geometry()
+        return self.geometry
 
     @property
     def joints(self) -> tuple[Joint, ...]:
@@ -88,7 +106,7 @@ class Node:
 
     def local_matrix(self) -> np.ndarray:
         """``M_local`` as a (4, 4) float array."""
-        return matrix(self.location)
+        return self.location.matrix.copy()
 
 
 def world_matrices_recursive(root: Node, parent: np.ndarray | None = None) -> dict[str, np.ndarray]:
@@ -134,11 +152,14 @@ def world_matrices_stack(root: Node) -> dict[str, np.ndarray]:
 
 
 def world_locations(root: Node) -> dict[str, Location]:
-    """World Locations composed by build123d itself (``Location * Location``)."""
+    """World Locations composed by build123d itself (``Location * Location``,
+    each node's made by build123d from its chain's factors)."""
+    from build123d import Location
+
     out: dict[str, Location] = {}
 
     def visit(node: Node, parent: Location) -> None:
-        world = parent * node.location
+        world = parent * node.location.to_location()
         out[node.name] = world
         for child in node.children:
             visit(child, world)
@@ -150,7 +171,7 @@ def world_locations(root: Node) -> dict[str, Location]:
 def posed_parts(root: Node) -> dict[str, Shape]:
     """Every part's geometry placed in the world frame, by node name."""
     worlds = world_locations(root)
-    return {n.name: n.shape.moved(worlds[n.name]) for n in root.walk() if n.shape is not None}
+    return {n.name: n.shape.moved(worlds[n.name]) for n in root.walk() if n.drawn}
 
 
 def to_assembly(root: Node, label: str | None = None) -> Compound:
@@ -167,16 +188,18 @@ def to_assembly(root: Node, label: str | None = None) -> Compound:
         shape, an instance) and its child parts.
     """
 
+    from build123d import Color, Compound
+
     def build(node: Node) -> Compound:
         kids: list[Shape] = []
-        if node.shape is not None:
+        if node.drawn:
             geometry = copy.copy(node.shape)
             geometry.label = f"{node.symbol}_shape"
             geometry.color = Color(node.color)
             kids.append(geometry)
         kids.extend(build(child) for child in node.children)
         part = Compound(label=node.name, children=kids)
-        part.location = node.location
+        part.location = node.location.to_location()
         return part
 
     return Compound(label=label or root.name, children=[build(root)])

@@ -9,7 +9,7 @@
   for both upper arms), in the symbol's own frame, in METRES (the STL is
   scaled, so the URDF needs no ``scale``); the colour is the node's. A link
   ``world`` is the model's origin (OpenSCAD's).
-- each node's placement is a chain of fixed Locations and named joints
+- each node's placement is a chain of fixed Places (translate, rotate) and named joints
   (:class:`armature.frames.Joint`, written in the model's node functions);
   each joint becomes a URDF joint of its kind (``revolute``, ``continuous``,
   ``prismatic``), its origin the product of the fixed factors before it, its
@@ -181,7 +181,7 @@ def robot(model: str) -> tuple[ET.Element, dict[str, object]]:
         element = link(node.name)
         if current != node.name:
             add_joint(f"{node.name}_mount", "fixed", current, node.name, matrix(compose(pending)), None)
-        if node.shape is not None:
+        if node.drawn:
             known = shapes.setdefault(node.symbol, node.shape)
             if known is not node.shape:
                 raise ValueError(f"{model}: nodes of symbol {node.symbol!r} have different geometry")

@@ -30,13 +30,14 @@ from __future__ import annotations
 
 from functools import lru_cache
 import math
-from typing import Mapping
-
-from build123d import Shape
+from typing import TYPE_CHECKING, Mapping
 
 from armature import frames
 from armature.shapes import cube, cylinder, hub, radial_array, slab, union
 from armature.tree import Node
+
+if TYPE_CHECKING:
+    from build123d import Shape
 
 NAME = "car"
 
@@ -131,7 +132,7 @@ def car(distance: float = 0, steer: float = 0, heading: float = 0, prefix: str =
     Returns:
         The root node, ``<prefix>chassis``.
     """
-    wheel = _wheel_shape() if wheel_symbol is None else wheel_symbol
+    wheel = _wheel_shape if wheel_symbol is None else wheel_symbol
     spin = wheel_spin(distance)
     return chassis(
         distance, heading,
@@ -159,7 +160,7 @@ def chassis(distance: float, heading: float, *children: Node, prefix: str = "",
     """
     chain = (frames.turn(f"{prefix}heading", heading, Z, parameter="heading"),
              frames.slide(f"{prefix}distance", distance, X, parameter="distance"))
-    shape = _chassis_shape() if symbol is None else symbol
+    shape = _chassis_shape if symbol is None else symbol
     return Node(f"{prefix}chassis", chain, shape, list(children), CHASSIS_COLOR, "chassis")
 
 

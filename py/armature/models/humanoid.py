@@ -52,13 +52,14 @@ joint 0) the figure is 180 mm tall with its soles on z = 0.
 from __future__ import annotations
 
 from functools import lru_cache
-from typing import Mapping
-
-from build123d import Shape
+from typing import TYPE_CHECKING, Mapping
 
 from armature import frames
 from armature.shapes import cube, cylinder, ellipsoid, hub, sphere, union
 from armature.tree import Node
+
+if TYPE_CHECKING:
+    from build123d import Shape
 
 NAME = "humanoid"
 
@@ -152,7 +153,7 @@ def torso(turn: float, *children: Node, prefix: str = "") -> Node:
         prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
     chain = (frames.translate((0, 0, HIP_HEIGHT)), frames.turn(f"{prefix}torso_turn", turn, Z, parameter="torso_turn"))
-    return Node(f"{prefix}torso", chain, _torso_shape(), list(children), "steelblue", "torso")
+    return Node(f"{prefix}torso", chain, _torso_shape, list(children), "steelblue", "torso")
 
 
 def head(nod: float, turn: float, *children: Node, prefix: str = "") -> Node:
@@ -166,7 +167,7 @@ def head(nod: float, turn: float, *children: Node, prefix: str = "") -> Node:
     """
     chain = (frames.translate((0, 0, NECK_HEIGHT)), frames.turn(f"{prefix}head_turn", turn, Z, parameter="head_turn"),
              frames.turn(f"{prefix}head_nod", nod, Y, parameter="head_nod"))
-    return Node(f"{prefix}head", chain, _head_shape(), list(children), "bisque", "head")
+    return Node(f"{prefix}head", chain, _head_shape, list(children), "bisque", "head")
 
 
 def left_upper_arm(swing: float, raise_: float, *children: Node, prefix: str = "") -> Node:
@@ -181,7 +182,7 @@ def left_upper_arm(swing: float, raise_: float, *children: Node, prefix: str = "
     chain = (frames.translate((0, SHOULDER_OFFSET, SHOULDER_HEIGHT)),  # rotate([raise, swing, 0])
              frames.turn(f"{prefix}left_shoulder", swing, Y, parameter="left_shoulder"),
              frames.turn(f"{prefix}left_shoulder_raise", raise_, X, parameter="left_shoulder_raise"))
-    return Node(f"{prefix}left_upper_arm", chain, _upper_arm_shape(), list(children), "steelblue", "upper_arm")
+    return Node(f"{prefix}left_upper_arm", chain, _upper_arm_shape, list(children), "steelblue", "upper_arm")
 
 
 def left_lower_arm(elbow: float, *children: Node, prefix: str = "") -> Node:
@@ -194,7 +195,7 @@ def left_lower_arm(elbow: float, *children: Node, prefix: str = "") -> Node:
     """
     chain = (frames.translate((0, 0, -UPPER_ARM_LENGTH)),
              frames.turn(f"{prefix}left_elbow", elbow, MINUS_Y, parameter="left_elbow"))
-    return Node(f"{prefix}left_lower_arm", chain, _lower_arm_shape(), list(children), "bisque", "lower_arm")
+    return Node(f"{prefix}left_lower_arm", chain, _lower_arm_shape, list(children), "bisque", "lower_arm")
 
 
 def right_upper_arm(swing: float, raise_: float, *children: Node, prefix: str = "") -> Node:
@@ -209,7 +210,7 @@ def right_upper_arm(swing: float, raise_: float, *children: Node, prefix: str = 
     chain = (frames.translate((0, -SHOULDER_OFFSET, SHOULDER_HEIGHT)),  # rotate([-raise, swing, 0])
              frames.turn(f"{prefix}right_shoulder", swing, Y, parameter="right_shoulder"),
              frames.turn(f"{prefix}right_shoulder_raise", raise_, MINUS_X, parameter="right_shoulder_raise"))
-    return Node(f"{prefix}right_upper_arm", chain, _upper_arm_shape(), list(children), "steelblue", "upper_arm")
+    return Node(f"{prefix}right_upper_arm", chain, _upper_arm_shape, list(children), "steelblue", "upper_arm")
 
 
 def right_lower_arm(elbow: float, *children: Node, prefix: str = "") -> Node:
@@ -222,7 +223,7 @@ def right_lower_arm(elbow: float, *children: Node, prefix: str = "") -> Node:
     """
     chain = (frames.translate((0, 0, -UPPER_ARM_LENGTH)),
              frames.turn(f"{prefix}right_elbow", elbow, MINUS_Y, parameter="right_elbow"))
-    return Node(f"{prefix}right_lower_arm", chain, _lower_arm_shape(), list(children), "bisque", "lower_arm")
+    return Node(f"{prefix}right_lower_arm", chain, _lower_arm_shape, list(children), "bisque", "lower_arm")
 
 
 def left_upper_leg(swing: float, raise_: float, *children: Node, prefix: str = "") -> Node:
@@ -237,7 +238,7 @@ def left_upper_leg(swing: float, raise_: float, *children: Node, prefix: str = "
     chain = (frames.translate((0, HIP_OFFSET, 0)),  # rotate([raise, swing, 0])
              frames.turn(f"{prefix}left_hip", swing, Y, parameter="left_hip"),
              frames.turn(f"{prefix}left_hip_raise", raise_, X, parameter="left_hip_raise"))
-    return Node(f"{prefix}left_upper_leg", chain, _upper_leg_shape(), list(children), "navy", "upper_leg")
+    return Node(f"{prefix}left_upper_leg", chain, _upper_leg_shape, list(children), "navy", "upper_leg")
 
 
 def left_lower_leg(knee: float, *children: Node, prefix: str = "") -> Node:
@@ -250,7 +251,7 @@ def left_lower_leg(knee: float, *children: Node, prefix: str = "") -> Node:
     """
     chain = (frames.translate((0, 0, -UPPER_LEG_LENGTH)),
              frames.turn(f"{prefix}left_knee", knee, Y, parameter="left_knee"))
-    return Node(f"{prefix}left_lower_leg", chain, _lower_leg_shape(), list(children), "navy", "lower_leg")
+    return Node(f"{prefix}left_lower_leg", chain, _lower_leg_shape, list(children), "navy", "lower_leg")
 
 
 def right_upper_leg(swing: float, raise_: float, *children: Node, prefix: str = "") -> Node:
@@ -265,7 +266,7 @@ def right_upper_leg(swing: float, raise_: float, *children: Node, prefix: str = 
     chain = (frames.translate((0, -HIP_OFFSET, 0)),  # rotate([-raise, swing, 0])
              frames.turn(f"{prefix}right_hip", swing, Y, parameter="right_hip"),
              frames.turn(f"{prefix}right_hip_raise", raise_, MINUS_X, parameter="right_hip_raise"))
-    return Node(f"{prefix}right_upper_leg", chain, _upper_leg_shape(), list(children), "navy", "upper_leg")
+    return Node(f"{prefix}right_upper_leg", chain, _upper_leg_shape, list(children), "navy", "upper_leg")
 
 
 def right_lower_leg(knee: float, *children: Node, prefix: str = "") -> Node:
@@ -278,7 +279,7 @@ def right_lower_leg(knee: float, *children: Node, prefix: str = "") -> Node:
     """
     chain = (frames.translate((0, 0, -UPPER_LEG_LENGTH)),
              frames.turn(f"{prefix}right_knee", knee, Y, parameter="right_knee"))
-    return Node(f"{prefix}right_lower_leg", chain, _lower_leg_shape(), list(children), "navy", "lower_leg")
+    return Node(f"{prefix}right_lower_leg", chain, _lower_leg_shape, list(children), "navy", "lower_leg")
 
 
 def _limb(length: float, radii: tuple[float, float]) -> Shape:

@@ -64,8 +64,8 @@ def traffic(count: int, spacing: float, distance: float = 0, steer: float = 0,
     """
     if count < 1:
         raise ValueError(f"traffic: count {count} must be at least 1")
-    chassis_symbol = _car._chassis_shape()
-    wheel_symbol = _car._wheel_shape()
+    chassis_symbol = _car._chassis_shape
+    wheel_symbol = _car._wheel_shape
     cars = []
     for i in range(count):
         offset = frames.translate(tuple(i * spacing * c for c in QUEUE_AXIS))

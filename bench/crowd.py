@@ -1,0 +1,183 @@
+"""The crowd at every size: prints a table of wall-clock times and peak memory, never asserts.
+
+    python bench/crowd.py [--counts 1 10 100 1000] [--limit 300] [--cgal-limit 300]
+
+For each ``count`` of figures (the crowd's ``stadium`` pose, its other values
+kept), each job runs in a process of its own, so that its peak memory (its
+own, or its OpenSCAD child's, whichever is larger) is its alone:
+
+- ``manifold whole``: OpenSCAD 2025's Manifold backend renders the whole
+  scene to STL (``--limit`` seconds; a dash where it did not finish);
+- ``cgal whole``: OpenSCAD 2021.01's CGAL renders it (``--cgal-limit``);
+- ``kit openscad``: ``armature export``'s OpenSCAD side (STL and 3MF):
+  OpenSCAD's CSG tree, its cached symbol meshes placed and unioned by
+  instance pose, the STL streamed;
+- ``kit build123d``: the build123d side (STL and 3MF) the same way;
+- ``compare``: ``armature compare`` (every symbol, every node's matrix, the
+  whole by instance pose);
+- ``baseline``: manifold3d alone, no kit code in the timed part: the scene's
+  OpenSCAD symbol meshes (read from the kit's cache) placed by OpenSCAD's
+  matrices (read before the clock starts), unioned by one
+  ``Manifold.batch_boolean``, and written as a binary STL with numpy: the
+  same output as ``kit openscad``'s STL.
+
+Every kit figure is also printed as a ratio to the baseline of its count, and
+each column's growth exponent from the 100 to the 1000 count
+(``log(t1000 / t100) / log(10)``: 1 is linear). Symbol meshes are made first
+(once, outside the table), as after any first export.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "py"))
+
+JOBS = ("manifold whole", "cgal whole", "kit openscad", "kit build123d", "compare", "baseline")
+
+_JOB = r'''
+import json, os, resource, sys, time
+sys.path.insert(0, {py!r})
+job, poses_file, pose, out, limit = {args!r}
+start = time.perf_counter()
+ok = True
+from armature import engines, export, models, openscad, poses as _poses
+if job in ("manifold whole", "cgal whole"):
+    with engines.using(job.split()[0]):
+        try:
+            openscad.run(models.scad("crowd"), os.path.join(out, "whole.stl"),
+                         _poses.resolve("crowd", pose, poses_file), timeout=limit)
+        except openscad.OpenSCADError as exc:
+            ok = False
+elif job.startswith("kit "):
+    (plan,) = export.plan(pose, "crowd", poses_file)
+    export.export(plan, out, implementations=(job.split()[1],))
+elif job == "compare":
+    from armature import compare
+    ok = compare.compare("crowd", pose, poses_file=poses_file).ok
+elif job == "baseline":
+    import struct
+    import numpy as np
+    from armature import symbols
+    instances = symbols.openscad_instances("crowd", _poses.resolve("crowd", pose, poses_file))
+    meshes = {{s: symbols.openscad_mesh("crowd", s) for s in {{i.symbol for i in instances}}}}
+    start = time.perf_counter()            # no kit code from here on
+    import manifold3d
+    solids = []
+    for i in instances:
+        v = meshes[i.symbol].vertices @ i.matrix[:3, :3].T + i.matrix[:3, 3]
+        solids.append(manifold3d.Manifold(manifold3d.Mesh(v.astype(np.float32),
+                                                          meshes[i.symbol].faces.astype(np.uint32))))
+    mesh = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add).to_mesh()
+    v = np.asarray(mesh.vert_properties, dtype=np.float32)[:, :3][np.asarray(mesh.tri_verts)]
+    n = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
+    n /= np.maximum(np.linalg.norm(n, axis=1), 1e-30)[:, None]
+    facets = np.zeros(len(v), dtype=[("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")])
+    facets["n"], facets["v"] = n, v
+    with open(os.path.join(out, "baseline.stl"), "wb") as f:
+        f.write(b" " * 80 + struct.pack("<I", len(facets)))
+        f.write(facets.tobytes())
+seconds = time.perf_counter() - start
+peak = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
+print(json.dumps({{"seconds": seconds, "peak_mb": peak / 1024, "ok": ok}}))
+'''
+
+
+def run_job(job: str, poses_file: Path, pose: str, out: Path, limit: float) -> dict:
+    """One job in a process of its own; its seconds, peak MB and whether it finished."""
+    out.mkdir(parents=True, exist_ok=True)
+    code = _JOB.format(py=str(ROOT / "py"), args=(job, str(poses_file), pose, str(out), limit))
+    try:
+        done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=limit + 120)
+    except subprocess.TimeoutExpired:
+        return {"seconds": math.nan, "peak_mb": math.nan, "ok": False}
+    if done.returncode != 0:
+        print(f"{job} {pose}: failed: {done.stderr.strip().splitlines()[-1:]}", file=sys.stderr)
+        return {"seconds": math.nan, "peak_mb": math.nan, "ok": False}
+    result = json.loads(done.stdout.strip().splitlines()[-1])
+    for f in out.iterdir():  # the meshes are big; the next job needs the disk
+        f.unlink()
+    return result
+
+
+def main() -> int:
+    from armature import poses
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--counts", nargs="*", type=int, default=[1, 10, 100, 1000])
+    parser.add_argument("--limit", type=float, default=300, help="seconds a Manifold whole render may take")
+    parser.add_argument("--cgal-limit", type=float, default=300, help="seconds a CGAL whole render may take")
+    parser.add_argument("--jobs", nargs="*", default=list(JOBS), choices=JOBS)
+    args = parser.parse_args()
+
+    base = poses.resolve("crowd", "stadium")
+    table: dict[tuple[int, str], dict] = {}
+    with tempfile.TemporaryDirectory(prefix="armature-bench-crowd-") as work:
+        path = Path(work) / "crowd-bench.json"
+        path.write_text(json.dumps({"fileFormatVersion": "1", "parameterSets": {
+            f"n{n}": {**{k: str(v) for k, v in base.items()}, "count": str(n)} for n in args.counts}}))
+        run_job("kit openscad", path, f"n{min(args.counts)}", Path(work) / "warm", 600)  # symbol meshes, once
+        run_job("kit build123d", path, f"n{min(args.counts)}", Path(work) / "warm", 600)
+        for n in args.counts:
+            stopped = False
+            for job in args.jobs:
+                limit = args.cgal_limit if job == "cgal whole" else args.limit
+                if job == "cgal whole" and stopped:
+                    table[n, job] = {"seconds": math.nan, "peak_mb": math.nan, "ok": False}
+                    continue
+                table[n, job] = run_job(job, path, f"n{n}", Path(work) / "out", limit)
+                if job == "cgal whole" and not table[n, job]["ok"]:
+                    stopped = True  # a larger count will not finish either
+                print(f"count {n}: {job}: {table[n, job]}", file=sys.stderr, flush=True)
+
+    def cell(n: int, job: str) -> str:
+        r = table.get((n, job))
+        if r is None or not r["ok"] or math.isnan(r["seconds"]):
+            return "-"
+        return f"{r['seconds']:.2f} s / {r['peak_mb']:.0f} MB"
+
+    print("crowd (stadium wave, 11 parts a figure): seconds / peak memory, one run each; '-' did not finish")
+    width = 21
+    print("| figures | " + " | ".join(f"{j:>{width}}" for j in args.jobs) + " |")
+    print("|--------:|" + "|".join("-" * (width + 2) for _ in args.jobs) + "|")
+    for n in args.counts:
+        print(f"| {n:>7} | " + " | ".join(f"{cell(n, j):>{width}}" for j in args.jobs) + " |")
+
+    if "baseline" in args.jobs:
+        print()
+        print("as a ratio to the manifold3d baseline of the same count")
+        kit = [j for j in args.jobs if j != "baseline"]
+        print("| figures | " + " | ".join(f"{j:>14}" for j in kit) + " |")
+        print("|--------:|" + "|".join("-" * 16 for _ in kit) + "|")
+        for n in args.counts:
+            b = table[n, "baseline"]
+            cells = []
+            for j in kit:
+                r = table[n, j]
+                ok = r["ok"] and b["ok"] and not math.isnan(r["seconds"])
+                cells.append(f"{r['seconds'] / b['seconds']:>13.2f}x" if ok else f"{'-':>14}")
+            print(f"| {n:>7} | " + " | ".join(cells) + " |")
+
+    if 100 in args.counts and 1000 in args.counts:
+        print()
+        print("growth exponent from 100 to 1000 figures (1 = linear)")
+        for j in args.jobs:
+            a, b = table[100, j], table[1000, j]
+            if a["ok"] and b["ok"] and not math.isnan(a["seconds"] + b["seconds"]):
+                print(f"  {j:<15} {math.log(b['seconds'] / a['seconds']) / math.log(10):.2f}")
+            else:
+                print(f"  {j:<15} -")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,244 @@
+"""A posed model's export meshes, made of its symbols, at any size.
+
+An export is each drawn node's symbol mesh placed by the node's world matrix
+(:mod:`armature.symbols`), unioned. This module does that on plain arrays
+(no trimesh, no build123d: a pose edit whose symbols are cached imports
+neither), and for a scene of instances (the traffic, the crowd) it does it
+the way the lecture draws a scene:
+
+- the instances (the root's children: ``car3``, ``figure537``) are grouped
+  by **instance pose**: the same symbols at the same matrices in the
+  instance's own frame (:func:`armature.scene.instance_poses`, with this
+  implementation's own matrices);
+- each instance pose is unioned once, in the instance's frame (manifold3d);
+- when no two instances' boxes meet, the scene's union is those unions,
+  each placed by its instance's matrix, side by side: the STL is streamed
+  instance by instance (:func:`write_stl`), never the whole scene in memory.
+  Where two instances' boxes meet, the scene is unioned whole instead.
+
+A mesh here is a :class:`Mesh`: ``vertices`` (n, 3) float and ``faces``
+(m, 3) int, closed, outward facing.
+
+The STL's canonical form (:mod:`armature.canonical`): facets sorted by their
+bytes within each instance, instances in tree order; a model that is not a
+scene of instances is one instance, so its STL is sorted whole, as
+:func:`armature.canonical.stl_bytes` sorts it.
+"""
+
+from __future__ import annotations
+
+import struct
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Mapping, Sequence
+
+import numpy as np
+
+from armature import canonical
+
+
+@dataclass(frozen=True)
+class Mesh:
+    """A triangle mesh as two arrays.
+
+    Attributes:
+        vertices: (n, 3) float, mm.
+        faces: (m, 3) int, indices into ``vertices``, counter-clockwise seen
+            from outside.
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+
+    @property
+    def bounds(self) -> np.ndarray:
+        """(2, 3) float: the least and the greatest corner."""
+        return np.array([self.vertices.min(axis=0), self.vertices.max(axis=0)])
+
+
+def place(mesh: Mesh, matrix: np.ndarray) -> Mesh:
+    """``mesh`` moved by the (4, 4) ``matrix`` (a mirror turns the facets back out)."""
+    vertices = np.asarray(mesh.vertices) @ matrix[:3, :3].T + matrix[:3, 3]
+    faces = np.asarray(mesh.faces)
+    return Mesh(vertices, faces[:, ::-1] if np.linalg.det(matrix[:3, :3]) < 0 else faces)
+
+
+def clean(mesh: Mesh, digits: int = 6) -> Mesh:
+    """Vertices equal to ``digits`` decimals (mm) made one, zero-area facets
+    and unused vertices dropped (OCCT meshes a sphere's poles with zero-area
+    triangles whose corners are distinct nodes at one point)."""
+    keys = np.round(np.asarray(mesh.vertices, dtype=float), digits)
+    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    faces = inverse.reshape(-1)[np.asarray(mesh.faces)]
+    v = np.asarray(mesh.vertices, dtype=float)[first]
+    a, b, c = (v[faces[:, i]] for i in range(3))
+    area = np.linalg.norm(np.cross(b - a, c - a), axis=1)
+    keep = (faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 0] != faces[:, 2]) & (area > 0)
+    faces = faces[keep]
+    used, faces = np.unique(faces.reshape(-1), return_inverse=True)
+    return Mesh(v[used], faces.reshape(-1, 3))
+
+
+def cleaned(symbol_mesh: Callable[[str], Mesh]) -> Callable[[str], Mesh]:
+    """``symbol_mesh`` with each symbol's mesh :func:`clean` ed once and kept."""
+    kept: dict[str, Mesh] = {}
+
+    def mesh(symbol: str) -> Mesh:
+        if symbol not in kept:
+            kept[symbol] = clean(symbol_mesh(symbol))
+        return kept[symbol]
+
+    return mesh
+
+
+def union(meshes: Sequence[Mesh], names: Sequence[str] | None = None) -> Mesh:
+    """The union of closed meshes as one solid (manifold3d, the library
+    OpenSCAD's Manifold backend is built on).
+
+    Raises:
+        ValueError: a mesh that is not a closed manifold (named by ``names``).
+    """
+    import manifold3d
+
+    solids = []
+    for i, m in enumerate(meshes):
+        try:
+            solid = manifold3d.Manifold(manifold3d.Mesh(np.asarray(m.vertices, np.float32),
+                                                        np.asarray(m.faces, np.uint32)))
+            status = solid.status()
+        except Exception as error:  # manifold3d 4 raises where 3.5 returns a status
+            status = error
+        if status != manifold3d.Error.NoError:
+            raise ValueError(f"{names[i] if names else f'mesh {i}'}: not a closed manifold: {status}")
+        solids.append(solid)
+    out = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add).to_mesh()
+    return Mesh(np.asarray(out.vert_properties, dtype=float)[:, :3], np.asarray(out.tri_verts, dtype=np.int64))
+
+
+@dataclass(frozen=True)
+class Drawn:
+    """One drawn node: its name, the symbol it instances and its world matrix ((4, 4) float)."""
+
+    name: str
+    symbol: str
+    matrix: np.ndarray
+
+
+@dataclass(frozen=True)
+class Layout:
+    """A posed model as unions to place: each group's drawn nodes in the
+    group's frame, and each instance of a group with its world matrix.
+
+    Attributes:
+        groups: per instance pose, its first instance's drawn nodes with
+            matrices in that instance's frame.
+        instances: (instance name, group index, (4, 4) float world matrix),
+            in tree order.
+    """
+
+    groups: list[list[Drawn]]
+    instances: list[tuple[str, int, np.ndarray]]
+
+
+def layout(root, world: Mapping[str, np.ndarray], bounds: Callable[[str], np.ndarray]) -> Layout:
+    """How to make the posed model's union: by instance pose when the model is
+    a scene of instances whose boxes are apart, else one group, the whole model.
+
+    Args:
+        root: the model's tree (:class:`armature.tree.Node`; names, symbols
+            and structure only: no solid is built).
+        world: node name -> (4, 4) float, this implementation's world matrices.
+        bounds: symbol -> (2, 3) float, its mesh's box in its own frame.
+    """
+    from armature.scene import _boxes_apart, instance_poses
+
+    def drawn(node) -> list[Drawn]:
+        return [Drawn(n.name, n.symbol, world[n.name]) for n in node.walk() if n.drawn]
+
+    whole = Layout([drawn(root)], [(root.name, 0, np.eye(4))])
+    groups = instance_poses(root, world)
+    if groups is None or len(root.children) < 2:
+        return whole
+    corner = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)])
+    boxes = []
+    for inst in root.children:
+        pts = []
+        for d in drawn(inst):
+            lo, hi = bounds(d.symbol)
+            cube = lo + corner * (hi - lo)
+            pts.append(cube @ d.matrix[:3, :3].T + d.matrix[:3, 3])
+        pts = np.vstack(pts)
+        boxes.append((pts.min(axis=0), pts.max(axis=0)))
+    if not _boxes_apart(np.array(boxes)):
+        return whole
+    index = {name: i for i, g in enumerate(groups) for name in g.instances}
+    nodes = {c.name: c for c in root.children}
+    out_groups = []
+    for g in groups:
+        to_local = np.linalg.inv(world[g.instances[0]])
+        out_groups.append([Drawn(d.name, d.symbol, to_local @ d.matrix) for d in drawn(nodes[g.instances[0]])])
+    return Layout(out_groups, [(c.name, index[c.name], world[c.name]) for c in root.children])
+
+
+def group_unions(lay: Layout, symbol_mesh: Callable[[str], Mesh],
+                 progress: Callable[[int, int], None] | None = None) -> list[Mesh]:
+    """Each group's union, in the group's frame."""
+    out = []
+    for i, group in enumerate(lay.groups):
+        out.append(union([place(symbol_mesh(d.symbol), d.matrix) for d in group], [d.name for d in group]))
+        if progress:
+            progress(i + 1, len(lay.groups))
+    return out
+
+
+def whole(lay: Layout, unions: Sequence[Mesh]) -> Mesh:
+    """The layout's union as one mesh in memory (each instance's group union
+    placed): what :func:`write_stl` streams, for a model small enough to hold."""
+    vertices, faces, offset = [], [], 0
+    for _, g, m in lay.instances:
+        placed = place(unions[g], m)
+        vertices.append(placed.vertices)
+        faces.append(placed.faces + offset)
+        offset += len(placed.vertices)
+    return Mesh(np.vstack(vertices), np.vstack(faces))
+
+
+def _records(mesh: Mesh) -> np.ndarray:
+    """The mesh's binary STL facets in canonical form, sorted: (k,) ``V50``."""
+    v = np.asarray(mesh.vertices, dtype=np.float64)[np.asarray(mesh.faces)]
+    v32 = v.astype(np.float32)
+    w = v32.astype(np.float64)
+    cross = np.cross(w[:, 1] - w[:, 0], w[:, 2] - w[:, 0])
+    length = np.linalg.norm(cross, axis=1)
+    keep = length > 0
+    facets = np.zeros(int(keep.sum()), dtype=canonical.FACET)
+    facets["normal"] = cross[keep] / length[keep, None]
+    facets["v"] = v32[keep]
+    for field in ("normal", "v"):
+        facets[field][facets[field] == 0] = 0.0  # -0 -> 0
+    return np.sort(facets.view("V50"))
+
+
+def write_stl(path: Path | str, lay: Layout, unions: Sequence[Mesh],
+              progress: Callable[[int, int], None] | None = None) -> int:
+    """Write the binary STL of the layout's union, instance by instance.
+
+    Each instance's facets are its group's union placed by its matrix, sorted
+    by their bytes (:mod:`armature.canonical`); one instance is in memory at
+    a time.
+
+    Returns:
+        The number of facets written.
+    """
+    count = 0
+    with open(path, "wb") as f:
+        f.write(canonical.STL_HEADER + struct.pack("<I", 0))
+        for i, (_, g, m) in enumerate(lay.instances):
+            records = _records(place(unions[g], m))
+            f.write(records.tobytes())
+            count += len(records)
+            if progress:
+                progress(i + 1, len(lay.instances))
+        f.seek(80)
+        f.write(struct.pack("<I", count))
+    return count
