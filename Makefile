@@ -210,7 +210,7 @@ $(ACTIONLINT): | $(STAMP)
 
 export: setup ## Write posed STL and 3MF of both implementations to OUT (exports/): POSE=wave [MODEL=...] [POSES=file.json] [FORMAT=stl,3mf,step,glb]
 	@models="$$($(ARMATURE) plan "$$POSE" $(if $(MODEL),--model "$$MODEL") $(if $(POSES),--poses="$$POSES") | tr '\n' ' ')"; \
-	$(MAKE) --no-print-directory _export EXPORT_MODELS="$$models"
+	$(MAKE) --no-print-directory -j2 --output-sync=target _export EXPORT_MODELS="$$models"
 
 # One grouped rule per model: the files of a model in POSE (FORMAT's) are rebuilt
 # together, and only when the model's .scad, the lib, its pose file or the
@@ -242,9 +242,10 @@ animations: setup ## Write scad/animations/<model>-<animation>.scad (open one in
 animate: setup ## Write OUT/<model>-<animation>.glb, an animated glTF: MODEL=... ANIM=... [FPS=24] [POSES=file.json]
 	$(ARMATURE) animate "$$MODEL" "$$ANIM" --out="$$OUT" $(if $(FPS),--fps="$$FPS") $(if $(POSES),--poses="$$POSES")
 
-bench: setup ## Time exports and comparisons (and each OpenSCAD engine); prints tables
+bench: setup ## Time exports and comparisons (each OpenSCAD engine, the crowd at 1 to 1000 figures); prints tables
 	$(VENV)/bin/python bench/bench.py
 	$(VENV)/bin/python bench/engines.py
+	$(VENV)/bin/python bench/crowd.py
 
 gui: system ## Open MODEL (default robot_arm) in the OpenSCAD GUI; its presets are the poses
 	openscad "scad/$${MODEL:-robot_arm}.scad"

@@ -1,14 +1,17 @@
 """The crowd at every size: prints a table of wall-clock times and peak memory, never asserts.
 
-    python bench/crowd.py [--counts 1 10 100 1000] [--limit 300] [--cgal-limit 300]
+    python bench/crowd.py [--counts 1 10 100 1000] [--limit 300] [--cgal-limit 600]
 
 For each ``count`` of figures (the crowd's ``stadium`` pose, its other values
 kept), each job runs in a process of its own, so that its peak memory (its
 own, or its OpenSCAD child's, whichever is larger) is its alone:
 
 - ``manifold whole``: OpenSCAD 2025's Manifold backend renders the whole
-  scene to STL (``--limit`` seconds; a dash where it did not finish);
-- ``cgal whole``: OpenSCAD 2021.01's CGAL renders it (``--cgal-limit``);
+  scene to STL (``--limit`` seconds; a dash where it did not finish, or
+  was not tried: it failed at a smaller count, or that count's time grown
+  linearly passes the limit);
+- ``cgal whole``: OpenSCAD 2021.01's CGAL renders it (``--cgal-limit``,
+  likewise);
 - ``kit openscad``: ``armature export``'s OpenSCAD side (STL and 3MF):
   OpenSCAD's CSG tree, its cached symbol meshes placed and unioned by
   instance pose, the STL streamed;
@@ -115,7 +118,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--counts", nargs="*", type=int, default=[1, 10, 100, 1000])
     parser.add_argument("--limit", type=float, default=300, help="seconds a Manifold whole render may take")
-    parser.add_argument("--cgal-limit", type=float, default=300, help="seconds a CGAL whole render may take")
+    parser.add_argument("--cgal-limit", type=float, default=600, help="seconds a CGAL whole render may take")
     parser.add_argument("--jobs", nargs="*", default=list(JOBS), choices=JOBS)
     args = parser.parse_args()
 
@@ -127,16 +130,21 @@ def main() -> int:
             f"n{n}": {**{k: str(v) for k, v in base.items()}, "count": str(n)} for n in args.counts}}))
         run_job("kit openscad", path, f"n{min(args.counts)}", Path(work) / "warm", 600)  # symbol meshes, once
         run_job("kit build123d", path, f"n{min(args.counts)}", Path(work) / "warm", 600)
+        last: dict[str, tuple[int, float]] = {}   # a whole render's last finished count and seconds
         for n in args.counts:
-            stopped = False
             for job in args.jobs:
                 limit = args.cgal_limit if job == "cgal whole" else args.limit
-                if job == "cgal whole" and stopped:
-                    table[n, job] = {"seconds": math.nan, "peak_mb": math.nan, "ok": False}
-                    continue
+                if job.endswith("whole") and (job not in last or last[job][1] * n / last[job][0] > limit):
+                    if job in last or n != min(args.counts):
+                        # not finished at a smaller count, or linear growth from it passes the limit
+                        table[n, job] = {"seconds": math.nan, "peak_mb": math.nan, "ok": False, "skipped": True}
+                        continue
                 table[n, job] = run_job(job, path, f"n{n}", Path(work) / "out", limit)
-                if job == "cgal whole" and not table[n, job]["ok"]:
-                    stopped = True  # a larger count will not finish either
+                if job.endswith("whole"):
+                    if table[n, job]["ok"]:
+                        last[job] = (n, table[n, job]["seconds"])
+                    else:
+                        last[job] = (n, math.inf)
                 print(f"count {n}: {job}: {table[n, job]}", file=sys.stderr, flush=True)
 
     def cell(n: int, job: str) -> str:
@@ -166,6 +174,14 @@ def main() -> int:
                 ok = r["ok"] and b["ok"] and not math.isnan(r["seconds"])
                 cells.append(f"{r['seconds'] / b['seconds']:>13.2f}x" if ok else f"{'-':>14}")
             print(f"| {n:>7} | " + " | ".join(cells) + " |")
+
+    done = [n for n in args.counts if table.get((n, "cgal whole"), {}).get("ok") and (n, "kit openscad") in table]
+    if done:
+        n = max(done)
+        cgal, kit = table[n, "cgal whole"]["seconds"], table[n, "kit openscad"]["seconds"]
+        print()
+        print(f"CGAL at {n} figures, the largest count it finished: {cgal:.1f} s, "
+              f"{cgal / kit:.0f} times the kit's OpenSCAD export ({kit:.2f} s)")
 
     if 100 in args.counts and 1000 in args.counts:
         print()
