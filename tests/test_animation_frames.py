@@ -6,14 +6,19 @@ import os
 
 import pytest
 
-from armature import animation, animation_frames, models
+from armature import animation, animation_frames, models, poses
 from conftest import run_cli
 
 MATRIX_TOLERANCE = 2e-3   # the .csg's 6 significant digits
 MESH_MODELS = ("robot_arm",) if os.environ.get("ARMATURE_ANIMATION_FRAMES") != "all" else models.names()
-"""Meshes of the first, middle and last frame: the robot arm's by default (the
-suite stays fast); ARMATURE_ANIMATION_FRAMES=all compares every model's (the
-car's take 20 s, the humanoid's minutes)."""
+"""Meshes of the first, middle and last frame: the robot arm's by default;
+ARMATURE_ANIMATION_FRAMES=all compares every model's three (16.6 s for the
+crowd's, cold). Every other model's middle frame is compared always
+(:func:`test_every_animations_middle_frame_meshes_agree`): its first and last
+frames are keyframe poses, which the per-pose comparison holds already
+(:func:`test_the_first_and_last_frames_are_keyframe_poses`), so the suite
+stays under five minutes and still compares a sampled frame of every
+animation."""
 
 
 def shifted(anim: animation.Animation, index: int, factor: float) -> animation.Animation:
@@ -44,6 +49,30 @@ def test_the_first_middle_and_last_frames_meshes_agree(model, record):
     assert [r.pose for r in reports] == [f.name for f in animation_frames.chosen(animation_frames.frames(anim, 24))]
     for r in reports:
         assert r.ok, r.table()
+
+
+@pytest.mark.parametrize("model", [m for m in models.names() if m not in MESH_MODELS])
+def test_every_animations_middle_frame_meshes_agree(model, record):
+    """The middle frame of every model's animation: a pose between keyframes,
+    in no pose file, compared as poses are."""
+    anim = animation.resolve(model, animation.available(model)[0])
+    every = animation_frames.frames(anim, 24)
+    (report,) = animation_frames.compare_frames(anim, 24, which=[len(every) // 2])
+    record(report)
+    assert report.ok, report.table()
+
+
+@pytest.mark.parametrize("model", models.names())
+def test_the_first_and_last_frames_are_keyframe_poses(model):
+    """Every shipped animation starts and ends on a keyframe's pose, a pose of
+    the model's file that test_compare's per-pose comparison holds."""
+    for name in animation.available(model):
+        anim = animation.resolve(model, name)
+        every = animation_frames.frames(anim, 24)
+        for frame, key in ((every[0], anim.keyframes[0]), (every[-1], anim.keyframes[-1])):
+            assert key.pose in poses.available(model)
+            expected = poses.resolve(model, key.pose)
+            assert {k: pytest.approx(v, abs=1e-9) for k, v in expected.items()} == dict(frame.pose), (name, key.pose)
 
 
 def test_the_middle_frame_fails_when_openscad_eases_otherwise():

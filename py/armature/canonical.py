@@ -8,7 +8,9 @@ export into a canonical form without changing its geometry:
   by their bytes, ``-0`` written as ``0``, a fixed header naming the kit;
 - 3MF: in every mesh, vertices at one point made one, zero-area triangles
   dropped, triangles turned to start at their smallest vertex (winding kept)
-  and sorted, vertices numbered in order of first use; every
+  and sorted, vertices numbered in order of first use (the kit's own
+  exports are written so, each part a canonical symbol mesh placed:
+  :func:`armature.posed.clean`); every
   ``UUID`` attribute replaced by one derived from the file's name and the
   element's place; zip entries in a fixed order with a fixed date;
 - STEP: the identifiers OCCT's writer gives assembly occurrences
@@ -108,9 +110,11 @@ def _canonical_mesh(match: re.Match) -> bytes:
     return match.group(1) + vx + match.group(3) + tx + match.group(5)
 
 
-def model_bytes(xml: bytes, seed: str) -> bytes:
-    """A 3MF model part's XML in canonical form (meshes sorted, UUIDs fixed)."""
-    xml = _MESH.sub(_canonical_mesh, xml)
+def model_bytes(xml: bytes, seed: str, meshes: bool = True) -> bytes:
+    """A 3MF model part's XML in canonical form (meshes sorted unless not
+    ``meshes``, UUIDs fixed)."""
+    if meshes:
+        xml = _MESH.sub(_canonical_mesh, xml)
     counter = iter(range(1 << 30))
     return _UUID.sub(lambda m: m.group(1) + str(uuid.uuid5(_NAMESPACE, f"{seed}/{next(counter)}")).encode()
                      + m.group(2), xml)
@@ -130,8 +134,16 @@ def step_bytes(data: bytes) -> bytes:
                            % (next(counter), re.sub(rb"\r?\n\s*", b"", m.group(1))), data)
 
 
-def rewrite(path: Path | str) -> Path:
-    """Rewrite an exported ``.stl`` (binary), ``.3mf`` or ``.step`` in canonical form, atomically."""
+def rewrite(path: Path | str, meshes: bool = True) -> Path:
+    """Rewrite an exported ``.stl`` (binary), ``.3mf`` or ``.step`` in canonical form, atomically.
+
+    Args:
+        path: the file.
+        meshes: for a 3MF, put every mesh in canonical order too; ``False``
+            for the kit's own exports, whose meshes are written canonical
+            (:func:`armature.posed.clean`): only the UUIDs and the zip's
+            entries are then fixed.
+    """
     path = Path(path)
     if path.suffix == ".step":
         data = step_bytes(path.read_bytes())
@@ -152,7 +164,7 @@ def rewrite(path: Path | str) -> Path:
             for name in sorted(entries):
                 body = entries[name]
                 if name.endswith(".model"):
-                    body = model_bytes(body, f"{path.name}/{name}")
+                    body = model_bytes(body, f"{path.name}/{name}", meshes)
                 z.writestr(zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0)), body,
                            compress_type=zipfile.ZIP_DEFLATED)
     return path

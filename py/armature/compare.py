@@ -453,7 +453,7 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
     Raises:
         OpenSCADError: an OpenSCAD run failed.
     """
-    from armature import csg, scene, symbols
+    from armature import csg, progress, scene, symbols
     from armature.tree import world_matrices_recursive
     from armature.whole import PlacedSymbol, union_faced
 
@@ -482,8 +482,11 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
 
         def placed_scad(n: str) -> trimesh.Trimesh:  # OpenSCAD's symbol mesh of n where OpenSCAD puts it
             return symbols.place(scad_symbols[nodes[n].symbol], frames[n].matrix)
-        for n in names:
+        shown = progress.reporter(f"{model} {label}: parts compared")
+        for i, n in enumerate(names, start=1):
             node = nodes[n]
+            if shown:
+                shown(i, len(names))
             symbol_report, faced = _symbol_report(keys[node.symbol], node.symbol, node.shape, scad_symbols[node.symbol])
             frame = frames.get(n)
             report = _placed(n, symbol_report, scad_symbols[node.symbol], py_world[n], frame, node.symbol)

@@ -194,11 +194,14 @@ def export_openscad(job: Plan, out_dir: Path, root: Node | None = None,
     return _write_meshes(job, out_dir, "openscad", formats, root, world, meshes.__getitem__)
 
 
-MESH_PARTS = 2000
-"""The most parts a 3MF holds as one mesh object each (placed in the world).
+MESH_PARTS = 200
+"""The most parts a 3MF holds as one mesh object each (placed in the world):
+every model, a traffic scene of 30 cars (150 parts), 20 figures of a crowd.
 A larger scene's 3MF holds each symbol's mesh once and each part as a
 components object that places it (:func:`armature.threemf.write_components`):
-the stadium's 10,000 parts would otherwise be 13.7 million triangles of XML."""
+100 figures' 3MF of meshes took 7 s to write and squeeze (1.3 million
+triangles of XML), the stadium's would be 13.7 million; as components they
+are 11 meshes and 1000 (10,000) small objects."""
 
 MAX_EXPORT_PARTS = 2000
 """The most parts an export unions whole. A scene of instances whose boxes
@@ -241,11 +244,12 @@ def _write_meshes(job: Plan, out_dir: Path, implementation: str, formats: tuple[
         three_mf = out_dir / export_name(job.model, job.pose_name, implementation, "3mf")
         with atomic_target(three_mf) as tmp:
             if len(drawn) <= MESH_PARTS:
-                threemf.write(tmp, ((n.name, n.color, posed.place(mesh(n.symbol), world[n.name])) for n in drawn))
+                threemf.write(tmp, ((n.name, n.color, posed.place(mesh(n.symbol), world[n.name])) for n in drawn),
+                              [n.symbol for n in drawn])
             else:
                 threemf.write_components(tmp, {(n.symbol, n.color): mesh(n.symbol) for n in drawn},
                                          [(n.name, (n.symbol, n.color), world[n.name]) for n in drawn])
-        canonical.rewrite(three_mf)  # (the STL is written canonical: armature.posed)
+        canonical.rewrite(three_mf, meshes=False)  # meshes and STL are canonical as written (armature.posed)
         written.append(three_mf)
     return written
 

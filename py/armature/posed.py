@@ -58,15 +58,22 @@ class Mesh:
 
 def place(mesh: Mesh, matrix: np.ndarray) -> Mesh:
     """``mesh`` moved by the (4, 4) ``matrix`` (a mirror turns the facets back out)."""
-    vertices = np.asarray(mesh.vertices) @ matrix[:3, :3].T + matrix[:3, 3]
+    vertices = np.asarray(mesh.vertices) @ matrix[:3, :3].T + matrix[:3, 3] + 0.0   # + 0.0: no -0
     faces = np.asarray(mesh.faces)
     return Mesh(vertices, faces[:, ::-1] if np.linalg.det(matrix[:3, :3]) < 0 else faces)
 
 
 def clean(mesh: Mesh, digits: int = 6) -> Mesh:
-    """Vertices equal to ``digits`` decimals (mm) made one, zero-area facets
-    and unused vertices dropped (OCCT meshes a sphere's poles with zero-area
-    triangles whose corners are distinct nodes at one point)."""
+    """The mesh in canonical form: vertices equal to ``digits`` decimals (mm)
+    made one, zero-area facets and unused vertices dropped (OCCT meshes a
+    sphere's poles with zero-area triangles whose corners are distinct nodes
+    at one point), vertices in (x, y, z) order, each facet turned to start
+    at its least vertex (its winding kept) and the facets sorted.
+
+    The same surface gives the same arrays whatever order its facets came in
+    (OpenSCAD's CGAL lists them differently each run), so an export made of
+    clean symbol meshes is canonical as it is written.
+    """
     keys = np.round(np.asarray(mesh.vertices, dtype=float), digits)
     _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
     faces = inverse.reshape(-1)[np.asarray(mesh.faces)]
@@ -76,7 +83,11 @@ def clean(mesh: Mesh, digits: int = 6) -> Mesh:
     keep = (faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 0] != faces[:, 2]) & (area > 0)
     faces = faces[keep]
     used, faces = np.unique(faces.reshape(-1), return_inverse=True)
-    return Mesh(v[used], faces.reshape(-1, 3))
+    faces = faces.reshape(-1, 3)
+    roll = (np.argmin(faces, axis=1)[:, None] + np.arange(3)) % 3
+    faces = np.take_along_axis(faces, roll, axis=1)
+    faces = faces[np.lexsort((faces[:, 2], faces[:, 1], faces[:, 0]))]
+    return Mesh(v[used] + 0.0, faces)
 
 
 def cleaned(symbol_mesh: Callable[[str], Mesh]) -> Callable[[str], Mesh]:

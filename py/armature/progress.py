@@ -29,9 +29,7 @@ def reporter(label: str, stream: TextIO | None = None,
     shown = [False]
 
     def report(done: int, total: int) -> None:
-        if not shown[0] and time.monotonic() - start < after and done < total:
-            return
-        if not shown[0] and done >= total and time.monotonic() - start < after:
+        if not shown[0] and time.monotonic() - start < after:
             return
         shown[0] = True
         out.write(f"\r{label}: {done}/{total}")

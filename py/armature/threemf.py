@@ -39,18 +39,19 @@ def _model():
     return wrapper, model
 
 
-def _mesh_object(wrapper, model, path, name: str, color: str | None, mesh: MeshLike, materials: dict):
+def _mesh_object(wrapper, model, path, name: str, color: str | None, mesh: MeshLike, materials: dict,
+                 validate: bool = True):
     obj = model.AddMeshObject()
     obj.SetName(name)
     _set_geometry(wrapper, obj, mesh)
     if color is not None:
         _set_color(wrapper, model, obj, color, materials)
-    if not obj.IsValid():
+    if validate and not obj.IsValid():
         raise ValueError(f"{path}: lib3mf finds the mesh of {name!r} invalid")
     return obj
 
 
-def write(path, objects: Iterable[tuple[str, str | None, MeshLike]]) -> None:
+def write(path, objects: Iterable[tuple[str, str | None, MeshLike]], kinds: Sequence[str] | None = None) -> None:
     """Write a 3MF of one mesh object per part.
 
     Args:
@@ -58,14 +59,20 @@ def write(path, objects: Iterable[tuple[str, str | None, MeshLike]]) -> None:
             :func:`armature.atomic.target`).
         objects: (name, colour name, mesh) per object; the name becomes the
             object's name, the colour its base material (``None``: no material).
+        kinds: per object, the symbol its mesh is a rigid copy of: lib3mf's
+            validity check (``IsValid``, 12 ms a part) runs once per symbol,
+            as a rigid motion keeps a mesh valid. Default: every object.
 
     Raises:
         ValueError: a mesh that lib3mf finds invalid.
     """
     wrapper, model = _model()
     materials: dict = {}
-    for name, color, mesh in objects:
-        obj = _mesh_object(wrapper, model, path, name, color, mesh, materials)
+    checked: set = set()
+    for i, (name, color, mesh) in enumerate(objects):
+        kind = kinds[i] if kinds is not None else i
+        obj = _mesh_object(wrapper, model, path, name, color, mesh, materials, kind not in checked)
+        checked.add(kind)
         model.AddBuildItem(obj, wrapper.GetIdentityTransform())
     model.QueryWriter("3mf").WriteToFile(str(path))
 
