@@ -10,7 +10,6 @@ node, computed by OpenSCAD, not by the kit.
 
 from __future__ import annotations
 
-import ast
 import re
 import tempfile
 from dataclasses import dataclass
@@ -40,6 +39,21 @@ class Frame:
     matrix: np.ndarray
 
 
+def _matrix(text: str, lineno: int) -> np.ndarray:
+    """A multmatrix's ``[[a, b, c, d], ...]`` as (4, 4) float (numbers split
+    out, not ``ast``: the stadium's tree has 26,000 of them)."""
+    rows = text.strip()
+    if not (rows.startswith("[[") and rows.endswith("]]")) or rows.count("[") != 5 or rows.count("]") != 5:
+        raise ValueError(f"csg line {lineno}: multmatrix is not 4x4")
+    try:
+        values = np.array(rows.replace("[", " ").replace("]", " ").split(","), dtype=float)
+    except ValueError:
+        raise ValueError(f"csg line {lineno}: multmatrix has something that is not a number") from None
+    if values.size != 16:
+        raise ValueError(f"csg line {lineno}: multmatrix is not 4x4")
+    return values.reshape(4, 4)
+
+
 def parse_frames(text: str) -> list[Frame]:
     """The node markers of a .csg text and their world matrices, in tree order.
 
@@ -59,9 +73,7 @@ def parse_frames(text: str) -> list[Frame]:
             continue
         if line.endswith("{"):
             m = _MULTMATRIX.match(line)
-            local = np.array(ast.literal_eval(m.group(1)), dtype=float) if m else np.eye(4)
-            if local.shape != (4, 4):
-                raise ValueError(f"csg line {lineno}: multmatrix is not 4x4")
+            local = _matrix(m.group(1), lineno) if m else np.eye(4)
             stack.append(stack[-1] @ local)
             continue
         m = _MARKER.match(line)

@@ -182,7 +182,7 @@ class Joint:
     def __post_init__(self) -> None:
         if self.kind not in JOINT_KINDS:
             raise ValueError(f"joint {self.name!r}: kind {self.kind!r} is not one of {', '.join(JOINT_KINDS)}")
-        if not np.isclose(np.linalg.norm(self.axis), 1.0):
+        if not math.isclose(math.hypot(*self.axis), 1.0, rel_tol=1e-9, abs_tol=1e-8):
             raise ValueError(f"joint {self.name!r}: axis {self.axis} is not a unit vector")
         if not self.parameter:
             object.__setattr__(self, "parameter", self.name)
