@@ -392,7 +392,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     from armature import compare
 
     names = [args.pose] if args.pose else poses.available(args.model, args.poses)
-    whole = {"none": None, "auto": "parts" if joints.is_scene(args.model) else "openscad"}.get(args.whole, args.whole)
+    whole = {"none": None}.get(args.whole, args.whole)  # "auto": compare_pose's own rule
     keep = args.report is not None
     if keep:
         from armature import report

@@ -424,7 +424,7 @@ def compare(model: str, pose_name: str, *, poses_file: Path | str | None = None,
 def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
                  python_pose: Mapping[str, float] | None = None,
                  openscad_overrides: Mapping[str, float] | None = None,
-                 whole: str | None = "openscad", parts: list[str] | None = None,
+                 whole: str | None = "auto", parts: list[str] | None = None,
                  keep_meshes: bool = False) -> Report:
     """Compare the two implementations of ``model`` in a checked pose.
 
@@ -441,7 +441,10 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
             OpenSCAD's own render of it; ``"parts"``, against the union of
             OpenSCAD's placed symbol meshes (manifold3d, fast; a scene of
             instances apart instance pose by instance pose,
-            :mod:`armature.scene`); ``None``, not at all.
+            :mod:`armature.scene`); ``None``, not at all; ``"auto"`` (the
+            default, as ``armature compare``): ``"parts"`` for a scene (a
+            whole render of 100 figures against 100 figures' fine meshes
+            took 168 s and 10 GB), ``"openscad"`` for a model.
         parts: only these parts; default every part (``whole="parts"`` needs
             them all).
         keep_meshes: keep both meshes of every part (and the whole) on the
@@ -457,8 +460,12 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
     from armature.tree import world_matrices_recursive
     from armature.whole import PlacedSymbol, union_faced
 
+    if whole == "auto":
+        from armature import joints
+
+        whole = "parts" if joints.is_scene(model) else "openscad"
     if whole not in ("openscad", "parts", None):
-        raise ValueError(f"whole={whole!r}: give 'openscad', 'parts' or None")
+        raise ValueError(f"whole={whole!r}: give 'auto', 'openscad', 'parts' or None")
     if whole == "parts" and parts is not None:
         raise ValueError("whole='parts' needs every part")
     overrides = dict(openscad_overrides or {})
