@@ -311,19 +311,16 @@ def _solid(m: trimesh.Trimesh):
 
 
 def union_meshes(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
-    """The union of closed meshes as one solid (manifold3d).
+    """The union of closed meshes as one solid (manifold3d,
+    :func:`armature.posed.union`), as a trimesh with its vertices merged.
 
     Raises:
         ValueError: a mesh that is not a closed manifold.
     """
-    import manifold3d
+    from armature import posed
 
-    solids = [_solid(m) for m in meshes]
-    for m in solids:
-        if m.status() != manifold3d.Error.NoError:
-            raise ValueError(f"not a closed manifold: {m.status()}")
-    out = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add).to_mesh()
-    return trimesh.Trimesh(np.asarray(out.vert_properties)[:, :3], np.asarray(out.tri_verts), process=True)
+    out = posed.union([posed.Mesh(np.asarray(m.vertices), np.asarray(m.faces)) for m in meshes])
+    return trimesh.Trimesh(out.vertices, out.faces, process=True)
 
 
 def symmetric_difference(a: trimesh.Trimesh, b: trimesh.Trimesh) -> float:

@@ -240,10 +240,3 @@ def read(path: Path | str) -> trimesh.Trimesh:
     if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
         raise ValueError(f"{path}: no triangles")
     return loaded
-
-
-def write_3mf(path, objects) -> None:
-    """:func:`armature.threemf.write` (kept here for its old callers)."""
-    from armature import threemf
-
-    threemf.write(path, objects)

@@ -128,9 +128,10 @@ def stl_to_3mf(stl: Path | str, out: Path | str) -> None:
 
     ``out`` is written as it is: wrap it in :func:`armature.atomic.target`.
     """
-    from armature.mesh import clean, read, write_3mf
+    from armature import threemf
+    from armature.mesh import clean, read
 
-    write_3mf(out, [("OpenSCAD Model", None, clean(read(stl)))])
+    threemf.write(out, [("OpenSCAD Model", None, clean(read(stl)))])
 
 
 def _display(suffix: str) -> list[str]:

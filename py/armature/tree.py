@@ -1,8 +1,9 @@
 """The model tree: nodes, their matrices, and the lecture's two traversals.
 
 A model is a tree of :class:`Node`: a part's name, its local matrix (its
-Location relative to its parent, ``M_local``), its geometry in its own frame,
-and its children. The world matrix of a node is
+placement relative to its parent, ``M_local``, a numpy
+:class:`armature.frames.Place`), its geometry in its own frame, and its
+children. The world matrix of a node is
 ``M_world = M_parent_world * M_local``; this module computes it twice, by a
 recursive depth-first traversal and by an explicit matrix stack (push on the
 way down, pop on the way back), as the lecture does with
@@ -10,9 +11,9 @@ way down, pop on the way back), as the lecture does with
 
 :func:`to_assembly` turns the tree into a labelled build123d assembly: one
 Compound per part, named as the part, whose ``location`` is the node's local
-Location, holding the part's geometry (labelled ``<symbol>_shape``, the name
-of the geometry module in the .scad file, ``_upper_arm_shape()`` for both
-upper arms) and the child parts.
+placement as a build123d Location, holding the part's geometry (labelled
+``<symbol>_shape``, the name of the geometry module in the .scad file,
+``_upper_arm_shape()`` for both upper arms) and the child parts.
 """
 
 from __future__ import annotations
