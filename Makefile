@@ -210,7 +210,7 @@ $(ACTIONLINT): | $(STAMP)
 
 export: setup ## Write posed STL and 3MF of both implementations to OUT (exports/): POSE=wave [MODEL=...] [POSES=file.json] [FORMAT=stl,3mf,step,glb]
 	@models="$$($(ARMATURE) plan "$$POSE" $(if $(MODEL),--model "$$MODEL") $(if $(POSES),--poses="$$POSES") | tr '\n' ' ')"; \
-	$(MAKE) --no-print-directory -j2 --output-sync=target _export EXPORT_MODELS="$$models"
+	$(MAKE) --no-print-directory $(if $(filter -j%,$(MAKEFLAGS)),,-j2) --output-sync=target _export EXPORT_MODELS="$$models"
 
 # One grouped rule per model: the files of a model in POSE (FORMAT's) are rebuilt
 # together, and only when the model's .scad, the lib, its pose file or the
