@@ -17,9 +17,9 @@ evaluation and one mesh union:
   build123d 3MF. OpenSCAD 2021.01's own 3MF is one object, "OpenSCAD
   Model": it cannot name parts.
 - ``-build123d.stl``: the same from build123d: each symbol's solid meshed by
-  OCCT at the kit's deflection, placed by the Python tree's world matrix,
-  unioned (OCCT's fuse of the solids to within the deflection,
-  tests/test_whole.py).
+  OCCT at the exports' own deflection (:data:`EXPORT_DEFLECTION`), placed by
+  the Python tree's world matrix, unioned (OCCT's fuse of the solids to
+  within the deflection and :data:`EXPORT_SEAM`, tests/test_export.py).
 - ``-build123d.3mf``: one named, coloured object per part (the part names of
   the .scad file).
 - ``-build123d.step``: the exact solids as an assembly nested as the tree
@@ -30,9 +30,15 @@ evaluation and one mesh union:
 ``formats`` picks the extensions (default STL and 3MF); OpenSCAD writes no
 STEP. The pose is checked before anything runs, and every file is written to
 a temporary beside it and renamed into place, so a refused pose or a failed
-run leaves ``exports/`` as it was. Every mesh file is then rewritten in
-canonical form (:mod:`armature.canonical`): the same pose gives the same
-bytes.
+run leaves ``exports/`` as it was. Every mesh file is in canonical form
+(:mod:`armature.canonical`): the same pose gives the same bytes.
+
+The meshes are made on plain arrays by :mod:`armature.posed`: a scene of
+instances apart is unioned once per instance pose and its STL streamed
+instance by instance (the stadium's 1000 figures in 10 s and 90 MB); a 3MF
+of more than :data:`MESH_PARTS` parts holds each symbol once and its parts
+as components (:mod:`armature.threemf`). With every symbol mesh cached, an
+export imports neither build123d nor trimesh.
 """
 
 from __future__ import annotations
@@ -44,9 +50,7 @@ from typing import TYPE_CHECKING
 
 from armature import atomic, canonical, models, paths, poses
 
-if TYPE_CHECKING:  # armature.tree imports build123d; `armature plan` must stay quick
-    import trimesh
-
+if TYPE_CHECKING:
     from armature.tree import Node
 
 IMPLEMENTATIONS = ("openscad", "build123d")
