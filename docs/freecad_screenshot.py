@@ -11,7 +11,12 @@ your own FreeCAD preferences are not touched::
 
 It unticks the one preference the README names ("Enable STEP Compound
 merge"), imports the STEP as File > Import does (``ImportGui.insert``),
-expands the tree, and grabs the screen (ImageMagick's ``import``).
+expands the tree, and grabs the screen (ImageMagick's ``import``). The
+torso's and head's ellipsoids are polyhedra of about 1700 planar faces (as
+OpenSCAD facets them, :func:`armature.shapes.ellipsoid`): in FreeCAD's
+default "Flat Lines" every face's edges are drawn in black, which made the
+head a black ball; solids of more than :data:`MANY_FACES` faces are shown
+"Shaded" with their edges in their own colour, as a user would switch them.
 """
 
 import os
@@ -23,6 +28,7 @@ from PySide2 import QtCore, QtWidgets
 
 STEP = os.environ["STEP"]
 PNG = os.environ["PNG"]
+MANY_FACES = 100
 
 
 def _guarded(step):
@@ -53,6 +59,15 @@ def load():
 @_guarded
 def arrange():
     view = FreeCADGui.ActiveDocument.ActiveView
+    for obj in FreeCAD.ActiveDocument.Objects:
+        shape = getattr(obj, "Shape", None)
+        view_object = obj.ViewObject
+        if obj.TypeId != "Part::Feature" or view_object is None or shape is None:
+            continue   # groups and links show their solid's own mode
+        if len(shape.Faces) > MANY_FACES:
+            view_object.DisplayMode = "Shaded"
+            view_object.LineColor = view_object.ShapeColor   # what a link to it draws, too
+            view_object.PointColor = view_object.ShapeColor
     view.viewIsometric()
     window = FreeCADGui.getMainWindow()
     for dock in window.findChildren(QtWidgets.QDockWidget):
