@@ -19,14 +19,16 @@ MERGE_OFF = {"hSTEP/ReadShapeCompoundMode": False, "ReduceObjects": True}
 KEEP_EVERY_NODE = {"hSTEP/ReadShapeCompoundMode": False, "ReduceObjects": False}
 """The traffic scene's frames without geometry need "Reduce number of objects" off too (README)."""
 PREFS = {"traffic": KEEP_EVERY_NODE}
-STEP_POSES = [(m, p) for m, p in model_poses() if m != "crowd"]
-"""Every shipped pose of every model but the crowd. The humanoid's polyhedral
-ellipsoids make a 9.8 MB STEP: 1.5 s to write a pose once its solids are
-built, 2.7 s for FreeCAD to read (measured 2026-12-16: six poses in one
-freecadcmd, 17.3 s). The crowd's would add about 46 s to the worker that
-runs this fixture, more than the suite's five minutes allow (its ``small``
-STEP is 10.1 MB, its symbols written once: 5.3 s to write, 10.7 s to read);
-its figures are the humanoid's symbols, read here in every pose."""
+STEP_POSES = [(m, p) for m, p in model_poses() if m != "crowd" and (m != "humanoid" or p == "wave")]
+"""Every shipped pose, but one of the humanoid and none of the crowd, to keep
+the suite under five minutes: the humanoid's polyhedral ellipsoids make a
+9.8 MB STEP, 1.5 s to write a pose once its solids are built and 2.7 s for
+FreeCAD to read (measured 2026-12-16: six poses in one freecadcmd, 17.3 s).
+With every humanoid pose here the suite passed on a fresh clone in 280.65 s
+(against 230-265 s without): too near five minutes to keep. The crowd's
+would add about 46 s more (its ``small`` STEP is 10.1 MB, its symbols
+written once: 5.3 s to write, 10.7 s to read). The other models' take under
+1 s each."""
 
 
 def _tree(model, pose_name):
