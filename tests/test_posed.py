@@ -104,7 +104,9 @@ def test_instances_that_meet_are_unioned_whole(scene):
     for n in root.children[1].walk():   # figure1 stands where figure0 does
         crowded[n.name] = onto_figure0 @ world[n.name]
     lay = posed.layout(root, crowded, lambda s: mesh(s).bounds)
-    assert len(lay.groups) == 1 and len(lay.groups[0]) == 100 and lay.instances == [("crowd", 0, lay.instances[0][2])]
+    assert len(lay.groups) == 1 and len(lay.groups[0]) == 100
+    assert [(name, g) for name, g, _ in lay.instances] == [("crowd", 0)]
+    np.testing.assert_array_equal(lay.instances[0][2], np.eye(4))
 
 
 def test_clean_merges_equal_points_and_drops_zero_area_facets():

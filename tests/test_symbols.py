@@ -6,7 +6,7 @@ import shutil
 import numpy as np
 import pytest
 
-from armature import compare, models, openscad, poses, symbols
+from armature import compare, models, openscad, posed, poses, symbols
 from armature.mesh import read
 from conftest import ROOT
 
@@ -45,7 +45,7 @@ def test_the_instanced_mesh_is_openscads_own_render(model, tmp_path):
     assert compare.vertex_distances(whole.vertices, instanced).max() < 1e-3
     assert np.abs(instanced.bounds - whole.bounds).max() < 1e-3
     assert instanced.volume == pytest.approx(whole.volume, rel=1e-6)
-    a, b = compare._solid(instanced), compare._solid(whole)
+    (a, _), (b, _) = posed.solid(instanced), posed.solid(whole)
     sym = (a - b).volume() + (b - a).volume()
     assert sym < 1e-4 * whole.area  # a mean gap under 0.1 um
 

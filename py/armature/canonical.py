@@ -50,14 +50,23 @@ def stl_bytes(data: bytes) -> bytes:
     if len(data) != 84 + 50 * count:
         raise ValueError(f"not a binary STL: {count} facets but {len(data)} bytes")
     facets = np.frombuffer(data, dtype=FACET, count=count, offset=84).copy()
+    records = sorted_facets(facets)
+    return STL_HEADER + struct.pack("<I", len(records)) + records.tobytes()
+
+
+def sorted_facets(facets: np.ndarray) -> np.ndarray:
+    """Binary STL facets in canonical form: (k,) :data:`FACET` in, (m,) ``V50``
+    out: zero-area facets dropped (their corners as float32), ``-0`` made
+    ``0``, the attribute word cleared, sorted by their bytes (numpy orders
+    void records so). :func:`stl_bytes` and the kit's own STL writer
+    (:func:`armature.posed.write_stl`) both call it."""
     v = facets["v"].astype(np.float64)
     area2 = np.linalg.norm(np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]), axis=1)
     facets = facets[area2 > 0]
     for field in ("normal", "v"):
         facets[field][facets[field] == 0] = 0.0  # -0 -> 0
     facets["attr"] = 0
-    records = np.sort(facets.view("V50"))  # numpy orders void records by their bytes
-    return STL_HEADER + struct.pack("<I", len(records)) + records.tobytes()
+    return np.sort(facets.view("V50"))
 
 
 _VERTEX = re.compile(rb'<vertex x="([^"]+)" y="([^"]+)" z="([^"]+)"\s*/>')

@@ -108,7 +108,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--only", choices=("openscad", "build123d"), help="one implementation only")
     p.add_argument("--deflection", type=_deflection, default=None, metavar="MM",
                    help="how far build123d's exported facets may lie from the exact surface, mm "
-                        "(default 0.02, the comparison's; 0.1 gives about OpenSCAD's triangle count)")
+                        "(default 0.1, the exports' own: within twice OpenSCAD's triangle count; "
+                        "0.02 is the comparison's mesh)")
     _engine_arg(p)
     p.add_argument("--format", default="stl,3mf", metavar="LIST",
                    help="comma list of stl, 3mf, step, glb (default stl,3mf; OpenSCAD writes no STEP; glb: the tree, <model>-<pose>.glb)")

@@ -304,12 +304,6 @@ def vertex_distances(points: np.ndarray, mesh: trimesh.Trimesh) -> np.ndarray:
     return point_distances(points, mesh)[0]
 
 
-def _solid(m: trimesh.Trimesh):
-    import manifold3d
-
-    return manifold3d.Manifold(manifold3d.Mesh(np.asarray(m.vertices, np.float32), np.asarray(m.faces, np.uint32)))
-
-
 def union_meshes(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
     """The union of closed meshes as one solid (manifold3d,
     :func:`armature.posed.union`), as a trimesh with its vertices merged.
@@ -326,10 +320,10 @@ def union_meshes(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
 def symmetric_difference(a: trimesh.Trimesh, b: trimesh.Trimesh) -> float:
     """The volume (mm3) in one closed mesh and not in the other; NaN when
     either is not a closed, outward-facing solid (a mismatch by itself)."""
-    import manifold3d
+    from armature.posed import solid
 
-    sa, sb = _solid(a), _solid(b)
-    if sa.status() != manifold3d.Error.NoError or sb.status() != manifold3d.Error.NoError:
+    (sa, _), (sb, _) = solid(a), solid(b)
+    if sa is None or sb is None:
         return math.nan
     va, vb = sa.volume(), sb.volume()
     if not (a.volume > 0 and b.volume > 0 and va > 0 and vb > 0):

@@ -102,6 +102,22 @@ def cleaned(symbol_mesh: Callable[[str], Mesh]) -> Callable[[str], Mesh]:
     return mesh
 
 
+def solid(mesh) -> tuple[object | None, object]:
+    """A closed mesh (anything with ``vertices`` and ``faces``) as a manifold3d
+    ``Manifold``: ``(manifold, status)``, the manifold ``None`` with the
+    status saying why where the mesh is not a closed manifold (manifold3d 4
+    raises where 3.5 returns a status: both come back as a status)."""
+    import manifold3d
+
+    try:
+        m = manifold3d.Manifold(manifold3d.Mesh(np.asarray(mesh.vertices, np.float32),
+                                                np.asarray(mesh.faces, np.uint32)))
+        status = m.status()
+    except Exception as error:
+        return None, error
+    return (m if status == manifold3d.Error.NoError else None), status
+
+
 def union(meshes: Sequence[Mesh], names: Sequence[str] | None = None) -> Mesh:
     """The union of closed meshes as one solid (manifold3d, the library
     OpenSCAD's Manifold backend is built on).
@@ -113,15 +129,10 @@ def union(meshes: Sequence[Mesh], names: Sequence[str] | None = None) -> Mesh:
 
     solids = []
     for i, m in enumerate(meshes):
-        try:
-            solid = manifold3d.Manifold(manifold3d.Mesh(np.asarray(m.vertices, np.float32),
-                                                        np.asarray(m.faces, np.uint32)))
-            status = solid.status()
-        except Exception as error:  # manifold3d 4 raises where 3.5 returns a status
-            status = error
-        if status != manifold3d.Error.NoError:
+        made, status = solid(m)
+        if made is None:
             raise ValueError(f"{names[i] if names else f'mesh {i}'}: not a closed manifold: {status}")
-        solids.append(solid)
+        solids.append(made)
     out = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add).to_mesh()
     return Mesh(np.asarray(out.vert_properties, dtype=float)[:, :3], np.asarray(out.tri_verts, dtype=np.int64))
 
@@ -161,7 +172,7 @@ def layout(root, world: Mapping[str, np.ndarray], bounds: Callable[[str], np.nda
         world: node name -> (4, 4) float, this implementation's world matrices.
         bounds: symbol -> (2, 3) float, its mesh's box in its own frame.
     """
-    from armature.scene import _boxes_apart, instance_poses
+    from armature.scene import boxes_apart, instance_boxes, instance_poses
 
     def drawn(node) -> list[Drawn]:
         return [Drawn(n.name, n.symbol, world[n.name]) for n in node.walk() if n.drawn]
@@ -170,17 +181,7 @@ def layout(root, world: Mapping[str, np.ndarray], bounds: Callable[[str], np.nda
     groups = instance_poses(root, world)
     if groups is None or len(root.children) < 2:
         return whole
-    corner = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)])
-    boxes = []
-    for inst in root.children:
-        pts = []
-        for d in drawn(inst):
-            lo, hi = bounds(d.symbol)
-            cube = lo + corner * (hi - lo)
-            pts.append(cube @ d.matrix[:3, :3].T + d.matrix[:3, 3])
-        pts = np.vstack(pts)
-        boxes.append((pts.min(axis=0), pts.max(axis=0)))
-    if not _boxes_apart(np.array(boxes)):
+    if not boxes_apart(instance_boxes(root, world, lambda n: bounds(n.symbol))):
         return whole
     index = {name: i for i, g in enumerate(groups) for name in g.instances}
     nodes = {c.name: c for c in root.children}
@@ -216,18 +217,13 @@ def whole(lay: Layout, unions: Sequence[Mesh]) -> Mesh:
 
 def _records(mesh: Mesh) -> np.ndarray:
     """The mesh's binary STL facets in canonical form, sorted: (k,) ``V50``."""
-    v = np.asarray(mesh.vertices, dtype=np.float64)[np.asarray(mesh.faces)]
-    v32 = v.astype(np.float32)
+    v32 = np.asarray(mesh.vertices, dtype=np.float64)[np.asarray(mesh.faces)].astype(np.float32)
     w = v32.astype(np.float64)
     cross = np.cross(w[:, 1] - w[:, 0], w[:, 2] - w[:, 0])
-    length = np.linalg.norm(cross, axis=1)
-    keep = length > 0
-    facets = np.zeros(int(keep.sum()), dtype=canonical.FACET)
-    facets["normal"] = cross[keep] / length[keep, None]
-    facets["v"] = v32[keep]
-    for field in ("normal", "v"):
-        facets[field][facets[field] == 0] = 0.0  # -0 -> 0
-    return np.sort(facets.view("V50"))
+    facets = np.zeros(len(v32), dtype=canonical.FACET)
+    facets["normal"] = cross / np.maximum(np.linalg.norm(cross, axis=1), 1e-300)[:, None]
+    facets["v"] = v32
+    return canonical.sorted_facets(facets)
 
 
 def write_stl(path: Path | str, lay: Layout, unions: Sequence[Mesh],

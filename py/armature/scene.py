@@ -75,7 +75,32 @@ def instance_poses(root, world: Mapping[str, np.ndarray]) -> list[InstancePose] 
     return [InstancePose(tuple(name for name, _ in members), members[0][1]) for members in groups.values()]
 
 
-def _boxes_apart(boxes: np.ndarray) -> bool:
+_CORNERS = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=float)
+
+
+def instance_boxes(root, world: Mapping[str, np.ndarray], bounds: Callable[[object], np.ndarray]) -> np.ndarray:
+    """The box of each of the root's instances: (k, 2, 3) float, in tree order.
+
+    Args:
+        root: the scene's tree.
+        world: node name -> (4, 4) float world matrix; a node it lacks is left out.
+        bounds: a drawn node -> (2, 3) float, its mesh's box in its own frame.
+
+    Returns:
+        Per instance the least and greatest corner of its drawn nodes' boxes
+        placed in the world (``(inf, -inf)`` for one with none placed).
+    """
+    out = np.empty((len(root.children), 2, 3))
+    for i, inst in enumerate(root.children):
+        pts = [(lo + _CORNERS * (hi - lo)) @ m[:3, :3].T + m[:3, 3]
+               for n in inst.walk() if n.drawn and (m := world.get(n.name)) is not None
+               for lo, hi in [bounds(n)]]
+        pts = np.vstack(pts) if pts else np.array([[np.inf] * 3, [-np.inf] * 3])
+        out[i] = pts.min(axis=0), pts.max(axis=0)
+    return out
+
+
+def boxes_apart(boxes: np.ndarray) -> bool:
     """(k, 2, 3) float boxes: no two overlap (a sweep along X)."""
     order = np.argsort(boxes[:, 0, 0])
     b = boxes[order]
@@ -112,22 +137,10 @@ def compare_instances(poses_: list[InstancePose], root, py_world: Mapping[str, n
     from armature.symbols import place
     from armature.whole import PlacedSymbol, union_faced
 
-    nodes = {n.name: n for n in root.walk()}
-    boxes = []
-    for group in poses_:
-        for inst in group.instances:
-            prefix_nodes = [n.name for n in nodes[inst].walk() if n.drawn]
-            corners = []
-            for name in prefix_nodes:
-                for matrix, mesh in ((py_world[name], py_mesh(name)[0].mesh), (scad_world.get(name), scad_mesh(name))):
-                    if matrix is None:
-                        continue
-                    lo, hi = mesh.bounds
-                    cube = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
-                    corners.append(cube @ matrix[:3, :3].T + matrix[:3, 3])
-            pts = np.vstack(corners)
-            boxes.append((pts.min(axis=0), pts.max(axis=0)))
-    if not _boxes_apart(np.array(boxes)):
+    py_boxes = instance_boxes(root, py_world, lambda n: py_mesh(n.name)[0].mesh.bounds)
+    scad_boxes = instance_boxes(root, scad_world, lambda n: scad_mesh(n.name).bounds)
+    boxes = np.stack([np.minimum(py_boxes[:, 0], scad_boxes[:, 0]), np.maximum(py_boxes[:, 1], scad_boxes[:, 1])], axis=1)
+    if not boxes_apart(boxes):   # both implementations' boxes of an instance, against every other's
         return None
 
     reports = []

@@ -217,10 +217,11 @@ def place(mesh: trimesh.Trimesh, matrix: np.ndarray) -> trimesh.Trimesh:
 
 def openscad_mesh(model: str, symbol: str) -> Mesh:
     """:func:`openscad_symbol` as arrays (a cached one read without trimesh)."""
-    cached = _load_arrays(_cache(openscad_key(model, symbol)))
+    key = openscad_key(model, symbol)
+    cached = _load_arrays(_cache(key))
     if cached is not None:
         return cached
-    m = openscad_symbol(model, symbol)
+    m = openscad_symbol(model, symbol, key=key)
     return Mesh(np.asarray(m.vertices), np.asarray(m.faces))
 
 
@@ -234,10 +235,11 @@ def openscad_meshes(model: str, names) -> dict[str, Mesh]:
 
 def build123d_mesh(model: str, symbol: str, root=None, deflection: tuple[float, float] | None = None) -> Mesh:
     """:func:`build123d_symbol` as arrays (a cached one read without trimesh nor build123d)."""
-    cached = _load_arrays(_cache(build123d_key(model, symbol, deflection)))
+    key = build123d_key(model, symbol, deflection)
+    cached = _load_arrays(_cache(key))
     if cached is not None:
         return cached
-    m = build123d_symbol(model, symbol, root, deflection)
+    m = build123d_symbol(model, symbol, root, deflection, key)
     return Mesh(np.asarray(m.vertices), np.asarray(m.faces))
 
 
@@ -283,7 +285,7 @@ def build123d_key(model: str, symbol: str, deflection: tuple[float, float] | Non
 
 
 def build123d_symbol(model: str, symbol: str, root=None,
-                     deflection: tuple[float, float] | None = None) -> trimesh.Trimesh:
+                     deflection: tuple[float, float] | None = None, key: str | None = None) -> trimesh.Trimesh:
     """build123d's mesh of ``symbol`` in its own frame (the solid of a node of
     that symbol, meshed by OCCT), meshed once and cached.
 
@@ -297,11 +299,12 @@ def build123d_symbol(model: str, symbol: str, root=None,
             :data:`armature.mesh.ANGULAR_TOLERANCE`). Another deflection
             meshes a copy of the solid, so the comparison's fine mesh, which
             lives on the solid, is kept.
+        key: its :func:`build123d_key`, when the caller has it already.
 
     Raises:
         KeyError: no node of the tree draws the symbol.
     """
-    path = _cache(build123d_key(model, symbol, deflection))
+    path = _cache(key or build123d_key(model, symbol, deflection))
     cached = _load(path)
     if cached is not None:
         return cached

@@ -110,6 +110,26 @@ class Node:
         return self.location.matrix.copy()
 
 
+def instance_array(name: str, symbol: str, count: int, place: Callable[[int], Place],
+                   body: Callable[[int, str], Node]) -> Node:
+    """A scene: node ``name`` (its frame, no geometry) and ``count`` instance
+    nodes ``<symbol><i>`` (symbol ``symbol``, no geometry), the i-th placed
+    by ``place(i)``, the compound symbol ``body(i, "<symbol><i>_")`` hanging
+    from it (its nodes named with that prefix). The traffic and the crowd
+    are built so, as their .scad files place ``car(...)`` and
+    ``humanoid(...)`` in a loop.
+
+    Raises:
+        ValueError: ``count`` below 1 (the message names the scene).
+    """
+    from armature.frames import translate
+
+    if count < 1:
+        raise ValueError(f"{name}: count {count} must be at least 1")
+    instances = [Node(f"{symbol}{i}", place(i), None, [body(i, f"{symbol}{i}_")], symbol=symbol) for i in range(count)]
+    return Node(name, translate((0, 0, 0)), None, instances)
+
+
 def world_matrices_recursive(root: Node, parent: np.ndarray | None = None) -> dict[str, np.ndarray]:
     """World matrices by recursive depth-first traversal.
 

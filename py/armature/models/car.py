@@ -30,7 +30,7 @@ from __future__ import annotations
 
 from functools import lru_cache
 import math
-from typing import TYPE_CHECKING, Mapping
+from typing import TYPE_CHECKING, Callable, Mapping
 
 from armature import frames
 from armature.shapes import cube, cylinder, hub, radial_array, slab, union
@@ -115,24 +115,21 @@ def wheel_spin(distance: float) -> float:
     return SPIN_PER_MM * distance
 
 
-def car(distance: float = 0, steer: float = 0, heading: float = 0, prefix: str = "", *,
-        chassis_symbol: Shape | None = None, wheel_symbol: Shape | None = None) -> Node:
+def car(distance: float = 0, steer: float = 0, heading: float = 0, prefix: str = "") -> Node:
     """The whole car: the chassis and its four wheels.
 
     Args:
         distance: distance driven along the heading, mm.
         steer: front wheel steering, degrees; positive turns left (+Y).
         heading: turn of the whole car about Z at the origin, degrees.
-        prefix: put before every node name (``"car0_"``).
-        chassis_symbol: the chassis geometry to instance; default
-            :func:`_chassis_shape` (built once a process).
-        wheel_symbol: the wheel geometry all four wheels instance; default
-            :func:`_wheel_shape` (built once a process, shared by the four).
+        prefix: put before every node name (``"car0_"``). Every car's chassis
+            and wheels instance the same symbols (:func:`_chassis_shape`,
+            :func:`_wheel_shape`: built once a process, when first asked for).
 
     Returns:
         The root node, ``<prefix>chassis``.
     """
-    wheel = _wheel_shape if wheel_symbol is None else wheel_symbol
+    wheel = _wheel_shape
     spin = wheel_spin(distance)
     return chassis(
         distance, heading,
@@ -140,12 +137,11 @@ def car(distance: float = 0, steer: float = 0, heading: float = 0, prefix: str =
         front_right_wheel(steer, spin, wheel, prefix=prefix),
         rear_left_wheel(spin, wheel, prefix=prefix),
         rear_right_wheel(spin, wheel, prefix=prefix),
-        prefix=prefix, symbol=chassis_symbol,
+        prefix=prefix,
     )
 
 
-def chassis(distance: float, heading: float, *children: Node, prefix: str = "",
-            symbol: Shape | None = None) -> Node:
+def chassis(distance: float, heading: float, *children: Node, prefix: str = "") -> Node:
     """Node ``chassis``: turned by ``heading`` about Z, then moved ``distance`` along its +X.
 
     Args:
@@ -153,18 +149,16 @@ def chassis(distance: float, heading: float, *children: Node, prefix: str = "",
         heading: turn about Z at the origin, degrees.
         *children: the nodes that hang from the chassis (the wheels).
         prefix: node name prefix.
-        symbol: the chassis geometry to instance; default a new one.
 
     Returns:
         The node, symbol ``chassis``.
     """
     chain = (frames.turn(f"{prefix}heading", heading, Z, parameter="heading"),
              frames.slide(f"{prefix}distance", distance, X, parameter="distance"))
-    shape = _chassis_shape if symbol is None else symbol
-    return Node(f"{prefix}chassis", chain, shape, list(children), CHASSIS_COLOR, "chassis")
+    return Node(f"{prefix}chassis", chain, _chassis_shape, list(children), CHASSIS_COLOR, "chassis")
 
 
-def front_left_wheel(steer: float, spin: float, wheel: Shape, *children: Node,
+def front_left_wheel(steer: float, spin: float, wheel: Shape | Callable[[], Shape], *children: Node,
                      prefix: str = "") -> Node:
     """Node ``front_left_wheel``: front axle, left (+Y), steered about Z, then spun about Y.
 
@@ -183,7 +177,7 @@ def front_left_wheel(steer: float, spin: float, wheel: Shape, *children: Node,
     return Node(f"{prefix}front_left_wheel", chain, wheel, list(children), WHEEL_COLOR, "wheel")
 
 
-def front_right_wheel(steer: float, spin: float, wheel: Shape, *children: Node,
+def front_right_wheel(steer: float, spin: float, wheel: Shape | Callable[[], Shape], *children: Node,
                       prefix: str = "") -> Node:
     """Node ``front_right_wheel``: front axle, right (-Y), steered about Z, then spun about Y.
 
@@ -203,7 +197,7 @@ def front_right_wheel(steer: float, spin: float, wheel: Shape, *children: Node,
     return Node(f"{prefix}front_right_wheel", chain, wheel, list(children), WHEEL_COLOR, "wheel")
 
 
-def rear_left_wheel(spin: float, wheel: Shape, *children: Node, prefix: str = "") -> Node:
+def rear_left_wheel(spin: float, wheel: Shape | Callable[[], Shape], *children: Node, prefix: str = "") -> Node:
     """Node ``rear_left_wheel``: rear axle, left (+Y), spun about Y.
 
     Args:
@@ -219,7 +213,7 @@ def rear_left_wheel(spin: float, wheel: Shape, *children: Node, prefix: str = ""
     return Node(f"{prefix}rear_left_wheel", chain, wheel, list(children), WHEEL_COLOR, "wheel")
 
 
-def rear_right_wheel(spin: float, wheel: Shape, *children: Node, prefix: str = "") -> Node:
+def rear_right_wheel(spin: float, wheel: Shape | Callable[[], Shape], *children: Node, prefix: str = "") -> Node:
     """Node ``rear_right_wheel``: rear axle, right (-Y), spun about Y.
 
     Args:

@@ -22,7 +22,7 @@ from typing import Mapping
 
 from armature import frames
 from armature.models import humanoid as _humanoid
-from armature.tree import Node
+from armature.tree import Node, instance_array
 
 NAME = "crowd"
 
@@ -90,12 +90,6 @@ def crowd(count: int, spacing: float, phase: float) -> Node:
     Raises:
         ValueError: ``count`` below 1.
     """
-    if count < 1:
-        raise ValueError(f"crowd: count {count} must be at least 1")
-    figures = []
-    for i in range(count):
-        column, row = i % COLUMNS, i // COLUMNS
-        body = _humanoid.humanoid(figure_pose(phase, column), prefix=f"figure{i}_")
-        figures.append(Node(f"figure{i}", frames.translate((-row * spacing, column * spacing, 0)), None, [body],
-                            symbol="figure"))
-    return Node("crowd", frames.translate((0, 0, 0)), None, figures)
+    return instance_array("crowd", "figure", count,
+                          lambda i: frames.translate((-(i // COLUMNS) * spacing, (i % COLUMNS) * spacing, 0)),
+                          lambda i, prefix: _humanoid.humanoid(figure_pose(phase, i % COLUMNS), prefix=prefix))

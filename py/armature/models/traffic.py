@@ -19,7 +19,7 @@ from typing import Mapping
 
 from armature import frames
 from armature.models import car as _car
-from armature.tree import Node
+from armature.tree import Node, instance_array
 
 NAME = "traffic"
 
@@ -62,14 +62,6 @@ def traffic(count: int, spacing: float, distance: float = 0, steer: float = 0,
     Raises:
         ValueError: ``count`` below 1.
     """
-    if count < 1:
-        raise ValueError(f"traffic: count {count} must be at least 1")
-    chassis_symbol = _car._chassis_shape
-    wheel_symbol = _car._wheel_shape
-    cars = []
-    for i in range(count):
-        offset = frames.translate(tuple(i * spacing * c for c in QUEUE_AXIS))
-        body = _car.car(distance, steer, heading, prefix=f"car{i}_",
-                        chassis_symbol=chassis_symbol, wheel_symbol=wheel_symbol)
-        cars.append(Node(f"car{i}", offset, None, [body], symbol="car"))
-    return Node("traffic", frames.translate((0, 0, 0)), None, cars)
+    return instance_array("traffic", "car", count,
+                          lambda i: frames.translate(tuple(i * spacing * c for c in QUEUE_AXIS)),
+                          lambda i, prefix: _car.car(distance, steer, heading, prefix=prefix))
