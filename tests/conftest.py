@@ -9,6 +9,7 @@ import json
 import os
 import pickle
 import secrets
+import shutil
 import subprocess
 import tempfile
 import time
@@ -29,14 +30,28 @@ def pytest_report_header(config):
     return f"random poses: ARMATURE_SEED={SEED} (set it to draw the same poses again)"
 
 
+RUN_FOLDERS = ("ARMATURE_COMPARISONS", "ARMATURE_TEST_CACHE")
+"""The run's folders its workers share (made by the controller, removed at its end)."""
+
+
 def pytest_configure(config):
     """In the controlling process (not an xdist worker): hand the workers, which
-    start after this, the run's seed and a folder for their comparisons (a
-    fresh one, even where a pytest run by a test inherited its parent's)."""
+    start after this, the run's seed, a folder for their comparisons and one
+    kit cache for all of them (fresh ones, even where a pytest run by a test
+    inherited its parent's)."""
     if hasattr(config, "workerinput"):   # an xdist worker: its controller set these
         return
     os.environ["ARMATURE_SEED"] = str(SEED)
-    os.environ["ARMATURE_COMPARISONS"] = tempfile.mkdtemp(prefix="armature-comparisons-")
+    for name in RUN_FOLDERS:
+        os.environ[name] = tempfile.mkdtemp(prefix=f"{name.lower().replace('_', '-')}-")
+
+
+def pytest_unconfigure(config):
+    if hasattr(config, "workerinput"):
+        return
+    for name in RUN_FOLDERS:
+        if os.environ.get(name, "").startswith(tempfile.gettempdir()):
+            shutil.rmtree(os.environ[name], ignore_errors=True)
 
 
 SINGLE_WORKER = {"test_compare.py", "test_random_poses.py"}
@@ -59,9 +74,14 @@ writes outside pytest's temporary folder, and only when a comparison fails."""
 
 @pytest.fixture(scope="session", autouse=True)
 def kit_cache(tmp_path_factory):
-    """The kit's cache (engine probes, symbol meshes) below pytest's temporary
-    folder for the whole session, for this process and the ones it starts."""
-    folder = tmp_path_factory.mktemp("kit-cache")
+    """The kit's cache (engine probes, symbol meshes) for the whole run, for
+    this process and the ones it starts: the run's one folder, which every
+    xdist worker shares (each writes a symbol's mesh to a temporary and
+    renames it, so two at once are safe; 2026-12-16 the five models' symbols
+    cost a cold comparison 1.3-6 s a model, once, not once a worker), else
+    one below pytest's temporary folder."""
+    shared = os.environ.get("ARMATURE_TEST_CACHE")
+    folder = Path(shared) if shared else tmp_path_factory.mktemp("kit-cache")
     before = os.environ.get("ARMATURE_CACHE")
     os.environ["ARMATURE_CACHE"] = str(folder)
     yield folder

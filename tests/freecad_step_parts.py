@@ -2,8 +2,8 @@
 
 Imports each STEP file of the job list into a new document, as FreeCAD's STEP
 importer does with the preferences the README asks a user to set, and
-writes what FreeCAD made: every object's type, label, volume and, for a
-group, its elements' labels.
+writes what FreeCAD made: every object's type, label, volume (not a
+group's) and, for a group, its elements' labels.
 
 Environment: ``ARMATURE_FREECAD_JOBS`` names a JSON file
 ``[{"step": path, "prefs": {"hSTEP/ReadShapeCompoundMode": false, ...}}, ...]``
@@ -20,10 +20,15 @@ import Import
 BASE = "User parameter:BaseApp/Preferences/Mod/Import"
 
 
+GROUPS = ("App::Part", "App::LinkGroup")
+"""A node's group: its volume (its whole subtree's, fused) is not asked for; on
+a 10-figure crowd it cost FreeCAD twice the reading of the file."""
+
+
 def _objects(doc):
     out = []
     for obj in doc.Objects:
-        shape = getattr(obj, "Shape", None)
+        shape = None if obj.TypeId in GROUPS else getattr(obj, "Shape", None)
         elements = getattr(obj, "ElementList", None) or getattr(obj, "Group", None) or []
         out.append({
             "type": obj.TypeId,

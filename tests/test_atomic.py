@@ -2,6 +2,7 @@
 
 import os
 import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -82,9 +83,13 @@ def test_a_stale_temporary_of_a_killed_run_is_removed_next_time(tmp_path):
 def _start_export(out):
     """``armature export robot_arm wave`` into ``out``, with a cache and a
     temporary folder of its own beside it: its symbols are rendered, by
-    OpenSCAD runs whose files are in that folder alone."""
+    OpenSCAD runs whose files are in that folder alone. Its cache starts
+    with this session's engine probes (no symbol yet): the run goes straight
+    to rendering, not 2-3 s of asking the engines what they can do."""
     work = out.parent / "export-work"
     (work / "cache").mkdir(parents=True, exist_ok=True)
+    engines.choose("mesh", note=False)  # probed, into this session's cache
+    shutil.copy(engines.cache_dir() / "engines.json", work / "cache" / "engines.json")
     env = {**os.environ, "TMPDIR": str(work), "ARMATURE_CACHE": str(work / "cache")}
     return subprocess.Popen([sys.executable, "-m", "armature", "export", "robot_arm", "wave", "--out", str(out)],
                             cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, encoding="utf-8", errors="replace",

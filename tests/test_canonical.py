@@ -79,3 +79,34 @@ def test_shuffled_facets_come_back_in_one_order(tmp_path):
 def test_not_a_binary_stl_is_refused():
     with pytest.raises(ValueError, match="not a binary STL"):
         canonical.stl_bytes(b"solid ascii\n" * 10)
+
+
+def _unbalanced_entities(text: str) -> list[str]:
+    """The DATA section's entities whose parentheses do not balance (strings skipped)."""
+    data = text.split("DATA;", 1)[1].rsplit("ENDSEC;", 1)[0]
+    bad = []
+    for entity in re.sub(r"'[^']*'", "''", data).split(";"):
+        if entity.count("(") != entity.count(")"):
+            bad.append(entity.strip()[:120])
+    return bad
+
+
+def test_the_canonical_step_keeps_every_entity_well_formed(tmp_path):
+    """OCCT wraps a NEXT_ASSEMBLY_USAGE_OCCURRENCE where its width reaches the
+    80th column; renumbered and unwrapped, each entity must keep its one
+    closing parenthesis (an extra one made OCCT's reader count a syntax
+    failure per part, and FreeCAD print it)."""
+    from armature import models, poses
+    from armature.step import write_step
+
+    root = models.get("car").build(poses.resolve("car", "turn_left"))
+    path = write_step(root, tmp_path / "car.step")
+    text = path.read_text()
+    occurrences = re.findall(r"NEXT_ASSEMBLY_USAGE_OCCURRENCE\('(\d+)'", text)
+    assert occurrences == [str(i) for i in range(1, len(occurrences) + 1)] and len(occurrences) == 10
+    assert _unbalanced_entities(text) == []
+    wrapped = ("#9 = NEXT_ASSEMBLY_USAGE_OCCURRENCE('7','left_upper_arm','',#27,\n  #156467,$);\n"
+               "#10 = NEXT_ASSEMBLY_USAGE_OCCURRENCE('3','head','',#27,#64294,$);\n")
+    assert canonical.step_bytes(wrapped.encode()).decode() == (
+        "#9 = NEXT_ASSEMBLY_USAGE_OCCURRENCE('1','left_upper_arm','',#27,#156467,$);\n"
+        "#10 = NEXT_ASSEMBLY_USAGE_OCCURRENCE('2','head','',#27,#64294,$);\n")

@@ -240,3 +240,23 @@ def test_the_build123d_export_has_at_most_twice_openscads_triangles(model, expor
     files = exported(model)
     counts = {impl: len(trimesh.load(files[f"{impl}.stl"]).faces) for impl in ("openscad", "build123d")}
     assert 0.5 * counts["openscad"] <= counts["build123d"] <= 2 * counts["openscad"], counts
+
+
+def test_the_build123d_side_stops_at_its_next_symbol_when_told(tmp_path):
+    """``export`` hands build123d's side a checkpoint (a signal, or OpenSCAD's
+    side failed): raised at a symbol, nothing more is built nor written."""
+    from armature import atomic
+
+    (job,) = export.plan(POSE, "robot_arm")
+    calls = []
+
+    def checkpoint():
+        calls.append(len(calls))
+        if len(calls) == 2:
+            raise atomic.Cancelled("stopped")
+
+    with pytest.raises(atomic.Cancelled):
+        export.export_build123d(job, tmp_path, formats=("stl", "3mf", "step"), checkpoint=checkpoint)
+    assert calls == [0, 1] and list(tmp_path.iterdir()) == []
+    export.export_build123d(job, tmp_path, formats=("step",), checkpoint=lambda: calls.append("step"))
+    assert calls[-1] == "step" and [p.name for p in tmp_path.iterdir()] == [f"robot_arm-{POSE}-build123d.step"]

@@ -1,6 +1,6 @@
 """Printable output: every exported STL and 3MF is watertight with no degenerate
-facets (admesh for STL), and PrusaSlicer slices both 3MFs of each model and
-names their parts.
+facets (admesh for STL), and PrusaSlicer slices every model's OpenSCAD 3MF
+(and build123d's but the crowd's) and names their parts.
 
 One pose of each model; the real admesh and prusa-slicer (``make setup``
 installs them).
@@ -19,10 +19,16 @@ from conftest import export_pose
 
 
 PRINTED = [m for m in models.names() if m != "crowd"]
-"""The models printed here: not the crowd, whose one-figure export pose is the
-humanoid's ten parts under prefixed names (the humanoid is printed, and the
-traffic scene shows a scene's objects named), so that the suite keeps under
-five minutes (PrusaSlicer took 17 s for the crowd's two 3MFs)."""
+"""The models whose every export is checked here: not the crowd, whose
+one-figure export pose is the humanoid's ten parts under prefixed names (the
+humanoid is printed, and the traffic scene shows a scene's objects named),
+so that the suite keeps under five minutes (PrusaSlicer took 17 s for the
+crowd's two 3MFs). The crowd's OpenSCAD 3MF is sliced too (:data:`SLICED`)."""
+
+SLICED = [(m, impl) for m in PRINTED for impl in ("openscad", "build123d")] + [("crowd", "openscad")]
+"""(model, implementation) of the 3MFs PrusaSlicer slices: both of every
+printed model's and OpenSCAD's of the crowd, so that every model's OpenSCAD
+3MF is sliced."""
 
 
 @pytest.fixture(params=PRINTED)
@@ -67,11 +73,11 @@ def test_3mf_objects_are_watertight_without_degenerate_facets(files, impl):
         assert np.all(mesh.area_faces > 0), f"{model}: a degenerate facet"
 
 
-@pytest.mark.parametrize("impl", ["openscad", "build123d"])
-def test_prusaslicer_slices_the_3mf_and_names_its_parts(files, impl, tmp_path):
+@pytest.mark.parametrize("model, impl", SLICED)
+def test_prusaslicer_slices_the_3mf_and_names_its_parts(exported, model, impl, tmp_path):
     """PrusaSlicer slices each 3MF; with --gcode-label-objects its G-code names
     every object it printed (``; printing object <name> id:<n> copy 0``)."""
-    model, paths = files
+    paths = exported(model)
     gcode = tmp_path / f"{model}.gcode"
     proc = subprocess.run([_tool("prusa-slicer"), "--export-gcode", "--gcode-label-objects", "--layer-height", "0.3",
                            "--fill-density", "0", "--perimeters", "1", "--skirts", "0",

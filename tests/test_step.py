@@ -17,18 +17,12 @@ VOLUME_RTOL = 1e-3
 MERGE_OFF = {"hSTEP/ReadShapeCompoundMode": False, "ReduceObjects": True}
 """What the README asks of a FreeCAD user: untick "Enable STEP Compound merge"."""
 KEEP_EVERY_NODE = {"hSTEP/ReadShapeCompoundMode": False, "ReduceObjects": False}
-"""The traffic scene's frames without geometry need "Reduce number of objects" off too (README)."""
-PREFS = {"traffic": KEEP_EVERY_NODE}
-STEP_POSES = [(m, p) for m, p in model_poses() if m != "crowd" and (m != "humanoid" or p == "wave")]
-"""Every shipped pose, but one of the humanoid and none of the crowd, to keep
-the suite under five minutes: the humanoid's polyhedral ellipsoids make a
-9.8 MB STEP, 1.5 s to write a pose once its solids are built and 2.7 s for
-FreeCAD to read (measured 2026-12-16: six poses in one freecadcmd, 17.3 s).
-With every humanoid pose here the suite passed on a fresh clone in 280.65 s
-(against 230-265 s without): too near five minutes to keep. The crowd's
-would add about 46 s more (its ``small`` STEP is 10.1 MB, its symbols
-written once: 5.3 s to write, 10.7 s to read). The other models' take under
-1 s each."""
+"""The scenes' frames without geometry (traffic, crowd) need "Reduce number of objects" off too (README)."""
+PREFS = {"traffic": KEEP_EVERY_NODE, "crowd": KEEP_EVERY_NODE}
+STEP_POSES = model_poses()
+"""Every shipped pose of every model (the crowd's stadium with ``ARMATURE_LARGE=1``,
+as every per-pose test: its STEP took 9.5 minutes and 9.5 GB to write before
+the kit's instances stopped copying each solid, see the README)."""
 
 
 def _tree(model, pose_name):
@@ -60,6 +54,10 @@ def freecad(tmp_path_factory):
     proc = subprocess.run([freecadcmd, str(ROOT / "tests" / "freecad_step_parts.py")], env=env, cwd=work,
                           capture_output=True, text=True, errors="replace", timeout=600, stdin=subprocess.DEVNULL)
     assert proc.returncode == 0 and (work / "out.json").exists(), proc.stdout[-3000:] + proc.stderr[-3000:]
+    # OCCT's STEP reader counts what it could not parse and FreeCAD prints it:
+    # "**** ERR StepFile : Incorrect Syntax : Fails Count : 20 ****"
+    complaints = [line for line in (proc.stdout + proc.stderr).splitlines() if "ERR StepFile" in line]
+    assert complaints == [], complaints[:5]
     return {keys[path]: objects for path, objects in json.loads((work / "out.json").read_text()).items()}
 
 

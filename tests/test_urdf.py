@@ -134,7 +134,7 @@ def test_writing_again_replaces_the_folder_whole(urdf_dir, tmp_path):
     proc = run_cli("urdf", "robot_arm", "--out", str(out))
     assert proc.returncode == 0 and proc.stdout.strip() == str(out / "robot_arm" / "robot_arm.urdf"), proc.stderr
     (out / "robot_arm" / "meshes" / "stale.stl").write_text("from an older version")
-    assert run_cli("urdf", "robot_arm", "--out", str(out)).returncode == 0
+    urdf.write("robot_arm", out)  # again, in this process: the command line's path is the one above
     assert sorted(p.name for p in (out / "robot_arm" / "meshes").iterdir()) == [
         "base.stl", "gripper.stl", "lower_arm.stl", "upper_arm.stl"]
     assert sorted(p.name for p in out.iterdir()) == ["robot_arm"]

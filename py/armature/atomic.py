@@ -37,6 +37,16 @@ def is_cancelled() -> bool:
     return _cancelled.is_set()
 
 
+def check() -> None:
+    """A long job's step between two pieces of work: stop there once told to.
+
+    Raises:
+        Cancelled: :func:`cancel` was called.
+    """
+    if _cancelled.is_set():
+        raise Cancelled("stopped")
+
+
 def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)

@@ -139,7 +139,7 @@ def step_bytes(data: bytes) -> bytes:
     identifier's width puts the 80th column.
     """
     counter = iter(range(1, 1 << 30))
-    return _OCCURRENCE.sub(lambda m: b"NEXT_ASSEMBLY_USAGE_OCCURRENCE('%d'%s);"
+    return _OCCURRENCE.sub(lambda m: b"NEXT_ASSEMBLY_USAGE_OCCURRENCE('%d'%s;"
                            % (next(counter), re.sub(rb"\r?\n\s*", b"", m.group(1))), data)
 
 

@@ -46,7 +46,7 @@ from __future__ import annotations
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Callable
 
 from armature import atomic, canonical, models, paths, poses
 
@@ -260,7 +260,8 @@ def _write_meshes(job: Plan, out_dir: Path, implementation: str, formats: tuple[
 
 def export_build123d(job: Plan, out_dir: Path, root: Node | None = None,
                      formats: tuple[str, ...] = DEFAULT_FORMATS,
-                     deflection: tuple[float, float] = EXPORT_DEFLECTION) -> list[Path]:
+                     deflection: tuple[float, float] = EXPORT_DEFLECTION,
+                     checkpoint: Callable[[], None] = atomic.check) -> list[Path]:
     """build123d's STL (the whole posed model), 3MF (one named, coloured object
     per part) and STEP (the exact solids, nested as the tree).
 
@@ -273,6 +274,10 @@ def export_build123d(job: Plan, out_dir: Path, root: Node | None = None,
     3MF one object per part (the part names of the .scad file), written by
     lib3mf. The STEP holds the exact solids. With every symbol's mesh
     cached, no solid is built and build123d is not imported for STL and 3MF.
+
+    ``checkpoint`` is called before each symbol and before the STEP: it
+    raises to stop the work there (default :func:`armature.atomic.check`: a
+    signal; :func:`export` adds OpenSCAD's side having failed).
     """
     from armature import symbols
     from armature.tree import world_matrices_recursive
@@ -283,16 +288,22 @@ def export_build123d(job: Plan, out_dir: Path, root: Node | None = None,
     mesh_formats = tuple(f for f in formats if f in ("stl", "3mf"))
     if mesh_formats:
         written += _write_meshes(job, out_dir, "build123d", mesh_formats, root, world,
-                                 lambda s: symbols.build123d_mesh(job.model, s, root, deflection))
+                                 lambda s: _after(checkpoint, symbols.build123d_mesh, job.model, s, root, deflection))
     if "step" in formats:
         from armature.step import write_step
 
+        checkpoint()
         written.append(write_step(root, out_dir / export_name(job.model, job.pose_name, "build123d", "step")))
     if "glb" in formats:
         from armature import gltf
 
         written.append(gltf.write_pose(job.model, job.pose, out_dir / export_name(job.model, job.pose_name, "", "glb")))
     return written
+
+
+def _after(checkpoint: Callable[[], None], work: Callable, *args):
+    checkpoint()
+    return work(*args)
 
 
 def export(job: Plan, out_dir: Path | str | None = None,
@@ -324,9 +335,16 @@ def export(job: Plan, out_dir: Path | str | None = None,
     with atomic.batch(out) as work, ThreadPoolExecutor(max_workers=1) as pool:
         scad_future = pool.submit(export_openscad, job, work, root, scad_formats) \
             if "openscad" in implementations and scad_formats else None
+
+        def checkpoint() -> None:
+            """Stop build123d's side at its next symbol once told to or once OpenSCAD's failed."""
+            atomic.check()
+            if scad_future is not None and scad_future.done() and scad_future.exception() is not None:
+                raise scad_future.exception()
+
         try:
             if "build123d" in implementations:
-                written += export_build123d(job, work, root, formats, deflection)
+                written += export_build123d(job, work, root, formats, deflection, checkpoint)
         finally:
             if scad_future is not None:
                 written = scad_future.result() + written

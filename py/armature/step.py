@@ -30,6 +30,15 @@ from armature.tree import Node, to_assembly
 STEP_TIMESTAMP = "2000-01-01T00:00:00"
 """The header's time stamp: fixed, so the same pose gives the same bytes."""
 
+WRITE_PCURVES = False
+"""Whether each edge's 2D curve on each of its faces is written too (OCCT's
+``write.surfacecurve.mode``). Off: a reader makes them from the 3D edges and
+the surfaces (planes, cylinders and cones here), and the humanoid's
+polyhedral ellipsoids, two 2D curves on every one of their thousands of
+edges, made its STEP 2.5 times larger (9.8 MB against 3.8 MB) and FreeCAD
+read it in 3.1-3.7 s against 2.3-2.6 s (measured 2026-12-16); the suite's
+FreeCAD test holds every part's volume as read back either way."""
+
 
 def write_step(root: Node, path: Path | str) -> Path:
     """Write the tree as a STEP assembly, atomically.
@@ -52,5 +61,5 @@ def write_step(root: Node, path: Path | str) -> Path:
     top = to_assembly(root).children[0]
     top.parent = None  # the root part alone: OCCT writes a part that has a parent as nothing
     with atomic.target(path) as tmp:
-        export_step(top, tmp, timestamp=STEP_TIMESTAMP)
+        export_step(top, tmp, write_pcurves=WRITE_PCURVES, timestamp=STEP_TIMESTAMP)
     return canonical.rewrite(path)

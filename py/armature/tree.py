@@ -18,7 +18,6 @@ placement as a build123d Location, holding the part's geometry (labelled
 
 from __future__ import annotations
 
-import copy
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Callable, Iterator
 
@@ -195,6 +194,24 @@ def posed_parts(root: Node) -> dict[str, Shape]:
     return {n.name: n.shape.moved(worlds[n.name]) for n in root.walk() if n.drawn}
 
 
+def instance(shape: Shape) -> Shape:
+    """A new build123d shape of the same OCCT TShape at the same Location.
+
+    What ``copy.copy`` promises (build123d's ``__copy__`` shares the TShape
+    too), without its ``BRepBuilderAPI_Copy`` of the whole solid first, which
+    it then throws away: for the humanoid's polyhedral ellipsoids 0.1 s an
+    instance, 2 s of a 10-figure crowd's STEP. The label and colour are the
+    new shape's own; the geometry is shared, so OCCT writes it once.
+
+    Args:
+        shape: a build123d Shape (Solid, Compound, ...).
+
+    Returns:
+        A shape of the same class.
+    """
+    return type(shape)(shape.wrapped.Located(shape.wrapped.Location()))
+
+
 def to_assembly(root: Node, label: str | None = None) -> Compound:
     """A labelled build123d assembly of the tree.
 
@@ -214,7 +231,7 @@ def to_assembly(root: Node, label: str | None = None) -> Compound:
     def build(node: Node) -> Compound:
         kids: list[Shape] = []
         if node.drawn:
-            geometry = copy.copy(node.shape)
+            geometry = instance(node.shape)
             geometry.label = f"{node.symbol}_shape"
             geometry.color = Color(node.color)
             kids.append(geometry)
