@@ -1,5 +1,6 @@
 """armature.export: the files per model and pose, watertight, named parts, atomic."""
 
+import functools
 import zipfile
 import xml.etree.ElementTree as ET
 
@@ -87,14 +88,17 @@ def test_openscad_3mf_has_the_parts_named_and_coloured_as_build123d(model, expor
 
 
 AGREED = [m for m in models.names() if m != "crowd"]
-"""The models whose exported wholes are compared against OCCT's fused solid
+"""The models whose exported STLs are compared against OCCT's fused solid
 here: not the crowd, whose one-figure export pose is the humanoid's parts
 under prefixed names (15 s for what the humanoid's already shows; the
-crowd's wholes are compared pose by pose in test_compare)."""
+crowd's wholes are compared pose by pose in test_compare). The union of
+every model's OpenSCAD 3MF, the crowd's too, is compared below."""
 
 
+@functools.lru_cache(maxsize=None)
 def _build123d_whole(model: str):
-    """build123d's whole of the model's export pose: its placed symbols' union."""
+    """build123d's whole of the model's export pose: its placed symbols' union
+    (made once a worker: two tests below read it, neither changes it)."""
     from armature import compare
     from armature.tree import world_matrices_recursive
     from armature.whole import PlacedSymbol, union_faced
@@ -105,7 +109,7 @@ def _build123d_whole(model: str):
                         for n in root.walk() if n.shape is not None])
 
 
-@pytest.mark.parametrize("model", AGREED)
+@pytest.mark.parametrize("model", models.names())
 def test_the_union_of_the_openscad_3mfs_parts_agrees_with_build123d(model, exported):
     """manifold3d's union of the OpenSCAD 3MF's objects against build123d's
     whole (the union of its placed symbols, :mod:`armature.whole`, OCCT's
