@@ -21,8 +21,10 @@ KEEP_EVERY_NODE = {"hSTEP/ReadShapeCompoundMode": False, "ReduceObjects": False}
 PREFS = {"traffic": KEEP_EVERY_NODE, "crowd": KEEP_EVERY_NODE}
 STEP_POSES = model_poses()
 """Every shipped pose of every model (the crowd's stadium with ``ARMATURE_LARGE=1``,
-as every per-pose test: its STEP took 9.5 minutes and 9.5 GB to write before
-the kit's instances stopped copying each solid, see the README)."""
+as every per-pose test: its STEP takes 6 minutes and 9.4 GB to write, and
+FreeCAD had not read it in 20; README). The humanoid's six and the crowd's
+four others cost the fixture about 30 s (2026-12-16: 45 s alone, 16 s
+before they were added)."""
 
 
 def _tree(model, pose_name):
