@@ -19,11 +19,14 @@ MERGE_OFF = {"hSTEP/ReadShapeCompoundMode": False, "ReduceObjects": True}
 KEEP_EVERY_NODE = {"hSTEP/ReadShapeCompoundMode": False, "ReduceObjects": False}
 """The scenes' frames without geometry (traffic, crowd) need "Reduce number of objects" off too (README)."""
 PREFS = {"traffic": KEEP_EVERY_NODE, "crowd": KEEP_EVERY_NODE}
-STEP_POSES = model_poses()
-"""Every shipped pose of every model (the crowd's stadium with ``ARMATURE_LARGE=1``,
-as every per-pose test: its STEP takes 6 minutes and 9.4 GB to write, and
-FreeCAD had not read it in 20; README). The humanoid's six and the crowd's
-four others cost the fixture about 30 s (2026-12-16: 45 s alone, 16 s
+BEYOND_FREECAD = {("crowd", "stadium")}
+"""Poses whose STEP FreeCAD 0.20 does not read in any time a suite has: the
+1000-figure stadium (11,000 parts; 42 MB, 6 minutes and 9.4 GB to write) was
+still being imported after 20 minutes (2026-12-16, README). Left out even
+with ``ARMATURE_LARGE=1``, where the test could only time out."""
+STEP_POSES = [mp for mp in model_poses() if mp not in BEYOND_FREECAD]
+"""Every other shipped pose of every model. The humanoid's six and the
+crowd's four cost the fixture about 30 s (2026-12-16: 45 s alone, 16 s
 before they were added)."""
 
 
