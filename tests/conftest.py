@@ -112,6 +112,33 @@ def snapshot(folder: Path) -> dict[str, str]:
     return {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(folder.iterdir())}
 
 
+def cli_main(*argv: str) -> int:
+    """``armature ARGV`` in this process (``cli.main``: the command's own code,
+    without a new interpreter's imports); pytest's SIGTERM and SIGINT handlers,
+    which the command replaces, are put back, and argparse's refusal
+    (``SystemExit``) is returned as its exit code."""
+    import signal
+
+    from armature import cli
+
+    saved = {sig: signal.getsignal(sig) for sig in (signal.SIGTERM, signal.SIGINT)}
+    try:
+        return cli.main(list(argv))
+    except SystemExit as stop:
+        return stop.code
+    finally:
+        for sig, handler in saved.items():
+            signal.signal(sig, handler)
+
+
+def tool(name: str, package: str | None = None) -> str:
+    """The path of a program the suite runs; missing, the test fails saying
+    that ``make setup`` installs it (Debian's ``package``, default ``name``)."""
+    path = shutil.which(name)
+    assert path, f"{name} is missing: run `make setup` (it installs {package or name} with apt-get)"
+    return path
+
+
 def run_cli(*args: str, cwd: Path = ROOT) -> subprocess.CompletedProcess:
     """``python -m armature ARGS`` as a user would run it."""
     return subprocess.run([*ARMATURE, *args], cwd=cwd, capture_output=True, text=True, encoding="utf-8",

@@ -8,12 +8,9 @@ for and what the message must say after the file's path. A file in the folder
 without an entry here fails the suite, so the two cannot drift.
 """
 
-import signal
-
 import pytest
 
-from armature import cli
-from conftest import ROOT, run_cli, snapshot
+from conftest import ROOT, cli_main, run_cli, snapshot
 
 CORPUS = ROOT / "tests" / "bad_animations"
 
@@ -69,18 +66,8 @@ SUBPROCESS_CASES = ["unknown_pose.json", "times_not_increasing.json", "bad_easin
 process (``cli.main``, the same code, about 0.4 s cheaper each)."""
 
 
-def main(*argv: str) -> int:
-    """``cli.main`` in this process, pytest's signal handlers put back afterwards."""
-    saved = {sig: signal.getsignal(sig) for sig in (signal.SIGTERM, signal.SIGINT)}
-    try:
-        return cli.main(list(argv))
-    finally:
-        for sig, handler in saved.items():
-            signal.signal(sig, handler)
-
-
 def refused(capsys, model, anim, path, *extra):
-    code = main("animate", model, anim, "--poses", str(path), *extra)
+    code = cli_main("animate", model, anim, "--poses", str(path), *extra)
     out, err = capsys.readouterr()
     return code, out, err
 
@@ -117,7 +104,7 @@ def test_the_command_refuses(name, exports_dir):
 @pytest.mark.parametrize("name", ["unknown_pose.json", "times_not_increasing.json", "bad_easing.json"])
 def test_animations_refuses(name, capsys):
     model, _, message = EXPECTED[name]
-    code = main("animations", model, "--poses", str(CORPUS / name), "--json")
+    code = cli_main("animations", model, "--poses", str(CORPUS / name), "--json")
     out, err = capsys.readouterr()
     assert code == 2 and out == ""
     assert len(err.splitlines()) == 1 and message in err

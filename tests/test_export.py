@@ -9,7 +9,7 @@ import pytest
 import trimesh
 
 from armature import export, models, poses
-from conftest import export_pose, snapshot
+from conftest import cli_main, export_pose, snapshot
 
 PARTS = {"base", "lower_arm", "upper_arm", "gripper"}
 POSE = export_pose("robot_arm")
@@ -155,7 +155,8 @@ def test_exported_whole_meshes_agree(model, exported, record):
     volumes apart by at most the area times the export's deflection. The
     mesh comparison CI prints."""
     from armature import compare
-    from armature.mesh import TESSELLATION_TOLERANCE, read, surface_samples, tessellate
+    from armature.faceting import TESSELLATION_TOLERANCE
+    from armature.mesh import read, surface_samples, tessellate
     from armature.tolerance import FILE_PRECISION
     from armature.shapes import union
     from armature.tree import posed_parts
@@ -182,30 +183,16 @@ def test_a_coarser_deflection_is_asked_for_by_option_and_a_bad_one_refused(tmp_p
     ``--deflection 0.02`` (the comparison's) more; nonsense refused in one
     line, exit 2, nothing written. (``cli.main`` in this process: the same
     code as the command.)"""
-    import signal
-
-    from armature import cli
-
-    def main(*argv):
-        saved = {sig: signal.getsignal(sig) for sig in (signal.SIGTERM, signal.SIGINT)}
-        try:
-            return cli.main(list(argv))
-        except SystemExit as stop:   # argparse's refusal
-            return stop.code
-        finally:
-            for sig, handler in saved.items():
-                signal.signal(sig, handler)
-
     base = ("export", "robot_arm", "rest", "--only", "build123d", "--out")
-    assert main(*base, str(tmp_path / "default")) == 0
-    assert main(*base, str(tmp_path / "coarse"), "--deflection", "0.5") == 0
-    assert main(*base, str(tmp_path / "fine"), "--deflection", "0.02") == 0
+    assert cli_main(*base, str(tmp_path / "default")) == 0
+    assert cli_main(*base, str(tmp_path / "coarse"), "--deflection", "0.5") == 0
+    assert cli_main(*base, str(tmp_path / "fine"), "--deflection", "0.02") == 0
     faces = {k: len(trimesh.load(tmp_path / k / "robot_arm-rest-build123d.stl").faces)
              for k in ("default", "coarse", "fine")}
     assert faces["fine"] > 1.5 * faces["default"] and faces["default"] > faces["coarse"], faces
     capsys.readouterr()
     for bad in ("0", "nan", "ten"):
-        assert main(*base, str(tmp_path / "bad"), "--deflection", bad) == 2
+        assert cli_main(*base, str(tmp_path / "bad"), "--deflection", bad) == 2
         err = capsys.readouterr().err
         assert "--deflection" in err and len(err.strip().splitlines()) <= 2, err   # usage line, then the error
         assert not (tmp_path / "bad").exists()
@@ -223,17 +210,16 @@ def test_an_unwritable_exports_folder_is_a_clear_error_before_any_work(tmp_path)
                     "folder (--out DIR, or OUT=DIR for make) or make it writable")
 
 
-
 def test_the_default_deflection_is_the_exports_own_and_a_finer_one_the_comparisons():
     """The exports' default mesh is coarser than the comparison's; a
     ``--deflection`` at least as coarse takes the exports' angle, a finer one
     the comparison's (``0.02`` is the comparison's own mesh)."""
-    from armature import mesh
+    from armature import faceting
 
     assert export.deflection(None) == export.EXPORT_DEFLECTION == (0.1, export.COARSE_ANGULAR)
-    assert export.EXPORT_DEFLECTION[0] > mesh.TESSELLATION_TOLERANCE
+    assert export.EXPORT_DEFLECTION[0] > faceting.TESSELLATION_TOLERANCE
     assert export.deflection(0.5) == (0.5, export.COARSE_ANGULAR)
-    assert export.deflection(0.02) == (mesh.TESSELLATION_TOLERANCE, mesh.ANGULAR_TOLERANCE)
+    assert export.deflection(0.02) == (faceting.TESSELLATION_TOLERANCE, faceting.ANGULAR_TOLERANCE)
 
 
 @pytest.mark.parametrize("model", models.names())

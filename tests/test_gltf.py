@@ -24,7 +24,7 @@ from build123d import Color
 from armature import animation, gltf, models, poses, tree
 from armature.mesh import tessellate
 from armature.tree import world_matrices_recursive
-from conftest import ROOT, run_cli, snapshot
+from conftest import ROOT, cli_main, run_cli, snapshot
 
 FPS = 24
 ANIMATIONS = {m: animation.available(m)[0] for m in models.names()}
@@ -307,17 +307,8 @@ def test_export_format_glb_writes_the_still_glb_alone(tmp_path, capsys):
     """``armature export robot_arm wave --format glb`` (``cli.main`` in this
     process): exactly ``robot_arm-wave.glb``, the bytes ``armature gltf``
     writes, read back by pygltflib with the tree's node names."""
-    import signal
-
-    from armature import cli
-
     out = tmp_path / "out"
-    saved = {sig: signal.getsignal(sig) for sig in (signal.SIGTERM, signal.SIGINT)}
-    try:
-        assert cli.main(["export", "robot_arm", "wave", "--format", "glb", "--out", str(out)]) == 0
-    finally:
-        for sig, handler in saved.items():
-            signal.signal(sig, handler)
+    assert cli_main("export", "robot_arm", "wave", "--format", "glb", "--out", str(out)) == 0
     assert sorted(p.name for p in out.iterdir()) == ["robot_arm-wave.glb"]
     assert capsys.readouterr().out.split() == [str(out / "robot_arm-wave.glb")]
     assert (out / "robot_arm-wave.glb").read_bytes() == gltf.pose_bytes("robot_arm", poses.resolve("robot_arm", "wave"))

@@ -3,7 +3,6 @@ instance pose and streamed equals its union made whole; the 3MF of a large scene
 holds symbols once and parts as components; a cached export imports neither
 build123d nor trimesh."""
 
-import os
 import re
 import subprocess
 import sys
@@ -15,6 +14,7 @@ import trimesh
 
 from armature import csg, export, models, posed, poses, symbols
 from armature.tree import world_matrices_recursive
+from conftest import tool
 
 SCENE = ("crowd", "small")
 
@@ -40,14 +40,7 @@ def scene():
     pose = poses.resolve(model, pose_name)
     root = models.get(model).build(pose)
     world = {n: f.matrix for n, f in csg.node_frames(model, pose).items()}
-    meshes = {}
-
-    def mesh(symbol):
-        if symbol not in meshes:
-            meshes[symbol] = posed.clean(symbols.openscad_mesh(model, symbol))
-        return meshes[symbol]
-
-    return root, world, mesh
+    return root, world, posed.cleaned(lambda symbol: symbols.openscad_mesh(model, symbol))
 
 
 def test_a_scene_streamed_by_instance_pose_is_its_union_made_whole(scene, tmp_path):
@@ -139,7 +132,7 @@ def test_a_large_scenes_3mf_holds_each_symbol_once_and_every_part_as_a_component
     by_symbol = trimesh.load(tmp_path / "components" / name)
     assert len(by_symbol.geometry) == 6 and len(by_part.geometry) == 100
     assert _lib3mf_components(tmp_path / "components" / name) == parts
-    info = subprocess.run([_prusa_slicer(), "--info", str(tmp_path / "components" / name)],
+    info = subprocess.run([tool("prusa-slicer"), "--info", str(tmp_path / "components" / name)],
                           capture_output=True, text=True, timeout=120)
     assert info.returncode == 0 and info.stdout.count("manifold = yes") == 100, info.stdout[-2000:]
     a, b = by_part.to_geometry(), by_symbol.to_geometry()
@@ -160,14 +153,6 @@ def _lib3mf_components(path) -> list[str]:
     return found
 
 
-def _prusa_slicer() -> str:
-    import shutil
-
-    path = shutil.which("prusa-slicer")
-    assert path, "prusa-slicer is missing: make setup installs it"
-    return path
-
-
 def test_a_model_unioned_whole_beyond_the_limit_is_refused_by_name(monkeypatch, tmp_path):
     from armature.poses import PoseError
 
@@ -185,11 +170,10 @@ def test_an_export_whose_symbols_are_cached_imports_neither_build123d_nor_trimes
     args = ["export", "humanoid", "wave", "--out", str(tmp_path / "first")]
     code = ("import sys; from armature import cli; rc = cli.main(sys.argv[1:]); "
             "print(rc, 'build123d' in sys.modules, 'trimesh' in sys.modules, file=sys.stderr)")
-    env = {**os.environ}
-    first = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, env=env)
+    first = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True)
     assert first.returncode == 0, first.stderr
     args[-1] = str(tmp_path / "second")
-    second = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, env=env)
+    second = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True)
     assert second.returncode == 0, second.stderr
     assert second.stderr.strip().splitlines()[-1] == "0 False False", second.stderr
     assert len(list((tmp_path / "second").iterdir())) == 4

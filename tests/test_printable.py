@@ -7,7 +7,6 @@ installs them).
 """
 
 import re
-import shutil
 import subprocess
 
 import numpy as np
@@ -15,7 +14,7 @@ import pytest
 import trimesh
 
 from armature import models, poses
-from conftest import export_pose
+from conftest import export_pose, tool
 
 
 PRINTED = [m for m in models.names() if m != "crowd"]
@@ -37,14 +36,8 @@ def files(request, exported):
     return request.param, exported(request.param)
 
 
-def _tool(name):
-    path = shutil.which(name)
-    assert path, f"{name} is missing: run `make setup` (it installs it with apt-get)"
-    return path
-
-
 def _admesh(path):
-    out = subprocess.run([_tool("admesh"), str(path)], capture_output=True, text=True, encoding="utf-8", errors="replace", timeout=120).stdout
+    out = subprocess.run([tool("admesh"), str(path)], capture_output=True, text=True, encoding="utf-8", errors="replace", timeout=120).stdout
     figures = {}
     for key in ("Total disconnected facets", "Degenerate facets", "Backwards edges"):
         m = re.search(rf"{key}\s*:\s*(\d+)", out)
@@ -79,7 +72,7 @@ def test_prusaslicer_slices_the_3mf_and_names_its_parts(exported, model, impl, t
     every object it printed (``; printing object <name> id:<n> copy 0``)."""
     paths = exported(model)
     gcode = tmp_path / f"{model}.gcode"
-    proc = subprocess.run([_tool("prusa-slicer"), "--export-gcode", "--gcode-label-objects", "--layer-height", "0.3",
+    proc = subprocess.run([tool("prusa-slicer"), "--export-gcode", "--gcode-label-objects", "--layer-height", "0.3",
                            "--fill-density", "0", "--perimeters", "1", "--skirts", "0",
                            "--bed-shape", "0x0,600x0,600x600,0x600", "--center", "300,300",
                            "--output", str(gcode), str(paths[f"{impl}.3mf"])],

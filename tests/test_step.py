@@ -4,14 +4,13 @@ the volume of the kit's exact solid."""
 
 import json
 import os
-import shutil
 import subprocess
 
 import pytest
 
 from armature import models, poses
 from armature.step import write_step
-from conftest import ROOT, model_poses, run_cli
+from conftest import ROOT, model_poses, run_cli, tool
 
 VOLUME_RTOL = 1e-3
 MERGE_OFF = {"hSTEP/ReadShapeCompoundMode": False, "ReduceObjects": True}
@@ -41,8 +40,7 @@ def freecad(tmp_path_factory):
     Returns:
         (model, pose) -> the objects FreeCAD made (type, label, volume, elements).
     """
-    freecadcmd = shutil.which("freecadcmd")
-    assert freecadcmd, "freecadcmd is missing: run `make setup` (it installs Debian's freecad)"
+    freecadcmd = tool("freecadcmd", "freecad")
     work = tmp_path_factory.mktemp("freecad")
     jobs, keys = [], {}
     for model, pose_name in STEP_POSES:

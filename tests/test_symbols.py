@@ -86,7 +86,7 @@ def test_the_build123d_symbol_is_the_node_solid_meshed_once(monkeypatch):
     """The cached mesh of a symbol is OCCT's mesh of a node's solid, placed
     by the Python tree's world matrix it lies on the posed part; a second call
     meshes nothing."""
-    from armature import mesh, tree
+    from armature import faceting, mesh, tree
 
     wheel = symbols.build123d_symbol("car", "wheel")
     root = models.get("car").build(poses.resolve("car", "reverse"))
@@ -95,7 +95,7 @@ def test_the_build123d_symbol_is_the_node_solid_meshed_once(monkeypatch):
     posed = tree.posed_parts(root)["front_left_wheel"]
     placed = symbols.place(wheel, world[node.name])
     exact = mesh.tessellate(posed)
-    assert compare.vertex_distances(placed.vertices, exact).max() < 1e-6 + 2 * mesh.TESSELLATION_TOLERANCE
+    assert compare.vertex_distances(placed.vertices, exact).max() < 1e-6 + 2 * faceting.TESSELLATION_TOLERANCE
     assert placed.volume == pytest.approx(exact.volume, rel=1e-6)
 
     monkeypatch.setattr(mesh, "tessellate", lambda *a, **k: pytest.fail("meshed a cached symbol"))

@@ -3,7 +3,6 @@ kinematics puts every link where the tree puts its node in every shipped pose,
 and the joint limits are the Customizer's sliders."""
 
 import math
-import shutil
 import subprocess
 
 import numpy as np
@@ -12,7 +11,7 @@ import trimesh
 
 from armature import joints, models, poses, tree, urdf
 from armature.joints import is_scene
-from conftest import run_cli
+from conftest import run_cli, tool
 
 ROBOTS = [m for m in models.names() if not is_scene(m)]
 FK_ATOL = 1e-6  # metres, and for the rotation's entries
@@ -41,9 +40,7 @@ def test_the_robots():
 
 @pytest.mark.parametrize("model", ROBOTS)
 def test_check_urdf_accepts_it(urdf_dir, model):
-    tool = shutil.which("check_urdf")
-    assert tool, "check_urdf is missing: run `make setup` (it installs liburdfdom-tools)"
-    proc = subprocess.run([tool, str(urdf_dir / model / f"{model}.urdf")], capture_output=True, text=True,
+    proc = subprocess.run([tool("check_urdf", "liburdfdom-tools"), str(urdf_dir / model / f"{model}.urdf")], capture_output=True, text=True,
                           timeout=60, stdin=subprocess.DEVNULL)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "Successfully Parsed XML" in proc.stdout and "root Link: world" in proc.stdout

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from armature import compare, models, poses, symbols
-from armature.mesh import TESSELLATION_TOLERANCE, surface_samples, tessellate
+from armature.faceting import TESSELLATION_TOLERANCE
+from armature.mesh import surface_samples, tessellate
 from armature.shapes import cube, union
 from armature.tolerance import FILE_PRECISION, EdgeZone, SurfaceTolerance
 from armature.tree import posed_parts, world_matrices_recursive

@@ -51,6 +51,9 @@ from typing import TYPE_CHECKING, Callable
 from armature import atomic, canonical, models, paths, poses
 
 if TYPE_CHECKING:
+    import numpy as np
+
+    from armature.posed import Mesh
     from armature.tree import Node
 
 IMPLEMENTATIONS = ("openscad", "build123d")
@@ -216,7 +219,7 @@ refused."""
 
 
 def _write_meshes(job: Plan, out_dir: Path, implementation: str, formats: tuple[str, ...], root: Node,
-                  world: dict, symbol_mesh) -> list[Path]:
+                  world: dict[str, np.ndarray], symbol_mesh: Callable[[str], Mesh]) -> list[Path]:
     """Write the STL (the union of the placed symbol meshes, streamed) and
     the 3MF (one named, coloured object per part) of one implementation,
     each through a temporary, in canonical form.

@@ -15,7 +15,8 @@ The layout follows the model's tree, the lecture's hierarchy:
   frame (:func:`armature.mesh.tessellate`), used by every node that
   instances it: the car's four wheels share one mesh, as they share one
   shape. Each mesh's primitive has the part's colour as a material
-  (``baseColorFactor``, build123d's RGBA of ``Node.color``).
+  (``baseColorFactor``, :func:`armature.colors.rgba` of ``Node.color``,
+  build123d's ``Color`` of the name).
 - **One animation** (animated files only), named after the animation: for
   every node whose local transform changes, a ``rotation`` and/or a
   ``translation`` channel, sampled at the frame rate and at every keyframe's
@@ -140,9 +141,9 @@ class _Layout:
 
 
 def _rgba(color: str) -> list[float]:
-    from build123d import Color
+    from armature.colors import rgba
 
-    return [round(float(c), 6) for c in tuple(Color(color))]
+    return [round(float(c), 6) for c in rgba(color)]
 
 
 def _trs(local: np.ndarray) -> tuple[list[float], list[float]]:

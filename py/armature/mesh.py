@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from armature.faceting import ANGULAR_TOLERANCE, TESSELLATION_TOLERANCE  # noqa: E402,F401 (their home is faceting)
+from armature.faceting import ANGULAR_TOLERANCE, TESSELLATION_TOLERANCE
 
 
 def face_triangulation(face) -> tuple[float, float]:

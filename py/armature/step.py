@@ -36,8 +36,8 @@ WRITE_PCURVES = False
 the surfaces (planes, cylinders and cones here), and the humanoid's
 polyhedral ellipsoids, two 2D curves on every one of their thousands of
 edges, made its STEP 2.5 times larger (9.8 MB against 3.8 MB) and FreeCAD
-read it in 3.1-3.7 s against 2.3-2.6 s (measured 2026-12-16); the suite's
-FreeCAD test holds every part's volume as read back either way."""
+read it in 3.1-3.7 s against 2.3-2.6 s (measured 2026-12-16), with the same
+part volumes (the suite's FreeCAD test holds them on the file as written)."""
 
 
 def write_step(root: Node, path: Path | str) -> Path:
@@ -55,11 +55,15 @@ def write_step(root: Node, path: Path | str) -> Path:
     Raises:
         RuntimeError: OCCT's writer failed.
     """
+    from io import BytesIO
+
     from build123d import export_step
 
     path = Path(path)
     top = to_assembly(root).children[0]
     top.parent = None  # the root part alone: OCCT writes a part that has a parent as nothing
-    with atomic.target(path) as tmp:
-        export_step(top, tmp, write_pcurves=WRITE_PCURVES, timestamp=STEP_TIMESTAMP)
-    return canonical.rewrite(path)
+    written = BytesIO()
+    export_step(top, written, write_pcurves=WRITE_PCURVES, timestamp=STEP_TIMESTAMP)  # raises where OCCT fails
+    with atomic.target(path) as tmp:   # canonical as written: one file, one rename
+        tmp.write_bytes(canonical.step_bytes(written.getvalue()))
+    return path

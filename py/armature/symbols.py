@@ -215,14 +215,19 @@ def place(mesh: trimesh.Trimesh, matrix: np.ndarray) -> trimesh.Trimesh:
     return trimesh.Trimesh(moved.vertices, moved.faces, process=False)
 
 
-def openscad_mesh(model: str, symbol: str) -> Mesh:
-    """:func:`openscad_symbol` as arrays (a cached one read without trimesh)."""
-    key = openscad_key(model, symbol)
+def _arrays(key: str, make) -> Mesh:
+    """The cached mesh of ``key`` as arrays (no trimesh), else ``make(key)``'s
+    (which renders or meshes it, caches it and returns a trimesh)."""
     cached = _load_arrays(_cache(key))
     if cached is not None:
         return cached
-    m = openscad_symbol(model, symbol, key=key)
+    m = make(key)
     return Mesh(np.asarray(m.vertices), np.asarray(m.faces))
+
+
+def openscad_mesh(model: str, symbol: str) -> Mesh:
+    """:func:`openscad_symbol` as arrays (a cached one read without trimesh)."""
+    return _arrays(openscad_key(model, symbol), lambda key: openscad_symbol(model, symbol, key=key))
 
 
 def openscad_meshes(model: str, names) -> dict[str, Mesh]:
@@ -235,12 +240,8 @@ def openscad_meshes(model: str, names) -> dict[str, Mesh]:
 
 def build123d_mesh(model: str, symbol: str, root=None, deflection: tuple[float, float] | None = None) -> Mesh:
     """:func:`build123d_symbol` as arrays (a cached one read without trimesh nor build123d)."""
-    key = build123d_key(model, symbol, deflection)
-    cached = _load_arrays(_cache(key))
-    if cached is not None:
-        return cached
-    m = build123d_symbol(model, symbol, root, deflection, key)
-    return Mesh(np.asarray(m.vertices), np.asarray(m.faces))
+    return _arrays(build123d_key(model, symbol, deflection),
+                   lambda key: build123d_symbol(model, symbol, root, deflection, key))
 
 
 def instanced_openscad(model: str, pose: Mapping[str, float]) -> trimesh.Trimesh:
@@ -295,8 +296,8 @@ def build123d_symbol(model: str, symbol: str, root=None,
         root: a built tree of the model to take the solid from; default the
             model in its default pose (a symbol's solid is the same in every pose).
         deflection: (linear mm, angular radians) of OCCT's mesh; default the
-            comparison's (:data:`armature.mesh.TESSELLATION_TOLERANCE`,
-            :data:`armature.mesh.ANGULAR_TOLERANCE`). Another deflection
+            comparison's (:data:`armature.faceting.TESSELLATION_TOLERANCE`,
+            :data:`armature.faceting.ANGULAR_TOLERANCE`). Another deflection
             meshes a copy of the solid, so the comparison's fine mesh, which
             lives on the solid, is kept.
         key: its :func:`build123d_key`, when the caller has it already.
@@ -309,14 +310,14 @@ def build123d_symbol(model: str, symbol: str, root=None,
     if cached is not None:
         return cached
     from armature import joints
-    from armature.mesh import ANGULAR_TOLERANCE, TESSELLATION_TOLERANCE, tessellate
+    from armature.mesh import tessellate
 
     if root is None:
         root = models.get(model).build({p.name: p.default for p in joints.parameters(model)})
     node = next((n for n in root.walk() if n.symbol == symbol and n.drawn), None)
     if node is None:
         raise KeyError(f"{model}: no node draws the symbol {symbol!r}")
-    if deflection is None or deflection == (TESSELLATION_TOLERANCE, ANGULAR_TOLERANCE):
+    if deflection is None or deflection == (faceting.TESSELLATION_TOLERANCE, faceting.ANGULAR_TOLERANCE):
         mesh = tessellate(node.shape)  # the comparison's mesh, which lives on the solid
     else:
         from build123d import Shape

@@ -125,7 +125,7 @@ def robot(model: str) -> tuple[ET.Element, dict[str, object]]:
         raise ValueError(f"{model} is a scene (its Customizer has a {joints.SCENE_TAB} tab), many models in one: "
                          "it has no URDF meaning; write the URDF of the model it places")
     root = models.get(model).build({name: p.default for name, p in params.items()})
-    from build123d import Color
+    from armature.colors import rgba
 
     xml = ET.Element("robot", name=model)
     xml.append(ET.Comment(f" Armature: {model}, from scad/{model}.scad's Customizer and "
@@ -198,7 +198,7 @@ def robot(model: str) -> tuple[ET.Element, dict[str, object]]:
     visit(root, ROOT_LINK)
     for name in colors:
         material = ET.SubElement(xml, "material", name=name)
-        ET.SubElement(material, "color", rgba=" ".join(_num(c) for c in tuple(Color(name))))
+        ET.SubElement(material, "color", rgba=" ".join(_num(c) for c in rgba(name)))
     xml.extend(links)
     xml.extend(joint_elements)
     return xml, shapes
