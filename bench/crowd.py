@@ -53,9 +53,9 @@ sys.path.insert(0, {py!r})
 job, poses_file, pose, out, limit = {args!r}
 start = time.perf_counter()
 ok = True
-from armature import engines, export, models, openscad, poses as _poses
+from armature import engine_choice, export, models, openscad, poses as _poses
 if job in ("manifold whole", "cgal whole"):
-    with engines.using(job.split()[0]):
+    with engine_choice.using(job.split()[0]):
         try:
             openscad.run(models.scad("crowd"), os.path.join(out, "whole.stl"),
                          _poses.resolve("crowd", pose, poses_file), timeout=limit)

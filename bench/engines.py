@@ -42,7 +42,7 @@ def main() -> int:
     start = time.perf_counter()
     import build123d  # noqa: F401
     import_s = time.perf_counter() - start
-    from armature import compare, engines, export
+    from armature import compare, engine_choice, engines, export
 
     found, _ = engines.survey()
     rows = []
@@ -50,9 +50,9 @@ def main() -> int:
         for model in args.models:
             (job,) = export.plan(args.pose, model)
             for backend in engines.BACKENDS:
-                with engines.using(backend):
+                with engine_choice.using(backend):
                     try:
-                        choice = engines.choose()
+                        choice = engine_choice.choose()
                     except engines.OpenSCADError as exc:
                         rows.append((model, backend, "-", "-", "-", str(exc)[:40]))
                         continue

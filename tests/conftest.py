@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-from armature import models, poses
+from armature import figures, models, poses
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -204,7 +204,7 @@ def exported(tmp_path_factory):
 
 
 COMPARISONS: list = []
-"""Every compare.Report the suite made through ``record``, printed at the end."""
+"""Every armature.figures.Report the suite made through ``record``, printed at the end."""
 
 
 @pytest.fixture

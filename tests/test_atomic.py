@@ -10,7 +10,7 @@ import time
 
 import pytest
 
-from armature import atomic, engines
+from armature import atomic, engine_choice, engines
 from conftest import ROOT, snapshot
 
 
@@ -88,7 +88,7 @@ def _start_export(out):
     to rendering, not 2-3 s of asking the engines what they can do."""
     work = out.parent / "export-work"
     (work / "cache").mkdir(parents=True, exist_ok=True)
-    engines.choose("mesh", note=False)  # probed, into this session's cache
+    engine_choice.choose("mesh", note=False)  # probed, into this session's cache
     shutil.copy(engines.cache_dir() / "engines.json", work / "cache" / "engines.json")
     env = {**os.environ, "TMPDIR": str(work), "ARMATURE_CACHE": str(work / "cache")}
     return subprocess.Popen([sys.executable, "-m", "armature", "export", "robot_arm", "wave", "--out", str(out)],
@@ -112,7 +112,7 @@ def _openscad_children(out):
     use, as the runner starts it (``openscad --hardwarnings ...`` or
     ``node openscad_wasm.mjs --hardwarnings ...``). Other tests' runs, in
     another xdist worker, write elsewhere."""
-    pattern = (re.escape(" ".join(engines.choose("mesh", note=False).argv())) + ".*"
+    pattern = (re.escape(" ".join(engine_choice.choose("mesh", note=False).argv())) + ".*"
                + re.escape(str(out.parent / "export-work")))
     out = subprocess.run(["pgrep", "-f", pattern], capture_output=True, text=True, encoding="utf-8", errors="replace")
     return out.stdout.split()

@@ -9,7 +9,7 @@ import pytest
 import trimesh
 
 from armature import canonical, export
-from armature.compare import union_meshes
+from armature.surfaces import union_meshes
 from conftest import snapshot
 
 

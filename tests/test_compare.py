@@ -17,9 +17,9 @@ import pytest
 import trimesh
 from build123d import Location
 
-from armature import compare, engines, frames, joints, models, openscad, paths, poses
+from armature import compare, engine_choice, frames, joints, models, openscad, paths, poses, surfaces
 from armature import report as reports
-from armature.compare import SURFACE_FIGURES, VOLUME_FIGURE
+from armature.figures import PLACEMENT_FIGURE, SURFACE_FIGURES, VOLUME_FIGURE
 from armature.mesh import read
 from armature.models import humanoid, robot_arm
 from armature.shapes import cube, union
@@ -56,7 +56,7 @@ def test_every_model_in_every_pose_agrees(model, pose_name, record):
     assert report.whole is not None and report.whole.ok
     assert report.whole.name.startswith("whole (by instance pose") == scene, report.whole.name
     for part in report.parts:
-        assert [f.name for f in part.figures] == [A_TO_B, B_TO_A, VOLUME_FIGURE, compare.PLACEMENT_FIGURE]
+        assert [f.name for f in part.figures] == [A_TO_B, B_TO_A, VOLUME_FIGURE, PLACEMENT_FIGURE]
         for f in part.figures:
             assert 0 <= f.value <= f.tolerance, (part.name, f)
         assert part.distance.tolerance < 0.5, part.name
@@ -77,8 +77,8 @@ def test_the_gui_engine_agrees_too(model, record):
     GUI's engine, draws every model in one pose, held to the same comparison,
     so the GUI never drifts from the exports."""
     pose_name = export_pose(model)
-    with engines.using("cgal"):
-        assert engines.choose().engine.version[:2] == (2021, 1)
+    with engine_choice.using("cgal"):
+        assert engine_choice.choose().engine.version[:2] == (2021, 1)
         report = record(compare.compare(model, pose_name, whole=CGAL_WHOLE.get(model, "parts")))
     report.pose = f"{pose_name} (CGAL)"
     assert report.ok, report.table()
@@ -94,8 +94,8 @@ def test_a_one_degree_joint_error_on_one_side_is_found():
     assert report.failed == ["upper_arm", "gripper", "whole"], report.table()
     assert "upper_arm" in report.table() and "MISMATCH" in report.table()
     for part in report.parts[2:]:
-        assert part.failed_figures == [compare.PLACEMENT_FIGURE], part.figures
-        assert part.figure(compare.PLACEMENT_FIGURE).value > 0.5   # about 80 mm x 1 degree
+        assert part.failed_figures == [PLACEMENT_FIGURE], part.figures
+        assert part.figure(PLACEMENT_FIGURE).value > 0.5   # about 80 mm x 1 degree
 
 
 def test_a_half_millimetre_link_error_on_one_side_is_found():
@@ -259,7 +259,7 @@ def test_part_symmetric_difference_alone_fails(tmp_path):
     from armature.tree import posed_parts
 
     solid = posed_parts(robot_arm.build(poses.resolve("robot_arm", "wave")))["upper_arm"]
-    report = compare.compare_shape("upper_arm", _inside_out(_rendered("robot_arm", "wave", "upper_arm", tmp_path)),
+    report = surfaces.compare_shape("upper_arm", _inside_out(_rendered("robot_arm", "wave", "upper_arm", tmp_path)),
                                    solid)
     assert report.failed_figures == [VOLUME_FIGURE], report.figures
 
@@ -278,9 +278,9 @@ def test_whole_surface_build123d_to_openscad_alone_fails(tmp_path):
     from armature.tree import posed_parts
 
     solids = posed_parts(robot_arm.build(poses.resolve("robot_arm", "wave")))
-    scad_whole = compare.union_meshes([_rendered("robot_arm", "wave", n, tmp_path) for n in solids])
+    scad_whole = surfaces.union_meshes([_rendered("robot_arm", "wave", n, tmp_path) for n in solids])
     fused = union(list(solids.values()) + [frames.translate((0, 0, -10)) * cube((1, 1, 1))])
-    report = compare.compare_shape("whole", scad_whole, fused, compare.WHOLE_SAMPLE_SPACING)
+    report = surfaces.compare_shape("whole", scad_whole, fused, compare.WHOLE_SAMPLE_SPACING)
     assert report.failed_figures == [B_TO_A], report.figures
 
 
@@ -288,8 +288,8 @@ def test_whole_symmetric_difference_alone_fails(tmp_path):
     from armature.tree import posed_parts
 
     solids = posed_parts(robot_arm.build(poses.resolve("robot_arm", "wave")))
-    scad_whole = compare.union_meshes([_rendered("robot_arm", "wave", n, tmp_path) for n in solids])
-    report = compare.compare_shape("whole", _inside_out(scad_whole), union(list(solids.values())),
+    scad_whole = surfaces.union_meshes([_rendered("robot_arm", "wave", n, tmp_path) for n in solids])
+    report = surfaces.compare_shape("whole", _inside_out(scad_whole), union(list(solids.values())),
                                    compare.WHOLE_SAMPLE_SPACING)
     assert report.failed_figures == [VOLUME_FIGURE], report.figures
 
@@ -298,7 +298,7 @@ def test_report_table_and_json_carry_every_figure():
     report = compare.compare("robot_arm", "rest", whole=None, parts=["gripper"])
     data = report.as_dict()
     figures = data["parts"][0]["figures"]
-    assert [f["name"] for f in figures] == [A_TO_B, B_TO_A, VOLUME_FIGURE, compare.PLACEMENT_FIGURE]
+    assert [f["name"] for f in figures] == [A_TO_B, B_TO_A, VOLUME_FIGURE, PLACEMENT_FIGURE]
     assert all(f["tolerance"] > 0 and f["value"] >= 0 and f["ok"] for f in figures)
     assert figures[0]["kind"] == "plane" and len(figures[0]["where"]) == 3
     assert data["tolerance_per_face_kind"][0]["kind"] == "plane"

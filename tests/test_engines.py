@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 import trimesh
 
-from armature import engines, models, openscad, poses
-from armature.compare import vertex_distances
+from armature import engine_choice, engines, models, openscad, poses
+from armature.surfaces import vertex_distances
 from armature.mesh import read
 from conftest import ARMATURE, ROOT, snapshot
 
@@ -92,7 +92,7 @@ def test_errors_and_warnings_fail_on_the_manifold_engine_too(wasm, tmp_path, tex
     scad.write_text(text)
     out = tmp_path / "m.stl"
     out.write_bytes(b"earlier")
-    with engines.using("manifold"), pytest.raises(openscad.OpenSCADError, match=what):
+    with engine_choice.using("manifold"), pytest.raises(openscad.OpenSCADError, match=what):
         openscad.run(scad, out)
     assert out.read_bytes() == b"earlier"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["m.scad", "m.stl"]
@@ -104,8 +104,8 @@ def test_the_forced_engine_renders(tmp_path, backend, log_says):
     the native 2021.01; each says so in its log."""
     scad = tmp_path / "m.scad"
     scad.write_text("difference() { cube(10); sphere(5); }\n")
-    with engines.using(backend):
-        choice = engines.choose()
+    with engine_choice.using(backend):
+        choice = engine_choice.choose()
         log = openscad.run(scad, tmp_path / "m.stl")
     assert choice.backend == backend
     assert ("--backend=manifold" in choice.argv()) == (backend == "manifold")
@@ -115,9 +115,9 @@ def test_the_forced_engine_renders(tmp_path, backend, log_says):
 
 def test_the_default_renders_meshes_with_manifold_and_pictures_natively(monkeypatch):
     monkeypatch.delenv("ARMATURE_ENGINE", raising=False)
-    assert engines.choose("mesh").backend == "manifold"
-    assert engines.choose("png").engine.kind == "native"
-    assert engines.choose("csg").engine.kind == "native"  # no geometry: the quickest to start
+    assert engine_choice.choose("mesh").backend == "manifold"
+    assert engine_choice.choose("png").engine.kind == "native"
+    assert engine_choice.choose("csg").engine.kind == "native"  # no geometry: the quickest to start
 
 
 @pytest.mark.parametrize("setting, backend, kind", [("manifold", "manifold", "wasm"), ("cgal", "cgal", "native")])
@@ -171,7 +171,7 @@ def test_the_two_engines_draw_the_same_part(tmp_path):
     pose = poses.resolve("humanoid", "wave")
     meshes = {}
     for backend in ("cgal", "manifold"):
-        with engines.using(backend):
+        with engine_choice.using(backend):
             out = tmp_path / f"torso-{backend}.stl"
             openscad.run(models.scad("humanoid"), out, {**pose, "part": "torso"})
             meshes[backend] = read(out)

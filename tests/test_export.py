@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from armature import export, models, poses
+from armature import export, figures, models, poses, surfaces
 from conftest import cli_main, export_pose, snapshot
 
 PARTS = {"base", "lower_arm", "upper_arm", "gripper"}
@@ -124,7 +124,7 @@ def test_the_union_of_the_openscad_3mfs_parts_agrees_with_build123d(model, expor
         mesh.merge_vertices()
         meshes.append(mesh)
     whole = _build123d_whole(model)
-    report = compare.compare_faced("whole (openscad 3mf)", compare.union_meshes(meshes), whole.faced,
+    report = surfaces.compare_faced("whole (openscad 3mf)", surfaces.union_meshes(meshes), whole.faced,
                                    whole.tolerance, compare.WHOLE_SAMPLE_SPACING)
     assert report.ok, [(f.name, f.value, f.tolerance, f.kind) for f in report.figures]
 
@@ -163,9 +163,9 @@ def test_exported_whole_meshes_agree(model, exported, record):
 
     files = exported(model)
     whole = _build123d_whole(model)
-    report = compare.compare_faced("whole (openscad)", read(files["openscad.stl"]), whole.faced, whole.tolerance,
+    report = surfaces.compare_faced("whole (openscad)", read(files["openscad.stl"]), whole.faced, whole.tolerance,
                                    compare.WHOLE_SAMPLE_SPACING)
-    record(compare.Report(model, export_pose(model) + " (export)", [], report))
+    record(figures.Report(model, export_pose(model) + " (export)", [], report))
     print(model, "\n".join(f"  {f.name}: {f.value:.5f} <= {f.tolerance:.5f}" for f in report.figures))
     assert report.ok, [(f.name, f.value, f.tolerance, f.kind, f.where) for f in report.figures]
     fused = union(list(posed_parts(models.get(model).build(poses.resolve(model, export_pose(model)))).values()))
@@ -175,7 +175,7 @@ def test_exported_whole_meshes_agree(model, exported, record):
     assert abs(exported_b123d.volume - faced.volume) <= faced.area * export.EXPORT_DEFLECTION[0]
     np.testing.assert_allclose(exported_b123d.bounds, faced.bounds, atol=bound)
     for a, b in ((exported_b123d, faced), (faced, exported_b123d)):
-        assert compare.vertex_distances(surface_samples(a, 1.0)[0], b).max() <= bound
+        assert surfaces.vertex_distances(surface_samples(a, 1.0)[0], b).max() <= bound
 
 
 def test_a_coarser_deflection_is_asked_for_by_option_and_a_bad_one_refused(tmp_path, capsys):

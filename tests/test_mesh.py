@@ -6,7 +6,7 @@ import trimesh
 from scipy.spatial import cKDTree
 
 from armature import models, poses
-from armature.compare import point_distances
+from armature.surfaces import point_distances
 from armature.mesh import SAMPLE_SPACING, faces_of, surface_samples, tessellate, tessellate_faces
 from armature.tree import posed_parts
 

@@ -6,7 +6,7 @@ import shutil
 import numpy as np
 import pytest
 
-from armature import compare, csg, joints, paths, poses, scene
+from armature import compare, csg, figures, joints, layout, paths, poses, scene
 from armature.models import crowd
 from armature.tree import world_matrices_recursive
 
@@ -31,7 +31,7 @@ def test_the_wave_swings_each_columns_arms_in_turn():
     assert crowd.wave_swing(90 + 180 + 1, 0) == pytest.approx(0.0, abs=1e-9)    # passed: down again
     root = crowd.build(poses.resolve("crowd", "stadium"))
     world = world_matrices_recursive(root)
-    groups = scene.instance_poses(root, world)
+    groups = layout.instance_poses(root, world)
     assert sum(len(g.instances) for g in groups) == 1000
     assert 2 < len(groups) <= crowd.COLUMNS
     # figure 17 and figure 57 stand in one column, one row apart
@@ -65,7 +65,7 @@ def test_one_joint_of_one_figure_among_1000_off_on_one_side_is_found(tmp_path, m
     report = compare.compare("crowd", "stadium", whole=None)
     assert report.failed == ["figure537_left_lower_arm"], report.failed[:10]
     (part,) = [p for p in report.parts if not p.ok]
-    assert part.failed_figures == [compare.PLACEMENT_FIGURE]
+    assert part.failed_figures == [figures.PLACEMENT_FIGURE]
     assert len(report.parts) == 10000
 
 
@@ -88,14 +88,14 @@ def test_the_whole_by_instance_pose_fails_on_a_moved_node_and_gives_way_where_in
     0.1 mm (its placement figure aside) fails both surface figures; and two
     figures' boxes meeting hand the whole back to one union (``None``)."""
     root, world, scad_world, scad_mesh, py_mesh = _instances({"count": 3, "spacing": 100, "phase": 20})
-    groups = scene.instance_poses(root, world)
+    groups = layout.instance_poses(root, world)
     assert [len(g.instances) for g in groups] == [1, 2]     # figure 0 on the wave, 1 and 2 at rest
     moved = dict(scad_world)
     shift = np.eye(4)
     shift[0, 3] = 0.1
     moved["figure0_head"] = shift @ moved["figure0_head"]
     bad = scene.compare_instances(groups[:1], root, world, moved, scad_mesh, py_mesh, compare.WHOLE_SAMPLE_SPACING)
-    assert set(bad.failed_figures) >= set(compare.SURFACE_FIGURES), bad.figures
+    assert set(bad.failed_figures) >= set(figures.SURFACE_FIGURES), bad.figures
     assert bad.name == "whole (by instance pose: 1 of 1 instances)"
     crowded = dict(scad_world)
     crowded["figure1_torso"] = scad_world["figure0_torso"]

@@ -92,11 +92,11 @@ def test_unknown_output_format_is_refused(tmp_path):
 def test_hidden_and_shown_parameters_reach_both_engines(tmp_path, backend):
     """A Customizer parameter goes in the parameter set; a hidden one (``part``)
     as ``-D``, since OpenSCAD 2025 applies a set to shown parameters only."""
-    from armature import engines
+    from armature import engine_choice
 
     scad = _scad(tmp_path, 'size = 10; // [1:20]\n/* [Hidden] */\npart = "all";\n'
                            'if (part == "box") cube(size); else sphere(size);\n')
     out = tmp_path / "m.csg"
-    with engines.using(backend):
+    with engine_choice.using(backend):
         openscad.run(scad, out, {"size": 7, "part": "box"})
     assert "cube(size = [7, 7, 7]" in out.read_text()

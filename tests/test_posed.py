@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from armature import csg, export, models, posed, poses, symbols
+from armature import csg, export, layout, models, posed, poses, symbols
 from armature.tree import world_matrices_recursive
 from conftest import tool
 
@@ -28,7 +28,7 @@ the instance's frame a few facets differently from the world's (measured
 
 def _difference(a, b) -> float:
     """The symmetric difference (mm3) of two STL files' solids."""
-    from armature.compare import symmetric_difference
+    from armature.surfaces import symmetric_difference
 
     return symmetric_difference(trimesh.load(a), trimesh.load(b))
 
@@ -48,12 +48,12 @@ def test_a_scene_streamed_by_instance_pose_is_its_union_made_whole(scene, tmp_pa
     figure, streamed, has the facets of one manifold3d union of all 100 placed
     parts (their symmetric difference under 1 mm3), each instance's facets sorted."""
     root, world, mesh = scene
-    lay = posed.layout(root, world, lambda s: mesh(s).bounds)
+    lay = layout.layout(root, world, lambda s: mesh(s).bounds)
     assert len(lay.instances) == 10 and 2 <= len(lay.groups) < 10
     stl = tmp_path / "by_instance.stl"
     count = posed.write_stl(stl, lay, posed.group_unions(lay, mesh))
 
-    whole = posed.Layout([[posed.Drawn(n.name, n.symbol, world[n.name]) for n in root.walk() if n.drawn]],
+    whole = layout.Layout([[layout.Drawn(n.name, n.symbol, world[n.name]) for n in root.walk() if n.drawn]],
                          [("crowd", 0, np.eye(4))])
     reference = tmp_path / "whole.stl"
     assert abs(posed.write_stl(reference, whole, posed.group_unions(whole, mesh)) - count) < 1e-3 * count
@@ -62,7 +62,7 @@ def test_a_scene_streamed_by_instance_pose_is_its_union_made_whole(scene, tmp_pa
 
     data = stl.read_bytes()
     records = [data[i:i + 50] for i in range(84, len(data), 50)]
-    size = len(posed.group_unions(posed.Layout([lay.groups[lay.instances[0][1]]], lay.instances[:1]), mesh)[0].faces)
+    size = len(posed.group_unions(layout.Layout([lay.groups[lay.instances[0][1]]], lay.instances[:1]), mesh)[0].faces)
     assert records[:size] == sorted(records[:size]), "an instance's facets are not sorted"
     assert records != sorted(records), "the scene is sorted whole, not instance by instance"
 
@@ -70,11 +70,11 @@ def test_a_scene_streamed_by_instance_pose_is_its_union_made_whole(scene, tmp_pa
 def test_one_instance_placed_wrong_is_seen(scene, tmp_path):
     """The check above can fail: the last figure placed 0.1 mm off is seen."""
     root, world, mesh = scene
-    lay = posed.layout(root, world, lambda s: mesh(s).bounds)
+    lay = layout.layout(root, world, lambda s: mesh(s).bounds)
     name, group, m = lay.instances[-1]
     moved = m.copy()
     moved[0, 3] += 0.1
-    wrong = posed.Layout(lay.groups, lay.instances[:-1] + [(name, group, moved)])
+    wrong = layout.Layout(lay.groups, lay.instances[:-1] + [(name, group, moved)])
     a, b = tmp_path / "a.stl", tmp_path / "b.stl"
     unions = posed.group_unions(lay, mesh)
     posed.write_stl(a, lay, unions)
@@ -84,7 +84,7 @@ def test_one_instance_placed_wrong_is_seen(scene, tmp_path):
 
 def test_a_model_that_is_not_a_scene_is_one_instance():
     root = models.get("robot_arm").build(poses.resolve("robot_arm", "wave"))
-    lay = posed.layout(root, world_matrices_recursive(root), lambda s: np.zeros((2, 3)))
+    lay = layout.layout(root, world_matrices_recursive(root), lambda s: np.zeros((2, 3)))
     assert len(lay.groups) == 1 and [d.name for d in lay.groups[0]] == ["base", "lower_arm", "upper_arm", "gripper"]
     assert [(name, g) for name, g, _ in lay.instances] == [("base", 0)]
     np.testing.assert_array_equal(lay.instances[0][2], np.eye(4))
@@ -96,7 +96,7 @@ def test_instances_that_meet_are_unioned_whole(scene):
     onto_figure0 = world["figure0"] @ np.linalg.inv(world["figure1"])
     for n in root.children[1].walk():   # figure1 stands where figure0 does
         crowded[n.name] = onto_figure0 @ world[n.name]
-    lay = posed.layout(root, crowded, lambda s: mesh(s).bounds)
+    lay = layout.layout(root, crowded, lambda s: mesh(s).bounds)
     assert len(lay.groups) == 1 and len(lay.groups[0]) == 100
     assert [(name, g) for name, g, _ in lay.instances] == [("crowd", 0)]
     np.testing.assert_array_equal(lay.instances[0][2], np.eye(4))

@@ -6,7 +6,7 @@ import shutil
 import numpy as np
 import pytest
 
-from armature import compare, models, openscad, posed, poses, symbols
+from armature import models, openscad, posed, poses, surfaces, symbols
 from armature.mesh import read
 from conftest import ROOT
 
@@ -41,8 +41,8 @@ def test_the_instanced_mesh_is_openscads_own_render(model, tmp_path):
     openscad.run(models.scad(model), out, pose)
     whole = read(out)
     assert instanced.is_watertight
-    assert compare.vertex_distances(instanced.vertices, whole).max() < 1e-3
-    assert compare.vertex_distances(whole.vertices, instanced).max() < 1e-3
+    assert surfaces.vertex_distances(instanced.vertices, whole).max() < 1e-3
+    assert surfaces.vertex_distances(whole.vertices, instanced).max() < 1e-3
     assert np.abs(instanced.bounds - whole.bounds).max() < 1e-3
     assert instanced.volume == pytest.approx(whole.volume, rel=1e-6)
     (a, _), (b, _) = posed.solid(instanced), posed.solid(whole)
@@ -95,7 +95,7 @@ def test_the_build123d_symbol_is_the_node_solid_meshed_once(monkeypatch):
     posed = tree.posed_parts(root)["front_left_wheel"]
     placed = symbols.place(wheel, world[node.name])
     exact = mesh.tessellate(posed)
-    assert compare.vertex_distances(placed.vertices, exact).max() < 1e-6 + 2 * faceting.TESSELLATION_TOLERANCE
+    assert surfaces.vertex_distances(placed.vertices, exact).max() < 1e-6 + 2 * faceting.TESSELLATION_TOLERANCE
     assert placed.volume == pytest.approx(exact.volume, rel=1e-6)
 
     monkeypatch.setattr(mesh, "tessellate", lambda *a, **k: pytest.fail("meshed a cached symbol"))

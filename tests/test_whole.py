@@ -4,7 +4,7 @@ each triangle's part, face and tolerance."""
 import numpy as np
 import pytest
 
-from armature import compare, models, poses, symbols
+from armature import compare, figures, models, poses, surfaces, symbols
 from armature.faceting import TESSELLATION_TOLERANCE
 from armature.mesh import surface_samples, tessellate
 from armature.shapes import cube, union
@@ -40,8 +40,8 @@ def test_the_union_is_occts_fuse_to_within_the_deflection(model, pose_name):
     fused = tessellate(union(list(posed_parts(root).values())))
     a, _ = surface_samples(whole.faced.mesh, 1.0)
     b, _ = surface_samples(fused, 1.0)
-    assert compare.vertex_distances(a, fused).max() <= 2 * TESSELLATION_TOLERANCE
-    assert compare.vertex_distances(b, whole.faced.mesh).max() <= 2 * TESSELLATION_TOLERANCE
+    assert surfaces.vertex_distances(a, fused).max() <= 2 * TESSELLATION_TOLERANCE
+    assert surfaces.vertex_distances(b, whole.faced.mesh).max() <= 2 * TESSELLATION_TOLERANCE
     assert whole.faced.mesh.volume == pytest.approx(fused.volume, rel=1e-4)
     assert whole.faced.mesh.is_watertight
 
@@ -62,7 +62,7 @@ def test_every_triangle_keeps_its_part_and_its_face():
         for face in np.unique(face_index[mine]):
             tri = mine & (face_index == face)
             face_mesh = own.submesh([np.flatnonzero(p.faced.face_index == face - offset[k])], append=True)
-            assert compare.vertex_distances(centroids[tri], face_mesh).max() < 1e-5, (p.name, face)
+            assert surfaces.vertex_distances(centroids[tri], face_mesh).max() < 1e-5, (p.name, face)
         assert whole.tolerance.faces[offset[k]].kind == p.tolerance.faces[0].kind
 
 
@@ -74,11 +74,11 @@ def test_a_seam_between_two_parts_is_zoned_and_needed():
     model, pose_name = "robot_arm", "wave"
     _, _, whole = _whole(model, pose_name)
     scad = symbols.instanced_openscad(model, poses.resolve(model, pose_name))
-    zoned = compare.compare_faced("whole", scad, whole.faced, whole.tolerance, compare.WHOLE_SAMPLE_SPACING)
+    zoned = surfaces.compare_faced("whole", scad, whole.faced, whole.tolerance, compare.WHOLE_SAMPLE_SPACING)
     assert zoned.ok, zoned.figures
-    bare = compare.compare_faced("whole", scad, whole.faced, _without_seams(whole), compare.WHOLE_SAMPLE_SPACING)
+    bare = surfaces.compare_faced("whole", scad, whole.faced, _without_seams(whole), compare.WHOLE_SAMPLE_SPACING)
     assert not bare.ok
-    worst = bare.figure(compare.SURFACE_FIGURES[0])
+    worst = bare.figure(figures.SURFACE_FIGURES[0])
     assert worst.kind == "plane" and worst.tolerance == FILE_PRECISION, worst
 
 

@@ -314,13 +314,13 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 
 def _cmd_export(args: argparse.Namespace) -> int:
-    from armature import engines, export
+    from armature import engine_choice, export
 
     formats = export.parse_formats(args.format)
     (job,) = export.plan(args.pose, args.model, args.poses)
     impls = (args.only,) if args.only else export.IMPLEMENTATIONS
     if "openscad" in impls:
-        engines.choose("mesh")  # no engine for it: one line before any folder is made
+        engine_choice.choose("mesh")  # no engine for it: one line before any folder is made
     for path in export.export(job, args.out, impls, formats, export.deflection(args.deflection)):
         print(path)
     return 0
@@ -420,10 +420,10 @@ def _cmd_clean(args: argparse.Namespace) -> int:
 
 
 def _cmd_engines(args: argparse.Namespace) -> int:
-    from armature import engines
+    from armature import engine_choice
 
-    data = engines.report()
-    print(json.dumps(data, indent=2) if args.json else engines.format_report(data))
+    data = engine_choice.report()
+    print(json.dumps(data, indent=2) if args.json else engine_choice.format_report(data))
     return 0
 
 
@@ -437,7 +437,7 @@ _COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan, "exp
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
-    from armature import atomic, engines, openscad
+    from armature import atomic, engine_choice, openscad
     from armature.openscad import OpenSCADError
 
     args = build_parser().parse_args(argv)
@@ -456,8 +456,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     for sig in (signal.SIGTERM, signal.SIGINT):
         signal.signal(sig, stop)
     try:
-        engines.select(getattr(args, "engine", None))
-        engines.forced()  # a bad ARMATURE_ENGINE: one line, exit 2, before any work
+        engine_choice.select(getattr(args, "engine", None))
+        engine_choice.forced()  # a bad ARMATURE_ENGINE: one line, exit 2, before any work
         code = _COMMANDS[args.command](args)
         if stopped:
             raise atomic.Cancelled("stopped")

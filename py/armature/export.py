@@ -228,12 +228,12 @@ def _write_meshes(job: Plan, out_dir: Path, implementation: str, formats: tuple[
         world: node name -> (4, 4) float, this implementation's world matrices.
         symbol_mesh: symbol -> :class:`armature.posed.Mesh` in its own frame.
     """
-    from armature import posed, progress, threemf
+    from armature import layout, posed, progress, threemf
     from armature.atomic import target as atomic_target
 
     mesh = posed.cleaned(symbol_mesh)
     drawn = [n for n in root.walk() if n.drawn]
-    lay = posed.layout(root, world, lambda s: mesh(s).bounds)
+    lay = layout.layout(root, world, lambda s: mesh(s).bounds)
     if len(lay.groups) == 1 and len(lay.groups[0]) > MAX_EXPORT_PARTS:
         count = job.pose.get("count")
         raise poses.PoseError(job.poses_file, f"that makes {len(drawn)} parts unioned whole (its instances meet); "

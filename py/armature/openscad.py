@@ -27,7 +27,7 @@ import threading
 from pathlib import Path
 from typing import Mapping
 
-from armature import atomic, engines
+from armature import atomic, engine_choice
 from armature.joints import customizer_names
 from armature.engines import MIN_VERSION, OpenSCAD, OpenSCADError, check_version, find  # noqa: F401
 
@@ -35,7 +35,7 @@ DEFAULT_TIMEOUT = float(os.environ.get("ARMATURE_OPENSCAD_TIMEOUT", "600"))
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 _TEXT = re.compile(r"^[A-Za-z0-9_]*$")
 _FORMATS = {".stl": "binstl", ".3mf": "3mf", ".csg": "csg", ".png": None, ".off": "off"}
-_OUTPUTS = {".csg": "csg", ".png": "png"}  # what engines.choose() is asked for; the rest are meshes
+_OUTPUTS = {".csg": "csg", ".png": "png"}  # what engine_choice.choose() is asked for; the rest are meshes
 
 Value = float | int | bool | str
 
@@ -103,7 +103,7 @@ def run(scad: Path | str, out: Path | str, params: Mapping[str, Value] | None = 
     shown = customizer_names(scad.read_text(encoding="utf-8")) if scad.is_file() else set()
     in_set = {k: v for k, v in checked.items() if k in shown}
     defines = [arg for k, v in checked.items() if k not in shown for arg in ("-D", f"{k}={_scad_value(v)}")]
-    choice = engines.choose(_OUTPUTS.get(suffix, "mesh"))
+    choice = engine_choice.choose(_OUTPUTS.get(suffix, "mesh"))
     with tempfile.TemporaryDirectory(prefix="armature-") as work:
         set_file = Path(work) / "pose.json"
         set_file.write_text(json.dumps({"fileFormatVersion": "1",

@@ -8,7 +8,7 @@ the way the lecture draws a scene:
 
 - the instances (the root's children: ``car3``, ``figure537``) are grouped
   by **instance pose**: the same symbols at the same matrices in the
-  instance's own frame (:func:`armature.scene.instance_poses`, with this
+  instance's own frame (:func:`armature.layout.instance_poses`, with this
   implementation's own matrices);
 - each instance pose is unioned once, in the instance's frame (manifold3d);
 - when no two instances' boxes meet, the scene's union is those unions,
@@ -30,11 +30,12 @@ from __future__ import annotations
 import struct
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Mapping, Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 
 from armature import canonical
+from armature.layout import Layout
 
 
 @dataclass(frozen=True)
@@ -135,61 +136,6 @@ def union(meshes: Sequence[Mesh], names: Sequence[str] | None = None) -> Mesh:
         solids.append(made)
     out = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add).to_mesh()
     return Mesh(np.asarray(out.vert_properties, dtype=float)[:, :3], np.asarray(out.tri_verts, dtype=np.int64))
-
-
-@dataclass(frozen=True)
-class Drawn:
-    """One drawn node: its name, the symbol it instances and its world matrix ((4, 4) float)."""
-
-    name: str
-    symbol: str
-    matrix: np.ndarray
-
-
-@dataclass(frozen=True)
-class Layout:
-    """A posed model as unions to place: each group's drawn nodes in the
-    group's frame, and each instance of a group with its world matrix.
-
-    Attributes:
-        groups: per instance pose, its first instance's drawn nodes with
-            matrices in that instance's frame.
-        instances: (instance name, group index, (4, 4) float world matrix),
-            in tree order.
-    """
-
-    groups: list[list[Drawn]]
-    instances: list[tuple[str, int, np.ndarray]]
-
-
-def layout(root, world: Mapping[str, np.ndarray], bounds: Callable[[str], np.ndarray]) -> Layout:
-    """How to make the posed model's union: by instance pose when the model is
-    a scene of instances whose boxes are apart, else one group, the whole model.
-
-    Args:
-        root: the model's tree (:class:`armature.tree.Node`; names, symbols
-            and structure only: no solid is built).
-        world: node name -> (4, 4) float, this implementation's world matrices.
-        bounds: symbol -> (2, 3) float, its mesh's box in its own frame.
-    """
-    from armature.scene import boxes_apart, instance_boxes, instance_poses
-
-    def drawn(node) -> list[Drawn]:
-        return [Drawn(n.name, n.symbol, world[n.name]) for n in node.walk() if n.drawn]
-
-    whole = Layout([drawn(root)], [(root.name, 0, np.eye(4))])
-    groups = instance_poses(root, world)
-    if groups is None or len(root.children) < 2:
-        return whole
-    if not boxes_apart(instance_boxes(root, world, lambda n: bounds(n.symbol))):
-        return whole
-    index = {name: i for i, g in enumerate(groups) for name in g.instances}
-    nodes = {c.name: c for c in root.children}
-    out_groups = []
-    for g in groups:
-        to_local = np.linalg.inv(world[g.instances[0]])
-        out_groups.append([Drawn(d.name, d.symbol, to_local @ d.matrix) for d in drawn(nodes[g.instances[0]])])
-    return Layout(out_groups, [(c.name, index[c.name], world[c.name]) for c in root.children])
 
 
 def group_unions(lay: Layout, symbol_mesh: Callable[[str], Mesh],

@@ -15,7 +15,7 @@ many are posed alike. So (:func:`compare_instances`):
   same symbols at the same matrices, on the Python side, to 1e-6 mm) have
   one whole: each such **instance pose** is compared once, in the instance's
   frame (OpenSCAD's symbols placed by OpenSCAD's matrices, against
-  build123d's union of its placed symbols: :func:`armature.compare.compare_faced`),
+  build123d's union of its placed symbols: :func:`armature.surfaces.compare_faced`),
   and its symmetric difference counted as often as the pose occurs;
 - that every instance of a pose is placed as the Python tree places it,
   node by node, is each node's placement figure (:mod:`armature.compare`),
@@ -28,90 +28,16 @@ scene is compared as one union instead.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Callable, Mapping
 
 import numpy as np
 
+from armature.figures import SURFACE_FIGURES, VOLUME_FIGURE, Figure, PartReport
+from armature.layout import InstancePose, boxes_apart, instance_boxes
+from armature.surfaces import compare_faced, union_meshes
+
 if TYPE_CHECKING:
     import trimesh
-
-DIGITS = 6
-"""Matrices of two instances' nodes that agree to this many decimals (mm) are one pose."""
-
-
-@dataclass(frozen=True)
-class InstancePose:
-    """Instances of a scene posed alike.
-
-    Attributes:
-        instances: the instance nodes' names, the first the one compared.
-        nodes: the first instance's shaped nodes, in tree order.
-    """
-
-    instances: tuple[str, ...]
-    nodes: tuple[str, ...]
-
-
-def instance_poses(root, world: Mapping[str, np.ndarray]) -> list[InstancePose] | None:
-    """The root's instances grouped by pose, or ``None`` for a model that is
-    not an array of instances (a root child with geometry of its own, or none
-    with any below it).
-
-    Args:
-        root: the scene's tree (:class:`armature.tree.Node`).
-        world: node name -> (4, 4) float, the Python tree's world matrices.
-    """
-    groups: dict[tuple, list[tuple[str, tuple[str, ...]]]] = {}
-    for inst in root.children:
-        shaped = [n for n in inst.walk() if n.drawn]
-        if inst.drawn or not shaped:
-            return None
-        to_local = np.linalg.inv(world[inst.name])
-        key = tuple((n.symbol, tuple(np.round(to_local @ world[n.name], DIGITS).ravel().tolist())) for n in shaped)
-        groups.setdefault(key, []).append((inst.name, tuple(n.name for n in shaped)))
-    if not groups:
-        return None
-    return [InstancePose(tuple(name for name, _ in members), members[0][1]) for members in groups.values()]
-
-
-_CORNERS = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=float)
-
-
-def instance_boxes(root, world: Mapping[str, np.ndarray], bounds: Callable[[object], np.ndarray]) -> np.ndarray:
-    """The box of each of the root's instances: (k, 2, 3) float, in tree order.
-
-    Args:
-        root: the scene's tree.
-        world: node name -> (4, 4) float world matrix; a node it lacks is left out.
-        bounds: a drawn node -> (2, 3) float, its mesh's box in its own frame.
-
-    Returns:
-        Per instance the least and greatest corner of its drawn nodes' boxes
-        placed in the world (``(inf, -inf)`` for one with none placed).
-    """
-    out = np.empty((len(root.children), 2, 3))
-    for i, inst in enumerate(root.children):
-        pts = [(lo + _CORNERS * (hi - lo)) @ m[:3, :3].T + m[:3, 3]
-               for n in inst.walk() if n.drawn and (m := world.get(n.name)) is not None
-               for lo, hi in [bounds(n)]]
-        pts = np.vstack(pts) if pts else np.array([[np.inf] * 3, [-np.inf] * 3])
-        out[i] = pts.min(axis=0), pts.max(axis=0)
-    return out
-
-
-def boxes_apart(boxes: np.ndarray) -> bool:
-    """(k, 2, 3) float boxes: no two overlap (a sweep along X)."""
-    order = np.argsort(boxes[:, 0, 0])
-    b = boxes[order]
-    for i in range(len(b)):
-        j = i + 1
-        while j < len(b) and b[j, 0, 0] <= b[i, 1, 0]:
-            if np.all(b[j, 0] <= b[i, 1]) and np.all(b[i, 0] <= b[j, 1]):
-                return False
-            j += 1
-    return True
-
 
 def compare_instances(poses_: list[InstancePose], root, py_world: Mapping[str, np.ndarray],
                       scad_world: Mapping[str, np.ndarray], scad_mesh: Callable[[str], trimesh.Trimesh],
@@ -119,7 +45,7 @@ def compare_instances(poses_: list[InstancePose], root, py_world: Mapping[str, n
     """The whole of a scene of instances, pose by pose (see the module).
 
     Args:
-        poses_: :func:`instance_poses`.
+        poses_: :func:`armature.layout.instance_poses`.
         root: the scene's tree.
         py_world: node name -> (4, 4) float, the Python tree's world matrices.
         scad_world: node name -> (4, 4) float, OpenSCAD's (its CSG tree),
@@ -129,11 +55,10 @@ def compare_instances(poses_: list[InstancePose], root, py_world: Mapping[str, n
         spacing: the sample spacing, mm.
 
     Returns:
-        The :class:`armature.compare.PartReport` named ``"whole (by instance
+        The :class:`armature.figures.PartReport` named ``"whole (by instance
         pose)"``, or ``None`` when two instances' boxes meet (compare the
         scene as one union then).
     """
-    from armature.compare import SURFACE_FIGURES, VOLUME_FIGURE, Figure, PartReport, compare_faced, union_meshes
     from armature.symbols import place
     from armature.whole import PlacedSymbol, union_faced
 

@@ -36,7 +36,7 @@ from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 
-from armature import engines, faceting, models, openscad
+from armature import engine_choice, engines, faceting, models, openscad
 from armature.csg import Frame
 from armature.posed import Mesh
 
@@ -106,7 +106,7 @@ def openscad_key(model: str, symbol: str, scad: Path | str | None = None,
     """The cache key of the OpenSCAD mesh of ``symbol``: the content of its
     files (``scad``, default the model's, and what it includes and uses), the
     engine that renders, the faceting, and any dimension ``overrides``."""
-    choice = engines.choose("mesh")
+    choice = engine_choice.choose("mesh")
     extra = ";".join(f"{k}={float(v)!r}" for k, v in sorted((overrides or {}).items()))
     return _digest(scad_sources(scad or models.scad(model)), "openscad", symbol, choice.engine.version_text,
                    choice.backend, f"{faceting.FN}/{faceting.FA}/{faceting.FS}", extra)
@@ -256,13 +256,13 @@ def instanced_openscad(model: str, pose: Mapping[str, float]) -> trimesh.Trimesh
     """
     import trimesh
 
-    from armature import csg, posed
+    from armature import csg, layout, posed
 
     root = models.get(model).build(pose)
     world = {name: f.matrix for name, f in csg.node_frames(model, pose).items()}
     meshes = openscad_meshes(model, (n.symbol for n in root.walk() if n.drawn))
     mesh = posed.cleaned(meshes.__getitem__)
-    lay = posed.layout(root, world, lambda s: mesh(s).bounds)
+    lay = layout.layout(root, world, lambda s: mesh(s).bounds)
     out = posed.whole(lay, posed.group_unions(lay, mesh))
     return trimesh.Trimesh(out.vertices, out.faces, process=True)
 
