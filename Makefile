@@ -142,7 +142,7 @@ BLENDER_STAMP := $(VENV)/blender/.installed
 SCAD_LIB := $(wildcard scad/lib/*.scad)
 PY_SOURCES := $(shell find py/armature -name '*.py' 2>/dev/null)
 
-.PHONY: help setup system engine export _export test pictures bench gui clean animations animate
+.PHONY: help setup system engine export _export lint test pictures bench gui clean animations animate
 
 help: ## List the targets
 	@echo "Armature: articulated models in OpenSCAD and build123d"
@@ -226,7 +226,17 @@ $(foreach m,$(sort $(EXPORT_MODELS)),$(eval $(call export_rule,$(m))))
 
 _export: $(foreach m,$(sort $(EXPORT_MODELS)),$(call export_files,$(m)))
 
-test: setup ## Run the test suite; JUnit XML and the reports of failing comparisons go to REPORTS (reports/)
+# The house's checks, in seconds: ruff (lint and format), mypy, and the layers
+# of docs/architecture.md (import-linter's contracts in pyproject.toml). Their
+# caches live in the virtualenv, beside the kit's own.
+LINT_PATHS := py tests bench tools
+lint: $(STAMP) ## Lint (ruff), check the format (ruff format), types (mypy) and the layers (lint-imports); make test runs it first
+	$(VENV)/bin/ruff check --cache-dir $(VENV)/cache/ruff $(wildcard $(LINT_PATHS))
+	$(VENV)/bin/ruff format --check --cache-dir $(VENV)/cache/ruff $(wildcard $(LINT_PATHS))
+	$(VENV)/bin/mypy --cache-dir $(VENV)/cache/mypy
+	$(VENV)/bin/lint-imports --no-logo --cache-dir $(VENV)/cache/import-linter
+
+test: setup lint ## Run lint, then the test suite; JUnit XML and the reports of failing comparisons go to REPORTS (reports/)
 	@mkdir -p "$$REPORTS"; rc=0; ARMATURE_REPORTS="$$(cd "$$REPORTS" && pwd)" $(VENV)/bin/python -c \
 	  'import os, shlex, sys, pytest; sys.exit(pytest.main(["--junitxml=" + os.path.join(os.environ["ARMATURE_REPORTS"], "junit.xml"), "-n", os.environ.get("ARMATURE_TEST_WORKERS", "2"), "--dist", "loadgroup", *shlex.split(os.environ["PYTEST_ARGS"])]))' \
 	  || rc=$$?; \

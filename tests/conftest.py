@@ -125,6 +125,7 @@ def cli_main(*argv: str) -> int:
     try:
         return cli.main(list(argv))
     except SystemExit as stop:
+        assert isinstance(stop.code, int), stop.code
         return stop.code
     finally:
         for sig, handler in saved.items():

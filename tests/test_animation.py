@@ -2,6 +2,7 @@
 
 import json
 import random
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -38,7 +39,7 @@ def test_easings():
 def test_a_segment_is_eased_as_its_first_keyframe_says():
     anim = Animation("robot_arm", "t", (Keyframe("a", 0, "smooth"), Keyframe("b", 2, "linear"),
                                         Keyframe("c", 3, "linear")),
-                     {"a": {"theta": 0.0}, "b": {"theta": 100.0}, "c": {"theta": 0.0}}, None)
+                     {"a": {"theta": 0.0}, "b": {"theta": 100.0}, "c": {"theta": 0.0}}, Path("t.json"))
     assert anim.pose_at(0.5)["theta"] == pytest.approx(100 * ease("smooth", 0.25))
     assert anim.pose_at(1.0)["theta"] == pytest.approx(50)
     assert anim.pose_at(2.5)["theta"] == pytest.approx(50)   # linear from b to c
@@ -60,13 +61,13 @@ def test_a_joint_between_two_in_range_values_stays_in_range():
             continue
         sets = {}
         for i in range(count):
-            sets[f"k{i}"] = {p.name: rng.choice([p.minimum, p.maximum, rng.uniform(p.minimum, p.maximum)])
+            sets[f"k{i}"] = {p.name: rng.choice([p.slider[0], p.slider[1], rng.uniform(*p.slider[:2])])
                              for p in params}
         frames = tuple(Keyframe(f"k{i}", t, rng.choice(animation.EASINGS)) for i, t in enumerate(times))
-        anim = Animation("humanoid", "random", frames, sets, None)
+        anim = Animation("humanoid", "random", frames, sets, Path("random.json"))
         for t in [rng.uniform(-1, 11) for _ in range(200)] + times:
             pose = anim.pose_at(t)
-            i = min(max(np.searchsorted(times, t, side="right") - 1, 0), count - 2)
+            i = min(max(int(np.searchsorted(times, t, side="right")) - 1, 0), count - 2)
             a, b = sets[f"k{i}"], sets[f"k{i + 1}"]
             for p in params:
                 v = pose[p.name]

@@ -37,7 +37,7 @@ def test_canonical_stl_keeps_the_mesh(two_exports, tmp_path):
     floats = np.frombuffer(b"".join(r[:48] for r in records), dtype="<f4")
     assert not np.any(np.signbit(floats) & (floats == 0)), "a -0 in the STL"
     assert canonical.stl_bytes(data) == data
-    assert trimesh.load(path).is_watertight
+    assert trimesh.load_mesh(path).is_watertight
 
 
 _COORDINATE = re.compile(rb'\s[xyz]="([^"]+)"')
@@ -58,8 +58,8 @@ def test_the_negative_zero_check_sees_both_writers_forms():
 def test_canonical_3mf_reads_as_the_same_mesh_without_negative_zeros(two_exports, impl):
     """fold turns the base by 90 degrees: sines and cosines of 0 and 90 give -0s."""
     path = two_exports[0] / f"robot_arm-fold-{impl}.3mf"
-    stl = trimesh.load(two_exports[0] / f"robot_arm-fold-{impl}.stl")
-    parts = list(trimesh.load(path).geometry.values())   # one object per part, both writers
+    stl = trimesh.load_mesh(two_exports[0] / f"robot_arm-fold-{impl}.stl")
+    parts = list(trimesh.load_scene(path).geometry.values())   # one object per part, both writers
     assert len(parts) == 4 and all(p.is_watertight for p in parts)
     assert union_meshes(parts).volume == pytest.approx(stl.volume, rel=1e-4)
     xml = zipfile.ZipFile(path).read("3D/3dmodel.model")

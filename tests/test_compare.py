@@ -271,7 +271,7 @@ def test_whole_surface_openscad_to_build123d_alone_fails(tmp_path, monkeypatch):
                "robot_arm(theta, phi, psi);\nif (part == \"all\") translate([0, 0, -10]) cube(1);\n")
     report = compare.compare("robot_arm", "wave", whole="openscad")
     assert report.failed == ["whole"], report.table()
-    assert report.whole.failed_figures == [A_TO_B]
+    assert report.whole is not None and report.whole.failed_figures == [A_TO_B]
 
 
 def test_whole_surface_build123d_to_openscad_alone_fails(tmp_path):

@@ -64,7 +64,7 @@ def test_the_launcher_renders_with_includes_parameters_and_defines(wasm, tmp_pat
                   "-o", str(out), "--export-format", "binstl", str(tmp_path / "main.scad"), cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert "WARNING" not in proc.stderr and "manifold" in proc.stderr.lower()
-    mesh = trimesh.load(out)
+    mesh = trimesh.load_mesh(out)
     assert mesh.is_watertight
     assert mesh.volume == pytest.approx(2 * 3 * 5 + 1, rel=1e-6)
 

@@ -39,7 +39,7 @@ def test_writes_four_named_files(robot_arm_wave):
 @pytest.mark.parametrize("impl", ["openscad", "build123d"])
 def test_stl_is_watertight_and_one_body(robot_arm_wave, impl):
     out, _ = robot_arm_wave
-    mesh = trimesh.load(out / f"robot_arm-{POSE}-{impl}.stl", process=True)
+    mesh = trimesh.load_mesh(out / f"robot_arm-{POSE}-{impl}.stl", process=True)
     assert mesh.is_watertight and mesh.is_winding_consistent
     assert mesh.volume > 0
     assert len(mesh.split(only_watertight=False)) == 1
@@ -53,7 +53,7 @@ def test_build123d_3mf_has_one_named_object_per_part(robot_arm_wave):
     assert sorted(o.get("name") for o in built) == sorted(PARTS)
     assert all(any(c.tag.endswith("}mesh") for c in o) for o in built)
     assert root.get("unit") == "millimeter"
-    scene = trimesh.load(out / f"robot_arm-{POSE}-build123d.3mf")
+    scene = trimesh.load_scene(out / f"robot_arm-{POSE}-build123d.3mf")
     assert all(g.is_watertight for g in scene.geometry.values())
 
 
@@ -80,7 +80,7 @@ def test_openscad_3mf_has_the_parts_named_and_coloured_as_build123d(model, expor
     assert ours == _named_colours(files["build123d.3mf"])
     _, xml = _3mf_objects(files["openscad.3mf"])
     assert xml.get("unit") == "millimeter"
-    scene = trimesh.load(files["openscad.3mf"], process=False)
+    scene = trimesh.load_scene(files["openscad.3mf"], process=False)
     assert sorted(scene.geometry) == sorted(parts)
     for name, mesh in scene.geometry.items():
         mesh.merge_vertices()
@@ -118,7 +118,7 @@ def test_the_union_of_the_openscad_3mfs_parts_agrees_with_build123d(model, expor
     from armature import compare
 
     files = exported(model)
-    scene = trimesh.load(files["openscad.3mf"], process=False)
+    scene = trimesh.load_scene(files["openscad.3mf"], process=False)
     meshes = []
     for mesh in scene.geometry.values():
         mesh.merge_vertices()
@@ -187,7 +187,7 @@ def test_a_coarser_deflection_is_asked_for_by_option_and_a_bad_one_refused(tmp_p
     assert cli_main(*base, str(tmp_path / "default")) == 0
     assert cli_main(*base, str(tmp_path / "coarse"), "--deflection", "0.5") == 0
     assert cli_main(*base, str(tmp_path / "fine"), "--deflection", "0.02") == 0
-    faces = {k: len(trimesh.load(tmp_path / k / "robot_arm-rest-build123d.stl").faces)
+    faces = {k: len(trimesh.load_mesh(tmp_path / k / "robot_arm-rest-build123d.stl").faces)
              for k in ("default", "coarse", "fine")}
     assert faces["fine"] > 1.5 * faces["default"] and faces["default"] > faces["coarse"], faces
     capsys.readouterr()
@@ -228,7 +228,7 @@ def test_the_build123d_export_has_at_most_twice_openscads_triangles(model, expor
     OpenSCAD's triangle count for the same model and pose (the comparison's
     0.02 mm mesh is 5.2 times a humanoid's), and no coarser than half of it."""
     files = exported(model)
-    counts = {impl: len(trimesh.load(files[f"{impl}.stl"]).faces) for impl in ("openscad", "build123d")}
+    counts = {impl: len(trimesh.load_mesh(files[f"{impl}.stl"]).faces) for impl in ("openscad", "build123d")}
     assert 0.5 * counts["openscad"] <= counts["build123d"] <= 2 * counts["openscad"], counts
 
 
@@ -238,7 +238,7 @@ def test_the_build123d_side_stops_at_its_next_symbol_when_told(tmp_path):
     from armature import atomic
 
     (job,) = export.plan(POSE, "robot_arm")
-    calls = []
+    calls: list[int | str] = []
 
     def checkpoint():
         calls.append(len(calls))

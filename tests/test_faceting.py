@@ -14,7 +14,7 @@ def test_fragments_match_openscads_circles(tmp_path, r):
     scad.write_text(f"include <{paths.SCAD_DIR / 'lib' / 'armature.scad'}>\ncylinder(h = 1, r = {r});\n")
     out = tmp_path / "c.stl"
     openscad.run(scad, out)
-    mesh = trimesh.load(out, process=True)
+    mesh = trimesh.load_mesh(out, process=True)
     assert len(mesh.vertices) == 2 * faceting.fragments(r)
 
 

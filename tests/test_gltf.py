@@ -206,7 +206,7 @@ def test_one_mesh_per_symbol_with_its_colour_in_its_own_frame(model, glbs):
     doc = pygltflib.GLTF2().load_binary(str(glbs[model]))
     root = models.get(model).build(animation.resolve(model, ANIMATIONS[model]).pose_at(0))
     nodes = {n.name: n for n in doc.nodes}
-    symbols = {}
+    symbols: dict[str, set[int | None]] = {}
     for part in root.walk():
         node = nodes[part.name]
         if part.shape is None:

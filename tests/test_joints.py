@@ -57,7 +57,9 @@ def test_robot_arm_joints_come_from_its_scad_file():
     assert names == ["theta", "phi", "psi"]
     text = paths.scad_file("robot_arm").read_text()
     for j in joints.joints("robot_arm"):
-        line = re.search(rf"^{j.name} = (.+)$", text, re.M).group(1)
+        found = re.search(rf"^{j.name} = (.+)$", text, re.M)
+        assert found is not None, f"no assignment of {j.name}"
+        line = found.group(1)
         assert f"[{j.minimum:g}:{j.step:g}:{j.maximum:g}]" in line
 
 

@@ -100,15 +100,15 @@ def test_the_four_wheels_are_instances_of_one_shape():
 
 def test_an_edited_copy_leaves_the_instances_alone():
     root = car.build(poses.resolve("car", "parked"))
-    symbol = root.find("front_left_wheel").shape
+    symbol = root.find("front_left_wheel").solid
     volume = symbol.volume
     duplicate = copy.deepcopy(symbol)                      # a copy: a geometry of its own
     assert not duplicate.wrapped.IsPartner(symbol.wrapped)
     edited = duplicate.fuse(frames.translate((0, 0, car.WHEEL_RADIUS)) * cube((6, 6, 6), center=True))
     assert edited.volume > volume + 100
     for w in WHEELS:                                       # the instances are as they were
-        assert root.find(w).shape.wrapped.IsPartner(symbol.wrapped)
-        assert root.find(w).shape.volume == pytest.approx(volume)
+        assert root.find(w).solid.wrapped.IsPartner(symbol.wrapped)
+        assert root.find(w).solid.volume == pytest.approx(volume)
 
 
 def test_a_wrong_spin_on_one_side_is_found(monkeypatch):

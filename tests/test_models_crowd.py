@@ -32,6 +32,7 @@ def test_the_wave_swings_each_columns_arms_in_turn():
     root = crowd.build(poses.resolve("crowd", "stadium"))
     world = world_matrices_recursive(root)
     groups = layout.instance_poses(root, world)
+    assert groups is not None
     assert sum(len(g.instances) for g in groups) == 1000
     assert 2 < len(groups) <= crowd.COLUMNS
     # figure 17 and figure 57 stand in one column, one row apart
@@ -89,12 +90,14 @@ def test_the_whole_by_instance_pose_fails_on_a_moved_node_and_gives_way_where_in
     figures' boxes meeting hand the whole back to one union (``None``)."""
     root, world, scad_world, scad_mesh, py_mesh = _instances({"count": 3, "spacing": 100, "phase": 20})
     groups = layout.instance_poses(root, world)
+    assert groups is not None
     assert [len(g.instances) for g in groups] == [1, 2]     # figure 0 on the wave, 1 and 2 at rest
     moved = dict(scad_world)
     shift = np.eye(4)
     shift[0, 3] = 0.1
     moved["figure0_head"] = shift @ moved["figure0_head"]
     bad = scene.compare_instances(groups[:1], root, world, moved, scad_mesh, py_mesh, compare.WHOLE_SAMPLE_SPACING)
+    assert bad is not None
     assert set(bad.failed_figures) >= set(figures.SURFACE_FIGURES), bad.figures
     assert bad.name == "whole (by instance pose: 1 of 1 instances)"
     crowded = dict(scad_world)

@@ -41,9 +41,9 @@ def test_at_least_the_lectures_eleven_angles_and_anatomical_ranges():
     params = {j.name: j for j in joints.joints("humanoid")}
     assert len(params) >= 11
     for side in ("left", "right"):
-        assert params[f"{side}_knee"].minimum == 0, "a knee does not bend forward"
-        assert params[f"{side}_elbow"].minimum == 0, "an elbow does not bend backwards"
-        assert params[f"{side}_shoulder_raise"].maximum > 90, "the arm rises above the shoulder"
+        assert params[f"{side}_knee"].slider[0] == 0, "a knee does not bend forward"
+        assert params[f"{side}_elbow"].slider[0] == 0, "an elbow does not bend backwards"
+        assert params[f"{side}_shoulder_raise"].slider[1] > 90, "the arm rises above the shoulder"
 
 
 def test_standing_it_is_180_mm_tall_on_the_ground():

@@ -30,7 +30,7 @@ def _difference(a, b) -> float:
     """The symmetric difference (mm3) of two STL files' solids."""
     from armature.surfaces import symmetric_difference
 
-    return symmetric_difference(trimesh.load(a), trimesh.load(b))
+    return symmetric_difference(trimesh.load_mesh(a), trimesh.load_mesh(b))
 
 
 @pytest.fixture(scope="module")
@@ -58,7 +58,7 @@ def test_a_scene_streamed_by_instance_pose_is_its_union_made_whole(scene, tmp_pa
     reference = tmp_path / "whole.stl"
     assert abs(posed.write_stl(reference, whole, posed.group_unions(whole, mesh)) - count) < 1e-3 * count
     assert _difference(stl, reference) < SAME
-    assert trimesh.load(stl).is_watertight
+    assert trimesh.load_mesh(stl).is_watertight
 
     data = stl.read_bytes()
     records = [data[i:i + 50] for i in range(84, len(data), 50)]
@@ -128,14 +128,14 @@ def test_a_large_scenes_3mf_holds_each_symbol_once_and_every_part_as_a_component
     root = models.get(SCENE[0]).build(poses.resolve(*SCENE))
     parts = [n.name for n in root.walk() if n.drawn]
     assert re.findall(r'<object id="\d+" name="([^"]+)" type="model"[^>]*>\s*<components>', xml) == parts
-    by_part = trimesh.load(tmp_path / "meshes" / name)
-    by_symbol = trimesh.load(tmp_path / "components" / name)
+    by_part = trimesh.load_scene(tmp_path / "meshes" / name)
+    by_symbol = trimesh.load_scene(tmp_path / "components" / name)
     assert len(by_symbol.geometry) == 6 and len(by_part.geometry) == 100
     assert _lib3mf_components(tmp_path / "components" / name) == parts
     info = subprocess.run([tool("prusa-slicer"), "--info", str(tmp_path / "components" / name)],
                           capture_output=True, text=True, timeout=120)
     assert info.returncode == 0 and info.stdout.count("manifold = yes") == 100, info.stdout[-2000:]
-    a, b = by_part.to_geometry(), by_symbol.to_geometry()
+    a, b = by_part.to_mesh(), by_symbol.to_mesh()
     assert b.volume == pytest.approx(a.volume, rel=1e-6)  # float32 corners, placed before or after writing
     np.testing.assert_allclose(a.bounds, b.bounds, atol=1e-4)
 

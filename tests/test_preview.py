@@ -1,7 +1,7 @@
 """armature.preview: an animation as a GIF, rendered by the real OpenSCAD, assembled by Pillow."""
 
 import numpy as np
-from PIL import Image
+from PIL import GifImagePlugin, Image
 
 from armature import animation, preview
 from conftest import run_cli
@@ -14,7 +14,7 @@ def test_a_preview_gif_moves(tmp_path):
     assert proc.stdout.strip() == str(out) and sorted(p.name for p in tmp_path.iterdir()) == ["arm.gif"]
     anim = animation.resolve("robot_arm", "pick_and_place")
     gif = Image.open(out)
-    assert gif.format == "GIF" and gif.size == (120, 120)
+    assert isinstance(gif, GifImagePlugin.GifImageFile) and gif.size == (120, 120)
     assert gif.n_frames == len(preview.frame_times(anim, 2)) == 11
     frames = []
     for i in range(gif.n_frames):

@@ -58,8 +58,8 @@ def test_stl_passes_admesh(files, impl):
 @pytest.mark.parametrize("impl", ["openscad", "build123d"])
 def test_3mf_objects_are_watertight_without_degenerate_facets(files, impl):
     model, paths = files
-    scene = trimesh.load(paths[f"{impl}.3mf"], process=False)
-    meshes = list(scene.geometry.values()) if isinstance(scene, trimesh.Scene) else [scene]
+    scene = trimesh.load_scene(paths[f"{impl}.3mf"], process=False)
+    meshes = list(scene.geometry.values())
     assert meshes
     for mesh in meshes:
         assert mesh.is_watertight and mesh.is_winding_consistent, model

@@ -17,6 +17,7 @@ def test_a_pipe_gets_nothing():
 def test_a_terminal_gets_one_line_rewritten_after_a_while():
     out = Terminal()
     report = progress.reporter("crowd stadium: instances written", out, after=0.0)
+    assert report is not None
     for i in range(1, 4):
         report(i, 3)
     assert out.getvalue() == ("\rcrowd stadium: instances written: 1/3\rcrowd stadium: instances written: 2/3"
@@ -26,6 +27,7 @@ def test_a_terminal_gets_one_line_rewritten_after_a_while():
 def test_a_quick_job_stays_silent_on_a_terminal():
     out = Terminal()
     report = progress.reporter("parts", out, after=60.0)
+    assert report is not None
     for i in range(1, 11):
         report(i, 10)
     assert out.getvalue() == ""

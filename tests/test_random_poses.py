@@ -32,10 +32,11 @@ def random_pose(model: str, rng: np.random.Generator) -> dict[str, float]:
     scene's, like ``count``), joints rounded to 1/1000 degree or mm."""
     pose = {}
     for p in joints.parameters(model):
-        if not p.is_joint and p.step is not None and float(p.step).is_integer():
-            pose[p.name] = float(rng.integers(int(p.minimum), int(p.maximum), endpoint=True))
+        lo, hi, step = p.slider
+        if not p.is_joint and float(step).is_integer():
+            pose[p.name] = float(rng.integers(int(lo), int(hi), endpoint=True))
         else:
-            pose[p.name] = round(float(rng.uniform(p.minimum, p.maximum)), 3)
+            pose[p.name] = round(float(rng.uniform(lo, hi)), 3)
     return pose
 
 
@@ -48,8 +49,9 @@ def test_random_poses_explore_every_slider():
         assert all(d != defaults for d in drawn)
         for p in joints.parameters(model):
             values = [d[p.name] for d in drawn]
-            assert p.minimum <= min(values) and max(values) <= p.maximum
-            span = p.maximum - p.minimum
+            lo, hi, _ = p.slider
+            assert lo <= min(values) and max(values) <= hi
+            span = hi - lo
             assert max(values) - min(values) > 0.8 * span, f"{model}.{p.name} keeps to a corner of its slider"
 
 

@@ -137,7 +137,7 @@ def test_the_suite_writes_junit_xml_the_failing_reports_and_the_step_summary(bro
     assert proc.returncode == 1, proc.stdout + proc.stderr
 
     cases = {c.get("name"): c for c in ET.parse(junit).getroot().iter("testcase")}
-    assert sorted(cases) == ["test_every_model_in_every_pose_agrees[robot_arm-wave]"]
+    assert sorted(c or "" for c in cases) == ["test_every_model_in_every_pose_agrees[robot_arm-wave]"]
     assert all(c.get("classname") == "tests.test_compare" for c in cases.values())
     failure = cases["test_every_model_in_every_pose_agrees[robot_arm-wave]"].find("failure")
     assert failure is not None

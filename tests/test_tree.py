@@ -52,9 +52,8 @@ def test_every_joint_moves_some_node(model):
     base = world_matrices_recursive(models.get(model).build(pose))
     for joint in joints.joints(model):
         moved = dict(pose)
-        span = joint.maximum - joint.minimum
-        moved[joint.name] = joint.minimum + span / 3 if pose[joint.name] != joint.minimum + span / 3 \
-            else joint.minimum + span / 2
+        lo, hi, _ = joint.slider
+        moved[joint.name] = lo + (hi - lo) / 3 if pose[joint.name] != lo + (hi - lo) / 3 else lo + (hi - lo) / 2
         after = world_matrices_recursive(models.get(model).build(moved))
         assert any(not np.allclose(base[n], after[n]) for n in base), f"{model}.{joint.name} moves nothing"
 

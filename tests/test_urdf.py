@@ -84,7 +84,7 @@ def test_each_link_carries_its_symbols_mesh_in_metres(urdf_dir, loaded, model):
         (visual,) = robot.link_map[node.name].visuals
         assert visual.geometry.mesh.filename == f"meshes/{node.symbol}.stl"
         assert visual.origin is None or np.allclose(visual.origin, np.eye(4))
-        mesh = trimesh.load(urdf_dir / model / "meshes" / f"{node.symbol}.stl")
+        mesh = trimesh.load_mesh(urdf_dir / model / "meshes" / f"{node.symbol}.stl")
         assert mesh.is_watertight
         bb = node.shape.bounding_box()
         np.testing.assert_allclose(mesh.bounds, np.array([tuple(bb.min), tuple(bb.max)]) / 1000, atol=5e-5)
@@ -94,7 +94,7 @@ def test_each_link_carries_its_symbols_mesh_in_metres(urdf_dir, loaded, model):
 @pytest.mark.parametrize("model", ROBOTS)
 def test_a_value_outside_the_slider_is_outside_the_urdf_limits(loaded, model):
     robot = loaded[model]
-    driven = {}
+    driven: dict[str, list] = {}
     for joint in robot.robot.joints:
         if joint.type == "fixed":
             continue
@@ -110,9 +110,10 @@ def test_a_value_outside_the_slider_is_outside_the_urdf_limits(loaded, model):
                 assert joint.mimic is not None and joint.limit is None, joint.name
                 continue
             lo, hi = joint.limit.lower, joint.limit.upper
-            for inside in (p.minimum, p.maximum, p.default):
+            low, high, step = p.slider
+            for inside in (low, high, p.default):
                 assert lo <= multiplier * si(inside) <= hi, (joint.name, inside)
-            for outside in (p.minimum - p.step, p.maximum + p.step, p.minimum - 1e-6, p.maximum + 1e-6):
+            for outside in (low - step, high + step, low - 1e-6, high + 1e-6):
                 assert not lo <= multiplier * si(outside) <= hi, (joint.name, outside)
                 with pytest.raises(poses.PoseError, match="outside the range"):
                     poses.validate(model, "probe", {p.name: outside}, "probe.json")

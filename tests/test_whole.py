@@ -3,6 +3,7 @@ each triangle's part, face and tolerance."""
 
 import numpy as np
 import pytest
+import trimesh
 
 from armature import compare, figures, models, poses, surfaces, symbols
 from armature.faceting import TESSELLATION_TOLERANCE
@@ -62,6 +63,7 @@ def test_every_triangle_keeps_its_part_and_its_face():
         for face in np.unique(face_index[mine]):
             tri = mine & (face_index == face)
             face_mesh = own.submesh([np.flatnonzero(p.faced.face_index == face - offset[k])], append=True)
+            assert isinstance(face_mesh, trimesh.Trimesh)
             assert surfaces.vertex_distances(centroids[tri], face_mesh).max() < 1e-5, (p.name, face)
         assert whole.tolerance.faces[offset[k]].kind == p.tolerance.faces[0].kind
 

@@ -48,6 +48,7 @@ import numpy as np
 
 from armature import joints as _joints
 from armature import paths, poses
+from armature.poses import Pose
 
 EASINGS = ("linear", "smooth")
 """The easings a keyframe may name."""
@@ -166,7 +167,7 @@ class Animation:
         """The model's parameters, in the .scad file's order."""
         return tuple(self.poses[self.keyframes[0].pose])
 
-    def pose_at(self, t: float) -> poses.Pose:
+    def pose_at(self, t: float) -> Pose:
         """The pose at time ``t``, each parameter eased between its keyframes.
 
         Args:
@@ -248,8 +249,8 @@ def _table(path: Path) -> tuple[dict[str, Any], dict[str, Any]]:
     table = doc.get(KEY, {})
     if not isinstance(table, dict):
         raise AnimationError(path, f'"{KEY}" is a JSON {poses._json_type(table)}, not an object of animations')
-    if getattr(table, "duplicates", None):
-        raise AnimationError(path, f'appears twice in "{KEY}"', table.duplicates[0][0])
+    if poses.duplicates(table):
+        raise AnimationError(path, f'appears twice in "{KEY}"', poses.duplicates(table)[0][0])
     return doc["parameterSets"], table
 
 
@@ -263,8 +264,8 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
         raise AnimationError(path, "an animation name may hold only letters, digits and _ (it names files)", name)
     if not isinstance(body, dict):
         raise AnimationError(path, f"is a JSON {poses._json_type(body)}, not an object with \"keyframes\"", name)
-    if getattr(body, "duplicates", None):
-        key, value = body.duplicates[0]
+    if poses.duplicates(body):
+        key, value = poses.duplicates(body)[0]
         raise AnimationError(path, "the key appears twice in the animation", name, key=key, value=value)
     for key, value in body.items():
         if key != "keyframes":
@@ -284,8 +285,8 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
         if not isinstance(item, dict):
             raise AnimationError(path, f"is a JSON {poses._json_type(item)}, not an object with "
                                        "pose, time and easing", name, i)
-        if getattr(item, "duplicates", None):
-            key, value = item.duplicates[0]
+        if poses.duplicates(item):
+            key, value = poses.duplicates(item)[0]
             raise AnimationError(path, "the key appears twice in the keyframe", name, i, key, value)
         for key, value in item.items():
             if key not in _KEYFRAME_KEYS:

@@ -35,13 +35,13 @@ import json
 import signal
 import sys
 from pathlib import Path
-from typing import Sequence
+from typing import NoReturn, Sequence
 
 from armature import joints, models, poses
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # one line, exit 2, like every other refusal
+    def error(self, message: str) -> NoReturn:  # one line, exit 2, like every other refusal
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
@@ -85,6 +85,7 @@ def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``armature``."""
     parser = _Parser(prog="armature", description="Armature: articulated models in OpenSCAD and build123d.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    p: argparse.ArgumentParser
 
     p = sub.add_parser("joints", help="name, range and default of each joint of a model")
     _model_arg(p)

@@ -45,7 +45,7 @@ import numpy as np
 import trimesh
 
 from armature import models, openscad, poses
-from armature.figures import PLACEMENT_FIGURE, Figure, PartReport, Report
+from armature.figures import PLACEMENT_FIGURE, Figure, PartReport, Report, point
 from armature.mesh import FacedMesh, read, tessellate_faces
 from armature.surfaces import compare_faced, union_meshes
 from armature.tolerance import SurfaceTolerance, surface_tolerance
@@ -232,7 +232,7 @@ def _placed(name: str, symbol: PartReport, scad_mesh: trimesh.Trimesh, py_matrix
     the world by the Python matrix) and the placement figure: the farthest
     any vertex of the symbol lies between OpenSCAD's placement and Python's."""
     def carried(f: Figure) -> Figure:
-        where = None if f.where is None else tuple(float(c) for c in py_matrix[:3, :3] @ f.where + py_matrix[:3, 3])
+        where = None if f.where is None else point(py_matrix[:3, :3] @ f.where + py_matrix[:3, 3])
         return Figure(f.name, f.value, f.tolerance, where, f.kind)  # no other: nearest point of the other mesh
 
     figures = [carried(f) for f in symbol.figures]
@@ -245,8 +245,8 @@ def _placed(name: str, symbol: PartReport, scad_mesh: trimesh.Trimesh, py_matrix
         b = v @ py_matrix[:3, :3].T + py_matrix[:3, 3]
         d = np.linalg.norm(a - b, axis=1)
         w = int(np.argmax(d))
-        figures.append(Figure(PLACEMENT_FIGURE, float(d[w]), placement_tolerance(b), tuple(float(c) for c in b[w]),
-                              "placement", tuple(float(c) for c in a[w])))
+        figures.append(Figure(PLACEMENT_FIGURE, float(d[w]), placement_tolerance(b), point(b[w]),
+                              "placement", point(a[w])))
     return PartReport(name, figures, symbol.vertices, symbol.samples, symbol.kinds)
 
 

@@ -84,7 +84,7 @@ def parse_frames(text: str) -> list[Frame]:
     return frames
 
 
-def evaluated_tree(model: str, params: Mapping[str, float], show_frames: bool = True) -> str:
+def evaluated_tree(model: str, params: Mapping[str, float | str], show_frames: bool = True) -> str:
     """The text of OpenSCAD's evaluated tree of ``model`` with ``params``."""
     with tempfile.TemporaryDirectory(prefix="armature-csg-") as work:
         out = Path(work) / f"{model}.csg"
@@ -92,7 +92,7 @@ def evaluated_tree(model: str, params: Mapping[str, float], show_frames: bool = 
         return out.read_text()
 
 
-def node_frames(model: str, params: Mapping[str, float]) -> dict[str, Frame]:
+def node_frames(model: str, params: Mapping[str, float | str]) -> dict[str, Frame]:
     """OpenSCAD's world frame of every node of ``model`` in a pose.
 
     Args:

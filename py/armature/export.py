@@ -342,8 +342,10 @@ def export(job: Plan, out_dir: Path | str | None = None,
         def checkpoint() -> None:
             """Stop build123d's side at its next symbol once told to or once OpenSCAD's failed."""
             atomic.check()
-            if scad_future is not None and scad_future.done() and scad_future.exception() is not None:
-                raise scad_future.exception()
+            if scad_future is not None and scad_future.done():
+                failure = scad_future.exception()
+                if failure is not None:
+                    raise failure
 
         try:
             if "build123d" in implementations:

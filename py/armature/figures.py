@@ -12,10 +12,20 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Iterable
 
 if TYPE_CHECKING:
     import trimesh
+
+Point = tuple[float, float, float]
+"""A point in the world, mm."""
+
+
+def point(v: Iterable[float]) -> Point:
+    """A (3,) float array or sequence as a :data:`Point` of plain floats."""
+    x, y, z = (float(c) for c in v)
+    return (x, y, z)
+
 
 SURFACE_FIGURES = ("surface openscad->build123d", "surface build123d->openscad")
 VOLUME_FIGURE = "symmetric difference mm3"
@@ -41,9 +51,9 @@ class Figure:
     name: str
     value: float
     tolerance: float
-    where: tuple[float, float, float] | None = None
+    where: Point | None = None
     kind: str = ""
-    other: tuple[float, float, float] | None = None
+    other: Point | None = None
 
     @property
     def ok(self) -> bool:

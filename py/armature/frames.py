@@ -215,13 +215,17 @@ class Joint:
 def turn(name: str, value: float, axis: Sequence[float], *, parameter: str = "", ratio: float = 1.0,
          continuous: bool = False) -> Joint:
     """A revolute (or continuous) joint: turn by ``value`` degrees about ``axis``."""
-    return Joint(name, "continuous" if continuous else "revolute", tuple(float(c) for c in axis), float(value),
-                 parameter, ratio)
+    return Joint(name, "continuous" if continuous else "revolute", _axis(axis), float(value), parameter, ratio)
 
 
 def slide(name: str, value: float, axis: Sequence[float], *, parameter: str = "") -> Joint:
     """A prismatic joint: slide by ``value`` mm along ``axis``."""
-    return Joint(name, "prismatic", tuple(float(c) for c in axis), float(value), parameter)
+    return Joint(name, "prismatic", _axis(axis), float(value), parameter)
+
+
+def _axis(axis: Sequence[float]) -> tuple[float, float, float]:
+    x, y, z = (float(c) for c in axis)
+    return (x, y, z)
 
 
 def compose(chain: Sequence[Place | Joint]) -> Place:

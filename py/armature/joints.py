@@ -59,6 +59,17 @@ class Parameter:
     tab: str
 
     @property
+    def slider(self) -> tuple[float, float, float]:
+        """``(minimum, maximum, step)`` of a parameter with a slider.
+
+        Raises:
+            ValueError: it has no slider.
+        """
+        if self.minimum is None or self.maximum is None or self.step is None:
+            raise ValueError(f"{self.name} has no slider")
+        return self.minimum, self.maximum, self.step
+
+    @property
     def is_joint(self) -> bool:
         """True for the slider parameters of the ``Joints`` tab."""
         return self.tab == JOINT_TAB and self.minimum is not None
@@ -70,7 +81,7 @@ class Parameter:
         """
         if not math.isfinite(value):
             raise ValueError("is not a finite number")
-        if self.minimum is not None and not (self.minimum <= value <= self.maximum):
+        if self.minimum is not None and self.maximum is not None and not self.minimum <= value <= self.maximum:
             raise ValueError(f"is outside the range of {self.name}, [{self.minimum:g}, {self.maximum:g}]")
 
     def as_dict(self) -> dict:
@@ -145,7 +156,7 @@ def parse_parameters(text: str, source: str = "<scad>") -> list[Parameter]:
             if not lo < hi:
                 raise ValueError(f"{source}:{a.lineno}: {a.name}: slider range [{a.widget}] is empty")
         p = Parameter(a.name, float(a.value), lo, hi, step, a.description, a.tab)
-        if lo is not None and not lo <= p.default <= hi:
+        if lo is not None and hi is not None and not lo <= p.default <= hi:
             raise ValueError(f"{source}:{a.lineno}: {a.name} = {a.value} lies outside its slider {a.widget}")
         params.append(p)
     return params

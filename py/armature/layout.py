@@ -23,9 +23,12 @@ Frames and names only: nothing here builds a solid or reads a mesh.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Mapping
+from typing import TYPE_CHECKING, Callable, Mapping
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from armature.tree import Node
 
 DIGITS = 6
 """Matrices of two instances' nodes that agree to this many decimals (mm) are one pose."""
@@ -44,7 +47,7 @@ class InstancePose:
     nodes: tuple[str, ...]
 
 
-def instance_poses(root, world: Mapping[str, np.ndarray]) -> list[InstancePose] | None:
+def instance_poses(root: Node, world: Mapping[str, np.ndarray]) -> list[InstancePose] | None:
     """The root's instances grouped by pose, or ``None`` for a model that is
     not an array of instances (a root child with geometry of its own, or none
     with any below it).
@@ -69,7 +72,7 @@ def instance_poses(root, world: Mapping[str, np.ndarray]) -> list[InstancePose] 
 _CORNERS = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=float)
 
 
-def instance_boxes(root, world: Mapping[str, np.ndarray], bounds: Callable[[object], np.ndarray]) -> np.ndarray:
+def instance_boxes(root: Node, world: Mapping[str, np.ndarray], bounds: Callable[[Node], np.ndarray]) -> np.ndarray:
     """The box of each of the root's instances: (k, 2, 3) float, in tree order.
 
     Args:
@@ -83,10 +86,10 @@ def instance_boxes(root, world: Mapping[str, np.ndarray], bounds: Callable[[obje
     """
     out = np.empty((len(root.children), 2, 3))
     for i, inst in enumerate(root.children):
-        pts = [(lo + _CORNERS * (hi - lo)) @ m[:3, :3].T + m[:3, 3]
-               for n in inst.walk() if n.drawn and (m := world.get(n.name)) is not None
-               for lo, hi in [bounds(n)]]
-        pts = np.vstack(pts) if pts else np.array([[np.inf] * 3, [-np.inf] * 3])
+        corners = [(lo + _CORNERS * (hi - lo)) @ m[:3, :3].T + m[:3, 3]
+                   for n in inst.walk() if n.drawn and (m := world.get(n.name)) is not None
+                   for lo, hi in [bounds(n)]]
+        pts = np.vstack(corners) if corners else np.array([[np.inf] * 3, [-np.inf] * 3])
         out[i] = pts.min(axis=0), pts.max(axis=0)
     return out
 
@@ -130,7 +133,7 @@ class Layout:
     instances: list[tuple[str, int, np.ndarray]]
 
 
-def layout(root, world: Mapping[str, np.ndarray], bounds: Callable[[str], np.ndarray]) -> Layout:
+def layout(root: Node, world: Mapping[str, np.ndarray], bounds: Callable[[str], np.ndarray]) -> Layout:
     """How to make the posed model's union: by instance pose when the model is
     a scene of instances whose boxes are apart, else one group, the whole model.
 
@@ -140,7 +143,7 @@ def layout(root, world: Mapping[str, np.ndarray], bounds: Callable[[str], np.nda
         world: node name -> (4, 4) float, this implementation's world matrices.
         bounds: symbol -> (2, 3) float, its mesh's box in its own frame.
     """
-    def drawn(node) -> list[Drawn]:
+    def drawn(node: Node) -> list[Drawn]:
         return [Drawn(n.name, n.symbol, world[n.name]) for n in node.walk() if n.drawn]
 
     whole = Layout([drawn(root)], [(root.name, 0, np.eye(4))])

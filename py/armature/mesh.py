@@ -74,7 +74,7 @@ def tessellate(shape, tolerance: float = TESSELLATION_TOLERANCE,
         writer.ASCIIMode = False
         if not writer.Write(shape.wrapped, path):
             raise ValueError("OCCT could not write the shape's triangulation")
-        mesh = trimesh.load(path, file_type="stl", process=False)
+        mesh = trimesh.load_mesh(path, file_type="stl", process=False)
     return clean(mesh)
 
 

@@ -321,7 +321,8 @@ def _font(size: int):
 
 
 def _rgb255(rgb: tuple[float, float, float]) -> tuple[int, int, int]:
-    return tuple(int(round(c * 255)) for c in rgb)
+    r, g, b = (round(c * 255) for c in rgb)
+    return (r, g, b)
 
 
 def picture(report: Report, part: str, out: Path | str, where: Where | None = None) -> Path:
@@ -355,8 +356,8 @@ def picture(report: Report, part: str, out: Path | str, where: Where | None = No
     zoom = max(8 * gap, 2.0)
     rest = [m[0] for name, m in report.meshes.items() if name != part]
 
-    with tempfile.TemporaryDirectory(prefix="armature-report-") as work:
-        work = Path(work)
+    with tempfile.TemporaryDirectory(prefix="armature-report-") as folder:
+        work = Path(folder)
         scad = _scene(work, part, meshes, rest, point, other, direction)
         whole = _render(scad, work / "part.png", centre, direction, radius, radius / 40, True)
         near = _render(scad, work / "zoom.png", (point + other) / 2, direction, zoom, max(gap / 8, zoom / 60), False)
@@ -374,8 +375,9 @@ def picture(report: Report, part: str, out: Path | str, where: Where | None = No
         for i, line in enumerate(where.lines()):
             draw.text((pad, 30 + 18 * i), line, fill="black", font=small)
         x = pad
-        both = tuple(B123D_ALPHA * b + (1 - B123D_ALPHA) * o * 0.8  # as OpenCSG's shading blends them, roughly
-                     for b, o in zip(COLOURS["build123d"], COLOURS["openscad"]))
+        r, g, b = (B123D_ALPHA * b + (1 - B123D_ALPHA) * o * 0.8  # as OpenCSG's shading blends them, roughly
+                   for b, o in zip(COLOURS["build123d"], COLOURS["openscad"]))
+        both = (r, g, b)
         for rgb, label in ((COLOURS["openscad"], "OpenSCAD"), (COLOURS["build123d"], "build123d"), (both, "both"),
                            (COLOURS["rest"], "rest of the model"),
                            (COLOURS["marker"], "worst point, and the way to the other mesh")):

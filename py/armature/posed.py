@@ -30,7 +30,7 @@ from __future__ import annotations
 import struct
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -103,7 +103,7 @@ def cleaned(symbol_mesh: Callable[[str], Mesh]) -> Callable[[str], Mesh]:
     return mesh
 
 
-def solid(mesh) -> tuple[object | None, object]:
+def solid(mesh) -> tuple[Any, object]:
     """A closed mesh (anything with ``vertices`` and ``faces``) as a manifold3d
     ``Manifold``: ``(manifold, status)``, the manifold ``None`` with the
     status saying why where the mesh is not a closed manifold (manifold3d 4

@@ -69,6 +69,11 @@ class _Object(dict):
     duplicates: list[tuple[str, Any]]
 
 
+def duplicates(value: Any) -> list[tuple[str, Any]]:
+    """The (key, value) pairs a JSON object read by :func:`read_document` saw twice ([] for anything else)."""
+    return value.duplicates if isinstance(value, _Object) else []
+
+
 def _object(pairs: list[tuple[str, Any]]) -> _Object:
     obj = _Object()
     obj.duplicates = []
@@ -136,7 +141,7 @@ def read_document(path: Path | str) -> dict[str, Any]:
         doc = json.loads(text, object_pairs_hook=_object, parse_constant=_Constant)
     except json.JSONDecodeError as exc:
         raise PoseError(path, f"malformed JSON at line {exc.lineno} column {exc.colno}: {exc.msg}") from None
-    if not isinstance(doc, dict):
+    if not isinstance(doc, _Object):   # every JSON object is read as one
         raise PoseError(path, f"top level is a JSON {_json_type(doc)}, not an object with parameterSets")
     if doc.duplicates:
         raise PoseError(path, f"the key {doc.duplicates[0][0]!r} appears twice at the top level")
@@ -146,12 +151,12 @@ def read_document(path: Path | str) -> dict[str, Any]:
     sets = doc.get("parameterSets")
     if sets is None:
         raise PoseError(path, "has no \"parameterSets\"")
-    if not isinstance(sets, dict):
+    if not isinstance(sets, _Object):
         raise PoseError(path, f"\"parameterSets\" is a JSON {_json_type(sets)}, not an object")
     if sets.duplicates:
         raise PoseError(path, "appears twice in \"parameterSets\"", sets.duplicates[0][0])
     for name, body in sets.items():
-        if not isinstance(body, dict):
+        if not isinstance(body, _Object):
             raise PoseError(path, f"is a JSON {_json_type(body)}, not an object of parameters", name)
         if body.duplicates:
             key, value = body.duplicates[0]

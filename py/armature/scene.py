@@ -32,16 +32,21 @@ from typing import TYPE_CHECKING, Callable, Mapping
 
 import numpy as np
 
-from armature.figures import SURFACE_FIGURES, VOLUME_FIGURE, Figure, PartReport
+from armature.figures import SURFACE_FIGURES, VOLUME_FIGURE, Figure, PartReport, point
 from armature.layout import InstancePose, boxes_apart, instance_boxes
 from armature.surfaces import compare_faced, union_meshes
 
 if TYPE_CHECKING:
     import trimesh
 
-def compare_instances(poses_: list[InstancePose], root, py_world: Mapping[str, np.ndarray],
+    from armature.mesh import FacedMesh
+    from armature.tolerance import SurfaceTolerance
+    from armature.tree import Node
+
+def compare_instances(poses_: list[InstancePose], root: Node, py_world: Mapping[str, np.ndarray],
                       scad_world: Mapping[str, np.ndarray], scad_mesh: Callable[[str], trimesh.Trimesh],
-                      py_mesh: Callable[[str], tuple], spacing: float):
+                      py_mesh: Callable[[str], tuple[FacedMesh, SurfaceTolerance]],
+                      spacing: float) -> PartReport | None:
     """The whole of a scene of instances, pose by pose (see the module).
 
     Args:
@@ -81,14 +86,15 @@ def compare_instances(poses_: list[InstancePose], root, py_world: Mapping[str, n
         group, report = max(reports, key=lambda gr: gr[1].figure(name).ratio)
         f = report.figure(name)
         m = py_world[group.instances[0]]
-        where = None if f.where is None else tuple(float(c) for c in m[:3, :3] @ f.where + m[:3, 3])
+        where = None if f.where is None else point(m[:3, :3] @ f.where + m[:3, 3])
         figures.append(Figure(name, f.value, f.tolerance, where, f.kind))
     volume = sum(len(g.instances) * r.figure(VOLUME_FIGURE).value for g, r in reports)
     bound = sum(len(g.instances) * r.figure(VOLUME_FIGURE).tolerance for g, r in reports)
     figures.append(Figure(VOLUME_FIGURE, float(volume), float(bound)))
     counts = [len(g.instances) for g, _ in reports]
-    vertices = tuple(int(sum(c * r.vertices[k] for c, (_, r) in zip(counts, reports))) for k in (0, 1))
-    samples = tuple(int(sum(r.samples[k] for _, r in reports)) for k in (0, 1))
+    vertices = (sum(c * r.vertices[0] for c, (_, r) in zip(counts, reports)),
+                sum(c * r.vertices[1] for c, (_, r) in zip(counts, reports)))
+    samples = (sum(r.samples[0] for _, r in reports), sum(r.samples[1] for _, r in reports))
     kinds = [row for _, r in reports for row in r.kinds]
     return PartReport(f"whole (by instance pose: {len(reports)} of {sum(counts)} instances)", figures,
                       vertices, samples, kinds)

@@ -34,7 +34,7 @@ import math
 import numpy as np
 import trimesh
 
-from armature.figures import SURFACE_FIGURES, VOLUME_FIGURE, Figure, KindRow, PartReport
+from armature.figures import SURFACE_FIGURES, VOLUME_FIGURE, Figure, KindRow, PartReport, point
 from armature.mesh import SAMPLE_SPACING, FacedMesh, surface_samples, tessellate_faces
 from armature.tolerance import SurfaceTolerance, surface_tolerance
 
@@ -98,7 +98,7 @@ def _worst(name: str, distance: np.ndarray, tolerance: np.ndarray, points: np.nd
     if len(distance) == 0:
         return Figure(name, math.nan, 0.0)
     w = int(np.argmax(distance / tolerance))  # every tolerance is at least the precision
-    return Figure(name, float(distance[w]), float(tolerance[w]), tuple(float(c) for c in points[w]), str(kinds[w]))
+    return Figure(name, float(distance[w]), float(tolerance[w]), point(points[w]), str(kinds[w]))
 
 
 def _kind_rows(direction: str, distance: np.ndarray, tolerance: np.ndarray, kinds: np.ndarray) -> list[KindRow]:

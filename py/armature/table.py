@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
-from typing import Mapping
+from typing import Iterable, Mapping
 
 import numpy as np
 
@@ -67,7 +67,11 @@ def compose(scale, rotate, translate) -> np.ndarray:
     return m
 
 
-def decompose(m: np.ndarray) -> tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]:
+Triple = tuple[float, float, float]
+"""Three numbers: a scale, rotate angles or a translation."""
+
+
+def decompose(m: np.ndarray) -> tuple[Triple, Triple, Triple]:
     """Split a (4, 4) instance matrix into scale, rotate angles and translation.
 
     The scale is the length of each column (the first made negative for a
@@ -92,8 +96,15 @@ def decompose(m: np.ndarray) -> tuple[tuple[float, ...], tuple[float, ...], tupl
     else:
         x = 0.0
         z = math.atan2(-r[0, 1], r[1, 1])
-    angles = tuple(_clean(math.degrees(a)) for a in (x, y, z))
-    return tuple(_clean(s) for s in scale), angles, tuple(_clean(t) for t in m[:3, 3])
+    angles = _triple(math.degrees(a) for a in (x, y, z))
+    return _triple(scale), angles, _triple(m[:3, 3])
+
+
+
+def _triple(values: Iterable[float]) -> Triple:
+    """Three numbers, each :func:`_clean`."""
+    a, b, c = (_clean(v) for v in values)
+    return (a, b, c)
 
 
 def _clean(v: float, digits: int = 6) -> float:

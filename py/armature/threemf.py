@@ -26,8 +26,13 @@ import numpy as np
 
 
 class MeshLike(Protocol):
-    vertices: np.ndarray
-    faces: np.ndarray
+    """Anything with (n, 3) float ``vertices`` and (m, 3) int ``faces`` (a trimesh, an :class:`armature.posed.Mesh`)."""
+
+    @property
+    def vertices(self) -> np.ndarray: ...
+
+    @property
+    def faces(self) -> np.ndarray: ...
 
 
 def _model():

@@ -19,7 +19,7 @@ placement as a build123d Location, holding the part's geometry (labelled
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Callable, Iterator
+from typing import TYPE_CHECKING, Callable, Iterator, Sequence, cast
 
 import numpy as np
 
@@ -54,7 +54,7 @@ class Node:
     """
 
     name: str
-    location: Place
+    location: Place | Sequence[Place | Joint]
     geometry: Shape | Callable[[], Shape] | None = None
     children: list["Node"] = field(default_factory=list)
     color: str = "gray"
@@ -71,6 +71,12 @@ class Node:
             self.location = compose(self.chain)
 
     @property
+    def place(self) -> Place:
+        """``M_local`` as one :class:`armature.frames.Place` (the chain's product)."""
+        assert isinstance(self.location, Place), "a Node's chain is composed when it is made"
+        return self.location
+
+    @property
     def drawn(self) -> bool:
         """Whether the node has geometry (without building it)."""
         return self.geometry is not None
@@ -80,7 +86,19 @@ class Node:
         """The part's geometry in its own frame (built on first use), or ``None``."""
         if callable(self.geometry) and not hasattr(self.geometry, "wrapped"):
             self.geometry = self.geometry()
-        return self.geometry
+        return cast("Shape | None", self.geometry)
+
+    @property
+    def solid(self) -> Shape:
+        """:attr:`shape` of a drawn node.
+
+        Raises:
+            ValueError: the node is a frame without geometry.
+        """
+        shape = self.shape
+        if shape is None:
+            raise ValueError(f"{self.name}: a frame without geometry has no solid")
+        return shape
 
     @property
     def joints(self) -> tuple[Joint, ...]:
@@ -106,7 +124,7 @@ class Node:
 
     def local_matrix(self) -> np.ndarray:
         """``M_local`` as a (4, 4) float array."""
-        return self.location.matrix.copy()
+        return self.place.matrix.copy()
 
 
 def instance_array(name: str, symbol: str, count: int, place: Callable[[int], Place],
@@ -158,8 +176,8 @@ def world_matrices_stack(root: Node) -> dict[str, np.ndarray]:
     # Work items: ("visit", node) or ("pop", None).
     todo: list[tuple[str, Node | None]] = [("visit", root)]
     while todo:
-        action, node = todo.pop()
-        if action == "pop":
+        _, node = todo.pop()
+        if node is None:   # ("pop", None)
             current = stack.pop()
             continue
         stack.append(current)          # glPushMatrix
@@ -179,7 +197,7 @@ def world_locations(root: Node) -> dict[str, Location]:
     out: dict[str, Location] = {}
 
     def visit(node: Node, parent: Location) -> None:
-        world = parent * node.location.to_location()
+        world = parent * node.place.to_location()
         out[node.name] = world
         for child in node.children:
             visit(child, world)
@@ -191,7 +209,7 @@ def world_locations(root: Node) -> dict[str, Location]:
 def posed_parts(root: Node) -> dict[str, Shape]:
     """Every part's geometry placed in the world frame, by node name."""
     worlds = world_locations(root)
-    return {n.name: n.shape.moved(worlds[n.name]) for n in root.walk() if n.drawn}
+    return {n.name: n.solid.moved(worlds[n.name]) for n in root.walk() if n.drawn}
 
 
 def instance(shape: Shape) -> Shape:
@@ -231,13 +249,13 @@ def to_assembly(root: Node, label: str | None = None) -> Compound:
     def build(node: Node) -> Compound:
         kids: list[Shape] = []
         if node.drawn:
-            geometry = instance(node.shape)
+            geometry = instance(node.solid)
             geometry.label = f"{node.symbol}_shape"
             geometry.color = Color(node.color)
             kids.append(geometry)
         kids.extend(build(child) for child in node.children)
         part = Compound(label=node.name, children=kids)
-        part.location = node.location.to_location()
+        part.location = node.place.to_location()
         return part
 
     return Compound(label=label or root.name, children=[build(root)])

@@ -119,12 +119,12 @@ def union_faced(placed: list[PlacedSymbol]) -> FacedWhole:
 
     bounds = [f for p in placed for f in p.tolerance.faces]
     areas = np.bincount(face_index, weights=mesh.area_faces, minlength=len(bounds))
-    faces = tuple(FaceTolerance(int(offsets[k] + f.index), f.kind, f.bound, float(areas[offsets[k] + f.index]))
+    kept = tuple(FaceTolerance(int(offsets[k] + f.index), f.kind, f.bound, float(areas[offsets[k] + f.index]))
                   for k, p in enumerate(placed) for f in p.tolerance.faces)
     zones = [EdgeZone(_moved(p.tolerance.zones.points, p.matrix).reshape(-1, 3), p.tolerance.zones.tolerance,
                       p.tolerance.zones.reach) for p in placed]
-    zones.append(seam_zones(mesh, face_index, part, np.array([f.bound for f in faces])))
-    field = SurfaceTolerance(faces, EdgeZone(np.vstack([z.points for z in zones]),
+    zones.append(seam_zones(mesh, face_index, part, np.array([f.bound for f in kept])))
+    field = SurfaceTolerance(kept, EdgeZone(np.vstack([z.points for z in zones]),
                                              np.concatenate([z.tolerance for z in zones]),
                                              np.concatenate([z.reach for z in zones])))
     return FacedWhole(FacedMesh(mesh, face_index), field, part, tuple(p.name for p in placed))
