@@ -1,7 +1,7 @@
 """Run by FreeCAD's own Python (``freecadcmd tests/freecad_step_parts.py``), not pytest.
 
 Imports each STEP file of the job list into a new document, as FreeCAD's STEP
-importer does with the preferences the README asks a user to set, and
+importer does with the preferences docs/freecad.md asks a user to set, and
 writes what FreeCAD made: every object's type, label, volume (not a
 group's) and, for a group, its elements' labels.
 

@@ -14,14 +14,14 @@ from conftest import ROOT, model_poses, run_cli, tool
 
 VOLUME_RTOL = 1e-3
 MERGE_OFF = {"hSTEP/ReadShapeCompoundMode": False, "ReduceObjects": True}
-"""What the README asks of a FreeCAD user: untick "Enable STEP Compound merge"."""
+"""What docs/freecad.md asks of a FreeCAD user: untick "Enable STEP Compound merge"."""
 KEEP_EVERY_NODE = {"hSTEP/ReadShapeCompoundMode": False, "ReduceObjects": False}
-"""The scenes' frames without geometry (traffic, crowd) need "Reduce number of objects" off too (README)."""
+"""The scenes' frames without geometry (traffic, crowd) need "Reduce number of objects" off too (docs/freecad.md)."""
 PREFS = {"traffic": KEEP_EVERY_NODE, "crowd": KEEP_EVERY_NODE}
 BEYOND_FREECAD = {("crowd", "stadium")}
 """Poses whose STEP FreeCAD 0.20 does not read in any time a suite has: the
 1000-figure stadium (11,000 parts; 42 MB, 6 minutes and 9.4 GB to write) was
-still being imported after 20 minutes (2026-12-16, README). Left out even
+still being imported after 20 minutes (2026-12-16, docs/freecad.md). Left out even
 with ``ARMATURE_LARGE=1``, where the test could only time out."""
 STEP_POSES = [mp for mp in model_poses() if mp not in BEYOND_FREECAD]
 """Every other shipped pose of every model. The humanoid's six and the

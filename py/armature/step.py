@@ -17,7 +17,7 @@ FreeCAD 0.20 (checked with Debian's 0.20.2): with the default preferences
 its STEP importer merges an assembly into ONE shape named after the file
 ("Enable STEP Compound merge", ``Mod/Import/hSTEP/ReadShapeCompoundMode``,
 on by default; ``freecadcmd`` even crashes in that merge). With that one
-option off, every node comes in by name; see the README.
+option off, every node comes in by name; see docs/freecad.md.
 """
 
 from __future__ import annotations

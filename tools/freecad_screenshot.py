@@ -1,15 +1,15 @@
-"""The README's FreeCAD screenshot (docs/pictures/freecad-humanoid.png), as it was taken.
+"""The FreeCAD screenshot of docs/freecad.md (docs/pictures/freecad-humanoid.png), as it was taken.
 
 Run by the FreeCAD 0.20 GUI itself under Xvfb, with a throw-away HOME so that
 your own FreeCAD preferences are not touched::
 
     .venv/bin/armature export humanoid wave --only build123d --format step --out /tmp/fc
     HOME=$(mktemp -d) QTWEBENGINE_DISABLE_SANDBOX=1 STEP=/tmp/fc/humanoid-wave-build123d.step \
-        PNG=/tmp/fc/shot.png xvfb-run -a -s "-screen 0 1024x768x24" freecad docs/freecad_screenshot.py
+        PNG=/tmp/fc/shot.png xvfb-run -a -s "-screen 0 1024x768x24" freecad tools/freecad_screenshot.py
     convert /tmp/fc/shot.png -crop 800x480+0+145 +repage +dither -colors 48 \
         PNG8:docs/pictures/freecad-humanoid.png
 
-It unticks the one preference the README names ("Enable STEP Compound
+It unticks the one preference docs/freecad.md names ("Enable STEP Compound
 merge"), imports the STEP as File > Import does (``ImportGui.insert``),
 expands the tree, and grabs the screen (ImageMagick's ``import``). The
 torso's and head's ellipsoids are polyhedra of about 1700 planar faces (as
