@@ -142,7 +142,7 @@ BLENDER_STAMP := $(VENV)/blender/.installed
 SCAD_LIB := $(wildcard scad/lib/*.scad)
 PY_SOURCES := $(shell find py/armature -name '*.py' 2>/dev/null)
 
-.PHONY: help setup system engine export _export test pictures bench gui clean animations animate
+.PHONY: help setup system engine export _export test docs pictures bench gui clean animations animate
 
 help: ## List the targets
 	@echo "Armature: articulated models in OpenSCAD and build123d"
@@ -226,12 +226,21 @@ $(foreach m,$(sort $(EXPORT_MODELS)),$(eval $(call export_rule,$(m))))
 
 _export: $(foreach m,$(sort $(EXPORT_MODELS)),$(call export_files,$(m)))
 
-test: setup ## Run the test suite; JUnit XML and the reports of failing comparisons go to REPORTS (reports/)
+test: setup docs ## Run the test suite (after make docs); JUnit XML and the reports of failing comparisons go to REPORTS (reports/)
 	@mkdir -p "$$REPORTS"; rc=0; ARMATURE_REPORTS="$$(cd "$$REPORTS" && pwd)" $(VENV)/bin/python -c \
 	  'import os, shlex, sys, pytest; sys.exit(pytest.main(["--junitxml=" + os.path.join(os.environ["ARMATURE_REPORTS"], "junit.xml"), "-n", os.environ.get("ARMATURE_TEST_WORKERS", "2"), "--dist", "loadgroup", *shlex.split(os.environ["PYTEST_ARGS"])]))' \
 	  || rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests; that is a failure" >&2; exit 1; fi; \
 	exit $$rc
+
+# The site of docs/ (mkdocs.yml), built only to check it: --strict makes a
+# broken link or anchor (mkdocs.yml's validation) fail. Never --quiet: it
+# silences the warnings, and --strict then passes them. Into a temporary
+# folder, removed; `.venv/bin/mkdocs serve` (or build, into site/) is for reading it.
+docs: $(STAMP) ## Build the docs/ site with MkDocs, strict: a broken link or anchor fails (mkdocs serve shows it)
+	@tmp="$$(mktemp -d)"; trap 'rm -rf "$$tmp"' EXIT; \
+	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --config-file mkdocs.yml --site-dir "$$tmp/site" 2>&1 \
+	  | { grep -v '^INFO ' || true; } >&2
 
 pictures: setup animations ## Render every pose of every model to docs/pictures/ (the README's pictures)
 	$(ARMATURE) pictures --out docs/pictures
