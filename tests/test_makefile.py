@@ -59,7 +59,7 @@ def test_export_with_a_bad_pose_file_writes_nothing(exports_dir, pose_file):
 
 def test_help_lists_the_targets():
     proc = make("help")
-    for target in ("setup", "export", "test", "gui", "clean", "bench"):
+    for target in ("setup", "export", "test", "docs", "gui", "clean", "bench"):
         assert f"  {target} " in proc.stdout
 
 
