@@ -19,6 +19,13 @@ resolve, and every `make TARGET` and `armature SUBCOMMAND` they show exists.
   ``$(MAKE)``: ``export``'s, which runs ``armature plan`` and a nested ``make
   -n``, both read-only. Every ``armature SUBCOMMAND`` must be one of
   ``armature.cli.build_parser()``'s subcommands.
+- Rendering (docs/ only, the site's pages): GitHub reads a page as
+  CommonMark (markdown-it-py here, with tables), the site as Python-Markdown
+  (mkdocs.yml's extensions), and the two part ways on some layouts (a list
+  item's paragraph indented by 2, a wrapped line that starts with ``- ``, a
+  list with no blank line before it). A page must give the same words and the
+  same count of headings, list items, tables and their rows, code blocks and
+  images in both.
 
 Each problem is reported as ``path:line: what``, the path relative to the
 checked folder.
@@ -27,6 +34,8 @@ checked folder.
 from __future__ import annotations
 
 import argparse
+import difflib
+import html
 import os
 import re
 import subprocess
@@ -263,6 +272,46 @@ def check_commands(root: Path, files: list[Path], make_dir: Path) -> list[Proble
     return sorted(set(problems))
 
 
+_BLOCKS = ("h1", "h2", "h3", "h4", "h5", "h6", "ul", "ol", "li", "table", "tr", "pre", "img", "blockquote")
+
+
+def _shape(html_text: str) -> tuple[dict[str, int], list[str]]:
+    """The count of each of ``_BLOCKS`` in rendered HTML, and its words."""
+    counts = {tag: len(re.findall(rf"<{tag}[\s>/]", html_text)) for tag in _BLOCKS}
+    return counts, html.unescape(re.sub(r"<[^>]+>", " ", html_text)).split()
+
+
+def check_rendering(root: Path, files: list[Path]) -> list[Problem]:
+    """Each of ``files`` renders alike as CommonMark (GitHub) and as Python-Markdown (the site)."""
+    import markdown
+    from markdown_it import MarkdownIt
+
+    commonmark = MarkdownIt("commonmark").enable("table")
+    root = root.resolve()
+    problems = []
+    for path in files:
+        text = path.read_text(encoding="utf-8")
+        # the site's extensions (mkdocs.yml), the highlighter without Pygments (its spans split the words)
+        site = markdown.markdown(text, extensions=["tables", "attr_list", "pymdownx.highlight", "pymdownx.superfences"],
+                                 extension_configs={"pymdownx.highlight": {"use_pygments": False}})
+        (github_counts, github_words), (site_counts, site_words) = _shape(commonmark.render(text)), _shape(site)
+        name = str(path.resolve().relative_to(root))
+        differ = [f"{tag} {github_counts[tag]} on GitHub, {site_counts[tag]} on the site" for tag in _BLOCKS
+                  if github_counts[tag] != site_counts[tag]]
+        if differ:
+            problems.append(Problem(name, 1, "renders apart: " + "; ".join(differ)))
+        if github_words != site_words:
+            matcher = difflib.SequenceMatcher(None, github_words, site_words, autojunk=False)
+            op = next(op for op in matcher.get_opcodes() if op[0] != "equal")
+            words = " ".join(github_words[max(0, op[1] - 6):op[2] + 6])
+            line = next((n for n, l in enumerate(text.split("\n"), 1) if github_words[max(0, op[1] - 1)] in l), 1) \
+                if github_words else 1
+            problems.append(Problem(name, line, f"renders apart near {words!r}: GitHub has "
+                                                f"{' '.join(github_words[op[1]:op[2]])!r}, the site "
+                                                f"{' '.join(site_words[op[3]:op[4]])!r}"))
+    return problems
+
+
 def doc_files(root: Path) -> list[Path]:
     """README.md and every Markdown file below docs/."""
     return [root / "README.md", *sorted((root / "docs").rglob("*.md"))]
@@ -271,7 +320,9 @@ def doc_files(root: Path) -> list[Path]:
 def check(root: Path, make_dir: Path | None = None) -> list[Problem]:
     """Every problem of README.md and docs/ below ``root``; make is asked in ``make_dir`` (default ``root``)."""
     files = doc_files(root)
-    return sorted(check_links(root, files) + check_commands(root, files, make_dir or root))
+    pages = [path for path in files if path.resolve().parent == (root / "docs").resolve()]
+    return sorted(check_links(root, files) + check_commands(root, files, make_dir or root)
+                  + check_rendering(root, pages))
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -73,6 +73,17 @@ def test_the_checker_reports_each_broken_thing_with_its_file_and_line(tmp_path):
         assert problem.message.startswith(words), str(problem)
 
 
+def test_the_checker_sees_a_page_that_github_and_the_site_render_apart(tmp_path):
+    """A wrapped line starting with "- " inside a list item: a nested list on GitHub, text on the site."""
+    root = _copy_docs(tmp_path)
+    page = root / "docs" / "models.md"
+    _break(page, "`arms = 170 sin(clamp(phase - 20 column", "`arms = 170 sin(clamp(phase\n  - 20 column")
+    assert not docs_check.check_rendering(ROOT, [ROOT / "docs" / "models.md"])
+    problems = docs_check.check_rendering(root, [page])
+    assert problems and all(p.path == "docs/models.md" and p.message.startswith("renders apart") for p in problems)
+    assert "ul 2 on GitHub, 1 on the site" in problems[0].message, problems
+
+
 def test_make_n_is_what_judges_a_target():
     """A file make has no rule for is no target; a phony target with a rule is (docs/ is also a folder)."""
     assert docs_check.make_says("README.md", ROOT) == "make -n README.md: Nothing to be done (a file, not a target " \
