@@ -52,10 +52,14 @@ MAKE_ENV = {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MFLAG
 
 _FENCE = re.compile(r"^ {0,3}(`{3,}|~{3,})")
 _HEADING = re.compile(r"^ {0,3}(#{1,6})[ \t]+(.*?)(?:[ \t]+#+)?[ \t]*$")
-_LINK = re.compile(r"(!?)\[(?:[^\[\]]|\[[^\[\]]*\])*\]\(\s*(<[^>\n]*>|[^\s()]*(?:\([^\s()]*\)[^\s()]*)*)(?:\s+(?:\"[^\"]*\"|'[^']*'))?\s*\)")
-_REFERENCE = re.compile(r"^ {0,3}\[[^\]]+\]:\s*(\S+)", re.M)
-_HTML_ATTR = re.compile(r"<(?:a|img)\b[^>]*?\b(href|src)\s*=\s*[\"']([^\"']*)[\"']", re.I)
-_HTML_ID = re.compile(r"<[a-z][^>]*?\b(?:id|name)\s*=\s*[\"']([^\"']+)[\"']", re.I)
+_LINK = re.compile(
+    r"(!?)\[(?:[^\[\]]|\[[^\[\]]*\])*\]"  # ![alt] or [text] (one level of brackets inside)
+    r"\(\s*(<[^>\n]*>|[^\s()]*(?:\([^\s()]*\)[^\s()]*)*)"  # (target: <...>, or balanced parentheses)
+    r"(?:\s+(?:\"[^\"]*\"|'[^']*'))?\s*\)"  # an optional "title"
+)
+_REFERENCE = re.compile(r"^ {0,3}\[[^\]]+\]:\s*(\S+)", re.MULTILINE)
+_HTML_ATTR = re.compile(r"<(?:a|img)\b[^>]*?\b(href|src)\s*=\s*[\"']([^\"']*)[\"']", re.IGNORECASE)
+_HTML_ID = re.compile(r"<[a-z][^>]*?\b(?:id|name)\s*=\s*[\"']([^\"']+)[\"']", re.IGNORECASE)
 _MAKE = re.compile(r"(?:^|(?<=[\s;&|(]))make[ \t]+([^;&|#\n]*)")
 _ARMATURE = re.compile(r"(?:^|(?<=[\s;&|(/]))armature[ \t]+([A-Za-z0-9_][\w-]*)")
 _TARGET = re.compile(r"[A-Za-z0-9_][\w./-]*")
@@ -118,7 +122,7 @@ def read_page(path: Path) -> Page:
     unfenced = prose = "\n".join(blanked)
     out = []
     last = 0
-    for span in re.finditer(r"(`+)(.+?)(?<!`)\1(?!`)", prose, re.S):
+    for span in re.finditer(r"(`+)(.+?)(?<!`)\1(?!`)", prose, re.DOTALL):
         if "\n\n" in span.group(2) or re.search(r"\n[ \t]*\n", span.group(2)):
             continue  # a code span ends with its paragraph
         out.append(prose[last:span.start()])
@@ -189,7 +193,7 @@ def check_links(root: Path, files: list[Path]) -> list[Problem]:
                                                       f"{seen[slug]}'s too (GitHub and MkDocs number repeats apart)"))
             seen.setdefault(slug, number)
         for number, target, image in links(page):
-            if re.match(r"[a-z][a-z0-9+.-]*:", target, re.I) or target.startswith("//"):
+            if re.match(r"[a-z][a-z0-9+.-]*:", target, re.IGNORECASE) or target.startswith("//"):
                 continue  # a URL (http:, mailto:): not this repository's to check
             what = "image" if image else "link"
             file_part, _, anchor = target.partition("#")
@@ -230,13 +234,13 @@ def shown_commands(page: Page) -> Iterator[tuple[int, str, str]]:
 
 def make_says(target: str, make_dir: Path) -> str | None:
     """None when ``make -n TARGET`` in ``make_dir`` says what it would do; else make's own words."""
-    proc = subprocess.run(["make", "-n", "--no-print-directory", target, *MAKE_VALUES], cwd=make_dir,
+    proc = subprocess.run(["make", "-n", "--no-print-directory", target, *MAKE_VALUES], cwd=make_dir, check=False,
                           capture_output=True, text=True, encoding="utf-8", errors="replace",
                           stdin=subprocess.DEVNULL, timeout=120, env=MAKE_ENV)
     if proc.returncode != 0:
         lines = [line for line in proc.stderr.splitlines() if line.strip()]
         return lines[-1] if lines else f"make -n {target} exited {proc.returncode}"
-    if re.search(rf"^make: Nothing to be done for '{re.escape(target)}'\.$", proc.stdout, re.M):
+    if re.search(rf"^make: Nothing to be done for '{re.escape(target)}'\.$", proc.stdout, re.MULTILINE):
         return f"make -n {target}: Nothing to be done (a file, not a target with a rule)"
     return None
 
@@ -254,7 +258,7 @@ def subcommands() -> set[str]:
 
 
 def check_commands(root: Path, files: list[Path], make_dir: Path) -> list[Problem]:
-    """Every ``make TARGET`` shown in ``files`` is a target of ``make_dir``'s make; every ``armature X`` a subcommand."""
+    """Every ``make TARGET`` shown in ``files`` is a target of make in ``make_dir``; every ``armature X`` a subcommand."""
     root = root.resolve()
     shown: list[tuple[str, int, str, str]] = []
     for path in files:

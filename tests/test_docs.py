@@ -114,7 +114,7 @@ def test_make_docs_fails_on_a_broken_link_and_a_broken_anchor(tmp_path):
     venv = ROOT / ".venv"  # the kit's virtualenv, never remade (-o: its stamp counts as done)
     proc = subprocess.run(["make", "--no-print-directory", "-o", f"{venv}/.installed", "docs", f"VENV={venv}"],
                           cwd=root, capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=120,
-                          env=docs_check.MAKE_ENV)
+                          env=docs_check.MAKE_ENV, check=False)
     assert proc.returncode == 2, proc.stdout + proc.stderr
     assert "Doc file 'gui.md' contains a link 'nothing.md', but the target is not found" in proc.stderr, proc.stderr
     assert ("Doc file 'models.md' contains a link 'engines.md#speed-of-light', but the doc 'engines.md' does not "
