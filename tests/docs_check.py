@@ -258,7 +258,7 @@ def subcommands() -> set[str]:
 
 
 def check_commands(root: Path, files: list[Path], make_dir: Path) -> list[Problem]:
-    """Every ``make TARGET`` shown in ``files`` is a target of make in ``make_dir``; every ``armature X`` a subcommand."""
+    """Each ``make TARGET`` shown in ``files`` is a target of make in ``make_dir``; each ``armature X`` a subcommand."""
     root = root.resolve()
     shown: list[tuple[str, int, str, str]] = []
     for path in files:
