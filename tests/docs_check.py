@@ -16,9 +16,10 @@ resolve, and every `make TARGET` and `armature SUBCOMMAND` they show exists.
   done" for a file make has no rule for), with ``POSE=wave MODEL=robot_arm
   ANIM=pick_and_place`` given so that the usage checks of ``export`` and
   ``animate`` let make go on. ``-n`` runs no recipe but the lines that call
-  ``$(MAKE)``: ``export``'s, which runs ``armature plan`` and a nested ``make
-  -n``, both read-only. Every ``armature SUBCOMMAND`` must be one of
-  ``armature.cli.build_parser()``'s subcommands.
+  ``$(MAKE)``: ``export``'s, which would run ``armature plan`` and runs a
+  nested ``make -n``; ``ARMATURE=true`` stands in for the kit's command there
+  (what make knows of its targets is the same). Every ``armature SUBCOMMAND``
+  must be one of ``armature.cli.build_parser()``'s subcommands.
 - Rendering (docs/ only, the site's pages): GitHub reads a page as
   CommonMark (markdown-it-py here, with tables), the site as Python-Markdown
   (mkdocs.yml's extensions), and the two part ways on some layouts (a list
@@ -41,11 +42,13 @@ import re
 import subprocess
 import sys
 from collections.abc import Iterator
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
-MAKE_VALUES = ("POSE=wave", "MODEL=robot_arm", "ANIM=pick_and_place")
-"""Harmless values for the variables that make's usage checks ask for (export, animate)."""
+MAKE_VALUES = ("POSE=wave", "MODEL=robot_arm", "ANIM=pick_and_place", "ARMATURE=true")
+"""Harmless values for the variables that make's usage checks ask for (export, animate), and ``true`` for the
+kit's command in the one recipe line ``-n`` runs (export's: it calls $(MAKE))."""
 
 MAKE_ENV = {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MFLAGS", "MAKELEVEL", "MAKEOVERRIDES")}
 """The environment without an outer make's (under `make test`, its flags would reach ours)."""
@@ -264,7 +267,9 @@ def check_commands(root: Path, files: list[Path], make_dir: Path) -> list[Proble
     for path in files:
         name = str(path.resolve().relative_to(root))
         shown.extend((name, number, tool, word) for number, tool, word in shown_commands(read_page(path)))
-    verdicts = {word: make_says(word, make_dir) for word in sorted({w for _, _, t, w in shown if t == "make"})}
+    targets = sorted({w for _, _, t, w in shown if t == "make"})
+    with ThreadPoolExecutor(max_workers=4) as pool:  # a make -n each, side by side
+        verdicts = dict(zip(targets, pool.map(lambda target: make_says(target, make_dir), targets)))
     known = subcommands()
     problems = []
     for name, number, tool, word in shown:
