@@ -102,6 +102,15 @@ def test_the_anchors_are_the_sites_too():
             assert docs_check.github_slug(heading) == site(heading, "-"), f"{path}:{line}: {heading!r}"
 
 
+def test_make_test_builds_the_site_strictly_before_pytest():
+    proc = subprocess.run(["make", "-n", "--no-print-directory", "test"], cwd=ROOT, capture_output=True, text=True,
+                          env=docs_check.MAKE_ENV, stdin=subprocess.DEVNULL, timeout=60, check=False)
+    assert proc.returncode == 0, proc.stderr
+    assert "mkdocs build --strict " in proc.stdout, proc.stdout
+    assert "--quiet" not in proc.stdout.split("mkdocs build", 1)[1].split("\n", 1)[0], "--quiet would pass warnings"
+    assert proc.stdout.index("mkdocs build --strict ") < proc.stdout.index("pytest.main"), proc.stdout
+
+
 @pytest.mark.skipif(not (ROOT / ".venv" / "bin" / "mkdocs").exists(),
                     reason="mkdocs is not installed (make setup installs the test extras)")
 def test_make_docs_fails_on_a_broken_link_and_a_broken_anchor(tmp_path):
