@@ -108,6 +108,11 @@ LOWER_LEG_RADII = [3.4, 4.6];  // at the ankle, at the knee
 FOOT_SIZE = [22, 9, 6];        // a block: the sole is at z = 0 when standing
 FOOT_HEEL = 6;                 // the foot reaches this far behind the ankle
 
+// Material: the density of every part, kg/m^3 (PLA). It draws nothing: the
+// masses and inertias of the URDF and the MJCF (armature urdf, armature mjcf)
+// are volume x DENSITY. The Python twin's DENSITY must equal it (tests/test_robot.py).
+DENSITY = 1240;
+
 // Module: humanoid()
 // Usage:
 //   humanoid([torso_turn], [head_nod], [head_turn], ...);

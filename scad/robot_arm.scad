@@ -51,6 +51,11 @@ FINGER_SIZE = [28, 5, 10];
 GRIP_OPENING = 16;
 GRIPPER_INSET = 1;             // the palm sits 1 mm into the flange
 
+// Material: the density of every part, kg/m^3 (PLA). It draws nothing: the
+// masses and inertias of the URDF and the MJCF (armature urdf, armature mjcf)
+// are volume x DENSITY. The Python twin's DENSITY must equal it (tests/test_robot.py).
+DENSITY = 1240;
+
 // Module: robot_arm()
 // Usage:
 //   robot_arm(theta = 0, phi = 0, psi = 0);

@@ -1,6 +1,7 @@
-"""armature.urdf: check_urdf accepts every model's URDF, yourdfpy's forward
-kinematics puts every link where the tree puts its node in every shipped pose,
-and the joint limits are the Customizer's sliders."""
+"""armature.urdf: check_urdf accepts every model's URDF, yourdfpy's, MuJoCo's and
+Pinocchio's forward kinematics put every link where the tree puts its node in
+every shipped pose, the joint limits are the Customizer's sliders, and every
+link's inertial is its exact solid's mass properties (and agrees with its mesh's)."""
 
 import math
 import subprocess
@@ -9,7 +10,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from armature import joints, models, poses, tree, urdf
+from armature import joints, models, poses, robot, tree, urdf
 from armature.joints import is_scene
 from conftest import run_cli, tool
 
@@ -107,7 +108,7 @@ def test_a_value_outside_the_slider_is_outside_the_urdf_limits(loaded, model):
             master = robot.joint_map[p.name]
             si = (lambda v: v / 1000) if master.type == "prismatic" else math.radians
             if joint.type == "continuous":  # a wheel's spin: driven by distance, no slider of its own
-                assert joint.mimic is not None and joint.limit is None, joint.name
+                assert joint.mimic is not None and joint.limit.lower is None and joint.limit.upper is None, joint.name
                 continue
             lo, hi = joint.limit.lower, joint.limit.upper
             for inside in (p.minimum, p.maximum, p.default):
@@ -136,3 +137,154 @@ def test_writing_again_replaces_the_folder_whole(urdf_dir, tmp_path):
         "base.stl", "gripper.stl", "lower_arm.stl", "upper_arm.stl"]
     assert sorted(p.name for p in out.iterdir()) == ["robot_arm"]
     assert (out / "robot_arm" / "robot_arm.urdf").read_bytes() == (urdf_dir / "robot_arm" / "robot_arm.urdf").read_bytes()
+
+
+def _density(model):
+    """The model's density as its .scad file writes it (kg/m^3): the Python twin's must be the same."""
+    return float(joints.fixed(model)["DENSITY"])
+
+
+@pytest.mark.parametrize("model", ROBOTS)
+def test_the_density_is_the_scad_files_and_the_python_twins(model):
+    assert _density(model) == models.get(model).DENSITY == robot.view(model).density == 1240
+
+
+@pytest.mark.parametrize("model", ROBOTS)
+def test_every_inertial_is_the_exact_solids_mass_properties(loaded, model):
+    """Mass, centre of mass and inertia tensor, from build123d's own properties of the part's solid."""
+    from build123d import CenterOf
+
+    rho = _density(model)
+    for node in models.get(model).build(poses.resolve(model, poses.available(model)[0])).walk():
+        got = loaded[model].link_map[node.name].inertial
+        solid = node.shape
+        size = solid.bounding_box().diagonal / 1000
+        assert got.mass == pytest.approx(solid.volume * 1e-9 * rho, rel=1e-6), node.name
+        np.testing.assert_allclose(got.origin[:3, 3], np.array(tuple(solid.center(CenterOf.MASS))) / 1000,
+                                   rtol=0, atol=1e-6 * size, err_msg=node.name)
+        np.testing.assert_allclose(got.origin[:3, :3], np.eye(3), atol=1e-12)
+        want = np.array(solid.matrix_of_inertia) * 1e-15 * rho
+        assert np.abs(got.inertia - want).max() <= 1e-6 * np.abs(want).max(), (node.name, got.inertia, want)
+
+
+@pytest.mark.parametrize("model", ROBOTS)
+def test_every_inertial_agrees_with_its_mesh(urdf_dir, loaded, model):
+    """trimesh's mass properties of the link's own STL: centre of mass within 0.5 mm, inertia within 2 %."""
+    rho = _density(model)
+    for node in models.get(model).build(poses.resolve(model, poses.available(model)[0])).walk():
+        got = loaded[model].link_map[node.name].inertial
+        mesh = trimesh.load(urdf_dir / model / "meshes" / f"{node.symbol}.stl")
+        mesh.density = rho
+        assert got.mass == pytest.approx(mesh.mass, rel=0.02), node.name
+        assert np.linalg.norm(got.origin[:3, 3] - mesh.center_mass) <= 0.5e-3, node.name
+        tensor = mesh.moment_inertia
+        assert np.linalg.norm(got.inertia - tensor) <= 0.02 * np.linalg.norm(tensor), (node.name, got.inertia, tensor)
+
+
+@pytest.mark.parametrize("model", ROBOTS)
+def test_a_link_between_two_turns_has_a_milligram_and_every_inertia_is_physical(loaded, model):
+    nodes = {n.name for n in models.get(model).build(poses.resolve(model, poses.available(model)[0])).walk()}
+    between = [name for name in loaded[model].link_map if name not in nodes | {"world"}]
+    assert between == [n for n in between if n.endswith("_link")] and (model == "robot_arm") == (not between)
+    for name, link in loaded[model].link_map.items():
+        if name == "world":
+            assert link.inertial is None
+            continue
+        if name in between:
+            assert link.inertial.mass == robot.GIMBAL_MASS and not link.visuals, name
+            np.testing.assert_array_equal(link.inertial.inertia, np.eye(3) * robot.GIMBAL_INERTIA)
+        moments = np.linalg.eigvalsh(link.inertial.inertia)
+        assert link.inertial.mass > 0 and moments.min() > 0, name
+        assert 2 * moments.max() <= moments.sum() * (1 + 1e-9), name  # the triangle inequality MuJoCo checks
+
+
+@pytest.mark.parametrize("model", ROBOTS)
+def test_effort_and_velocity_are_the_named_constants(loaded, model):
+    module = models.get(model)
+    for joint in loaded[model].robot.joints:
+        if joint.type == "fixed":
+            continue
+        assert joint.limit.effort == getattr(module, "EFFORT", {}).get(joint.name, robot.DEFAULT_EFFORT[joint.type])
+        assert joint.limit.velocity == getattr(module, "VELOCITY", {}).get(joint.name,
+                                                                           robot.DEFAULT_VELOCITY[joint.type])
+
+
+def _world_in_metres(model, pose):
+    out = {}
+    for node in tree.describe(models.get(model).build(pose)):
+        world = np.array(node["world"])
+        world[:3, 3] /= 1000
+        out[node["name"]] = world
+    return out
+
+
+def _configuration(model, pose):
+    """Every moving URDF joint's value (radians, metres): a slider's own, a mimic's its master's times the multiplier."""
+    return robot.view(model).configuration(pose)
+
+
+@pytest.fixture(scope="module")
+def mujoco_models(urdf_dir):
+    import mujoco
+
+    return {m: mujoco.MjModel.from_xml_path(str(urdf_dir / m / f"{m}.urdf")) for m in ROBOTS}
+
+
+@pytest.mark.parametrize("model, pose_name", [(m, p) for m in ROBOTS for p in poses.available(m)])
+def test_mujocos_forward_kinematics_equal_the_trees_world_matrices(mujoco_models, model, pose_name):
+    import mujoco
+
+    mj = mujoco_models[model]
+    data = mujoco.MjData(mj)
+    pose = poses.resolve(model, pose_name)
+    q = _configuration(model, pose)
+    assert sorted(q) == sorted(mj.joint(i).name for i in range(mj.njnt))
+    for name, value in q.items():
+        data.qpos[mj.joint(name).qposadr[0]] = value
+    mujoco.mj_kinematics(mj, data)
+    for name, world in _world_in_metres(model, pose).items():
+        body = data.body(name)
+        got = np.eye(4)
+        got[:3, :3], got[:3, 3] = body.xmat.reshape(3, 3), body.xpos
+        np.testing.assert_allclose(got, world, atol=FK_ATOL, err_msg=f"{model} {pose_name}: {name}")
+
+
+@pytest.mark.parametrize("model", ROBOTS)
+def test_mujoco_reads_the_urdfs_inertials_and_mimics(urdf_dir, mujoco_models, loaded, model):
+    mj = mujoco_models[model]
+    for name, link in loaded[model].link_map.items():
+        if name != "world":
+            assert mj.body(name).mass[0] == pytest.approx(link.inertial.mass, rel=1e-9), name
+    mimics = [j for j in loaded[model].robot.joints if j.mimic is not None]
+    assert mj.neq == len(mimics)
+
+
+@pytest.fixture(scope="module")
+def pinocchio_models(urdf_dir):
+    import pinocchio
+
+    return {m: pinocchio.buildModelFromUrdf(str(urdf_dir / m / f"{m}.urdf")) for m in ROBOTS}
+
+
+@pytest.mark.parametrize("model, pose_name", [(m, p) for m in ROBOTS for p in poses.available(m)])
+def test_pinocchios_forward_kinematics_equal_the_trees_world_matrices(pinocchio_models, model, pose_name):
+    import pinocchio
+
+    pm = pinocchio_models[model]
+    data = pm.createData()
+    pose = poses.resolve(model, pose_name)
+    q = pinocchio.neutral(pm)
+    values = _configuration(model, pose)
+    assert sorted(values) == sorted(list(pm.names)[1:])
+    for name, value in values.items():
+        joint = pm.joints[pm.getJointId(name)]
+        if joint.nq == 2:  # a continuous joint: (cos, sin)
+            q[joint.idx_q:joint.idx_q + 2] = math.cos(value), math.sin(value)
+        else:
+            q[joint.idx_q] = value
+    pinocchio.forwardKinematics(pm, data, q)
+    pinocchio.updateFramePlacements(pm, data)
+    for name, world in _world_in_metres(model, pose).items():
+        got = data.oMf[pm.getFrameId(name)].homogeneous
+        np.testing.assert_allclose(got, world, atol=FK_ATOL, err_msg=f"{model} {pose_name}: {name}")
+

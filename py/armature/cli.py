@@ -114,7 +114,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--format", default="stl,3mf", metavar="LIST",
                    help="comma list of stl, 3mf, step, glb (default stl,3mf; OpenSCAD writes no STEP; glb: the tree, <model>-<pose>.glb)")
 
-    p = sub.add_parser("urdf", help="write the model's URDF: links, joints and limits, meshes in metres")
+    p = sub.add_parser("urdf", help="write the model's URDF: links, joints, limits and inertials, meshes in metres")
     _model_arg(p)
     p.add_argument("--out", type=Path, default=None, metavar="DIR",
                    help="write DIR/<model>/<model>.urdf and DIR/<model>/meshes/ (default exports/urdf)")

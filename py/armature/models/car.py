@@ -67,6 +67,9 @@ HEADLIGHT_Z = 31
 TAIL_LIGHT_SIZE = (3, 14, 7)
 TAIL_LIGHT_Y = 24
 TAIL_LIGHT_Z = 27
+DENSITY = 1240
+"""kg/m^3 (PLA): the density of every part, as ``DENSITY`` in the .scad file; the URDF's and the MJCF's
+masses and inertias are volume x DENSITY (:mod:`armature.robot`)."""
 
 FRONT_AXLE_X = WHEELBASE / 2
 REAR_AXLE_X = -WHEELBASE / 2

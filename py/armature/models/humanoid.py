@@ -94,6 +94,9 @@ LOWER_LEG_LENGTH = 44
 LOWER_LEG_RADII = (3.4, 4.6)
 FOOT_SIZE = (22, 9, 6)
 FOOT_HEEL = 6
+DENSITY = 1240
+"""kg/m^3 (PLA): the density of every part, as ``DENSITY`` in the .scad file; the URDF's and the MJCF's
+masses and inertias are volume x DENSITY (:mod:`armature.robot`)."""
 
 X = (1, 0, 0)
 MINUS_X = (-1, 0, 0)

@@ -50,6 +50,9 @@ PALM_SIZE = (10, 36, 14)
 FINGER_SIZE = (28, 5, 10)
 GRIP_OPENING = 16
 GRIPPER_INSET = 1
+DENSITY = 1240
+"""kg/m^3 (PLA): the density of every part, as ``DENSITY`` in the .scad file; the URDF's and the MJCF's
+masses and inertias are volume x DENSITY (:mod:`armature.robot`)."""
 
 Y = (0, 1, 0)
 Z = (0, 0, 1)
