@@ -7,6 +7,8 @@
     armature plan POSE [--model M] [--poses F]  the models that have POSE (checked), one a line
     armature export MODEL POSE [--poses F] [--out DIR] [--only openscad|build123d] [--format stl,3mf,step,glb]
     armature urdf MODEL [--out DIR]             DIR/<model>/<model>.urdf and meshes/<symbol>.stl
+    armature mjcf MODEL [--out DIR]             DIR/<model>/<model>.xml (MuJoCo) and meshes/<symbol>.stl
+    armature simulate MODEL ANIM [--out DIR] [--fps N] [--settle S] [--render]   MuJoCo tracks the animation
     armature tree MODEL --pose P [--json]       the tree, each node's local and world matrix
     armature table MODEL --pose P [--json] [--source python|openscad]   the linear model table
     armature render MODEL POSE --out F.png [--view front|side|iso]
@@ -118,6 +120,24 @@ def build_parser() -> argparse.ArgumentParser:
     _model_arg(p)
     p.add_argument("--out", type=Path, default=None, metavar="DIR",
                    help="write DIR/<model>/<model>.urdf and DIR/<model>/meshes/ (default exports/urdf)")
+
+    p = sub.add_parser("mjcf", help="write the model's MuJoCo model: bodies, joints, servos, inertials, meshes")
+    _model_arg(p)
+    p.add_argument("--out", type=Path, default=None, metavar="DIR",
+                   help="write DIR/<model>/<model>.xml and DIR/<model>/meshes/ (default exports/mjcf)")
+
+    p = sub.add_parser("simulate", help="drive the MJCF's servos through an animation in MuJoCo; report how far "
+                                        "each body is from the kit's tree at every keyframe")
+    _model_arg(p)
+    p.add_argument("animation", help="the animation (armature animations MODEL)")
+    p.add_argument("--out", type=Path, default=None, metavar="DIR",
+                   help="write DIR/<model>-<anim>.csv and .png there (default exports/simulation)")
+    p.add_argument("--poses", type=Path, default=None, metavar="FILE", help="the pose file (default poses/<model>.json)")
+    p.add_argument("--fps", type=float, default=24.0, help="rows of the CSV per second, as the glTF's frames (24)")
+    p.add_argument("--settle", type=float, default=1.0, metavar="S",
+                   help="seconds the last pose is held after the animation (1)")
+    p.add_argument("--render", action="store_true",
+                   help="also render each keyframe offscreen, DIR/<model>-<anim>-<i>-<pose>.png (MUJOCO_GL=egl/osmesa)")
 
     p = _posed_parser(sub, "tree", "the model's tree: each node with its local and world matrix")
     p.add_argument("--traversal", choices=("recursive", "stack"), default="recursive",
@@ -333,6 +353,21 @@ def _cmd_urdf(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_mjcf(args: argparse.Namespace) -> int:
+    from armature import mjcf
+
+    print(mjcf.write(args.model, args.out))
+    return 0
+
+
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    from armature import simulate
+
+    print(simulate.format_report(simulate.run_command(args.model, args.animation, args.out, poses_file=args.poses,
+                                                      fps=args.fps, settle=args.settle, render=args.render)))
+    return 0
+
+
 def _cmd_tree(args: argparse.Namespace) -> int:
     from armature import tree
 
@@ -428,7 +463,7 @@ def _cmd_engines(args: argparse.Namespace) -> int:
 
 
 _COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan, "export": _cmd_export,
-             "urdf": _cmd_urdf,
+             "urdf": _cmd_urdf, "mjcf": _cmd_mjcf, "simulate": _cmd_simulate,
              "tree": _cmd_tree, "table": _cmd_table, "render": _cmd_render, "pictures": _cmd_pictures,
              "compare": _cmd_compare, "clean": _cmd_clean, "animations": _cmd_animations,
              "animate": _cmd_animate, "scad-animations": _cmd_scad_animations,

@@ -1,0 +1,296 @@
+"""MJCF: the model as a MuJoCo simulation, the second writer of the robot view.
+
+``armature mjcf MODEL --out DIR`` writes ``DIR/<model>/<model>.xml`` and
+``DIR/<model>/meshes/<symbol>.stl`` (metres). Everything comes from the robot
+view (:mod:`armature.robot`), the one the URDF (:mod:`armature.urdf`) is
+written from, so the two cannot disagree:
+
+- one ``<body>`` per node, named as the node, with its inertial (mass, centre
+  of mass, ``fullinertia`` about it, from the exact solid) and its mesh
+  (``contype``/``conaffinity`` 0: the kit's parts overlap by design where
+  they meet and the models have no floor, so nothing collides). A MuJoCo
+  body may hold several joints applied in turn, so the URDF's link between
+  two turns (the humanoid's shoulders, hips and head) is no body here: both
+  joints sit in the node's body, each conjugated into the body's frame (the
+  fixed factors after it moved before it), which leaves the body's frame the
+  node's frame in every pose.
+- one ``<joint>`` per moving URDF joint, named as it, with its range
+  (``hinge`` for a turn, ``slide`` for a slide; a continuous turn unlimited).
+- one ``<position>`` actuator per Customizer joint, named as the joint, its
+  ``ctrlrange`` the slider's (radians or metres), its ``forcerange`` the
+  joint's effort. The gains make every joint a critically damped servo of
+  the same bandwidth, :data:`BANDWIDTH` Hz: ``kp = I w^2``, ``kv = 2 I w``
+  with ``w = 2 pi BANDWIDTH`` and ``I`` the joint's inertia (the mass
+  matrix's diagonal: the subtree it moves, about its axis, or its mass for a
+  slide) at the default pose. A joint then settles in about ``5 / w``
+  (0.03 s) and gravity bends it by ``torque / kp``: at 25 Hz under 1 mm at
+  the robot arm's gripper and the humanoid's hands.
+- a joint driven by another's slider (the car's ``front_right_wheel_steer``
+  by ``steer``, each wheel's spin by ``distance``) is an ``<equality>``
+  joint constraint ``joint1 = multiplier * joint2``, the URDF's ``mimic``.
+- materials from the kit's colour table (:func:`armature.colors.rgba`),
+  gravity on (-9.81 m/s^2 along Z), a :data:`TIMESTEP` step with the
+  ``implicitfast`` integrator, and one ``<key>`` per shipped pose (its
+  ``qpos`` and its ``ctrl``), named as the pose.
+
+A scene is many robots, not one: it is refused in one line, as by the URDF.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+
+from armature import models, paths, poses
+from armature import robot as robot_view
+from armature.robot import Robot, RobotJoint
+
+BANDWIDTH = 25.0
+"""Hz: every actuated joint's natural frequency as a critically damped servo."""
+TIMESTEP = 0.0005
+"""Seconds per simulation step: a twentieth of the servos' period at :data:`BANDWIDTH`."""
+GRAVITY = 9.81
+"""m/s^2, along -Z."""
+FLOOR_COLOR = (0.82, 0.84, 0.86, 1.0)
+"""The floor's colour: drawn only (nothing collides), for a picture."""
+
+
+def _num(v: float) -> str:
+    """A number as the shortest text that reads back as the same float (no -0, no 1e-17 noise)."""
+    v = float(v)
+    if abs(v) < 1e-15:
+        return "0"
+    text = repr(v)
+    return text[:-2] if text.endswith(".0") else text
+
+
+def _vec(values) -> str:
+    return " ".join(_num(c) for c in values)
+
+
+def quaternion(rotation: np.ndarray) -> np.ndarray:
+    """MuJoCo's (w, x, y, z) unit quaternion of a rotation (3, 3), w >= 0.
+
+    Returns:
+        (4,) float.
+    """
+    r = np.asarray(rotation, dtype=float)
+    trace = r[0, 0] + r[1, 1] + r[2, 2]
+    if trace > 0:  # Shepperd: divide by the largest of the four
+        s = 2 * math.sqrt(1 + trace)
+        q = np.array([s / 4, (r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s])
+    else:
+        i = int(np.argmax(np.diag(r)))
+        j, k = (i + 1) % 3, (i + 2) % 3
+        s = 2 * math.sqrt(max(1e-300, 1 + r[i, i] - r[j, j] - r[k, k]))
+        q = np.zeros(4)
+        q[0] = (r[k, j] - r[j, k]) / s
+        q[1 + i] = s / 4
+        q[1 + j] = (r[j, i] + r[i, j]) / s
+        q[1 + k] = (r[k, i] + r[i, k]) / s
+        if q[0] < 0:
+            q = -q
+    return q / np.linalg.norm(q)
+
+
+def body_chains(view: Robot) -> dict[str, list[RobotJoint]]:
+    """Per node link, the URDF joints from its parent node's link (or ``world``) to it, parent side first.
+
+    Raises:
+        ValueError: a link between two turns that is not on one node's chain.
+    """
+    into = {joint.child: joint for joint in view.joints}
+    out: dict[str, list[RobotJoint]] = {}
+    for link in view.links:
+        if link.node is None:
+            continue
+        chain = [into[link.name]]
+        while view.link(chain[0].parent).node is None and chain[0].parent != robot_view.ROOT_LINK:
+            chain.insert(0, into[chain[0].parent])
+        out[link.name] = chain
+    return out
+
+
+def body_frame(chain: list[RobotJoint]) -> tuple[np.ndarray, list[tuple[RobotJoint, np.ndarray, np.ndarray]]]:
+    """A node's body frame at zero and its joints in it.
+
+    The node's frame is ``O1 M1(q1) O2 M2(q2) ... Ok`` (origins O, motions M);
+    with ``S_i`` the origins after joint i it equals
+    ``B * prod_i (S_i^-1 M_i(q_i) S_i)``, ``B = O1 O2 ... Ok``: MuJoCo's body at
+    ``B`` with each joint's axis and anchor moved by ``S_i^-1``.
+
+    Returns:
+        (B (4, 4) metres, [(joint, its axis (3,) in the body, its anchor (3,) in the body)]).
+    """
+    frame = np.eye(4)
+    for joint in chain:
+        frame = frame @ joint.origin
+    placed = []
+    for i, joint in enumerate(chain):
+        if not joint.moves:
+            continue
+        after = np.eye(4)
+        for later in chain[i + 1:]:
+            after = after @ later.origin
+        inverse = np.linalg.inv(after)
+        placed.append((joint, inverse[:3, :3] @ np.asarray(joint.axis), inverse[:3, 3].copy()))
+    return frame, placed
+
+
+def joint_inertias(view: Robot) -> dict[str, float]:
+    """Each moving joint's inertia at the zero pose: the mass matrix's diagonal entry.
+
+    For a turn, the links it moves about its axis through its anchor
+    (``a^T I a + m |(c - p) x a|^2`` summed), kg m^2; for a slide, their mass, kg.
+    """
+    frames = view.world_frames()
+    below: dict[str, list[str]] = {}
+    for joint in view.joints:
+        below.setdefault(joint.parent, []).append(joint.child)
+
+    def subtree(link: str) -> list[str]:
+        out = [link]
+        for child in below.get(link, []):
+            out += subtree(child)
+        return out
+
+    out: dict[str, float] = {}
+    for joint in view.joints:
+        if not joint.moves:
+            continue
+        at = frames[joint.parent] @ joint.origin
+        axis, anchor = at[:3, :3] @ np.asarray(joint.axis), at[:3, 3]
+        total = 0.0
+        for name in subtree(joint.child):
+            inertial = view.link(name).inertial
+            if joint.kind == "prismatic":
+                total += inertial.mass
+                continue
+            world = frames[name]
+            rotation = world[:3, :3]
+            com = world[:3, :3] @ inertial.com + world[:3, 3]
+            tensor = rotation @ inertial.inertia @ rotation.T
+            total += axis @ tensor @ axis + inertial.mass * float(np.sum(np.cross(com - anchor, axis) ** 2))
+        out[joint.name] = total
+    return out
+
+
+def gains(view: Robot, bandwidth: float = BANDWIDTH) -> dict[str, tuple[float, float]]:
+    """Each Customizer joint's (kp, kv): a critically damped servo of natural frequency ``bandwidth`` Hz.
+
+    Returns:
+        joint name -> (kp N m/rad or N/m, kv N m s/rad or N s/m).
+    """
+    omega = 2 * math.pi * bandwidth
+    inertias = joint_inertias(view)
+    return {p.name: (inertias[p.name] * omega**2, 2 * inertias[p.name] * omega) for p in view.sliders}
+
+
+def qpos_order(view: Robot) -> list[str]:
+    """The moving joints in MuJoCo's ``qpos`` order (bodies depth first, a body's joints in turn)."""
+    chains = body_chains(view)
+    return [j.name for link in view.links if link.name in chains for j in chains[link.name] if j.moves]
+
+
+def document(model: str) -> tuple[ET.Element, dict[str, object]]:
+    """The MJCF of ``model`` as XML, and the meshes it refers to.
+
+    Raises:
+        ValueError: a scene, or a model the robot view refuses.
+        KeyError: an unknown model.
+    """
+    from armature.colors import rgba
+
+    view = robot_view.view(model, "MJCF")
+    chains = body_chains(view)
+    xml = ET.Element("mujoco", model=model)
+    xml.append(ET.Comment(f" Armature: {model}, from scad/{model}.scad's Customizer and py/armature/models/{model}.py. "
+                          f"Metres, radians, kilograms; density {_num(view.density)} kg/m^3; servos of "
+                          f"{_num(BANDWIDTH)} Hz (armature.mjcf). "))
+    ET.SubElement(xml, "compiler", angle="radian", autolimits="true", inertiafromgeom="false")
+    option = ET.SubElement(xml, "option", timestep=_num(TIMESTEP), gravity=f"0 0 {_num(-GRAVITY)}",
+                           integrator="implicitfast")
+    ET.SubElement(option, "flag", contact="disable")
+    visual = ET.SubElement(xml, "visual")
+    ET.SubElement(visual, "global", offwidth="1280", offheight="960")
+    ET.SubElement(visual, "quality", shadowsize="8192")
+    default = ET.SubElement(xml, "default")
+    ET.SubElement(default, "geom", contype="0", conaffinity="0")
+    asset = ET.SubElement(xml, "asset")
+    ET.SubElement(asset, "texture", name="sky", type="skybox", builtin="gradient", rgb1="0.95 0.97 1",
+                  rgb2="0.62 0.7 0.8", width="256", height="256")
+    for symbol in view.shapes:
+        ET.SubElement(asset, "mesh", name=symbol, file=f"meshes/{symbol}.stl")
+    for color in dict.fromkeys(link.color for link in view.links if link.color is not None):
+        ET.SubElement(asset, "material", name=color, rgba=_vec(rgba(color)))
+    world = ET.SubElement(xml, "worldbody")
+    ET.SubElement(world, "light", name="sun", pos="0 0 2", dir="0 0 -1", directional="true")
+    ET.SubElement(world, "geom", name="floor", type="plane", size="1.5 1.5 0.01", rgba=_vec(FLOOR_COLOR))
+    bodies: dict[str, ET.Element] = {}
+    for link in view.links:
+        if link.name not in chains:
+            continue
+        chain = chains[link.name]
+        parent = chain[0].parent
+        frame, placed = body_frame(chain)
+        body = ET.SubElement(world if parent == robot_view.ROOT_LINK else bodies[parent], "body", name=link.name,
+                             pos=_vec(frame[:3, 3]), quat=_vec(quaternion(frame[:3, :3])))
+        bodies[link.name] = body
+        i = link.inertial.inertia
+        ET.SubElement(body, "inertial", pos=_vec(link.inertial.com), mass=_num(link.inertial.mass),
+                      fullinertia=_vec((i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2])))
+        for joint, axis, anchor in placed:
+            attributes = {"name": joint.name, "type": "slide" if joint.kind == "prismatic" else "hinge",
+                          "axis": _vec(axis), "pos": _vec(anchor)}
+            if joint.limits is not None:
+                attributes["range"] = _vec(joint.limits)
+            ET.SubElement(body, "joint", **attributes)
+        if link.symbol is not None:
+            ET.SubElement(body, "geom", name=link.name, type="mesh", mesh=link.symbol, material=link.color)
+    actuators = ET.SubElement(xml, "actuator")
+    for name, (kp, kv) in gains(view).items():
+        joint = view.joint(name)
+        ET.SubElement(actuators, "position", name=name, joint=name, kp=_num(kp), kv=_num(kv),
+                      ctrlrange=_vec(view.slider_range(name)),
+                      forcerange=f"{_num(-joint.effort)} {_num(joint.effort)}")
+    followers = [j for j in view.joints if j.moves and j.master is not None]
+    if followers:
+        equality = ET.SubElement(xml, "equality")
+        for joint in followers:
+            ET.SubElement(equality, "joint", name=f"{joint.name}_follows_{joint.master}", joint1=joint.name,
+                          joint2=joint.master, polycoef=f"0 {_num(joint.multiplier)} 0 0 0")
+    keyframes = ET.SubElement(xml, "keyframe")
+    order = qpos_order(view)
+    for name, pose in poses.resolve_all(model).items():
+        q = view.configuration(pose)
+        ET.SubElement(keyframes, "key", name=name, qpos=_vec(q[j] for j in order),
+                      ctrl=_vec(q[p.name] for p in view.sliders))
+    return xml, view.shapes
+
+
+def write(model: str, out_dir: Path | str | None = None) -> Path:
+    """Write ``<out>/<model>/<model>.xml`` and its ``meshes/``, all at once (an earlier folder replaced whole).
+
+    Args:
+        model: the model.
+        out_dir: the folder to write into; default ``exports/mjcf``.
+
+    Returns:
+        The ``.xml`` file.
+
+    Raises:
+        ValueError: a scene, or a model the robot view refuses.
+        KeyError: an unknown model.
+    """
+    models.scad(model)  # KeyError for an unknown model
+    xml, shapes = document(model)
+    out = Path(out_dir) if out_dir is not None else paths.EXPORTS_DIR / "mjcf"
+
+    def files(work: Path) -> None:
+        ET.indent(xml)
+        (work / f"{model}.xml").write_bytes(ET.tostring(xml, encoding="utf-8", xml_declaration=True) + b"\n")
+
+    return robot_view.write_folder(model, out, files, shapes) / f"{model}.xml"
