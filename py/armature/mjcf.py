@@ -52,6 +52,9 @@ BANDWIDTH = 25.0
 """Hz: every actuated joint's natural frequency as a critically damped servo."""
 TIMESTEP = 0.0005
 """Seconds per simulation step: a twentieth of the servos' period at :data:`BANDWIDTH`."""
+LIMIT_TIMECONST = 0.002
+"""Seconds: the time constant of the joint limits (MuJoCo's soft constraints; its default 0.02 lets a limp
+limb fall 0.3 rad past its stop), four steps, critically damped."""
 GRAVITY = 9.81
 """m/s^2, along -Z."""
 FLOOR_COLOR = (0.82, 0.84, 0.86, 1.0)
@@ -219,6 +222,7 @@ def document(model: str) -> tuple[ET.Element, dict[str, object]]:
     ET.SubElement(visual, "quality", shadowsize="8192")
     default = ET.SubElement(xml, "default")
     ET.SubElement(default, "geom", contype="0", conaffinity="0")
+    ET.SubElement(default, "joint", solreflimit=f"{_num(LIMIT_TIMECONST)} 1")
     asset = ET.SubElement(xml, "asset")
     ET.SubElement(asset, "texture", name="sky", type="skybox", builtin="gradient", rgb1="0.95 0.97 1",
                   rgb2="0.62 0.7 0.8", width="256", height="256")

@@ -29,6 +29,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -348,6 +349,8 @@ def run_command(model: str, name: str, out_dir: Path | str | None = None, poses_
     """
     from armature import mjcf
 
+    if render and not os.environ.get("MUJOCO_GL") and not os.environ.get("DISPLAY"):
+        os.environ["MUJOCO_GL"] = "egl"  # no display: MuJoCo's offscreen EGL (read when mujoco is first imported)
     models.scad(model)
     robot_view.refuse_scene(model, "simulation")
     anim = _animation.resolve(model, name, poses_file)

@@ -1,0 +1,194 @@
+"""armature.mjcf and armature.simulate: MuJoCo loads every model's MJCF, its
+bodies, joints, servos and constraints are the robot view's (the URDF's), its
+forward kinematics equal the tree's in every shipped pose, one second under
+gravity breaks nothing, the servos take the robot arm and the humanoid to
+every pose within 2 mm, and ``armature simulate`` tracks an animation."""
+
+import csv
+import math
+
+import numpy as np
+import pytest
+
+from armature import colors, joints, mjcf, models, poses, robot, simulate, tree
+from armature.joints import is_scene
+from conftest import cli_main, run_cli
+
+ROBOTS = [m for m in models.names() if not is_scene(m)]
+SCENES = [m for m in models.names() if is_scene(m)]
+FK_ATOL = 1e-6  # metres, and for the rotation's entries
+PAST_RANGE = 0.05  # radians (or metres) a joint may be past its range after a second under gravity
+SETTLE_MM = 2.0
+
+
+@pytest.fixture(scope="module")
+def written(tmp_path_factory):
+    """Every robot's MJCF, written once in this process."""
+    out = tmp_path_factory.mktemp("mjcf")
+    return {m: mjcf.write(m, out) for m in ROBOTS}
+
+
+@pytest.fixture(scope="module")
+def sims(written):
+    return {m: simulate.Simulation.load(m, xml) for m, xml in written.items()}
+
+
+def test_the_file_and_its_meshes(written):
+    for model, xml in written.items():
+        assert xml == xml.parent.parent / model / f"{model}.xml"
+        view = robot.view(model)
+        assert sorted(p.name for p in (xml.parent / "meshes").iterdir()) == sorted(f"{s}.stl" for s in view.shapes)
+
+
+@pytest.mark.parametrize("model", ROBOTS)
+def test_bodies_joints_servos_and_constraints_are_the_robot_views(sims, model):
+    sim = sims[model]
+    mj, view = sim.mj, robot.view(model)
+    nodes = [n for n in models.get(model).build(poses.resolve(model, poses.available(model)[0])).walk()]
+    assert [mj.body(i).name for i in range(1, mj.nbody)] == [n.name for n in nodes]
+    for node in nodes:
+        inertial = view.link(node.name).inertial
+        body = mj.body(node.name)
+        assert body.mass[0] == pytest.approx(inertial.mass, rel=1e-9)
+        np.testing.assert_allclose(body.ipos, inertial.com, atol=1e-12)
+        np.testing.assert_allclose(np.sort(body.inertia), np.sort(np.linalg.eigvalsh(inertial.inertia)), rtol=1e-6)
+        geom = mj.geom(node.name)
+        assert mj.material(geom.matid[0]).name == node.color
+        np.testing.assert_allclose(mj.mat_rgba[geom.matid[0]], colors.rgba(node.color), atol=1e-6)
+    moving = [j for j in view.joints if j.moves]
+    assert sorted(mj.joint(i).name for i in range(mj.njnt)) == sorted(j.name for j in moving)
+    for j in moving:
+        joint = mj.joint(j.name)
+        assert bool(mj.jnt_limited[joint.id]) == (j.limits is not None)
+        if j.limits is not None:
+            np.testing.assert_allclose(joint.range, j.limits, rtol=0, atol=1e-12)
+    sliders = joints.joints(model)
+    assert [mj.actuator(i).name for i in range(mj.nu)] == [p.name for p in sliders]
+    for p in sliders:
+        actuator = mj.actuator(p.name)
+        assert mj.joint(actuator.trnid[0]).name == p.name
+        si = (lambda v: v / 1000) if view.joint(p.name).kind == "prismatic" else math.radians
+        np.testing.assert_allclose(actuator.ctrlrange, (si(p.minimum), si(p.maximum)), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(actuator.forcerange, (-view.joint(p.name).effort, view.joint(p.name).effort))
+        assert actuator.gainprm[0] > 0 and actuator.biasprm[2] < 0  # a servo: kp, and a damping kv
+    followers = [j for j in moving if j.master is not None]
+    assert mj.neq == len(followers) == {"car": 5}.get(model, 0)
+    for i, j in enumerate(followers):
+        assert mj.joint(mj.eq_obj1id[i]).name == j.name and mj.joint(mj.eq_obj2id[i]).name == j.master
+        np.testing.assert_allclose(mj.eq_data[i][:5], [0, j.multiplier, 0, 0, 0])
+    assert mj.opt.gravity[2] == pytest.approx(-9.81)
+
+
+def _world_in_metres(model, pose):
+    out = {}
+    for node in tree.describe(models.get(model).build(pose)):
+        world = np.array(node["world"])
+        world[:3, 3] /= 1000
+        out[node["name"]] = world
+    return out
+
+
+@pytest.mark.parametrize("model, pose_name", [(m, p) for m in ROBOTS for p in poses.available(m)])
+def test_each_poses_key_puts_every_body_where_the_tree_puts_its_node(sims, model, pose_name):
+    import mujoco
+
+    sim = sims[model]
+    mujoco.mj_resetDataKeyframe(sim.mj, sim.data, sim.mj.key(pose_name).id)
+    mujoco.mj_kinematics(sim.mj, sim.data)
+    for name, world in _world_in_metres(model, poses.resolve(model, pose_name)).items():
+        body = sim.data.body(name)
+        got = np.eye(4)
+        got[:3, :3], got[:3, 3] = body.xmat.reshape(3, 3), body.xpos
+        np.testing.assert_allclose(got, world, atol=FK_ATOL, err_msg=f"{model} {pose_name}: {name}")
+    np.testing.assert_allclose(sim.data.ctrl, [sim.data.qpos[sim.mj.joint(p.name).qposadr[0]]
+                                               for p in joints.joints(model)])
+
+
+def _second_under_gravity(sim):
+    for _ in range(10):
+        sim.step(0.1)
+        assert sim.finite(), sim.model
+        excess = sim.joint_excess()
+        assert max(excess.values()) <= PAST_RANGE, excess
+
+
+@pytest.mark.parametrize("model", ROBOTS)
+def test_one_second_under_gravity_from_the_first_pose(sims, model):
+    sim = sims[model]
+    first = poses.resolve(model, poses.available(model)[0])
+    sim.set_pose(first)
+    _second_under_gravity(sim)
+    assert max(sim.errors(first).values()) < 1e-4  # the servos hold it, within 0.1 mm
+
+
+@pytest.mark.parametrize("model, pose_name", [(m, p) for m in ROBOTS for p in poses.available(m)])
+def test_one_second_limp_from_each_pose_the_joint_limits_hold(sims, model, pose_name):
+    """No servo force at all: what falls is caught by the joint limits, within PAST_RANGE."""
+    sim = sims[model]
+    sim.set_pose(poses.resolve(model, pose_name))
+    saved = sim.mj.actuator_forcerange.copy()
+    sim.mj.actuator_forcerange[:] = 0
+    try:
+        _second_under_gravity(sim)
+    finally:
+        sim.mj.actuator_forcerange[:] = saved
+
+
+@pytest.mark.parametrize("model, pose_name", [(m, p) for m in ("robot_arm", "humanoid") for p in poses.available(m)])
+def test_driven_to_each_pose_every_body_settles_within_2_mm(sims, model, pose_name):
+    sim = sims[model]
+    pose = poses.resolve(model, pose_name)
+    sim.set_pose(poses.resolve(model, poses.available(model)[0]))
+    sim.target(pose)
+    sim.step(3.0)
+    errors = {name: 1000 * e for name, e in sim.errors(pose).items()}
+    assert max(errors.values()) < SETTLE_MM, errors
+
+
+def test_simulate_tracks_pick_and_place(tmp_path, monkeypatch):
+    """The command as a user runs it (its own process, MuJoCo's offscreen EGL): the report, CSV, plot, renders."""
+    monkeypatch.setenv("MUJOCO_GL", "egl")
+    out = tmp_path / "sim"
+    proc = run_cli("simulate", "robot_arm", "pick_and_place", "--out", str(out), "--render")
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.splitlines()
+    assert lines[0] == "robot_arm pick_and_place: each body's distance from the kit's tree (mm)"
+    from armature import animation
+
+    anim = animation.resolve("robot_arm", "pick_and_place")
+    rows = [line.split() for line in lines[2:-1]]
+    assert [r[0] for r in rows] == [str(i) for i in range(1, len(anim.keyframes) + 1)] + ["settled"]
+    assert [r[2] for r in rows] == [k.pose for k in anim.keyframes] + [anim.keyframes[-1].pose]
+    assert [float(r[1]) for r in rows[:-1]] == pytest.approx([k.time for k in anim.keyframes], abs=1e-3)
+    assert all(float(r[3]) < SETTLE_MM for r in rows), proc.stdout
+    assert lines[-1].startswith("settled: ") and lines[-1].endswith("under 2 mm"), proc.stdout
+    with open(out / "robot_arm-pick_and_place.csv", newline="") as f:
+        table = list(csv.DictReader(f))
+    assert list(table[0]) == ["time_s", "pose", "largest_mm", "base_mm", "lower_arm_mm", "upper_arm_mm", "gripper_mm"]
+    times = [float(r["time_s"]) for r in table]
+    assert times == sorted(times) and times[-1] == pytest.approx(anim.duration + 1.0)
+    assert len(table) == len(anim.sample_times(24.0)) + 24
+    assert [r["pose"] for r in table if r["pose"] not in ("between", "settling")] == [k.pose for k in anim.keyframes]
+    assert max(float(r["largest_mm"]) for r in table) > SETTLE_MM  # between keyframes the servos lag: it measures
+    from PIL import Image
+
+    for png in [out / "robot_arm-pick_and_place.png"] + [out / f"robot_arm-pick_and_place-{i}-{k.pose}.png"
+                                                          for i, k in enumerate(anim.keyframes, start=1)]:
+        with Image.open(png) as image:
+            pixels = np.asarray(image.convert("RGB"))
+        assert pixels.shape[0] > 300 and pixels.std() > 10, png  # a picture, not a blank
+    assert sorted(p.name for p in out.iterdir() if p.is_dir()) == ["robot_arm"]
+
+
+@pytest.mark.parametrize("command", ["mjcf", "simulate"])
+@pytest.mark.parametrize("scene", SCENES)
+def test_a_scene_is_not_one_robot(tmp_path, capsys, command, scene):
+    from armature import animation
+
+    args = [command, scene] + ([animation.available(scene)[0]] if command == "simulate" else [])
+    assert cli_main(*args, "--out", str(tmp_path / "out")) == 2
+    what = {"mjcf": "MJCF", "simulate": "simulation"}[command]
+    assert capsys.readouterr().err.strip() == (
+        f"armature: error: {scene} is a scene (its Customizer has a Scene tab), many models in one: it has no "
+        f"{what} meaning; write the {what} of the model it places")
+    assert not (tmp_path / "out").exists()
