@@ -6,13 +6,16 @@ every pose within 2 mm, and ``armature simulate`` tracks an animation."""
 
 import csv
 import math
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco's first import in this process: offscreen renders
 
 import numpy as np
 import pytest
 
 from armature import colors, joints, mjcf, models, poses, robot, simulate, tree
 from armature.joints import is_scene
-from conftest import cli_main, run_cli
+from conftest import cli_main
 
 ROBOTS = [m for m in models.names() if not is_scene(m)]
 SCENES = [m for m in models.names() if is_scene(m)]
@@ -145,13 +148,13 @@ def test_driven_to_each_pose_every_body_settles_within_2_mm(sims, model, pose_na
     assert max(errors.values()) < SETTLE_MM, errors
 
 
-def test_simulate_tracks_pick_and_place(tmp_path, monkeypatch):
-    """The command as a user runs it (its own process, MuJoCo's offscreen EGL): the report, CSV, plot, renders."""
-    monkeypatch.setenv("MUJOCO_GL", "egl")
+def test_simulate_tracks_pick_and_place(tmp_path, capsys):
+    """The command (in this process, MuJoCo's offscreen EGL): the report, the CSV, the plot, the renders."""
     out = tmp_path / "sim"
-    proc = run_cli("simulate", "robot_arm", "pick_and_place", "--out", str(out), "--render")
-    assert proc.returncode == 0, proc.stderr
-    lines = proc.stdout.splitlines()
+    code = cli_main("simulate", "robot_arm", "pick_and_place", "--out", str(out), "--render")
+    printed = capsys.readouterr()
+    assert code == 0, printed.err
+    lines = printed.out.splitlines()
     assert lines[0] == "robot_arm pick_and_place: each body's distance from the kit's tree (mm)"
     from armature import animation
 
@@ -160,8 +163,8 @@ def test_simulate_tracks_pick_and_place(tmp_path, monkeypatch):
     assert [r[0] for r in rows] == [str(i) for i in range(1, len(anim.keyframes) + 1)] + ["settled"]
     assert [r[2] for r in rows] == [k.pose for k in anim.keyframes] + [anim.keyframes[-1].pose]
     assert [float(r[1]) for r in rows[:-1]] == pytest.approx([k.time for k in anim.keyframes], abs=1e-3)
-    assert all(float(r[3]) < SETTLE_MM for r in rows), proc.stdout
-    assert lines[-1].startswith("settled: ") and lines[-1].endswith("under 2 mm"), proc.stdout
+    assert all(float(r[3]) < SETTLE_MM for r in rows), printed.out
+    assert lines[-1].startswith("settled: ") and lines[-1].endswith("under 2 mm"), printed.out
     with open(out / "robot_arm-pick_and_place.csv", newline="") as f:
         table = list(csv.DictReader(f))
     assert list(table[0]) == ["time_s", "pose", "largest_mm", "base_mm", "lower_arm_mm", "upper_arm_mm", "gripper_mm"]

@@ -4,7 +4,10 @@ every shipped pose, the joint limits are the Customizer's sliders, and every
 link's inertial is its exact solid's mass properties (and agrees with its mesh's)."""
 
 import math
+import os
 import subprocess
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco's first import in this process (test_mjcf renders)
 
 import numpy as np
 import pytest

@@ -18,13 +18,15 @@ written from, so the two cannot disagree:
   (``hinge`` for a turn, ``slide`` for a slide; a continuous turn unlimited).
 - one ``<position>`` actuator per Customizer joint, named as the joint, its
   ``ctrlrange`` the slider's (radians or metres), its ``forcerange`` the
-  joint's effort. The gains make every joint a critically damped servo of
-  the same bandwidth, :data:`BANDWIDTH` Hz: ``kp = I w^2``, ``kv = 2 I w``
-  with ``w = 2 pi BANDWIDTH`` and ``I`` the joint's inertia (the mass
-  matrix's diagonal: the subtree it moves, about its axis, or its mass for a
-  slide) at the default pose. A joint then settles in about ``5 / w``
-  (0.03 s) and gravity bends it by ``torque / kp``: at 25 Hz under 1 mm at
-  the robot arm's gripper and the humanoid's hands.
+  joint's effort. The gains make every joint a servo of the same
+  bandwidth, :data:`BANDWIDTH` Hz: ``kp = I w^2``, ``kv = 2 I w`` with
+  ``w = 2 pi BANDWIDTH`` and ``I`` the joint's inertia (the mass matrix's
+  diagonal: the subtree it moves, about its axis, or its mass for a slide),
+  the largest over the default pose and the shipped poses: critically
+  damped there, overdamped in lighter poses, never oscillating (:func:`gains`).
+  A joint then settles in well under 0.1 s and gravity bends it by
+  ``torque / kp``: at 25 Hz under 1.2 mm at the robot arm's gripper and the
+  humanoid's hands.
 - a joint driven by another's slider (the car's ``front_right_wheel_steer``
   by ``steer``, each wheel's spin by ``distance``) is an ``<equality>``
   joint constraint ``joint1 = multiplier * joint2``, the URDF's ``mimic``.
@@ -143,13 +145,13 @@ def body_frame(chain: list[RobotJoint]) -> tuple[np.ndarray, list[tuple[RobotJoi
     return frame, placed
 
 
-def joint_inertias(view: Robot) -> dict[str, float]:
-    """Each moving joint's inertia at the zero pose: the mass matrix's diagonal entry.
+def joint_inertias(view: Robot, q: dict[str, float] | None = None) -> dict[str, float]:
+    """Each moving joint's inertia at the joint values ``q`` (default zero): the mass matrix's diagonal entry.
 
     For a turn, the links it moves about its axis through its anchor
     (``a^T I a + m |(c - p) x a|^2`` summed), kg m^2; for a slide, their mass, kg.
     """
-    frames = view.world_frames()
+    frames = view.world_frames(q)
     below: dict[str, list[str]] = {}
     for joint in view.joints:
         below.setdefault(joint.parent, []).append(joint.child)
@@ -182,14 +184,18 @@ def joint_inertias(view: Robot) -> dict[str, float]:
 
 
 def gains(view: Robot, bandwidth: float = BANDWIDTH) -> dict[str, tuple[float, float]]:
-    """Each Customizer joint's (kp, kv): a critically damped servo of natural frequency ``bandwidth`` Hz.
+    """Each Customizer joint's (kp, kv): a servo of natural frequency ``bandwidth`` Hz, critically damped at its
+    largest inertia over the default pose and the shipped poses (overdamped, never underdamped, in the others:
+    the car's heading swings a chassis 1 m out 200 times harder than one at the origin).
 
     Returns:
         joint name -> (kp N m/rad or N/m, kv N m s/rad or N s/m).
     """
     omega = 2 * math.pi * bandwidth
-    inertias = joint_inertias(view)
-    return {p.name: (inertias[p.name] * omega**2, 2 * inertias[p.name] * omega) for p in view.sliders}
+    configurations = [{}] + [view.configuration(pose) for pose in poses.resolve_all(view.model).values()]
+    inertias = [joint_inertias(view, q) for q in configurations]
+    largest = {p.name: max(i[p.name] for i in inertias) for p in view.sliders}
+    return {name: (inertia * omega**2, 2 * inertia * omega) for name, inertia in largest.items()}
 
 
 def qpos_order(view: Robot) -> list[str]:
@@ -219,7 +225,7 @@ def document(model: str) -> tuple[ET.Element, dict[str, object]]:
     ET.SubElement(option, "flag", contact="disable")
     visual = ET.SubElement(xml, "visual")
     ET.SubElement(visual, "global", offwidth="1280", offheight="960")
-    ET.SubElement(visual, "quality", shadowsize="8192")
+    ET.SubElement(visual, "quality", shadowsize="2048")
     default = ET.SubElement(xml, "default")
     ET.SubElement(default, "geom", contype="0", conaffinity="0")
     ET.SubElement(default, "joint", solreflimit=f"{_num(LIMIT_TIMECONST)} 1")
@@ -232,7 +238,7 @@ def document(model: str) -> tuple[ET.Element, dict[str, object]]:
         ET.SubElement(asset, "material", name=color, rgba=_vec(rgba(color)))
     world = ET.SubElement(xml, "worldbody")
     ET.SubElement(world, "light", name="sun", pos="0 0 2", dir="0 0 -1", directional="true")
-    ET.SubElement(world, "geom", name="floor", type="plane", size="1.5 1.5 0.01", rgba=_vec(FLOOR_COLOR))
+    ET.SubElement(world, "geom", name="floor", type="plane", size="1 1 0.01", rgba=_vec(FLOOR_COLOR))
     bodies: dict[str, ET.Element] = {}
     for link in view.links:
         if link.name not in chains:

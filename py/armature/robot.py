@@ -405,6 +405,9 @@ def view(model: str, what: str = "robot") -> Robot:
 def write_folder(model: str, out: Path, files: Callable[[Path], None], shapes: dict[str, Shape]) -> Path:
     """Write ``<out>/<model>/`` all at once: ``meshes/<symbol>.stl`` (metres) and what ``files`` writes.
 
+    The meshes are the kit's build123d meshes of the symbols (:func:`armature.symbols.build123d_symbol`:
+    OCCT's tessellation of the exact solid at the comparison's tolerance, cached).
+
     The folder is made beside its place and renamed into it when complete;
     an earlier one is replaced whole.
 
@@ -420,8 +423,7 @@ def write_folder(model: str, out: Path, files: Callable[[Path], None], shapes: d
     Raises:
         OSError: ``out`` cannot be written (the message names it).
     """
-    from armature import canonical
-    from armature.mesh import tessellate
+    from armature import canonical, symbols
 
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -432,7 +434,7 @@ def write_folder(model: str, out: Path, files: Callable[[Path], None], shapes: d
     try:
         (work / "meshes").mkdir()
         for symbol, shape in shapes.items():
-            mesh = tessellate(shape)
+            mesh = symbols.build123d_symbol(model, symbol).copy()  # OCCT's mesh of the solid, cached for the run
             mesh.apply_scale(MM)
             stl = work / "meshes" / f"{symbol}.stl"
             mesh.export(stl, file_type="stl")

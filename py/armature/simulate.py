@@ -61,6 +61,14 @@ class Simulation:
     data: object
     view: robot_view.Robot
     points: dict[str, np.ndarray] = field(default_factory=dict)
+    _renderer: object = field(default=None, repr=False)
+    _renderer_size: tuple[int, int] = (0, 0)
+
+    def close(self) -> None:
+        """Free the offscreen renderer, if one was made."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
 
     @classmethod
     def load(cls, model: str, xml: Path | str) -> "Simulation":
@@ -144,29 +152,31 @@ class Simulation:
     def render(self, path: Path | str, width: int = 640, height: int = 480) -> Path:
         """MuJoCo's offscreen picture of the current state as a PNG (atomic), the model seen from the front left.
 
+        The renderer (an OpenGL context) is made on the first call and kept for the next (:meth:`close`).
+
         Raises:
             ValueError: no OpenGL for offscreen rendering (set ``MUJOCO_GL=egl`` or ``osmesa``).
         """
         import mujoco
         from PIL import Image
 
-        try:
-            renderer = mujoco.Renderer(self.mj, height, width)
-        except Exception as exc:
-            raise ValueError(f"MuJoCo cannot render offscreen ({exc}); set MUJOCO_GL=egl or MUJOCO_GL=osmesa "
-                             "(Debian: libegl1, libosmesa6)") from None
-        try:
-            camera = mujoco.MjvCamera()
-            corners = np.concatenate([pts @ self.data.body(n).xmat.reshape(3, 3).T + self.data.body(n).xpos
-                                      for n, pts in self.points.items()])
-            lo, hi = corners.min(axis=0), corners.max(axis=0)
-            camera.lookat[:] = (lo + hi) / 2
-            camera.distance = 1.25 * float(np.linalg.norm(hi - lo))
-            camera.azimuth, camera.elevation = 215.0, -20.0
-            renderer.update_scene(self.data, camera=camera)
-            pixels = renderer.render()
-        finally:
-            renderer.close()
+        if self._renderer is None or self._renderer_size != (width, height):
+            self.close()
+            try:
+                self._renderer = mujoco.Renderer(self.mj, height, width)
+            except Exception as exc:
+                raise ValueError(f"MuJoCo cannot render offscreen ({exc}); set MUJOCO_GL=egl or MUJOCO_GL=osmesa "
+                                 "(Debian: libegl1, libosmesa6)") from None
+            self._renderer_size = (width, height)
+        camera = mujoco.MjvCamera()
+        corners = np.concatenate([pts @ self.data.body(n).xmat.reshape(3, 3).T + self.data.body(n).xpos
+                                  for n, pts in self.points.items()])
+        lo, hi = corners.min(axis=0), corners.max(axis=0)
+        camera.lookat[:] = (lo + hi) / 2
+        camera.distance = 1.25 * float(np.linalg.norm(hi - lo))
+        camera.azimuth, camera.elevation = 215.0, -20.0
+        self._renderer.update_scene(self.data, camera=camera)
+        pixels = self._renderer.render()
         buffer = io.BytesIO()
         Image.fromarray(pixels).save(buffer, format="PNG", optimize=True)
         _write(Path(path), buffer.getvalue())
@@ -359,7 +369,10 @@ def run_command(model: str, name: str, out_dir: Path | str | None = None, poses_
         raise ValueError(f"--settle {settle!r}: seconds must be a number from 0 to {_animation.MAX_DURATION:g}")
     out = Path(out_dir) if out_dir is not None else paths.EXPORTS_DIR / "simulation"
     sim = Simulation.load(model, mjcf.write(model, out))
-    tracking = track(sim, anim, fps, settle, out if render else None)
+    try:
+        tracking = track(sim, anim, fps, settle, out if render else None)
+    finally:
+        sim.close()
     write_csv(tracking, out / f"{model}-{name}.csv")
     plot(tracking, out / f"{model}-{name}.png")
     return tracking
