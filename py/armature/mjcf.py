@@ -186,7 +186,7 @@ def joint_inertias(view: Robot, q: dict[str, float] | None = None) -> dict[str, 
 def gains(view: Robot, bandwidth: float = BANDWIDTH) -> dict[str, tuple[float, float]]:
     """Each Customizer joint's (kp, kv): a servo of natural frequency ``bandwidth`` Hz, critically damped at its
     largest inertia over the default pose and the shipped poses (overdamped, never underdamped, in the others:
-    the car's heading swings a chassis 1 m out 200 times harder than one at the origin).
+    the car's heading swings a chassis 0.8 m out 180 times harder than one at the origin).
 
     Returns:
         joint name -> (kp N m/rad or N/m, kv N m s/rad or N s/m).

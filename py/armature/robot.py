@@ -68,7 +68,7 @@ DEFAULT_DENSITY = 1240.0
 DEFAULT_EFFORT = {"revolute": 1.0, "continuous": 1.0, "prismatic": 20.0}
 """The effort limit of a joint of each kind, N m (turns) or N (slides): a standard hobby servo's
 stall torque (about 1 N m), and 20 N for a slide. The models' heaviest load is the robot arm's
-shoulder, 0.1 N m under gravity."""
+shoulder, 0.06 N m under gravity with the arm held level."""
 DEFAULT_VELOCITY = {"revolute": 6.0, "continuous": 6.0, "prismatic": 1.0}
 """The velocity limit of a joint of each kind, rad/s (turns) or m/s (slides): a hobby servo's
 no-load speed (60 degrees in 0.17 s), and 1 m/s for a slide."""
