@@ -190,8 +190,8 @@ def test_a_scene_is_not_one_robot(tmp_path, capsys, command, scene):
 
     args = [command, scene] + ([animation.available(scene)[0]] if command == "simulate" else [])
     assert cli_main(*args, "--out", str(tmp_path / "out")) == 2
-    what = {"mjcf": "MJCF", "simulate": "simulation"}[command]
+    end = {"mjcf": "MJCF meaning; write the MJCF of the model it places",
+           "simulate": "simulation meaning; simulate the model it places"}[command]
     assert capsys.readouterr().err.strip() == (
-        f"armature: error: {scene} is a scene (its Customizer has a Scene tab), many models in one: it has no "
-        f"{what} meaning; write the {what} of the model it places")
+        f"armature: error: {scene} is a scene (its Customizer has a Scene tab), many models in one: it has no {end}")
     assert not (tmp_path / "out").exists()

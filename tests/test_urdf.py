@@ -222,7 +222,7 @@ def _world_in_metres(model, pose):
 
 
 def _configuration(model, pose):
-    """Every moving URDF joint's value (radians, metres): a slider's own, a mimic's its master's times the multiplier."""
+    """Every moving URDF joint's value (radians, metres): a slider's own, a mimic's its master's times the ratio."""
     return robot.view(model).configuration(pose)
 
 

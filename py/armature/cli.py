@@ -132,7 +132,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("animation", help="the animation (armature animations MODEL)")
     p.add_argument("--out", type=Path, default=None, metavar="DIR",
                    help="write DIR/<model>-<anim>.csv and .png there (default exports/simulation)")
-    p.add_argument("--poses", type=Path, default=None, metavar="FILE", help="the pose file (default poses/<model>.json)")
+    p.add_argument("--poses", type=Path, default=None, metavar="FILE",
+                   help="the pose file (default poses/<model>.json)")
     p.add_argument("--fps", type=float, default=24.0, help="rows of the CSV per second, as the glTF's frames (24)")
     p.add_argument("--settle", type=float, default=1.0, metavar="S",
                    help="seconds the last pose is held after the animation (1)")

@@ -309,8 +309,13 @@ def density(model: str) -> float:
     return value
 
 
-def refuse_scene(model: str, what: str) -> None:
+def refuse_scene(model: str, what: str, advice: str = "") -> None:
     """Raise ``ValueError`` for a scene: it has no ``what`` meaning (one line).
+
+    Args:
+        model: the model.
+        what: the format or the run (``URDF``, ``MJCF``, ``simulation``).
+        advice: the message's end; default ``write the <what> of the model it places``.
 
     Raises:
         ValueError: ``model`` is a scene.
@@ -318,7 +323,7 @@ def refuse_scene(model: str, what: str) -> None:
     """
     if joints.is_scene(model):
         raise ValueError(f"{model} is a scene (its Customizer has a {joints.SCENE_TAB} tab), many models in one: "
-                         f"it has no {what} meaning; write the {what} of the model it places")
+                         f"it has no {what} meaning; {advice or f'write the {what} of the model it places'}")
 
 
 def view(model: str, what: str = "robot") -> Robot:
@@ -362,7 +367,8 @@ def view(model: str, what: str = "robot") -> Robot:
         if joint.name != joint.parameter:
             leader = all_joints.get(joint.parameter)
             if leader is None:
-                raise ValueError(f"{model}: joint {joint.name!r} follows {joint.parameter!r}, but no joint has that name")
+                raise ValueError(f"{model}: joint {joint.name!r} follows {joint.parameter!r}, "
+                                 "but no joint has that name")
             master, multiplier = leader.name, joint.ratio * unit(joint.kind) / unit(leader.kind)
         out_joints.append(RobotJoint(name, joint.kind, parent, child, origin, tuple(float(c) for c in joint.axis),
                                      limits, float(efforts.get(name, DEFAULT_EFFORT[joint.kind])),

@@ -362,7 +362,7 @@ def run_command(model: str, name: str, out_dir: Path | str | None = None, poses_
     if render and not os.environ.get("MUJOCO_GL") and not os.environ.get("DISPLAY"):
         os.environ["MUJOCO_GL"] = "egl"  # no display: MuJoCo's offscreen EGL (read when mujoco is first imported)
     models.scad(model)
-    robot_view.refuse_scene(model, "simulation")
+    robot_view.refuse_scene(model, "simulation", "simulate the model it places")
     anim = _animation.resolve(model, name, poses_file)
     _animation.sample_times(anim.duration, fps)  # a bad fps refused before any work
     if not (math.isfinite(settle) and 0 <= settle <= _animation.MAX_DURATION):
