@@ -195,3 +195,16 @@ def test_a_scene_is_not_one_robot(tmp_path, capsys, command, scene):
     assert capsys.readouterr().err.strip() == (
         f"armature: error: {scene} is a scene (its Customizer has a Scene tab), many models in one: it has no {end}")
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("args, message", [
+    (["robot_arm", "nope"], "animation 'nope': no such animation for robot_arm (it has: pick_and_place)"),
+    (["robot_arm", "pick_and_place", "--settle", "-1"], "--settle -1.0: seconds must be a number from 0 to 600"),
+    (["robot_arm", "pick_and_place", "--fps", "0"], "--fps 0.0: frames per second must be a positive number"),
+    (["dragon", "wave"], "unknown model 'dragon' (models: car, crowd, humanoid, robot_arm, traffic)"),
+])
+def test_simulate_refuses_in_one_line_and_writes_nothing(tmp_path, capsys, args, message):
+    assert cli_main("simulate", *args, "--out", str(tmp_path / "out")) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("armature: error: ") and err.rstrip().endswith(message) and err.count("\n") == 1, err
+    assert not (tmp_path / "out").exists()
