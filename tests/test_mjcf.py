@@ -208,3 +208,61 @@ def test_simulate_refuses_in_one_line_and_writes_nothing(tmp_path, capsys, args,
     err = capsys.readouterr().err
     assert err.startswith("armature: error: ") and err.rstrip().endswith(message) and err.count("\n") == 1, err
     assert not (tmp_path / "out").exists()
+
+
+def _place(rng):
+    """A random rigid placement (4, 4), metres."""
+    q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    m = np.eye(4)
+    m[:3, :3] = q * np.sign(np.linalg.det(q))
+    m[:3, 3] = rng.normal(scale=0.05, size=3)
+    return m
+
+
+def test_a_chain_with_fixed_factors_between_and_after_its_joints_is_one_body_in_mujoco():
+    """O1 M1(q1) O2 M2(q2) O3 (a turn, a slide, fixed factors between and after, which no model has yet): MuJoCo's
+    body, written by mjcf.body_frame, is at the chain's product for any joint values."""
+    import mujoco
+
+    rng = np.random.default_rng(23)
+    origins = [_place(rng) for _ in range(3)]
+    axes = [tuple(v / np.linalg.norm(v)) for v in rng.normal(size=(2, 3))]
+    chain = [robot.RobotJoint("a", "revolute", "world", "a_link", origins[0], axes[0], (-3, 3)),
+             robot.RobotJoint("b", "prismatic", "a_link", "b_link", origins[1], axes[1], (-1, 1)),
+             robot.RobotJoint("n_mount", "fixed", "b_link", "n", origins[2])]
+    frame, placed = mjcf.body_frame(chain)
+
+    def text(values):
+        return " ".join(repr(float(v)) for v in values)
+
+    joints_xml = "".join(f'<joint name="{j.name}" type="{"slide" if j.kind == "prismatic" else "hinge"}" '
+                         f'axis="{text(axis)}" pos="{text(anchor)}"/>' for j, axis, anchor in placed)
+    xml = (f'<mujoco><worldbody><body name="n" pos="{text(frame[:3, 3])}" '
+           f'quat="{text(mjcf.quaternion(frame[:3, :3]))}">'
+           f'<inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>{joints_xml}</body></worldbody></mujoco>')
+    mj = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(mj)
+    for q in rng.uniform(-1, 1, size=(5, 2)):
+        data.qpos[:] = q
+        mujoco.mj_kinematics(mj, data)
+        want = origins[0] @ robot.motion(chain[0], q[0]) @ origins[1] @ robot.motion(chain[1], q[1]) @ origins[2]
+        got = np.eye(4)
+        got[:3, :3], got[:3, 3] = data.body("n").xmat.reshape(3, 3), data.body("n").xpos
+        np.testing.assert_allclose(got, want, atol=1e-9)
+
+
+def test_the_quaternion_is_mujocos_for_every_kind_of_rotation():
+    import mujoco
+
+    rng = np.random.default_rng(5)
+    rotations = [_place(rng)[:3, :3] for _ in range(50)]
+    rotations += [np.diag(d) for d in ((1, -1, -1), (-1, 1, -1), (-1, -1, 1))]  # half turns: trace -1
+    rotations += [np.array([[0, -1, 0], [0, 0, -1], [1, 0, 0.]])]  # the gripper's mount: trace 0
+    for r in rotations:
+        want = np.zeros(4)
+        mujoco.mju_mat2Quat(want, r.flatten())
+        got = mjcf.quaternion(r)
+        assert got[0] >= 0 and (np.allclose(got, want, atol=1e-12) or np.allclose(got, -want, atol=1e-12)), (r, got)
+        back = np.zeros(9)
+        mujoco.mju_quat2Mat(back, got)
+        np.testing.assert_allclose(back.reshape(3, 3), r, atol=1e-12)
