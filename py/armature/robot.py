@@ -42,9 +42,10 @@ import math
 import os
 import shutil
 import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -421,7 +422,7 @@ def write_folder(model: str, out: Path, files: Callable[[Path], None], shapes: d
         model: the model (the folder's name).
         out: the folder to write into.
         files: writes the format's own files into the (temporary) folder it is given.
-        shapes: symbol -> the build123d shape of its mesh.
+        shapes: symbol -> the build123d shape of its mesh (the symbols whose meshes are written).
 
     Returns:
         ``<out>/<model>``.
@@ -439,7 +440,7 @@ def write_folder(model: str, out: Path, files: Callable[[Path], None], shapes: d
     final = out / model
     try:
         (work / "meshes").mkdir()
-        for symbol, shape in shapes.items():
+        for symbol in shapes:
             mesh = symbols.build123d_symbol(model, symbol).copy()  # OCCT's mesh of the solid, cached for the run
             mesh.apply_scale(MM)
             stl = work / "meshes" / f"{symbol}.stl"

@@ -71,7 +71,7 @@ class Simulation:
             self._renderer = None
 
     @classmethod
-    def load(cls, model: str, xml: Path | str) -> "Simulation":
+    def load(cls, model: str, xml: Path | str) -> Simulation:
         """Load ``xml`` (an MJCF the kit wrote for ``model``).
 
         Raises:
