@@ -55,8 +55,9 @@ BANDWIDTH = 25.0
 TIMESTEP = 0.0005
 """Seconds per simulation step: a twentieth of the servos' period at :data:`BANDWIDTH`."""
 LIMIT_TIMECONST = 0.002
-"""Seconds: the time constant of the joint limits (MuJoCo's soft constraints; its default 0.02 lets a limp
-limb fall 0.3 rad past its stop), four steps, critically damped."""
+"""Seconds: the time constant of the joint limits and the driven joints' equality constraints (MuJoCo's soft
+constraints; its default 0.02 lets a limp limb fall 0.3 rad past its stop, and a car's wheels trail their
+spin by 0.8 rad), four steps, critically damped."""
 GRAVITY = 9.81
 """m/s^2, along -Z."""
 FLOOR_COLOR = (0.82, 0.84, 0.86, 1.0)
@@ -271,7 +272,8 @@ def document(model: str) -> tuple[ET.Element, dict[str, object]]:
         equality = ET.SubElement(xml, "equality")
         for joint in followers:
             ET.SubElement(equality, "joint", name=f"{joint.name}_follows_{joint.master}", joint1=joint.name,
-                          joint2=joint.master, polycoef=f"0 {_num(joint.multiplier)} 0 0 0")
+                          joint2=joint.master, polycoef=f"0 {_num(joint.multiplier)} 0 0 0",
+                          solref=f"{_num(LIMIT_TIMECONST)} 1")
     keyframes = ET.SubElement(xml, "keyframe")
     order = qpos_order(view)
     for name, pose in poses.resolve_all(model).items():

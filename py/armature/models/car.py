@@ -74,6 +74,11 @@ masses and inertias are volume x DENSITY (:mod:`armature.robot`)."""
 FRONT_AXLE_X = WHEELBASE / 2
 REAR_AXLE_X = -WHEELBASE / 2
 
+EFFORT = {"distance": 100.0, "heading": 100.0}
+"""N and N m: the drive and the turn about the origin move the whole car (0.7 kg, up to 1 m out), no hobby
+servo's work: at the MJCF's servo gains, stopping the heading of ``drive_away`` takes 50 N m
+(:mod:`armature.robot`; every other joint has the robot view's default)."""
+
 CHASSIS_COLOR = "royalblue"
 WHEEL_COLOR = "dimgray"
 
