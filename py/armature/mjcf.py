@@ -53,11 +53,10 @@ from armature.robot import Robot, RobotJoint
 BANDWIDTH = 25.0
 """Hz: every actuated joint's natural frequency as a critically damped servo."""
 TIMESTEP = 0.0005
-"""Seconds per simulation step: a twentieth of the servos' period at :data:`BANDWIDTH`."""
+"""Seconds per simulation step: an eightieth of the servos' period at :data:`BANDWIDTH`."""
 LIMIT_TIMECONST = 0.002
 """Seconds: the time constant of the joint limits and the driven joints' equality constraints (MuJoCo's soft
-constraints; its default 0.02 lets a limp limb fall 0.3 rad past its stop, and a car's wheels trail their
-spin by 0.8 rad), four steps, critically damped."""
+constraints; its default 0.02 lets a limp limb fall 0.35 rad past its stop), four steps, critically damped."""
 GRAVITY = 9.81
 """m/s^2, along -Z."""
 FLOOR_COLOR = (0.82, 0.84, 0.86, 1.0)
