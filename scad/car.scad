@@ -67,6 +67,17 @@ TAIL_LIGHT_Z = 27;
 FRONT_AXLE_X = WHEELBASE / 2;
 REAR_AXLE_X = -WHEELBASE / 2;
 
+// Colours: each symbol's colour, a CSS colour name (OpenSCAD's color() and
+// build123d's Color know the same 147 names: py/armature/colors.py). node()
+// tints the part with it (lib: symbol_colour()); the Python twin reads this
+// table (armature.colors.table), so the exports carry the same colours. One
+// ["symbol", "colour"] pair a line. A function, not a variable: the
+// Customizer, and a preset the GUI saves, never see it.
+function car_colours() = [
+    ["chassis", "royalblue"],
+    ["wheel", "dimgray"],
+];
+
 // Function: wheel_spin()
 // Usage:
 //   spin = wheel_spin(distance);
@@ -92,6 +103,7 @@ function wheel_spin(distance) = distance / WHEEL_RADIUS * 180 / PI;
 // Example:
 //   car(distance = 150, steer = 20, heading = 15);
 module car(distance = 0, steer = 0, heading = 0, prefix = "") {
+    $colours = car_colours();
     spin = wheel_spin(distance);
     chassis(distance, heading, prefix) {
         front_left_wheel(steer, spin, prefix);
@@ -219,7 +231,8 @@ module _chassis_shape() {
         translate([x, 0, BUMPER_BOTTOM]) slab(BUMPER_SIZE);
     }
     for (side = [-1, 1]) {
-        // color() only tints the GUI preview; meshes carry no colour.
+        // The lights' own color() tints the GUI preview and the pictures only:
+        // the exports give a part one colour, the chassis' (car_colours()).
         color("white") translate([BODY_SIZE[0] / 2 - 1, side * HEADLIGHT_Y, HEADLIGHT_Z])
             rotate([0, 90, 0]) cylinder(h = HEADLIGHT_DEPTH, r = HEADLIGHT_RADIUS);
         color("red") translate([-BODY_SIZE[0] / 2 + 1 - TAIL_LIGHT_SIZE[0], side * TAIL_LIGHT_Y - TAIL_LIGHT_SIZE[1] / 2, TAIL_LIGHT_Z])

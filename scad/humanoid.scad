@@ -108,6 +108,21 @@ LOWER_LEG_RADII = [3.4, 4.6];  // at the ankle, at the knee
 FOOT_SIZE = [22, 9, 6];        // a block: the sole is at z = 0 when standing
 FOOT_HEEL = 6;                 // the foot reaches this far behind the ankle
 
+// Colours: each symbol's colour, a CSS colour name (OpenSCAD's color() and
+// build123d's Color know the same 147 names: py/armature/colors.py). node()
+// tints the part with it (lib: symbol_colour()); the Python twin reads this
+// table (armature.colors.table), so the exports carry the same colours. One
+// ["symbol", "colour"] pair a line. A function, not a variable: the
+// Customizer, and a preset the GUI saves, never see it.
+function humanoid_colours() = [
+    ["torso", "steelblue"],
+    ["head", "bisque"],
+    ["upper_arm", "steelblue"],
+    ["lower_arm", "bisque"],
+    ["upper_leg", "navy"],
+    ["lower_leg", "navy"],
+];
+
 // Module: humanoid()
 // Usage:
 //   humanoid([torso_turn], [head_nod], [head_turn], ...);
@@ -140,6 +155,7 @@ module humanoid(torso_turn = 0, head_nod = 0, head_turn = 0,
                 right_shoulder = 0, right_shoulder_raise = 0, right_elbow = 0,
                 left_hip = 0, left_hip_raise = 0, left_knee = 0,
                 right_hip = 0, right_hip_raise = 0, right_knee = 0, prefix = "") {
+    $colours = humanoid_colours();
     torso(torso_turn, prefix) {
         head(head_nod, head_turn, prefix);
         left_upper_arm(left_shoulder, left_shoulder_raise, prefix) left_lower_arm(left_elbow, prefix);

@@ -51,6 +51,19 @@ FINGER_SIZE = [28, 5, 10];
 GRIP_OPENING = 16;
 GRIPPER_INSET = 1;             // the palm sits 1 mm into the flange
 
+// Colours: each symbol's colour, a CSS colour name (OpenSCAD's color() and
+// build123d's Color know the same 147 names: py/armature/colors.py). node()
+// tints the part with it (lib: symbol_colour()); the Python twin reads this
+// table (armature.colors.table), so the exports carry the same colours. One
+// ["symbol", "colour"] pair a line. A function, not a variable: the
+// Customizer, and a preset the GUI saves, never see it.
+function robot_arm_colours() = [
+    ["base", "slategray"],
+    ["lower_arm", "orange"],
+    ["upper_arm", "gold"],
+    ["gripper", "dimgray"],
+];
+
 // Module: robot_arm()
 // Usage:
 //   robot_arm(theta = 0, phi = 0, psi = 0);
@@ -63,6 +76,7 @@ GRIPPER_INSET = 1;             // the palm sits 1 mm into the flange
 // Example:
 //   robot_arm(30, 45, -60);
 module robot_arm(theta = 0, phi = 0, psi = 0) {
+    $colours = robot_arm_colours();
     base(theta) lower_arm(phi) upper_arm(psi) gripper();
 }
 

@@ -13,7 +13,7 @@ import igl
 import numpy as np
 import pytest
 
-from armature import compare, frames, poses
+from armature import colors, compare, frames, poses
 from armature.mesh import tessellate
 from armature.models import car
 from armature.shapes import cube
@@ -123,7 +123,7 @@ def test_steered_rear_wheels_on_one_side_are_found(monkeypatch):
             y = car.TRACK / 2 if side == "left" else -car.TRACK / 2
             loc = (frames.translate((car.REAR_AXLE_X, y, car.WHEEL_RADIUS)) * frames.rotate((0, 0, 25))
                    * frames.rotate((0, spin, 0)))
-            return Node(f"{prefix}rear_{side}_wheel", loc, shape, list(children), car.WHEEL_COLOR, "wheel")
+            return Node(f"{prefix}rear_{side}_wheel", loc, shape, list(children), colors.of("car", "wheel"), "wheel")
         return wheel
 
     monkeypatch.setattr(car, "rear_left_wheel", steered_rear("left"))

@@ -1,39 +1,281 @@
-"""The kit's display colours by name, without importing build123d.
+"""The kit's colours: each model's table, read from its .scad file, and the CSS colour names.
 
-A node's colour is a build123d ``Color`` name (``"steelblue"``): the 3MF's
-base materials, the STEP's, the glTF's and the URDF's all come from it. The
-3MF of an export whose symbol meshes are cached is written without build123d
-(``import build123d`` alone takes 2 to 4 s), so the names the models use are
-listed here as the CSS colours they are (bytes 0..255);
-tests/test_colors.py holds every node colour of every model equal to
-build123d's ``Color`` of the same name. A name not listed is asked of
-build123d.
+Where a colour is written: once per model, in ``scad/<model>.scad``, as a
+function the lib's ``node()`` reads through ``$colours``::
+
+    function robot_arm_colours() = [
+        ["base", "slategray"],
+        ...
+    ];
+
+one ``["symbol", "colour"]`` pair a line, keyed by SYMBOL, so every instance
+of a symbol (both upper arms, the four wheels, a scene's thousand torsos)
+has its colour, and a scene that includes a model (the traffic, the crowd)
+has its model's colours without a table of its own. A function, not a
+variable: the Customizer lists, and a preset the GUI saves holds, only the
+assignments before the file's first ``{`` (reference.md), and a function is
+not one, wherever it stands. :func:`table` reads it, as
+:mod:`armature.joints` reads the joints from the same file; the Python twin's
+nodes take their colour from it (:func:`of`), so the 3MF, glTF, STEP and URDF
+carry what OpenSCAD's preview shows; tests/test_colors.py holds, for every
+model, OpenSCAD's ``color()`` of each drawn node in its CSG tree equal to the
+colour of the same part in the 3MF and in the glTF the kit writes.
+
+Which names: the 147 CSS colour names (:data:`CSS`, bytes 0..255), the ones
+OpenSCAD's ``color("name")`` and build123d's ``Color("name")`` both know
+(build123d asks the ``webcolors`` CSS3 table first). The whole table is here,
+so a new model may use any of them without editing this file, and the
+3MF of an export whose symbol meshes are cached is still written without
+build123d (``import build123d`` alone takes 2 to 4 s). tests/test_colors.py
+holds every entry equal to build123d's ``Color`` and to OpenSCAD's own
+``color()`` (one CSG of 147 cubes). A name outside it (OCCT's ``gray50``,
+which OpenSCAD does not know) is refused, in the table and by :func:`rgba`.
 """
 
 from __future__ import annotations
 
+import re
+from functools import lru_cache
+from pathlib import Path
+
+from armature import paths
+
 CSS = {
+    "aliceblue": (240, 248, 255),
+    "antiquewhite": (250, 235, 215),
+    "aqua": (0, 255, 255),
+    "aquamarine": (127, 255, 212),
+    "azure": (240, 255, 255),
+    "beige": (245, 245, 220),
     "bisque": (255, 228, 196),
+    "black": (0, 0, 0),
+    "blanchedalmond": (255, 235, 205),
+    "blue": (0, 0, 255),
+    "blueviolet": (138, 43, 226),
+    "brown": (165, 42, 42),
+    "burlywood": (222, 184, 135),
+    "cadetblue": (95, 158, 160),
+    "chartreuse": (127, 255, 0),
+    "chocolate": (210, 105, 30),
+    "coral": (255, 127, 80),
+    "cornflowerblue": (100, 149, 237),
+    "cornsilk": (255, 248, 220),
+    "crimson": (220, 20, 60),
+    "cyan": (0, 255, 255),
+    "darkblue": (0, 0, 139),
+    "darkcyan": (0, 139, 139),
+    "darkgoldenrod": (184, 134, 11),
+    "darkgray": (169, 169, 169),
+    "darkgreen": (0, 100, 0),
+    "darkgrey": (169, 169, 169),
+    "darkkhaki": (189, 183, 107),
+    "darkmagenta": (139, 0, 139),
+    "darkolivegreen": (85, 107, 47),
+    "darkorange": (255, 140, 0),
+    "darkorchid": (153, 50, 204),
+    "darkred": (139, 0, 0),
+    "darksalmon": (233, 150, 122),
+    "darkseagreen": (143, 188, 143),
+    "darkslateblue": (72, 61, 139),
+    "darkslategray": (47, 79, 79),
+    "darkslategrey": (47, 79, 79),
+    "darkturquoise": (0, 206, 209),
+    "darkviolet": (148, 0, 211),
+    "deeppink": (255, 20, 147),
+    "deepskyblue": (0, 191, 255),
     "dimgray": (105, 105, 105),
+    "dimgrey": (105, 105, 105),
+    "dodgerblue": (30, 144, 255),
+    "firebrick": (178, 34, 34),
+    "floralwhite": (255, 250, 240),
+    "forestgreen": (34, 139, 34),
+    "fuchsia": (255, 0, 255),
+    "gainsboro": (220, 220, 220),
+    "ghostwhite": (248, 248, 255),
     "gold": (255, 215, 0),
+    "goldenrod": (218, 165, 32),
     "gray": (128, 128, 128),
+    "green": (0, 128, 0),
+    "greenyellow": (173, 255, 47),
+    "grey": (128, 128, 128),
+    "honeydew": (240, 255, 240),
+    "hotpink": (255, 105, 180),
+    "indianred": (205, 92, 92),
+    "indigo": (75, 0, 130),
+    "ivory": (255, 255, 240),
+    "khaki": (240, 230, 140),
+    "lavender": (230, 230, 250),
+    "lavenderblush": (255, 240, 245),
+    "lawngreen": (124, 252, 0),
+    "lemonchiffon": (255, 250, 205),
+    "lightblue": (173, 216, 230),
+    "lightcoral": (240, 128, 128),
+    "lightcyan": (224, 255, 255),
+    "lightgoldenrodyellow": (250, 250, 210),
+    "lightgray": (211, 211, 211),
+    "lightgreen": (144, 238, 144),
+    "lightgrey": (211, 211, 211),
+    "lightpink": (255, 182, 193),
+    "lightsalmon": (255, 160, 122),
+    "lightseagreen": (32, 178, 170),
+    "lightskyblue": (135, 206, 250),
+    "lightslategray": (119, 136, 153),
+    "lightslategrey": (119, 136, 153),
+    "lightsteelblue": (176, 196, 222),
+    "lightyellow": (255, 255, 224),
+    "lime": (0, 255, 0),
+    "limegreen": (50, 205, 50),
+    "linen": (250, 240, 230),
+    "magenta": (255, 0, 255),
+    "maroon": (128, 0, 0),
+    "mediumaquamarine": (102, 205, 170),
+    "mediumblue": (0, 0, 205),
+    "mediumorchid": (186, 85, 211),
+    "mediumpurple": (147, 112, 219),
+    "mediumseagreen": (60, 179, 113),
+    "mediumslateblue": (123, 104, 238),
+    "mediumspringgreen": (0, 250, 154),
+    "mediumturquoise": (72, 209, 204),
+    "mediumvioletred": (199, 21, 133),
+    "midnightblue": (25, 25, 112),
+    "mintcream": (245, 255, 250),
+    "mistyrose": (255, 228, 225),
+    "moccasin": (255, 228, 181),
+    "navajowhite": (255, 222, 173),
     "navy": (0, 0, 128),
+    "oldlace": (253, 245, 230),
+    "olive": (128, 128, 0),
+    "olivedrab": (107, 142, 35),
     "orange": (255, 165, 0),
+    "orangered": (255, 69, 0),
+    "orchid": (218, 112, 214),
+    "palegoldenrod": (238, 232, 170),
+    "palegreen": (152, 251, 152),
+    "paleturquoise": (175, 238, 238),
+    "palevioletred": (219, 112, 147),
+    "papayawhip": (255, 239, 213),
+    "peachpuff": (255, 218, 185),
+    "peru": (205, 133, 63),
+    "pink": (255, 192, 203),
+    "plum": (221, 160, 221),
+    "powderblue": (176, 224, 230),
+    "purple": (128, 0, 128),
+    "red": (255, 0, 0),
+    "rosybrown": (188, 143, 143),
     "royalblue": (65, 105, 225),
+    "saddlebrown": (139, 69, 19),
+    "salmon": (250, 128, 114),
+    "sandybrown": (244, 164, 96),
+    "seagreen": (46, 139, 87),
+    "seashell": (255, 245, 238),
+    "sienna": (160, 82, 45),
+    "silver": (192, 192, 192),
+    "skyblue": (135, 206, 235),
+    "slateblue": (106, 90, 205),
     "slategray": (112, 128, 144),
+    "slategrey": (112, 128, 144),
+    "snow": (255, 250, 250),
+    "springgreen": (0, 255, 127),
     "steelblue": (70, 130, 180),
+    "tan": (210, 180, 140),
+    "teal": (0, 128, 128),
+    "thistle": (216, 191, 216),
+    "tomato": (255, 99, 71),
+    "turquoise": (64, 224, 208),
+    "violet": (238, 130, 238),
+    "wheat": (245, 222, 179),
+    "white": (255, 255, 255),
+    "whitesmoke": (245, 245, 245),
+    "yellow": (255, 255, 0),
+    "yellowgreen": (154, 205, 50),
 }
-"""Colour name -> (red, green, blue) bytes, the names the models use."""
+"""CSS colour name -> (red, green, blue) bytes: all 147 of CSS Color Module
+Level 3 (``gray`` and ``grey`` both), as OpenSCAD and build123d read them."""
+
+_ROW = re.compile(r'^\[\s*"(?P<symbol>[A-Za-z_][A-Za-z0-9_]*)"\s*,\s*"(?P<colour>[^"]*)"\s*\]\s*,?\s*(?://.*)?$')
 
 
 def rgba(name: str) -> tuple[float, float, float, float]:
-    """(red, green, blue, alpha), each 0..1, of a colour name.
+    """(red, green, blue, alpha), each 0..1, of a CSS colour name.
 
     Raises:
-        ValueError: a name build123d does not know either.
+        ValueError: a name that is not one of :data:`CSS`.
     """
-    if name in CSS:
-        return (*(c / 255 for c in CSS[name]), 1.0)
-    from build123d import Color
+    rgb = CSS.get(name)
+    if rgb is None:
+        raise ValueError(f"{name!r} is not a CSS colour name (OpenSCAD and build123d know the 147 of "
+                         "armature.colors.CSS)")
+    return (*(c / 255 for c in rgb), 1.0)
 
-    return tuple(float(c) for c in Color(name))
+
+def parse_table(text: str, model: str, source: str = "<scad>") -> dict[str, str]:
+    """The colour table ``function <model>_colours() = [...];`` of a .scad text.
+
+    Args:
+        text: the file's text.
+        model: the model's name (the function is ``<model>_colours``).
+        source: a name for error messages.
+
+    Returns:
+        Symbol -> CSS colour name, in file order; empty when the file has no
+        table (a scene: its parts are its model's, with their colours).
+
+    Raises:
+        ValueError: a line of the table that is not one ``["symbol",
+            "colour"]`` pair, a symbol listed twice, or a colour that is not
+            a CSS name; the message names the file and line.
+    """
+    lines = text.splitlines()
+    head = re.compile(rf"^function\s+{re.escape(model)}_colours\s*\(\s*\)\s*=\s*\[\s*$")
+    start = next((i for i, line in enumerate(lines) if head.match(line.strip())), None)
+    if start is None:
+        return {}
+    out: dict[str, str] = {}
+    for i in range(start + 1, len(lines)):
+        line = lines[i].strip()
+        if line == "];":
+            return out
+        if not line or line.startswith("//"):
+            continue
+        m = _ROW.match(line)
+        where = f"{source}:{i + 1}"
+        if not m:
+            raise ValueError(f'{where}: {model}_colours(): a line must be one ["symbol", "colour"] pair: {line}')
+        symbol, colour = m.group("symbol"), m.group("colour")
+        if symbol in out:
+            raise ValueError(f"{where}: {model}_colours(): symbol {symbol!r} is listed twice")
+        if colour not in CSS:
+            raise ValueError(f"{where}: {model}_colours(): {symbol}: {colour!r} is not a CSS colour name "
+                             "(OpenSCAD and build123d know the 147 of armature.colors.CSS)")
+        out[symbol] = colour
+    raise ValueError(f"{source}:{start + 1}: {model}_colours(): no closing '];'")
+
+
+@lru_cache(maxsize=None)
+def _table_of_file(path: Path, mtime: float, model: str) -> dict[str, str]:
+    return parse_table(path.read_text(encoding="utf-8"), model, str(path))
+
+
+def table(model: str) -> dict[str, str]:
+    """The colour table of ``model``, read from ``scad/<model>.scad`` (symbol -> CSS name).
+
+    Raises:
+        KeyError: no such model.
+        ValueError: a malformed table (:func:`parse_table`).
+    """
+    path = paths.scad_file(model)
+    if not path.is_file():
+        raise KeyError(f"unknown model {model!r}: no {path}")
+    return dict(_table_of_file(path, path.stat().st_mtime, model))
+
+
+def of(model: str, symbol: str) -> str:
+    """The colour name of ``symbol`` in ``model``'s table.
+
+    Raises:
+        KeyError: the table has no such symbol (the message names the file).
+    """
+    found = table(model).get(symbol)
+    if found is None:
+        raise KeyError(f"{paths.scad_file(model)}: {model}_colours() has no colour for symbol {symbol!r}")
+    return found

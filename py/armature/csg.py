@@ -5,7 +5,10 @@ With ``show_frames = true`` every ``node(name, symbol)`` of the lib writes
 export prints the evaluated tree, every translate/rotate/scale as
 ``multmatrix([[...]])`` (6 significant digits), in milliseconds. Composing the
 multmatrix blocks around each marker gives OpenSCAD's world matrix of that
-node, computed by OpenSCAD, not by the kit.
+node, computed by OpenSCAD, not by the kit. The lib's ``node()`` tints the
+marker as it tints the part (``color(c) text(...)``), so the innermost
+``color([r, g, b, a])`` around a marker is OpenSCAD's colour of that node
+(:attr:`Frame.color`).
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ from armature import models, openscad
 
 _MULTMATRIX = re.compile(r"^multmatrix\((\[.*\])\)\s*\{$")
 _MARKER = re.compile(r'^text\(text = "([A-Za-z0-9_]+)@([A-Za-z0-9_]+)"')
+_COLOR = re.compile(r"^color\(\[([^\]]*)\]\)\s*\{$")
 
 
 @dataclass(frozen=True)
@@ -32,11 +36,15 @@ class Frame:
         name: the node's name.
         symbol: the symbol it instances.
         matrix: (4, 4) float world matrix.
+        color: (red, green, blue, alpha), each 0..1 (6 significant digits),
+            of the innermost ``color()`` around the node's marker; ``None``
+            for a node OpenSCAD does not tint (a frame without geometry).
     """
 
     name: str
     symbol: str
     matrix: np.ndarray
+    color: tuple[float, float, float, float] | None = None
 
 
 def _matrix(text: str, lineno: int) -> np.ndarray:
@@ -54,6 +62,42 @@ def _matrix(text: str, lineno: int) -> np.ndarray:
     return values.reshape(4, 4)
 
 
+def _color(text: str, lineno: int) -> tuple[float, float, float, float]:
+    """A ``color([r, g, b, a])``'s four numbers."""
+    try:
+        values = tuple(float(v) for v in text.split(","))
+    except ValueError:
+        raise ValueError(f"csg line {lineno}: color has something that is not a number") from None
+    if len(values) != 4:
+        raise ValueError(f"csg line {lineno}: color is not [r, g, b, a]")
+    return values
+
+
+def tints(text: str) -> list[tuple[float, float, float, float]]:
+    """The outermost ``color([r, g, b, a])`` groups of a .csg text, in tree
+    order: of a tree without markers (``show_frames = false``), one per
+    tinted part (a colour inside a part, the car's lights, is not listed).
+
+    Raises:
+        ValueError: a malformed colour.
+    """
+    out: list[tuple[float, float, float, float]] = []
+    depth_tinted = 0
+    opened: list[bool] = []
+    for lineno, raw in enumerate(text.splitlines(), start=1):
+        line = raw.strip()
+        if line == "}":
+            if opened and opened.pop():
+                depth_tinted -= 1
+        elif line.endswith("{"):
+            c = _COLOR.match(line)
+            if c and depth_tinted == 0:
+                out.append(_color(c.group(1), lineno))
+            opened.append(bool(c))
+            depth_tinted += bool(c)
+    return out
+
+
 def parse_frames(text: str) -> list[Frame]:
     """The node markers of a .csg text and their world matrices, in tree order.
 
@@ -61,6 +105,7 @@ def parse_frames(text: str) -> list[Frame]:
         ValueError: unbalanced braces or a malformed multmatrix.
     """
     stack = [np.eye(4)]
+    tints: list[tuple[float, float, float, float] | None] = [None]
     frames: list[Frame] = []
     for lineno, raw in enumerate(text.splitlines(), start=1):
         line = raw.strip()
@@ -70,15 +115,18 @@ def parse_frames(text: str) -> list[Frame]:
             if len(stack) == 1:
                 raise ValueError(f"csg line {lineno}: unbalanced '}}'")
             stack.pop()
+            tints.pop()
             continue
         if line.endswith("{"):
             m = _MULTMATRIX.match(line)
             local = _matrix(m.group(1), lineno) if m else np.eye(4)
             stack.append(stack[-1] @ local)
+            c = _COLOR.match(line) if not m else None
+            tints.append(_color(c.group(1), lineno) if c else tints[-1])
             continue
         m = _MARKER.match(line)
         if m:
-            frames.append(Frame(m.group(1), m.group(2), stack[-1].copy()))
+            frames.append(Frame(m.group(1), m.group(2), stack[-1].copy(), tints[-1]))
     if len(stack) != 1:
         raise ValueError("csg: unbalanced '{'")
     return frames

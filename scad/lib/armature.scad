@@ -10,6 +10,8 @@
 // Hidden parameters it reads (set them with -D, or let the kit do it):
 //   part = "all";          // render only the node of this name ("all": every node)
 //   show_frames = false;   // emit a text(name) marker per node instead of geometry
+// And $colours, the model's colour table, which the model's top module sets
+// (see symbol_colour()).
 
 // Faceting. The Python side computes its comparison tolerance from the same
 // rule (py/armature/faceting.py); a test holds the two equal.
@@ -26,7 +28,9 @@ $fs = 1;
 //   exactly where it sits in the whole model. With `show_frames = true` the
 //   geometry is replaced by `text("<name>@<symbol>")`, which
 //   `openscad -o x.csg` writes inside the node's multmatrix chain: that is how
-//   the kit reads OpenSCAD's own world matrix of every node.
+//   the kit reads OpenSCAD's own world matrix of every node. Either is tinted
+//   in the symbol's colour (symbol_colour(), tinted()), so the marker sits
+//   in the node's color() group too.
 // Arguments:
 //   name = the node's name, the same in the Python model and the 3MF.
 //   symbol = the symbol (prototype) this node instances. Default: name.
@@ -34,9 +38,72 @@ $fs = 1;
 //   rotate([0, 0, theta]) node("base") cylinder(h = 10, r = 40);
 //   translate([60, 30, 0]) node("front_left_wheel", "wheel") wheel();
 module node(name, symbol = "") {
-    if (show_frames) text(str(name, "@", symbol == "" ? name : symbol));
-    else if (part == "all" || part == name) children();
+    sym = symbol == "" ? name : symbol;
+    colour = symbol_colour(sym);
+    if (show_frames) tinted(colour) text(str(name, "@", sym));
+    else if (part == "all" || part == name) tinted(colour) children();
 }
+
+// Function: symbol_colour()
+// Usage:
+//   colour = symbol_colour(symbol);
+// Description:
+//   The colour name of `symbol` in the table `$colours` (a list of
+//   [symbol, CSS colour name] pairs), or undef when the table has none (a
+//   frame without geometry: "car0", "traffic"). A model sets `$colours` in
+//   its top module from its table function (`robot_arm_colours()`), so that
+//   every node() below it, and only those, reads it, as the matrix stack
+//   hands a frame down; a scene of two models gets each model's own colours.
+// Arguments:
+//   symbol = the symbol's name.
+function symbol_colour(symbol) =
+    is_undef($colours) ? undef : let (hit = search([symbol], $colours)[0]) hit == [] ? undef : $colours[hit][1];
+
+// Module: tinted()
+// Usage:
+//   tinted(colour) geometry();
+// Description:
+//   `color(colour) children()`, or `children()` alone when `colour` is
+//   undef. node() tints its part so: the GUI's preview (F5) and
+//   `--preview` pictures show each part in the colour its 3MF, glTF, STEP
+//   and URDF carry; `-o x.csg` writes it as `color([r, g, b, a])` around the
+//   part (tests/test_colors.py holds it equal to the 3MF's and the glTF's).
+//   Meshes (STL) carry no colour.
+// Arguments:
+//   colour = a CSS colour name, or undef.
+module tinted(colour) {
+    if (is_undef(colour)) children();
+    else color(colour) children();
+}
+
+// Function: opened()
+// Usage:
+//   $vpr = opened() ? [62, 0, 50] : undef;
+// Description:
+//   True while the viewport is the OpenSCAD 2021.01 GUI's default one
+//   ($vpr [55, 0, 25], $vpt [0, 0, 0], $vpd 140), the view it opens a file
+//   with (and View > Reset View's). A model assigns $vpr, $vpt and $vpd
+//   only then, and undef otherwise: the GUI then opens on the whole model,
+//   keeps the view a user turned when a slider re-previews, and the command
+//   line (whose viewport is [0, 0, 0], [0, 0, 0], 500, or its --camera) sees
+//   undef, which OpenSCAD takes silently (an assigned $vp* warns there:
+//   "Viewall and autocenter disabled in favor of $vp*").
+function opened() =
+    !is_undef($vpr) && !is_undef($vpt) && !is_undef($vpd)
+    && norm($vpr - [55, 0, 25]) < 1e-6 && norm($vpt) < 1e-6 && abs($vpd - 140) < 1e-6;
+
+// Function: view_distance()
+// Usage:
+//   $vpd = opened() ? view_distance(low, high) : undef;
+// Description:
+//   A $vpd that holds the box [low, high] whole, seen from any side: its
+//   bounding sphere inside a cone of 8 degrees about the view's axis (the
+//   GUI's field of view is 22.5 degrees high; 8 degrees keeps the box whole
+//   in a 3D view as narrow as 0.7 of its height).
+// Arguments:
+//   low = [x, y, z], the box's low corner.
+//   high = [x, y, z], its high corner.
+function view_distance(low, high) = norm(high - low) / 2 / sin(8);
 
 // Module: hub()
 // Usage:

@@ -24,6 +24,8 @@ ranges and defaults come from the .scad file's Customizer parameters
 (``armature joints car``); the dimensions below must equal the .scad file's,
 which the comparison holds. ``prefix`` is put before every node name, so that
 a scene of several cars (:mod:`armature.models.traffic`) has unique names.
+The colours are the .scad file's table, ``car_colours()``
+(:func:`armature.colors.of`).
 """
 
 from __future__ import annotations
@@ -32,7 +34,7 @@ from functools import lru_cache
 import math
 from typing import TYPE_CHECKING, Callable, Mapping
 
-from armature import frames
+from armature import colors, frames
 from armature.shapes import cube, cylinder, hub, radial_array, slab, union
 from armature.tree import Node
 
@@ -70,9 +72,6 @@ TAIL_LIGHT_Z = 27
 
 FRONT_AXLE_X = WHEELBASE / 2
 REAR_AXLE_X = -WHEELBASE / 2
-
-CHASSIS_COLOR = "royalblue"
-WHEEL_COLOR = "dimgray"
 
 
 def build(pose: Mapping[str, float]) -> Node:
@@ -155,7 +154,7 @@ def chassis(distance: float, heading: float, *children: Node, prefix: str = "") 
     """
     chain = (frames.turn(f"{prefix}heading", heading, Z, parameter="heading"),
              frames.slide(f"{prefix}distance", distance, X, parameter="distance"))
-    return Node(f"{prefix}chassis", chain, _chassis_shape, list(children), CHASSIS_COLOR, "chassis")
+    return Node(f"{prefix}chassis", chain, _chassis_shape, list(children), colors.of(NAME, "chassis"), "chassis")
 
 
 def front_left_wheel(steer: float, spin: float, wheel: Shape | Callable[[], Shape], *children: Node,
@@ -174,7 +173,7 @@ def front_left_wheel(steer: float, spin: float, wheel: Shape | Callable[[], Shap
     """
     chain = (frames.translate((FRONT_AXLE_X, TRACK / 2, WHEEL_RADIUS)),
              frames.turn(f"{prefix}steer", steer, Z, parameter="steer"), _spin(f"{prefix}front_left_wheel", spin))
-    return Node(f"{prefix}front_left_wheel", chain, wheel, list(children), WHEEL_COLOR, "wheel")
+    return Node(f"{prefix}front_left_wheel", chain, wheel, list(children), colors.of(NAME, "wheel"), "wheel")
 
 
 def front_right_wheel(steer: float, spin: float, wheel: Shape | Callable[[], Shape], *children: Node,
@@ -194,7 +193,7 @@ def front_right_wheel(steer: float, spin: float, wheel: Shape | Callable[[], Sha
     chain = (frames.translate((FRONT_AXLE_X, -TRACK / 2, WHEEL_RADIUS)),
              frames.turn(f"{prefix}front_right_wheel_steer", steer, Z, parameter="steer"),
              _spin(f"{prefix}front_right_wheel", spin))
-    return Node(f"{prefix}front_right_wheel", chain, wheel, list(children), WHEEL_COLOR, "wheel")
+    return Node(f"{prefix}front_right_wheel", chain, wheel, list(children), colors.of(NAME, "wheel"), "wheel")
 
 
 def rear_left_wheel(spin: float, wheel: Shape | Callable[[], Shape], *children: Node, prefix: str = "") -> Node:
@@ -210,7 +209,7 @@ def rear_left_wheel(spin: float, wheel: Shape | Callable[[], Shape], *children: 
         The node, symbol ``wheel``.
     """
     chain = (frames.translate((REAR_AXLE_X, TRACK / 2, WHEEL_RADIUS)), _spin(f"{prefix}rear_left_wheel", spin))
-    return Node(f"{prefix}rear_left_wheel", chain, wheel, list(children), WHEEL_COLOR, "wheel")
+    return Node(f"{prefix}rear_left_wheel", chain, wheel, list(children), colors.of(NAME, "wheel"), "wheel")
 
 
 def rear_right_wheel(spin: float, wheel: Shape | Callable[[], Shape], *children: Node, prefix: str = "") -> Node:
@@ -226,7 +225,7 @@ def rear_right_wheel(spin: float, wheel: Shape | Callable[[], Shape], *children:
         The node, symbol ``wheel``.
     """
     chain = (frames.translate((REAR_AXLE_X, -TRACK / 2, WHEEL_RADIUS)), _spin(f"{prefix}rear_right_wheel", spin))
-    return Node(f"{prefix}rear_right_wheel", chain, wheel, list(children), WHEEL_COLOR, "wheel")
+    return Node(f"{prefix}rear_right_wheel", chain, wheel, list(children), colors.of(NAME, "wheel"), "wheel")
 
 
 @lru_cache(maxsize=None)

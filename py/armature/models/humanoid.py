@@ -46,7 +46,8 @@ and returns the node. The left and right limbs instance one symbol each
 the limb's XZ plane. Joints, ranges and defaults come from the .scad file's
 Customizer parameters (``armature joints humanoid``); the dimensions below
 must equal the .scad file's, which the comparison holds. Standing (every
-joint 0) the figure is 180 mm tall with its soles on z = 0.
+joint 0) the figure is 180 mm tall with its soles on z = 0. The colours are
+the .scad file's table, ``humanoid_colours()`` (:func:`armature.colors.of`).
 """
 
 from __future__ import annotations
@@ -54,7 +55,7 @@ from __future__ import annotations
 from functools import lru_cache
 from typing import TYPE_CHECKING, Mapping
 
-from armature import frames
+from armature import colors, frames
 from armature.shapes import cube, cylinder, ellipsoid, hub, sphere, union
 from armature.tree import Node
 
@@ -153,7 +154,7 @@ def torso(turn: float, *children: Node, prefix: str = "") -> Node:
         prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
     chain = (frames.translate((0, 0, HIP_HEIGHT)), frames.turn(f"{prefix}torso_turn", turn, Z, parameter="torso_turn"))
-    return Node(f"{prefix}torso", chain, _torso_shape, list(children), "steelblue", "torso")
+    return Node(f"{prefix}torso", chain, _torso_shape, list(children), colors.of(NAME, "torso"), "torso")
 
 
 def head(nod: float, turn: float, *children: Node, prefix: str = "") -> Node:
@@ -167,7 +168,7 @@ def head(nod: float, turn: float, *children: Node, prefix: str = "") -> Node:
     """
     chain = (frames.translate((0, 0, NECK_HEIGHT)), frames.turn(f"{prefix}head_turn", turn, Z, parameter="head_turn"),
              frames.turn(f"{prefix}head_nod", nod, Y, parameter="head_nod"))
-    return Node(f"{prefix}head", chain, _head_shape, list(children), "bisque", "head")
+    return Node(f"{prefix}head", chain, _head_shape, list(children), colors.of(NAME, "head"), "head")
 
 
 def left_upper_arm(swing: float, raise_: float, *children: Node, prefix: str = "") -> Node:
@@ -182,7 +183,7 @@ def left_upper_arm(swing: float, raise_: float, *children: Node, prefix: str = "
     chain = (frames.translate((0, SHOULDER_OFFSET, SHOULDER_HEIGHT)),  # rotate([raise, swing, 0])
              frames.turn(f"{prefix}left_shoulder", swing, Y, parameter="left_shoulder"),
              frames.turn(f"{prefix}left_shoulder_raise", raise_, X, parameter="left_shoulder_raise"))
-    return Node(f"{prefix}left_upper_arm", chain, _upper_arm_shape, list(children), "steelblue", "upper_arm")
+    return Node(f"{prefix}left_upper_arm", chain, _upper_arm_shape, list(children), colors.of(NAME, "upper_arm"), "upper_arm")
 
 
 def left_lower_arm(elbow: float, *children: Node, prefix: str = "") -> Node:
@@ -195,7 +196,7 @@ def left_lower_arm(elbow: float, *children: Node, prefix: str = "") -> Node:
     """
     chain = (frames.translate((0, 0, -UPPER_ARM_LENGTH)),
              frames.turn(f"{prefix}left_elbow", elbow, MINUS_Y, parameter="left_elbow"))
-    return Node(f"{prefix}left_lower_arm", chain, _lower_arm_shape, list(children), "bisque", "lower_arm")
+    return Node(f"{prefix}left_lower_arm", chain, _lower_arm_shape, list(children), colors.of(NAME, "lower_arm"), "lower_arm")
 
 
 def right_upper_arm(swing: float, raise_: float, *children: Node, prefix: str = "") -> Node:
@@ -210,7 +211,7 @@ def right_upper_arm(swing: float, raise_: float, *children: Node, prefix: str = 
     chain = (frames.translate((0, -SHOULDER_OFFSET, SHOULDER_HEIGHT)),  # rotate([-raise, swing, 0])
              frames.turn(f"{prefix}right_shoulder", swing, Y, parameter="right_shoulder"),
              frames.turn(f"{prefix}right_shoulder_raise", raise_, MINUS_X, parameter="right_shoulder_raise"))
-    return Node(f"{prefix}right_upper_arm", chain, _upper_arm_shape, list(children), "steelblue", "upper_arm")
+    return Node(f"{prefix}right_upper_arm", chain, _upper_arm_shape, list(children), colors.of(NAME, "upper_arm"), "upper_arm")
 
 
 def right_lower_arm(elbow: float, *children: Node, prefix: str = "") -> Node:
@@ -223,7 +224,7 @@ def right_lower_arm(elbow: float, *children: Node, prefix: str = "") -> Node:
     """
     chain = (frames.translate((0, 0, -UPPER_ARM_LENGTH)),
              frames.turn(f"{prefix}right_elbow", elbow, MINUS_Y, parameter="right_elbow"))
-    return Node(f"{prefix}right_lower_arm", chain, _lower_arm_shape, list(children), "bisque", "lower_arm")
+    return Node(f"{prefix}right_lower_arm", chain, _lower_arm_shape, list(children), colors.of(NAME, "lower_arm"), "lower_arm")
 
 
 def left_upper_leg(swing: float, raise_: float, *children: Node, prefix: str = "") -> Node:
@@ -238,7 +239,7 @@ def left_upper_leg(swing: float, raise_: float, *children: Node, prefix: str = "
     chain = (frames.translate((0, HIP_OFFSET, 0)),  # rotate([raise, swing, 0])
              frames.turn(f"{prefix}left_hip", swing, Y, parameter="left_hip"),
              frames.turn(f"{prefix}left_hip_raise", raise_, X, parameter="left_hip_raise"))
-    return Node(f"{prefix}left_upper_leg", chain, _upper_leg_shape, list(children), "navy", "upper_leg")
+    return Node(f"{prefix}left_upper_leg", chain, _upper_leg_shape, list(children), colors.of(NAME, "upper_leg"), "upper_leg")
 
 
 def left_lower_leg(knee: float, *children: Node, prefix: str = "") -> Node:
@@ -251,7 +252,7 @@ def left_lower_leg(knee: float, *children: Node, prefix: str = "") -> Node:
     """
     chain = (frames.translate((0, 0, -UPPER_LEG_LENGTH)),
              frames.turn(f"{prefix}left_knee", knee, Y, parameter="left_knee"))
-    return Node(f"{prefix}left_lower_leg", chain, _lower_leg_shape, list(children), "navy", "lower_leg")
+    return Node(f"{prefix}left_lower_leg", chain, _lower_leg_shape, list(children), colors.of(NAME, "lower_leg"), "lower_leg")
 
 
 def right_upper_leg(swing: float, raise_: float, *children: Node, prefix: str = "") -> Node:
@@ -266,7 +267,7 @@ def right_upper_leg(swing: float, raise_: float, *children: Node, prefix: str = 
     chain = (frames.translate((0, -HIP_OFFSET, 0)),  # rotate([-raise, swing, 0])
              frames.turn(f"{prefix}right_hip", swing, Y, parameter="right_hip"),
              frames.turn(f"{prefix}right_hip_raise", raise_, MINUS_X, parameter="right_hip_raise"))
-    return Node(f"{prefix}right_upper_leg", chain, _upper_leg_shape, list(children), "navy", "upper_leg")
+    return Node(f"{prefix}right_upper_leg", chain, _upper_leg_shape, list(children), colors.of(NAME, "upper_leg"), "upper_leg")
 
 
 def right_lower_leg(knee: float, *children: Node, prefix: str = "") -> Node:
@@ -279,7 +280,7 @@ def right_lower_leg(knee: float, *children: Node, prefix: str = "") -> Node:
     """
     chain = (frames.translate((0, 0, -UPPER_LEG_LENGTH)),
              frames.turn(f"{prefix}right_knee", knee, Y, parameter="right_knee"))
-    return Node(f"{prefix}right_lower_leg", chain, _lower_leg_shape, list(children), "navy", "lower_leg")
+    return Node(f"{prefix}right_lower_leg", chain, _lower_leg_shape, list(children), colors.of(NAME, "lower_leg"), "lower_leg")
 
 
 def _limb(length: float, radii: tuple[float, float]) -> Shape:

@@ -13,7 +13,8 @@ and returns the node, its placement written as a chain of fixed Locations
 and named joints (``frames.turn("phi", phi, Y)`` is ``rotate([0, phi, 0])``),
 from which the URDF takes its joints. Joints, ranges and defaults come from the .scad file's
 Customizer parameters (``armature joints robot_arm``); the dimensions below
-must equal the .scad file's, which the comparison holds.
+must equal the .scad file's, which the comparison holds. The colours are the
+.scad file's table, ``robot_arm_colours()`` (:func:`armature.colors.of`).
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from __future__ import annotations
 from functools import lru_cache
 from typing import Mapping
 
-from armature import frames
+from armature import colors, frames
 from armature.shapes import cube, cylinder, hub, slab, union
 from armature.tree import Node
 
@@ -70,25 +71,25 @@ def build(pose: Mapping[str, float]) -> Node:
 
 def base(theta: float, *children: Node) -> Node:
     """Node ``base``: turned by ``theta`` about Z."""
-    return Node("base", (frames.turn("theta", theta, Z),), _base_shape, list(children), "slategray")
+    return Node("base", (frames.turn("theta", theta, Z),), _base_shape, list(children), colors.of(NAME, "base"))
 
 
 def lower_arm(phi: float, *children: Node) -> Node:
     """Node ``lower_arm``: at the shoulder axis on the base, turned by ``phi`` about Y."""
     chain = (frames.translate((0, 0, SHOULDER_HEIGHT)), frames.turn("phi", phi, Y))
-    return Node("lower_arm", chain, _lower_arm_shape, list(children), "orange")
+    return Node("lower_arm", chain, _lower_arm_shape, list(children), colors.of(NAME, "lower_arm"))
 
 
 def upper_arm(psi: float, *children: Node) -> Node:
     """Node ``upper_arm``: at the elbow, beside the lower arm, turned by ``psi`` about Y."""
     chain = (frames.translate((0, ELBOW_OFFSET, LOWER_ARM_LENGTH)), frames.turn("psi", psi, Y))
-    return Node("upper_arm", chain, _upper_arm_shape, list(children), "gold")
+    return Node("upper_arm", chain, _upper_arm_shape, list(children), colors.of(NAME, "upper_arm"))
 
 
 def gripper(*children: Node) -> Node:
     """Node ``gripper``: fixed on the flange; its frame has X forward, Y across the jaws."""
     loc = frames.translate((0, 0, UPPER_ARM_LENGTH + FLANGE_HEIGHT - GRIPPER_INSET)) * frames.rotate((90, -90, 0))
-    return Node("gripper", loc, _gripper_shape, list(children), "dimgray")
+    return Node("gripper", loc, _gripper_shape, list(children), colors.of(NAME, "gripper"))
 
 
 @lru_cache(maxsize=None)
