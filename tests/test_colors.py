@@ -1,20 +1,151 @@
-"""armature.colors: the kit's colour table is build123d's Color of every name the models use."""
+"""Colours: each model's one table (its .scad file) reaches OpenSCAD's tree, the 3MF and the glTF alike.
+
+For every model (``armature.models.names()``), in its first shipped pose:
+OpenSCAD's CSG (``-o x.csg``: ``color([r, g, b, a])`` around each part, and
+around each node's marker with ``show_frames``) gives each drawn node a
+colour, and the build123d 3MF and the glTF the kit writes (read back from
+the files: the 3MF's base materials, the glTF's ``baseColorFactor``) give
+the part of the same name the same RGBA, byte for byte (the 3MF holds bytes).
+The CSS table (:data:`armature.colors.CSS`) is held equal to build123d's
+``Color`` and to OpenSCAD's own ``color()`` for every one of its 147 names.
+"""
+
+from __future__ import annotations
+
+import json
+import struct
+import subprocess
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
 
 import pytest
-from build123d import Color
 
-from armature import colors, models, poses
+from armature import colors, csg, export, models, paths, poses
+
+from conftest import LARGE_POSES, tool
+
+CORE = "{http://schemas.microsoft.com/3dmanufacturing/core/2015/02}"
+
+
+def first_pose(model: str) -> str:
+    return next(p for p in poses.available(model) if (model, p) not in LARGE_POSES)
+
+
+def as_bytes(rgba) -> tuple[int, ...]:
+    """RGBA 0..1 as the four bytes a 3MF holds."""
+    return tuple(round(255 * float(v)) for v in rgba)
+
+
+def threemf_colours(path: Path) -> dict[str, tuple[int, ...]]:
+    """Object name -> RGBA bytes of its base material, read from the 3MF's model XML."""
+    with zipfile.ZipFile(path) as z:
+        root = ET.fromstring(z.read("3D/3dmodel.model"))
+    resources = root.find(f"{CORE}resources")
+    groups = {g.get("id"): [b.get("displaycolor") for b in g.findall(f"{CORE}base")]
+              for g in resources.findall(f"{CORE}basematerials")}
+    out = {}
+    for obj in resources.findall(f"{CORE}object"):
+        if obj.get("pid") is None:
+            continue
+        hex_colour = groups[obj.get("pid")][int(obj.get("pindex"))].lstrip("#")
+        if len(hex_colour) == 6:
+            hex_colour += "FF"
+        out[obj.get("name")] = tuple(int(hex_colour[i:i + 2], 16) for i in range(0, 8, 2))
+    return out
+
+
+def gltf_colours(path: Path) -> dict[str, tuple[int, ...]]:
+    """Node name -> RGBA bytes of its mesh's material, read from the GLB's JSON chunk."""
+    data = path.read_bytes()
+    magic, _, _ = struct.unpack_from("<4sII", data, 0)
+    assert magic == b"glTF", f"{path} is not a binary glTF"
+    length, kind = struct.unpack_from("<I4s", data, 12)
+    assert kind == b"JSON"
+    doc = json.loads(data[20:20 + length])
+    out = {}
+    for node in doc["nodes"]:
+        if "mesh" not in node:
+            continue
+        primitives = doc["meshes"][node["mesh"]]["primitives"]
+        found = {as_bytes(doc["materials"][p["material"]]["pbrMetallicRoughness"]["baseColorFactor"])
+                 for p in primitives}
+        assert len(found) == 1, f"{path}: node {node['name']} has primitives of {len(found)} colours"
+        out[node["name"]] = found.pop()
+    return out
 
 
 @pytest.mark.parametrize("model", models.names())
-def test_every_node_colour_is_in_the_table_and_equals_build123ds(model):
-    root = models.get(model).build(poses.resolve(model, poses.available(model)[0]))
+def test_openscad_3mf_and_gltf_give_every_drawn_node_the_same_colour(model, tmp_path):
+    pose_name = first_pose(model)
+    job = export.plan(pose_name, model)[0]
+    root = models.get(model).build(job.pose)
+    drawn = [n.name for n in root.walk() if n.drawn]
+
+    frames = csg.node_frames(model, job.pose)
+    scad = {name: as_bytes(f.color) for name, f in frames.items() if f.color is not None}
+    # The parts themselves (no markers) are tinted as their markers are, in the same order.
+    tree = csg.evaluated_tree(model, job.pose, show_frames=False)
+    assert [as_bytes(c) for c in csg.tints(tree)] == list(scad.values()), \
+        f"{model}: OpenSCAD's parts are not tinted as their node markers"
+
+    written = export.export_build123d(job, tmp_path, root, formats=("3mf", "glb"))
+    three_mf = threemf_colours(next(p for p in written if p.suffix == ".3mf"))
+    gltf = gltf_colours(next(p for p in written if p.suffix == ".glb"))
+
+    assert sorted(scad) == sorted(drawn), f"{model}: OpenSCAD tints {sorted(set(scad) ^ set(drawn))} unlike the tree"
+    for name in drawn:
+        assert three_mf.get(name) == scad[name], \
+            f"{model} {pose_name}: node {name}: OpenSCAD's color() {scad[name]} but the 3MF's {three_mf.get(name)}"
+        assert gltf.get(name) == scad[name], \
+            f"{model} {pose_name}: node {name}: OpenSCAD's color() {scad[name]} but the glTF's {gltf.get(name)}"
+
+
+@pytest.mark.parametrize("model", models.names())
+def test_every_symbol_of_the_table_is_drawn_and_every_drawn_one_listed(model):
+    root = models.get(model).build(poses.resolve(model, first_pose(model)))
+    drawn = {n.symbol for n in root.walk() if n.drawn}
+    own = colors.table(model)
+    if own:  # a scene has none: its parts are its model's
+        assert set(own) == drawn, f"{paths.scad_file(model)}: {model}_colours() lists {sorted(own)}, drawn {sorted(drawn)}"
     for node in root.walk():
-        assert node.color in colors.CSS, f"{model}: {node.name}'s colour {node.color!r} is not in colors.CSS"
-        assert colors.rgba(node.color) == pytest.approx(tuple(Color(node.color)), abs=1e-6), node.color
+        if node.drawn:
+            assert node.color in colors.CSS, f"{model}: {node.name}: {node.color!r}"
 
 
-def test_a_name_not_in_the_table_is_build123ds_and_an_unknown_one_is_refused():
-    assert colors.rgba("red") == pytest.approx((1, 0, 0, 1))
-    with pytest.raises(ValueError):
-        colors.rgba("not-a-colour")
+def test_the_css_table_is_build123ds_and_openscads(tmp_path):
+    from build123d import Color
+
+    names = sorted(colors.CSS)
+    assert len(names) == 147
+    for name in names:
+        assert colors.rgba(name) == pytest.approx(tuple(Color(name)), abs=1e-6), name
+    scad = tmp_path / "css.scad"
+    scad.write_text("".join(f'color("{n}") translate([{i} * 2, 0, 0]) cube(1);\n' for i, n in enumerate(names)))
+    out = tmp_path / "css.csg"
+    subprocess.run([tool("openscad"), "--hardwarnings", "-o", str(out), str(scad)], check=True,
+                   capture_output=True, timeout=60)
+    seen = [as_bytes(c) for c in csg.tints(out.read_text())]
+    assert seen == [as_bytes(colors.rgba(n)) for n in names]
+
+
+def test_a_name_outside_the_css_table_is_refused():
+    assert colors.rgba("red") == (1.0, 0.0, 0.0, 1.0)
+    with pytest.raises(ValueError, match="not a CSS colour name"):
+        colors.rgba("gray50")  # OCCT knows it, OpenSCAD does not
+
+
+@pytest.mark.parametrize("line, why", [
+    ('    ["base", "gray50"],', "'gray50' is not a CSS colour name"),
+    ('    ["base" "slategray"],', 'one \\["symbol", "colour"\\] pair'),
+    ('    ["lower_arm", "orange"],', "symbol 'lower_arm' is listed twice"),
+])
+def test_a_bad_table_line_is_refused_naming_file_and_line(line, why):
+    text = ('function robot_arm_colours() = [\n    ["lower_arm", "orange"],\n' + line + "\n];\n")
+    with pytest.raises(ValueError, match=rf"^x\.scad:3: robot_arm_colours\(\): .*{why}"):
+        colors.parse_table(text, "robot_arm", "x.scad")
+
+
+def test_a_table_without_its_end_is_refused():
+    with pytest.raises(ValueError, match=r"x\.scad:1: .*no closing"):
+        colors.parse_table('function car_colours() = [\n    ["wheel", "dimgray"],\n', "car", "x.scad")
