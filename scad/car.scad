@@ -13,10 +13,11 @@
 // chain, with the same names, is py/armature/models/car.py; the poses are
 // poses/car.json (scad/car.json links to it).
 //
-// A scene file may `include <car.scad>` as its FIRST line, then assign its own
-// Customizer parameters (which override these, silently, as a main file may
-// override an included one) and `scene = true;`: car.scad then draws nothing
-// of its own, and the scene places cars with car(..., prefix = "car0_").
+// A scene file may `include <car.scad>` after its own Scene parameters (the
+// ones view_box() reads), then assign its joints (which override these,
+// silently, as a main file may override an included one) and `scene = true;`:
+// car.scad then draws nothing of its own, the scene places cars with
+// car(..., prefix = "car0_") and defines its own view_box().
 // scad/traffic.scad does so.
 // Front is +X, left is +Y. Z up, millimetres, degrees.
 
@@ -242,3 +243,23 @@ module _chassis_shape() {
 
 // Drawn only when this is the file opened, not when a scene includes it.
 if (is_undef(scene)) car(distance, steer, heading);
+
+// Function: view_box()
+// Usage:
+//   [low, high] = view_box();
+// Description:
+//   A box that holds the whole car where distance and heading put it,
+//   which the GUI frames. A scene that includes this file defines its own
+//   (scad/traffic.scad), which replaces this one.
+//   tests/test_colors.py holds every part inside it, in every shipped pose.
+function view_box() = let (c = [distance * cos(heading), distance * sin(heading), 0])
+    [c - [125, 125, 0], c + [125, 125, 65]];
+
+// The GUI's view (lib: framing()): view_box(), the whole car where distance and heading put it,
+// from front right, above, while the view is the GUI's default or the kit's
+// own; undef on the command line and once you turn the view. After the
+// file's first `{`: never a Customizer parameter, never in a saved preset.
+_framing = framing();        // once, before $vpr changes what framing() sees
+$vpr = _framing ? view_rotation() : undef;
+$vpt = _framing ? (view_box()[0] + view_box()[1]) / 2 : undef;
+$vpd = _framing ? view_distance(view_box()[0], view_box()[1]) : undef;

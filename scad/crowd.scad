@@ -12,18 +12,21 @@
 // overhead) and down again as the wave (phase, degrees) passes its column,
 // WAVE_STEP degrees after the column before it; animating phase from 0 to
 // 180 + (COLUMNS - 1) * WAVE_STEP sends it through the whole crowd. The
-// humanoid is scad/humanoid.scad, included first so that `scene = true`
-// keeps it from drawing a figure of its own. Node names are prefixed per
+// humanoid is scad/humanoid.scad, included after the Scene parameters (its
+// view lines read them); `scene = true` keeps it from drawing a figure of
+// its own. Node names are prefixed per
 // figure: figure0_torso, figure0_left_upper_arm, ... The Python twin is
 // py/armature/models/crowd.py, the poses poses/crowd.json (scad/crowd.json
 // links to it). Z up, millimetres, degrees.
-include <humanoid.scad>
-
 /* [Scene] */
 // Number of figures, COLUMNS to a row
 count = 10; // [1:1:1000]
 // Distance between neighbouring figures, in a row and from row to row, mm
 spacing = 100; // [100:5:300]
+
+// The Scene's parameters come before the include: the view below needs them
+// where the included file assigns $vpt and $vpd.
+include <humanoid.scad>
 
 /* [Joints] */
 // How far the wave has run, degrees: column c swings its arms as phase passes c * WAVE_STEP
@@ -82,3 +85,16 @@ module crowd(count, spacing, phase) {
 }
 
 crowd(count, spacing, phase);
+
+// Function: view_box()
+// Usage:
+//   [low, high] = view_box();
+// Description:
+//   A box that holds the whole grid, count figures spacing apart, which
+//   the GUI frames (humanoid.scad's view lines call it: a function defined
+//   again replaces the included one).
+//   tests/test_colors.py holds every part inside it, in every shipped pose.
+//   40 is COLUMNS, written out: humanoid.scad's view lines call this where
+//   humanoid.scad stands, before this file's COLUMNS is assigned.
+function view_box() = [[-(ceil(count / 40) - 1) * spacing - 60, -90, 0],
+                        [65, (min(count, 40) - 1) * spacing + 90, 215]];

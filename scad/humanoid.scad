@@ -430,3 +430,21 @@ if (is_undef(scene))
              right_shoulder, right_shoulder_raise, right_elbow,
              left_hip, left_hip_raise, left_knee,
              right_hip, right_hip_raise, right_knee);
+
+// Function: view_box()
+// Usage:
+//   [low, high] = view_box();
+// Description:
+//   A box that holds the whole figure in every shipped pose, which the
+//   GUI frames.
+//   tests/test_colors.py holds every part inside it, in every shipped pose.
+function view_box() = [[-55, -90, 0], [60, 60, 205]];
+
+// The GUI's view (lib: framing()): view_box(), the whole figure in every shipped pose,
+// from front right, above, while the view is the GUI's default or the kit's
+// own; undef on the command line and once you turn the view. After the
+// file's first `{`: never a Customizer parameter, never in a saved preset.
+_framing = framing();        // once, before $vpr changes what framing() sees
+$vpr = _framing ? view_rotation() : undef;
+$vpt = _framing ? (view_box()[0] + view_box()[1]) / 2 : undef;
+$vpd = _framing ? view_distance(view_box()[0], view_box()[1]) : undef;

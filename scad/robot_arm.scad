@@ -172,3 +172,21 @@ module _gripper_shape() {
 }
 
 robot_arm(theta, phi, psi);
+
+// Function: view_box()
+// Usage:
+//   [low, high] = view_box();
+// Description:
+//   A box that holds the whole arm in every shipped pose (its reach
+//   towards +X and +Y, straight up), which the GUI frames.
+//   tests/test_colors.py holds every part inside it, in every shipped pose.
+function view_box() = [[-120, -50, 0], [180, 160, 280]];
+
+// The GUI's view (lib: framing()): view_box(), the whole arm in every shipped pose,
+// from front right, above, while the view is the GUI's default or the kit's
+// own; undef on the command line and once you turn the view. After the
+// file's first `{`: never a Customizer parameter, never in a saved preset.
+_framing = framing();        // once, before $vpr changes what framing() sees
+$vpr = _framing ? view_rotation() : undef;
+$vpt = _framing ? (view_box()[0] + view_box()[1]) / 2 : undef;
+$vpd = _framing ? view_distance(view_box()[0], view_box()[1]) : undef;

@@ -5,20 +5,23 @@
 //   M_car<i>_<wheel>  = M_car<i>_chassis * (the car's wheel transforms)
 //
 // count cars in a queue along -X (car0 leads), every car driven by the same
-// joints. The car itself is scad/car.scad, included first so that the
-// parameters below override its own (a main file may override an included
+// joints. The car itself is scad/car.scad, included after the Scene
+// parameters (its view lines read them) and before the joints, so that the
+// joints below override its own (a main file may override an included
 // one without a warning) and `scene = true` keeps car.scad from drawing a car
 // of its own. Node names are prefixed per car: car0_chassis,
 // car0_front_left_wheel, ... The Python twin is py/armature/models/traffic.py,
 // the poses poses/traffic.json (scad/traffic.json links to it).
 // Front is +X. Z up, millimetres, degrees.
-include <car.scad>
-
 /* [Scene] */
 // Number of cars in the queue
 count = 3; // [1:1:30]
 // Distance from one car's centre to the next one's, along the queue, mm
 spacing = 260; // [220:5:600]
+
+// The Scene's parameters come before the include: the view below needs them
+// where the included file assigns $vpt and $vpd.
+include <car.scad>
 
 /* [Joints] */
 // Distance every car has driven along its heading (+X forward), mm; spins every wheel
@@ -77,3 +80,14 @@ module _indexed_linear_array(count, spacing, axis = [1, 0, 0]) {
 }
 
 traffic(count, spacing, distance, steer, heading);
+
+// Function: view_box()
+// Usage:
+//   [low, high] = view_box();
+// Description:
+//   A box that holds the whole queue, count cars spacing apart, where
+//   distance and heading put them, which the GUI frames (car.scad's view
+//   lines call it: a function defined again replaces the included one).
+//   tests/test_colors.py holds every part inside it, in every shipped pose.
+function view_box() = let (c = [distance * cos(heading), distance * sin(heading), 0])
+    [c - [(count - 1) * spacing + 125, 125, 0], c + [125, 125, 65]];

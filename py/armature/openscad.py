@@ -36,6 +36,12 @@ _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 _TEXT = re.compile(r"^[A-Za-z0-9_]*$")
 _FORMATS = {".stl": "binstl", ".3mf": "3mf", ".csg": "csg", ".png": None, ".off": "off"}
 _OUTPUTS = {".csg": "csg", ".png": "png"}  # what engines.choose() is asked for; the rest are meshes
+CAMERA = "--camera=0,0,0,0,0,0,500"
+"""The camera every run that gives none is given (its pictures give their own).
+The models assign ``$vpr``/``$vpt``/``$vpd`` (the GUI's opening view, the
+lib's ``framing()``); OpenSCAD 2025 (the wasm engine) warns at any assigned
+``$vp*``, undef too ("Unable to convert $vpr=undef ..."), unless a camera is
+given; 2021.01 takes undef silently. The camera changes no mesh, tree or log."""
 
 Value = float | int | bool | str
 
@@ -85,7 +91,8 @@ def run(scad: Path | str, out: Path | str, params: Mapping[str, Value] | None = 
             booleans and identifier-like strings are accepted.
         timeout: seconds before the run is killed; default
             ``$ARMATURE_OPENSCAD_TIMEOUT`` or 600.
-        extra_args: further command-line arguments (``--imgsize=...``).
+        extra_args: further command-line arguments (``--imgsize=...``);
+            without a ``--camera`` among them, :data:`CAMERA` is given.
 
     Returns:
         OpenSCAD's stderr (its log).
@@ -112,8 +119,9 @@ def run(scad: Path | str, out: Path | str, params: Mapping[str, Value] | None = 
         with atomic.target(out) as tmp:
             rendered = Path(work) / "model.stl" if via_stl else tmp
             fmt = _FORMATS[rendered.suffix]
+            camera = [] if any(a.startswith("--camera") for a in extra_args) else [CAMERA]
             cmd = [*_display(suffix), *choice.argv(), "-p", str(set_file), "-P", "armature", *defines,
-                   "-o", str(rendered), *(["--export-format", fmt] if fmt else []), *extra_args, str(scad)]
+                   "-o", str(rendered), *(["--export-format", fmt] if fmt else []), *camera, *extra_args, str(scad)]
             log = _execute(cmd, timeout if timeout is not None else DEFAULT_TIMEOUT, scad, choice.environment())
             if rendered.stat().st_size == 0:
                 raise OpenSCADError(f"{scad}: OpenSCAD wrote nothing to {out.name}")

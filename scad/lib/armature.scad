@@ -76,34 +76,49 @@ module tinted(colour) {
     else color(colour) children();
 }
 
-// Function: opened()
+// Function: view_rotation()
 // Usage:
-//   $vpr = opened() ? [62, 0, 50] : undef;
+//   $vpr = _framing ? view_rotation() : undef;
 // Description:
-//   True while the viewport is the OpenSCAD 2021.01 GUI's default one
-//   ($vpr [55, 0, 25], $vpt [0, 0, 0], $vpd 140), the view it opens a file
-//   with (and View > Reset View's). A model assigns $vpr, $vpt and $vpd
-//   only then, and undef otherwise: the GUI then opens on the whole model,
-//   keeps the view a user turned when a slider re-previews, and the command
-//   line (whose viewport is [0, 0, 0], [0, 0, 0], 500, or its --camera) sees
+//   The kit's view of a model in the GUI, [62, 0, 50]: from front right,
+//   above (a three-quarter view, as docs/pictures' iso; the models face +X).
+function view_rotation() = [62, 0, 50];
+
+// Function: framing()
+// Usage:
+//   _framing = framing();
+//   $vpr = _framing ? view_rotation() : undef;
+//   $vpt = _framing ? (view_box()[0] + view_box()[1]) / 2 : undef;
+//   $vpd = _framing ? view_distance(view_box()[0], view_box()[1]) : undef;
+// Description:
+//   True while the GUI's view is its default one ($vpr [55, 0, 25], $vpt
+//   [0, 0, 0], $vpd 140: OpenSCAD 2021.01's view on opening a file, and
+//   View > Reset View's) or still turned as the kit turns it
+//   (view_rotation()): the model then frames its view_box() (the lines
+//   above, at the end of each model's file), and follows it as a preset or
+//   a slider moves the model, until you turn the view yourself; from then
+//   on $vp* are undef and the GUI keeps your view. The command line's
+//   viewport is [0, 0, 0], [0, 0, 0], 500 whatever its --camera: it sees
 //   undef, which OpenSCAD takes silently (an assigned $vp* warns there:
-//   "Viewall and autocenter disabled in favor of $vp*").
-function opened() =
+//   "Viewall and autocenter disabled in favor of $vp*"). Ask once, before
+//   assigning $vpr: the file's own $vpr is what it reads after that.
+function framing() =
     !is_undef($vpr) && !is_undef($vpt) && !is_undef($vpd)
-    && norm($vpr - [55, 0, 25]) < 1e-6 && norm($vpt) < 1e-6 && abs($vpd - 140) < 1e-6;
+    && ((norm($vpr - [55, 0, 25]) < 1e-6 && norm($vpt) < 1e-6 && abs($vpd - 140) < 1e-6)
+        || norm($vpr - view_rotation()) < 1e-3);
 
 // Function: view_distance()
 // Usage:
-//   $vpd = opened() ? view_distance(low, high) : undef;
+//   $vpd = _framing ? view_distance(low, high) : undef;
 // Description:
 //   A $vpd that holds the box [low, high] whole, seen from any side: its
-//   bounding sphere inside a cone of 8 degrees about the view's axis (the
-//   GUI's field of view is 22.5 degrees high; 8 degrees keeps the box whole
-//   in a 3D view as narrow as 0.7 of its height).
+//   bounding sphere inside a cone of 10 degrees about the view's axis (the
+//   GUI's field of view is 22.5 degrees high, so the box stays whole in a
+//   3D view at least as wide as 0.88 of its height).
 // Arguments:
 //   low = [x, y, z], the box's low corner.
 //   high = [x, y, z], its high corner.
-function view_distance(low, high) = norm(high - low) / 2 / sin(8);
+function view_distance(low, high) = norm(high - low) / 2 / sin(10);
 
 // Module: hub()
 // Usage:
