@@ -1,6 +1,13 @@
 """Pictures: a posed model rendered to PNG by OpenSCAD, under Xvfb where
 there is no display. ``make pictures`` makes the README's, and removes the
-pictures of poses that no longer exist (:func:`prune`)."""
+pictures of poses that no longer exist (:func:`prune`).
+
+A picture is OpenSCAD's preview (``--preview``, OpenCSG: what the GUI's F5
+shows), not its render (``--render``, CGAL's one colour for everything): the
+parts carry the colours the lib's ``node()`` gives them from the model's
+table (:mod:`armature.colors`), the colours of the exports. 2021.01's PNG is
+the preview when neither is asked for; ``--preview`` says so, whatever a
+newer OpenSCAD's default."""
 
 from __future__ import annotations
 
@@ -32,7 +39,7 @@ def render(model: str, pose_name: str, out: Path | str, view: str = "iso",
     pose = poses.resolve(model, pose_name, poses_file)
     out = Path(out)
     openscad.run(models.scad(model), out, pose, extra_args=(
-        f"--camera={VIEWS[view]}", "--viewall", "--autocenter", f"--imgsize={size[0]},{size[1]}",
+        "--preview", f"--camera={VIEWS[view]}", "--viewall", "--autocenter", f"--imgsize={size[0]},{size[1]}",
         "--colorscheme=Tomorrow"))
     return out
 

@@ -11,7 +11,9 @@ ImageMagick).
 
 The camera is fixed for the whole animation, aimed at the middle of every
 node's path and far enough back to hold all of it, so a car that drives off
-is seen to drive off (``--viewall`` would follow it).
+is seen to drive off (``--viewall`` would follow it). Each frame is OpenSCAD's
+coloured preview (``--preview``: the parts in their table's colours, as
+:mod:`armature.pictures`' stills).
 """
 
 from __future__ import annotations
@@ -60,7 +62,8 @@ def render_frames(anim: Animation, folder: Path, fps: float = 8.0, size: tuple[i
     view = camera(anim, times)
     scad = models.scad(anim.model)
     paths = [folder / f"frame{i:04d}.png" for i in range(len(times))]
-    args = (f"--camera={view}", f"--imgsize={size[0]},{size[1]}", "--colorscheme=Tomorrow", "--projection=p")
+    args = ("--preview", f"--camera={view}", f"--imgsize={size[0]},{size[1]}", "--colorscheme=Tomorrow",
+            "--projection=p")
     done = 0
 
     def one(i: int) -> Path:
