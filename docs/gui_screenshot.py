@@ -84,7 +84,7 @@ def shoot(model: str, out: Path, size: tuple[int, int], settle: float, scad: Pat
                     raise SystemExit(f"{model}: no OpenSCAD window after 30 s")
                 time.sleep(0.5)
                 window = subprocess.run(["xdotool", "search", "--onlyvisible", "--name", rf"^{model}\.scad"],
-                                        env=x, capture_output=True, text=True).stdout.split("\n")[0]
+                                        env=x, capture_output=True, text=True, check=False).stdout.split("\n")[0]
             for _ in range(3):  # no window manager: the window takes its size when it is mapped
                 subprocess.run(["xdotool", "windowmove", window, "0", "0", "windowsize", window, str(size[0]),
                                 str(size[1])], env=x, check=True)

@@ -107,7 +107,8 @@ def test_every_symbol_of_the_table_is_drawn_and_every_drawn_one_listed(model):
     drawn = {n.symbol for n in root.walk() if n.drawn}
     own = colors.table(model)
     if own:  # a scene has none: its parts are its model's
-        assert set(own) == drawn, f"{paths.scad_file(model)}: {model}_colours() lists {sorted(own)}, drawn {sorted(drawn)}"
+        assert set(own) == drawn, \
+            f"{paths.scad_file(model)}: {model}_colours() lists {sorted(own)}, drawn {sorted(drawn)}"
     for node in root.walk():
         if node.drawn:
             assert node.color in colors.CSS, f"{model}: {node.name}: {node.color!r}"

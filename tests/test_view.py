@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from armature import csg, joints, models, poses, symbols
+from armature import csg, joints, poses, symbols
 
 from conftest import ROOT, model_poses, tool
 
@@ -32,7 +32,7 @@ HALF_ANGLE = 10.0
 """Degrees: how far from the view's axis a part may be (the lib's view_distance())."""
 ALLOWED = "WARNING: Viewall and autocenter disabled in favor of $vp*"
 """The one warning an assigned $vp* gives on the command line (why the files assign undef there)."""
-_ECHO = re.compile(r"^ECHO: view = (\[.*\])$", re.M)
+_ECHO = re.compile(r"^ECHO: view = (\[.*\])$", re.MULTILINE)
 
 
 @pytest.fixture(scope="module")
@@ -59,7 +59,7 @@ def opening_view(scad: Path, pose: dict, tmp_path: Path) -> tuple[list, list, fl
     out = tmp_path / "view.csg"
     done = subprocess.run([tool("openscad"), "-p", str(sets), "-P", "armature", "-D", "show_frames=true",
                            "-D", "_echo_view = echo(view = [$vpr, $vpt, $vpd]) 0;", "-o", str(out), str(scad)],
-                          capture_output=True, text=True, timeout=120, cwd=scad.parent)
+                          capture_output=True, text=True, timeout=120, cwd=scad.parent, check=False)
     log = done.stdout + done.stderr
     bad = [line for line in log.splitlines() if line.startswith(("WARNING:", "ERROR:")) and line != ALLOWED]
     assert done.returncode == 0 and not bad, f"{scad.name}: {bad or log[-500:]}"
