@@ -275,7 +275,12 @@ def of(model: str, symbol: str) -> str:
     Raises:
         KeyError: the table has no such symbol (the message names the file).
     """
-    found = table(model).get(symbol)
+    path = paths.scad_file(model)
+    try:
+        mtime = path.stat().st_mtime
+    except FileNotFoundError:
+        raise KeyError(f"unknown model {model!r}: no {path}") from None
+    found = _table_of_file(path, mtime, model).get(symbol)  # no copy: a scene asks 10,000 times
     if found is None:
         raise KeyError(f"{paths.scad_file(model)}: {model}_colours() has no colour for symbol {symbol!r}")
     return found
