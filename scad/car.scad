@@ -251,7 +251,7 @@ if (is_undef(scene)) car(distance, steer, heading);
 //   A box that holds the whole car where distance and heading put it,
 //   which the GUI frames. A scene that includes this file defines its own
 //   (scad/traffic.scad), which replaces this one.
-//   tests/test_colors.py holds every part inside it, in every shipped pose.
+//   tests/test_view.py holds every part in the view it frames, every shipped pose.
 function view_box() = let (c = [distance * cos(heading), distance * sin(heading), 0])
     [c - [125, 125, 0], c + [125, 125, 65]];
 

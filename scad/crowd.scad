@@ -93,7 +93,7 @@ crowd(count, spacing, phase);
 //   A box that holds the whole grid, count figures spacing apart, which
 //   the GUI frames (humanoid.scad's view lines call it: a function defined
 //   again replaces the included one).
-//   tests/test_colors.py holds every part inside it, in every shipped pose.
+//   tests/test_view.py holds every part in the view it frames, every shipped pose.
 //   40 is COLUMNS, written out: humanoid.scad's view lines call this where
 //   humanoid.scad stands, before this file's COLUMNS is assigned.
 function view_box() = [[-(ceil(count / 40) - 1) * spacing - 60, -90, 0],

@@ -437,7 +437,7 @@ if (is_undef(scene))
 // Description:
 //   A box that holds the whole figure in every shipped pose, which the
 //   GUI frames.
-//   tests/test_colors.py holds every part inside it, in every shipped pose.
+//   tests/test_view.py holds every part in the view it frames, every shipped pose.
 function view_box() = [[-55, -90, 0], [60, 60, 205]];
 
 // The GUI's view (lib: framing()): view_box(), the whole figure in every shipped pose,

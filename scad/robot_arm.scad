@@ -179,7 +179,7 @@ robot_arm(theta, phi, psi);
 // Description:
 //   A box that holds the whole arm in every shipped pose (its reach
 //   towards +X and +Y, straight up), which the GUI frames.
-//   tests/test_colors.py holds every part inside it, in every shipped pose.
+//   tests/test_view.py holds every part in the view it frames, every shipped pose.
 function view_box() = [[-120, -50, 0], [180, 160, 280]];
 
 // The GUI's view (lib: framing()): view_box(), the whole arm in every shipped pose,

@@ -88,6 +88,6 @@ traffic(count, spacing, distance, steer, heading);
 //   A box that holds the whole queue, count cars spacing apart, where
 //   distance and heading put them, which the GUI frames (car.scad's view
 //   lines call it: a function defined again replaces the included one).
-//   tests/test_colors.py holds every part inside it, in every shipped pose.
+//   tests/test_view.py holds every part in the view it frames, every shipped pose.
 function view_box() = let (c = [distance * cos(heading), distance * sin(heading), 0])
     [c - [(count - 1) * spacing + 125, 125, 0], c + [125, 125, 65]];
