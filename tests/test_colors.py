@@ -150,3 +150,33 @@ def test_a_bad_table_line_is_refused_naming_file_and_line(line, why):
 def test_a_table_without_its_end_is_refused():
     with pytest.raises(ValueError, match=r"x\.scad:1: .*no closing"):
         colors.parse_table('function car_colours() = [\n    ["wheel", "dimgray"],\n', "car", "x.scad")
+
+
+CSG = """group() {
+\tcolor([0.25, 0.5, 0.75, 1]) {
+\t\tmultmatrix([[1, 0, 0, 5], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]) {
+\t\t\ttext(text = "a@a", size = 10);
+\t\t\tcolor([1, 0, 0, 1]) {
+\t\t\t\ttext(text = "b@b", size = 10);
+\t\t\t}
+\t\t}
+\t}
+\ttext(text = "c@c", size = 10);
+\tcolor([0, 0, 1, 0.5]) {
+\t\tcube(size = [1, 1, 1], center = false);
+\t}
+}
+"""
+
+
+def test_csg_reads_the_innermost_colour_of_each_marker_and_the_outermost_groups():
+    frames = {f.name: f for f in csg.parse_frames(CSG)}
+    assert frames["a"].color == (0.25, 0.5, 0.75, 1.0) and frames["a"].matrix[0, 3] == 5
+    assert frames["b"].color == (1.0, 0.0, 0.0, 1.0)
+    assert frames["c"].color is None
+    assert csg.tints(CSG) == [(0.25, 0.5, 0.75, 1.0), (0.0, 0.0, 1.0, 0.5)]
+
+
+def test_csg_refuses_a_malformed_colour_naming_the_line():
+    with pytest.raises(ValueError, match="csg line 2: color is not"):
+        csg.parse_frames("group() {\ncolor([1, 0, 0]) {\n}\n}\n")
