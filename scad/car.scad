@@ -13,10 +13,11 @@
 // chain, with the same names, is py/armature/models/car.py; the poses are
 // poses/car.json (scad/car.json links to it).
 //
-// A scene file may `include <car.scad>` as its FIRST line, then assign its own
-// Customizer parameters (which override these, silently, as a main file may
-// override an included one) and `scene = true;`: car.scad then draws nothing
-// of its own, and the scene places cars with car(..., prefix = "car0_").
+// A scene file may `include <car.scad>` after its own Scene parameters (the
+// ones view_box() reads), then assign its joints (which override these,
+// silently, as a main file may override an included one) and `scene = true;`:
+// car.scad then draws nothing of its own, the scene places cars with
+// car(..., prefix = "car0_") and defines its own view_box().
 // scad/traffic.scad does so.
 // Front is +X, left is +Y. Z up, millimetres, degrees.
 
@@ -72,6 +73,17 @@ DENSITY = 1240;
 FRONT_AXLE_X = WHEELBASE / 2;
 REAR_AXLE_X = -WHEELBASE / 2;
 
+// Colours: each symbol's colour, a CSS colour name (OpenSCAD's color() and
+// build123d's Color know the same 147 names: py/armature/colors.py). node()
+// tints the part with it (lib: symbol_colour()); the Python twin reads this
+// table (armature.colors.table), so the exports carry the same colours. One
+// ["symbol", "colour"] pair a line. A function, not a variable: the
+// Customizer, and a preset the GUI saves, never see it.
+function car_colours() = [
+    ["chassis", "royalblue"],
+    ["wheel", "dimgray"],
+];
+
 // Function: wheel_spin()
 // Usage:
 //   spin = wheel_spin(distance);
@@ -97,6 +109,7 @@ function wheel_spin(distance) = distance / WHEEL_RADIUS * 180 / PI;
 // Example:
 //   car(distance = 150, steer = 20, heading = 15);
 module car(distance = 0, steer = 0, heading = 0, prefix = "") {
+    $colours = car_colours();
     spin = wheel_spin(distance);
     chassis(distance, heading, prefix) {
         front_left_wheel(steer, spin, prefix);
@@ -224,7 +237,8 @@ module _chassis_shape() {
         translate([x, 0, BUMPER_BOTTOM]) slab(BUMPER_SIZE);
     }
     for (side = [-1, 1]) {
-        // color() only tints the GUI preview; meshes carry no colour.
+        // The lights' own color() tints the GUI preview and the pictures only:
+        // the exports give a part one colour, the chassis' (car_colours()).
         color("white") translate([BODY_SIZE[0] / 2 - 1, side * HEADLIGHT_Y, HEADLIGHT_Z])
             rotate([0, 90, 0]) cylinder(h = HEADLIGHT_DEPTH, r = HEADLIGHT_RADIUS);
         color("red") translate([-BODY_SIZE[0] / 2 + 1 - TAIL_LIGHT_SIZE[0], side * TAIL_LIGHT_Y - TAIL_LIGHT_SIZE[1] / 2, TAIL_LIGHT_Z])
@@ -234,3 +248,23 @@ module _chassis_shape() {
 
 // Drawn only when this is the file opened, not when a scene includes it.
 if (is_undef(scene)) car(distance, steer, heading);
+
+// Function: view_box()
+// Usage:
+//   [low, high] = view_box();
+// Description:
+//   A box that holds the whole car where distance and heading put it,
+//   which the GUI frames. A scene that includes this file defines its own
+//   (scad/traffic.scad), which replaces this one.
+//   tests/test_view.py holds every part in the view it frames, every shipped pose.
+function view_box() = let (c = [distance * cos(heading), distance * sin(heading), 0])
+    [c - [125, 125, 0], c + [125, 125, 65]];
+
+// The GUI's view (lib: framing()): view_box(), the whole car where distance and heading put it,
+// from front right, above, while the view is the GUI's default or the kit's
+// own; undef on the command line and once you turn the view. After the
+// file's first `{`: never a Customizer parameter, never in a saved preset.
+_framing = framing();        // once, before $vpr changes what framing() sees
+$vpr = _framing ? view_rotation() : undef;
+$vpt = _framing ? (view_box()[0] + view_box()[1]) / 2 : undef;
+$vpd = _framing ? view_distance(view_box()[0], view_box()[1]) : undef;

@@ -113,6 +113,21 @@ FOOT_HEEL = 6;                 // the foot reaches this far behind the ankle
 // are volume x DENSITY. The Python twin's DENSITY must equal it (tests/test_robot.py).
 DENSITY = 1240;
 
+// Colours: each symbol's colour, a CSS colour name (OpenSCAD's color() and
+// build123d's Color know the same 147 names: py/armature/colors.py). node()
+// tints the part with it (lib: symbol_colour()); the Python twin reads this
+// table (armature.colors.table), so the exports carry the same colours. One
+// ["symbol", "colour"] pair a line. A function, not a variable: the
+// Customizer, and a preset the GUI saves, never see it.
+function humanoid_colours() = [
+    ["torso", "steelblue"],
+    ["head", "bisque"],
+    ["upper_arm", "steelblue"],
+    ["lower_arm", "bisque"],
+    ["upper_leg", "navy"],
+    ["lower_leg", "navy"],
+];
+
 // Module: humanoid()
 // Usage:
 //   humanoid([torso_turn], [head_nod], [head_turn], ...);
@@ -145,6 +160,7 @@ module humanoid(torso_turn = 0, head_nod = 0, head_turn = 0,
                 right_shoulder = 0, right_shoulder_raise = 0, right_elbow = 0,
                 left_hip = 0, left_hip_raise = 0, left_knee = 0,
                 right_hip = 0, right_hip_raise = 0, right_knee = 0, prefix = "") {
+    $colours = humanoid_colours();
     torso(torso_turn, prefix) {
         head(head_nod, head_turn, prefix);
         left_upper_arm(left_shoulder, left_shoulder_raise, prefix) left_lower_arm(left_elbow, prefix);
@@ -419,3 +435,21 @@ if (is_undef(scene))
              right_shoulder, right_shoulder_raise, right_elbow,
              left_hip, left_hip_raise, left_knee,
              right_hip, right_hip_raise, right_knee);
+
+// Function: view_box()
+// Usage:
+//   [low, high] = view_box();
+// Description:
+//   A box that holds the whole figure in every shipped pose, which the
+//   GUI frames.
+//   tests/test_view.py holds every part in the view it frames, every shipped pose.
+function view_box() = [[-55, -90, 0], [60, 60, 205]];
+
+// The GUI's view (lib: framing()): view_box(), the whole figure in every shipped pose,
+// from front right, above, while the view is the GUI's default or the kit's
+// own; undef on the command line and once you turn the view. After the
+// file's first `{`: never a Customizer parameter, never in a saved preset.
+_framing = framing();        // once, before $vpr changes what framing() sees
+$vpr = _framing ? view_rotation() : undef;
+$vpt = _framing ? (view_box()[0] + view_box()[1]) / 2 : undef;
+$vpd = _framing ? view_distance(view_box()[0], view_box()[1]) : undef;

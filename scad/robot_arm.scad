@@ -56,6 +56,19 @@ GRIPPER_INSET = 1;             // the palm sits 1 mm into the flange
 // are volume x DENSITY. The Python twin's DENSITY must equal it (tests/test_robot.py).
 DENSITY = 1240;
 
+// Colours: each symbol's colour, a CSS colour name (OpenSCAD's color() and
+// build123d's Color know the same 147 names: py/armature/colors.py). node()
+// tints the part with it (lib: symbol_colour()); the Python twin reads this
+// table (armature.colors.table), so the exports carry the same colours. One
+// ["symbol", "colour"] pair a line. A function, not a variable: the
+// Customizer, and a preset the GUI saves, never see it.
+function robot_arm_colours() = [
+    ["base", "slategray"],
+    ["lower_arm", "orange"],
+    ["upper_arm", "gold"],
+    ["gripper", "dimgray"],
+];
+
 // Module: robot_arm()
 // Usage:
 //   robot_arm(theta = 0, phi = 0, psi = 0);
@@ -68,6 +81,7 @@ DENSITY = 1240;
 // Example:
 //   robot_arm(30, 45, -60);
 module robot_arm(theta = 0, phi = 0, psi = 0) {
+    $colours = robot_arm_colours();
     base(theta) lower_arm(phi) upper_arm(psi) gripper();
 }
 
@@ -163,3 +177,21 @@ module _gripper_shape() {
 }
 
 robot_arm(theta, phi, psi);
+
+// Function: view_box()
+// Usage:
+//   [low, high] = view_box();
+// Description:
+//   A box that holds the whole arm in every shipped pose (its reach
+//   towards +X and +Y, straight up), which the GUI frames.
+//   tests/test_view.py holds every part in the view it frames, every shipped pose.
+function view_box() = [[-120, -50, 0], [180, 160, 280]];
+
+// The GUI's view (lib: framing()): view_box(), the whole arm in every shipped pose,
+// from front right, above, while the view is the GUI's default or the kit's
+// own; undef on the command line and once you turn the view. After the
+// file's first `{`: never a Customizer parameter, never in a saved preset.
+_framing = framing();        // once, before $vpr changes what framing() sees
+$vpr = _framing ? view_rotation() : undef;
+$vpt = _framing ? (view_box()[0] + view_box()[1]) / 2 : undef;
+$vpd = _framing ? view_distance(view_box()[0], view_box()[1]) : undef;
