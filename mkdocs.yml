@@ -48,10 +48,12 @@ markdown_extensions:
 nav:
   - Home: index.md
   - Editing poses in the GUI: gui.md
+  - Colours and the GUI view: colours.md
   - The models: models.md
   - Exports and formats: exports.md
   - "FreeCAD: the STEP": freecad.md
   - URDF and robot tools: urdf.md
+  - "Simulation: MuJoCo and Pinocchio": simulation.md
   - Animation: animation.md
   - The comparison and its report: comparison.md
   - Engines and speed: engines.md

@@ -42,16 +42,17 @@ def threemf_colours(path: Path) -> dict[str, tuple[int, ...]]:
     with zipfile.ZipFile(path) as z:
         root = ET.fromstring(z.read("3D/3dmodel.model"))
     resources = root.find(f"{CORE}resources")
-    groups = {g.get("id"): [b.get("displaycolor") for b in g.findall(f"{CORE}base")]
+    assert resources is not None, f"{path}: no resources"
+    groups = {g.get("id"): [b.get("displaycolor", "") for b in g.findall(f"{CORE}base")]
               for g in resources.findall(f"{CORE}basematerials")}
-    out = {}
+    out: dict[str, tuple[int, ...]] = {}
     for obj in resources.findall(f"{CORE}object"):
         if obj.get("pid") is None:
             continue
-        hex_colour = groups[obj.get("pid")][int(obj.get("pindex"))].lstrip("#")
+        hex_colour = groups[obj.get("pid")][int(obj.get("pindex", "0"))].lstrip("#")
         if len(hex_colour) == 6:
             hex_colour += "FF"
-        out[obj.get("name")] = tuple(int(hex_colour[i:i + 2], 16) for i in range(0, 8, 2))
+        out[obj.get("name", "")] = tuple(int(hex_colour[i:i + 2], 16) for i in range(0, 8, 2))
     return out
 
 

@@ -50,7 +50,7 @@ def test_bodies_joints_servos_and_constraints_are_the_robot_views(sims, model):
     nodes = [n for n in models.get(model).build(poses.resolve(model, poses.available(model)[0])).walk()]
     assert [mj.body(i).name for i in range(1, mj.nbody)] == [n.name for n in nodes]
     for node in nodes:
-        inertial = view.link(node.name).inertial
+        inertial = view.link(node.name).mass_properties
         body = mj.body(node.name)
         assert body.mass[0] == pytest.approx(inertial.mass, rel=1e-9)
         np.testing.assert_allclose(body.ipos, inertial.com, atol=1e-12)
@@ -71,8 +71,11 @@ def test_bodies_joints_servos_and_constraints_are_the_robot_views(sims, model):
         actuator = mj.actuator(p.name)
         assert mj.joint(actuator.trnid[0]).name == p.name
         si = (lambda v: v / 1000) if view.joint(p.name).kind == "prismatic" else math.radians
-        np.testing.assert_allclose(actuator.ctrlrange, (si(p.minimum), si(p.maximum)), rtol=0, atol=1e-12)
-        np.testing.assert_allclose(actuator.forcerange, (-view.joint(p.name).effort, view.joint(p.name).effort))
+        low, high, _ = p.slider
+        np.testing.assert_allclose(actuator.ctrlrange, (si(low), si(high)), rtol=0, atol=1e-12)
+        effort = view.joint(p.name).effort
+        assert effort is not None
+        np.testing.assert_allclose(actuator.forcerange, (-effort, effort))
         assert actuator.gainprm[0] > 0 and actuator.biasprm[2] < 0  # a servo: kp, and a damping kv
     followers = [j for j in moving if j.master is not None]
     assert mj.neq == len(followers) == {"car": 5}.get(model, 0)

@@ -177,7 +177,7 @@ def test_every_inertial_agrees_with_its_mesh(urdf_dir, loaded, model):
     rho = _density(model)
     for node in models.get(model).build(poses.resolve(model, poses.available(model)[0])).walk():
         got = loaded[model].link_map[node.name].inertial
-        mesh = trimesh.load(urdf_dir / model / "meshes" / f"{node.symbol}.stl")
+        mesh = trimesh.load_mesh(urdf_dir / model / "meshes" / f"{node.symbol}.stl")
         mesh.density = rho
         assert got.mass == pytest.approx(mesh.mass, rel=0.02), node.name
         assert np.linalg.norm(got.origin[:3, 3] - mesh.center_mass) <= 0.5e-3, node.name

@@ -10,7 +10,7 @@ GUI does. Every corner of every drawn part's box (OpenSCAD's symbol mesh,
 placed by OpenSCAD's world matrix of the node) must then lie within 10
 degrees of the view's axis (the GUI's field of view is 22.5 degrees high),
 in front of the eye. The real opening views are the screenshots of
-docs/colours.md (docs/gui_screenshot.py).
+docs/colours.md (tools/gui_screenshot.py).
 """
 
 from __future__ import annotations

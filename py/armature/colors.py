@@ -205,7 +205,8 @@ def rgba(name: str) -> tuple[float, float, float, float]:
     if rgb is None:
         raise ValueError(f"{name!r} is not a CSS colour name (OpenSCAD and build123d know the 147 of "
                          "armature.colors.CSS)")
-    return (*(c / 255 for c in rgb), 1.0)
+    r, g, b = rgb
+    return (r / 255, g / 255, b / 255, 1.0)
 
 
 def parse_table(text: str, model: str, source: str = "<scad>") -> dict[str, str]:

@@ -43,8 +43,12 @@ from __future__ import annotations
 import math
 import xml.etree.ElementTree as ET
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from build123d import Shape
 
 from armature import models, paths, poses
 from armature import robot as robot_view
@@ -170,7 +174,7 @@ def joint_inertias(view: Robot, q: dict[str, float] | None = None) -> dict[str, 
         axis, anchor = at[:3, :3] @ np.asarray(joint.axis), at[:3, 3]
         total = 0.0
         for name in subtree(joint.child):
-            inertial = view.link(name).inertial
+            inertial = view.link(name).mass_properties
             if joint.kind == "prismatic":
                 total += inertial.mass
                 continue
@@ -192,7 +196,7 @@ def gains(view: Robot, bandwidth: float = BANDWIDTH) -> dict[str, tuple[float, f
         joint name -> (kp N m/rad or N/m, kv N m s/rad or N s/m).
     """
     omega = 2 * math.pi * bandwidth
-    configurations = [{}] + [view.configuration(pose) for pose in poses.resolve_all(view.model).values()]
+    configurations: list[dict[str, float]] = [{}] + [view.configuration(pose) for pose in poses.resolve_all(view.model).values()]
     inertias = [joint_inertias(view, q) for q in configurations]
     largest = {p.name: max(i[p.name] for i in inertias) for p in view.sliders}
     return {name: (inertia * omega**2, 2 * inertia * omega) for name, inertia in largest.items()}
@@ -204,7 +208,7 @@ def qpos_order(view: Robot) -> list[str]:
     return [j.name for link in view.links if link.name in chains for j in chains[link.name] if j.moves]
 
 
-def document(model: str) -> tuple[ET.Element, dict[str, object]]:
+def document(model: str) -> tuple[ET.Element, dict[str, Shape]]:
     """The MJCF of ``model`` as XML, and the meshes it refers to.
 
     Raises:
@@ -249,20 +253,22 @@ def document(model: str) -> tuple[ET.Element, dict[str, object]]:
         body = ET.SubElement(world if parent == robot_view.ROOT_LINK else bodies[parent], "body", name=link.name,
                              pos=_vec(frame[:3, 3]), quat=_vec(quaternion(frame[:3, :3])))
         bodies[link.name] = body
-        i = link.inertial.inertia
-        ET.SubElement(body, "inertial", pos=_vec(link.inertial.com), mass=_num(link.inertial.mass),
+        props = link.mass_properties
+        i = props.inertia
+        ET.SubElement(body, "inertial", pos=_vec(props.com), mass=_num(props.mass),
                       fullinertia=_vec((i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2])))
         for joint, axis, anchor in placed:
             attributes = {"name": joint.name, "type": "slide" if joint.kind == "prismatic" else "hinge",
                           "axis": _vec(axis), "pos": _vec(anchor)}
             if joint.limits is not None:
                 attributes["range"] = _vec(joint.limits)
-            ET.SubElement(body, "joint", **attributes)
-        if link.symbol is not None:
+            ET.SubElement(body, "joint", attributes)
+        if link.symbol is not None and link.color is not None:   # a link with geometry has its colour
             ET.SubElement(body, "geom", name=link.name, type="mesh", mesh=link.symbol, material=link.color)
     actuators = ET.SubElement(xml, "actuator")
     for name, (kp, kv) in gains(view).items():
         joint = view.joint(name)
+        assert joint.effort is not None, f"{name}: a slider's joint moves, so it has an effort"
         ET.SubElement(actuators, "position", name=name, joint=name, kp=_num(kp), kv=_num(kv),
                       ctrlrange=_vec(view.slider_range(name)),
                       forcerange=f"{_num(-joint.effort)} {_num(joint.effort)}")
@@ -270,6 +276,7 @@ def document(model: str) -> tuple[ET.Element, dict[str, object]]:
     if followers:
         equality = ET.SubElement(xml, "equality")
         for joint in followers:
+            assert joint.master is not None
             ET.SubElement(equality, "joint", name=f"{joint.name}_follows_{joint.master}", joint1=joint.name,
                           joint2=joint.master, polycoef=f"0 {_num(joint.multiplier)} 0 0 0",
                           solref=f"{_num(LIMIT_TIMECONST)} 1")

@@ -50,6 +50,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from armature import joints, models
+from armature.joints import Parameter
 from armature.frames import Joint, compose, matrix
 
 if TYPE_CHECKING:
@@ -115,6 +116,17 @@ class Link:
     color: str | None
     inertial: Inertial | None
 
+    @property
+    def mass_properties(self) -> Inertial:
+        """:attr:`inertial` of a link that has one (every link but ``world``).
+
+        Raises:
+            ValueError: the link is ``world``.
+        """
+        if self.inertial is None:
+            raise ValueError(f"link {self.name!r} has no mass properties")
+        return self.inertial
+
 
 @dataclass(frozen=True)
 class RobotJoint:
@@ -173,7 +185,7 @@ class Robot:
     links: tuple[Link, ...]
     joints: tuple[RobotJoint, ...]
     shapes: dict[str, Shape]
-    sliders: tuple[joints.Parameter, ...]
+    sliders: tuple[Parameter, ...]
 
     def link(self, name: str) -> Link:
         """The link called ``name``.
@@ -201,7 +213,8 @@ class Robot:
         """The Customizer slider ``name``'s range in SI units (radians or metres), low end first."""
         p = next(p for p in self.sliders if p.name == name)
         kind = self.joint(name).kind
-        return (to_si(p.minimum, kind), to_si(p.maximum, kind))
+        low, high, _ = p.slider
+        return (to_si(low, kind), to_si(high, kind))
 
     def configuration(self, pose: dict[str, float]) -> dict[str, float]:
         """Every moving joint's value for a pose, SI units: a slider's joint its value, a follower its master's
@@ -362,7 +375,7 @@ def view(model: str, what: str = "robot") -> Robot:
         p = params[joint.parameter]
         limits = None
         if joint.kind != "continuous":
-            lo, hi = sorted(to_si(joint.ratio * v, joint.kind) for v in (p.minimum, p.maximum))
+            lo, hi = sorted(to_si(joint.ratio * v, joint.kind) for v in p.slider[:2])
             limits = (lo, hi)
         master, multiplier = None, 1.0
         if joint.name != joint.parameter:
@@ -371,7 +384,7 @@ def view(model: str, what: str = "robot") -> Robot:
                 raise ValueError(f"{model}: joint {joint.name!r} follows {joint.parameter!r}, "
                                  "but no joint has that name")
             master, multiplier = leader.name, joint.ratio * unit(joint.kind) / unit(leader.kind)
-        out_joints.append(RobotJoint(name, joint.kind, parent, child, origin, tuple(float(c) for c in joint.axis),
+        out_joints.append(RobotJoint(name, joint.kind, parent, child, origin, joint.axis,
                                      limits, float(efforts.get(name, DEFAULT_EFFORT[joint.kind])),
                                      float(velocities.get(name, DEFAULT_VELOCITY[joint.kind])), master, multiplier))
 
@@ -392,14 +405,14 @@ def view(model: str, what: str = "robot") -> Robot:
         if current != node.name:
             add_joint(f"{node.name}_mount", "fixed", current, node.name, matrix(compose(pending)), None)
         if node.drawn:
-            known = shapes.setdefault(node.symbol, node.shape)
-            if known is not node.shape:
+            known = shapes.setdefault(node.symbol, node.solid)
+            if known is not node.solid:
                 raise ValueError(f"{model}: nodes of symbol {node.symbol!r} have different geometry")
-            links.append(Link(node.name, node.name, node.symbol, node.color, inertial(node.shape, rho)))
+            links.append(Link(node.name, node.name, node.symbol, node.color, inertial(node.solid, rho)))
         else:
             links.append(Link(node.name, node.name, None, None, gimbal_inertial()))
-        for child in node.children:
-            visit(child, node.name)
+        for kid in node.children:
+            visit(kid, node.name)
 
     visit(root, ROOT_LINK)
     sliders = tuple(p for p in joints.joints(model))

@@ -30,6 +30,7 @@ import csv
 import io
 import math
 import os
+from typing import Any
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -57,11 +58,11 @@ class Simulation:
     """
 
     model: str
-    mj: object
-    data: object
+    mj: Any     # mujoco.MjModel (mujoco's bindings carry no type information mypy reads)
+    data: Any   # mujoco.MjData
     view: robot_view.Robot
     points: dict[str, np.ndarray] = field(default_factory=dict)
-    _renderer: object = field(default=None, repr=False)
+    _renderer: Any = field(default=None, repr=False)
     _renderer_size: tuple[int, int] = (0, 0)
 
     def close(self) -> None:
@@ -383,7 +384,7 @@ def format_report(tracking: Tracking) -> str:
     lines = [f"{tracking.model} {tracking.animation}: each body's distance from the kit's tree (mm)",
              f"{'keyframe':>8}  {'time_s':>7}  {'pose':<14}{'largest':>9}  body"]
     for k in tracking.keyframes:
-        body = max(k.errors, key=k.errors.get)
+        body = max(k.errors, key=lambda name: k.errors[name])
         label = str(k.index) if k.index else "settled"
         lines.append(f"{label:>8}  {k.time:7.3f}  {k.pose:<14}{k.largest:9.3f}  {body}")
     verdict = "under" if tracking.settled.largest < SETTLED_MM else "NOT under"

@@ -43,8 +43,12 @@ from __future__ import annotations
 import math
 import xml.etree.ElementTree as ET
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from build123d import Shape
 
 from armature import models, paths
 from armature import robot as robot_view
@@ -106,7 +110,7 @@ def _inertial(parent: ET.Element, inertial: robot_view.Inertial) -> None:
                   iyz=_num(i[1, 2]), izz=_num(i[2, 2]))
 
 
-def robot(model: str) -> tuple[ET.Element, dict[str, object]]:
+def robot(model: str) -> tuple[ET.Element, dict[str, Shape]]:
     """The URDF of ``model`` as XML, and the meshes it refers to.
 
     Returns:
@@ -141,20 +145,20 @@ def robot(model: str) -> tuple[ET.Element, dict[str, object]]:
                 part = ET.SubElement(element, tag)
                 geometry = ET.SubElement(part, "geometry")
                 ET.SubElement(geometry, "mesh", filename=f"meshes/{link.symbol}.stl")
-                if tag == "visual":
+                if tag == "visual" and link.color is not None:   # a link with geometry has its colour
                     ET.SubElement(part, "material", name=link.color)
     for joint in view.joints:
         element = ET.SubElement(xml, "joint", name=joint.name, type=joint.kind)
         ET.SubElement(element, "parent", link=joint.parent)
         ET.SubElement(element, "child", link=joint.child)
         _origin(element, joint.origin)
-        if not joint.moves:
+        if joint.axis is None or joint.effort is None or joint.velocity is None:   # fixed
             continue
         ET.SubElement(element, "axis", xyz=" ".join(_num(c) for c in joint.axis))
         limit = {"effort": _num(joint.effort), "velocity": _num(joint.velocity)}
         if joint.limits is not None:
             limit = {"lower": _num(joint.limits[0]), "upper": _num(joint.limits[1]), **limit}
-        ET.SubElement(element, "limit", **limit)
+        ET.SubElement(element, "limit", limit)
         if joint.master is not None:
             ET.SubElement(element, "mimic", joint=joint.master, multiplier=_num(joint.multiplier), offset="0")
     return xml, view.shapes

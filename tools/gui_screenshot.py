@@ -6,7 +6,7 @@ layout or preference of yours is used or touched), previews it as it does on
 opening a file, and the screen is grabbed (ImageMagick's ``import``) once the
 preview has settled::
 
-    .venv/bin/python docs/gui_screenshot.py [MODEL ...] [--out docs/pictures] [--size 1000x700]
+    .venv/bin/python tools/gui_screenshot.py [MODEL ...] [--out docs/pictures] [--size 1000x700]
 
 Each shot is written small: ``convert ... +dither -colors 64 PNG8:``. There
 is no window manager under Xvfb, so the window is moved to 0,0 and sized to
