@@ -306,9 +306,4 @@ def write(model: str, out_dir: Path | str | None = None) -> Path:
     models.scad(model)  # KeyError for an unknown model
     xml, shapes = document(model)
     out = Path(out_dir) if out_dir is not None else paths.EXPORTS_DIR / "mjcf"
-
-    def files(work: Path) -> None:
-        ET.indent(xml)
-        (work / f"{model}.xml").write_bytes(ET.tostring(xml, encoding="utf-8", xml_declaration=True) + b"\n")
-
-    return robot_view.write_folder(model, out, files, shapes) / f"{model}.xml"
+    return robot_view.write_document(model, xml, shapes, out, ".xml")

@@ -42,6 +42,7 @@ import math
 import os
 import shutil
 import tempfile
+import xml.etree.ElementTree as ET
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -477,3 +478,17 @@ def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+def write_document(model: str, xml: ET.Element, shapes: dict[str, Shape], out: Path, suffix: str) -> Path:
+    """Write ``<out>/<model>/<model><suffix>`` (the URDF's or the MJCF's XML) and its meshes, all at once
+    (:func:`write_folder`).
+
+    Returns:
+        The XML file.
+    """
+    def files(work: Path) -> None:
+        ET.indent(xml)
+        (work / f"{model}{suffix}").write_bytes(ET.tostring(xml, encoding="utf-8", xml_declaration=True) + b"\n")
+
+    return write_folder(model, out, files, shapes) / f"{model}{suffix}"

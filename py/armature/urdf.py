@@ -184,9 +184,4 @@ def write(model: str, out_dir: Path | str | None = None) -> Path:
     models.scad(model)  # KeyError for an unknown model
     xml, shapes = robot(model)
     out = Path(out_dir) if out_dir is not None else paths.EXPORTS_DIR / "urdf"
-
-    def files(work: Path) -> None:
-        ET.indent(xml)
-        (work / f"{model}.urdf").write_bytes(ET.tostring(xml, encoding="utf-8", xml_declaration=True) + b"\n")
-
-    return robot_view.write_folder(model, out, files, shapes) / f"{model}.urdf"
+    return robot_view.write_document(model, xml, shapes, out, ".urdf")
