@@ -67,3 +67,34 @@ def test_gap_volume_counts_curved_area_times_bound():
     side = next(f for f in tol.faces if f.kind == "cylinder")
     assert tol.gap_volume == pytest.approx(sum(f.area * (f.bound + FILE_PRECISION / 2) for f in tol.faces))
     assert tol.gap_volume > side.area * side.bound
+
+
+def test_a_torus_is_held_to_its_tube_and_sweep_sagittas():
+    from armature.shapes import torus
+
+    _, tol = _tolerance(torus(20, 4))
+    (face,) = tol.faces
+    assert face.kind == "torus"
+    bound = faceting.torus_bound(20, 4)
+    assert bound == pytest.approx(faceting.sagitta(4) + 24 * (1 - math.cos(math.pi / faceting.fragments(24))))
+    assert bound < face.bound < bound + 0.03   # plus OCCT's deflection
+    assert len(tol.zones.points) == 0           # its seams are the face meeting itself
+
+
+def test_a_cut_torus_zones_its_cut_and_keeps_its_kind():
+    """The teapot's handle: a torus cut by a box has planes on its cut ends
+    and a curved edge (zoned) where they meet the torus."""
+    from armature.shapes import intersection, torus
+
+    faced, tol = _tolerance(intersection(torus(20, 4), translate((-30, -30, -10)) * cube((40, 60, 20))))
+    assert sorted({f.kind for f in tol.faces}) == ["plane", "torus"]
+    assert len(tol.zones.points) > 0
+
+
+def test_a_geosphere_is_all_planes_held_to_the_precision():
+    """The same polyhedron on both sides: 320 planes, no curved edge."""
+    from armature.shapes import geosphere
+
+    faced, tol = _tolerance(geosphere(10, 2))
+    assert len(tol.faces) == 320 and {f.kind for f in tol.faces} == {"plane"}
+    assert len(tol.zones.points) == 0 and tol.largest == FILE_PRECISION

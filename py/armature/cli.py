@@ -138,7 +138,8 @@ def build_parser() -> argparse.ArgumentParser:
     _engine_arg(p)
 
     p = sub.add_parser("pictures", help="render every pose of every model (or --model) to DIR/<model>-<pose>.png, "
-                                        "every animation to DIR/<model>-<animation>.gif, and remove the "
+                                        "every animation to DIR/<model>-<animation>.gif, the symbol set to "
+                                        "DIR/symbols.png, and remove the "
                                         "pictures of poses that no longer exist")
     p.add_argument("--model", help="only this model")
     p.add_argument("--out", type=Path, default=Path("docs/pictures"), metavar="DIR")
@@ -384,6 +385,8 @@ def _cmd_pictures(args: argparse.Namespace) -> int:
             print(pictures.render(model, pose, out, args.view, _size(args.size)))
         for anim in animation.resolve_all(model).values():
             print(preview.write_gif(anim, args.out / f"{model}-{anim.name}.gif"))
+    if not args.model:
+        print(pictures.symbols(args.out / "symbols.png"))
     for path in pictures.prune(args.out, chosen):
         print(f"removed {path} (no such pose)")
     return 0

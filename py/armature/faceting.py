@@ -55,3 +55,18 @@ def surface_bound(r: float) -> float:
     gap can reach about twice a circle's sagitta; the bound takes twice.
     """
     return 2.0 * sagitta(r)
+
+
+def torus_bound(r_maj: float, r_min: float, fn: float = FN, fa: float = FA, fs: float = FS) -> float:
+    """Largest distance between a torus and OpenSCAD's mesh of
+    ``rotate_extrude() translate([r_maj, 0]) circle(r_min)``.
+
+    OpenSCAD facets the tube's circle by ``r_min`` and steps the sweep round
+    the axis in ``fragments(r_maj + r_min)`` (the outline's largest X;
+    checked against 2021.01 and 2025), every corner on the torus, each face a
+    planar trapezoid. A point of the torus is within the circle's sagitta of
+    the swept polygon, and that within the sweep's chord gap at its radius
+    (at most ``r_maj + r_min``) of the faces: the bound is their sum.
+    """
+    outer = r_maj + r_min
+    return sagitta(r_min, fn, fa, fs) + outer * (1.0 - math.cos(math.pi / fragments(outer, fn, fa, fs)))

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from armature import models, openscad, poses
+from armature import models, openscad, paths, poses
 
 VIEWS = {
     "front": "500,0,90,0,0,90",
@@ -33,6 +33,24 @@ def render(model: str, pose_name: str, out: Path | str, view: str = "iso",
     out = Path(out)
     openscad.run(models.scad(model), out, pose, extra_args=(
         f"--camera={VIEWS[view]}", "--viewall", "--autocenter", f"--imgsize={size[0]},{size[1]}",
+        "--colorscheme=Tomorrow"))
+    return out
+
+
+SYMBOLS_SCAD = paths.ROOT / "docs" / "symbols.scad"
+"""The lecture's eight symbols side by side, drawn by scad/lib/armature.scad."""
+
+
+def symbols(out: Path | str, size: tuple[int, int] = (720, 480)) -> Path:
+    """Render :data:`SYMBOLS_SCAD` (cone, sphere, geosphere, teapot; box, tube,
+    cylinder, torus) to the PNG ``out``, seen from front right, above.
+
+    Raises:
+        OpenSCADError: the render failed.
+    """
+    out = Path(out)
+    openscad.run(SYMBOLS_SCAD, out, extra_args=(
+        "--camera=60,-230,260,0,0,0", "--viewall", "--autocenter", f"--imgsize={size[0]},{size[1]}",
         "--colorscheme=Tomorrow"))
     return out
 

@@ -6,7 +6,13 @@ reads the same in both languages (``cylinder`` spans z = 0..h unless
 ``center``; ``cube`` sits in the first octant unless ``center``). The solids
 are exact: build123d keeps true cylinders and spheres where OpenSCAD facets
 them (see :mod:`armature.faceting`); the ellipsoid is the one exception (see
-:func:`ellipsoid`).
+:func:`ellipsoid`). The geosphere is a polyhedron on both sides by
+definition (:func:`geosphere`), and the teapot is built from the others.
+
+The symbol set of the lecture: :func:`cylinder` (a cone with ``r1``,
+``r2``), :func:`sphere`, :func:`geosphere`, :func:`teapot`, :func:`cube`,
+:func:`tube`, :func:`torus`; the lib's helpers :func:`hub`, :func:`slab`,
+:func:`ellipsoid`, :func:`polyhedron`, the arrays, :func:`union` and :func:`intersection`.
 """
 
 from __future__ import annotations
@@ -172,6 +178,147 @@ def polyhedron(polygons: Sequence[Sequence[tuple[float, float, float]]]) -> Shap
     return solid
 
 
+def tube(h: float, r: float, ir: float, center: bool = False) -> Shape:
+    """``tube(h, r, ir, center)`` of the OpenSCAD lib: a cylinder with a bore.
+
+    The cylinder of radius ``r`` along Z, from z = 0 to ``h`` (or centred),
+    with a coaxial hole of radius ``ir`` right through it.
+
+    Args:
+        h: height, mm (> 0).
+        r: outer radius, mm.
+        ir: inner radius (the bore), mm; ``0 < ir < r``.
+        center: centre it on z = 0 instead. Default: False.
+
+    Raises:
+        ValueError: a height that is not positive, or not ``0 < ir < r``.
+    """
+    if not (h > 0 and 0 < ir < r):
+        raise ValueError(f"tube(h={h}, r={r}, ir={ir}): need h > 0 and 0 < ir < r")
+    bore = translate((0, 0, -1)) * cylinder(h + 2, ir)
+    solid = cylinder(h, r).cut(bore)
+    return translate((0, 0, -h / 2)) * solid if center else solid
+
+
+def torus(r_maj: float, r_min: float) -> Shape:
+    """``torus(r_maj, r_min)`` of the OpenSCAD lib: a ring about Z, centred on the origin.
+
+    OpenSCAD sweeps the circle of radius ``r_min`` at ``x = r_maj`` round
+    the axis (``rotate_extrude``), faceting the circle by ``r_min`` and the
+    sweep by ``r_maj + r_min`` (:func:`armature.faceting.torus_bound`);
+    build123d keeps the exact torus.
+
+    Args:
+        r_maj: distance of the tube's centre from the axis, mm.
+        r_min: radius of the tube, mm; ``0 < r_min < r_maj``.
+
+    Raises:
+        ValueError: not ``0 < r_min < r_maj``.
+    """
+    if not 0 < r_min < r_maj:
+        raise ValueError(f"torus(r_maj={r_maj}, r_min={r_min}): need 0 < r_min < r_maj")
+    from build123d import Torus
+
+    return Torus(r_maj, r_min)
+
+
+GOLDEN = (1 + math.sqrt(5)) / 2
+ICOSAHEDRON_CORNERS = ((-1, GOLDEN, 0), (1, GOLDEN, 0), (-1, -GOLDEN, 0), (1, -GOLDEN, 0),
+                       (0, -1, GOLDEN), (0, 1, GOLDEN), (0, -1, -GOLDEN), (0, 1, -GOLDEN),
+                       (GOLDEN, 0, -1), (GOLDEN, 0, 1), (-GOLDEN, 0, -1), (-GOLDEN, 0, 1))
+"""The regular icosahedron's corners before they are put on the unit sphere
+(the same list, in the same order, as ``_ICOSAHEDRON_CORNERS`` of the lib)."""
+ICOSAHEDRON_FACES = ((0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11),
+                     (1, 5, 9), (5, 11, 4), (11, 10, 2), (10, 7, 6), (7, 1, 8),
+                     (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8), (3, 8, 9),
+                     (4, 9, 5), (2, 4, 11), (6, 2, 10), (8, 6, 7), (9, 8, 1))
+"""Its 20 triangles, counter-clockwise seen from outside."""
+GEOSPHERE_MAX_SUBDIVISIONS = 5
+
+
+def _unit(v: tuple[float, float, float]) -> tuple[float, float, float]:
+    n = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])  # OpenSCAD's norm(), in its order
+    return (v[0] / n, v[1] / n, v[2] / n)
+
+
+def geosphere_triangles(r: float, subdivisions: int) -> list[tuple[tuple[float, float, float], ...]]:
+    """The triangles of ``geosphere(r, subdivisions)``, as the OpenSCAD lib's
+    ``geosphere_triangles`` computes them (no build123d).
+
+    The icosahedron on the unit sphere, each triangle ``(a, b, c)`` split
+    ``subdivisions`` times into ``(a, ab, ca), (ab, b, bc), (ca, bc, c),
+    (ab, bc, ca)`` at its edges' midpoints pushed out onto the sphere, then
+    scaled by ``r``.
+
+    Returns:
+        ``20 * 4 ** subdivisions`` triangles of three (x, y, z) points, mm,
+        counter-clockwise seen from outside.
+
+    Raises:
+        ValueError: a radius that is not positive, or subdivisions not a whole 0 to 5.
+    """
+    if not (r > 0 and isinstance(subdivisions, int) and 0 <= subdivisions <= GEOSPHERE_MAX_SUBDIVISIONS):
+        raise ValueError(f"geosphere(r={r}, subdivisions={subdivisions!r}): need r > 0 and a whole 0 to "
+                         f"{GEOSPHERE_MAX_SUBDIVISIONS}")
+    corners = [_unit(p) for p in ICOSAHEDRON_CORNERS]
+    tris = [tuple(corners[i] for i in f) for f in ICOSAHEDRON_FACES]
+    for _ in range(subdivisions):
+        split = []
+        for a, b, c in tris:
+            ab, bc, ca = (_unit((p[0] + q[0], p[1] + q[1], p[2] + q[2])) for p, q in ((a, b), (b, c), (c, a)))
+            split += [(a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca)]
+        tris = split
+    return [tuple((r * p[0], r * p[1], r * p[2]) for p in t) for t in tris]
+
+
+@lru_cache(maxsize=None)
+def geosphere(r: float, subdivisions: int = 2) -> Shape:
+    """``geosphere(r, subdivisions)`` of the OpenSCAD lib: an icosphere, centred.
+
+    The same polyhedron on both sides (:func:`geosphere_triangles`), plane
+    for plane: OpenSCAD's faceting rule does not touch it, and each of its
+    ``20 * 4 ** subdivisions`` faces is held to the files' precision.
+
+    Args:
+        r: radius of the sphere through every corner, mm (> 0).
+        subdivisions: 0 (the icosahedron) to 5. Default: 2 (320 faces).
+
+    Raises:
+        ValueError: a radius that is not positive, or subdivisions not a whole 0 to 5.
+    """
+    return polyhedron(geosphere_triangles(r, subdivisions))
+
+
+@lru_cache(maxsize=None)
+def teapot(size: float) -> Shape:
+    """``teapot(size)`` of the OpenSCAD lib: a teapot built from the other symbols.
+
+    Standing on z = 0, its spout toward +X and its handle toward -X; ``size``
+    is the body's radius ``s``: a foot cylinder, the body
+    ``ellipsoid((s, s, 0.75 s))``, a cone for the spout, a torus segment
+    for the handle (the torus cut by a box, its cut ends inside the body),
+    a disc and a cone for the lid and a sphere for the knob. The lib's doc
+    block gives every dimension; these are the same.
+
+    Raises:
+        ValueError: a size that is not positive.
+    """
+    if size <= 0:
+        raise ValueError(f"teapot(size={size}): the size must be positive")
+    s = float(size)
+    handle = intersection(translate((-0.9 * s, 0, 0.8 * s)) * rotate((90, 0, 0)) * torus(0.4 * s, 0.08 * s),
+                          translate((-1.5 * s, -0.1 * s, 0.3 * s)) * cube((0.75 * s, 0.2 * s, s)))
+    return union(
+        cylinder(0.12 * s, 0.6 * s),
+        translate((0, 0, 0.8 * s)) * ellipsoid((s, s, 0.75 * s)),
+        translate((0.6 * s, 0, 0.55 * s)) * rotate((0, 50, 0)) * cylinder(0.95 * s, r1=0.2 * s, r2=0.08 * s),
+        handle,
+        translate((0, 0, 1.45 * s)) * cylinder(0.06 * s, 0.56 * s),
+        translate((0, 0, 1.51 * s)) * cylinder(0.1 * s, r1=0.45 * s, r2=0.2 * s),
+        translate((0, 0, 1.66 * s)) * sphere(0.1 * s),
+    )
+
+
 def linear_array(symbol: Shape, count: int, spacing: float,
                  axis: Sequence[float] = (1, 0, 0)) -> list[Shape]:
     """The lecture's linear array: ``count`` instances of ``symbol``, the i-th
@@ -215,3 +362,20 @@ def union(*shapes: Shape | Sequence[Shape]) -> Shape:
     fused = flat[0].fuse(*flat[1:]).clean()
     solids = fused.solids()
     return solids[0] if len(solids) == 1 else fused
+
+
+def intersection(first: Shape, *others: Shape) -> Shape:
+    """What every shape has in common, as one solid, like OpenSCAD's intersection().
+
+    Raises:
+        ValueError: the shapes have nothing in common.
+    """
+    common = first
+    for other in others:
+        found = common.intersect(other)
+        solids = [] if found is None else [s for item in (found if isinstance(found, list) else [found])
+                                           for s in item.solids()]
+        if not solids:
+            raise ValueError("intersection() of shapes with nothing in common")
+        common = solids[0] if len(solids) == 1 else union(solids)
+    return common

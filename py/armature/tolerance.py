@@ -10,7 +10,8 @@ of a build123d shape (:func:`surface_tolerance`, once the shape is meshed):
   rounding): both implementations put a flat face in the same place;
 - a **curved face** to its own faceting bound (:mod:`armature.faceting`:
   the sagitta of a cylinder's or cone's largest radius with OpenSCAD's own
-  fragment count, twice a sphere's; other surfaces by their size) plus the
+  fragment count, twice a sphere's, a torus's tube and sweep sagittas
+  (:func:`armature.faceting.torus_bound`); other surfaces by their size) plus the
   deflection OCCT reports for its triangulation, plus the precision;
 - **near a curved edge**: an edge with a curved face on at least one side
   (a cylinder's rim on its cap, the line where a plane cuts a cylinder, the
@@ -55,8 +56,9 @@ class FaceTolerance:
 
     Attributes:
         index: the face's index in :func:`armature.mesh.faces_of` order.
-        kind: ``plane``, ``cylinder``, ``cone``, ``sphere`` or ``curved``
-            (any other surface).
+        kind: ``plane`` (a polyhedron's faces too: the geosphere, the
+            ellipsoid), ``cylinder``, ``cone``, ``sphere``, ``torus`` or
+            ``curved`` (any other surface).
         bound: mm: faceting bound plus OCCT's deflection (0 for a plane).
         area: mm2.
     """
@@ -173,7 +175,7 @@ def edge_spacing(bound):
 def _face_bound(face, kind: int) -> tuple[str, float]:
     """(kind name, faceting bound + OCCT deflection) of one meshed face."""
     from OCP.BRepAdaptor import BRepAdaptor_Surface
-    from OCP.GeomAbs import GeomAbs_Cone, GeomAbs_Cylinder, GeomAbs_Plane, GeomAbs_Sphere
+    from OCP.GeomAbs import GeomAbs_Cone, GeomAbs_Cylinder, GeomAbs_Plane, GeomAbs_Sphere, GeomAbs_Torus
 
     from armature.mesh import face_triangulation
 
@@ -189,6 +191,9 @@ def _face_bound(face, kind: int) -> tuple[str, float]:
         # OpenSCAD facets a cone by its larger radius; the face's own largest
         # radius gives no more fragments, so its sagitta is never smaller.
         return "cone", faceting.sagitta(_largest_radius(face, surface.Cone())) + deflection
+    if kind == GeomAbs_Torus:
+        torus = surface.Torus()
+        return "torus", faceting.torus_bound(torus.MajorRadius(), torus.MinorRadius()) + deflection
     return "curved", faceting.surface_bound(size / 2) + deflection
 
 

@@ -115,3 +115,134 @@ module radial_array(count, radius) {
     for (i = [0 : count - 1])
         rotate([0, 0, 360 * i / count]) translate([radius, 0, 0]) children();
 }
+
+// Module: tube()
+// Usage:
+//   tube(h, r, ir, [center]);
+// Description:
+//   A cylinder with a bore: the cylinder of radius `r` along Z, from z = 0 to
+//   `h` (or centred on z = 0), with a coaxial hole of radius `ir` right
+//   through it. Both circles are faceted by their own radius.
+// Arguments:
+//   h = height, mm (> 0).
+//   r = outer radius, mm.
+//   ir = inner radius (the bore), mm; 0 < ir < r.
+//   center = centre it on z = 0 instead. Default: false
+// Example:
+//   tube(h = 20, r = 10, ir = 8);
+module tube(h, r, ir, center = false) {
+    assert(h > 0 && ir > 0 && ir < r, str("tube(h = ", h, ", r = ", r, ", ir = ", ir, "): need h > 0 and 0 < ir < r"));
+    translate([0, 0, center ? -h / 2 : 0]) difference() {
+        cylinder(h = h, r = r);
+        translate([0, 0, -1]) cylinder(h = h + 2, r = ir);
+    }
+}
+
+// Module: torus()
+// Usage:
+//   torus(r_maj, r_min);
+// Description:
+//   A ring about the Z axis, centred on the origin: the circle of radius
+//   `r_min` at distance `r_maj` from the axis, swept round it by
+//   rotate_extrude(). OpenSCAD facets the tube's circle by `r_min` and the
+//   sweep by the outline's largest X, `r_maj + r_min` (checked against
+//   OpenSCAD 2021.01 and 2025: fragments(r_maj + r_min) steps round the axis).
+// Arguments:
+//   r_maj = distance of the tube's centre from the axis, mm.
+//   r_min = radius of the tube, mm; 0 < r_min < r_maj.
+// Example:
+//   torus(r_maj = 20, r_min = 4);
+module torus(r_maj, r_min) {
+    assert(r_min > 0 && r_min < r_maj, str("torus(r_maj = ", r_maj, ", r_min = ", r_min, "): need 0 < r_min < r_maj"));
+    rotate_extrude() translate([r_maj, 0]) circle(r = r_min);
+}
+
+// Function: geosphere_triangles()
+// Usage:
+//   tris = geosphere_triangles(r, subdivisions);
+// Description:
+//   The triangles of an icosphere: the regular icosahedron (its 12 corners
+//   (0, +-1, +-phi) and their cyclic permutations, on the unit sphere), each
+//   triangle split into four `subdivisions` times at the midpoints of its
+//   edges pushed out onto the unit sphere, then scaled by `r`.
+//   20 * 4^subdivisions triangles, each [a, b, c] counter-clockwise seen from
+//   outside. py/armature/shapes.py builds the same points in the same order.
+// Arguments:
+//   r = radius of the sphere through every corner, mm.
+//   subdivisions = how many times each triangle is split (0: the icosahedron).
+function geosphere_triangles(r, subdivisions) =
+    [for (t = _geo_split(_ICOSAHEDRON_TRIANGLES, subdivisions)) [for (p = t) r * p]];
+
+_GOLDEN = (1 + sqrt(5)) / 2;
+_ICOSAHEDRON_CORNERS = [for (p = [[-1, _GOLDEN, 0], [1, _GOLDEN, 0], [-1, -_GOLDEN, 0], [1, -_GOLDEN, 0],
+                                  [0, -1, _GOLDEN], [0, 1, _GOLDEN], [0, -1, -_GOLDEN], [0, 1, -_GOLDEN],
+                                  [_GOLDEN, 0, -1], [_GOLDEN, 0, 1], [-_GOLDEN, 0, -1], [-_GOLDEN, 0, 1]])
+                        p / norm(p)];
+_ICOSAHEDRON_FACES = [[0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11],
+                      [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8],
+                      [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9],
+                      [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1]];
+_ICOSAHEDRON_TRIANGLES = [for (f = _ICOSAHEDRON_FACES) [for (i = f) _ICOSAHEDRON_CORNERS[i]]];
+
+function _geo_unit(v) = v / norm(v);
+function _geo_split(tris, n) = n <= 0 ? tris : _geo_split(
+    [for (t = tris) let(a = t[0], b = t[1], c = t[2],
+                        ab = _geo_unit(a + b), bc = _geo_unit(b + c), ca = _geo_unit(c + a))
+        each [[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]], n - 1);
+
+// Module: geosphere()
+// Usage:
+//   geosphere(r, [subdivisions]);
+// Description:
+//   An icosphere: the polyhedron of geosphere_triangles(r, subdivisions),
+//   centred on the origin, every corner on the sphere of radius `r`. It is a
+//   polyhedron, not a faceted sphere: $fn, $fa and $fs do not change it, and
+//   build123d's twin (shapes.geosphere) is the same polyhedron, plane for
+//   plane. Corners shared by neighbouring triangles are computed the same way
+//   (a + b is b + a), so the faces close.
+// Arguments:
+//   r = radius, mm (> 0).
+//   subdivisions = 0 (the icosahedron, 20 faces) to 5 (20480). Default: 2 (320 faces)
+// Example:
+//   geosphere(r = 10, subdivisions = 3);
+module geosphere(r, subdivisions = 2) {
+    assert(r > 0 && subdivisions >= 0 && subdivisions <= 5 && subdivisions == floor(subdivisions),
+           str("geosphere(r = ", r, ", subdivisions = ", subdivisions, "): need r > 0 and a whole 0 to 5"));
+    tris = geosphere_triangles(r, subdivisions);
+    // polyhedron() wants each face clockwise seen from outside: [a, c, b].
+    polyhedron(points = [for (t = tris) each t], faces = [for (i = [0 : len(tris) - 1]) [3 * i, 3 * i + 2, 3 * i + 1]]);
+}
+
+// Module: teapot()
+// Usage:
+//   teapot(size);
+// Description:
+//   A teapot standing on z = 0, its spout toward +X and its handle toward -X,
+//   built from the other symbols (`size` is the body's radius, s):
+//   a foot cylinder(h = 0.12 s, r = 0.6 s); the body, ellipsoid([s, s, 0.75 s])
+//   centred at z = 0.8 s; the spout, a cone (r 0.2 s to 0.08 s, 0.95 s long)
+//   from (0.6 s, 0, 0.55 s) tilted 50 degrees toward +X; the handle, a torus
+//   (r_maj 0.4 s, r_min 0.08 s) upright in the XZ plane centred at
+//   (-0.9 s, 0, 0.8 s), cut at x = -0.75 s so that only its outer part shows
+//   (a torus segment; its cut ends lie inside the body); the lid, a disc
+//   (r 0.56 s, 0.06 s thick) at z = 1.45 s and a cone (r 0.45 s to 0.2 s,
+//   0.1 s high) on it; the knob, a sphere (r 0.1 s) at z = 1.66 s.
+//   The whole is 1.72 s high, 2.7 s long, 2 s wide.
+// Arguments:
+//   size = the body's radius, mm (> 0).
+// Example:
+//   teapot(size = 20);
+module teapot(size) {
+    assert(size > 0, str("teapot(size = ", size, "): the size must be positive"));
+    s = size;
+    cylinder(h = 0.12 * s, r = 0.6 * s);
+    translate([0, 0, 0.8 * s]) ellipsoid([s, s, 0.75 * s]);
+    translate([0.6 * s, 0, 0.55 * s]) rotate([0, 50, 0]) cylinder(h = 0.95 * s, r1 = 0.2 * s, r2 = 0.08 * s);
+    intersection() {
+        translate([-0.9 * s, 0, 0.8 * s]) rotate([90, 0, 0]) torus(r_maj = 0.4 * s, r_min = 0.08 * s);
+        translate([-1.5 * s, -0.1 * s, 0.3 * s]) cube([0.75 * s, 0.2 * s, s]);
+    }
+    translate([0, 0, 1.45 * s]) cylinder(h = 0.06 * s, r = 0.56 * s);
+    translate([0, 0, 1.51 * s]) cylinder(h = 0.1 * s, r1 = 0.45 * s, r2 = 0.2 * s);
+    translate([0, 0, 1.66 * s]) sphere(r = 0.1 * s);
+}
