@@ -140,6 +140,7 @@ BPY_VERSION := 4.5.15
 BLENDER_PYTHON ?= python3.11
 BLENDER_STAMP := $(VENV)/blender/.installed
 SCAD_LIB := $(wildcard scad/lib/*.scad)
+ANIMATIONS_STAMP := scad/animations/.generated
 PY_SOURCES := $(shell find py/armature -name '*.py' 2>/dev/null)
 
 .PHONY: help setup system engine export _export test pictures bench gui clean animations animate
@@ -226,7 +227,7 @@ $(foreach m,$(sort $(EXPORT_MODELS)),$(eval $(call export_rule,$(m))))
 
 _export: $(foreach m,$(sort $(EXPORT_MODELS)),$(call export_files,$(m)))
 
-test: setup ## Run the test suite; JUnit XML and the reports of failing comparisons go to REPORTS (reports/)
+test: setup $(ANIMATIONS_STAMP) ## Run the test suite (after writing scad/animations/ where stale); JUnit XML and the reports of failing comparisons go to REPORTS (reports/)
 	@mkdir -p "$$REPORTS"; rc=0; ARMATURE_REPORTS="$$(cd "$$REPORTS" && pwd)" $(VENV)/bin/python -c \
 	  'import os, shlex, sys, pytest; sys.exit(pytest.main(["--junitxml=" + os.path.join(os.environ["ARMATURE_REPORTS"], "junit.xml"), "-n", os.environ.get("ARMATURE_TEST_WORKERS", "2"), "--dist", "loadgroup", *shlex.split(os.environ["PYTEST_ARGS"])]))' \
 	  || rc=$$?; \
@@ -238,6 +239,13 @@ pictures: setup animations ## Render every pose of every model to docs/pictures/
 
 animations: setup ## Write scad/animations/<model>-<animation>.scad (open one in the GUI, View > Animate)
 	$(ARMATURE) scad-animations
+	@touch "$(ANIMATIONS_STAMP)"
+
+# The animation files are generated (git-ignored): make test writes them when a
+# pose file, a model or the writer changed since, and otherwise touches nothing.
+$(ANIMATIONS_STAMP): $(wildcard poses/*.json scad/*.scad) $(SCAD_LIB) py/armature/animation_scad.py py/armature/animation.py | setup
+	$(ARMATURE) scad-animations
+	@touch "$@"
 
 animate: setup ## Write OUT/<model>-<animation>.glb, an animated glTF: MODEL=... ANIM=... [FPS=24] [POSES=file.json]
 	$(ARMATURE) animate "$$MODEL" "$$ANIM" --out="$$OUT" $(if $(FPS),--fps="$$FPS") $(if $(POSES),--poses="$$POSES")

@@ -30,6 +30,28 @@ def pytest_report_header(config):
     return f"random poses: ARMATURE_SEED={SEED} (set it to draw the same poses again)"
 
 
+def animated_models() -> list[str]:
+    """The models whose pose file has at least one animation, for parametrize:
+    the animation tests run on these; a model without one gets one line at the
+    end of the run (:func:`unanimated_line`), not a broken collection."""
+    from armature import animation
+
+    return [m for m in models.names() if animation.available(m)]
+
+
+def first_animation(model: str) -> str:
+    """The name of ``model``'s first animation (a model of :func:`animated_models`)."""
+    from armature import animation
+
+    return animation.available(model)[0]
+
+
+def unanimated_line(model: str) -> str:
+    """The suite's one line about a model without an animation."""
+    return (f"{model}: no animation in poses/{model}.json (\"animations\"): the animation tests "
+            "(glTF, OpenSCAD's $t, frames) leave it out")
+
+
 RUN_FOLDERS = ("ARMATURE_COMPARISONS", "ARMATURE_TEST_CACHE")
 """The run's folders its workers share (made by the controller, removed at its end)."""
 
@@ -241,6 +263,9 @@ def pytest_terminal_summary(terminalreporter):
     """
     if hasattr(terminalreporter.config, "workerinput"):
         return
+    for model in models.names():
+        if model not in animated_models():
+            terminalreporter.write_line(unanimated_line(model))
     comparisons = _comparisons()
     if not comparisons:
         return

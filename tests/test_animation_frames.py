@@ -2,15 +2,16 @@
 compared like poses (OpenSCAD against build123d, the real programs)."""
 
 import json
+import math
 import os
 
 import pytest
 
 from armature import animation, animation_frames, models, poses
-from conftest import run_cli
+from conftest import animated_models, first_animation, run_cli
 
 MATRIX_TOLERANCE = 2e-3   # the .csg's 6 significant digits
-MESH_MODELS = ("robot_arm",) if os.environ.get("ARMATURE_ANIMATION_FRAMES") != "all" else models.names()
+MESH_MODELS = ("robot_arm",) if os.environ.get("ARMATURE_ANIMATION_FRAMES") != "all" else animated_models()
 """Meshes of the first, middle and last frame: the robot arm's by default;
 ARMATURE_ANIMATION_FRAMES=all compares every model's three (16.6 s for the
 crowd's, cold). Every other model's middle frame is compared always
@@ -28,11 +29,12 @@ def shifted(anim: animation.Animation, index: int, factor: float) -> animation.A
     return animation.Animation(anim.model, anim.name, frames, anim.poses, anim.path)
 
 
-@pytest.mark.parametrize("model", models.names())
+@pytest.mark.parametrize("model", animated_models())
 def test_every_frames_world_matrices_are_openscads(model):
-    anim = animation.resolve(model, animation.available(model)[0])
-    errors = animation_frames.matrix_errors(anim, 2)
-    assert len(errors) == len(animation_frames.frames(anim, 2)) >= 7
+    anim = animation.resolve(model, first_animation(model))
+    fps = max(2, math.ceil(6 / anim.duration))   # 2 fps, or more for a short animation: at least 7 frames
+    errors = animation_frames.matrix_errors(anim, fps)
+    assert len(errors) == len(animation_frames.frames(anim, fps)) >= 7
     assert max(errors) <= MATRIX_TOLERANCE, errors
 
 
@@ -44,25 +46,25 @@ def test_a_keyframe_shifted_on_the_openscad_side_moves_its_matrices():
 
 @pytest.mark.parametrize("model", MESH_MODELS)
 def test_the_first_middle_and_last_frames_meshes_agree(model, record):
-    anim = animation.resolve(model, animation.available(model)[0])
+    anim = animation.resolve(model, first_animation(model))
     reports = [record(r) for r in animation_frames.compare_frames(anim, 24)]
     assert [r.pose for r in reports] == [f.name for f in animation_frames.chosen(animation_frames.frames(anim, 24))]
     for r in reports:
         assert r.ok, r.table()
 
 
-@pytest.mark.parametrize("model", [m for m in models.names() if m not in MESH_MODELS])
+@pytest.mark.parametrize("model", [m for m in animated_models() if m not in MESH_MODELS])
 def test_every_animations_middle_frame_meshes_agree(model, record):
     """The middle frame of every model's animation: a pose between keyframes,
     in no pose file, compared as poses are."""
-    anim = animation.resolve(model, animation.available(model)[0])
+    anim = animation.resolve(model, first_animation(model))
     every = animation_frames.frames(anim, 24)
     (report,) = animation_frames.compare_frames(anim, 24, which=[len(every) // 2])
     record(report)
     assert report.ok, report.table()
 
 
-@pytest.mark.parametrize("model", models.names())
+@pytest.mark.parametrize("model", animated_models())
 def test_the_first_and_last_frames_are_keyframe_poses(model):
     """Every shipped animation starts and ends on a keyframe's pose, a pose of
     the model's file that test_compare's per-pose comparison holds."""

@@ -12,7 +12,7 @@ import pytest
 
 from armature import animation, animation_scad, csg, models
 from armature.tree import world_matrices_recursive
-from conftest import run_cli
+from conftest import ROOT, run_cli
 
 STEPS = 10
 MATRIX_ATOL = 1e-4        # the .csg's 6 significant digits
@@ -22,21 +22,45 @@ TRANSLATION_RTOL = 5e-6   # 6 significant digits of a 2000 mm coordinate are 0.0
 ANIMATIONS = [(m, a) for m in models.names() for a in animation.available(m)]
 
 
-def test_the_committed_files_are_the_generated_ones(tmp_path):
+@pytest.fixture(scope="module")
+def generated(tmp_path_factory):
+    """Every animation's file as ``make animations`` writes it, written to a
+    temporary folder: <file name> -> path."""
+    return {p.name: p for p in animation_scad.write_all(tmp_path_factory.mktemp("animations"))}
+
+
+def test_the_generated_files_are_every_animations_and_not_in_git(generated):
+    """scad/animations/ is generated (``make animations``, which ``make test``
+    and ``make pictures`` run first), git-ignored, never committed by hand:
+    a new model's commit is its three files and its link. Files there now
+    must be the fresh ones (make wrote them; a stale one says to run it)."""
+    import subprocess
+
+    assert sorted(generated) == sorted(animation_scad.file_name(m, a) for m, a in ANIMATIONS)
+    probe = animation_scad.ANIMATIONS_DIR / "any_model-any_animation.scad"
+    ignored = subprocess.run(["git", "check-ignore", "-q", str(probe)], cwd=ROOT, stdin=subprocess.DEVNULL)
+    assert ignored.returncode == 0, "scad/animations/*.scad must be git-ignored (make animations writes them)"
+    tracked = subprocess.run(["git", "ls-files", "scad/animations"], cwd=ROOT, capture_output=True, text=True)
+    assert tracked.stdout.strip() in ("", "scad/animations/.gitignore"), tracked.stdout
+    for path in animation_scad.ANIMATIONS_DIR.glob("*.scad"):
+        assert path.name in generated, f"scad/animations/{path.name}: no such animation; run `make animations`"
+        fresh = animation_scad.source(animation.resolve(*path.stem.split("-", 1)), animation_scad.ANIMATIONS_DIR)
+        assert path.read_text() == fresh, f"scad/animations/{path.name} is stale: run `make animations`"
+
+
+def test_make_animations_removes_the_files_of_gone_animations(tmp_path):
+    gone = tmp_path / "robot_arm-old_dance.scad"
+    gone.write_text("// Armature animation 'old_dance' of robot_arm: 1 s, 2 keyframes\n")
+    mine = tmp_path / "notes.scad"
+    mine.write_text("// not the kit's\n")
     written = animation_scad.write_all(tmp_path)
-    assert sorted(p.name for p in written) == sorted(animation_scad.file_name(m, a) for m, a in ANIMATIONS)
-    committed = sorted(p.name for p in animation_scad.ANIMATIONS_DIR.glob("*.scad"))
-    assert committed == sorted(p.name for p in written), "run `make animations` and commit scad/animations/"
-    for path in written:
-        fresh = animation_scad.source(animation.resolve(*path.stem.split("-")), animation_scad.ANIMATIONS_DIR)
-        assert (animation_scad.ANIMATIONS_DIR / path.name).read_text() == fresh, \
-            f"scad/animations/{path.name} is stale: run `make animations` and commit it"
+    assert not gone.exists() and mine.exists() and all(p.exists() for p in written)
 
 
 @pytest.mark.parametrize("model, name", ANIMATIONS)
-def test_openscads_matrices_at_each_t_equal_the_kits(model, name):
+def test_openscads_matrices_at_each_t_equal_the_kits(generated, model, name):
     anim = animation.resolve(model, name)
-    scad = animation_scad.ANIMATIONS_DIR / animation_scad.file_name(model, name)
+    scad = generated[animation_scad.file_name(model, name)]
     frames = csg.animated_frames(scad, STEPS)
     build = models.get(model).build
     assert len(frames) == STEPS
@@ -56,9 +80,9 @@ def test_openscads_matrices_at_each_t_equal_the_kits(model, name):
 
 
 @pytest.mark.parametrize("model, name", ANIMATIONS)
-def test_the_file_renders_its_geometry_without_a_warning(model, name):
+def test_the_file_renders_its_geometry_without_a_warning(generated, model, name):
     """Every module with its real geometry (show_frames off), two frames."""
-    scad = animation_scad.ANIMATIONS_DIR / animation_scad.file_name(model, name)
+    scad = generated[animation_scad.file_name(model, name)]
     texts = csg.animated_trees(scad, 2, {"show_frames": False})
     assert len(texts) == 2 and all("cylinder(" in t or "cube(" in t for t in texts)
 

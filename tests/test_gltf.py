@@ -24,10 +24,10 @@ from build123d import Color
 from armature import animation, gltf, models, poses, tree
 from armature.mesh import tessellate
 from armature.tree import world_matrices_recursive
-from conftest import ROOT, cli_main, run_cli, snapshot
+from conftest import ROOT, animated_models, cli_main, first_animation, run_cli, snapshot
 
 FPS = 24
-ANIMATIONS = {m: animation.available(m)[0] for m in models.names()}
+ANIMATIONS = {m: first_animation(m) for m in animated_models()}
 NODE_MODULES = Path(sys.prefix) / "node" / "node_modules"   # make setup: npm install --prefix .venv/node
 BLENDER_PYTHON = Path(sys.prefix) / "blender" / "bin" / "python"  # make setup: bpy in .venv/blender
 TRANSLATION_ATOL = 1e-3   # mm, the issue's bound
@@ -133,7 +133,7 @@ def check_times(anim: animation.Animation) -> list[float]:
 
 # -- the tests --------------------------------------------------------------------------
 
-@pytest.mark.parametrize("model", models.names())
+@pytest.mark.parametrize("model", animated_models())
 def test_nodes_and_hierarchy_are_the_trees(model, glbs):
     doc = pygltflib.GLTF2().load_binary(str(glbs[model]))
     anim = animation.resolve(model, ANIMATIONS[model])
@@ -159,7 +159,7 @@ def test_the_humanoids_hierarchy_is_armature_tree_json(glbs):
     assert {d["name"]: d["parent"] or "humanoid (Y up, m)" for d in listed} == parent
 
 
-@pytest.mark.parametrize("model", models.names())
+@pytest.mark.parametrize("model", animated_models())
 def test_world_matrices_from_the_samplers_are_the_kits(model, glbs):
     """At five sampled times and every keyframe's time, every node's world
     matrix, computed from the file's own animation samplers, is the kit's tree
@@ -179,7 +179,7 @@ def test_world_matrices_from_the_samplers_are_the_kits(model, glbs):
                                        err_msg=f"{model} t = {t:g} s {name}")
 
 
-@pytest.mark.parametrize("model", models.names())
+@pytest.mark.parametrize("model", animated_models())
 def test_channels_move_the_nodes_that_move_at_the_frame_rate(model, glbs):
     doc = pygltflib.GLTF2().load_binary(str(glbs[model]))
     anim = animation.resolve(model, ANIMATIONS[model])
@@ -201,7 +201,7 @@ def test_channels_move_the_nodes_that_move_at_the_frame_rate(model, glbs):
         assert s.interpolation == "LINEAR"
 
 
-@pytest.mark.parametrize("model", models.names())
+@pytest.mark.parametrize("model", animated_models())
 def test_one_mesh_per_symbol_with_its_colour_in_its_own_frame(model, glbs):
     doc = pygltflib.GLTF2().load_binary(str(glbs[model]))
     root = models.get(model).build(animation.resolve(model, ANIMATIONS[model]).pose_at(0))
@@ -238,7 +238,7 @@ def validate(path) -> dict:
     return json.loads(proc.stdout)
 
 
-@pytest.mark.parametrize("model", models.names())
+@pytest.mark.parametrize("model", animated_models())
 def test_the_khronos_validator_finds_no_error(model, glbs):
     report = validate(glbs[model])
     assert report["errors"] == 0 and report["warnings"] == 0, report["first"]

@@ -10,7 +10,7 @@ import subprocess
 import pytest
 
 from conftest import ROOT, snapshot
-from armature import poses
+from armature import models, poses
 
 MAKE_ENV = {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MFLAGS", "MAKELEVEL", "MAKEOVERRIDES")}
 """The test's environment without an outer make's (under `make test`, its command-line values would reach ours)."""
@@ -151,7 +151,7 @@ def test_the_refusals_read_well(tmp_path):
         "(the kit's rule for pose and model names).  Stop.")
     assert not (tmp_path / "x").exists()
     assert _refused(make("export", "POSE=wave", "MODEL=spaceship"), "MODEL", "spaceship").endswith(
-        "MODEL='spaceship': not a model of the kit (models: car, crowd, humanoid, robot_arm, traffic).  Stop.")
+        f"MODEL='spaceship': not a model of the kit (models: {', '.join(models.names())}).  Stop.")
     line = _refused(make("export", "POSE=wave", "OUT=/tmp/My Prints"), "OUT", "/tmp/My Prints")
     assert "make cannot name files with spaces" in line and "armature export MODEL POSE --out DIR" in line
 

@@ -35,7 +35,10 @@ def loaded(urdf_dir):
 
 
 def test_the_robots():
-    assert ROBOTS == ["car", "humanoid", "robot_arm"]
+    """Every model is a robot (its URDF written) or a scene (refused): none is left out."""
+    scenes = [m for m in models.names() if is_scene(m)]
+    assert ROBOTS and sorted(ROBOTS + scenes) == sorted(models.names())
+    assert all(joints.joints(m) for m in ROBOTS), "a robot without a joint"
 
 
 @pytest.mark.parametrize("model", ROBOTS)

@@ -15,9 +15,11 @@ equal the kit's at ``$t * duration`` (a test holds their world matrices
 equal). OpenSCAD's animation runs ``$t`` over [0, 1): View > Animate with
 Steps = duration x FPS plays it in real time.
 
-The kit's own files are ``scad/animations/<model>-<animation>.scad``
-(``make animations``; committed, so a GUI user just opens one; a test holds
-them equal to freshly generated ones).
+The kit's own files are ``scad/animations/<model>-<animation>.scad``,
+generated from the pose files (``make animations``, which ``make test``
+and ``make pictures`` run first) and git-ignored: a model's
+commit is its three files and its link, and a file there is never stale by
+hand. :func:`write_all` removes the files of animations that are gone.
 """
 
 from __future__ import annotations
@@ -107,12 +109,27 @@ def write(anim: Animation, out: Path | str) -> Path:
 
 
 def write_all(out_dir: Path | str | None = None) -> list[Path]:
-    """Every animation of every model to ``out_dir`` (default ``scad/animations/``)."""
+    """Every animation of every model to ``out_dir`` (default ``scad/animations/``),
+    and remove the files there of animations that no longer exist (only
+    files this module wrote: their first line says ``// Armature animation``)."""
     from armature import animation, models
 
     out = Path(out_dir) if out_dir is not None else ANIMATIONS_DIR
+    out.mkdir(parents=True, exist_ok=True)  # a fresh clone has no scad/animations/
     written = []
     for model in models.names():
         for anim in animation.resolve_all(model).values():
             written.append(write(anim, out / file_name(model, anim.name)))
+    for path in sorted(out.glob("*.scad")):
+        if path not in written and _generated(path):
+            path.unlink()  # an animation (or a model) that is gone
     return written
+
+
+def _generated(path: Path) -> bool:
+    """The file is one this module wrote (its first line says so)."""
+    try:
+        with path.open(encoding="utf-8", errors="replace") as f:
+            return f.readline().startswith("// Armature animation ")
+    except OSError:
+        return False
