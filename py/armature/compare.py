@@ -255,15 +255,21 @@ class Report:
         rows = [f"{self.model} {self.pose}: {'PASS' if self.ok else 'FAIL'}",
                 f"{'part':<22}{'surface mm':>11}{'tolerance':>11}  {'held by':<27}{'sym diff mm3':>13}"
                 f"{'bound':>10}  result"]
+        from armature import failures
+
         for p in self.parts:
             d, v = p.distance, p.figure(VOLUME_FIGURE)
             rows.append(f"{p.name:<22}{d.value:>11.5f}{d.tolerance:>11.5f}  {d.kind or '-':<27}{v.value:>13.3f}"
                         f"{v.tolerance:>10.3f}  {'ok' if p.ok else 'MISMATCH: ' + ', '.join(p.failed_figures)}")
+            rows.extend(failures.lines(p))  # each failing figure: value > tolerance, and what held it
         if self.whole is not None:
             rows.append(f"{self.whole.name}:")
             for f in self.whole.figures:
                 rows.append(f"  {f.name:<30}{f.value:>11.5f}  <= {f.tolerance:<11.5f} {f.kind or '-':<27}"
                             f"{'ok' if f.ok else 'MISMATCH'}")
+            if not self.whole.ok and failures.failing_kinds(self.whole):
+                rows.append(failures.INDENT + "out of tolerance: " + ", ".join(
+                    f"{k} {d:.5f}" for k, d, _, _ in failures.failing_kinds(self.whole)))
         rows.append("tolerance per face kind (parts):")
         for k in self.face_kinds():
             lo, hi = k["tolerance"]
