@@ -40,7 +40,8 @@ def table(tmp_path_factory):
           "translate([0, ELBOW_OFFSET, LOWER_ARM_LENGTH]) rotate([0, psi + 1, 0])")
     _edit(scad, "cylinder(h = BASE_PLATE_HEIGHT, r = BASE_RADIUS);",
           "cylinder(h = BASE_PLATE_HEIGHT, r1 = BASE_RADIUS, r2 = BASE_RADIUS - 5 + 0.5);")
-    _edit(py, "cylinder(BASE_PLATE_HEIGHT, BASE_RADIUS)", "cylinder(BASE_PLATE_HEIGHT, r1=BASE_RADIUS, r2=BASE_RADIUS - 5)")
+    _edit(py, "cylinder(BASE_PLATE_HEIGHT, BASE_RADIUS)",
+          "cylinder(BASE_PLATE_HEIGHT, r1=BASE_RADIUS, r2=BASE_RADIUS - 5)")
     env = {**os.environ, "ARMATURE_ROOT": str(root), "PYTHONPATH": str(root / "py")}
     proc = subprocess.run([sys.executable, "-m", "armature", "compare", "robot_arm", "wave", "--whole", "none"],
                           cwd=root, env=env, capture_output=True, text=True, timeout=600, stdin=subprocess.DEVNULL)
