@@ -314,7 +314,7 @@ def teapot(size: float) -> Shape:
         translate((0.6 * s, 0, 0.55 * s)) * rotate((0, 50, 0)) * cylinder(0.95 * s, r1=0.2 * s, r2=0.08 * s),
         handle,
         translate((0, 0, 1.45 * s)) * cylinder(0.06 * s, 0.56 * s),
-        translate((0, 0, 1.51 * s)) * cylinder(0.1 * s, r1=0.45 * s, r2=0.2 * s),
+        translate((0, 0, 1.5 * s)) * cylinder(0.11 * s, r1=0.45 * s, r2=0.2 * s),
         translate((0, 0, 1.66 * s)) * sphere(0.1 * s),
     )
 

@@ -225,8 +225,10 @@ module geosphere(r, subdivisions = 2) {
 //   (r_maj 0.4 s, r_min 0.08 s) upright in the XZ plane centred at
 //   (-0.9 s, 0, 0.8 s), cut at x = -0.75 s so that only its outer part shows
 //   (a torus segment; its cut ends lie inside the body); the lid, a disc
-//   (r 0.56 s, 0.06 s thick) at z = 1.45 s and a cone (r 0.45 s to 0.2 s,
-//   0.1 s high) on it; the knob, a sphere (r 0.1 s) at z = 1.66 s.
+//   (r 0.56 s, 0.06 s thick) at z = 1.45 s and a cone (r 0.45 s to 0.2 s)
+//   from z = 1.5 s into the disc up to 1.61 s; the knob, a sphere (r 0.1 s) at
+//   z = 1.66 s. Pieces that meet overlap, never just touch (a touching face
+//   is an exact float equality that holds at one size and not another).
 //   The whole is 1.72 s high, 2.7 s long, 2 s wide.
 // Arguments:
 //   size = the body's radius, mm (> 0).
@@ -243,6 +245,6 @@ module teapot(size) {
         translate([-1.5 * s, -0.1 * s, 0.3 * s]) cube([0.75 * s, 0.2 * s, s]);
     }
     translate([0, 0, 1.45 * s]) cylinder(h = 0.06 * s, r = 0.56 * s);
-    translate([0, 0, 1.51 * s]) cylinder(h = 0.1 * s, r1 = 0.45 * s, r2 = 0.2 * s);
+    translate([0, 0, 1.5 * s]) cylinder(h = 0.11 * s, r1 = 0.45 * s, r2 = 0.2 * s);  // 0.01 s into the disc
     translate([0, 0, 1.66 * s]) sphere(r = 0.1 * s);
 }
