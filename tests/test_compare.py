@@ -60,7 +60,10 @@ def test_every_model_in_every_pose_agrees(model, pose_name, record):
         for f in part.figures:
             assert 0 <= f.value <= f.tolerance, (part.name, f)
         assert part.distance.tolerance < 0.5, part.name
-        assert min(part.samples) > max(part.vertices), "the samples cover more than the vertices"
+        # each side's samples cover its own vertices (the teapot's polyhedral body gives build123d
+        # more vertices than a small part's OpenSCAD samples: the sides are held each to its own)
+        assert part.samples[0] > part.vertices[0] and part.samples[1] > part.vertices[1], \
+            "the samples cover more than the vertices"
         for row in part.kinds:   # a plane that meets no curved edge: the files' precision
             if row.kind == "plane":
                 assert row.tolerance[1] <= PLANE_LIMIT, (part.name, row)

@@ -1,0 +1,82 @@
+"""The tray scene: the tray stays level and carries its objects.
+
+From the tree's world matrices (the same the comparison holds equal to
+OpenSCAD's): in every shipped pose and every frame of every animation the
+tray's up axis is within 1 degree of world Z, and each object's placement
+relative to the tray is the same. A cup moved 0.2 mm on the tray in a copy
+of scad/tray.scad alone fails the comparison on that cup alone."""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from armature import animation, animation_frames, models, poses
+from armature.tree import world_matrices_recursive
+from conftest import ROOT
+
+OBJECTS = ("teapot", "cup0", "cup1", "plate")
+LEVEL_DEGREES = 1.0
+
+
+def _worlds():
+    """(label, world matrices) of every shipped pose and every animation frame at 4 fps."""
+    build = models.get("tray").build
+    out = [(p, world_matrices_recursive(build(poses.resolve("tray", p)))) for p in poses.available("tray")]
+    for name in animation.available("tray"):
+        for frame in animation_frames.frames(animation.resolve("tray", name), 4):
+            out.append((frame.name, world_matrices_recursive(build(frame.pose))))
+    return out
+
+
+def _tilt(matrix: np.ndarray) -> float:
+    """Degrees between a frame's Z axis and world Z."""
+    up = matrix[:3, 2] / np.linalg.norm(matrix[:3, 2])
+    return float(np.degrees(np.arccos(np.clip(up[2], -1.0, 1.0))))
+
+
+def test_the_tray_is_level_in_every_pose_and_frame():
+    worlds = _worlds()
+    assert len(worlds) > len(poses.available("tray"))
+    tilts = {label: _tilt(w["tray"]) for label, w in worlds}
+    assert max(tilts.values()) <= LEVEL_DEGREES, {k: v for k, v in tilts.items() if v > LEVEL_DEGREES}
+
+
+def test_the_objects_keep_their_place_on_the_tray():
+    worlds = _worlds()
+    first = {o: np.linalg.inv(worlds[0][1]["tray"]) @ worlds[0][1][o] for o in OBJECTS}
+    for label, w in worlds:
+        for o in OBJECTS:
+            np.testing.assert_allclose(np.linalg.inv(w["tray"]) @ w[o], first[o], atol=1e-9, err_msg=f"{label} {o}")
+    moved = [label for label, w in worlds if not np.allclose(w["tray"], worlds[0][1]["tray"], atol=1e-3)]
+    assert moved, "the tray never moves"
+
+
+def test_a_tilted_tray_is_found(monkeypatch):
+    """The check can fail: the wrist 2 degrees off in one pose tilts the tray past 1 degree."""
+    pose = poses.resolve("tray", "offer")
+    w = world_matrices_recursive(models.get("tray").build({**pose, "wrist": pose["wrist"] + 2}))
+    assert _tilt(w["tray"]) > LEVEL_DEGREES
+
+
+def test_a_cup_moved_on_the_tray_in_the_scad_alone_fails_on_that_cup(tmp_path):
+    root = tmp_path / "checkout"
+    for name in ("scad", "poses", "py"):
+        shutil.copytree(ROOT / name, root / name, symlinks=True,
+                        ignore=shutil.ignore_patterns("__pycache__", "*.egg-info", "animations"))
+    scad = root / "scad" / "tray.scad"
+    old = "CUPS_AT = [[-6, 11], [6, 12]];"
+    assert scad.read_text().count(old) == 1
+    scad.write_text(scad.read_text().replace(old, "CUPS_AT = [[-6, 11], [6.2, 12]];"))
+    script = ("import json, sys; from armature import compare; "
+              "r = compare.compare('tray', 'offer', whole=None, parts=['tray', 'teapot', 'cup0', 'cup1', 'plate']); "
+              "print(json.dumps(r.failed))")
+    env = {**os.environ, "ARMATURE_ROOT": str(root), "PYTHONPATH": str(root / "py")}
+    proc = subprocess.run([sys.executable, "-c", script], cwd=root, env=env, capture_output=True, text=True,
+                          timeout=600, stdin=subprocess.DEVNULL)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    assert json.loads(proc.stdout.splitlines()[-1]) == ["cup1"]
