@@ -63,7 +63,7 @@ def test_a_placement_error_shows_its_millimetres_and_tolerance(table):
     for part in ("upper_arm", "gripper"):
         (figure,) = parts[part][1]
         name, value, tolerance, rest = figure
-        assert name == "placement mm" and value > 1.0 > 0.01 > tolerance > 0, text  # about 86 mm x 1 degree
+        assert name == "placement mm" and value > 1.0 and 0 < tolerance < 0.01, text  # about 86 mm x 1 degree
         assert "in build123d" in rest and "in OpenSCAD" in rest
 
 

@@ -13,7 +13,6 @@ import subprocess
 import sys
 
 import numpy as np
-import pytest
 
 from armature import animation, animation_frames, models, poses
 from armature.tree import world_matrices_recursive
@@ -56,7 +55,7 @@ def test_the_objects_keep_their_place_on_the_tray():
     assert moved, "the tray never moves"
 
 
-def test_a_tilted_tray_is_found(monkeypatch):
+def test_a_tilted_tray_is_found():
     """The check can fail: the wrist 2 degrees off in one pose tilts the tray past 1 degree."""
     pose = poses.resolve("tray", "offer")
     w = world_matrices_recursive(models.get("tray").build({**pose, "wrist": pose["wrist"] + 2}))

@@ -17,7 +17,7 @@ import math
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from armature.compare import Figure, KindRow, PartReport
+    from armature.compare import Figure, PartReport
 
 INDENT = "    "
 
