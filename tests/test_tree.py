@@ -86,3 +86,16 @@ def test_stack_traversal_of_a_branching_tree():
     assert list(stack) == ["r", "a", "a1", "a2", "b"]
     assert stack["a2"][:3, 3].tolist() == [3, 1, 0]
     assert stack["b"][:3, 3].tolist() == [6, 0, 0]
+
+
+def test_a_node_whose_shape_is_a_bare_primitive_makes_an_assembly():
+    """A shape function may return cylinder(...) itself (a build123d Cylinder, whose class
+    takes dimensions): the assembly's instance of it is a Part of the same TShape."""
+    from armature import frames
+    from armature.shapes import cylinder, torus
+    from armature.tree import Node, to_assembly
+
+    root = Node("plate", frames.IDENTITY, cylinder(1, 6), [Node("ring", frames.translate((0, 0, 2)), torus(5, 1))])
+    assembly = to_assembly(root)
+    volumes = sorted(round(s.volume, 3) for s in assembly.solids())
+    assert volumes == sorted(round(s.volume, 3) for s in (cylinder(1, 6), torus(5, 1)))

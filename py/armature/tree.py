@@ -207,9 +207,15 @@ def instance(shape: Shape) -> Shape:
         shape: a build123d Shape (Solid, Compound, ...).
 
     Returns:
-        A shape of the same class.
+        A shape of the same class; a build123d Part for a primitive object
+        (a bare ``Cylinder``, ``Torus``...: its class takes dimensions, not a
+        TopoDS shape).
     """
-    return type(shape)(shape.wrapped.Located(shape.wrapped.Location()))
+    from build123d import Part
+    from build123d.objects_part import BasePartObject
+
+    cls = Part if isinstance(shape, BasePartObject) else type(shape)
+    return cls(shape.wrapped.Located(shape.wrapped.Location()))
 
 
 def to_assembly(root: Node, label: str | None = None) -> Compound:
