@@ -50,6 +50,7 @@ nav:
   - Editing poses in the GUI: gui.md
   - Colours and the GUI view: colours.md
   - The models: models.md
+  - Adding a model: new-model.md
   - Exports and formats: exports.md
   - "FreeCAD: the STEP": freecad.md
   - URDF and robot tools: urdf.md

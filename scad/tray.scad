@@ -75,6 +75,16 @@ PLATE_RADIUS = 6;
 PLATE_HEIGHT = 0.8;
 PLATE_AT = [-10, -7];
 
+// Colours: the tray's own symbols' (the figure's are humanoid_colours()), a
+// CSS colour name each, one ["symbol", "colour"] pair a line; node() tints the
+// part with it and the Python twin reads it (armature.colors).
+function tray_colours() = [
+    ["tray", "slategray"],
+    ["teapot", "gold"],
+    ["cup", "royalblue"],
+    ["plate", "bisque"],
+];
+
 // Module: tray_scene()
 // Usage:
 //   tray_scene();
@@ -82,6 +92,7 @@ PLATE_AT = [-10, -7];
 //   The figure (the humanoid's nodes, with the Customizer's joints) with the
 //   tray in its right hand and the teapot, two cups and a plate on the tray.
 module tray_scene() {
+    $colours = concat(humanoid_colours(), tray_colours());
     torso(torso_turn) {
         head(head_nod, head_turn);
         left_upper_arm(left_shoulder, left_shoulder_raise) left_lower_arm(left_elbow);

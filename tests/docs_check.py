@@ -64,7 +64,7 @@ _REFERENCE = re.compile(r"^ {0,3}\[[^\]]+\]:\s*(\S+)", re.MULTILINE)
 _HTML_ATTR = re.compile(r"<(?:a|img)\b[^>]*?\b(href|src)\s*=\s*[\"']([^\"']*)[\"']", re.IGNORECASE)
 _HTML_ID = re.compile(r"<[a-z][^>]*?\b(?:id|name)\s*=\s*[\"']([^\"']+)[\"']", re.IGNORECASE)
 _MAKE = re.compile(r"(?:^|(?<=[\s;&|(]))make[ \t]+([^;&|#\n]*)")
-_ARMATURE = re.compile(r"(?:^|(?<=[\s;&|(/]))armature[ \t]+([A-Za-z0-9_][\w-]*)")
+_ARMATURE = re.compile(r"(?:^|(?<=[\s;&|(/]))(?<!from )(?<!import )armature[ \t]+(?!import\b)([A-Za-z0-9_][\w-]*)")
 _TARGET = re.compile(r"[A-Za-z0-9_][\w./-]*")
 
 

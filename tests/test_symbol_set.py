@@ -1,7 +1,7 @@
 """The lecture's symbol set beyond boxes, cylinders, cones and spheres: tube,
 torus, geosphere and teapot, drawn by scad/lib/armature.scad and built by
 armature.shapes, compared mesh against mesh as a model's parts are
-(compare.compare_shape: both surface figures and the symmetric difference,
+(surfaces.compare_shape: both surface figures and the symmetric difference,
 each point held to its own face's tolerance). Each fault test changes ONE
 side and requires the samples of the face kind the fault is on to fail.
 An OpenSCAD source is rendered once a test session (about 1 s each)."""
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from armature import compare, openscad, paths, shapes
+from armature import figures, openscad, paths, shapes, surfaces
 from armature.engines import OpenSCADError
 from armature.mesh import read
 
@@ -34,12 +34,12 @@ def render(tmp_path_factory):
     return get
 
 
-def _failing_kinds(report: compare.PartReport) -> set[str]:
+def _failing_kinds(report: figures.PartReport) -> set[str]:
     """The face kinds whose samples failed, either way (a kind's edge band counts as the kind)."""
     return {r.kind.removesuffix(" near curved edge") for r in report.kinds if not r.ok}
 
 
-def _figures(report: compare.PartReport) -> list:
+def _figures(report: figures.PartReport) -> list:
     return [(f.name, f.value, f.tolerance, f.kind) for f in report.figures]
 
 
@@ -56,7 +56,7 @@ SYMBOLS = {
 @pytest.mark.parametrize("name", list(SYMBOLS))
 def test_each_symbol_agrees(render, name):
     source, make, kinds = SYMBOLS[name]
-    report = compare.compare_shape(name, render(source), make())
+    report = surfaces.compare_shape(name, render(source), make())
     assert report.ok, _figures(report)
     assert {r.kind.removesuffix(" near curved edge") for r in report.kinds} == kinds
 
@@ -83,8 +83,8 @@ def test_the_geosphere_is_the_same_polyhedron_on_both_sides(render):
     ("geosphere(r = 10, subdivisions = 2);", lambda: shapes.geosphere(10, 1), "plane"),
 ], ids=["torus_out", "torus_thin", "bore_wide", "geosphere_big", "geosphere_coarse"])
 def test_a_one_sided_change_fails_on_its_own_face_kind(render, source, make, kind):
-    report = compare.compare_shape("symbol", render(source), make())
-    assert set(report.failed_figures) & set(compare.SURFACE_FIGURES), _figures(report)
+    report = surfaces.compare_shape("symbol", render(source), make())
+    assert set(report.failed_figures) & set(figures.SURFACE_FIGURES), _figures(report)
     assert kind in _failing_kinds(report), (report.kinds, _figures(report))
 
 
@@ -96,8 +96,8 @@ def test_the_teapots_handle_edited_in_the_lib_alone_fails_on_the_torus(tmp_path,
     text = LIB.read_text()
     assert text.count(old) == 1
     lib.write_text(text.replace(old, "torus(r_maj = 0.4 * s, r_min = 0.08 * s + 0.3)"))
-    report = compare.compare_shape("teapot", render("teapot(size = 20);", lib), shapes.teapot(20))
-    assert set(report.failed_figures) & set(compare.SURFACE_FIGURES), _figures(report)
+    report = surfaces.compare_shape("teapot", render("teapot(size = 20);", lib), shapes.teapot(20))
+    assert set(report.failed_figures) & set(figures.SURFACE_FIGURES), _figures(report)
     assert "torus" in _failing_kinds(report) <= {"torus", "plane"}, report.kinds
 
 

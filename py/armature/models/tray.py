@@ -21,7 +21,7 @@ from __future__ import annotations
 from functools import lru_cache
 from typing import Mapping
 
-from armature import frames
+from armature import colors, frames
 from armature.models import humanoid as h
 from armature.shapes import cylinder, teapot, tube, union
 from armature.tree import Node
@@ -58,9 +58,9 @@ def build(pose: Mapping[str, float]) -> Node:
     Returns:
         The root node, ``torso``.
     """
-    objects = [on_tray("teapot", TEAPOT_AT, _teapot_shape, "gold"),
-               *(on_tray(f"cup{i}", at, _cup_shape, "royalblue", "cup") for i, at in enumerate(CUPS_AT)),
-               on_tray("plate", PLATE_AT, _plate_shape, "bisque")]
+    objects = [on_tray("teapot", TEAPOT_AT, _teapot_shape),
+               *(on_tray(f"cup{i}", at, _cup_shape, "cup") for i, at in enumerate(CUPS_AT)),
+               on_tray("plate", PLATE_AT, _plate_shape)]
     return h.torso(
         pose["torso_turn"],
         h.head(pose["head_nod"], pose["head_turn"]),
@@ -77,12 +77,14 @@ def tray(wrist: float, *children: Node) -> Node:
     about Y, its floor on the hand ball, its centre :data:`TRAY_REACH` ahead."""
     chain = (frames.translate((0, 0, -(h.LOWER_ARM_LENGTH + h.HAND_CENTER))), frames.turn("wrist", wrist, Y),
              frames.translate((TRAY_REACH, 0, h.HAND_RADIUS - TRAY_SINK)))
-    return Node("tray", chain, _tray_shape, list(children), "slategray")
+    return Node("tray", chain, _tray_shape, list(children), colors.of(NAME, "tray"))
 
 
-def on_tray(name: str, at: tuple[float, float], shape, color: str, symbol: str = "") -> Node:
-    """A node fixed on the tray's floor at ``at`` (x, y), sunk :data:`SINK` into it."""
-    return Node(name, frames.translate((at[0], at[1], TRAY_THICKNESS - SINK)), shape, [], color, symbol)
+def on_tray(name: str, at: tuple[float, float], shape, symbol: str = "") -> Node:
+    """A node fixed on the tray's floor at ``at`` (x, y), sunk :data:`SINK` into it, in its symbol's colour
+    (``tray_colours()`` of scad/tray.scad)."""
+    return Node(name, frames.translate((at[0], at[1], TRAY_THICKNESS - SINK)), shape, [],
+                colors.of(NAME, symbol or name), symbol)
 
 
 @lru_cache(maxsize=None)
