@@ -102,7 +102,8 @@ def main() -> int:
     print(f"animation re-timed to {args.seconds:g} s at {args.fps:g} fps")
     print(f"{'model':<11}{'animation':<16}{'samples':>8}{'glb cold s':>11}{'glb warm s':>11}{'glb KB':>8}"
           f"{'frames':>8}{'scad frames s':>14}{'preview s':>10}{'export s/frame':>15}{'all frames s':>13}")
-    show = lambda v, w: f"{v:>{w}.2f}" if v is not None else f"{'-':>{w}}"
+    def show(v, w):
+        return f"{v:>{w}.2f}" if v is not None else f"{'-':>{w}}"
     for model, name, samples, cold, warm, size, steps, frames, gif, per_frame, count in rows:
         print(f"{model:<11}{name:<16}{samples:>8}{cold:>11.2f}{warm:>11.2f}{size / 1024:>8.0f}{steps:>8}{frames:>14.2f}"
               f"{show(gif, 10)}{show(per_frame, 15)}{show(per_frame * count if per_frame else None, 13)}")

@@ -66,7 +66,8 @@ def main() -> int:
             b123d_s = timed(lambda: export.export_build123d(job, out), args.repeat)
             cmp_s = timed(lambda: compare.compare(model, pose), args.repeat)
             make_args = ["make", "--no-print-directory", "export", f"POSE={pose}", f"MODEL={model}", f"OUT={out}/make"]
-            make = lambda: subprocess.run(make_args, cwd=ROOT, check=True, capture_output=True)
+            def make():
+                return subprocess.run(make_args, cwd=ROOT, check=True, capture_output=True)
             make()
             warm_s = timed(make, args.repeat)
             target = out / "make" / export.export_name(model, pose, "openscad", "stl")

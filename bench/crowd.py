@@ -35,11 +35,9 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -134,11 +132,11 @@ def main() -> int:
         for n in args.counts:
             for job in args.jobs:
                 limit = args.cgal_limit if job == "cgal whole" else args.limit
-                if job.endswith("whole") and (job not in last or last[job][1] * n / last[job][0] > limit):
-                    if job in last or n != min(args.counts):
-                        # not finished at a smaller count, or linear growth from it passes the limit
-                        table[n, job] = {"seconds": math.nan, "peak_mb": math.nan, "ok": False, "skipped": True}
-                        continue
+                if (job.endswith("whole") and (job not in last or last[job][1] * n / last[job][0] > limit)
+                        and (job in last or n != min(args.counts))):
+                    # not finished at a smaller count, or linear growth from it passes the limit
+                    table[n, job] = {"seconds": math.nan, "peak_mb": math.nan, "ok": False, "skipped": True}
+                    continue
                 table[n, job] = run_job(job, path, f"n{n}", Path(work) / "out", limit)
                 if job.endswith("whole"):
                     if table[n, job]["ok"]:

@@ -11,14 +11,14 @@ import pickle
 import secrets
 import shutil
 import subprocess
+import sys
 import tempfile
 import time
-import sys
 from pathlib import Path
 
 import pytest
 
-from armature import figures, models, poses
+from armature import models, poses
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -1,5 +1,6 @@
 """armature.animation: keyframes read strictly, the pose at any time, in joint space."""
 
+import itertools
 import json
 import random
 from pathlib import Path
@@ -9,6 +10,7 @@ import pytest
 
 from armature import animation, joints, models, poses
 from armature.animation import Animation, Keyframe, blend, ease, sample_times
+
 from conftest import SEED, run_cli
 
 
@@ -56,7 +58,7 @@ def test_a_joint_between_two_in_range_values_stays_in_range():
     params = joints.parameters("humanoid")
     for trial in range(40):
         count = rng.randint(2, 6)
-        times = [0.0] + sorted(rng.uniform(0.01, 10) for _ in range(count - 1))
+        times = [0.0, *sorted(rng.uniform(0.01, 10) for _ in range(count - 1))]
         if len(set(times)) < count:
             continue
         sets = {}
@@ -104,7 +106,8 @@ def test_the_robot_arm_picks_something_up_and_puts_it_down():
 
     anim = animation.resolve("robot_arm", "pick_and_place")
     build = models.get("robot_arm").build
-    tip = lambda pose: (world_matrices_recursive(build(pose))["gripper"] @ [38, 0, 0, 1])[:3]
+    def tip(pose):
+        return (world_matrices_recursive(build(pose))["gripper"] @ [38, 0, 0, 1])[:3]
     at = {k.pose: tip(anim.pose_at(k.time)) for k in anim.keyframes}
     assert at["pick"][2] < 15 and at["place"][2] < 15          # down to the table, twice
     assert at["lift"][2] > 60                                 # lifted in between
@@ -112,14 +115,14 @@ def test_the_robot_arm_picks_something_up_and_puts_it_down():
 
 
 def test_the_car_drives_off_and_turns():
-    anim, series = _series("car", "drive_off")
+    _anim, series = _series("car", "drive_off")
     distance = [p["distance"] for p in series]
-    assert all(b > a for a, b in zip(distance, distance[1:]))  # always forward
+    assert all(b > a for a, b in itertools.pairwise(distance))  # always forward
     assert series[0]["steer"] == 0 and series[-1]["steer"] > 10 and series[-1]["heading"] > 10
 
 
 def test_the_humanoid_waves_hello():
-    anim, series = _series("humanoid", "wave_hello", 361)
+    _anim, series = _series("humanoid", "wave_hello", 361)
     raise_ = [p["right_shoulder_raise"] for p in series]
     elbow = np.array([p["right_elbow"] for p in series])
     assert raise_[0] == 0 and max(raise_) >= 80 and raise_[-1] == 0   # the arm goes up and down again
@@ -128,7 +131,7 @@ def test_the_humanoid_waves_hello():
 
 
 def test_the_traffic_moves_off():
-    anim, series = _series("traffic", "move_off")
+    _anim, series = _series("traffic", "move_off")
     assert series[0]["distance"] == 0 and series[-1]["distance"] > 300
     assert {p["count"] for p in series} == {10}
 

@@ -8,6 +8,7 @@ import os
 import pytest
 
 from armature import animation, animation_frames, models, poses
+
 from conftest import animated_models, first_animation, run_cli
 
 MATRIX_TOLERANCE = 2e-3   # the .csg's 6 significant digits

@@ -12,6 +12,7 @@ import pytest
 
 from armature import animation, animation_scad, csg, models
 from armature.tree import world_matrices_recursive
+
 from conftest import ROOT, run_cli
 
 STEPS = 10

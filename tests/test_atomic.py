@@ -11,6 +11,7 @@ import time
 import pytest
 
 from armature import atomic, engine_choice, engines
+
 from conftest import ROOT, snapshot
 
 
@@ -33,28 +34,25 @@ def _umask():
 def test_target_keeps_the_earlier_file_on_failure(tmp_path):
     path = tmp_path / "a.stl"
     path.write_bytes(b"earlier")
-    with pytest.raises(RuntimeError):
-        with atomic.target(path) as tmp:
-            tmp.write_bytes(b"half")
-            raise RuntimeError("writer died")
+    with pytest.raises(RuntimeError), atomic.target(path) as tmp:
+        tmp.write_bytes(b"half")
+        raise RuntimeError("writer died")
     assert path.read_bytes() == b"earlier"
     assert [p.name for p in tmp_path.iterdir()] == ["a.stl"]
 
 
 def test_target_refuses_an_empty_result(tmp_path):
-    with pytest.raises(OSError, match="nothing was written"):
-        with atomic.target(tmp_path / "a.stl"):
-            pass
+    with pytest.raises(OSError, match="nothing was written"), atomic.target(tmp_path / "a.stl"):
+        pass
     assert list(tmp_path.iterdir()) == []
 
 
 def test_a_batch_is_all_or_nothing(tmp_path):
     (tmp_path / "a.stl").write_bytes(b"earlier")
-    with pytest.raises(RuntimeError):
-        with atomic.batch(tmp_path) as work:
-            (work / "a.stl").write_bytes(b"new")
-            (work / "b.stl").write_bytes(b"new")
-            raise RuntimeError("the second writer died")
+    with pytest.raises(RuntimeError), atomic.batch(tmp_path) as work:
+        (work / "a.stl").write_bytes(b"new")
+        (work / "b.stl").write_bytes(b"new")
+        raise RuntimeError("the second writer died")
     assert snapshot(tmp_path) == {"a.stl": snapshot(tmp_path)["a.stl"]}
     assert (tmp_path / "a.stl").read_bytes() == b"earlier"
     with atomic.batch(tmp_path) as work:

@@ -10,6 +10,7 @@ import trimesh
 
 from armature import canonical, export
 from armature.surfaces import union_meshes
+
 from conftest import snapshot
 
 

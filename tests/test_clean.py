@@ -7,10 +7,10 @@ import shutil
 import subprocess
 import sys
 
-from conftest import ROOT, export_pose, run_cli
+from armature import atomic, clean, export, models, poses
 from test_makefile import make, tree
 
-from armature import atomic, clean, export, models, poses
+from conftest import ROOT, export_pose, run_cli
 
 
 def _dead_pid() -> int:
@@ -47,7 +47,7 @@ def _folder_of_exports_and_other_things(folder, exported):
     for name in ("notes.txt", ".gitignore", "README.md", f"spaceship-{pose}-openscad.stl",
                  f"robot_arm-{pose}-openscad.stl.bak", f"robot_arm-{pose}-blender.stl", f"robot_arm-{pose}-openscad.txt",
                  f"Robot_arm-{pose}-openscad.stl", f"robot_arm-{pose}-openscad.STL", f"robot_arm-{pose}-x-openscad.stl",
-                 f"robot_arm--openscad.stl", f"robot_arm-{pose}-openscad.stl~", f".robot_arm-{pose}-openscad.stl.swp",
+                 "robot_arm--openscad.stl", f"robot_arm-{pose}-openscad.stl~", f".robot_arm-{pose}-openscad.stl.swp",
                  ".armature-notes", f".armature-{_dead_pid()}-has space"):
         (folder / name).write_bytes(b"the user's")
     (folder / f"robot_arm-{pose}-openscad.stl.d").mkdir()

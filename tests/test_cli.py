@@ -5,6 +5,7 @@ import json
 import pytest
 
 from armature import cli, frames, joints
+
 from conftest import run_cli
 
 

@@ -107,9 +107,15 @@ def test_every_symbol_of_the_table_is_drawn_and_every_drawn_one_listed(model):
     root = models.get(model).build(poses.resolve(model, first_pose(model)))
     drawn = {n.symbol for n in root.walk() if n.drawn}
     own = colors.table(model)
-    if own:  # a scene has none: its parts are its model's
-        assert set(own) == drawn, \
-            f"{paths.scad_file(model)}: {model}_colours() lists {sorted(own)}, drawn {sorted(drawn)}"
+    # A model that includes another's .scad (a scene of cars, the tray's figure) draws that model's
+    # symbols in that model's colours: its own table lists only its own symbols (a scene's none).
+    from armature import symbols
+
+    included = [p.stem for p in symbols.scad_sources(paths.scad_file(model)) if p.parent == paths.SCAD_DIR and p.stem != model]
+    theirs = {s for m in included for s in colors.table(m)}
+    assert set(own) <= drawn, f"{paths.scad_file(model)}: {model}_colours() lists {sorted(set(own) - drawn)}, not drawn"
+    assert drawn <= set(own) | theirs, \
+        f"{paths.scad_file(model)}: drawn {sorted(drawn - set(own) - theirs)} in no table ({model}, {included})"
     for node in root.walk():
         if node.drawn:
             assert node.color in colors.CSS, f"{model}: {node.name}: {node.color!r}"

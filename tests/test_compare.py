@@ -24,6 +24,7 @@ from armature.mesh import read
 from armature.models import humanoid, robot_arm
 from armature.shapes import cube, union
 from armature.tolerance import FILE_PRECISION
+
 from conftest import REPORTS, ROOT, export_pose, model_poses
 
 A_TO_B, B_TO_A = SURFACE_FIGURES
@@ -174,7 +175,7 @@ def test_a_2_by_2_mm_slot_through_the_car_body_in_car_py_alone_is_found(tmp_path
     _edit(root / "py" / "armature" / "models" / "car.py", "    return union(pieces)\n",
           "    slot = frames.translate((40, 0, BODY_BOTTOM + BODY_SIZE[2] / 2)) * cube((2, 2, BODY_SIZE[2] + 2),"
           " center=True)\n    return union(pieces).cut(slot)\n")
-    failed, report = _failed_parts(_compare_cli(root, "car", "cruise", "--whole", "parts"))
+    failed, _report = _failed_parts(_compare_cli(root, "car", "cruise", "--whole", "parts"))
     assert failed == ["chassis"]
 
 
@@ -282,7 +283,7 @@ def test_whole_surface_build123d_to_openscad_alone_fails(tmp_path):
 
     solids = posed_parts(robot_arm.build(poses.resolve("robot_arm", "wave")))
     scad_whole = surfaces.union_meshes([_rendered("robot_arm", "wave", n, tmp_path) for n in solids])
-    fused = union(list(solids.values()) + [frames.translate((0, 0, -10)) * cube((1, 1, 1))])
+    fused = union([*list(solids.values()), frames.translate((0, 0, -10)) * cube((1, 1, 1))])
     report = surfaces.compare_shape("whole", scad_whole, fused, compare.WHOLE_SAMPLE_SPACING)
     assert report.failed_figures == [B_TO_A], report.figures
 

@@ -10,8 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from conftest import ROOT
 import docs_check
+
+from conftest import ROOT
 
 
 def test_the_readme_is_short():

@@ -13,8 +13,9 @@ import pytest
 import trimesh
 
 from armature import engine_choice, engines, models, openscad, poses
-from armature.surfaces import vertex_distances
 from armature.mesh import read
+from armature.surfaces import vertex_distances
+
 from conftest import ARMATURE, ROOT, snapshot
 
 

@@ -1,14 +1,15 @@
 """armature.export: the files per model and pose, watertight, named parts, atomic."""
 
 import functools
-import zipfile
 import xml.etree.ElementTree as ET
+import zipfile
 
 import numpy as np
 import pytest
 import trimesh
 
 from armature import export, figures, models, poses, surfaces
+
 from conftest import cli_main, export_pose, snapshot
 
 PARTS = {"base", "lower_arm", "upper_arm", "gripper"}
@@ -95,7 +96,7 @@ crowd's wholes are compared pose by pose in test_compare). The union of
 every model's OpenSCAD 3MF, the crowd's too, is compared below."""
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _build123d_whole(model: str):
     """build123d's whole of the model's export pose: its placed symbols' union
     (made once a worker: two tests below read it, neither changes it)."""
@@ -157,8 +158,8 @@ def test_exported_whole_meshes_agree(model, exported, record):
     from armature import compare
     from armature.faceting import TESSELLATION_TOLERANCE
     from armature.mesh import read, surface_samples, tessellate
-    from armature.tolerance import FILE_PRECISION
     from armature.shapes import union
+    from armature.tolerance import FILE_PRECISION
     from armature.tree import posed_parts
 
     files = exported(model)

@@ -41,7 +41,7 @@ def test_a_torus_steps_round_by_its_outer_radius_and_its_tube_by_its_own(tmp_pat
     scad.write_text(f"include <{paths.SCAD_DIR / 'lib' / 'armature.scad'}>\ntorus(r_maj = {r_maj}, r_min = {r_min});\n")
     out = tmp_path / "t.stl"
     openscad.run(scad, out)
-    v = trimesh.load(out, process=True).vertices
+    v = trimesh.load_mesh(out, process=True).vertices
     steps = len(np.unique(np.round(np.degrees(np.arctan2(v[:, 1], v[:, 0])) % 360, 3)))
     assert steps == faceting.fragments(r_maj + r_min)   # not fragments(r_maj): 32 and 26, 19 and 13
     assert len(v) == steps * faceting.fragments(r_min)

@@ -24,6 +24,7 @@ from build123d import Color
 from armature import animation, gltf, models, poses, tree
 from armature.mesh import tessellate
 from armature.tree import world_matrices_recursive
+
 from conftest import ROOT, animated_models, cli_main, first_animation, run_cli, snapshot
 
 FPS = 24
@@ -216,7 +217,7 @@ def test_one_mesh_per_symbol_with_its_colour_in_its_own_frame(model, glbs):
         mesh = doc.meshes[node.mesh]
         assert mesh.name == part.symbol
         material = doc.materials[mesh.primitives[0].material]
-        assert material.pbrMetallicRoughness.baseColorFactor == pytest.approx(list(tuple(Color(part.color))), abs=1e-6)
+        assert material.pbrMetallicRoughness.baseColorFactor == pytest.approx(list(Color(part.color)), abs=1e-6)
     assert all(len(m) == 1 for m in symbols.values()), symbols     # every instance uses one mesh
     assert len(doc.meshes) == len(symbols)
     if model == "car":

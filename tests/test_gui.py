@@ -28,6 +28,7 @@ fonts-dejavu-core and openscad; a missing one is a failure, not a skip.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import select
@@ -128,17 +129,13 @@ class Gui:
         """OpenSCAD first, then Xvfb: each by its own process group, TERM then KILL."""
         for proc in reversed(self.procs):
             if proc.poll() is None:
-                try:
+                with contextlib.suppress(ProcessLookupError):
                     os.killpg(proc.pid, signal.SIGTERM)
-                except ProcessLookupError:
-                    pass
             try:
                 proc.wait(timeout=5)
             except subprocess.TimeoutExpired:
-                try:
+                with contextlib.suppress(ProcessLookupError):
                     os.killpg(proc.pid, signal.SIGKILL)
-                except ProcessLookupError:
-                    pass
                 proc.wait(timeout=5)
 
     # -- time and failure --------------------------------------------------

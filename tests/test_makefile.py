@@ -9,8 +9,9 @@ import subprocess
 
 import pytest
 
-from conftest import ROOT, snapshot
 from armature import models, poses
+
+from conftest import ROOT, snapshot
 
 MAKE_ENV = {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MFLAGS", "MAKELEVEL", "MAKEOVERRIDES")}
 """The test's environment without an outer make's (under `make test`, its command-line values would reach ours)."""

@@ -6,8 +6,8 @@ import trimesh
 from scipy.spatial import cKDTree
 
 from armature import models, poses
-from armature.surfaces import point_distances
 from armature.mesh import SAMPLE_SPACING, faces_of, surface_samples, tessellate, tessellate_faces
+from armature.surfaces import point_distances
 from armature.tree import posed_parts
 
 DISC_OF_1_MM2 = (1 / np.pi) ** 0.5   # radius of a disc of 1 mm2

@@ -15,6 +15,7 @@ import pytest
 
 from armature import colors, joints, mjcf, models, poses, robot, simulate, tree
 from armature.joints import is_scene
+
 from conftest import cli_main
 
 ROBOTS = [m for m in models.names() if not is_scene(m)]
@@ -47,7 +48,7 @@ def test_the_file_and_its_meshes(written):
 def test_bodies_joints_servos_and_constraints_are_the_robot_views(sims, model):
     sim = sims[model]
     mj, view = sim.mj, robot.view(model)
-    nodes = [n for n in models.get(model).build(poses.resolve(model, poses.available(model)[0])).walk()]
+    nodes = list(models.get(model).build(poses.resolve(model, poses.available(model)[0])).walk())
     assert [mj.body(i).name for i in range(1, mj.nbody)] == [n.name for n in nodes]
     for node in nodes:
         inertial = view.link(node.name).mass_properties

@@ -67,7 +67,8 @@ def test_walk_swings_arms_opposite_to_the_legs():
     assert np.sign(pose["left_shoulder"]) == -np.sign(pose["left_hip"])
     assert np.sign(pose["right_shoulder"]) == -np.sign(pose["right_hip"])
     w = _worlds("walk")
-    knee = lambda side: _point(w, f"{side}_lower_leg", (0, 0, 0))
+    def knee(side):
+        return _point(w, f"{side}_lower_leg", (0, 0, 0))
     front, back = sorted(("left", "right"), key=lambda s: -knee(s)[0])
     assert knee(front)[0] - knee(back)[0] > 10                      # mid-stride
 

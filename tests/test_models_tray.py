@@ -16,6 +16,7 @@ import numpy as np
 
 from armature import animation, animation_frames, models, poses
 from armature.tree import world_matrices_recursive
+
 from conftest import ROOT
 
 OBJECTS = ("teapot", "cup0", "cup1", "plate")

@@ -41,7 +41,7 @@ def test_a_run_past_its_time_is_killed_and_leaves_nothing(tmp_path):
     slow = "for (i = [0:60]) translate([i / 3, 0, 0]) sphere(r = 5, $fn = 90);\n"
     out = tmp_path / "slow.stl"
     out.write_bytes(b"earlier")
-    with pytest.raises(openscad.OpenSCADError, match="longer than 0.5 s"):
+    with pytest.raises(openscad.OpenSCADError, match=r"longer than 0\.5 s"):
         openscad.run(_scad(tmp_path, slow), out, timeout=0.5)
     assert out.read_bytes() == b"earlier"
     assert _leftovers(tmp_path) == []
@@ -75,7 +75,7 @@ def test_an_openscad_too_old_says_what_to_do(text, ok):
     if ok:
         assert openscad.check_version(text)[:2] >= (2021, 1)
     else:
-        with pytest.raises(openscad.OpenSCADError, match="2021.01 or newer|does not look like OpenSCAD"):
+        with pytest.raises(openscad.OpenSCADError, match=r"2021\.01 or newer|does not look like OpenSCAD"):
             openscad.check_version(text, "/opt/old/openscad")
 
 
@@ -84,7 +84,7 @@ def test_the_binary_is_2021_01_or_newer():
 
 
 def test_unknown_output_format_is_refused(tmp_path):
-    with pytest.raises(ValueError, match=".xyz"):
+    with pytest.raises(ValueError, match=r"\.xyz"):
         openscad.run(_scad(tmp_path, CUBE), tmp_path / "m.xyz")
 
 

@@ -2,6 +2,7 @@
 longer exist, and nothing else."""
 
 from armature import pictures
+
 from conftest import ROOT, run_cli
 
 FOREIGN = ["notes.png", "freecad-humanoid.png", "car-ghost.jpg", "car-bad name.png", "spaceship-x.png",

@@ -14,6 +14,7 @@ import trimesh
 
 from armature import csg, export, layout, models, posed, poses, symbols
 from armature.tree import world_matrices_recursive
+
 from conftest import tool
 
 SCENE = ("crowd", "small")
@@ -74,7 +75,7 @@ def test_one_instance_placed_wrong_is_seen(scene, tmp_path):
     name, group, m = lay.instances[-1]
     moved = m.copy()
     moved[0, 3] += 0.1
-    wrong = layout.Layout(lay.groups, lay.instances[:-1] + [(name, group, moved)])
+    wrong = layout.Layout(lay.groups, [*lay.instances[:-1], (name, group, moved)])
     a, b = tmp_path / "a.stl", tmp_path / "b.stl"
     unions = posed.group_unions(lay, mesh)
     posed.write_stl(a, lay, unions)

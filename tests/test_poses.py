@@ -5,6 +5,7 @@ import json
 import pytest
 
 from armature import paths, poses
+
 from conftest import pose_set, run_cli, snapshot
 
 

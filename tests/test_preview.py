@@ -4,6 +4,7 @@ import numpy as np
 from PIL import GifImagePlugin, Image
 
 from armature import animation, preview
+
 from conftest import run_cli
 
 

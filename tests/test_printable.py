@@ -14,8 +14,8 @@ import pytest
 import trimesh
 
 from armature import models, poses
-from conftest import export_pose, tool
 
+from conftest import export_pose, tool
 
 PRINTED = [m for m in models.names() if m != "crowd"]
 """The models whose every export is checked here: not the crowd, whose
@@ -55,7 +55,7 @@ def _admesh(path):
 
 @pytest.mark.parametrize("impl", ["openscad", "build123d"])
 def test_stl_passes_admesh(files, impl):
-    model, paths = files
+    _model, paths = files
     figures = _admesh(paths[f"{impl}.stl"])
     assert figures["Total disconnected facets"] == 0, figures
     assert figures["Degenerate facets"] == 0, figures

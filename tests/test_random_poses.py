@@ -21,6 +21,7 @@ import pytest
 
 from armature import compare, csg, joints, models, poses
 from armature.tree import world_matrices_recursive
+
 from conftest import SEED
 
 EXAMPLES = int(os.environ.get("ARMATURE_RANDOM_POSES", "3"))

@@ -21,6 +21,7 @@ import pytest
 from PIL import Image
 
 from armature import compare, mismatch, models, report
+
 from conftest import ARMATURE, ROOT, model_poses
 
 ELBOW = "translate([0, ELBOW_OFFSET, LOWER_ARM_LENGTH]) rotate([0, psi, 0]) {"

@@ -10,6 +10,7 @@ import pytest
 
 from armature import models, poses
 from armature.step import write_step
+
 from conftest import ROOT, model_poses, run_cli, tool
 
 VOLUME_RTOL = 1e-3

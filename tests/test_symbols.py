@@ -8,6 +8,7 @@ import pytest
 
 from armature import models, openscad, posed, poses, surfaces, symbols
 from armature.mesh import read
+
 from conftest import ROOT
 
 

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from armature import frames, poses, table
+
 from conftest import model_poses
 
 

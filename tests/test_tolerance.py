@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from armature import faceting
+from armature.frames import translate
 from armature.mesh import tessellate_faces
 from armature.shapes import cube, cylinder, sphere, union
-from armature.frames import translate
 from armature.tolerance import FILE_PRECISION, SHALLOW_ANGLE_CAP, surface_tolerance
 
 
@@ -26,7 +26,7 @@ def test_a_box_is_all_planes_held_to_the_precision():
 
 
 def test_a_cylinder_is_held_to_its_sagitta_and_its_caps_only_near_the_rim():
-    faced, tol = _tolerance(cylinder(10, 20))
+    _faced, tol = _tolerance(cylinder(10, 20))
     kinds = sorted(f.kind for f in tol.faces)
     assert kinds == ["cylinder", "plane", "plane"]
     side = next(f for f in tol.faces if f.kind == "cylinder")
@@ -53,7 +53,7 @@ def test_a_shallow_cut_widens_the_band_along_it_and_nowhere_else():
     near that circle the bound is widened (at most SHALLOW_ANGLE_CAP times),
     away from it each sphere keeps its own."""
     a, b = sphere(10), translate((19.5, 0, 0)) * sphere(10)
-    faced, tol = _tolerance(union(a, b))
+    _faced, tol = _tolerance(union(a, b))
     bound = max(f.bound for f in tol.faces)
     assert tol.zones.tolerance.max() > 2 * bound
     assert tol.zones.tolerance.max() <= FILE_PRECISION + SHALLOW_ANGLE_CAP * 2 * bound + 1e-9
@@ -86,7 +86,7 @@ def test_a_cut_torus_zones_its_cut_and_keeps_its_kind():
     and a curved edge (zoned) where they meet the torus."""
     from armature.shapes import intersection, torus
 
-    faced, tol = _tolerance(intersection(torus(20, 4), translate((-30, -30, -10)) * cube((40, 60, 20))))
+    _faced, tol = _tolerance(intersection(torus(20, 4), translate((-30, -30, -10)) * cube((40, 60, 20))))
     assert sorted({f.kind for f in tol.faces}) == ["plane", "torus"]
     assert len(tol.zones.points) > 0
 
@@ -95,6 +95,6 @@ def test_a_geosphere_is_all_planes_held_to_the_precision():
     """The same polyhedron on both sides: 320 planes, no curved edge."""
     from armature.shapes import geosphere
 
-    faced, tol = _tolerance(geosphere(10, 2))
+    _faced, tol = _tolerance(geosphere(10, 2))
     assert len(tol.faces) == 320 and {f.kind for f in tol.faces} == {"plane"}
     assert len(tol.zones.points) == 0 and tol.largest == FILE_PRECISION

@@ -5,8 +5,8 @@ import pytest
 
 from armature import csg, joints, models, poses
 from armature.frames import matrix
-from armature.tree import (Node, to_assembly, world_locations, world_matrices_recursive,
-                           world_matrices_stack)
+from armature.tree import Node, to_assembly, world_locations, world_matrices_recursive, world_matrices_stack
+
 from conftest import model_poses
 
 MATRIX_ATOL = 1e-4   # csg numbers have 6 significant digits
@@ -78,7 +78,8 @@ def test_find_reports_a_missing_node():
 def test_stack_traversal_of_a_branching_tree():
     from armature.frames import translate
 
-    leaf = lambda n, x: Node(n, translate((x, 0, 0)))
+    def leaf(n, x):
+        return Node(n, translate((x, 0, 0)))
     root = Node("r", translate((1, 0, 0)), children=[
         Node("a", translate((0, 1, 0)), children=[leaf("a1", 1), leaf("a2", 2)]), leaf("b", 5)])
     stack = world_matrices_stack(root)

@@ -15,6 +15,7 @@ import trimesh
 
 from armature import joints, models, poses, robot, tree, urdf
 from armature.joints import is_scene
+
 from conftest import run_cli, tool
 
 ROBOTS = [m for m in models.names() if not is_scene(m)]
@@ -53,7 +54,7 @@ def test_check_urdf_accepts_it(urdf_dir, model):
     assert "Successfully Parsed XML" in proc.stdout and "root Link: world" in proc.stdout
     root = models.get(model).build(poses.resolve(model, poses.available(model)[0]))
     for node in root.walk():
-        assert f"child(" in proc.stdout and f":  {node.name}\n" in proc.stdout, node.name
+        assert "child(" in proc.stdout and f":  {node.name}\n" in proc.stdout, node.name
 
 
 def _cfg(robot, pose):

@@ -17,6 +17,7 @@ imagemagick and openscad (``make setup``).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import select
 import shutil
@@ -51,10 +52,8 @@ def _start_xvfb(size: tuple[int, int], log: Path) -> tuple[subprocess.Popen, str
 
 def _stop(proc: subprocess.Popen) -> None:
     if proc.poll() is None:
-        try:
+        with contextlib.suppress(ProcessLookupError):
             os.killpg(proc.pid, signal.SIGTERM)
-        except ProcessLookupError:
-            pass
     try:
         proc.wait(timeout=5)
     except subprocess.TimeoutExpired:

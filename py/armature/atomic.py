@@ -17,8 +17,8 @@ import re
 import shutil
 import tempfile
 import threading
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Iterator
 
 _cancelled = threading.Event()
 

@@ -168,12 +168,11 @@ def rewrite(path: Path | str, meshes: bool = True) -> Path:
         raise ValueError(f"{path}: only .stl, .3mf and .step are made canonical")
     with zipfile.ZipFile(path) as z:
         entries = {info.filename: z.read(info) for info in z.infolist()}
-    with atomic.target(path) as tmp:
-        with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as z:
-            for name in sorted(entries):
-                body = entries[name]
-                if name.endswith(".model"):
-                    body = model_bytes(body, f"{path.name}/{name}", meshes)
-                z.writestr(zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0)), body,
-                           compress_type=zipfile.ZIP_DEFLATED)
+    with atomic.target(path) as tmp, zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as z:
+        for name in sorted(entries):
+            body = entries[name]
+            if name.endswith(".model"):
+                body = model_bytes(body, f"{path.name}/{name}", meshes)
+            z.writestr(zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0)), body,
+                       compress_type=zipfile.ZIP_DEFLATED)
     return path

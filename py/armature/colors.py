@@ -35,7 +35,7 @@ which OpenSCAD does not know) is refused, in the table and by :func:`rgba`.
 from __future__ import annotations
 
 import re
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 from armature import paths
@@ -252,7 +252,7 @@ def parse_table(text: str, model: str, source: str = "<scad>") -> dict[str, str]
     raise ValueError(f"{source}:{start + 1}: {model}_colours(): no closing '];'")
 
 
-@lru_cache(maxsize=None)
+@cache
 def _table_of_file(path: Path, mtime: float, model: str) -> dict[str, str]:
     return parse_table(path.read_text(encoding="utf-8"), model, str(path))
 

@@ -37,9 +37,9 @@ from __future__ import annotations
 
 import math
 import tempfile
+from collections.abc import Mapping
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
-from typing import Mapping
 
 import numpy as np
 import trimesh

@@ -23,8 +23,8 @@ import contextlib
 import os
 import sys
 import threading
+from collections.abc import Iterator
 from dataclasses import asdict, dataclass
-from typing import Iterator
 
 from armature.engines import BACKENDS, ENGINE_ENV, Engine, Missing, OpenSCADError, survey
 

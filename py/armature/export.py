@@ -43,10 +43,11 @@ export imports neither build123d nor trimesh.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING
 
 from armature import atomic, canonical, models, paths, poses
 

@@ -38,7 +38,7 @@ def fragments(r: float, fn: float = FN, fa: float = FA, fs: float = FS) -> int:
         raise ValueError(f"radius {r} is negative")
     if fn > 0:
         return max(int(fn), 3)
-    return int(math.ceil(max(min(360.0 / fa, 2 * math.pi * r / fs), 5)))
+    return math.ceil(max(min(360.0 / fa, 2 * math.pi * r / fs), 5))
 
 
 def sagitta(r: float, fn: float = FN, fa: float = FA, fs: float = FS) -> float:

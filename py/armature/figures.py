@@ -11,8 +11,9 @@ Markdown and JSON reports by :mod:`armature.report`.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Iterable
+from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
     import trimesh
@@ -184,7 +185,7 @@ def failing_kinds(part: PartReport, direction: str = "") -> list[tuple[str, floa
         m[0] = max(m[0], row.largest)
         m[1] = min(m[1], row.tolerance[0])
         m[2] = max(m[2], row.tolerance[1])
-    return sorted(((k, *v) for k, v in merged.items()), key=lambda r: -r[1])
+    return sorted(((k, v[0], v[1], v[2]) for k, v in merged.items()), key=lambda r: -r[1])
 
 
 def _span(lo: float, hi: float) -> str:
@@ -249,7 +250,7 @@ class Report:
         return {"model": self.model, "pose": self.pose, "ok": self.ok, "failed": self.failed,
                 "parts": [_part_dict(p) for p in self.parts],
                 "whole": _part_dict(self.whole) if self.whole else None,
-                "tolerance_per_face_kind": [r for r in self.face_kinds()]}
+                "tolerance_per_face_kind": list(self.face_kinds())}
 
     def face_kinds(self) -> list[dict]:
         """Over every part (not the whole): per face kind, the samples, the

@@ -25,8 +25,9 @@ numbers. :func:`rotate` uses ``Extrinsic.XYZ``, which equals OpenSCAD's.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import asdict, dataclass
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 from armature import paths
@@ -191,12 +191,12 @@ def customizer_names(text: str) -> set[str]:
     return {a.name for a in _assignments(text) if a.tab != "Hidden" and _LITERAL.match(a.value)}
 
 
-@lru_cache(maxsize=None)
+@cache
 def _parameters_of_file(path: Path, mtime: float) -> tuple[Parameter, ...]:
     return tuple(parse_parameters(path.read_text(encoding="utf-8"), str(path)))
 
 
-@lru_cache(maxsize=None)
+@cache
 def _fixed_of_file(path: Path, mtime: float) -> dict[str, str]:
     return parse_fixed(path.read_text(encoding="utf-8"))
 

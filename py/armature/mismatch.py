@@ -40,7 +40,6 @@ import trimesh
 from armature import atomic, openscad
 from armature.figures import Figure, PartReport, Report
 
-
 COLOURS: dict[str, tuple[float, float, float]] = {
     "openscad": (0.96, 0.47, 0.05),
     "build123d": (0.10, 0.42, 0.92),

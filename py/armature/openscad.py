@@ -24,12 +24,12 @@ import signal
 import subprocess
 import tempfile
 import threading
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Mapping
 
 from armature import atomic, engine_choice
-from armature.joints import customizer_names
 from armature.engines import MIN_VERSION, OpenSCAD, OpenSCADError, check_version, find  # noqa: F401
+from armature.joints import customizer_names
 
 DEFAULT_TIMEOUT = float(os.environ.get("ARMATURE_OPENSCAD_TIMEOUT", "600"))
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import sys
 import time
-from typing import Callable, TextIO
+from collections.abc import Callable
+from typing import TextIO
 
 AFTER = 1.0
 """Seconds a job runs before its progress shows (a quick one stays silent)."""

@@ -18,9 +18,9 @@ import json
 import math
 import os
 import platform
+from collections.abc import Sequence
 from importlib import metadata
 from pathlib import Path
-from typing import Sequence
 
 from armature import atomic, openscad
 from armature.figures import Figure, PartReport, Report

@@ -51,8 +51,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from armature import joints, models
-from armature.joints import Parameter
 from armature.frames import Joint, compose, matrix
+from armature.joints import Parameter
 
 if TYPE_CHECKING:
     from build123d import Shape

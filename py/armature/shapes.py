@@ -18,8 +18,9 @@ The symbol set of the lecture: :func:`cylinder` (a cone with ``r1``,
 from __future__ import annotations
 
 import math
-from functools import lru_cache
-from typing import TYPE_CHECKING, Sequence
+from collections.abc import Sequence
+from functools import cache
+from typing import TYPE_CHECKING
 
 from armature import faceting
 from armature.frames import rotate, translate
@@ -100,7 +101,7 @@ def slab(size: Sequence[float]) -> Shape:
     return translate((-x / 2, -y / 2, 0)) * cube((x, y, z))
 
 
-@lru_cache(maxsize=None)
+@cache
 def ellipsoid(r: tuple[float, float, float]) -> Shape:
     """``ellipsoid([rx, ry, rz])`` of the OpenSCAD lib, faceted as OpenSCAD facets it.
 
@@ -151,8 +152,12 @@ def polyhedron(polygons: Sequence[Sequence[tuple[float, float, float]]]) -> Shap
         ValueError: the polygons do not close into a solid.
     """
     from build123d import Solid
-    from OCP.BRepBuilderAPI import (BRepBuilderAPI_MakeFace, BRepBuilderAPI_MakePolygon, BRepBuilderAPI_MakeSolid,
-                                    BRepBuilderAPI_Sewing)
+    from OCP.BRepBuilderAPI import (
+        BRepBuilderAPI_MakeFace,
+        BRepBuilderAPI_MakePolygon,
+        BRepBuilderAPI_MakeSolid,
+        BRepBuilderAPI_Sewing,
+    )
     from OCP.gp import gp_Pnt
     from OCP.TopoDS import TopoDS
 
@@ -261,7 +266,7 @@ def geosphere_triangles(r: float, subdivisions: int) -> list[tuple[tuple[float, 
         raise ValueError(f"geosphere(r={r}, subdivisions={subdivisions!r}): need r > 0 and a whole 0 to "
                          f"{GEOSPHERE_MAX_SUBDIVISIONS}")
     corners = [_unit(p) for p in ICOSAHEDRON_CORNERS]
-    tris = [tuple(corners[i] for i in f) for f in ICOSAHEDRON_FACES]
+    tris = [(corners[f[0]], corners[f[1]], corners[f[2]]) for f in ICOSAHEDRON_FACES]
     for _ in range(subdivisions):
         split = []
         for a, b, c in tris:
@@ -271,7 +276,7 @@ def geosphere_triangles(r: float, subdivisions: int) -> list[tuple[tuple[float, 
     return [tuple((r * p[0], r * p[1], r * p[2]) for p in t) for t in tris]
 
 
-@lru_cache(maxsize=None)
+@cache
 def geosphere(r: float, subdivisions: int = 2) -> Shape:
     """``geosphere(r, subdivisions)`` of the OpenSCAD lib: an icosphere, centred.
 
@@ -289,7 +294,7 @@ def geosphere(r: float, subdivisions: int = 2) -> Shape:
     return polyhedron(geosphere_triangles(r, subdivisions))
 
 
-@lru_cache(maxsize=None)
+@cache
 def teapot(size: float) -> Shape:
     """``teapot(size)`` of the OpenSCAD lib: a teapot built from the other symbols.
 
@@ -354,7 +359,7 @@ def union(*shapes: Shape | Sequence[Shape]) -> Shape:
     """Fuse shapes (or lists of shapes) into one solid, like OpenSCAD's union()."""
     flat: list[Shape] = []
     for s in shapes:
-        flat.extend(s if isinstance(s, (list, tuple)) else [s])
+        flat.extend(s if isinstance(s, Sequence) else [s])
     if not flat:
         raise ValueError("union() of nothing")
     if len(flat) == 1:

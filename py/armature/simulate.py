@@ -30,9 +30,9 @@ import csv
 import io
 import math
 import os
-from typing import Any
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 

@@ -11,8 +11,8 @@ is made from the Python tree and from OpenSCAD's evaluated tree
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Mapping
 from dataclasses import asdict, dataclass
-from typing import Iterable, Mapping
 
 import numpy as np
 

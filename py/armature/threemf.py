@@ -20,7 +20,8 @@ are build123d ``Color`` names, read by :func:`armature.colors.rgba`.
 from __future__ import annotations
 
 import ctypes
-from typing import Iterable, Mapping, Protocol, Sequence
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Protocol
 
 import numpy as np
 

@@ -239,7 +239,7 @@ def _edge_points(edge, spacing: float) -> np.ndarray:
     curve = BRepAdaptor_Curve(edge)
     a, b = curve.FirstParameter(), curve.LastParameter()
     length = GCPnts_AbscissaPoint.Length_s(curve)
-    count = max(int(math.ceil(length / spacing)) + 1, 2)
+    count = max(math.ceil(length / spacing) + 1, 2)
     pts = [curve.Value(a + (b - a) * i / (count - 1)) for i in range(count)]
     return np.array([(p.X(), p.Y(), p.Z()) for p in pts])
 
@@ -258,12 +258,14 @@ def surface_tolerance(shape, faced) -> SurfaceTolerance:
         ValueError: the shape is not meshed.
     """
     from OCP.BRepAdaptor import BRepAdaptor_Surface
+    from OCP.collections import (
+        IndexedDataMap_TopoDS_Shape_List_TopoDS_Shape_TopTools_ShapeMapHasher as TopTools_IndexedDataMapOfShapeListOfShape,
+    )
+    from OCP.collections import IndexedMap_TopoDS_Shape_TopTools_ShapeMapHasher as TopTools_IndexedMapOfShape
+    from OCP.gp import gp_Pnt
     from OCP.TopAbs import TopAbs_EDGE, TopAbs_FACE
     from OCP.TopExp import TopExp
     from OCP.TopoDS import TopoDS
-    from OCP.gp import gp_Pnt
-    from OCP.collections import IndexedDataMap_TopoDS_Shape_List_TopoDS_Shape_TopTools_ShapeMapHasher as TopTools_IndexedDataMapOfShapeListOfShape
-    from OCP.collections import IndexedMap_TopoDS_Shape_TopTools_ShapeMapHasher as TopTools_IndexedMapOfShape
 
     from armature.mesh import faces_of
 

@@ -18,12 +18,13 @@ placement as a build123d Location, holding the part's geometry (labelled
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Callable, Iterator, Sequence, cast
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
-from armature.frames import Joint, Place, compose, matrix
+from armature.frames import Joint, Place, compose
 
 if TYPE_CHECKING:  # the tree itself needs no build123d: its frames are numpy (armature.frames)
     from build123d import Compound, Location, Shape
@@ -56,7 +57,7 @@ class Node:
     name: str
     location: Place | Sequence[Place | Joint]
     geometry: Shape | Callable[[], Shape] | None = None
-    children: list["Node"] = field(default_factory=list)
+    children: list[Node] = field(default_factory=list)
     color: str = "gray"
     symbol: str = ""
     chain: tuple[Place | Joint, ...] = field(default=(), init=False)
@@ -105,13 +106,13 @@ class Node:
         """The joints in the node's chain, parent side first."""
         return tuple(f for f in self.chain if isinstance(f, Joint))
 
-    def walk(self) -> Iterator["Node"]:
+    def walk(self) -> Iterator[Node]:
         """Every node of the subtree, depth first, parents before children."""
         yield self
         for child in self.children:
             yield from child.walk()
 
-    def find(self, name: str) -> "Node":
+    def find(self, name: str) -> Node:
         """The node called ``name`` in this subtree.
 
         Raises:

@@ -34,8 +34,15 @@ import numpy as np
 import trimesh
 
 from armature.mesh import FacedMesh
-from armature.tolerance import (EdgeZone, FaceTolerance, SurfaceTolerance, edge_factor, edge_reach,
-                                edge_spacing, edge_tolerance)
+from armature.tolerance import (
+    EdgeZone,
+    FaceTolerance,
+    SurfaceTolerance,
+    edge_factor,
+    edge_reach,
+    edge_spacing,
+    edge_tolerance,
+)
 
 
 @dataclass(frozen=True)

@@ -13,6 +13,7 @@ from types import ModuleType
 
 from armature import paths
 
+
 def names() -> tuple[str, ...]:
     """The model names, sorted: every ``scad/<name>.scad`` (no build123d import).
 

@@ -30,9 +30,10 @@ The colours are the .scad file's table, ``car_colours()``
 
 from __future__ import annotations
 
-from functools import lru_cache
 import math
-from typing import TYPE_CHECKING, Callable, Mapping
+from collections.abc import Callable, Mapping
+from functools import cache
+from typing import TYPE_CHECKING
 
 from armature import colors, frames
 from armature.shapes import cube, cylinder, hub, radial_array, slab, union
@@ -236,7 +237,7 @@ def rear_right_wheel(spin: float, wheel: Shape | Callable[[], Shape], *children:
     return Node(f"{prefix}rear_right_wheel", chain, wheel, list(children), colors.of(NAME, "wheel"), "wheel")
 
 
-@lru_cache(maxsize=None)
+@cache
 def _wheel_shape() -> Shape:
     """The wheel symbol (``wheel_shape()`` of the .scad): centred, axle along Y.
 
@@ -249,7 +250,7 @@ def _wheel_shape() -> Shape:
     return union(tyre, rim, hub(HUB_RADIUS, HUB_WIDTH), frames.rotate((90, 0, 0)) * spokes)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _chassis_shape() -> Shape:
     """The chassis symbol (``_chassis_shape()`` of the .scad), frame on the ground."""
     pieces = [

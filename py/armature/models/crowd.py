@@ -18,7 +18,7 @@ the humanoid's six shapes (its symbols), built once.
 from __future__ import annotations
 
 import math
-from typing import Mapping
+from collections.abc import Mapping
 
 from armature import frames
 from armature.models import humanoid as _humanoid
@@ -49,7 +49,7 @@ def wave_swing(phase: float, column: int) -> float:
 def figure_pose(phase: float, column: int) -> dict[str, float]:
     """The humanoid pose of a figure in ``column``: every joint 0 but both
     shoulders, swung forward (negative) by :func:`wave_swing`."""
-    pose = {p: 0.0 for p in _HUMANOID_JOINTS}
+    pose = dict.fromkeys(_HUMANOID_JOINTS, 0.0)
     pose["left_shoulder"] = pose["right_shoulder"] = -wave_swing(phase, column)
     return pose
 

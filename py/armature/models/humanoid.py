@@ -52,8 +52,9 @@ the .scad file's table, ``humanoid_colours()`` (:func:`armature.colors.of`).
 
 from __future__ import annotations
 
-from functools import lru_cache
-from typing import TYPE_CHECKING, Mapping
+from collections.abc import Mapping
+from functools import cache
+from typing import TYPE_CHECKING
 
 from armature import colors, frames
 from armature.shapes import cube, cylinder, ellipsoid, hub, sphere, union
@@ -291,7 +292,7 @@ def _limb(length: float, radii: tuple[float, float]) -> Shape:
     return frames.translate((0, 0, -length)) * cylinder(length, r1=radii[0], r2=radii[1])
 
 
-@lru_cache(maxsize=None)
+@cache
 def _torso_shape() -> Shape:
     """Pelvis cylinder, chest ellipsoid, collar bar and neck, in the torso's frame."""
     return union(
@@ -302,7 +303,7 @@ def _torso_shape() -> Shape:
     )
 
 
-@lru_cache(maxsize=None)
+@cache
 def _head_shape() -> Shape:
     """Skull ellipsoid and nose, in the head's frame (origin on the neck pivot)."""
     return union(
@@ -311,7 +312,7 @@ def _head_shape() -> Shape:
     )
 
 
-@lru_cache(maxsize=None)
+@cache
 def _upper_arm_shape() -> Shape:
     """The symbol ``upper_arm``: shoulder ball, tapered arm, elbow ball, hanging along -Z."""
     return union(
@@ -321,7 +322,7 @@ def _upper_arm_shape() -> Shape:
     )
 
 
-@lru_cache(maxsize=None)
+@cache
 def _lower_arm_shape() -> Shape:
     """The symbol ``lower_arm``: tapered forearm and a ball of a hand, hanging along -Z."""
     return union(
@@ -330,7 +331,7 @@ def _lower_arm_shape() -> Shape:
     )
 
 
-@lru_cache(maxsize=None)
+@cache
 def _upper_leg_shape() -> Shape:
     """The symbol ``upper_leg``: tapered thigh and the knee ball, hanging along -Z."""
     return union(
@@ -339,7 +340,7 @@ def _upper_leg_shape() -> Shape:
     )
 
 
-@lru_cache(maxsize=None)
+@cache
 def _lower_leg_shape() -> Shape:
     """The symbol ``lower_leg``: tapered shin and a block of a foot, pointing forward (+X)."""
     return union(

@@ -19,8 +19,8 @@ must equal the .scad file's, which the comparison holds. The colours are the
 
 from __future__ import annotations
 
-from functools import lru_cache
-from typing import Mapping
+from collections.abc import Mapping
+from functools import cache
 
 from armature import colors, frames
 from armature.shapes import cube, cylinder, hub, slab, union
@@ -95,7 +95,7 @@ def gripper(*children: Node) -> Node:
     return Node("gripper", loc, _gripper_shape, list(children), colors.of(NAME, "gripper"))
 
 
-@lru_cache(maxsize=None)
+@cache
 def _base_shape():
     pieces = [
         cylinder(BASE_PLATE_HEIGHT, BASE_RADIUS),
@@ -108,7 +108,7 @@ def _base_shape():
     return union(pieces)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _lower_arm_shape():
     pin_w = ELBOW_OFFSET + UPPER_ARM_SECTION[1]
     return union(
@@ -119,7 +119,7 @@ def _lower_arm_shape():
     )
 
 
-@lru_cache(maxsize=None)
+@cache
 def _upper_arm_shape():
     return union(
         hub(UPPER_HUB_RADIUS, UPPER_ARM_SECTION[1]),
@@ -128,7 +128,7 @@ def _upper_arm_shape():
     )
 
 
-@lru_cache(maxsize=None)
+@cache
 def _gripper_shape():
     pieces = [frames.translate((0, -PALM_SIZE[1] / 2, -PALM_SIZE[2] / 2)) * cube(PALM_SIZE)]
     for side in (-1, 1):

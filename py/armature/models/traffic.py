@@ -15,7 +15,7 @@ chassis and one wheel, built once and shared by every car.
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 from armature import frames
 from armature.models import car as _car

@@ -18,8 +18,8 @@ on its floor, so they go wherever it goes.
 
 from __future__ import annotations
 
-from functools import lru_cache
-from typing import Mapping
+from collections.abc import Mapping
+from functools import cache
 
 from armature import colors, frames
 from armature.models import humanoid as h
@@ -87,22 +87,22 @@ def on_tray(name: str, at: tuple[float, float], shape, symbol: str = "") -> Node
                 colors.of(NAME, symbol or name), symbol)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _tray_shape():
     return union(cylinder(TRAY_THICKNESS, TRAY_RADIUS), tube(TRAY_RIM[0], TRAY_RADIUS, TRAY_RADIUS - TRAY_RIM[1]))
 
 
-@lru_cache(maxsize=None)
+@cache
 def _teapot_shape():
     return teapot(TEAPOT_SIZE)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _cup_shape():
     return union(tube(CUP_HEIGHT, CUP_RADIUS, CUP_RADIUS - CUP_WALL),
                  cylinder(CUP_BOTTOM, CUP_RADIUS - CUP_WALL + 0.5))
 
 
-@lru_cache(maxsize=None)
+@cache
 def _plate_shape():
     return cylinder(PLATE_HEIGHT, PLATE_RADIUS)
