@@ -110,7 +110,11 @@ ifneq ($(filter animate,$(MAKECMDGOALS)),)
   endif
 endif
 ifneq ($(filter export _export,$(MAKECMDGOALS)),)
-  ifeq ($(value POSE),)
+  ifneq ($(filter fcstd,$(subst $(_comma), ,$(value FORMAT))),)
+    ifneq ($(value FORMAT),fcstd)
+      $(error FORMAT='$(value FORMAT)': fcstd (FreeCAD documents, every pose in one) goes alone: make export FORMAT=fcstd [MODEL=<model>])
+    endif
+  else ifeq ($(value POSE),)
     $(error usage: make export POSE=<pose> [MODEL=<model>] [POSES=<file.json>] [OUT=<folder>])
   endif
 endif
@@ -208,9 +212,14 @@ $(BLENDER_STAMP): | $(STAMP)
 $(ACTIONLINT): | $(STAMP)
 	GOBIN="$(abspath $(VENV)/bin)" GOFLAGS=-modcacherw go install github.com/rhysd/actionlint/cmd/actionlint@$(ACTIONLINT_VERSION)
 
-export: setup ## Write posed STL and 3MF of both implementations to OUT (exports/): POSE=wave [MODEL=...] [POSES=file.json] [FORMAT=stl,3mf,step,glb]
+export: setup ## Write posed STL and 3MF of both implementations to OUT (exports/): POSE=wave [MODEL=...] [POSES=file.json] [FORMAT=stl,3mf,step,glb]; FORMAT=fcstd: OUT/<model>.FCStd, every pose
+ifeq ($(value FORMAT),fcstd)
+	@for m in $(if $(MODEL),"$$MODEL",$(_MODELS)); do \
+	  $(ARMATURE) freecad "$$m" --out="$$OUT" $(if $(POSES),--poses="$$POSES") || exit $$?; done
+else
 	@models="$$($(ARMATURE) plan "$$POSE" $(if $(MODEL),--model "$$MODEL") $(if $(POSES),--poses="$$POSES") | tr '\n' ' ')"; \
 	$(MAKE) --no-print-directory $(if $(filter -j%,$(MAKEFLAGS)),,-j2) --output-sync=target _export EXPORT_MODELS="$$models"
+endif
 
 # One grouped rule per model: the files of a model in POSE (FORMAT's) are rebuilt
 # together, and only when the model's .scad, the lib, its pose file or the

@@ -12,6 +12,8 @@ folder itself (never below it) only when its name is one the kit makes:
   (a link or a folder of that name is not the kit's);
 - a glTF, ``<model>-<name>.glb``: a pose's (``export --format glb``,
   ``armature gltf``) or an animation's (``armature animate``);
+- a FreeCAD document of ``armature freecad``, ``<model>.FCStd`` or a
+  scene's ``<model>-count<N>.FCStd`` (:mod:`armature.fcstd`);
 - a temporary of :func:`armature.atomic.target` left by a killed run,
   ``.<export stem>.<random>.tmp.<ext>``;
 - a work folder of :func:`armature.atomic.batch`, ``.armature-<pid>-<random>``,
@@ -65,12 +67,15 @@ def _patterns() -> list[tuple[str, re.Pattern[str]]]:
     model = "|".join(re.escape(m) for m in models.names())
     stem = rf"(?:{model})-{_NAME}-(?:{'|'.join(IMPLEMENTATIONS)})"
     ext = "|".join(re.escape(e) for e in EXTENSIONS)
+    fcstd = rf"(?:{model})(?:-count\d+)?"  # armature freecad: <model>.FCStd, a scene's <model>-count<N>.FCStd
     tree = rf"(?:{model})-{_NAME}"  # the glTF of a pose or an animation: one tree, no implementation
     return [
         ("export", re.compile(rf"{stem}\.(?:{ext})")),
         ("export", re.compile(rf"{tree}\.glb")),
         ("temporary", re.compile(rf"\.{stem}\.{_RANDOM}\.tmp\.(?:{ext})")),
         ("temporary", re.compile(rf"\.{tree}\.{_RANDOM}\.tmp\.glb")),
+        ("export", re.compile(rf"{fcstd}\.FCStd")),
+        ("temporary", re.compile(rf"\.{fcstd}\.{_RANDOM}\.tmp\.FCStd")),
     ]
 
 

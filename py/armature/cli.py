@@ -12,6 +12,7 @@
     armature render MODEL POSE --out F.png [--view front|side|iso]
     armature pictures [--model M] [--out DIR]   every pose to DIR/<model>-<pose>.png; removes those of gone poses
     armature compare MODEL [POSE] [--poses F] [--json] [--whole openscad|parts|none] [--report DIR]
+    armature freecad MODEL [--out DIR] [--poses F]   DIR/<model>.FCStd, posed by its Pose sheet (docs/freecad-document.md)
     armature clean [--out DIR] [--dry-run]      remove the kit's exports from DIR, nothing else
     armature engines [--json]                   the OpenSCAD engines found, and which one renders
     armature animations MODEL [--poses F] [--json]   the animations of a model and their keyframes
@@ -113,6 +114,12 @@ def build_parser() -> argparse.ArgumentParser:
     _engine_arg(p)
     p.add_argument("--format", default="stl,3mf", metavar="LIST",
                    help="comma list of stl, 3mf, step, glb (default stl,3mf; OpenSCAD writes no STEP; glb: the tree, <model>-<pose>.glb)")
+
+    p = sub.add_parser("freecad", help="write the model as a parametric FreeCAD document, DIR/<model>.FCStd, "
+                                       "posed by its Pose sheet (a scene: <model>-count<N>.FCStd per count)")
+    _model_arg(p)
+    _poses_arg(p)
+    p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default exports/)")
 
     p = sub.add_parser("urdf", help="write the model's URDF: links, joints and limits, meshes in metres")
     _model_arg(p)
@@ -326,6 +333,14 @@ def _cmd_export(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_freecad(args: argparse.Namespace) -> int:
+    from armature import fcstd
+
+    for path in fcstd.write(args.model, args.out, args.poses):
+        print(path)
+    return 0
+
+
 def _cmd_urdf(args: argparse.Namespace) -> int:
     from armature import urdf
 
@@ -428,7 +443,7 @@ def _cmd_engines(args: argparse.Namespace) -> int:
 
 
 _COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan, "export": _cmd_export,
-             "urdf": _cmd_urdf,
+             "urdf": _cmd_urdf, "freecad": _cmd_freecad,
              "tree": _cmd_tree, "table": _cmd_table, "render": _cmd_render, "pictures": _cmd_pictures,
              "compare": _cmd_compare, "clean": _cmd_clean, "animations": _cmd_animations,
              "animate": _cmd_animate, "scad-animations": _cmd_scad_animations,

@@ -1,0 +1,545 @@
+"""FreeCAD, parametric: the model posed inside FreeCAD by its own expressions.
+
+``armature freecad MODEL`` writes ``<model>.FCStd``, the tree once more in
+FreeCAD 0.20's own terms, made by ``freecadcmd`` running
+:mod:`armature.fcstd_build` on a plan this module computes:
+
+- a spreadsheet ``Pose``, a FreeCAD configuration table: row 1 the header
+  (``A1`` = ``pose``, then one column per parameter, headed with its name),
+  row 2 the chosen pose (cells aliased by parameter name: every expression
+  reads them), then one row per pose of ``poses/<model>.json`` in the file's
+  order; the outermost ``App::Part``, labelled with the model's name, has the
+  enumeration ``Pose`` that picks the row;
+- a spreadsheet ``Joints``: each parameter's minimum, maximum, step, default,
+  description and Customizer tab;
+- one ``App::Part`` per node, labelled with the node's name, nested as the
+  tree, its placement the node's ``M_local`` with the joint angles bound by
+  expressions to the row-2 aliases. One FreeCAD placement is a translation
+  then a rotation (``T * R``) whose angle alone may be bound, so a chain of
+  factors is cut into frames (:func:`frames_of`): a frame takes fixed
+  factors (multiplied into one placement) or a translation then one joint;
+  the frames before the last are ``App::Part`` s labelled
+  ``<node>__<joint>`` around the node's own;
+- each symbol once, under a group ``Symbols``: FreeCAD's own OpenSCAD
+  importer (``importCSG``) on OpenSCAD's CSG of the symbol's shape module
+  (native ``Part::Cylinder``, ``Part::Box``, ``Part::Fuse`` ... features), or,
+  where the CSG holds a non-uniform ``scale()`` (the humanoid's ellipsoids,
+  which importCSG can only freeze into a non-parametric shape), the kit's
+  exact build123d solid as a ``Part::Feature``; a node shows its symbol
+  through an ``App::Link``.
+
+A scene (the traffic, the crowd) changes its layout with ``count``: one
+document holds one count (``<model>-count<N>.FCStd``), listing the poses of
+that count; ``spacing`` is bound to the sheet like a joint. The crowd's arm
+swing, a function of ``phase`` and the figure's column, is an expression of
+its own (:func:`_crowd_driver`).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import subprocess
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Mapping
+
+import numpy as np
+
+from armature import atomic, joints, models, paths, poses
+from armature.frames import Joint, Place
+from armature.tree import Node
+
+FREECAD = "freecadcmd"
+"""FreeCAD's command-line program (Debian's ``freecad`` package)."""
+
+OPENSCAD_MOD = ("/usr/share/freecad/Mod/OpenSCAD", "/usr/lib/freecad/Mod/OpenSCAD")
+"""Where Debian's FreeCAD keeps its OpenSCAD importer (``importCSG``)."""
+
+TIMEOUT = float(os.environ.get("ARMATURE_FREECAD_TIMEOUT", "1800"))
+"""Seconds a freecadcmd run may take (the stadium's document takes minutes)."""
+
+SHEET = "Pose"
+JOINT_SHEET = "Joints"
+FIRST_POSE_ROW = 3
+
+
+class FreeCADError(OSError):
+    """freecadcmd is missing, or its run failed (the message is one line)."""
+
+
+def freecadcmd() -> str:
+    """The path of ``freecadcmd``.
+
+    Raises:
+        FreeCADError: it is not installed (one line: what to install).
+    """
+    path = os.environ.get("ARMATURE_FREECADCMD") or shutil.which(FREECAD)
+    if not path or not Path(path).exists():
+        raise FreeCADError("freecadcmd is missing: install FreeCAD 0.20 (`make setup`, Debian's freecad package)")
+    return path
+
+
+def column(i: int) -> str:
+    """The spreadsheet column of 0-based index ``i``: A, B, ..., Z, AA, AB, ..."""
+    name = ""
+    i += 1
+    while i:
+        i, r = divmod(i - 1, 26)
+        name = chr(ord("A") + r) + name
+    return name
+
+
+def document_name(model: str, count: int | None = None) -> str:
+    """The FCStd's file name: ``<model>.FCStd``, a scene's ``<model>-count<N>.FCStd``."""
+    return f"{model}.FCStd" if count is None else f"{model}-count{count}.FCStd"
+
+
+def layouts(model: str, poses_file: Path | str | None = None) -> dict[int | None, list[str]]:
+    """The documents of a model: count (``None`` for a model that is no
+    scene) -> the pose names of that count, in file order."""
+    table = poses.resolve_all(model, poses_file)
+    if not joints.is_scene(model):
+        return {None: list(table)}
+    out: dict[int | None, list[str]] = {}
+    for name, pose in table.items():
+        out.setdefault(int(pose["count"]), []).append(name)
+    return out
+
+
+# --- frames: a node's chain of factors as FreeCAD placements ------------------------------------------------
+
+
+@dataclass
+class Frame:
+    """One FreeCAD placement of a node's chain.
+
+    Attributes:
+        label: the App::Part's label (the node's name for its last frame).
+        matrix: (4, 4) float, the placement at the plan's pose.
+        expressions: FreeCAD property path -> expression
+            (``{".Placement.Rotation.Angle": "Pose.phi * 1 deg"}``).
+        axis: the rotation axis, for a frame whose angle is bound.
+        joints: the joints of the frame (names).
+    """
+
+    label: str
+    matrix: np.ndarray
+    expressions: dict[str, str] = field(default_factory=dict)
+    axis: tuple[float, float, float] | None = None
+    joints: list[str] = field(default_factory=list)
+
+
+def _fixed(factor: Place | Joint) -> bool:
+    return isinstance(factor, Place)
+
+
+def _number(v: float) -> str:
+    text = repr(float(v))
+    return f"({text})" if text.startswith("-") else text
+
+
+def frames_of(node: Node, joint_expr: Callable[[Joint], str | None],
+              scaled: Mapping[int, str] | None = None) -> list[Frame]:
+    """The FreeCAD placements of ``node``'s chain, parent side first; their
+    product is the node's ``M_local``.
+
+    Args:
+        node: the node.
+        joint_expr: a joint -> the expression of its value (degrees, or mm
+            for a slide), or ``None`` for a joint held fixed at its value.
+        scaled: factor index -> an expression of the translation of that
+            fixed factor, a vector in mm (``"-225 * Pose.spacing"`` per
+            coordinate, ``"x;y;z"``), for a scene's layout.
+
+    Returns:
+        One :class:`Frame` per placement; the last is labelled with the node's name.
+    """
+    scaled = dict(scaled or {})
+    groups: list[dict] = []
+    current: dict | None = None
+    for k, factor in enumerate(node.chain):
+        expr = joint_expr(factor) if isinstance(factor, Joint) else None
+        bound_translate = k in scaled
+        if isinstance(factor, Joint) and expr is None:
+            factor = factor.place   # a joint held at its value: a fixed factor
+        if isinstance(factor, Place) and not bound_translate:
+            if current is None or current["bound"]:
+                current = {"matrix": np.eye(4), "bound": False, "exprs": {}, "axis": None, "joints": []}
+                groups.append(current)
+            current["matrix"] = current["matrix"] @ factor.matrix
+            continue
+        if bound_translate:  # a translation bound to the sheet: it must start a frame
+            current = {"matrix": factor.matrix.copy(), "bound": True, "exprs": {}, "axis": None, "joints": [],
+                       "translated": True}
+            for axis, text in zip("xyz", scaled[k].split(";")):
+                current["exprs"][f".Placement.Base.{axis}"] = f"({text}) * 1 mm"
+            groups.append(current)
+            continue
+        joint: Joint = factor
+        m = current["matrix"] if current is not None else None
+        pure_translation = m is not None and not current["bound"] and np.allclose(m[:3, :3], np.eye(3), atol=1e-12)
+        can_rotate = current is not None and (pure_translation or (current["bound"] and current["axis"] is None
+                                                                     and current.get("translated")))
+        if joint.kind == "prismatic" or not can_rotate:
+            current = {"matrix": np.eye(4), "bound": True, "exprs": {}, "axis": None, "joints": []}
+            groups.append(current)
+        current["bound"] = True
+        current["joints"].append(joint.name)
+        current["matrix"] = current["matrix"] @ joint.place.matrix
+        if joint.kind == "prismatic":
+            current["translated"] = True
+            for axis, c in zip("xyz", joint.axis):
+                if c:
+                    current["exprs"][f".Placement.Base.{axis}"] = f"{_number(c)} * ({expr}) * 1 mm"
+        else:
+            current["axis"] = joint.axis
+            current["exprs"][".Placement.Rotation.Angle"] = f"({expr}) * 1 deg"
+    if not groups:
+        groups.append({"matrix": np.eye(4), "bound": False, "exprs": {}, "axis": None, "joints": []})
+    out = []
+    for i, g in enumerate(groups):
+        last = i == len(groups) - 1
+        label = node.name if last else f"{node.name}__{'_'.join(g['joints']) or f'frame{i}'}"
+        out.append(Frame(label, g["matrix"], g["exprs"], g["axis"], g["joints"]))
+    return out
+
+
+# --- the model's expressions -------------------------------------------------------------------------------
+
+
+def _crowd_driver(model_pose: Mapping[str, float]) -> Callable[[Joint, str], str | float | None]:
+    """The crowd's figures' joints: both shoulders swing with ``phase`` as
+    :func:`armature.models.crowd.wave_swing` says, every other joint is 0."""
+    from armature.models import crowd
+
+    def driver(joint: Joint, node_name: str) -> str | float | None:
+        index = int(node_name.split("_", 1)[0].removeprefix("figure"))
+        col = index % crowd.COLUMNS
+        if joint.parameter in ("left_shoulder", "right_shoulder"):
+            clamp = f"max(0; min(180; Pose.phase - {_number(col * crowd.WAVE_STEP)}))"
+            return f"-{_number(crowd.WAVE_SWING)} * sin({clamp} * 1 deg)"
+        return 0.0
+
+    return driver
+
+
+DRIVERS: dict[str, Callable] = {"crowd": _crowd_driver}
+"""Model -> a maker of its joints' expressions where a joint is driven by
+no parameter of the sheet (the crowd's figures, driven by ``phase``)."""
+
+
+@dataclass
+class Plan:
+    """What :mod:`armature.fcstd_build` makes, as JSON-ready data (:meth:`as_dict`)."""
+
+    model: str
+    header: list[str]
+    rows: list[list]
+    joint_rows: list[list]
+    symbols: list[dict]
+    nodes: list[dict]
+
+    def as_dict(self) -> dict:
+        return {"model": self.model, "sheet": SHEET, "header": self.header, "rows": self.rows,
+                "joint_rows": self.joint_rows, "symbols": self.symbols, "nodes": self.nodes}
+
+
+def _layout_expressions(model: str, root: Node, pose: Mapping[str, float]) -> dict[str, dict[int, str]]:
+    """For a scene: node -> {factor index: translation expression} for the
+    fixed factors that move with ``spacing`` (found by building the tree at
+    another spacing: the instance transforms are linear in it)."""
+    if "spacing" not in pose:
+        return {}
+    other = dict(pose)
+    step = 7.0
+    other["spacing"] = pose["spacing"] + step
+    moved = {n.name: n for n in models.get(model).build(other).walk()}
+    out: dict[str, dict[int, str]] = {}
+    for node in root.walk():
+        twin = moved[node.name]
+        for k, (a, b) in enumerate(zip(node.chain, twin.chain)):
+            if not (isinstance(a, Place) and isinstance(b, Place)) or np.allclose(a.matrix, b.matrix, atol=1e-12):
+                continue
+            if not np.allclose(a.matrix[:3, :3], b.matrix[:3, :3], atol=1e-12) or \
+                    not np.allclose(a.matrix[:3, :3], np.eye(3), atol=1e-12):
+                raise ValueError(f"{model}: node {node.name}: spacing changes a factor that is no translation")
+            per = (b.matrix[:3, 3] - a.matrix[:3, 3]) / step
+            base = a.matrix[:3, 3] - per * pose["spacing"]
+            parts = []
+            for c0, c1 in zip(base, per):
+                c0 = 0.0 if abs(c0) < 1e-9 else float(c0)
+                c1 = 0.0 if abs(c1) < 1e-12 else float(round(c1, 9))
+                parts.append(f"{_number(c0)} + {_number(c1)} * Pose.spacing")
+            out.setdefault(node.name, {})[k] = ";".join(parts)
+    return out
+
+
+def plan(model: str, pose_names: list[str], poses_file: Path | str | None = None,
+         symbol_files: Mapping[str, dict] | None = None) -> Plan:
+    """The document of ``model`` listing ``pose_names`` (one layout).
+
+    Args:
+        model: the model.
+        pose_names: its poses, in the order of the sheet's rows (a scene's
+            must share one ``count``).
+        poses_file: their file; default ``poses/<model>.json``.
+        symbol_files: symbol -> ``{"kind": "csg"|"brep", "path": ...}``;
+            default none (filled by :func:`write`).
+
+    Raises:
+        PoseError: a pose is refused.
+        ValueError: the poses do not share a count, or a joint the sheet cannot drive.
+    """
+    table = {name: poses.resolve(model, name, poses_file) for name in pose_names}
+    params = joints.parameters(model)
+    names = [p.name for p in params]
+    first = table[pose_names[0]]
+    if "count" in first and len({int(p["count"]) for p in table.values()}) != 1:
+        raise ValueError(f"{model}: the poses {', '.join(pose_names)} do not share one count")
+    root = models.get(model).build(first)
+    layout = _layout_expressions(model, root, first)
+    driver = DRIVERS[model](first) if model in DRIVERS else None
+    nodes: list[dict] = []
+
+    def joint_expr_for(node: Node) -> Callable[[Joint], str | None]:
+        def expr(joint: Joint) -> str | None:
+            if joint.parameter in names:
+                value = first[joint.parameter] * joint.ratio
+                if not math.isclose(value, joint.value, rel_tol=1e-9, abs_tol=1e-9):
+                    raise ValueError(f"{model}: joint {joint.name} = {joint.value:g} is not "
+                                     f"{joint.ratio:g} * {joint.parameter}")
+                return f"Pose.{joint.parameter}" if joint.ratio == 1 else f"{_number(joint.ratio)} * Pose.{joint.parameter}"
+            made = driver(joint, node.name) if driver is not None else None
+            if made is None:
+                raise ValueError(f"{model}: joint {joint.name} is driven by {joint.parameter}, not on the sheet")
+            return None if isinstance(made, float) else made
+
+        return expr
+
+    def visit(node: Node, parent: str | None) -> None:
+        fr = frames_of(node, joint_expr_for(node), layout.get(node.name))
+        nodes.append({"name": node.name, "parent": parent, "symbol": node.symbol if node.drawn else None,
+                      "color": list(_rgba(node.color)),
+                      "frames": [{"label": f.label, "matrix": np.asarray(f.matrix).tolist(), "axis": f.axis,
+                                  "expressions": f.expressions} for f in fr]})
+        for child in node.children:
+            visit(child, node.name)
+
+    visit(root, None)
+    drawn = {n.symbol: n for n in root.walk() if n.drawn}
+    symbols = [{"name": s, "color": list(_rgba(n.color)), **(dict(symbol_files or {}).get(s, {}))}
+               for s, n in sorted(drawn.items())]
+    header = ["pose", *names]
+    rows = [[name, *(table[name][p] for p in names)] for name in pose_names]
+    joint_rows = [["parameter", "minimum", "maximum", "step", "default", "description", "tab"]]
+    joint_rows += [[p.name, p.minimum, p.maximum, p.step, p.default, p.description, p.tab] for p in params]
+    return Plan(model, header, rows, joint_rows, symbols, nodes)
+
+
+def _rgba(name: str) -> tuple[float, float, float, float]:
+    from armature import colors
+
+    return colors.rgba(name)
+
+
+# --- symbols ------------------------------------------------------------------------------------------------
+
+
+def _csg_scales(text: str) -> bool:
+    """True when a CSG text has a multmatrix that is not a rotation (a scale):
+    importCSG makes such a shape a non-parametric copy."""
+    from armature import csg
+
+    for lineno, line in enumerate(text.splitlines(), start=1):
+        line = line.strip()
+        if line.startswith("multmatrix("):
+            m = csg._matrix(line[len("multmatrix("):line.rindex(")")], lineno)
+            r = m[:3, :3]
+            if not np.allclose(r @ r.T, np.eye(3), atol=1e-5):
+                return True
+    return False
+
+
+def symbol_files(model: str, work: Path, root: Node) -> dict[str, dict]:
+    """Each drawn symbol's source for FreeCAD, written into ``work``: OpenSCAD's
+    CSG of its shape module (``use <model.scad>`` then ``_<symbol>_shape();``),
+    or where that CSG scales (an ellipsoid), the build123d solid as BREP.
+
+    Returns:
+        symbol -> ``{"kind": "csg"|"brep", "path": str, "why": str}``.
+
+    Raises:
+        OpenSCADError: OpenSCAD failed.
+    """
+    from armature import openscad, symbols
+
+    out: dict[str, dict] = {}
+    drawn = {n.symbol: n for n in root.walk() if n.drawn}
+    for symbol, node in sorted(drawn.items()):
+        module = symbols.shape_module(model, symbol)
+        scad = work / f"{symbol}.scad"
+        scad.write_text(f"use <{models.scad(model).resolve()}>\n{module}();\n", encoding="utf-8")
+        csg_path = work / f"{symbol}.csg"
+        openscad.run(scad, csg_path)
+        if _csg_scales(csg_path.read_text(encoding="utf-8")):
+            from OCP.BRepTools import BRepTools
+
+            brep = work / f"{symbol}.brep"
+            BRepTools.Write_s(node.shape.wrapped, str(brep))
+            out[symbol] = {"kind": "brep", "path": str(brep),
+                           "why": "its CSG scales a sphere (an ellipsoid): importCSG freezes that into a "
+                                  "non-parametric shape, so the exact build123d solid stands in"}
+        else:
+            out[symbol] = {"kind": "csg", "path": str(csg_path), "why": "importCSG: native features"}
+    return out
+
+
+# --- running FreeCAD ----------------------------------------------------------------------------------------
+
+
+def freecad_env(home: Path) -> dict[str, str]:
+    """The environment of a freecadcmd run: its preferences below ``home``."""
+    home.mkdir(parents=True, exist_ok=True)
+    return {**os.environ, "HOME": str(home), "XDG_CONFIG_HOME": str(home / ".config"),
+            "XDG_DATA_HOME": str(home / ".local"), "XDG_CACHE_HOME": str(home / ".cache")}
+
+
+ERROR_WORDS = ("Traceback", "Error", "Exception", "failed", "Failed")
+
+
+def error_lines(log: str) -> list[str]:
+    """The lines of a freecadcmd log that say something went wrong."""
+    return [line for line in log.splitlines() if any(w in line for w in ERROR_WORDS)]
+
+
+def run_freecad(script: str, job: dict, work: Path, timeout: float | None = None) -> tuple[dict, str]:
+    """Run ``freecadcmd`` on one of this package's FreeCAD scripts with a job.
+
+    Args:
+        script: the module's file name in this package (``fcstd_build.py``).
+        job: the JSON job it reads (``ARMATURE_FCSTD_JOB``).
+        work: a folder for the job, the result and FreeCAD's preferences.
+
+    Returns:
+        (the result JSON it wrote, its log).
+
+    Raises:
+        FreeCADError: missing, failed, timed out, or wrote no result.
+    """
+    exe = freecadcmd()
+    work.mkdir(parents=True, exist_ok=True)
+    job_file, result_file = work / "job.json", work / "result.json"
+    job_file.write_text(json.dumps({**job, "openscad_mod": [p for p in OPENSCAD_MOD if Path(p).is_dir()]}))
+    env = {**freecad_env(work / "home"), "ARMATURE_FCSTD_JOB": str(job_file), "ARMATURE_FCSTD_RESULT": str(result_file)}
+    try:
+        proc = subprocess.run([exe, str(Path(__file__).with_name(script))], env=env, cwd=work,
+                              capture_output=True, text=True, errors="replace", stdin=subprocess.DEVNULL,
+                              timeout=timeout if timeout is not None else TIMEOUT)
+    except subprocess.TimeoutExpired:
+        raise FreeCADError(f"freecadcmd {script} ran longer than {timeout or TIMEOUT:g} s and was stopped") from None
+    log = proc.stdout + proc.stderr
+    if proc.returncode != 0 or not result_file.exists():
+        last = (error_lines(log) or log.strip().splitlines()[-1:] or [f"exit {proc.returncode}"])[-1]
+        raise FreeCADError(f"freecadcmd {script} failed (exit {proc.returncode}): {last.strip()}")
+    return json.loads(result_file.read_text()), log
+
+
+def write(model: str, out: Path | str | None = None, poses_file: Path | str | None = None,
+          counts: list[int] | None = None) -> list[Path]:
+    """Write ``model``'s FCStd document(s) into ``out`` (default ``exports/``), atomically.
+
+    Args:
+        model: the model.
+        out: the folder.
+        poses_file: the poses; default ``poses/<model>.json``.
+        counts: for a scene, only the documents of these counts.
+
+    Returns:
+        The documents written: ``<model>.FCStd``, or a scene's
+        ``<model>-count<N>.FCStd`` per count of its poses.
+
+    Raises:
+        FreeCADError: freecadcmd is missing or failed (nothing is replaced).
+        PoseError: a pose is refused.
+        OpenSCADError: OpenSCAD failed on a symbol.
+    """
+    freecadcmd()  # missing: one line before any work
+    folder = Path(out) if out is not None else paths.EXPORTS_DIR
+    written = []
+    chosen = {c: n for c, n in layouts(model, poses_file).items() if counts is None or c in counts}
+    with tempfile.TemporaryDirectory(prefix="armature-fcstd-") as tmp:
+        work = Path(tmp)
+        files: dict[str, dict] | None = None
+        for count, names in chosen.items():
+            target = folder / document_name(model, count)
+            if files is None:  # a symbol is the same in every layout: made once
+                files = symbol_files(model, work, models.get(model).build(poses.resolve(model, names[0], poses_file)))
+            job = plan(model, names, poses_file, files).as_dict()
+            job["document"] = target.stem.replace("-", "_")
+            job["out"] = str(work / target.name)  # FreeCAD names the document after the file it saves
+            run_freecad("fcstd_build.py", job, work / target.stem)
+            with atomic.target(target) as doc_tmp:
+                shutil.copyfile(work / target.name, doc_tmp)
+            written.append(target)
+    return written
+
+
+def probe(documents: list[dict], timeout: float | None = None) -> tuple[dict, str]:
+    """Open FCStd documents in ONE freecadcmd run and read back what FreeCAD
+    computes (:mod:`armature.fcstd_probe`): objects, the ``Pose`` list, and
+    per pose every part's global placement.
+
+    Args:
+        documents: ``[{"path": ..., "model": ..., "poses": [...] | None,
+            "breps": folder | None, "set": {cell: content} | None}, ...]``.
+
+    Returns:
+        (path -> what FreeCAD reported, the run's log).
+
+    Raises:
+        FreeCADError: missing or failed.
+    """
+    with tempfile.TemporaryDirectory(prefix="armature-fcstd-") as tmp:
+        result, log = run_freecad("fcstd_probe.py", {"documents": documents}, Path(tmp), timeout)
+    for doc in result.values():
+        for pose in doc["poses"].values():
+            pose["world"] = {k: np.asarray(v, dtype=float) for k, v in pose["world"].items()}
+    return result, log
+
+
+def placement_errors(model: str, reported: dict, poses_file: Path | str | None = None) -> list[str]:
+    """Where FreeCAD's global placements differ from the tree's world matrices.
+
+    Args:
+        model: the model.
+        reported: one document of :func:`probe` (every pose recomputed).
+
+    Returns:
+        One line per part and pose off by more than :data:`PLACEMENT_MM`
+        (translation mm, or rotation entries), naming both; empty when all agree.
+    """
+    from armature.tree import world_matrices_recursive
+
+    out = []
+    for pose_name, seen in reported["poses"].items():
+        root = models.get(model).build(poses.resolve(model, pose_name, poses_file))
+        worlds = world_matrices_recursive(root)
+        for name, m in worlds.items():
+            got = seen["world"].get(name)
+            if got is None:
+                out.append(f"{model} {pose_name}: no App::Part labelled {name}")
+                continue
+            off = float(np.abs(got - m).max())
+            if off > PLACEMENT_MM:
+                out.append(f"{model} {pose_name}: part {name} is off by {off:.3g} (FreeCAD's global placement "
+                           f"against the tree's world matrix)")
+    return out
+
+
+PLACEMENT_MM = 1e-6
+"""How far (mm, and in each rotation entry) FreeCAD's global placement of a
+part may lie from the tree's world matrix."""
