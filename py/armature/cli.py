@@ -4,6 +4,7 @@
 
     armature joints MODEL [--json]              name, range and default of each joint
     armature poses MODEL [--poses FILE] [--json] the poses of a model and their values
+    armature poses MODEL --from F.FCStd [--json] [--write]   the poses of a FreeCAD document's Pose sheet
     armature plan POSE [--model M] [--poses F]  the models that have POSE (checked), one a line
     armature export MODEL POSE [--poses F] [--out DIR] [--only openscad|build123d] [--format stl,3mf,step,glb]
     armature urdf MODEL [--out DIR]             DIR/<model>/<model>.urdf and meshes/<symbol>.stl
@@ -95,6 +96,10 @@ def build_parser() -> argparse.ArgumentParser:
     _model_arg(p)
     _poses_arg(p)
     p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--from", dest="from_fcstd", type=Path, metavar="FILE.FCStd",
+                   help="read the poses from the Pose sheet of a FreeCAD document (armature freecad) instead")
+    p.add_argument("--write", action="store_true",
+                   help="with --from: merge them into the pose file (poses/<model>.json, or --poses), atomically")
 
     p = sub.add_parser("plan", help="check an export request; print the models that have the pose")
     p.add_argument("pose", help="the pose (parameter set)")
@@ -303,7 +308,16 @@ def _cmd_joints(args: argparse.Namespace) -> int:
 
 
 def _cmd_poses(args: argparse.Namespace) -> int:
-    table = poses.resolve_all(args.model, args.poses)
+    if args.write and args.from_fcstd is None:
+        raise ValueError("--write takes the poses of --from FILE.FCStd")
+    if args.from_fcstd is not None:
+        from armature import fcstd_poses
+
+        table = fcstd_poses.read(args.model, args.from_fcstd)
+        if args.write:
+            print(f"wrote {fcstd_poses.merge(args.model, table, args.poses)}", file=sys.stderr)
+    else:
+        table = poses.resolve_all(args.model, args.poses)
     if args.json:
         print(json.dumps(table, indent=2))
         return 0

@@ -365,7 +365,8 @@ def _csg_scales(text: str) -> bool:
 
 
 def symbol_files(model: str, work: Path, root: Node) -> dict[str, dict]:
-    """Each drawn symbol's source for FreeCAD, written into ``work``: OpenSCAD's
+    """Each drawn symbol's source for FreeCAD, cached in the kit's cache
+    (``<cache>/fcstd/``, keyed as the symbol meshes are: :mod:`armature.symbols`): OpenSCAD's
     CSG of its shape module (``use <model.scad>`` then ``_<symbol>_shape();``),
     or where that CSG scales (an ellipsoid), the build123d solid as BREP.
 
@@ -375,27 +376,35 @@ def symbol_files(model: str, work: Path, root: Node) -> dict[str, dict]:
     Raises:
         OpenSCADError: OpenSCAD failed.
     """
-    from armature import openscad, symbols
+    from armature import engines, openscad, symbols
 
     out: dict[str, dict] = {}
     drawn = {n.symbol: n for n in root.walk() if n.drawn}
+    cache = engines.cache_dir() / "fcstd"
+    cache.mkdir(parents=True, exist_ok=True)
     for symbol, node in sorted(drawn.items()):
-        module = symbols.shape_module(model, symbol)
-        scad = work / f"{symbol}.scad"
-        scad.write_text(f"use <{models.scad(model).resolve()}>\n{module}();\n", encoding="utf-8")
-        csg_path = work / f"{symbol}.csg"
-        openscad.run(scad, csg_path)
+        csg_path = cache / f"{symbols.openscad_key(model, symbol)}.csg"
+        if not csg_path.is_file():
+            module = symbols.shape_module(model, symbol)
+            scad = work / f"{symbol}.scad"
+            scad.write_text(f"use <{models.scad(model).resolve()}>\n{module}();\n", encoding="utf-8")
+            openscad.run(scad, csg_path)  # atomic: a cached CSG is whole
         if _csg_scales(csg_path.read_text(encoding="utf-8")):
-            from OCP.BRepTools import BRepTools
+            brep = cache / f"{symbols.build123d_key(model, symbol)}.brep"
+            if not brep.is_file():
+                from OCP.BRepTools import BRepTools
 
-            brep = work / f"{symbol}.brep"
-            BRepTools.Write_s(node.shape.wrapped, str(brep))
-            out[symbol] = {"kind": "brep", "path": str(brep),
-                           "why": "its CSG scales a sphere (an ellipsoid): importCSG freezes that into a "
-                                  "non-parametric shape, so the exact build123d solid stands in"}
+                with atomic.target(brep) as tmp:
+                    BRepTools.Write_s(node.shape.wrapped, str(tmp))
+            out[symbol] = {"kind": "brep", "path": str(brep), "why": BREP_WHY}
         else:
-            out[symbol] = {"kind": "csg", "path": str(csg_path), "why": "importCSG: native features"}
+            out[symbol] = {"kind": "csg", "path": str(csg_path), "why": CSG_WHY}
     return out
+
+
+CSG_WHY = "importCSG of OpenSCAD's CSG of the shape module: native FreeCAD features"
+BREP_WHY = ("its CSG scales a sphere (an ellipsoid), which importCSG freezes into a non-parametric B-spline "
+            "shape: the kit's exact build123d solid (OpenSCAD's own facets) stands in, as a Part::Feature")
 
 
 # --- running FreeCAD ----------------------------------------------------------------------------------------
@@ -449,7 +458,7 @@ def run_freecad(script: str, job: dict, work: Path, timeout: float | None = None
 
 
 def write(model: str, out: Path | str | None = None, poses_file: Path | str | None = None,
-          counts: list[int] | None = None) -> list[Path]:
+          counts: list[int] | None = None, edit: Callable[[dict], None] | None = None) -> list[Path]:
     """Write ``model``'s FCStd document(s) into ``out`` (default ``exports/``), atomically.
 
     Args:
@@ -457,6 +466,8 @@ def write(model: str, out: Path | str | None = None, poses_file: Path | str | No
         out: the folder.
         poses_file: the poses; default ``poses/<model>.json``.
         counts: for a scene, only the documents of these counts.
+        edit: called with each job (the plan as data, :meth:`Plan.as_dict`)
+            before FreeCAD builds it: the tests' fault injection.
 
     Returns:
         The documents written: ``<model>.FCStd``, or a scene's
@@ -467,25 +478,47 @@ def write(model: str, out: Path | str | None = None, poses_file: Path | str | No
         PoseError: a pose is refused.
         OpenSCADError: OpenSCAD failed on a symbol.
     """
+    return write_many([(model, counts)], out, poses_file, edit)[model]
+
+
+def write_many(requests: list[tuple[str, list[int] | None]], out: Path | str | None = None,
+               poses_file: Path | str | None = None,
+               edit: Callable[[dict], None] | None = None) -> dict[str, list[Path]]:
+    """:func:`write` for several models, every document built by ONE freecadcmd run.
+
+    Args:
+        requests: (model, counts or ``None``) each.
+
+    Returns:
+        model -> the documents written.
+    """
     freecadcmd()  # missing: one line before any work
     folder = Path(out) if out is not None else paths.EXPORTS_DIR
-    written = []
-    chosen = {c: n for c, n in layouts(model, poses_file).items() if counts is None or c in counts}
     with tempfile.TemporaryDirectory(prefix="armature-fcstd-") as tmp:
         work = Path(tmp)
-        files: dict[str, dict] | None = None
-        for count, names in chosen.items():
-            target = folder / document_name(model, count)
-            if files is None:  # a symbol is the same in every layout: made once
-                files = symbol_files(model, work, models.get(model).build(poses.resolve(model, names[0], poses_file)))
-            job = plan(model, names, poses_file, files).as_dict()
-            job["document"] = target.stem.replace("-", "_")
-            job["out"] = str(work / target.name)  # FreeCAD names the document after the file it saves
-            run_freecad("fcstd_build.py", job, work / target.stem)
-            with atomic.target(target) as doc_tmp:
-                shutil.copyfile(work / target.name, doc_tmp)
-            written.append(target)
-    return written
+        jobs, targets = [], {}
+        for model, counts in requests:
+            chosen = {c: n for c, n in layouts(model, poses_file).items() if counts is None or c in counts}
+            files: dict[str, dict] | None = None
+            targets[model] = []
+            for count, names in chosen.items():
+                target = folder / document_name(model, count)
+                if files is None:  # a symbol is the same in every layout: made once
+                    first = poses.resolve(model, names[0], poses_file)
+                    files = symbol_files(model, work, models.get(model).build(first))
+                job = plan(model, names, poses_file, files).as_dict()
+                job["document"] = target.stem.replace("-", "_")
+                if edit is not None:
+                    edit(job)
+                job["out"] = str(work / target.name)  # FreeCAD names the document after the file it saves
+                jobs.append(job)
+                targets[model].append(target)
+        run_freecad("fcstd_build.py", {"documents": jobs}, work / "freecad")
+        for model, made in targets.items():
+            for target in made:
+                with atomic.target(target) as doc_tmp:
+                    shutil.copyfile(work / target.name, doc_tmp)
+    return targets
 
 
 def probe(documents: list[dict], timeout: float | None = None) -> tuple[dict, str]:

@@ -7,8 +7,8 @@ model's outermost ``App::Part`` with the enumeration ``Pose``, one
 tree with the joint expressions, the symbols once (importCSG, or a
 ``Part::Feature`` of a BREP) and an ``App::Link`` per drawn node.
 
-Environment: ``ARMATURE_FCSTD_JOB`` the JSON job (the plan, ``out`` the
-FCStd to write, ``openscad_mod`` where importCSG lives);
+Environment: ``ARMATURE_FCSTD_JOB`` the JSON job (``documents``: the plans,
+each with ``out`` the FCStd to write; ``openscad_mod`` where importCSG lives);
 ``ARMATURE_FCSTD_RESULT`` the JSON file it writes (object counts, seconds).
 FreeCAD 0.20's Python: no kit import, no numpy needed.
 """
@@ -132,12 +132,19 @@ expression would name the document's object Pose, not the part's property."""
 
 
 def main():
-    started = time.time()
     with open(os.environ["ARMATURE_FCSTD_JOB"]) as f:
-        job = json.load(f)
-    for path in job.get("openscad_mod", []):
+        jobs = json.load(f)
+    for path in jobs.get("openscad_mod", []):
         if path not in sys.path:
             sys.path.append(path)
+    results = {job["out"]: build(job) for job in jobs["documents"]}
+    with open(os.environ["ARMATURE_FCSTD_RESULT"], "w") as f:
+        json.dump(results, f)
+
+
+def build(job):
+    """Build and save one document; returns what it made (counts, seconds)."""
+    started = time.time()
     model = job["model"]
     doc = App.newDocument(job["document"])
     nodes = job["nodes"]
@@ -181,8 +188,8 @@ def main():
     doc.saveAs(job["out"])
     result = {"aliases": aliases, "objects": len(doc.Objects), "links": links, "build_s": built - started,
               "save_s": time.time() - built}
-    with open(os.environ["ARMATURE_FCSTD_RESULT"], "w") as f:
-        json.dump(result, f)
+    App.closeDocument(doc.Name)
+    return result
 
 
 try:

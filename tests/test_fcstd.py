@@ -1,0 +1,211 @@
+"""armature.fcstd: the parametric FreeCAD document, checked by the real freecadcmd.
+
+Every model's documents are written once (the crowd's 1000-figure stadium
+aside: bench/fcstd.py) and opened by ONE freecadcmd run, which chooses every
+pose of each document's ``Pose`` list, recomputes, and reports every
+``App::Part``'s global placement: FreeCAD's own nesting and expressions,
+held to the tree's world matrices (``armature tree MODEL --pose P --json``)
+to 1e-6 mm.
+"""
+
+import json
+import time
+
+import numpy as np
+import pytest
+
+from armature import fcstd, joints, models, poses
+from armature.tree import describe
+from conftest import model_poses, run_cli, tool
+
+SUITE_COUNTS = {"crowd": [1, 10]}
+"""The scenes' documents in the suite: the crowd's stadium (1000 figures) is
+bench/fcstd.py's."""
+
+MODELS = sorted({m for m, _ in model_poses()})
+
+
+@pytest.fixture(scope="session")
+def documents(tmp_path_factory):
+    """Every model's FCStd documents, written, then opened and posed in every
+    pose by one freecadcmd run.
+
+    Returns:
+        {"docs": model -> [(path, what FreeCAD reported)], "log": the run's
+        log, "seconds": (write, probe)}.
+    """
+    tool("freecadcmd", "freecad")
+    out = tmp_path_factory.mktemp("fcstd")
+    started = time.time()
+    written = fcstd.write_many([(m, SUITE_COUNTS.get(m)) for m in MODELS], out)
+    wrote = time.time() - started
+    specs = [{"path": str(p), "model": m, "poses": None} for m, paths in written.items() for p in paths]
+    report, log = fcstd.probe(specs)
+    seconds = (wrote, time.time() - started - wrote)
+    print(f"fcstd fixture: write {seconds[0]:.1f} s, freecadcmd probe {seconds[1]:.1f} s")
+    return {"docs": {m: [(p, report[str(p)]) for p in paths] for m, paths in written.items()}, "log": log,
+            "seconds": seconds}
+
+
+def test_freecad_opens_every_document_without_an_error_line(documents):
+    assert fcstd.error_lines(documents["log"]) == []
+
+
+def _labels(reported, kind):
+    return [o["label"] for o in reported["objects"] if o["type"] == kind]
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_every_node_is_an_app_part_labelled_with_its_name_nested_as_the_tree(documents, model):
+    for path, reported in documents["docs"][model]:
+        pose_name = reported["enum"][0]
+        root = models.get(model).build(poses.resolve(model, pose_name))
+        parts = {o["label"]: o for o in reported["objects"] if o["type"] == "App::Part"}
+        assert len(parts) == len(_labels(reported, "App::Part")), f"{path.name}: two parts share a label"
+        outer = [o for o in parts.values() if o["parent"] is None]
+        assert [o["label"] for o in outer] == [model], f"{path.name}: the outermost part is not {model}"
+        names = {n.name for n in root.walk()}
+        for node in root.walk():
+            assert node.name in parts, f"{path.name}: no App::Part labelled {node.name}"
+            up = parts[node.name]["parent"]   # through the node's extra frames (<node>__<joint>) to its parent node
+            while up is not None and up not in names:
+                up = parts[up]["parent"]
+            parent = next((p.name for p in root.walk() if node in p.children), None)
+            if node is not root:
+                assert up == parent, f"{path.name}: {node.name} hangs from {up}, not {parent}"
+            else:
+                assert up in (None, model), f"{path.name}: the root {node.name} hangs from {up}"
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_pose_lists_exactly_the_shipped_poses(documents, model):
+    listed = [name for _, reported in documents["docs"][model] for name in reported["enum"]]
+    shipped = poses.available(model)
+    if model in SUITE_COUNTS:
+        shipped = [n for n in shipped if int(poses.resolve(model, n)["count"]) in SUITE_COUNTS[model]]
+    assert sorted(listed) == sorted(shipped)
+    for _, reported in documents["docs"][model]:
+        assert reported["enum"] == [n for n in shipped if n in reported["enum"]], "not in the file's order"
+        assert {p: r["chosen"] for p, r in reported["poses"].items()} == {p: p for p in reported["enum"]}
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_every_pose_places_every_part_where_the_tree_does(documents, model):
+    for path, reported in documents["docs"][model]:
+        assert reported["poses"], f"{path.name}: no pose recomputed"
+        assert fcstd.placement_errors(model, reported) == [], path.name
+
+
+def test_the_placements_are_armature_tree_s_world_matrices():
+    """The world matrices the placements are held to are ``armature tree --json``'s (one pose here)."""
+    proc = run_cli("tree", "car", "--pose", "turn_left", "--json")
+    assert proc.returncode == 0, proc.stderr
+    cli = {d["name"]: np.array(d["world"]) for d in json.loads(proc.stdout)}
+    here = {d["name"]: np.array(d["world"]) for d in describe(models.get("car").build(poses.resolve("car", "turn_left")))}
+    assert cli.keys() == here.keys() and all(np.allclose(cli[k], here[k], atol=1e-9) for k in cli)
+
+
+def _frame(job, label):
+    return next(f for n in job["nodes"] for f in n["frames"] if f["label"] == label)
+
+
+def test_a_wrong_cell_or_a_factor_left_out_fails_naming_the_part(tmp_path):
+    """Two faults in the robot arm's document: the lower arm's angle bound to
+    ``psi``'s cell instead of ``phi``'s, and the upper arm's translation
+    (its chain's first factor) left out."""
+
+    def wrong_cell(job):
+        frame = _frame(job, "lower_arm")
+        frame["expressions"][".Placement.Rotation.Angle"] = "(Pose.psi) * 1 deg"
+
+    def factor_left_out(job):
+        frame = _frame(job, "upper_arm")
+        for row in frame["matrix"][:3]:
+            row[3] = 0.0
+
+    (a,) = fcstd.write("robot_arm", tmp_path / "a", edit=wrong_cell)
+    (b,) = fcstd.write("robot_arm", tmp_path / "b", edit=factor_left_out)
+    report, _ = fcstd.probe([{"path": str(p), "model": "robot_arm", "poses": ["wave"]} for p in (a, b)])
+    errors_a = fcstd.placement_errors("robot_arm", report[str(a)])
+    errors_b = fcstd.placement_errors("robot_arm", report[str(b)])
+    assert errors_a and "part lower_arm " in errors_a[0], errors_a
+    assert not any("part base " in e for e in errors_a)
+    assert errors_b and "part upper_arm " in errors_b[0], errors_b
+    assert not any("part lower_arm " in e or "part base " in e for e in errors_b)
+
+
+def test_the_joints_sheet_and_the_layouts(documents):
+    assert fcstd.layouts("traffic") == {1: ["single"], 10: ["jam", "moving_off"], 3: ["turning"]}
+    assert [p.name for p in joints.parameters("robot_arm")] == ["theta", "phi", "psi"]
+    plan = fcstd.plan("robot_arm", poses.available("robot_arm"))
+    assert plan.header == ["pose", "theta", "phi", "psi"]
+    assert [r[0] for r in plan.rows] == poses.available("robot_arm")
+    assert plan.joint_rows[1][:5] == ["theta", -180.0, 180.0, 1.0, 0.0]
+
+
+EDITS = {
+    "changed": {"C5": "-42"},            # wave's phi (row 5: the 3rd pose), a value within the slider
+    "past": {"C5": "95"},                # phi's slider is [-90, 90]
+    "text": {"C5": "abc"},
+    "empty": {"C5": ""},
+    "duplicate": {"A5": "rest"},
+    "unknown": {"D1": "omega"},
+}
+"""Cells of the robot arm's Pose sheet set in FreeCAD, then saved (row 3 is rest)."""
+
+
+@pytest.fixture(scope="module")
+def edited(documents, tmp_path_factory):
+    """Copies of the robot arm's document, each with one edit made in FreeCAD and saved."""
+    import shutil
+
+    (original, _), = documents["docs"]["robot_arm"]
+    folder = tmp_path_factory.mktemp("edited")
+    paths = {}
+    for name in EDITS:
+        paths[name] = folder / f"{name}.FCStd"
+        shutil.copyfile(original, paths[name])
+    _, log = fcstd.probe([{"path": str(p), "model": "robot_arm", "poses": [], "set": EDITS[n]}
+                          for n, p in paths.items()])
+    return paths
+
+
+def test_a_cell_changed_in_freecad_comes_back_as_exactly_that_change(edited, tmp_path):
+    proc = run_cli("poses", "robot_arm", "--from", str(edited["changed"]), "--json")
+    assert proc.returncode == 0, proc.stderr
+    expected = poses.resolve_all("robot_arm")
+    pose_name = list(expected)[2]
+    expected[pose_name]["phi"] = -42.0
+    assert json.loads(proc.stdout) == expected
+    target = tmp_path / "robot_arm.json"
+    original = (models.scad("robot_arm").parents[1] / "poses" / "robot_arm.json").read_text()
+    target.write_text(original)
+    proc = run_cli("poses", "robot_arm", "--from", str(edited["changed"]), "--write", "--poses", str(target))
+    assert proc.returncode == 0, proc.stderr
+    before, after = json.loads(original), json.loads(target.read_text())
+    assert after["animations"] == before["animations"]
+    changed = [(s, k) for s in before["parameterSets"] for k in before["parameterSets"][s]
+               if before["parameterSets"][s][k] != after["parameterSets"][s][k]]
+    assert changed == [(pose_name, "phi")] and after["parameterSets"][pose_name]["phi"] == "-42"
+    assert list(after["parameterSets"]) == list(before["parameterSets"])
+
+
+@pytest.mark.parametrize("edit, words", [
+    ("past", ["Pose.C5 (phi)", "'wave'", "outside the range of phi"]),
+    ("text", ["Pose.C5 (phi)", "'wave'", "not a number"]),
+    ("empty", ["Pose.C5 (phi)", "'wave'", "is empty"]),
+    ("duplicate", ["Pose.A5", "'rest'", "appears twice"]),
+    ("unknown", ["Pose.D1", "'omega'", "no parameter of robot_arm"]),
+])
+def test_a_bad_cell_is_refused_in_one_line_naming_file_pose_and_cell(edited, tmp_path, edit, words):
+    target = tmp_path / "robot_arm.json"
+    original = (models.scad("robot_arm").parents[1] / "poses" / "robot_arm.json").read_text()
+    target.write_text(original)
+    proc = run_cli("poses", "robot_arm", "--from", str(edited[edit]), "--write", "--poses", str(target))
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and str(edited[edit]) in lines[0], proc.stderr
+    for w in words:
+        assert w in lines[0], lines[0]
+    assert target.read_text() == original
+    assert [p.name for p in tmp_path.iterdir()] == ["robot_arm.json"]
