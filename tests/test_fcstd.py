@@ -14,7 +14,7 @@ import time
 import numpy as np
 import pytest
 
-from armature import fcstd, joints, models, poses
+from armature import fcstd, fcstd_compare, joints, models, poses
 from armature.tree import describe
 from conftest import model_poses, run_cli, tool
 
@@ -39,7 +39,8 @@ def documents(tmp_path_factory):
     started = time.time()
     written = fcstd.write_many([(m, SUITE_COUNTS.get(m)) for m in MODELS], out)
     wrote = time.time() - started
-    specs = [{"path": str(p), "model": m, "poses": None} for m, paths in written.items() for p in paths]
+    specs = [{"path": str(p), "model": m, "poses": None, "breps": str(out / "breps" / p.stem)}
+             for m, paths in written.items() for p in paths]
     report, log = fcstd.probe(specs)
     seconds = (wrote, time.time() - started - wrote)
     print(f"fcstd fixture: write {seconds[0]:.1f} s, freecadcmd probe {seconds[1]:.1f} s")
@@ -105,6 +106,19 @@ def test_the_placements_are_armature_tree_s_world_matrices():
     assert cli.keys() == here.keys() and all(np.allclose(cli[k], here[k], atol=1e-9) for k in cli)
 
 
+@pytest.mark.parametrize("model", MODELS)
+def test_freecad_passes_the_comparison_against_openscad_in_every_pose(documents, model):
+    """The third side: each symbol's FreeCAD solid against OpenSCAD's mesh of
+    it (the comparison's per-face figures), each part where FreeCAD's
+    expressions put it against OpenSCAD's own world matrix."""
+    for path, reported in documents["docs"][model]:
+        for pose_name in reported["enum"]:
+            report = fcstd_compare.pose_report(model, pose_name, reported, poses.resolve(model, pose_name))
+            assert report.ok, report.table()
+            drawn = {n.name for n in models.get(model).build(poses.resolve(model, pose_name)).walk() if n.drawn}
+            assert {p.name for p in report.parts} == drawn
+
+
 def _frame(job, label):
     return next(f for n in job["nodes"] for f in n["frames"] if f["label"] == label)
 
@@ -125,13 +139,19 @@ def test_a_wrong_cell_or_a_factor_left_out_fails_naming_the_part(tmp_path):
 
     (a,) = fcstd.write("robot_arm", tmp_path / "a", edit=wrong_cell)
     (b,) = fcstd.write("robot_arm", tmp_path / "b", edit=factor_left_out)
-    report, _ = fcstd.probe([{"path": str(p), "model": "robot_arm", "poses": ["wave"]} for p in (a, b)])
+    report, _ = fcstd.probe([{"path": str(p), "model": "robot_arm", "poses": ["wave"],
+                              "breps": str(tmp_path / f"{p.parent.name}-breps")} for p in (a, b)])
     errors_a = fcstd.placement_errors("robot_arm", report[str(a)])
     errors_b = fcstd.placement_errors("robot_arm", report[str(b)])
     assert errors_a and "part lower_arm " in errors_a[0], errors_a
     assert not any("part base " in e for e in errors_a)
     assert errors_b and "part upper_arm " in errors_b[0], errors_b
     assert not any("part lower_arm " in e or "part base " in e for e in errors_b)
+    wave = poses.resolve("robot_arm", "wave")
+    failed_a = fcstd_compare.pose_report("robot_arm", "wave", report[str(a)], wave).failed
+    failed_b = fcstd_compare.pose_report("robot_arm", "wave", report[str(b)], wave).failed
+    assert failed_a[0] == "lower_arm" and "base" not in failed_a, failed_a   # the comparison names them too
+    assert failed_b[0] == "upper_arm" and "lower_arm" not in failed_b, failed_b
 
 
 def test_the_joints_sheet_and_the_layouts(documents):

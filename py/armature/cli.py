@@ -12,7 +12,7 @@
     armature table MODEL --pose P [--json] [--source python|openscad]   the linear model table
     armature render MODEL POSE --out F.png [--view front|side|iso]
     armature pictures [--model M] [--out DIR]   every pose to DIR/<model>-<pose>.png; removes those of gone poses
-    armature compare MODEL [POSE] [--poses F] [--json] [--whole openscad|parts|none] [--report DIR]
+    armature compare MODEL [POSE] [--poses F] [--json] [--whole openscad|parts|none] [--report DIR] [--with freecad]
     armature freecad MODEL [--out DIR] [--poses F]   DIR/<model>.FCStd, posed by its Pose sheet (docs/freecad-document.md)
     armature clean [--out DIR] [--dry-run]      remove the kit's exports from DIR, nothing else
     armature engines [--json]                   the OpenSCAD engines found, and which one renders
@@ -171,6 +171,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also write DIR/report.md, DIR/report.json and a picture of each part out of "
                         "tolerance, DIR/<model>-<pose>-<part>.png")
     _engine_arg(p)
+    p.add_argument("--with", dest="with_side", choices=("build123d", "freecad"), default="build123d",
+                   help="the side held against OpenSCAD's: build123d (default), or FreeCAD's posed document "
+                        "(armature freecad; its parts where FreeCAD's expressions put them)")
 
     p = sub.add_parser("engines", help="the OpenSCAD engines found (version, Manifold or CGAL) and which one renders")
     p.add_argument("--json", action="store_true", help="print JSON")
@@ -422,6 +425,13 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     from armature import compare
 
     names = [args.pose] if args.pose else poses.available(args.model, args.poses)
+    if args.with_side == "freecad":
+        from armature import fcstd_compare
+
+        reports = fcstd_compare.compare_freecad(args.model, names, args.poses)
+        print(json.dumps([r.as_dict() for r in reports], indent=2) if args.json else
+              "\n\n".join(r.table() for r in reports))
+        return 0 if all(r.ok for r in reports) else 1
     whole = {"none": None}.get(args.whole, args.whole)  # "auto": compare_pose's own rule
     keep = args.report is not None
     if keep:

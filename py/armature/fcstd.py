@@ -536,11 +536,15 @@ def probe(documents: list[dict], timeout: float | None = None) -> tuple[dict, st
     Raises:
         FreeCADError: missing or failed.
     """
+    for doc in documents:
+        if doc.get("breps"):
+            Path(doc["breps"]).mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="armature-fcstd-") as tmp:
         result, log = run_freecad("fcstd_probe.py", {"documents": documents}, Path(tmp), timeout)
     for doc in result.values():
         for pose in doc["poses"].values():
-            pose["world"] = {k: np.asarray(v, dtype=float) for k, v in pose["world"].items()}
+            for kind in ("world", "links"):
+                pose[kind] = {k: np.asarray(v, dtype=float) for k, v in pose[kind].items()}
     return result, log
 
 

@@ -4,7 +4,8 @@ Opens FCStd documents as a FreeCAD user would and reports what FreeCAD
 computes: for each document its objects (type, label), the model part's
 ``Pose`` enumeration, and for each pose asked for, after ``root.Pose = pose``
 and a recompute, the global placement of every ``App::Part`` (a (4, 4)
-matrix, FreeCAD's own nesting and expressions);
+matrix, FreeCAD's own nesting and expressions) and of every ``App::Link``
+(its part's times its own: where it shows its symbol);
 with ``breps``, each symbol's shape written once as BREP (its own frame).
 
 Environment: ``ARMATURE_FCSTD_JOB`` a JSON job ``{"documents": [{"path": ...,
@@ -26,6 +27,12 @@ def _matrix(placement):
     return [list(m.A[4 * i:4 * i + 4]) for i in range(4)]
 
 
+def _link_placement(link):
+    """Where a link shows its object: its part's global placement times its own."""
+    parent = link.getParentGeoFeatureGroup()
+    return parent.getGlobalPlacement().multiply(link.Placement) if parent is not None else link.Placement
+
+
 def _document(spec):
     started = time.time()
     doc = App.openDocument(spec["path"])
@@ -45,13 +52,18 @@ def _document(spec):
         doc.recompute()
         doc.save()
     parts = [o for o in doc.Objects if o.TypeId == "App::Part"]
+    links = [o for o in doc.Objects if o.TypeId == "App::Link"]
+    for o in objects:
+        linked = doc.getObject(o["name"]).LinkedObject if o["type"] == "App::Link" else None
+        o["linked"] = linked.Label if linked is not None else None
     wanted = spec.get("poses")
     started = time.time()
     for pose in (out["enum"] if wanted is None else wanted):
         root.Pose = pose
         doc.recompute()
         out["poses"][pose] = {"chosen": root.Pose,
-                              "world": {o.Label: _matrix(o.getGlobalPlacement()) for o in parts}}
+                              "world": {o.Label: _matrix(o.getGlobalPlacement()) for o in parts},
+                              "links": {o.Label: _matrix(_link_placement(o)) for o in links}}
     out["poses_s"] = time.time() - started
     if spec.get("breps"):
         group = doc.getObject("Symbols")
