@@ -513,12 +513,68 @@ def write_many(requests: list[tuple[str, list[int] | None]], out: Path | str | N
                 job["out"] = str(work / target.name)  # FreeCAD names the document after the file it saves
                 jobs.append(job)
                 targets[model].append(target)
-        run_freecad("fcstd_build.py", {"documents": jobs}, work / "freecad")
+        built, _ = run_freecad("fcstd_build.py", {"documents": jobs}, work / "freecad")
+        for job in jobs:
+            made = built[job["out"]]
+            add_view(Path(job["out"]), {made["symbols"][s["name"]]: s["color"] for s in job["symbols"]}, made["shown"])
         for model, made in targets.items():
             for target in made:
                 with atomic.target(target) as doc_tmp:
                     shutil.copyfile(work / target.name, doc_tmp)
     return targets
+
+
+def packed_colour(rgba: tuple[float, float, float, float] | list[float]) -> int:
+    """FreeCAD's packed colour (``App::PropertyColor``): red, green, blue and
+    transparency bytes, red first (0 transparency is opaque)."""
+    r, g, b, a = (max(0, min(255, round(c * 255))) for c in rgba)
+    return (r << 24) | (g << 16) | (b << 8) | (255 - a)
+
+
+CAMERA = ("OrthographicCamera {\n  viewportMapping ADJUST_CAMERA\n  position 0 0 1\n  orientation 0 0 1  0\n"
+          "  aspectRatio 1\n  focalDistance 5\n  height 4.1421356\n\n}\n")
+"""The camera FreeCAD 0.20's GUI writes for a new document (its reader wants one)."""
+
+
+def add_view(document: Path, colours: Mapping[str, tuple[float, float, float, float]], shown: list[str]) -> None:
+    """Give a document the view data freecadcmd cannot write (it has no GUI):
+    a ``GuiDocument.xml`` in the zip with each symbol's colour (its
+    ``ShapeColor``; a link shows its object's) from the kit's colour table,
+    the symbols hidden (their links show them where the nodes put them) and
+    the parts and links shown (without it the GUI opened the nodes' parts hidden).
+
+    Args:
+        document: the FCStd, rewritten in place (before it is put in place).
+        colours: symbol object Name -> (red, green, blue, alpha), 0..1.
+        shown: the Names of the parts and links.
+    """
+    import zipfile
+    from xml.sax.saxutils import quoteattr
+
+    def visible(on: bool) -> str:
+        return (f'                <Property name="Visibility" type="App::PropertyBool" status="1">\n'
+                f'                    <Bool value="{"true" if on else "false"}"/>\n'
+                f'                </Property>\n')
+
+    providers = "".join(
+        f'        <ViewProvider name={quoteattr(name)} expanded="0">\n'
+        f'            <Properties Count="2" TransientCount="0">\n'
+        f'                <Property name="ShapeColor" type="App::PropertyColor" status="1">\n'
+        f'                    <PropertyColor value="{packed_colour(rgba)}"/>\n'
+        f'                </Property>\n{visible(False)}'
+        f'            </Properties>\n'
+        f'        </ViewProvider>\n' for name, rgba in colours.items())
+    providers += "".join(
+        f'        <ViewProvider name={quoteattr(name)} expanded="0">\n'
+        f'            <Properties Count="1" TransientCount="0">\n{visible(True)}'
+        f'            </Properties>\n'
+        f'        </ViewProvider>\n' for name in shown)
+    xml = ("<?xml version='1.0' encoding='utf-8'?>\n<Document SchemaVersion=\"1\" HasExpansion=\"1\">\n    <Expand />\n"
+           f'    <ViewProviderData Count="{len(colours) + len(shown)}">\n{providers}    </ViewProviderData>\n'
+           f'    <Camera settings={quoteattr(CAMERA)}/>\n</Document>\n')
+    with zipfile.ZipFile(document, "a", compression=zipfile.ZIP_DEFLATED) as z:
+        if "GuiDocument.xml" not in z.namelist():
+            z.writestr("GuiDocument.xml", xml)
 
 
 def probe(documents: list[dict], timeout: float | None = None) -> tuple[dict, str]:
