@@ -1,7 +1,8 @@
 """armature.fcstd: the parametric FreeCAD document, checked by the real freecadcmd.
 
-Every model's documents are written once (the crowd's 1000-figure stadium
-aside: bench/fcstd.py) and opened by ONE freecadcmd run, which chooses every
+The documents of the robot arm, the car and the traffic (every model's with
+``ARMATURE_LARGE=1``, the crowd's 1000-figure stadium aside: bench/fcstd.py)
+are written once and opened by ONE freecadcmd run, which chooses every
 pose of each document's ``Pose`` list, recomputes, and reports every
 ``App::Part``'s global placement: FreeCAD's own nesting and expressions,
 held to the tree's world matrices (``armature tree MODEL --pose P --json``)
@@ -9,6 +10,7 @@ to 1e-6 mm.
 """
 
 import json
+import os
 import time
 
 import numpy as np
@@ -22,7 +24,15 @@ SUITE_COUNTS = {"crowd": [1, 10]}
 """The scenes' documents in the suite: the crowd's stadium (1000 figures) is
 bench/fcstd.py's."""
 
-MODELS = sorted({m for m, _ in model_poses()})
+LARGE = os.environ.get("ARMATURE_LARGE") == "1"
+MODELS = sorted({m for m, _ in model_poses()}) if LARGE else ["car", "robot_arm", "traffic"]
+"""The models whose documents the suite writes, opens, poses and compares in
+every shipped pose: the robot arm, the car and the traffic; with
+``ARMATURE_LARGE=1`` the humanoid and the crowd too. Their torso's and
+head's build123d solids (polyhedral ellipsoids, the Part::Feature symbols)
+take 10 to 25 s to build and the crowd's 10-figure document has 1166
+objects: with them the file cost 51 s of CPU (2026-12-17; 238 s wall on a
+machine shared by six), without them it is what make test can afford."""
 
 
 @pytest.fixture(scope="session")
@@ -152,6 +162,22 @@ def test_a_wrong_cell_or_a_factor_left_out_fails_naming_the_part(tmp_path):
     failed_b = fcstd_compare.pose_report("robot_arm", "wave", report[str(b)], wave).failed
     assert failed_a[0] == "lower_arm" and "base" not in failed_a, failed_a   # the comparison names them too
     assert failed_b[0] == "upper_arm" and "lower_arm" not in failed_b, failed_b
+
+
+def test_a_scene_s_spacing_is_bound_to_its_cell(documents, tmp_path):
+    """The traffic's jam with spacing 300 set in FreeCAD: every car moves where the tree puts it."""
+    import shutil
+
+    (doc,) = [p for p, _ in documents["docs"]["traffic"] if p.name == "traffic-count10.FCStd"]
+    edited = tmp_path / doc.name
+    shutil.copyfile(doc, edited)
+    header = fcstd.plan("traffic", ["jam"]).header
+    cell = f"{fcstd.column(header.index('spacing'))}3"   # row 3: jam
+    report, _ = fcstd.probe([{"path": str(edited), "model": "traffic", "poses": ["jam"], "set": {cell: "300"}}])
+    jam = {**poses.resolve("traffic", "jam"), "spacing": 300.0}
+    assert fcstd.placement_errors("traffic", report[str(edited)], table={"jam": jam}) == []
+    errors = fcstd.placement_errors("traffic", report[str(edited)])   # the file's 225: every car but the first is off
+    assert errors and not any("part car0 " in e for e in errors) and any("part car1 " in e for e in errors)
 
 
 def test_the_joints_sheet_and_the_layouts(documents):

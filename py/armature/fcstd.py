@@ -604,12 +604,15 @@ def probe(documents: list[dict], timeout: float | None = None) -> tuple[dict, st
     return result, log
 
 
-def placement_errors(model: str, reported: dict, poses_file: Path | str | None = None) -> list[str]:
+def placement_errors(model: str, reported: dict, poses_file: Path | str | None = None,
+                     table: Mapping[str, Mapping[str, float]] | None = None) -> list[str]:
     """Where FreeCAD's global placements differ from the tree's world matrices.
 
     Args:
         model: the model.
         reported: one document of :func:`probe` (every pose recomputed).
+        poses_file: the poses' file; default ``poses/<model>.json``.
+        table: pose name -> its values, instead of the file's (a sheet edited in FreeCAD).
 
     Returns:
         One line per part and pose off by more than :data:`PLACEMENT_MM`
@@ -619,8 +622,8 @@ def placement_errors(model: str, reported: dict, poses_file: Path | str | None =
 
     out = []
     for pose_name, seen in reported["poses"].items():
-        root = models.get(model).build(poses.resolve(model, pose_name, poses_file))
-        worlds = world_matrices_recursive(root)
+        pose = table[pose_name] if table is not None else poses.resolve(model, pose_name, poses_file)
+        worlds = world_matrices_recursive(models.get(model).build(pose))
         for name, m in worlds.items():
             got = seen["world"].get(name)
             if got is None:
