@@ -15,7 +15,6 @@ import time
 
 import numpy as np
 import pytest
-
 from armature import fcstd, fcstd_compare, joints, models, poses
 from armature.tree import describe
 from conftest import model_poses, run_cli, tool
@@ -112,7 +111,8 @@ def test_the_placements_are_armature_tree_s_world_matrices():
     proc = run_cli("tree", "car", "--pose", "turn_left", "--json")
     assert proc.returncode == 0, proc.stderr
     cli = {d["name"]: np.array(d["world"]) for d in json.loads(proc.stdout)}
-    here = {d["name"]: np.array(d["world"]) for d in describe(models.get("car").build(poses.resolve("car", "turn_left")))}
+    root = models.get("car").build(poses.resolve("car", "turn_left"))
+    here = {d["name"]: np.array(d["world"]) for d in describe(root)}
     assert cli.keys() == here.keys() and all(np.allclose(cli[k], here[k], atol=1e-9) for k in cli)
 
 
@@ -211,7 +211,7 @@ def edited(documents, tmp_path_factory):
     for name in EDITS:
         paths[name] = folder / f"{name}.FCStd"
         shutil.copyfile(original, paths[name])
-    _, log = fcstd.probe([{"path": str(p), "model": "robot_arm", "poses": [], "set": EDITS[n]}
+    fcstd.probe([{"path": str(p), "model": "robot_arm", "poses": [], "set": EDITS[n]}
                           for n, p in paths.items()])
     return paths
 

@@ -43,9 +43,9 @@ import os
 import shutil
 import subprocess
 import tempfile
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Mapping
 
 import numpy as np
 
@@ -312,7 +312,8 @@ def plan(model: str, pose_names: list[str], poses_file: Path | str | None = None
                 if not math.isclose(value, joint.value, rel_tol=1e-9, abs_tol=1e-9):
                     raise ValueError(f"{model}: joint {joint.name} = {joint.value:g} is not "
                                      f"{joint.ratio:g} * {joint.parameter}")
-                return f"Pose.{joint.parameter}" if joint.ratio == 1 else f"{_number(joint.ratio)} * Pose.{joint.parameter}"
+                cell = f"Pose.{joint.parameter}"
+                return cell if joint.ratio == 1 else f"{_number(joint.ratio)} * {cell}"
             made = driver(joint, node.name) if driver is not None else None
             if made is None:
                 raise ValueError(f"{model}: joint {joint.name} is driven by {joint.parameter}, not on the sheet")
@@ -446,7 +447,7 @@ def run_freecad(script: str, job: dict, work: Path, timeout: float | None = None
     env = {**freecad_env(work / "home"), "ARMATURE_FCSTD_JOB": str(job_file), "ARMATURE_FCSTD_RESULT": str(result_file)}
     try:
         proc = subprocess.run([exe, str(Path(__file__).with_name(script))], env=env, cwd=work,
-                              capture_output=True, text=True, errors="replace", stdin=subprocess.DEVNULL,
+                              capture_output=True, text=True, errors="replace", stdin=subprocess.DEVNULL, check=False,
                               timeout=timeout if timeout is not None else TIMEOUT)
     except subprocess.TimeoutExpired:
         raise FreeCADError(f"freecadcmd {script} ran longer than {timeout or TIMEOUT:g} s and was stopped") from None

@@ -188,7 +188,8 @@ def build(job):
     doc.recompute()
     doc.saveAs(job["out"])
     shown = [o.Name for o in doc.Objects if o.TypeId in ("App::Part", "App::Link")]
-    result = {"aliases": aliases, "shown": shown, "symbols": {name: obj.Name for name, obj in symbols.items()}, "objects": len(doc.Objects), "links": links, "build_s": built - started,
+    result = {"aliases": aliases, "shown": shown, "symbols": {name: obj.Name for name, obj in symbols.items()},
+              "objects": len(doc.Objects), "links": links, "build_s": built - started,
               "save_s": time.time() - built}
     App.closeDocument(doc.Name)
     return result
@@ -196,7 +197,7 @@ def build(job):
 
 try:
     main()
-except BaseException:
+except BaseException:  # noqa: BLE001 - any failure: its traceback, then exit 1
     import traceback
 
     traceback.print_exc()

@@ -24,12 +24,13 @@ from __future__ import annotations
 
 import math
 import tempfile
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Mapping
 
 import numpy as np
 
 from armature import fcstd, poses
+
 
 def _failed(node: str, why: str):
     """A part that cannot be compared: every figure NaN (a mismatch), ``why`` on its placement."""
@@ -60,9 +61,9 @@ car's and the humanoid's symbols: the same files, compared once)."""
 
 def symbol_report(model: str, symbol: str, brep: Path | str):
     """OpenSCAD's mesh of ``symbol`` against FreeCAD's solid of it, in the symbol's frame."""
-    from armature import compare, symbols
-
     import hashlib
+
+    from armature import compare, symbols
 
     scad = symbols.openscad_symbol(model, symbol)
     drawn = hashlib.sha256(np.ascontiguousarray(scad.vertices, dtype=float).tobytes()

@@ -87,7 +87,7 @@ def main():
 
 try:
     main()
-except BaseException:
+except BaseException:  # noqa: BLE001 - any failure: its traceback, then exit 1
     import traceback
 
     traceback.print_exc()
