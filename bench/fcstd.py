@@ -90,7 +90,9 @@ def main() -> None:
     with tempfile.TemporaryDirectory(prefix="bench-fcstd-") as tmp:
         work = Path(tmp)
         for model in args.models:
+            first = next(iter(fcstd.layouts(model).values()))[0]   # warm: the symbols' CSG, BREP and solids made
             fcstd.write(model, work / "warm", counts=[min(fcstd.layouts(model))] if joints.is_scene(model) else None)
+            write_step(models.get(model).build(poses.resolve(model, first)), work / "warm" / "warm.step")
             for count, names in fcstd.layouts(model).items():
                 if count == 1000 and args.no_stadium:
                     continue

@@ -138,6 +138,9 @@ def main():
     for path in jobs.get("openscad_mod", []):
         if path not in sys.path:
             sys.path.append(path)
+    # Labels are unique by construction (the nodes' names, the tests hold it); FreeCAD's own check of every
+    # new label against every object's made building a document quadratic in its objects.
+    App.ParamGet("User parameter:BaseApp/Preferences/Document").SetBool("DuplicateLabels", True)
     results = {job["out"]: build(job) for job in jobs["documents"]}
     with open(os.environ["ARMATURE_FCSTD_RESULT"], "w") as f:
         json.dump(results, f)
