@@ -1,6 +1,6 @@
 """FreeCAD's two ways in: the parametric FCStd beside the STEP. Prints a table, never asserts.
 
-    python bench/fcstd.py [--models robot_arm car ...] [--no-stadium] [--step-stadium]
+    python bench/fcstd.py [--models robot_arm car ...] [--stadium] [--step-stadium]
 
 Per model (every document of a scene: one per count, the crowd's stadium
 its own row):
@@ -16,7 +16,9 @@ its own row):
 
 The stadium's STEP (1000 figures) took 6 min 16 s and 9.4 GB to write and
 was still being imported after 20 minutes (2026-12-16, tests/test_step.py):
-it is run only with ``--step-stadium``.
+it is run only with ``--step-stadium``; its FCStd only with ``--stadium``
+(freecadcmd had not built it after 40 minutes, 2026-12-17: App::Origin's
+unique names are quadratic in the parts, docs/freecad-document.md).
 """
 
 from __future__ import annotations
@@ -81,7 +83,9 @@ def main() -> None:
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--models", nargs="*", default=list(models.names()))
-    parser.add_argument("--no-stadium", action="store_true", help="leave out the crowd's 1000-figure document")
+    parser.add_argument("--stadium", action="store_true",
+                        help="the crowd's 1000-figure document too (FreeCAD 0.20 had not built it in 40 minutes: "
+                             "docs/freecad-document.md)")
     parser.add_argument("--step-stadium", action="store_true", help="write and open the stadium's STEP too (hours)")
     args = parser.parse_args()
     import build123d  # noqa: F401  (its 2 to 4 s of import are no STEP's)
@@ -94,7 +98,7 @@ def main() -> None:
             fcstd.write(model, work / "warm", counts=[min(fcstd.layouts(model))] if joints.is_scene(model) else None)
             write_step(models.get(model).build(poses.resolve(model, first)), work / "warm" / "warm.step")
             for count, names in fcstd.layouts(model).items():
-                if count == 1000 and args.no_stadium:
+                if count == 1000 and not args.stadium:
                     continue
                 label = model if count is None else f"{model} count {count} ({', '.join(names)})"
                 t = time.perf_counter()
