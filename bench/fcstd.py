@@ -17,8 +17,8 @@ its own row):
 The stadium's STEP (1000 figures) took 6 min 16 s and 9.4 GB to write and
 was still being imported after 20 minutes (2026-12-16, tests/test_step.py):
 it is run only with ``--step-stadium``; its FCStd only with ``--stadium``
-(freecadcmd had not built it after 40 minutes, 2026-12-17: App::Origin's
-unique names are quadratic in the parts, docs/freecad-document.md).
+(28 minutes to build, 12.8 s to open, 2026-12-17: App::Origin's unique
+names are quadratic in the parts, docs/freecad-document.md).
 """
 
 from __future__ import annotations
@@ -84,8 +84,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--models", nargs="*", default=list(models.names()))
     parser.add_argument("--stadium", action="store_true",
-                        help="the crowd's 1000-figure document too (FreeCAD 0.20 had not built it in 40 minutes: "
-                             "docs/freecad-document.md)")
+                        help="the crowd's 1000-figure document too (28 minutes to build: docs/freecad-document.md)")
     parser.add_argument("--step-stadium", action="store_true", help="write and open the stadium's STEP too (hours)")
     args = parser.parse_args()
     import build123d  # noqa: F401  (its 2 to 4 s of import are no STEP's)
