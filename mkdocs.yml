@@ -53,6 +53,7 @@ nav:
   - Adding a model: new-model.md
   - Exports and formats: exports.md
   - "FreeCAD: the STEP": freecad.md
+  - "FreeCAD: the parametric document": freecad-document.md
   - URDF and robot tools: urdf.md
   - "Simulation: MuJoCo and Pinocchio": simulation.md
   - Animation: animation.md

@@ -4,6 +4,7 @@
 
     armature joints MODEL [--json]              name, range and default of each joint
     armature poses MODEL [--poses FILE] [--json] the poses of a model and their values
+    armature poses MODEL --from F.FCStd [--json] [--write]   the poses of a FreeCAD document's Pose sheet
     armature plan POSE [--model M] [--poses F]  the models that have POSE (checked), one a line
     armature export MODEL POSE [--poses F] [--out DIR] [--only openscad|build123d] [--format stl,3mf,step,glb]
     armature urdf MODEL [--out DIR]             DIR/<model>/<model>.urdf and meshes/<symbol>.stl
@@ -13,7 +14,8 @@
     armature table MODEL --pose P [--json] [--source python|openscad]   the linear model table
     armature render MODEL POSE --out F.png [--view front|side|iso]
     armature pictures [--model M] [--out DIR]   every pose to DIR/<model>-<pose>.png; removes those of gone poses
-    armature compare MODEL [POSE] [--poses F] [--json] [--whole openscad|parts|none] [--report DIR]
+    armature compare MODEL [POSE] [--poses F] [--json] [--whole openscad|parts|none] [--report DIR] [--with freecad]
+    armature freecad MODEL [--out DIR] [--poses F]   DIR/<model>.FCStd, posed by its Pose sheet (docs/freecad-document.md)
     armature clean [--out DIR] [--dry-run]      remove the kit's exports from DIR, nothing else
     armature engines [--json]                   the OpenSCAD engines found, and which one renders
     armature animations MODEL [--poses F] [--json]   the animations of a model and their keyframes
@@ -97,6 +99,10 @@ def build_parser() -> argparse.ArgumentParser:
     _model_arg(p)
     _poses_arg(p)
     p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--from", dest="from_fcstd", type=Path, metavar="FILE.FCStd",
+                   help="read the poses from the Pose sheet of a FreeCAD document (armature freecad) instead")
+    p.add_argument("--write", action="store_true",
+                   help="with --from: merge them into the pose file (poses/<model>.json, or --poses), atomically")
 
     p = sub.add_parser("plan", help="check an export request; print the models that have the pose")
     p.add_argument("pose", help="the pose (parameter set)")
@@ -116,6 +122,12 @@ def build_parser() -> argparse.ArgumentParser:
     _engine_arg(p)
     p.add_argument("--format", default="stl,3mf", metavar="LIST",
                    help="comma list of stl, 3mf, step, glb (default stl,3mf; OpenSCAD writes no STEP; glb: the tree, <model>-<pose>.glb)")
+
+    p = sub.add_parser("freecad", help="write the model as a parametric FreeCAD document, DIR/<model>.FCStd, "
+                                       "posed by its Pose sheet (a scene: <model>-count<N>.FCStd per count)")
+    _model_arg(p)
+    _poses_arg(p)
+    p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default exports/)")
 
     p = sub.add_parser("urdf", help="write the model's URDF: links, joints, limits and inertials, meshes in metres")
     _model_arg(p)
@@ -182,6 +194,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also write DIR/report.md, DIR/report.json and a picture of each part out of "
                         "tolerance, DIR/<model>-<pose>-<part>.png")
     _engine_arg(p)
+    p.add_argument("--with", dest="with_side", choices=("build123d", "freecad"), default="build123d",
+                   help="the side held against OpenSCAD's: build123d (default), or FreeCAD's posed document "
+                        "(armature freecad; its parts where FreeCAD's expressions put them)")
 
     p = sub.add_parser("engines", help="the OpenSCAD engines found (version, Manifold or CGAL) and which one renders")
     p.add_argument("--json", action="store_true", help="print JSON")
@@ -319,7 +334,16 @@ def _cmd_joints(args: argparse.Namespace) -> int:
 
 
 def _cmd_poses(args: argparse.Namespace) -> int:
-    table = poses.resolve_all(args.model, args.poses)
+    if args.write and args.from_fcstd is None:
+        raise ValueError("--write takes the poses of --from FILE.FCStd")
+    if args.from_fcstd is not None:
+        from armature import fcstd_poses
+
+        table = fcstd_poses.read(args.model, args.from_fcstd)
+        if args.write:
+            print(f"wrote {fcstd_poses.merge(args.model, table, args.poses)}", file=sys.stderr)
+    else:
+        table = poses.resolve_all(args.model, args.poses)
     if args.json:
         print(json.dumps(table, indent=2))
         return 0
@@ -345,6 +369,14 @@ def _cmd_export(args: argparse.Namespace) -> int:
     if "openscad" in impls:
         engine_choice.choose("mesh")  # no engine for it: one line before any folder is made
     for path in export.export(job, args.out, impls, formats, export.deflection(args.deflection)):
+        print(path)
+    return 0
+
+
+def _cmd_freecad(args: argparse.Namespace) -> int:
+    from armature import fcstd
+
+    for path in fcstd.write(args.model, args.out, args.poses):
         print(path)
     return 0
 
@@ -433,6 +465,13 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     from armature import compare
 
     names = [args.pose] if args.pose else poses.available(args.model, args.poses)
+    if args.with_side == "freecad":
+        from armature import fcstd_compare
+
+        reports = fcstd_compare.compare_freecad(args.model, names, args.poses)
+        print(json.dumps([r.as_dict() for r in reports], indent=2) if args.json else
+              "\n\n".join(r.table() for r in reports))
+        return 0 if all(r.ok for r in reports) else 1
     whole = {"none": None}.get(args.whole, args.whole)  # "auto": compare_pose's own rule
     keep = args.report is not None
     if keep:
@@ -468,7 +507,7 @@ def _cmd_engines(args: argparse.Namespace) -> int:
 
 
 _COMMANDS = {"joints": _cmd_joints, "poses": _cmd_poses, "plan": _cmd_plan, "export": _cmd_export,
-             "urdf": _cmd_urdf, "mjcf": _cmd_mjcf, "simulate": _cmd_simulate,
+             "urdf": _cmd_urdf, "mjcf": _cmd_mjcf, "simulate": _cmd_simulate, "freecad": _cmd_freecad,
              "tree": _cmd_tree, "table": _cmd_table, "render": _cmd_render, "pictures": _cmd_pictures,
              "compare": _cmd_compare, "clean": _cmd_clean, "animations": _cmd_animations,
              "animate": _cmd_animate, "scad-animations": _cmd_scad_animations,
