@@ -70,9 +70,25 @@ def main() -> int:
             pose_file = retimed(model, name, args.seconds, work)
             anim = animation.resolve(model, name, pose_file)
             start = time.perf_counter()
-            subprocess.run([sys.executable, "-m", "armature", "animate", model, name, "--poses", str(pose_file),
-                            "--fps", str(args.fps), "--out", str(work / "out")], cwd=ROOT, check=True,
-                           capture_output=True)
+            subprocess.run(
+                [
+                    sys.executable,
+                    "-m",
+                    "armature",
+                    "animate",
+                    model,
+                    name,
+                    "--poses",
+                    str(pose_file),
+                    "--fps",
+                    str(args.fps),
+                    "--out",
+                    str(work / "out"),
+                ],
+                cwd=ROOT,
+                check=True,
+                capture_output=True,
+            )
             cold = time.perf_counter() - start
             size = (work / "out" / f"{model}-{name}.glb").stat().st_size
             gltf.animation_bytes(anim, args.fps)
@@ -97,16 +113,35 @@ def main() -> int:
                 for frame in animation_frames.chosen(every):
                     export.export(export.Plan(model, frame.name, frame.pose, pose_file), work / "frames")
                 per_frame = (time.perf_counter() - start) / len(animation_frames.chosen(every))
-            rows.append((model, name, len(anim.sample_times(args.fps)), cold, statistics.median(warm), size, steps,
-                         frames, gif, per_frame, len(every)))
+            rows.append(
+                (
+                    model,
+                    name,
+                    len(anim.sample_times(args.fps)),
+                    cold,
+                    statistics.median(warm),
+                    size,
+                    steps,
+                    frames,
+                    gif,
+                    per_frame,
+                    len(every),
+                )
+            )
     print(f"animation re-timed to {args.seconds:g} s at {args.fps:g} fps")
-    print(f"{'model':<11}{'animation':<16}{'samples':>8}{'glb cold s':>11}{'glb warm s':>11}{'glb KB':>8}"
-          f"{'frames':>8}{'scad frames s':>14}{'preview s':>10}{'export s/frame':>15}{'all frames s':>13}")
+    print(
+        f"{'model':<11}{'animation':<16}{'samples':>8}{'glb cold s':>11}{'glb warm s':>11}{'glb KB':>8}"
+        f"{'frames':>8}{'scad frames s':>14}{'preview s':>10}{'export s/frame':>15}{'all frames s':>13}"
+    )
+
     def show(v, w):
         return f"{v:>{w}.2f}" if v is not None else f"{'-':>{w}}"
+
     for model, name, samples, cold, warm, size, steps, frames, gif, per_frame, count in rows:
-        print(f"{model:<11}{name:<16}{samples:>8}{cold:>11.2f}{warm:>11.2f}{size / 1024:>8.0f}{steps:>8}{frames:>14.2f}"
-              f"{show(gif, 10)}{show(per_frame, 15)}{show(per_frame * count if per_frame else None, 13)}")
+        print(
+            f"{model:<11}{name:<16}{samples:>8}{cold:>11.2f}{warm:>11.2f}{size / 1024:>8.0f}{steps:>8}{frames:>14.2f}"
+            f"{show(gif, 10)}{show(per_frame, 15)}{show(per_frame * count if per_frame else None, 13)}"
+        )
     return 0
 
 

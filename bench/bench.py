@@ -53,6 +53,7 @@ def main() -> int:
 
     start = time.perf_counter()
     import build123d  # noqa: F401
+
     import_s = time.perf_counter() - start
     from armature import compare, export
 
@@ -66,8 +67,10 @@ def main() -> int:
             b123d_s = timed(lambda: export.export_build123d(job, out), args.repeat)
             cmp_s = timed(lambda: compare.compare(model, pose), args.repeat)
             make_args = ["make", "--no-print-directory", "export", f"POSE={pose}", f"MODEL={model}", f"OUT={out}/make"]
+
             def make():
                 return subprocess.run(make_args, cwd=ROOT, check=True, capture_output=True)
+
             make()
             warm_s = timed(make, args.repeat)
             target = out / "make" / export.export_name(model, pose, "openscad", "stl")
@@ -106,8 +109,14 @@ def traffic_rows(counts: list[int], out: Path, limit: float) -> list[tuple]:
 
     path = out / "traffic-bench.json"
     base = poses.resolve("traffic", "single")
-    path.write_text(json.dumps({"fileFormatVersion": "1", "parameterSets": {
-        f"n{n}": {**{k: str(v) for k, v in base.items()}, "count": str(n)} for n in counts}}))
+    path.write_text(
+        json.dumps(
+            {
+                "fileFormatVersion": "1",
+                "parameterSets": {f"n{n}": {**{k: str(v) for k, v in base.items()}, "count": str(n)} for n in counts},
+            }
+        )
+    )
     rows = []
     for n in counts:
         (job,) = export.plan(f"n{n}", "traffic", path)

@@ -30,15 +30,21 @@ def main() -> int:
     parser.add_argument("--repeat", type=int, default=1)
     args = parser.parse_args()
     env = {**os.environ, "PYTHONPATH": str(args.checkout.resolve() / "py"), "ARMATURE_ROOT": str(ROOT)}
-    print(f"armature compare MODEL POSE --whole parts, fresh process, median of {args.repeat}; "
-          f"package: {args.checkout}")
+    print(
+        f"armature compare MODEL POSE --whole parts, fresh process, median of {args.repeat}; package: {args.checkout}"
+    )
     print(f"{'model':<12}{'pose':<10}{'seconds':>9}  result")
     for model in args.models:
         times, rc = [], 0
         for _ in range(args.repeat):
             start = time.perf_counter()
-            rc = subprocess.run([sys.executable, "-m", "armature", "compare", model, POSES[model], "--whole", "parts"],
-                                env=env, cwd=ROOT, capture_output=True, stdin=subprocess.DEVNULL).returncode
+            rc = subprocess.run(
+                [sys.executable, "-m", "armature", "compare", model, POSES[model], "--whole", "parts"],
+                env=env,
+                cwd=ROOT,
+                capture_output=True,
+                stdin=subprocess.DEVNULL,
+            ).returncode
             times.append(time.perf_counter() - start)
         print(f"{model:<12}{POSES[model]:<10}{statistics.median(times):>9.2f}  {'PASS' if rc == 0 else f'exit {rc}'}")
     return 0

@@ -45,7 +45,7 @@ sys.path.insert(0, str(ROOT / "py"))
 
 JOBS = ("manifold whole", "cgal whole", "kit openscad", "kit build123d", "compare", "baseline")
 
-_JOB = r'''
+_JOB = r"""
 import json, os, resource, sys, time
 sys.path.insert(0, {py!r})
 job, poses_file, pose, out, limit = {args!r}
@@ -90,7 +90,7 @@ elif job == "baseline":
 seconds = time.perf_counter() - start
 peak = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
 print(json.dumps({{"seconds": seconds, "peak_mb": peak / 1024, "ok": ok}}))
-'''
+"""
 
 
 def run_job(job: str, poses_file: Path, pose: str, out: Path, limit: float) -> dict:
@@ -124,16 +124,27 @@ def main() -> int:
     table: dict[tuple[int, str], dict] = {}
     with tempfile.TemporaryDirectory(prefix="armature-bench-crowd-") as work:
         path = Path(work) / "crowd-bench.json"
-        path.write_text(json.dumps({"fileFormatVersion": "1", "parameterSets": {
-            f"n{n}": {**{k: str(v) for k, v in base.items()}, "count": str(n)} for n in args.counts}}))
+        path.write_text(
+            json.dumps(
+                {
+                    "fileFormatVersion": "1",
+                    "parameterSets": {
+                        f"n{n}": {**{k: str(v) for k, v in base.items()}, "count": str(n)} for n in args.counts
+                    },
+                }
+            )
+        )
         run_job("kit openscad", path, f"n{min(args.counts)}", Path(work) / "warm", 600)  # symbol meshes, once
         run_job("kit build123d", path, f"n{min(args.counts)}", Path(work) / "warm", 600)
-        last: dict[str, tuple[int, float]] = {}   # a whole render's last finished count and seconds
+        last: dict[str, tuple[int, float]] = {}  # a whole render's last finished count and seconds
         for n in args.counts:
             for job in args.jobs:
                 limit = args.cgal_limit if job == "cgal whole" else args.limit
-                if (job.endswith("whole") and (job not in last or last[job][1] * n / last[job][0] > limit)
-                        and (job in last or n != min(args.counts))):
+                if (
+                    job.endswith("whole")
+                    and (job not in last or last[job][1] * n / last[job][0] > limit)
+                    and (job in last or n != min(args.counts))
+                ):
                     # not finished at a smaller count, or linear growth from it passes the limit
                     table[n, job] = {"seconds": math.nan, "peak_mb": math.nan, "ok": False, "skipped": True}
                     continue
@@ -178,8 +189,10 @@ def main() -> int:
         n = max(done)
         cgal, kit = table[n, "cgal whole"]["seconds"], table[n, "kit openscad"]["seconds"]
         print()
-        print(f"CGAL at {n} figures, the largest count it finished: {cgal:.1f} s, "
-              f"{cgal / kit:.0f} times the kit's OpenSCAD export ({kit:.2f} s)")
+        print(
+            f"CGAL at {n} figures, the largest count it finished: {cgal:.1f} s, "
+            f"{cgal / kit:.0f} times the kit's OpenSCAD export ({kit:.2f} s)"
+        )
 
     if 100 in args.counts and 1000 in args.counts:
         print()

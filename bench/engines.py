@@ -41,6 +41,7 @@ def main() -> int:
 
     start = time.perf_counter()
     import build123d  # noqa: F401
+
     import_s = time.perf_counter() - start
     from armature import compare, engine_choice, engines, export
 
@@ -66,12 +67,22 @@ def main() -> int:
                         report = compare.compare(model, args.pose)
 
                     compare_s = timed(comparison, args.repeat)
-                    rows.append((model, backend, f"OpenSCAD {choice.engine.version_text} ({choice.engine.kind})",
-                                 f"{export_s:.2f}", f"{compare_s:.2f}", "PASS" if report.ok else "FAIL"))
+                    rows.append(
+                        (
+                            model,
+                            backend,
+                            f"OpenSCAD {choice.engine.version_text} ({choice.engine.kind})",
+                            f"{export_s:.2f}",
+                            f"{compare_s:.2f}",
+                            "PASS" if report.ok else "FAIL",
+                        )
+                    )
 
     print(f"OpenSCAD engines, pose {args.pose}, median of {args.repeat} (build123d import {import_s:.2f} s, apart)")
     print(f"engines found: {', '.join(e.describe() for e in found)}")
-    print(f"| {'model':<10} | {'engine':<8} | {'OpenSCAD':<28} | {'export s (STL+3MF)':>18} | {'compare s':>9} | result |")
+    print(
+        f"| {'model':<10} | {'engine':<8} | {'OpenSCAD':<28} | {'export s (STL+3MF)':>18} | {'compare s':>9} | result |"
+    )
     print(f"|{'-' * 12}|{'-' * 10}|{'-' * 30}|{'-' * 20}|{'-' * 11}|--------|")
     for model, backend, what, export_s, compare_s, result in rows:
         print(f"| {model:<10} | {backend:<8} | {what:<28} | {export_s:>18} | {compare_s:>9} | {result:<6} |")

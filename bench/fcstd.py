@@ -34,7 +34,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "py"))
 
-_OPEN = r'''
+_OPEN = r"""
 import json, os, sys, time
 import FreeCAD as App
 job = json.load(open(os.environ["BENCH_JOB"]))
@@ -62,7 +62,7 @@ for path in job:
 json.dump(out, open(os.environ["BENCH_OUT"], "w"))
 sys.stdout.flush()
 os._exit(0)
-'''
+"""
 
 
 def _open(paths: list[Path], work: Path) -> dict:
@@ -72,8 +72,9 @@ def _open(paths: list[Path], work: Path) -> dict:
     script.write_text(_OPEN)
     job.write_text(json.dumps([str(p) for p in paths]))
     env = {**fcstd.freecad_env(work / "home"), "BENCH_JOB": str(job), "BENCH_OUT": str(out)}
-    subprocess.run([fcstd.freecadcmd(), str(script)], env=env, cwd=work, capture_output=True, check=True,
-                   stdin=subprocess.DEVNULL)
+    subprocess.run(
+        [fcstd.freecadcmd(), str(script)], env=env, cwd=work, capture_output=True, check=True, stdin=subprocess.DEVNULL
+    )
     return json.loads(out.read_text())
 
 
@@ -83,8 +84,11 @@ def main() -> None:
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--models", nargs="*", default=list(models.names()))
-    parser.add_argument("--stadium", action="store_true",
-                        help="the crowd's 1000-figure document too (28 minutes to build: docs/freecad-document.md)")
+    parser.add_argument(
+        "--stadium",
+        action="store_true",
+        help="the crowd's 1000-figure document too (28 minutes to build: docs/freecad-document.md)",
+    )
     parser.add_argument("--step-stadium", action="store_true", help="write and open the stadium's STEP too (hours)")
     args = parser.parse_args()
     import build123d  # noqa: F401  (its 2 to 4 s of import are no STEP's)
@@ -93,7 +97,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory(prefix="bench-fcstd-") as tmp:
         work = Path(tmp)
         for model in args.models:
-            first = next(iter(fcstd.layouts(model).values()))[0]   # warm: the symbols' CSG, BREP and solids made
+            first = next(iter(fcstd.layouts(model).values()))[0]  # warm: the symbols' CSG, BREP and solids made
             fcstd.write(model, work / "warm", counts=[min(fcstd.layouts(model))] if joints.is_scene(model) else None)
             write_step(models.get(model).build(poses.resolve(model, first)), work / "warm" / "warm.step")
             for count, names in fcstd.layouts(model).items():
@@ -111,16 +115,31 @@ def main() -> None:
                     write_step(models.get(model).build(poses.resolve(model, names[0])), step)
                     st_write = time.perf_counter() - t
                 opened = _open([doc] + ([] if big else [step]), work)
-                rows.append((label, fc_write, opened[str(doc)], doc.stat().st_size, st_write,
-                             None if big else opened[str(step)], None if big else step.stat().st_size))
+                rows.append(
+                    (
+                        label,
+                        fc_write,
+                        opened[str(doc)],
+                        doc.stat().st_size,
+                        st_write,
+                        None if big else opened[str(step)],
+                        None if big else step.stat().st_size,
+                    )
+                )
                 print(f"... {label} done", file=sys.stderr, flush=True)
-    print(f"{'document':<52}{'FCStd write':>12}{'open':>8}{'pose':>8}{'MB':>7}{'objects':>9}"
-          f"{'STEP write':>12}{'open':>8}{'MB':>7}")
+    print(
+        f"{'document':<52}{'FCStd write':>12}{'open':>8}{'pose':>8}{'MB':>7}{'objects':>9}"
+        f"{'STEP write':>12}{'open':>8}{'MB':>7}"
+    )
     for label, fw, fo, fsize, sw, so, ssize in rows:
+
         def s(v: float | None) -> str:
             return "-" if v is None else f"{v:.2f}"
-        print(f"{label:<52}{fw:>12.2f}{fo['open']:>8.2f}{s(fo['pose']):>8}{fsize / 1e6:>7.2f}{fo['objects']:>9}"
-              f"{s(sw):>12}{s(so['open'] if so else None):>8}{'-' if ssize is None else f'{ssize / 1e6:.2f}':>7}")
+
+        print(
+            f"{label:<52}{fw:>12.2f}{fo['open']:>8.2f}{s(fo['pose']):>8}{fsize / 1e6:>7.2f}{fo['objects']:>9}"
+            f"{s(sw):>12}{s(so['open'] if so else None):>8}{'-' if ssize is None else f'{ssize / 1e6:.2f}':>7}"
+        )
 
 
 if __name__ == "__main__":

@@ -48,8 +48,10 @@ def first_animation(model: str) -> str:
 
 def unanimated_line(model: str) -> str:
     """The suite's one line about a model without an animation."""
-    return (f"{model}: no animation in poses/{model}.json (\"animations\"): the animation tests "
-            "(glTF, OpenSCAD's $t, frames) leave it out")
+    return (
+        f'{model}: no animation in poses/{model}.json ("animations"): the animation tests '
+        "(glTF, OpenSCAD's $t, frames) leave it out"
+    )
 
 
 RUN_FOLDERS = ("ARMATURE_COMPARISONS", "ARMATURE_TEST_CACHE")
@@ -61,7 +63,7 @@ def pytest_configure(config):
     start after this, the run's seed, a folder for their comparisons and one
     kit cache for all of them (fresh ones, even where a pytest run by a test
     inherited its parent's)."""
-    if hasattr(config, "workerinput"):   # an xdist worker: its controller set these
+    if hasattr(config, "workerinput"):  # an xdist worker: its controller set these
         return
     os.environ["ARMATURE_SEED"] = str(SEED)
     for name in RUN_FOLDERS:
@@ -86,6 +88,7 @@ def pytest_collection_modifyitems(config, items):
     for item in items:
         if item.path.name not in SINGLE_WORKER:
             item.add_marker(pytest.mark.xdist_group(item.path.stem))
+
 
 ARMATURE = [sys.executable, "-m", "armature"]
 REPORTS = Path(os.environ.get("ARMATURE_REPORTS") or ROOT / "reports")
@@ -164,8 +167,15 @@ def tool(name: str, package: str | None = None) -> str:
 
 def run_cli(*args: str, cwd: Path = ROOT) -> subprocess.CompletedProcess:
     """``python -m armature ARGS`` as a user would run it."""
-    return subprocess.run([*ARMATURE, *args], cwd=cwd, capture_output=True, text=True, encoding="utf-8",
-                          stdin=subprocess.DEVNULL, timeout=600)
+    return subprocess.run(
+        [*ARMATURE, *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        encoding="utf-8",
+        stdin=subprocess.DEVNULL,
+        timeout=600,
+    )
 
 
 @pytest.fixture
@@ -234,6 +244,7 @@ COMPARISONS: list = []
 def record():
     """Keep a comparison report for the summary CI prints after the tests
     (pickled into the run's folder: xdist's workers are other processes)."""
+
     def keep(report):
         COMPARISONS.append(report)
         folder = os.environ.get("ARMATURE_COMPARISONS")
@@ -243,6 +254,7 @@ def record():
             name = f"{time.time_ns()}-{os.environ.get('PYTEST_XDIST_WORKER', 'main')}-{len(COMPARISONS)}.pickle"
             Path(folder, name).write_bytes(pickle.dumps(kept))
         return report
+
     return keep
 
 
@@ -278,16 +290,22 @@ def pytest_terminal_summary(terminalreporter):
             f.write(report.summary_markdown(comparisons) + "\n")
     tr = terminalreporter
     tr.section("mesh comparisons: OpenSCAD against build123d (largest surface distance / its tolerance, mm)")
-    tr.write_line(f"{'model':<11}{'pose':<20}{'parts':>6}  {'worst part':<22}{'distance':>10}{'tolerance':>11}"
-                  f"  {'held by':<27}{'whole':>10}{'tolerance':>11}  result")
+    tr.write_line(
+        f"{'model':<11}{'pose':<20}{'parts':>6}  {'worst part':<22}{'distance':>10}{'tolerance':>11}"
+        f"  {'held by':<27}{'whole':>10}{'tolerance':>11}  result"
+    )
     for r in comparisons:
         whole = r.whole.distance if r.whole is not None else None
         if r.parts:
             worst = max(r.parts, key=lambda p: p.distance.ratio)
-            part = (f"{worst.name:<22}{worst.distance.value:>10.5f}{worst.distance.tolerance:>11.5f}"
-                    f"  {worst.distance.kind:<27}")
+            part = (
+                f"{worst.name:<22}{worst.distance.value:>10.5f}{worst.distance.tolerance:>11.5f}"
+                f"  {worst.distance.kind:<27}"
+            )
         else:
             part = f"{'-':<22}{'-':>10}{'-':>11}  {'-':<27}"
-        tr.write_line(f"{r.model:<11}{r.pose:<20}{len(r.parts):>6}  {part}"
-                      + (f"{whole.value:>10.5f}{whole.tolerance:>11.5f}" if whole else f"{'-':>10}{'-':>11}")
-                      + f"  {'PASS' if r.ok else 'FAIL'}")
+        tr.write_line(
+            f"{r.model:<11}{r.pose:<20}{len(r.parts):>6}  {part}"
+            + (f"{whole.value:>10.5f}{whole.tolerance:>11.5f}" if whole else f"{'-':>10}{'-':>11}")
+            + f"  {'PASS' if r.ok else 'FAIL'}"
+        )

@@ -111,8 +111,12 @@ def read_page(path: Path) -> Page:
     for number, line in enumerate(lines, 1):
         match = _FENCE.match(line)
         if fence:
-            if match and match.group(1)[0] == fence[0] and len(match.group(1)) >= len(fence) \
-                    and not line.strip().strip(fence[0]):
+            if (
+                match
+                and match.group(1)[0] == fence[0]
+                and len(match.group(1)) >= len(fence)
+                and not line.strip().strip(fence[0])
+            ):
                 fence = ""
             else:
                 code.append((number, line))
@@ -128,7 +132,7 @@ def read_page(path: Path) -> Page:
     for span in re.finditer(r"(`+)(.+?)(?<!`)\1(?!`)", prose, re.DOTALL):
         if "\n\n" in span.group(2) or re.search(r"\n[ \t]*\n", span.group(2)):
             continue  # a code span ends with its paragraph
-        out.append(prose[last:span.start()])
+        out.append(prose[last : span.start()])
         out.append(re.sub(r"[^\n]", " ", span.group(0)))
         code.append((prose.count("\n", 0, span.start()) + 1, span.group(2).replace("\n", " ")))
         last = span.end()
@@ -146,8 +150,11 @@ def github_slug(heading: str) -> str:
 
 def headings(page: Page) -> list[tuple[int, str]]:
     """Every ATX heading of a page outside code: (line, its Markdown text)."""
-    return [(number, match.group(2)) for number, line in enumerate(page.unfenced.split("\n"), 1)
-            if (match := _HEADING.match(line))]
+    return [
+        (number, match.group(2))
+        for number, line in enumerate(page.unfenced.split("\n"), 1)
+        if (match := _HEADING.match(line))
+    ]
 
 
 def anchors(page: Page) -> dict[str, int]:
@@ -192,8 +199,14 @@ def check_links(root: Path, files: list[Path]) -> list[Problem]:
         for number, heading in headings(page):
             slug = github_slug(heading)
             if slug in seen:
-                problems.append(Problem(name, number, f"heading {heading!r}: its anchor #{slug} is line "
-                                                      f"{seen[slug]}'s too (GitHub and MkDocs number repeats apart)"))
+                problems.append(
+                    Problem(
+                        name,
+                        number,
+                        f"heading {heading!r}: its anchor #{slug} is line "
+                        f"{seen[slug]}'s too (GitHub and MkDocs number repeats apart)",
+                    )
+                )
             seen.setdefault(slug, number)
         for number, target, image in links(page):
             if re.match(r"[a-z][a-z0-9+.-]*:", target, re.IGNORECASE) or target.startswith("//"):
@@ -212,12 +225,12 @@ def check_links(root: Path, files: list[Path]) -> list[Problem]:
                 continue
             if anchor:
                 if dest.suffix.lower() != ".md" or not dest.is_file():
-                    problems.append(Problem(name, number, f"{what} {target!r}: #{anchor} into a file that is not "
-                                                          f"Markdown"))
+                    problems.append(
+                        Problem(name, number, f"{what} {target!r}: #{anchor} into a file that is not Markdown")
+                    )
                 elif anchor not in anchors(page_of(dest)):
                     where = "this file" if dest == path.resolve() else str(dest.relative_to(root))
-                    problems.append(Problem(name, number, f"{what} {target!r}: {where} has no heading "
-                                                          f"#{anchor}"))
+                    problems.append(Problem(name, number, f"{what} {target!r}: {where} has no heading #{anchor}"))
     return problems
 
 
@@ -237,9 +250,18 @@ def shown_commands(page: Page) -> Iterator[tuple[int, str, str]]:
 
 def make_says(target: str, make_dir: Path) -> str | None:
     """None when ``make -n TARGET`` in ``make_dir`` says what it would do; else make's own words."""
-    proc = subprocess.run(["make", "-n", "--no-print-directory", target, *MAKE_VALUES], cwd=make_dir, check=False,
-                          capture_output=True, text=True, encoding="utf-8", errors="replace",
-                          stdin=subprocess.DEVNULL, timeout=120, env=MAKE_ENV)
+    proc = subprocess.run(
+        ["make", "-n", "--no-print-directory", target, *MAKE_VALUES],
+        cwd=make_dir,
+        check=False,
+        capture_output=True,
+        text=True,
+        encoding="utf-8",
+        errors="replace",
+        stdin=subprocess.DEVNULL,
+        timeout=120,
+        env=MAKE_ENV,
+    )
     if proc.returncode != 0:
         lines = [line for line in proc.stderr.splitlines() if line.strip()]
         return lines[-1] if lines else f"make -n {target} exited {proc.returncode}"
@@ -276,8 +298,9 @@ def check_commands(root: Path, files: list[Path], make_dir: Path) -> list[Proble
         if tool == "make" and verdicts[word] is not None:
             problems.append(Problem(name, number, f"`make {word}`: {verdicts[word]}"))
         elif tool == "armature" and word not in known:
-            problems.append(Problem(name, number, f"`armature {word}`: not a subcommand of armature "
-                                                  f"({', '.join(sorted(known))})"))
+            problems.append(
+                Problem(name, number, f"`armature {word}`: not a subcommand of armature ({', '.join(sorted(known))})")
+            )
     return sorted(set(problems))
 
 
@@ -301,23 +324,38 @@ def check_rendering(root: Path, files: list[Path]) -> list[Problem]:
     for path in files:
         text = path.read_text(encoding="utf-8")
         # the site's extensions (mkdocs.yml), the highlighter without Pygments (its spans split the words)
-        site = markdown.markdown(text, extensions=["tables", "attr_list", "pymdownx.highlight", "pymdownx.superfences"],
-                                 extension_configs={"pymdownx.highlight": {"use_pygments": False}})
+        site = markdown.markdown(
+            text,
+            extensions=["tables", "attr_list", "pymdownx.highlight", "pymdownx.superfences"],
+            extension_configs={"pymdownx.highlight": {"use_pygments": False}},
+        )
         (github_counts, github_words), (site_counts, site_words) = _shape(commonmark.render(text)), _shape(site)
         name = str(path.resolve().relative_to(root))
-        differ = [f"{tag} {github_counts[tag]} on GitHub, {site_counts[tag]} on the site" for tag in _BLOCKS
-                  if github_counts[tag] != site_counts[tag]]
+        differ = [
+            f"{tag} {github_counts[tag]} on GitHub, {site_counts[tag]} on the site"
+            for tag in _BLOCKS
+            if github_counts[tag] != site_counts[tag]
+        ]
         if differ:
             problems.append(Problem(name, 1, "renders apart: " + "; ".join(differ)))
         if github_words != site_words:
             matcher = difflib.SequenceMatcher(None, github_words, site_words, autojunk=False)
             op = next(op for op in matcher.get_opcodes() if op[0] != "equal")
-            words = " ".join(github_words[max(0, op[1] - 6):op[2] + 6])
-            line = next((n for n, l in enumerate(text.split("\n"), 1) if github_words[max(0, op[1] - 1)] in l), 1) \
-                if github_words else 1
-            problems.append(Problem(name, line, f"renders apart near {words!r}: GitHub has "
-                                                f"{' '.join(github_words[op[1]:op[2]])!r}, the site "
-                                                f"{' '.join(site_words[op[3]:op[4]])!r}"))
+            words = " ".join(github_words[max(0, op[1] - 6) : op[2] + 6])
+            line = (
+                next((n for n, l in enumerate(text.split("\n"), 1) if github_words[max(0, op[1] - 1)] in l), 1)
+                if github_words
+                else 1
+            )
+            problems.append(
+                Problem(
+                    name,
+                    line,
+                    f"renders apart near {words!r}: GitHub has "
+                    f"{' '.join(github_words[op[1] : op[2]])!r}, the site "
+                    f"{' '.join(site_words[op[3] : op[4]])!r}",
+                )
+            )
     return problems
 
 
@@ -330,14 +368,16 @@ def check(root: Path, make_dir: Path | None = None) -> list[Problem]:
     """Every problem of README.md and docs/ below ``root``; make is asked in ``make_dir`` (default ``root``)."""
     files = doc_files(root)
     pages = [path for path in files if path.resolve().parent == (root / "docs").resolve()]
-    return sorted(check_links(root, files) + check_commands(root, files, make_dir or root)
-                  + check_rendering(root, pages))
+    return sorted(
+        check_links(root, files) + check_commands(root, files, make_dir or root) + check_rendering(root, pages)
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
     """``python tests/docs_check.py [ROOT]``: print each problem, exit 1 if any."""
-    parser = argparse.ArgumentParser(description="Check README.md's and docs/'s links, anchors, make targets "
-                                                 "and armature subcommands.")
+    parser = argparse.ArgumentParser(
+        description="Check README.md's and docs/'s links, anchors, make targets and armature subcommands."
+    )
     parser.add_argument("root", nargs="?", type=Path, default=Path("."), help="the repository (default .)")
     problems = check(parser.parse_args(argv).root)
     for problem in problems:

@@ -30,12 +30,14 @@ def _objects(doc):
     for obj in doc.Objects:
         shape = None if obj.TypeId in GROUPS else getattr(obj, "Shape", None)
         elements = getattr(obj, "ElementList", None) or getattr(obj, "Group", None) or []
-        out.append({
-            "type": obj.TypeId,
-            "label": obj.Label,
-            "volume": shape.Volume if shape is not None and not shape.isNull() else None,
-            "elements": [e.Label for e in elements],
-        })
+        out.append(
+            {
+                "type": obj.TypeId,
+                "label": obj.Label,
+                "volume": shape.Volume if shape is not None and not shape.isNull() else None,
+                "elements": [e.Label for e in elements],
+            }
+        )
     return out
 
 

@@ -39,12 +39,16 @@ def test_easings():
 
 
 def test_a_segment_is_eased_as_its_first_keyframe_says():
-    anim = Animation("robot_arm", "t", (Keyframe("a", 0, "smooth"), Keyframe("b", 2, "linear"),
-                                        Keyframe("c", 3, "linear")),
-                     {"a": {"theta": 0.0}, "b": {"theta": 100.0}, "c": {"theta": 0.0}}, Path("t.json"))
+    anim = Animation(
+        "robot_arm",
+        "t",
+        (Keyframe("a", 0, "smooth"), Keyframe("b", 2, "linear"), Keyframe("c", 3, "linear")),
+        {"a": {"theta": 0.0}, "b": {"theta": 100.0}, "c": {"theta": 0.0}},
+        Path("t.json"),
+    )
     assert anim.pose_at(0.5)["theta"] == pytest.approx(100 * ease("smooth", 0.25))
     assert anim.pose_at(1.0)["theta"] == pytest.approx(50)
-    assert anim.pose_at(2.5)["theta"] == pytest.approx(50)   # linear from b to c
+    assert anim.pose_at(2.5)["theta"] == pytest.approx(50)  # linear from b to c
     assert anim.pose_at(-1)["theta"] == 0 and anim.pose_at(9)["theta"] == 0
     with pytest.raises(ValueError, match="not a finite number"):
         anim.pose_at(float("nan"))
@@ -63,8 +67,7 @@ def test_a_joint_between_two_in_range_values_stays_in_range():
             continue
         sets = {}
         for i in range(count):
-            sets[f"k{i}"] = {p.name: rng.choice([p.slider[0], p.slider[1], rng.uniform(*p.slider[:2])])
-                             for p in params}
+            sets[f"k{i}"] = {p.name: rng.choice([p.slider[0], p.slider[1], rng.uniform(*p.slider[:2])]) for p in params}
         frames = tuple(Keyframe(f"k{i}", t, rng.choice(animation.EASINGS)) for i, t in enumerate(times))
         anim = Animation("humanoid", "random", frames, sets, Path("random.json"))
         for t in [rng.uniform(-1, 11) for _ in range(200)] + times:
@@ -106,12 +109,14 @@ def test_the_robot_arm_picks_something_up_and_puts_it_down():
 
     anim = animation.resolve("robot_arm", "pick_and_place")
     build = models.get("robot_arm").build
+
     def tip(pose):
         return (world_matrices_recursive(build(pose))["gripper"] @ [38, 0, 0, 1])[:3]
+
     at = {k.pose: tip(anim.pose_at(k.time)) for k in anim.keyframes}
-    assert at["pick"][2] < 15 and at["place"][2] < 15          # down to the table, twice
-    assert at["lift"][2] > 60                                 # lifted in between
-    assert np.linalg.norm(at["pick"][:2] - at["place"][:2]) > 100   # put down somewhere else
+    assert at["pick"][2] < 15 and at["place"][2] < 15  # down to the table, twice
+    assert at["lift"][2] > 60  # lifted in between
+    assert np.linalg.norm(at["pick"][:2] - at["place"][:2]) > 100  # put down somewhere else
 
 
 def test_the_car_drives_off_and_turns():
@@ -125,9 +130,9 @@ def test_the_humanoid_waves_hello():
     _anim, series = _series("humanoid", "wave_hello", 361)
     raise_ = [p["right_shoulder_raise"] for p in series]
     elbow = np.array([p["right_elbow"] for p in series])
-    assert raise_[0] == 0 and max(raise_) >= 80 and raise_[-1] == 0   # the arm goes up and down again
+    assert raise_[0] == 0 and max(raise_) >= 80 and raise_[-1] == 0  # the arm goes up and down again
     turns = np.sum(np.diff(np.sign(np.diff(elbow[np.abs(np.diff(elbow, prepend=elbow[0])) > 1e-9]))) != 0)
-    assert turns >= 4, turns                                          # the forearm swings to and fro
+    assert turns >= 4, turns  # the forearm swings to and fro
 
 
 def test_the_traffic_moves_off():

@@ -11,7 +11,7 @@ from armature import animation, animation_frames, models, poses
 
 from conftest import animated_models, first_animation, run_cli
 
-MATRIX_TOLERANCE = 2e-3   # the .csg's 6 significant digits
+MATRIX_TOLERANCE = 2e-3  # the .csg's 6 significant digits
 MESH_MODELS = ("robot_arm",) if os.environ.get("ARMATURE_ANIMATION_FRAMES") != "all" else animated_models()
 """Meshes of the first, middle and last frame: the robot arm's by default;
 ARMATURE_ANIMATION_FRAMES=all compares every model's three (16.6 s for the
@@ -26,14 +26,18 @@ animation."""
 def shifted(anim: animation.Animation, index: int, factor: float) -> animation.Animation:
     """The animation with keyframe ``index``'s time multiplied by ``factor``."""
     k = anim.keyframes[index]
-    frames = (*anim.keyframes[:index], animation.Keyframe(k.pose, k.time * factor, k.easing), *anim.keyframes[index + 1:])
+    frames = (
+        *anim.keyframes[:index],
+        animation.Keyframe(k.pose, k.time * factor, k.easing),
+        *anim.keyframes[index + 1 :],
+    )
     return animation.Animation(anim.model, anim.name, frames, anim.poses, anim.path)
 
 
 @pytest.mark.parametrize("model", animated_models())
 def test_every_frames_world_matrices_are_openscads(model):
     anim = animation.resolve(model, first_animation(model))
-    fps = max(2, math.ceil(6 / anim.duration))   # 2 fps, or more for a short animation: at least 7 frames
+    fps = max(2, math.ceil(6 / anim.duration))  # 2 fps, or more for a short animation: at least 7 frames
     errors = animation_frames.matrix_errors(anim, fps)
     assert len(errors) == len(animation_frames.frames(anim, fps)) >= 7
     assert max(errors) <= MATRIX_TOLERANCE, errors
@@ -89,16 +93,30 @@ def test_the_middle_frame_fails_when_openscad_eases_otherwise():
 
 def test_animate_frames_writes_every_frame_from_both_sides(tmp_path):
     doc = json.loads((models.scad("robot_arm").parents[1] / "poses" / "robot_arm.json").read_text())
-    doc["animations"] = {"dip": {"keyframes": [{"pose": "rest", "time": "0", "easing": "smooth"},
-                                               {"pose": "pick", "time": "1", "easing": "smooth"}]}}
+    doc["animations"] = {
+        "dip": {
+            "keyframes": [
+                {"pose": "rest", "time": "0", "easing": "smooth"},
+                {"pose": "pick", "time": "1", "easing": "smooth"},
+            ]
+        }
+    }
     pose_file = tmp_path / "robot_arm.json"
     pose_file.write_text(json.dumps(doc))
     out = tmp_path / "out"
-    proc = run_cli("animate", "robot_arm", "dip", "--poses", str(pose_file), "--fps", "1", "--frames", "--out", str(out))
+    proc = run_cli(
+        "animate", "robot_arm", "dip", "--poses", str(pose_file), "--fps", "1", "--frames", "--out", str(out)
+    )
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr
     assert sorted(p.name for p in out.iterdir()) == sorted(
-        ["robot_arm-dip.glb"] + [f"robot_arm-dip_f{i:04d}-{side}.{ext}" for i in (0, 1)
-                                 for side in ("openscad", "build123d") for ext in ("stl", "3mf")])
+        ["robot_arm-dip.glb"]
+        + [
+            f"robot_arm-dip_f{i:04d}-{side}.{ext}"
+            for i in (0, 1)
+            for side in ("openscad", "build123d")
+            for ext in ("stl", "3mf")
+        ]
+    )
     assert "world matrices of 2 frames" in proc.stdout and " ok" in proc.stdout
-    assert [p for p in out.iterdir() if p.name.startswith(".")] == []   # no temporary left
+    assert [p for p in out.iterdir() if p.name.startswith(".")] == []  # no temporary left
     assert proc.stdout.count("whole (parts):") == 2

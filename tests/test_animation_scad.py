@@ -16,9 +16,9 @@ from armature.tree import world_matrices_recursive
 from conftest import ROOT, run_cli
 
 STEPS = 10
-MATRIX_ATOL = 1e-4        # the .csg's 6 significant digits
+MATRIX_ATOL = 1e-4  # the .csg's 6 significant digits
 TRANSLATION_ATOL = 2e-3
-TRANSLATION_RTOL = 5e-6   # 6 significant digits of a 2000 mm coordinate are 0.01 mm apart
+TRANSLATION_RTOL = 5e-6  # 6 significant digits of a 2000 mm coordinate are 0.01 mm apart
 
 ANIMATIONS = [(m, a) for m in models.names() for a in animation.available(m)]
 
@@ -67,14 +67,20 @@ def test_openscads_matrices_at_each_t_equal_the_kits(generated, model, name):
     assert len(frames) == STEPS
     moved = False
     for i, theirs in enumerate(frames):
-        t = (i / STEPS) * anim.duration     # OpenSCAD's $t times the duration, as the file computes it
+        t = (i / STEPS) * anim.duration  # OpenSCAD's $t times the duration, as the file computes it
         ours = world_matrices_recursive(build(anim.pose_at(t)))
         assert list(theirs) == list(ours), i
         for node, frame in theirs.items():
-            np.testing.assert_allclose(frame.matrix[:3, :3], ours[node][:3, :3], atol=MATRIX_ATOL,
-                                       err_msg=f"frame {i} (t = {t:g} s) {node}")
-            np.testing.assert_allclose(frame.matrix[:3, 3], ours[node][:3, 3], atol=TRANSLATION_ATOL,
-                                       rtol=TRANSLATION_RTOL, err_msg=f"frame {i} (t = {t:g} s) {node}")
+            np.testing.assert_allclose(
+                frame.matrix[:3, :3], ours[node][:3, :3], atol=MATRIX_ATOL, err_msg=f"frame {i} (t = {t:g} s) {node}"
+            )
+            np.testing.assert_allclose(
+                frame.matrix[:3, 3],
+                ours[node][:3, 3],
+                atol=TRANSLATION_ATOL,
+                rtol=TRANSLATION_RTOL,
+                err_msg=f"frame {i} (t = {t:g} s) {node}",
+            )
         if i and any(not np.allclose(theirs[n].matrix, frames[0][n].matrix, atol=1e-3) for n in theirs):
             moved = True
     assert moved, "nothing moves in OpenSCAD's animation"
@@ -92,8 +98,13 @@ def test_a_frame_of_openscad_eased_otherwise_is_found(tmp_path):
     """One keyframe's time shifted by 10 % in the OpenSCAD file only: the matrices differ."""
     anim = animation.resolve("robot_arm", "pick_and_place")
     k = anim.keyframes[2]
-    shifted = animation.Animation(anim.model, anim.name, (*anim.keyframes[:2], animation.Keyframe(
-        k.pose, k.time * 1.1, k.easing), *anim.keyframes[3:]), anim.poses, anim.path)
+    shifted = animation.Animation(
+        anim.model,
+        anim.name,
+        (*anim.keyframes[:2], animation.Keyframe(k.pose, k.time * 1.1, k.easing), *anim.keyframes[3:]),
+        anim.poses,
+        anim.path,
+    )
     frames = csg.animated_frames(animation_scad.write(shifted, tmp_path / "shifted.scad"), STEPS)
     build = models.get("robot_arm").build
     worst = 0.0

@@ -49,11 +49,14 @@ def modules() -> set[str]:
 def test_every_module_has_one_place_in_the_layers():
     placed = [m for layer in layers() for m in layer]
     assert sorted(placed) == sorted(set(placed)), "a module is in two layers"
-    assert set(placed) == modules(), (f"not in a layer: {sorted(modules() - set(placed))}; "
-                                      f"in a layer but not a module: {sorted(set(placed) - modules())}")
+    assert set(placed) == modules(), (
+        f"not in a layer: {sorted(modules() - set(placed))}; "
+        f"in a layer but not a module: {sorted(set(placed) - modules())}"
+    )
     (contract,) = [c for c in contracts() if c["type"] == "layers"]
-    assert all(":" not in layer for layer in contract["layers"]), \
+    assert all(":" not in layer for layer in contract["layers"]), (
         "every layer's modules are independent ('|'), so no cycle can hide inside a layer"
+    )
 
 
 def test_the_architecture_page_lists_the_layers_of_the_contract():
@@ -70,8 +73,14 @@ def test_the_architecture_page_lists_the_layers_of_the_contract():
 def lint_imports(root: Path) -> subprocess.CompletedProcess:
     """lint-imports on a copy of the package under ``root`` (``root/py/armature``), with the kit's contracts."""
     env = {**os.environ, "PYTHONPATH": str(root / "py")}
-    return subprocess.run([str(LINT_IMPORTS), "--no-cache", "--no-logo", "--config", str(root / "pyproject.toml")],
-                          cwd=root, env=env, capture_output=True, text=True, timeout=120)
+    return subprocess.run(
+        [str(LINT_IMPORTS), "--no-cache", "--no-logo", "--config", str(root / "pyproject.toml")],
+        cwd=root,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
 
 
 @pytest.fixture
@@ -87,20 +96,24 @@ def test_the_package_keeps_its_contracts(copy):
     assert f"{len(contracts())} kept, 0 broken" in result.stdout
 
 
-@pytest.mark.parametrize("module, imports, contract", [
-    ("frames", "cli", "Layers"),                        # the bottom layer reaching the top
-    ("tree", "compare", "Layers"),                      # a lazy import inside a function counts too
-    ("gltf", "step", "Exporters"),                            # two formats that know each other
-    ("models/humanoid", "csg", "The build123d twin"),   # the twin reading OpenSCAD's matrices
-])
+@pytest.mark.parametrize(
+    "module, imports, contract",
+    [
+        ("frames", "cli", "Layers"),  # the bottom layer reaching the top
+        ("tree", "compare", "Layers"),  # a lazy import inside a function counts too
+        ("gltf", "step", "Exporters"),  # two formats that know each other
+        ("models/humanoid", "csg", "The build123d twin"),  # the twin reading OpenSCAD's matrices
+    ],
+)
 def test_an_import_across_the_contracts_fails_lint_imports(copy, module, imports, contract):
     path = copy / "py" / "armature" / f"{module}.py"
     text = path.read_text(encoding="utf-8")
-    path.write_text(text + f"\n\ndef _crossing():\n    from armature import {imports}\n\n    return {imports}\n",
-                    encoding="utf-8")
+    path.write_text(
+        text + f"\n\ndef _crossing():\n    from armature import {imports}\n\n    return {imports}\n", encoding="utf-8"
+    )
     result = lint_imports(copy)
     assert result.returncode != 0, result.stdout
     importer = "armature." + module.replace("/", ".")
     assert f"{importer} -> armature.{imports}" in result.stdout, result.stdout
     broken = [line for line in result.stdout.splitlines() if line.endswith("BROKEN")]
-    assert any(line.startswith(contract) for line in broken), broken   # (others may break too, through it)
+    assert any(line.startswith(contract) for line in broken), broken  # (others may break too, through it)

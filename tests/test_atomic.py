@@ -62,7 +62,13 @@ def test_a_batch_is_all_or_nothing(tmp_path):
 
 
 def test_a_stale_batch_of_a_dead_process_is_removed(tmp_path):
-    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True, encoding="utf-8", errors="replace")
+    dead = subprocess.run(
+        [sys.executable, "-c", "import os; print(os.getpid())"],
+        capture_output=True,
+        text=True,
+        encoding="utf-8",
+        errors="replace",
+    )
     stale = tmp_path / f".armature-{dead.stdout.strip()}-abc"
     stale.mkdir()
     (stale / "a.stl").write_bytes(b"half")
@@ -89,9 +95,17 @@ def _start_export(out):
     engine_choice.choose("mesh", note=False)  # probed, into this session's cache
     shutil.copy(engines.cache_dir() / "engines.json", work / "cache" / "engines.json")
     env = {**os.environ, "TMPDIR": str(work), "ARMATURE_CACHE": str(work / "cache")}
-    return subprocess.Popen([sys.executable, "-m", "armature", "export", "robot_arm", "wave", "--out", str(out)],
-                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, encoding="utf-8", errors="replace",
-                            stdin=subprocess.DEVNULL, env=env)
+    return subprocess.Popen(
+        [sys.executable, "-m", "armature", "export", "robot_arm", "wave", "--out", str(out)],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        encoding="utf-8",
+        errors="replace",
+        stdin=subprocess.DEVNULL,
+        env=env,
+    )
 
 
 def _wait_for_openscad_temporary(out, proc, limit=60):
@@ -110,8 +124,11 @@ def _openscad_children(out):
     use, as the runner starts it (``openscad --hardwarnings ...`` or
     ``node openscad_wasm.mjs --hardwarnings ...``). Other tests' runs, in
     another xdist worker, write elsewhere."""
-    pattern = (re.escape(" ".join(engine_choice.choose("mesh", note=False).argv())) + ".*"
-               + re.escape(str(out.parent / "export-work")))
+    pattern = (
+        re.escape(" ".join(engine_choice.choose("mesh", note=False).argv()))
+        + ".*"
+        + re.escape(str(out.parent / "export-work"))
+    )
     out = subprocess.run(["pgrep", "-f", pattern], capture_output=True, text=True, encoding="utf-8", errors="replace")
     return out.stdout.split()
 

@@ -19,8 +19,11 @@ K2 = NOD + "keyframe 2: "
 EXPECTED = {
     "unknown_pose.json": ("robot_arm", "nod", K2 + "pose = 'dance': no such pose for robot_arm (it has: rest, pick)"),
     "pose_not_a_string.json": ("robot_arm", "nod", K2 + "pose = 3: is a JSON number, not a pose name"),
-    "times_not_increasing.json": ("robot_arm", "nod", NOD + "keyframe 3: time = '1': times must increase "
-                                                            "(keyframe 2 is at 1.5 s)"),
+    "times_not_increasing.json": (
+        "robot_arm",
+        "nod",
+        NOD + "keyframe 3: time = '1': times must increase (keyframe 2 is at 1.5 s)",
+    ),
     "times_equal.json": ("robot_arm", "nod", NOD + "keyframe 3: time = '1': times must increase"),
     "time_negative.json": ("robot_arm", "nod", K2 + "time = '-1': times must increase (keyframe 1 is at 0 s)"),
     "first_time_not_zero.json": ("robot_arm", "nod", NOD + "keyframe 1: time = '0.5': the first keyframe is at time 0"),
@@ -44,16 +47,32 @@ EXPECTED = {
     "duplicate_animation.json": ("robot_arm", "nod", NOD + 'appears twice in "animations"'),
     "animations_array.json": ("robot_arm", "nod", '"animations" is a JSON array, not an object of animations'),
     "animation_is_a_string.json": ("robot_arm", "nod", NOD + 'is a JSON string, not an object with "keyframes"'),
-    "animation_name_with_space.json": ("robot_arm", "my nod", "animation 'my nod': an animation name may hold only "
-                                                              "letters, digits and _"),
-    "unknown_animation.json": ("robot_arm", "moonwalk", "animation 'moonwalk': no such animation for robot_arm "
-                                                        "(it has: nod)"),
-    "pose_out_of_range.json": ("robot_arm", "nod", K2 + "set 'pick': psi = '500': is outside the range of psi, "
-                                                        "[-150, 150]"),
-    "another_models_animation.json": ("robot_arm", "nod", NOD + "keyframe 1: set 'parked': distance = '0': "
-                                                                "unknown parameter for robot_arm"),
-    "traffic_count_changes.json": ("traffic", "nod", K2 + "pose 'few' has count = 3, keyframe 1's 10: the scene's "
-                                                          "layout (count, spacing) cannot change during an animation"),
+    "animation_name_with_space.json": (
+        "robot_arm",
+        "my nod",
+        "animation 'my nod': an animation name may hold only letters, digits and _",
+    ),
+    "unknown_animation.json": (
+        "robot_arm",
+        "moonwalk",
+        "animation 'moonwalk': no such animation for robot_arm (it has: nod)",
+    ),
+    "pose_out_of_range.json": (
+        "robot_arm",
+        "nod",
+        K2 + "set 'pick': psi = '500': is outside the range of psi, [-150, 150]",
+    ),
+    "another_models_animation.json": (
+        "robot_arm",
+        "nod",
+        NOD + "keyframe 1: set 'parked': distance = '0': unknown parameter for robot_arm",
+    ),
+    "traffic_count_changes.json": (
+        "traffic",
+        "nod",
+        K2 + "pose 'few' has count = 3, keyframe 1's 10: the scene's "
+        "layout (count, spacing) cannot change during an animation",
+    ),
 }
 
 

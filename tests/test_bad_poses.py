@@ -77,14 +77,30 @@ def test_cli_refuses(name, exports_dir):
     assert snapshot(exports_dir) == before
 
 
-@pytest.mark.parametrize("name", ["value_openscad_code.json", "value_nan_literal.json", "byte_order_mark.json",
-                                  "duplicate_joint.json"])
+@pytest.mark.parametrize(
+    "name", ["value_openscad_code.json", "value_nan_literal.json", "byte_order_mark.json", "duplicate_joint.json"]
+)
 def test_make_export_refuses(name, exports_dir):
     pose, message = EXPECTED[name]
     before = snapshot(exports_dir)
-    proc = subprocess.run(["make", "--no-print-directory", "export", f"POSE={pose}", "MODEL=robot_arm",
-                           f"POSES={CORPUS / name}", f"OUT={exports_dir}"], cwd=ROOT, capture_output=True,
-                          text=True, encoding="utf-8", errors="replace", stdin=subprocess.DEVNULL, timeout=300)
+    proc = subprocess.run(
+        [
+            "make",
+            "--no-print-directory",
+            "export",
+            f"POSE={pose}",
+            "MODEL=robot_arm",
+            f"POSES={CORPUS / name}",
+            f"OUT={exports_dir}",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        encoding="utf-8",
+        errors="replace",
+        stdin=subprocess.DEVNULL,
+        timeout=300,
+    )
     assert proc.returncode != 0
     assert message in proc.stderr
     assert snapshot(exports_dir) == before

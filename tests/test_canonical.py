@@ -33,7 +33,7 @@ def test_canonical_stl_keeps_the_mesh(two_exports, tmp_path):
     data = path.read_bytes()
     assert data[:80] == canonical.STL_HEADER
     (count,) = struct.unpack("<I", data[80:84])
-    records = [data[84 + 50 * i: 134 + 50 * i] for i in range(count)]
+    records = [data[84 + 50 * i : 134 + 50 * i] for i in range(count)]
     assert records == sorted(records)
     floats = np.frombuffer(b"".join(r[:48] for r in records), dtype="<f4")
     assert not np.any(np.signbit(floats) & (floats == 0)), "a -0 in the STL"
@@ -60,7 +60,7 @@ def test_canonical_3mf_reads_as_the_same_mesh_without_negative_zeros(two_exports
     """fold turns the base by 90 degrees: sines and cosines of 0 and 90 give -0s."""
     path = two_exports[0] / f"robot_arm-fold-{impl}.3mf"
     stl = trimesh.load_mesh(two_exports[0] / f"robot_arm-fold-{impl}.stl")
-    parts = list(trimesh.load_scene(path).geometry.values())   # one object per part, both writers
+    parts = list(trimesh.load_scene(path).geometry.values())  # one object per part, both writers
     assert len(parts) == 4 and all(p.is_watertight for p in parts)
     assert union_meshes(parts).volume == pytest.approx(stl.volume, rel=1e-4)
     xml = zipfile.ZipFile(path).read("3D/3dmodel.model")
@@ -106,8 +106,11 @@ def test_the_canonical_step_keeps_every_entity_well_formed(tmp_path):
     occurrences = re.findall(r"NEXT_ASSEMBLY_USAGE_OCCURRENCE\('(\d+)'", text)
     assert occurrences == [str(i) for i in range(1, len(occurrences) + 1)] and len(occurrences) == 10
     assert _unbalanced_entities(text) == []
-    wrapped = ("#9 = NEXT_ASSEMBLY_USAGE_OCCURRENCE('7','left_upper_arm','',#27,\n  #156467,$);\n"
-               "#10 = NEXT_ASSEMBLY_USAGE_OCCURRENCE('3','head','',#27,#64294,$);\n")
+    wrapped = (
+        "#9 = NEXT_ASSEMBLY_USAGE_OCCURRENCE('7','left_upper_arm','',#27,\n  #156467,$);\n"
+        "#10 = NEXT_ASSEMBLY_USAGE_OCCURRENCE('3','head','',#27,#64294,$);\n"
+    )
     assert canonical.step_bytes(wrapped.encode()).decode() == (
         "#9 = NEXT_ASSEMBLY_USAGE_OCCURRENCE('1','left_upper_arm','',#27,#156467,$);\n"
-        "#10 = NEXT_ASSEMBLY_USAGE_OCCURRENCE('2','head','',#27,#64294,$);\n")
+        "#10 = NEXT_ASSEMBLY_USAGE_OCCURRENCE('2','head','',#27,#64294,$);\n"
+    )

@@ -14,8 +14,9 @@ from conftest import ROOT, export_pose, run_cli
 
 
 def _dead_pid() -> int:
-    proc = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True,
-                          encoding="utf-8")
+    proc = subprocess.run(
+        [sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True, encoding="utf-8"
+    )
     return int(proc.stdout)
 
 
@@ -44,11 +45,23 @@ def _folder_of_exports_and_other_things(folder, exported):
     foreign.mkdir()
     (foreign / "thesis.docx").write_bytes(b"three years of work")
     (foreign / f"robot_arm-{pose}-openscad.stl").write_bytes(b"below the folder: not the kit's to remove")
-    for name in ("notes.txt", ".gitignore", "README.md", f"spaceship-{pose}-openscad.stl",
-                 f"robot_arm-{pose}-openscad.stl.bak", f"robot_arm-{pose}-blender.stl", f"robot_arm-{pose}-openscad.txt",
-                 f"Robot_arm-{pose}-openscad.stl", f"robot_arm-{pose}-openscad.STL", f"robot_arm-{pose}-x-openscad.stl",
-                 "robot_arm--openscad.stl", f"robot_arm-{pose}-openscad.stl~", f".robot_arm-{pose}-openscad.stl.swp",
-                 ".armature-notes", f".armature-{_dead_pid()}-has space"):
+    for name in (
+        "notes.txt",
+        ".gitignore",
+        "README.md",
+        f"spaceship-{pose}-openscad.stl",
+        f"robot_arm-{pose}-openscad.stl.bak",
+        f"robot_arm-{pose}-blender.stl",
+        f"robot_arm-{pose}-openscad.txt",
+        f"Robot_arm-{pose}-openscad.stl",
+        f"robot_arm-{pose}-openscad.STL",
+        f"robot_arm-{pose}-x-openscad.stl",
+        "robot_arm--openscad.stl",
+        f"robot_arm-{pose}-openscad.stl~",
+        f".robot_arm-{pose}-openscad.stl.swp",
+        ".armature-notes",
+        f".armature-{_dead_pid()}-has space",
+    ):
         (folder / name).write_bytes(b"the user's")
     (folder / f"robot_arm-{pose}-openscad.stl.d").mkdir()
     (folder / "robot_arm-reach-openscad.stl").mkdir()  # a folder with an export's name
@@ -71,8 +84,10 @@ def test_make_clean_removes_the_kits_exports_and_nothing_else(tmp_path, exported
     assert proc.stdout.splitlines() == [
         f"removed {shown}/{name}" + ("/ (work folder of a stopped export)" if name.startswith(".armature-") else "")
         for name in kit
-    ] + [f"armature clean: removed {len(kit)} of the kit's exports and work files from {shown}; "
-         f"{len(list(folder.iterdir()))} other entries left as they were"]
+    ] + [
+        f"armature clean: removed {len(kit)} of the kit's exports and work files from {shown}; "
+        f"{len(list(folder.iterdir()))} other entries left as they were"
+    ]
     again = make("clean", f"OUT={folder}")
     assert again.returncode == 0 and "nothing the kit wrote in" in again.stdout
     assert tree(folder) == foreign
@@ -95,8 +110,9 @@ def test_clean_of_a_missing_folder_or_a_file(tmp_path):
     (tmp_path / "notes.txt").write_text("the user's")
     proc = run_cli("clean", "--out", str(tmp_path / "notes.txt"))
     assert proc.returncode == 2
-    assert proc.stderr.splitlines() == [f"armature: error: {tmp_path}/notes.txt: not a folder; give the exports "
-                                        "folder (OUT=DIR, --out DIR)"]
+    assert proc.stderr.splitlines() == [
+        f"armature: error: {tmp_path}/notes.txt: not a folder; give the exports folder (OUT=DIR, --out DIR)"
+    ]
     assert (tmp_path / "notes.txt").read_text() == "the user's"
 
 
@@ -126,15 +142,30 @@ def test_clean_knows_the_temporaries_and_work_folders_atomic_makes(tmp_path):
 def test_make_clean_runs_without_the_virtualenv(tmp_path):
     """`make clean` runs the checkout's py/ on the system's Python: clean loads neither numpy nor build123d."""
     (tmp_path / "robot_arm-wave-openscad.stl").write_bytes(b"x")
-    code = ("import sys; from armature import cli; code = cli.main(['clean', '--out', sys.argv[1]]); "
-            "assert not {'numpy', 'build123d'} & set(sys.modules), 'clean loaded numpy'; sys.exit(code)")
-    proc = subprocess.run([sys.executable, "-c", code, str(tmp_path)], capture_output=True, text=True,
-                          encoding="utf-8", stdin=subprocess.DEVNULL, timeout=60)
+    code = (
+        "import sys; from armature import cli; code = cli.main(['clean', '--out', sys.argv[1]]); "
+        "assert not {'numpy', 'build123d'} & set(sys.modules), 'clean loaded numpy'; sys.exit(code)"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", code, str(tmp_path)],
+        capture_output=True,
+        text=True,
+        encoding="utf-8",
+        stdin=subprocess.DEVNULL,
+        timeout=60,
+    )
     assert proc.returncode == 0, proc.stderr
     assert list(tmp_path.iterdir()) == []
     (tmp_path / "robot_arm-wave-openscad.stl").write_bytes(b"x")
-    proc = subprocess.run(["make", "--no-print-directory", "clean", f"OUT={tmp_path}", "VENV=no-such-venv"],
-                          cwd=ROOT, capture_output=True, text=True, encoding="utf-8", stdin=subprocess.DEVNULL,
-                          env={"PATH": "/usr/bin:/bin", "HOME": str(tmp_path)}, timeout=60)
+    proc = subprocess.run(
+        ["make", "--no-print-directory", "clean", f"OUT={tmp_path}", "VENV=no-such-venv"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        encoding="utf-8",
+        stdin=subprocess.DEVNULL,
+        env={"PATH": "/usr/bin:/bin", "HOME": str(tmp_path)},
+        timeout=60,
+    )
     assert proc.returncode == 0, proc.stderr
     assert list(tmp_path.iterdir()) == []

@@ -27,7 +27,15 @@ def test_joints_json_gives_name_range_default():
 def test_poses_lists_every_pose():
     proc = run_cli("poses", "robot_arm")
     assert proc.returncode == 0
-    assert [line.split()[0] for line in proc.stdout.splitlines()] == ["rest", "reach", "wave", "fold", "pick", "lift", "place"]
+    assert [line.split()[0] for line in proc.stdout.splitlines()] == [
+        "rest",
+        "reach",
+        "wave",
+        "fold",
+        "pick",
+        "lift",
+        "place",
+    ]
 
 
 def test_compare_prints_each_part_with_distance_and_tolerance():
@@ -45,10 +53,13 @@ def test_compare_exits_1_on_a_mismatch(monkeypatch, capsys):
 
     monkeypatch.setattr(frames, "rotate", lambda a: frames.from_location(Location((0, 0, 0), tuple(a))))
     assert cli.main(["compare", "robot_arm", "rest", "--whole", "none"]) == 1
-    rows = {line.split()[0]: line for line in capsys.readouterr().out.splitlines()
-            if line.split() and line.split()[0] in ("base", "lower_arm", "upper_arm", "gripper")}
+    rows = {
+        line.split()[0]: line
+        for line in capsys.readouterr().out.splitlines()
+        if line.split() and line.split()[0] in ("base", "lower_arm", "upper_arm", "gripper")
+    }
     assert sorted(rows) == ["base", "gripper", "lower_arm", "upper_arm"]
-    assert [p for p, line in rows.items() if "MISMATCH" in line] == ["gripper"]   # exactly the broken part
+    assert [p for p, line in rows.items() if "MISMATCH" in line] == ["gripper"]  # exactly the broken part
     assert all(line.endswith(" ok") for p, line in rows.items() if p != "gripper")
 
 

@@ -43,8 +43,10 @@ def threemf_colours(path: Path) -> dict[str, tuple[int, ...]]:
         root = ET.fromstring(z.read("3D/3dmodel.model"))
     resources = root.find(f"{CORE}resources")
     assert resources is not None, f"{path}: no resources"
-    groups = {g.get("id"): [b.get("displaycolor", "") for b in g.findall(f"{CORE}base")]
-              for g in resources.findall(f"{CORE}basematerials")}
+    groups = {
+        g.get("id"): [b.get("displaycolor", "") for b in g.findall(f"{CORE}base")]
+        for g in resources.findall(f"{CORE}basematerials")
+    }
     out: dict[str, tuple[int, ...]] = {}
     for obj in resources.findall(f"{CORE}object"):
         if obj.get("pid") is None:
@@ -52,7 +54,7 @@ def threemf_colours(path: Path) -> dict[str, tuple[int, ...]]:
         hex_colour = groups[obj.get("pid")][int(obj.get("pindex", "0"))].lstrip("#")
         if len(hex_colour) == 6:
             hex_colour += "FF"
-        out[obj.get("name", "")] = tuple(int(hex_colour[i:i + 2], 16) for i in range(0, 8, 2))
+        out[obj.get("name", "")] = tuple(int(hex_colour[i : i + 2], 16) for i in range(0, 8, 2))
     return out
 
 
@@ -63,14 +65,15 @@ def gltf_colours(path: Path) -> dict[str, tuple[int, ...]]:
     assert magic == b"glTF", f"{path} is not a binary glTF"
     length, kind = struct.unpack_from("<I4s", data, 12)
     assert kind == b"JSON"
-    doc = json.loads(data[20:20 + length])
+    doc = json.loads(data[20 : 20 + length])
     out = {}
     for node in doc["nodes"]:
         if "mesh" not in node:
             continue
         primitives = doc["meshes"][node["mesh"]]["primitives"]
-        found = {as_bytes(doc["materials"][p["material"]]["pbrMetallicRoughness"]["baseColorFactor"])
-                 for p in primitives}
+        found = {
+            as_bytes(doc["materials"][p["material"]]["pbrMetallicRoughness"]["baseColorFactor"]) for p in primitives
+        }
         assert len(found) == 1, f"{path}: node {node['name']} has primitives of {len(found)} colours"
         out[node["name"]] = found.pop()
     return out
@@ -87,8 +90,9 @@ def test_openscad_3mf_and_gltf_give_every_drawn_node_the_same_colour(model, tmp_
     scad = {name: as_bytes(f.color) for name, f in frames.items() if f.color is not None}
     # The parts themselves (no markers) are tinted as their markers are, in the same order.
     tree = csg.evaluated_tree(model, job.pose, show_frames=False)
-    assert [as_bytes(c) for c in csg.tints(tree)] == list(scad.values()), \
+    assert [as_bytes(c) for c in csg.tints(tree)] == list(scad.values()), (
         f"{model}: OpenSCAD's parts are not tinted as their node markers"
+    )
 
     written = export.export_build123d(job, tmp_path, root, formats=("3mf", "glb"))
     three_mf = threemf_colours(next(p for p in written if p.suffix == ".3mf"))
@@ -96,10 +100,12 @@ def test_openscad_3mf_and_gltf_give_every_drawn_node_the_same_colour(model, tmp_
 
     assert sorted(scad) == sorted(drawn), f"{model}: OpenSCAD tints {sorted(set(scad) ^ set(drawn))} unlike the tree"
     for name in drawn:
-        assert three_mf.get(name) == scad[name], \
+        assert three_mf.get(name) == scad[name], (
             f"{model} {pose_name}: node {name}: OpenSCAD's color() {scad[name]} but the 3MF's {three_mf.get(name)}"
-        assert gltf.get(name) == scad[name], \
+        )
+        assert gltf.get(name) == scad[name], (
             f"{model} {pose_name}: node {name}: OpenSCAD's color() {scad[name]} but the glTF's {gltf.get(name)}"
+        )
 
 
 @pytest.mark.parametrize("model", models.names())
@@ -111,11 +117,14 @@ def test_every_symbol_of_the_table_is_drawn_and_every_drawn_one_listed(model):
     # symbols in that model's colours: its own table lists only its own symbols (a scene's none).
     from armature import symbols
 
-    included = [p.stem for p in symbols.scad_sources(paths.scad_file(model)) if p.parent == paths.SCAD_DIR and p.stem != model]
+    included = [
+        p.stem for p in symbols.scad_sources(paths.scad_file(model)) if p.parent == paths.SCAD_DIR and p.stem != model
+    ]
     theirs = {s for m in included for s in colors.table(m)}
     assert set(own) <= drawn, f"{paths.scad_file(model)}: {model}_colours() lists {sorted(set(own) - drawn)}, not drawn"
-    assert drawn <= set(own) | theirs, \
+    assert drawn <= set(own) | theirs, (
         f"{paths.scad_file(model)}: drawn {sorted(drawn - set(own) - theirs)} in no table ({model}, {included})"
+    )
     for node in root.walk():
         if node.drawn:
             assert node.color in colors.CSS, f"{model}: {node.name}: {node.color!r}"
@@ -131,8 +140,9 @@ def test_the_css_table_is_build123ds_and_openscads(tmp_path):
     scad = tmp_path / "css.scad"
     scad.write_text("".join(f'color("{n}") translate([{i} * 2, 0, 0]) cube(1);\n' for i, n in enumerate(names)))
     out = tmp_path / "css.csg"
-    subprocess.run([tool("openscad"), "--hardwarnings", "-o", str(out), str(scad)], check=True,
-                   capture_output=True, timeout=60)
+    subprocess.run(
+        [tool("openscad"), "--hardwarnings", "-o", str(out), str(scad)], check=True, capture_output=True, timeout=60
+    )
     seen = [as_bytes(c) for c in csg.tints(out.read_text())]
     assert seen == [as_bytes(colors.rgba(n)) for n in names]
 
@@ -143,13 +153,16 @@ def test_a_name_outside_the_css_table_is_refused():
         colors.rgba("gray50")  # OCCT knows it, OpenSCAD does not
 
 
-@pytest.mark.parametrize("line, why", [
-    ('    ["base", "gray50"],', "'gray50' is not a CSS colour name"),
-    ('    ["base" "slategray"],', 'one \\["symbol", "colour"\\] pair'),
-    ('    ["lower_arm", "orange"],', "symbol 'lower_arm' is listed twice"),
-])
+@pytest.mark.parametrize(
+    "line, why",
+    [
+        ('    ["base", "gray50"],', "'gray50' is not a CSS colour name"),
+        ('    ["base" "slategray"],', 'one \\["symbol", "colour"\\] pair'),
+        ('    ["lower_arm", "orange"],', "symbol 'lower_arm' is listed twice"),
+    ],
+)
 def test_a_bad_table_line_is_refused_naming_file_and_line(line, why):
-    text = ('function robot_arm_colours() = [\n    ["lower_arm", "orange"],\n' + line + "\n];\n")
+    text = 'function robot_arm_colours() = [\n    ["lower_arm", "orange"],\n' + line + "\n];\n"
     with pytest.raises(ValueError, match=rf"^x\.scad:3: robot_arm_colours\(\): .*{why}"):
         colors.parse_table(text, "robot_arm", "x.scad")
 

@@ -52,8 +52,13 @@ def test_every_model_in_every_pose_agrees(model, pose_name, record):
         report.meshes = {}  # the session keeps the report for its summary, not the meshes
         record(report)
     if not report.ok:
-        pytest.fail(f"{model} {pose_name}: out of tolerance: {', '.join(report.failed)}\n"
-                    + "\n".join(f"  see {p}" for p in written) + "\n" + report.table(), pytrace=False)
+        pytest.fail(
+            f"{model} {pose_name}: out of tolerance: {', '.join(report.failed)}\n"
+            + "\n".join(f"  see {p}" for p in written)
+            + "\n"
+            + report.table(),
+            pytrace=False,
+        )
     assert report.whole is not None and report.whole.ok
     assert report.whole.name.startswith("whole (by instance pose") == scene, report.whole.name
     for part in report.parts:
@@ -63,9 +68,10 @@ def test_every_model_in_every_pose_agrees(model, pose_name, record):
         assert part.distance.tolerance < 0.5, part.name
         # each side's samples cover its own vertices (the teapot's polyhedral body gives build123d
         # more vertices than a small part's OpenSCAD samples: the sides are held each to its own)
-        assert part.samples[0] > part.vertices[0] and part.samples[1] > part.vertices[1], \
+        assert part.samples[0] > part.vertices[0] and part.samples[1] > part.vertices[1], (
             "the samples cover more than the vertices"
-        for row in part.kinds:   # a plane that meets no curved edge: the files' precision
+        )
+        for row in part.kinds:  # a plane that meets no curved edge: the files' precision
             if row.kind == "plane":
                 assert row.tolerance[1] <= PLANE_LIMIT, (part.name, row)
 
@@ -91,6 +97,7 @@ def test_the_gui_engine_agrees_too(model, record):
 
 # -- the faults of the earlier versions: joints, links, rotation order -------------------
 
+
 def test_a_one_degree_joint_error_on_one_side_is_found():
     """The placement alone fails: the symbols agree, the upper arm and the
     gripper are placed 1 degree apart."""
@@ -99,7 +106,7 @@ def test_a_one_degree_joint_error_on_one_side_is_found():
     assert "upper_arm" in report.table() and "MISMATCH" in report.table()
     for part in report.parts[2:]:
         assert part.failed_figures == [PLACEMENT_FIGURE], part.figures
-        assert part.figure(PLACEMENT_FIGURE).value > 0.5   # about 80 mm x 1 degree
+        assert part.figure(PLACEMENT_FIGURE).value > 0.5  # about 80 mm x 1 degree
 
 
 def test_a_half_millimetre_link_error_on_one_side_is_found():
@@ -111,6 +118,7 @@ def test_a_half_millimetre_link_error_on_one_side_is_found():
 
 def test_the_swapped_rotation_order_is_found(monkeypatch):
     """build123d's default Rot(x, y, z) is intrinsic XYZ, OpenSCAD's rotate() extrinsic."""
+
     def intrinsic(a):
         return frames.from_location(Location((0, 0, 0), (0, 0, a) if isinstance(a, (int, float)) else tuple(a)))
 
@@ -126,12 +134,14 @@ def test_the_base_turn_is_seen_on_the_base_itself():
 
 # -- features in one implementation only: holes, slots, a removed nose, a moved face -------
 
+
 def _checkout_copy(tmp_path):
     """scad/, poses/ and py/ of the checkout in tmp_path: a place to edit one side."""
     root = tmp_path / "checkout"
     for name in ("scad", "poses", "py"):
-        shutil.copytree(ROOT / name, root / name, symlinks=True,
-                        ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+        shutil.copytree(
+            ROOT / name, root / name, symlinks=True, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info")
+        )
     return root
 
 
@@ -144,8 +154,16 @@ def _edit(path, old, new):
 def _compare_cli(root, *args):
     """``armature compare`` run from the edited copy (its py/ and its scad/)."""
     env = {**os.environ, "ARMATURE_ROOT": str(root), "PYTHONPATH": str(root / "py")}
-    return subprocess.run([sys.executable, "-m", "armature", "compare", *args, "--json"], cwd=root, env=env,
-                          capture_output=True, text=True, encoding="utf-8", stdin=subprocess.DEVNULL, timeout=600)
+    return subprocess.run(
+        [sys.executable, "-m", "armature", "compare", *args, "--json"],
+        cwd=root,
+        env=env,
+        capture_output=True,
+        text=True,
+        encoding="utf-8",
+        stdin=subprocess.DEVNULL,
+        timeout=600,
+    )
 
 
 def _failed_parts(proc):
@@ -158,40 +176,51 @@ def test_a_2_mm_hole_through_the_base_plate_in_the_scad_alone_is_found(tmp_path)
     """The blind spot of a vertex comparison: the hole's vertices lie on faces
     both meshes have. Drilled in scad/robot_arm.scad only."""
     root = _checkout_copy(tmp_path)
-    _edit(root / "scad" / "robot_arm.scad", "    cylinder(h = BASE_PLATE_HEIGHT, r = BASE_RADIUS);\n",
-          "    difference() {\n        cylinder(h = BASE_PLATE_HEIGHT, r = BASE_RADIUS);\n"
-          "        translate([35, 0, -1]) cylinder(h = BASE_PLATE_HEIGHT + 2, r = 1);\n    }\n")
+    _edit(
+        root / "scad" / "robot_arm.scad",
+        "    cylinder(h = BASE_PLATE_HEIGHT, r = BASE_RADIUS);\n",
+        "    difference() {\n        cylinder(h = BASE_PLATE_HEIGHT, r = BASE_RADIUS);\n"
+        "        translate([35, 0, -1]) cylinder(h = BASE_PLATE_HEIGHT + 2, r = 1);\n    }\n",
+    )
     failed, report = _failed_parts(_compare_cli(root, "robot_arm", "wave"))
     assert failed == ["base"]
     base = next(p for p in report["parts"] if p["name"] == "base")
     bad = {f["name"] for f in base["figures"] if not f["ok"]}
-    assert bad == {A_TO_B, B_TO_A}, base["figures"]   # the walls, and the plate over the hole
-    assert not any(f["name"] == VOLUME_FIGURE and not f["ok"] for f in base["figures"]), \
+    assert bad == {A_TO_B, B_TO_A}, base["figures"]  # the walls, and the plate over the hole
+    assert not any(f["name"] == VOLUME_FIGURE and not f["ok"] for f in base["figures"]), (
         "37.7 mm3 hides in the volume bound: the surfaces find it"
+    )
 
 
 def test_a_2_by_2_mm_slot_through_the_car_body_in_car_py_alone_is_found(tmp_path):
     root = _checkout_copy(tmp_path)
-    _edit(root / "py" / "armature" / "models" / "car.py", "    return union(pieces)\n",
-          "    slot = frames.translate((40, 0, BODY_BOTTOM + BODY_SIZE[2] / 2)) * cube((2, 2, BODY_SIZE[2] + 2),"
-          " center=True)\n    return union(pieces).cut(slot)\n")
+    _edit(
+        root / "py" / "armature" / "models" / "car.py",
+        "    return union(pieces)\n",
+        "    slot = frames.translate((40, 0, BODY_BOTTOM + BODY_SIZE[2] / 2)) * cube((2, 2, BODY_SIZE[2] + 2),"
+        " center=True)\n    return union(pieces).cut(slot)\n",
+    )
     failed, _report = _failed_parts(_compare_cli(root, "car", "cruise", "--whole", "parts"))
     assert failed == ["chassis"]
 
 
 def test_the_nose_removed_on_one_side_is_found(monkeypatch):
-    monkeypatch.setattr(humanoid, "_head_shape",
-                        lambda: frames.translate((0, 0, humanoid.HEAD_CENTER)) * humanoid.ellipsoid(humanoid.HEAD_RADII))
+    monkeypatch.setattr(
+        humanoid,
+        "_head_shape",
+        lambda: frames.translate((0, 0, humanoid.HEAD_CENTER)) * humanoid.ellipsoid(humanoid.HEAD_RADII),
+    )
     report = compare.compare("humanoid", "stand", whole=None, parts=["head", "torso"])
     assert report.failed == ["head"], report.table()
-    assert A_TO_B in report.parts[0].failed_figures   # OpenSCAD's nose lies far from build123d's head
+    assert A_TO_B in report.parts[0].failed_figures  # OpenSCAD's nose lies far from build123d's head
 
 
 def test_a_flat_face_moved_by_0_05_mm_on_one_side_is_found():
     """Each finger 0.05 mm out, in OpenSCAD only: the gripper is all planes,
     held to the files' precision, not to the worst curved face of the arm."""
-    report = compare.compare("robot_arm", "wave", openscad_overrides={"GRIP_OPENING": robot_arm.GRIP_OPENING + 0.1},
-                             whole=None)
+    report = compare.compare(
+        "robot_arm", "wave", openscad_overrides={"GRIP_OPENING": robot_arm.GRIP_OPENING + 0.1}, whole=None
+    )
     assert report.failed == ["gripper"], report.table()
     gripper = report.parts[-1]
     assert {A_TO_B, B_TO_A} <= set(gripper.failed_figures)
@@ -208,13 +237,14 @@ def test_the_report_shows_the_tolerance_per_face_kind():
     assert kinds["plane"]["tolerance"] == [FILE_PRECISION, FILE_PRECISION]
     assert kinds["cylinder"]["tolerance"][1] > 10 * FILE_PRECISION
     gripper = next(p for p in report.parts if p.name == "gripper")
-    assert {r.kind for r in gripper.kinds} == {"plane"}            # a flat-faced part
+    assert {r.kind for r in gripper.kinds} == {"plane"}  # a flat-faced part
     assert all(r.tolerance[1] <= PLANE_LIMIT for r in gripper.kinds)
     text = report.table()
     assert "tolerance per face kind" in text and "plane near curved edge" in text
 
 
 # -- each figure alone ---------------------------------------------------------------
+
 
 def _scad_copy(tmp_path, monkeypatch, old, new, model="robot_arm"):
     """The model's .scad edited in a copy of scad/ that the kit then reads."""
@@ -225,15 +255,19 @@ def _scad_copy(tmp_path, monkeypatch, old, new, model="robot_arm"):
     return scad_dir
 
 
-STRAY = "translate([0, 0, 30]) cube(1);"   # 1 mm3, 9 mm off the gripper's jaws
+STRAY = "translate([0, 0, 30]) cube(1);"  # 1 mm3, 9 mm off the gripper's jaws
 """A stray body far from every surface: 1 mm3 is inside every volume bound."""
 
 
 def test_part_surface_openscad_to_build123d_alone_fails(tmp_path, monkeypatch):
     """A stray 1 mm cube in OpenSCAD's gripper only: build123d's surface is
     all on OpenSCAD's, the volumes agree within the bound; one figure sees it."""
-    _scad_copy(tmp_path, monkeypatch, "    translate([0, -PALM_SIZE[1] / 2, -PALM_SIZE[2] / 2]) cube(PALM_SIZE);\n",
-               f"    translate([0, -PALM_SIZE[1] / 2, -PALM_SIZE[2] / 2]) cube(PALM_SIZE);\n    {STRAY}\n")
+    _scad_copy(
+        tmp_path,
+        monkeypatch,
+        "    translate([0, -PALM_SIZE[1] / 2, -PALM_SIZE[2] / 2]) cube(PALM_SIZE);\n",
+        f"    translate([0, -PALM_SIZE[1] / 2, -PALM_SIZE[2] / 2]) cube(PALM_SIZE);\n    {STRAY}\n",
+    )
     report = compare.compare("robot_arm", "wave", whole=None)
     assert report.failed == ["gripper"], report.table()
     assert report.parts[-1].failed_figures == [A_TO_B]
@@ -263,16 +297,21 @@ def test_part_symmetric_difference_alone_fails(tmp_path):
     from armature.tree import posed_parts
 
     solid = posed_parts(robot_arm.build(poses.resolve("robot_arm", "wave")))["upper_arm"]
-    report = surfaces.compare_shape("upper_arm", _inside_out(_rendered("robot_arm", "wave", "upper_arm", tmp_path)),
-                                   solid)
+    report = surfaces.compare_shape(
+        "upper_arm", _inside_out(_rendered("robot_arm", "wave", "upper_arm", tmp_path)), solid
+    )
     assert report.failed_figures == [VOLUME_FIGURE], report.figures
 
 
 def test_whole_surface_openscad_to_build123d_alone_fails(tmp_path, monkeypatch):
     """Geometry OpenSCAD draws only in the whole model (outside every part):
     every part agrees; the whole's first figure alone fails."""
-    _scad_copy(tmp_path, monkeypatch, "robot_arm(theta, phi, psi);\n",
-               "robot_arm(theta, phi, psi);\nif (part == \"all\") translate([0, 0, -10]) cube(1);\n")
+    _scad_copy(
+        tmp_path,
+        monkeypatch,
+        "robot_arm(theta, phi, psi);\n",
+        'robot_arm(theta, phi, psi);\nif (part == "all") translate([0, 0, -10]) cube(1);\n',
+    )
     report = compare.compare("robot_arm", "wave", whole="openscad")
     assert report.failed == ["whole"], report.table()
     assert report.whole is not None and report.whole.failed_figures == [A_TO_B]
@@ -293,8 +332,9 @@ def test_whole_symmetric_difference_alone_fails(tmp_path):
 
     solids = posed_parts(robot_arm.build(poses.resolve("robot_arm", "wave")))
     scad_whole = surfaces.union_meshes([_rendered("robot_arm", "wave", n, tmp_path) for n in solids])
-    report = surfaces.compare_shape("whole", _inside_out(scad_whole), union(list(solids.values())),
-                                   compare.WHOLE_SAMPLE_SPACING)
+    report = surfaces.compare_shape(
+        "whole", _inside_out(scad_whole), union(list(solids.values())), compare.WHOLE_SAMPLE_SPACING
+    )
     assert report.failed_figures == [VOLUME_FIGURE], report.figures
 
 

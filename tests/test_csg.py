@@ -23,11 +23,14 @@ def test_markers_get_the_product_of_the_matrices_above_them():
     np.testing.assert_allclose(frames["arm"].matrix @ (1, 0, 0, 1), (5, -1.5, 10.00001, 1))
 
 
-@pytest.mark.parametrize("line, message", [
-    ("multmatrix([[1, 0, 0], [0, 1, 0], [0, 0, 1]]) {", "not 4x4"),
-    ("multmatrix([[1, 0, 0, x], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]) {", "not a number"),
-    ("multmatrix([[1, 0, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]) {", "not 4x4"),
-])
+@pytest.mark.parametrize(
+    "line, message",
+    [
+        ("multmatrix([[1, 0, 0], [0, 1, 0], [0, 0, 1]]) {", "not 4x4"),
+        ("multmatrix([[1, 0, 0, x], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]) {", "not a number"),
+        ("multmatrix([[1, 0, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]) {", "not 4x4"),
+    ],
+)
 def test_a_malformed_multmatrix_is_refused_by_line(line, message):
     with pytest.raises(ValueError, match=rf"csg line 1: multmatrix .*{message}"):
         csg.parse_frames(line + "\n}\n")

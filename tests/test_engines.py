@@ -30,14 +30,28 @@ def wasm() -> engines.Engine:
 def cli(*args: str, **env: str) -> subprocess.CompletedProcess:
     """``python -m armature ARGS`` with these environment variables."""
     environment = {k: v for k, v in os.environ.items() if k != "ARMATURE_ENGINE"}
-    return subprocess.run([*ARMATURE, *args], cwd=ROOT, capture_output=True, text=True, timeout=300,
-                          stdin=subprocess.DEVNULL, env={**environment, **env})
+    return subprocess.run(
+        [*ARMATURE, *args],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        stdin=subprocess.DEVNULL,
+        env={**environment, **env},
+    )
 
 
 def launch(engine: engines.Engine, *args: str, cwd=None) -> subprocess.CompletedProcess:
     """The launcher as the runner starts it: a real subprocess."""
-    return subprocess.run([*engine.command, *args], capture_output=True, text=True, cwd=cwd, timeout=300,
-                          stdin=subprocess.DEVNULL, env={**os.environ, **dict(engine.env)})
+    return subprocess.run(
+        [*engine.command, *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=300,
+        stdin=subprocess.DEVNULL,
+        env={**os.environ, **dict(engine.env)},
+    )
 
 
 def test_the_launcher_says_its_version_like_the_binary(wasm):
@@ -54,15 +68,32 @@ def test_the_launcher_renders_with_includes_parameters_and_defines(wasm, tmp_pat
     (tmp_path / "lib" / "shapes.scad").write_text("include <deep/sizes.scad>\nmodule box() cube([w, d, h]);\n")
     (tmp_path / "lib" / "deep" / "sizes.scad").write_text("d = 3;\n")
     (tmp_path / "extra.scad").write_text("module peg() translate([0, 0, -1]) cube(1);\n")
-    (tmp_path / "main.scad").write_text("w = 1; // [0:10]\n/* [Hidden] */\nh = 1;\n"
-                                        "include <lib/shapes.scad>\nuse <extra.scad>\n// include <nothere.scad>\n"
-                                        "box();\npeg();\n")
+    (tmp_path / "main.scad").write_text(
+        "w = 1; // [0:10]\n/* [Hidden] */\nh = 1;\n"
+        "include <lib/shapes.scad>\nuse <extra.scad>\n// include <nothere.scad>\n"
+        "box();\npeg();\n"
+    )
     sets = tmp_path / "sets.json"
     sets.write_text(json.dumps({"fileFormatVersion": "1", "parameterSets": {"s": {"w": 2}}}))
     out = tmp_path / "out" / "m.stl"
     out.parent.mkdir()
-    proc = launch(wasm, "--hardwarnings", "--backend=manifold", "-p", str(sets), "-P", "s", "-D", "h=5",
-                  "-o", str(out), "--export-format", "binstl", str(tmp_path / "main.scad"), cwd=tmp_path)
+    proc = launch(
+        wasm,
+        "--hardwarnings",
+        "--backend=manifold",
+        "-p",
+        str(sets),
+        "-P",
+        "s",
+        "-D",
+        "h=5",
+        "-o",
+        str(out),
+        "--export-format",
+        "binstl",
+        str(tmp_path / "main.scad"),
+        cwd=tmp_path,
+    )
     assert proc.returncode == 0, proc.stderr
     assert "WARNING" not in proc.stderr and "manifold" in proc.stderr.lower()
     mesh = trimesh.load_mesh(out)
@@ -70,11 +101,14 @@ def test_the_launcher_renders_with_includes_parameters_and_defines(wasm, tmp_pat
     assert mesh.volume == pytest.approx(2 * 3 * 5 + 1, rel=1e-6)
 
 
-@pytest.mark.parametrize("args, message", [
-    (["-o", "x.png"], "PNG output needs OpenGL"),
-    (["-o", "-"], "stdout"),
-    ([], "no output"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["-o", "x.png"], "PNG output needs OpenGL"),
+        (["-o", "-"], "stdout"),
+        ([], "no output"),
+    ],
+)
 def test_the_launcher_refuses_what_it_cannot_do_in_one_line(wasm, tmp_path, args, message):
     (tmp_path / "m.scad").write_text("cube(1);\n")
     proc = launch(wasm, *args, "m.scad", cwd=tmp_path)
@@ -83,11 +117,14 @@ def test_the_launcher_refuses_what_it_cannot_do_in_one_line(wasm, tmp_path, args
     assert sorted(p.name for p in tmp_path.iterdir()) == ["m.scad"]
 
 
-@pytest.mark.parametrize("text, what", [
-    ("cube(undefined_size);\n", "WARNING: Ignoring unknown variable"),
-    ("cube(10)\n", "ERROR: Parser error"),
-    ("include <missing/lib.scad>\ncube(1);\n", "Can't open include file"),
-])
+@pytest.mark.parametrize(
+    "text, what",
+    [
+        ("cube(undefined_size);\n", "WARNING: Ignoring unknown variable"),
+        ("cube(10)\n", "ERROR: Parser error"),
+        ("include <missing/lib.scad>\ncube(1);\n", "Can't open include file"),
+    ],
+)
 def test_errors_and_warnings_fail_on_the_manifold_engine_too(wasm, tmp_path, text, what):
     scad = tmp_path / "m.scad"
     scad.write_text(text)
@@ -136,8 +173,9 @@ def test_a_bad_armature_engine_is_one_line_and_exit_2(exports_dir):
     before = snapshot(exports_dir)
     proc = cli("export", "robot_arm", "wave", "--out", str(exports_dir), ARMATURE_ENGINE="fast")
     assert proc.returncode == 2
-    assert proc.stderr.strip() == ("armature: error: ARMATURE_ENGINE='fast': give manifold or cgal "
-                                   "(or leave it unset: the fastest)")
+    assert proc.stderr.strip() == (
+        "armature: error: ARMATURE_ENGINE='fast': give manifold or cgal (or leave it unset: the fastest)"
+    )
     assert snapshot(exports_dir) == before
 
 
@@ -151,8 +189,18 @@ def test_without_the_wasm_engine_the_kit_renders_on_2021_and_says_so_once(tmp_pa
     assert "OpenSCAD 2021.01" in notes[0] and "make setup" in notes[0] and "not installed" in notes[0]
     assert sorted(p.name for p in out.iterdir()) == ["robot_arm-wave-openscad.3mf", "robot_arm-wave-openscad.stl"]
 
-    forced = cli("export", "robot_arm", "wave", "--only", "openscad", "--engine", "manifold",
-                 "--out", str(tmp_path / "other"), ARMATURE_OPENSCAD_WASM=removed)
+    forced = cli(
+        "export",
+        "robot_arm",
+        "wave",
+        "--only",
+        "openscad",
+        "--engine",
+        "manifold",
+        "--out",
+        str(tmp_path / "other"),
+        ARMATURE_OPENSCAD_WASM=removed,
+    )
     assert forced.returncode == 2
     assert len(forced.stderr.strip().splitlines()) == 1 and "Manifold backend" in forced.stderr
     assert not (tmp_path / "other").exists()

@@ -33,7 +33,8 @@ def _3mf_objects(path):
 def test_writes_four_named_files(robot_arm_wave):
     out, written = robot_arm_wave
     assert sorted(p.name for p in written) == sorted(
-        f"robot_arm-{POSE}-{i}.{e}" for i in ("openscad", "build123d") for e in ("stl", "3mf"))
+        f"robot_arm-{POSE}-{i}.{e}" for i in ("openscad", "build123d") for e in ("stl", "3mf")
+    )
     assert sorted(p.name for p in out.iterdir()) == sorted(p.name for p in written)
 
 
@@ -106,8 +107,9 @@ def _build123d_whole(model: str):
 
     root = models.get(model).build(poses.resolve(model, export_pose(model)))
     world = world_matrices_recursive(root)
-    return union_faced([PlacedSymbol(n.name, *compare.symbol_mesh(n.shape), world[n.name])
-                        for n in root.walk() if n.shape is not None])
+    return union_faced(
+        [PlacedSymbol(n.name, *compare.symbol_mesh(n.shape), world[n.name]) for n in root.walk() if n.shape is not None]
+    )
 
 
 @pytest.mark.parametrize("model", models.names())
@@ -125,8 +127,13 @@ def test_the_union_of_the_openscad_3mfs_parts_agrees_with_build123d(model, expor
         mesh.merge_vertices()
         meshes.append(mesh)
     whole = _build123d_whole(model)
-    report = surfaces.compare_faced("whole (openscad 3mf)", surfaces.union_meshes(meshes), whole.faced,
-                                   whole.tolerance, compare.WHOLE_SAMPLE_SPACING)
+    report = surfaces.compare_faced(
+        "whole (openscad 3mf)",
+        surfaces.union_meshes(meshes),
+        whole.faced,
+        whole.tolerance,
+        compare.WHOLE_SAMPLE_SPACING,
+    )
     assert report.ok, [(f.name, f.value, f.tolerance, f.kind) for f in report.figures]
 
 
@@ -164,8 +171,9 @@ def test_exported_whole_meshes_agree(model, exported, record):
 
     files = exported(model)
     whole = _build123d_whole(model)
-    report = surfaces.compare_faced("whole (openscad)", read(files["openscad.stl"]), whole.faced, whole.tolerance,
-                                   compare.WHOLE_SAMPLE_SPACING)
+    report = surfaces.compare_faced(
+        "whole (openscad)", read(files["openscad.stl"]), whole.faced, whole.tolerance, compare.WHOLE_SAMPLE_SPACING
+    )
     record(figures.Report(model, export_pose(model) + " (export)", [], report))
     print(model, "\n".join(f"  {f.name}: {f.value:.5f} <= {f.tolerance:.5f}" for f in report.figures))
     assert report.ok, [(f.name, f.value, f.tolerance, f.kind, f.where) for f in report.figures]
@@ -188,14 +196,16 @@ def test_a_coarser_deflection_is_asked_for_by_option_and_a_bad_one_refused(tmp_p
     assert cli_main(*base, str(tmp_path / "default")) == 0
     assert cli_main(*base, str(tmp_path / "coarse"), "--deflection", "0.5") == 0
     assert cli_main(*base, str(tmp_path / "fine"), "--deflection", "0.02") == 0
-    faces = {k: len(trimesh.load_mesh(tmp_path / k / "robot_arm-rest-build123d.stl").faces)
-             for k in ("default", "coarse", "fine")}
+    faces = {
+        k: len(trimesh.load_mesh(tmp_path / k / "robot_arm-rest-build123d.stl").faces)
+        for k in ("default", "coarse", "fine")
+    }
     assert faces["fine"] > 1.5 * faces["default"] and faces["default"] > faces["coarse"], faces
     capsys.readouterr()
     for bad in ("0", "nan", "ten"):
         assert cli_main(*base, str(tmp_path / "bad"), "--deflection", bad) == 2
         err = capsys.readouterr().err
-        assert "--deflection" in err and len(err.strip().splitlines()) <= 2, err   # usage line, then the error
+        assert "--deflection" in err and len(err.strip().splitlines()) <= 2, err  # usage line, then the error
         assert not (tmp_path / "bad").exists()
 
 
@@ -207,8 +217,10 @@ def test_an_unwritable_exports_folder_is_a_clear_error_before_any_work(tmp_path)
     proc = run_cli("export", "robot_arm", "wave", "--out", str(blocker / "robot"))
     assert proc.returncode == 2
     line = proc.stderr.strip()
-    assert line == (f"armature: error: cannot write to {blocker / 'robot'}: Not a directory; choose another "
-                    "folder (--out DIR, or OUT=DIR for make) or make it writable")
+    assert line == (
+        f"armature: error: cannot write to {blocker / 'robot'}: Not a directory; choose another "
+        "folder (--out DIR, or OUT=DIR for make) or make it writable"
+    )
 
 
 def test_the_default_deflection_is_the_exports_own_and_a_finer_one_the_comparisons():

@@ -43,5 +43,5 @@ def test_a_torus_steps_round_by_its_outer_radius_and_its_tube_by_its_own(tmp_pat
     openscad.run(scad, out)
     v = trimesh.load_mesh(out, process=True).vertices
     steps = len(np.unique(np.round(np.degrees(np.arctan2(v[:, 1], v[:, 0])) % 360, 3)))
-    assert steps == faceting.fragments(r_maj + r_min)   # not fragments(r_maj): 32 and 26, 19 and 13
+    assert steps == faceting.fragments(r_maj + r_min)  # not fragments(r_maj): 32 and 26, 19 and 13
     assert len(v) == steps * faceting.fragments(r_min)

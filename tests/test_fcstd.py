@@ -15,8 +15,10 @@ import time
 
 import numpy as np
 import pytest
+
 from armature import fcstd, fcstd_compare, joints, models, poses
 from armature.tree import describe
+
 from conftest import model_poses, run_cli, tool
 
 SUITE_COUNTS = {"crowd": [1, 10]}
@@ -48,13 +50,19 @@ def documents(tmp_path_factory):
     started = time.time()
     written = fcstd.write_many([(m, SUITE_COUNTS.get(m)) for m in MODELS], out)
     wrote = time.time() - started
-    specs = [{"path": str(p), "model": m, "poses": None, "breps": str(out / "breps" / p.stem)}
-             for m, paths in written.items() for p in paths]
+    specs = [
+        {"path": str(p), "model": m, "poses": None, "breps": str(out / "breps" / p.stem)}
+        for m, paths in written.items()
+        for p in paths
+    ]
     report, log = fcstd.probe(specs)
     seconds = (wrote, time.time() - started - wrote)
     print(f"fcstd fixture: write {seconds[0]:.1f} s, freecadcmd probe {seconds[1]:.1f} s")
-    return {"docs": {m: [(p, report[str(p)]) for p in paths] for m, paths in written.items()}, "log": log,
-            "seconds": seconds}
+    return {
+        "docs": {m: [(p, report[str(p)]) for p in paths] for m, paths in written.items()},
+        "log": log,
+        "seconds": seconds,
+    }
 
 
 def test_freecad_opens_every_document_without_an_error_line(documents):
@@ -77,7 +85,7 @@ def test_every_node_is_an_app_part_labelled_with_its_name_nested_as_the_tree(doc
         names = {n.name for n in root.walk()}
         for node in root.walk():
             assert node.name in parts, f"{path.name}: no App::Part labelled {node.name}"
-            up = parts[node.name]["parent"]   # through the node's extra frames (<node>__<joint>) to its parent node
+            up = parts[node.name]["parent"]  # through the node's extra frames (<node>__<joint>) to its parent node
             while up is not None and up not in names:
                 up = parts[up]["parent"]
             parent = next((p.name for p in root.walk() if node in p.children), None)
@@ -121,7 +129,7 @@ def test_freecad_passes_the_comparison_against_openscad_in_every_pose(documents,
     """The third side: each symbol's FreeCAD solid against OpenSCAD's mesh of
     it (the comparison's per-face figures), each part where FreeCAD's
     expressions put it against OpenSCAD's own world matrix."""
-    for path, reported in documents["docs"][model]:
+    for _path, reported in documents["docs"][model]:
         for pose_name in reported["enum"]:
             report = fcstd_compare.pose_report(model, pose_name, reported, poses.resolve(model, pose_name))
             assert report.ok, report.table()
@@ -149,8 +157,12 @@ def test_a_wrong_cell_or_a_factor_left_out_fails_naming_the_part(tmp_path):
 
     (a,) = fcstd.write("robot_arm", tmp_path / "a", edit=wrong_cell)
     (b,) = fcstd.write("robot_arm", tmp_path / "b", edit=factor_left_out)
-    report, _ = fcstd.probe([{"path": str(p), "model": "robot_arm", "poses": ["wave"],
-                              "breps": str(tmp_path / f"{p.parent.name}-breps")} for p in (a, b)])
+    report, _ = fcstd.probe(
+        [
+            {"path": str(p), "model": "robot_arm", "poses": ["wave"], "breps": str(tmp_path / f"{p.parent.name}-breps")}
+            for p in (a, b)
+        ]
+    )
     errors_a = fcstd.placement_errors("robot_arm", report[str(a)])
     errors_b = fcstd.placement_errors("robot_arm", report[str(b)])
     assert errors_a and "part lower_arm " in errors_a[0], errors_a
@@ -160,7 +172,7 @@ def test_a_wrong_cell_or_a_factor_left_out_fails_naming_the_part(tmp_path):
     wave = poses.resolve("robot_arm", "wave")
     failed_a = fcstd_compare.pose_report("robot_arm", "wave", report[str(a)], wave).failed
     failed_b = fcstd_compare.pose_report("robot_arm", "wave", report[str(b)], wave).failed
-    assert failed_a[0] == "lower_arm" and "base" not in failed_a, failed_a   # the comparison names them too
+    assert failed_a[0] == "lower_arm" and "base" not in failed_a, failed_a  # the comparison names them too
     assert failed_b[0] == "upper_arm" and "lower_arm" not in failed_b, failed_b
 
 
@@ -172,11 +184,11 @@ def test_a_scene_s_spacing_is_bound_to_its_cell(documents, tmp_path):
     edited = tmp_path / doc.name
     shutil.copyfile(doc, edited)
     header = fcstd.plan("traffic", ["jam"]).header
-    cell = f"{fcstd.column(header.index('spacing'))}3"   # row 3: jam
+    cell = f"{fcstd.column(header.index('spacing'))}3"  # row 3: jam
     report, _ = fcstd.probe([{"path": str(edited), "model": "traffic", "poses": ["jam"], "set": {cell: "300"}}])
     jam = {**poses.resolve("traffic", "jam"), "spacing": 300.0}
     assert fcstd.placement_errors("traffic", report[str(edited)], table={"jam": jam}) == []
-    errors = fcstd.placement_errors("traffic", report[str(edited)])   # the file's 225: every car but the first is off
+    errors = fcstd.placement_errors("traffic", report[str(edited)])  # the file's 225: every car but the first is off
     assert errors and not any("part car0 " in e for e in errors) and any("part car1 " in e for e in errors)
 
 
@@ -190,8 +202,8 @@ def test_the_joints_sheet_and_the_layouts(documents):
 
 
 EDITS = {
-    "changed": {"C5": "-42"},            # wave's phi (row 5: the 3rd pose), a value within the slider
-    "past": {"C5": "95"},                # phi's slider is [-90, 90]
+    "changed": {"C5": "-42"},  # wave's phi (row 5: the 3rd pose), a value within the slider
+    "past": {"C5": "95"},  # phi's slider is [-90, 90]
     "text": {"C5": "abc"},
     "empty": {"C5": ""},
     "duplicate": {"A5": "rest"},
@@ -205,14 +217,13 @@ def edited(documents, tmp_path_factory):
     """Copies of the robot arm's document, each with one edit made in FreeCAD and saved."""
     import shutil
 
-    (original, _), = documents["docs"]["robot_arm"]
+    ((original, _),) = documents["docs"]["robot_arm"]
     folder = tmp_path_factory.mktemp("edited")
     paths = {}
     for name in EDITS:
         paths[name] = folder / f"{name}.FCStd"
         shutil.copyfile(original, paths[name])
-    fcstd.probe([{"path": str(p), "model": "robot_arm", "poses": [], "set": EDITS[n]}
-                          for n, p in paths.items()])
+    fcstd.probe([{"path": str(p), "model": "robot_arm", "poses": [], "set": EDITS[n]} for n, p in paths.items()])
     return paths
 
 
@@ -230,19 +241,26 @@ def test_a_cell_changed_in_freecad_comes_back_as_exactly_that_change(edited, tmp
     assert proc.returncode == 0, proc.stderr
     before, after = json.loads(original), json.loads(target.read_text())
     assert after["animations"] == before["animations"]
-    changed = [(s, k) for s in before["parameterSets"] for k in before["parameterSets"][s]
-               if before["parameterSets"][s][k] != after["parameterSets"][s][k]]
+    changed = [
+        (s, k)
+        for s in before["parameterSets"]
+        for k in before["parameterSets"][s]
+        if before["parameterSets"][s][k] != after["parameterSets"][s][k]
+    ]
     assert changed == [(pose_name, "phi")] and after["parameterSets"][pose_name]["phi"] == "-42"
     assert list(after["parameterSets"]) == list(before["parameterSets"])
 
 
-@pytest.mark.parametrize("edit, words", [
-    ("past", ["Pose.C5 (phi)", "'wave'", "outside the range of phi"]),
-    ("text", ["Pose.C5 (phi)", "'wave'", "not a number"]),
-    ("empty", ["Pose.C5 (phi)", "'wave'", "is empty"]),
-    ("duplicate", ["Pose.A5", "'rest'", "appears twice"]),
-    ("unknown", ["Pose.D1", "'omega'", "no parameter of robot_arm"]),
-])
+@pytest.mark.parametrize(
+    "edit, words",
+    [
+        ("past", ["Pose.C5 (phi)", "'wave'", "outside the range of phi"]),
+        ("text", ["Pose.C5 (phi)", "'wave'", "not a number"]),
+        ("empty", ["Pose.C5 (phi)", "'wave'", "is empty"]),
+        ("duplicate", ["Pose.A5", "'rest'", "appears twice"]),
+        ("unknown", ["Pose.D1", "'omega'", "no parameter of robot_arm"]),
+    ],
+)
 def test_a_bad_cell_is_refused_in_one_line_naming_file_pose_and_cell(edited, tmp_path, edit, words):
     target = tmp_path / "robot_arm.json"
     original = (models.scad("robot_arm").parents[1] / "poses" / "robot_arm.json").read_text()

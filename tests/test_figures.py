@@ -17,8 +17,10 @@ import pytest
 from conftest import ROOT
 
 ROW = re.compile(r"^(?P<part>\w+)\s+[\d.]+\s+[\d.]+\s+.*(?P<result>ok|MISMATCH: .*)$")
-FIGURE = re.compile(r"^\s{4}(?P<name>placement mm|surface \S+|symmetric difference mm3)\s+"
-                    r"(?P<value>[\d.]+|nan) > (?P<tolerance>[\d.]+)(?P<rest>.*)$")
+FIGURE = re.compile(
+    r"^\s{4}(?P<name>placement mm|surface \S+|symmetric difference mm3)\s+"
+    r"(?P<value>[\d.]+|nan) > (?P<tolerance>[\d.]+)(?P<rest>.*)$"
+)
 
 
 def _edit(path, old, new):
@@ -33,18 +35,38 @@ def table(tmp_path_factory):
     part -> (its row's result, [(figure, value, tolerance, the rest of its line)])."""
     root = tmp_path_factory.mktemp("checkout")
     for name in ("scad", "poses", "py"):
-        shutil.copytree(ROOT / name, root / name, symlinks=True,
-                        ignore=shutil.ignore_patterns("__pycache__", "*.egg-info", "animations"))
+        shutil.copytree(
+            ROOT / name,
+            root / name,
+            symlinks=True,
+            ignore=shutil.ignore_patterns("__pycache__", "*.egg-info", "animations"),
+        )
     scad, py = root / "scad" / "robot_arm.scad", root / "py" / "armature" / "models" / "robot_arm.py"
-    _edit(scad, "translate([0, ELBOW_OFFSET, LOWER_ARM_LENGTH]) rotate([0, psi, 0])",
-          "translate([0, ELBOW_OFFSET, LOWER_ARM_LENGTH]) rotate([0, psi + 1, 0])")
-    _edit(scad, "cylinder(h = BASE_PLATE_HEIGHT, r = BASE_RADIUS);",
-          "cylinder(h = BASE_PLATE_HEIGHT, r1 = BASE_RADIUS, r2 = BASE_RADIUS - 5 + 0.5);")
-    _edit(py, "cylinder(BASE_PLATE_HEIGHT, BASE_RADIUS)",
-          "cylinder(BASE_PLATE_HEIGHT, r1=BASE_RADIUS, r2=BASE_RADIUS - 5)")
+    _edit(
+        scad,
+        "translate([0, ELBOW_OFFSET, LOWER_ARM_LENGTH]) rotate([0, psi, 0])",
+        "translate([0, ELBOW_OFFSET, LOWER_ARM_LENGTH]) rotate([0, psi + 1, 0])",
+    )
+    _edit(
+        scad,
+        "cylinder(h = BASE_PLATE_HEIGHT, r = BASE_RADIUS);",
+        "cylinder(h = BASE_PLATE_HEIGHT, r1 = BASE_RADIUS, r2 = BASE_RADIUS - 5 + 0.5);",
+    )
+    _edit(
+        py,
+        "cylinder(BASE_PLATE_HEIGHT, BASE_RADIUS)",
+        "cylinder(BASE_PLATE_HEIGHT, r1=BASE_RADIUS, r2=BASE_RADIUS - 5)",
+    )
     env = {**os.environ, "ARMATURE_ROOT": str(root), "PYTHONPATH": str(root / "py")}
-    proc = subprocess.run([sys.executable, "-m", "armature", "compare", "robot_arm", "wave", "--whole", "none"],
-                          cwd=root, env=env, capture_output=True, text=True, timeout=600, stdin=subprocess.DEVNULL)
+    proc = subprocess.run(
+        [sys.executable, "-m", "armature", "compare", "robot_arm", "wave", "--whole", "none"],
+        cwd=root,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+        stdin=subprocess.DEVNULL,
+    )
     assert proc.returncode == 1, proc.stdout[-3000:] + proc.stderr[-3000:]
     parts: dict[str, tuple[str, list]] = {}
     current = None
@@ -76,4 +98,4 @@ def test_a_cones_radius_off_names_the_cone_with_its_figures(table):
         assert value > tolerance and 0.3 < value < 0.6, text
         kinds = dict(re.findall(r"([a-z ]+?) ([\d.]+) > [\d.-]+", rest.split("out of tolerance: ")[1]))
         assert "cone" in {k.strip().removesuffix(" near curved edge") for k in kinds}, rest
-    assert all(not figs for result, figs in (parts["lower_arm"],)), text   # a part that passes: no lines
+    assert all(not figs for result, figs in (parts["lower_arm"],)), text  # a part that passes: no lines

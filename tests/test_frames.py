@@ -10,8 +10,9 @@ ANGLES = [(30, 40, 50), (90, -90, 0), (-120, 15, 170), (0, 0, 33)]
 
 def test_rotate_equals_openscads_matrices(tmp_path):
     scad = tmp_path / "r.scad"
-    scad.write_text("".join(
-        f'translate([1, 2, 3]) rotate([{x}, {y}, {z}]) text("r{i}@r");\n' for i, (x, y, z) in enumerate(ANGLES)))
+    scad.write_text(
+        "".join(f'translate([1, 2, 3]) rotate([{x}, {y}, {z}]) text("r{i}@r");\n' for i, (x, y, z) in enumerate(ANGLES))
+    )
     out = tmp_path / "r.csg"
     openscad.run(scad, out)
     found = {f.name: f.matrix for f in csg.parse_frames(out.read_text())}
@@ -22,8 +23,9 @@ def test_rotate_equals_openscads_matrices(tmp_path):
 
 def test_reference_values_and_the_trap():
     x_axis = (1, 0, 0, 1)
-    np.testing.assert_allclose(frames.matrix(frames.rotate((30, 40, 50))) @ x_axis,
-                               (0.4924, 0.5868, -0.6428, 1), atol=1e-4)
+    np.testing.assert_allclose(
+        frames.matrix(frames.rotate((30, 40, 50))) @ x_axis, (0.4924, 0.5868, -0.6428, 1), atol=1e-4
+    )
     np.testing.assert_allclose(frames.matrix(Rot(30, 40, 50)) @ x_axis, (0.4924, 0.8700, 0.0252, 1), atol=1e-4)
 
 
@@ -35,8 +37,11 @@ def test_numpy_placements_equal_the_locations_build123d_makes_of_them():
     """A :class:`frames.Place` is numpy; its :meth:`to_location` is build123d's
     own Location of the same factors (and a joint's, OCCT's gp_Trsf): the
     two agree to 1e-12, so a tree needs no build123d for its matrices."""
-    chain = [frames.translate((1, -2, 3))] + [frames.rotate(a) for a in ANGLES] + [
-        frames.turn("j", 37, (0, 0.6, 0.8)).place, frames.slide("s", 12.5, (1, 0, 0)).place]
+    chain = (
+        [frames.translate((1, -2, 3))]
+        + [frames.rotate(a) for a in ANGLES]
+        + [frames.turn("j", 37, (0, 0.6, 0.8)).place, frames.slide("s", 12.5, (1, 0, 0)).place]
+    )
     place = frames.compose(chain)
     np.testing.assert_allclose(place.matrix, frames.matrix(place.to_location()), atol=1e-12)
     for factor in chain:

@@ -29,9 +29,9 @@ from conftest import ROOT, animated_models, cli_main, first_animation, run_cli, 
 
 FPS = 24
 ANIMATIONS = {m: first_animation(m) for m in animated_models()}
-NODE_MODULES = Path(sys.prefix) / "node" / "node_modules"   # make setup: npm install --prefix .venv/node
+NODE_MODULES = Path(sys.prefix) / "node" / "node_modules"  # make setup: npm install --prefix .venv/node
 BLENDER_PYTHON = Path(sys.prefix) / "blender" / "bin" / "python"  # make setup: bpy in .venv/blender
-TRANSLATION_ATOL = 1e-3   # mm, the issue's bound
+TRANSLATION_ATOL = 1e-3  # mm, the issue's bound
 ROTATION_ATOL = 1e-6
 
 
@@ -39,8 +39,7 @@ ROTATION_ATOL = 1e-6
 def glbs(tmp_path_factory):
     """Each model's first animation as .glb, written once for the module."""
     out = tmp_path_factory.mktemp("glb")
-    return {m: gltf.write_animation(animation.resolve(m, a), out / f"{m}-{a}.glb", FPS)
-            for m, a in ANIMATIONS.items()}
+    return {m: gltf.write_animation(animation.resolve(m, a), out / f"{m}-{a}.glb", FPS) for m, a in ANIMATIONS.items()}
 
 
 # -- an independent reader: pygltflib for the file, our own evaluation of it ----------
@@ -97,8 +96,11 @@ def worlds_at(doc: pygltflib.GLTF2, t: float | None) -> dict[str, np.ndarray]:
     local = {}
     for i, node in enumerate(doc.nodes):
         assert node.matrix is None, node.name
-        local[i] = [np.array(node.translation or [0, 0, 0], float), np.array(node.rotation or [0, 0, 0, 1], float),
-                    np.array(node.scale or [1, 1, 1], float)]
+        local[i] = [
+            np.array(node.translation or [0, 0, 0], float),
+            np.array(node.rotation or [0, 0, 0, 1], float),
+            np.array(node.scale or [1, 1, 1], float),
+        ]
     if t is not None:
         (anim,) = doc.animations
         for channel in anim.channels:
@@ -134,6 +136,7 @@ def check_times(anim: animation.Animation) -> list[float]:
 
 # -- the tests --------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("model", animated_models())
 def test_nodes_and_hierarchy_are_the_trees(model, glbs):
     doc = pygltflib.GLTF2().load_binary(str(glbs[model]))
@@ -147,7 +150,7 @@ def test_nodes_and_hierarchy_are_the_trees(model, glbs):
     assert [n.name for n in doc.nodes[1:]] == [d["name"] for d in described]
     assert {d["name"]: d["parent"] or root.name for d in described} == parent
     for node in doc.nodes[1:]:
-        assert node.scale is None and node.matrix is None, node.name   # M_local: translation + rotation only
+        assert node.scale is None and node.matrix is None, node.name  # M_local: translation + rotation only
 
 
 def test_the_humanoids_hierarchy_is_armature_tree_json(glbs):
@@ -174,10 +177,12 @@ def test_world_matrices_from_the_samplers_are_the_kits(model, glbs):
         ours = world_matrices_recursive(build(anim.pose_at(t)))
         assert list(theirs) == list(ours)
         for name, m in ours.items():
-            np.testing.assert_allclose(theirs[name][:3, 3], m[:3, 3], atol=TRANSLATION_ATOL, rtol=0,
-                                       err_msg=f"{model} t = {t:g} s {name}")
-            np.testing.assert_allclose(theirs[name][:3, :3], m[:3, :3], atol=ROTATION_ATOL,
-                                       err_msg=f"{model} t = {t:g} s {name}")
+            np.testing.assert_allclose(
+                theirs[name][:3, 3], m[:3, 3], atol=TRANSLATION_ATOL, rtol=0, err_msg=f"{model} t = {t:g} s {name}"
+            )
+            np.testing.assert_allclose(
+                theirs[name][:3, :3], m[:3, :3], atol=ROTATION_ATOL, err_msg=f"{model} t = {t:g} s {name}"
+            )
 
 
 @pytest.mark.parametrize("model", animated_models())
@@ -188,8 +193,7 @@ def test_channels_move_the_nodes_that_move_at_the_frame_rate(model, glbs):
     assert clip.name == anim.name
     build = models.get(model).build
     series = [world_matrices_recursive(build(anim.pose_at(float(t)))) for t in anim.sample_times(FPS)]
-    locals_ = [{n.name: n.local_matrix() for n in build(anim.pose_at(float(t))).walk()}
-               for t in anim.sample_times(FPS)]
+    locals_ = [{n.name: n.local_matrix() for n in build(anim.pose_at(float(t))).walk()} for t in anim.sample_times(FPS)]
     moving = {name for name in series[0] if any(not np.allclose(s[name], locals_[0][name]) for s in locals_)}
     targets = {doc.nodes[c.target.node].name for c in clip.channels}
     assert targets == moving and moving
@@ -198,7 +202,7 @@ def test_channels_move_the_nodes_that_move_at_the_frame_rate(model, glbs):
         np.testing.assert_allclose(times, anim.sample_times(FPS), atol=1e-6)
         assert times[0] == 0 and times[-1] == pytest.approx(anim.duration)
         frames = np.diff(times)
-        assert frames.max() <= 1 / FPS + 1e-6       # no gap longer than a frame
+        assert frames.max() <= 1 / FPS + 1e-6  # no gap longer than a frame
         assert s.interpolation == "LINEAR"
 
 
@@ -218,11 +222,18 @@ def test_one_mesh_per_symbol_with_its_colour_in_its_own_frame(model, glbs):
         assert mesh.name == part.symbol
         material = doc.materials[mesh.primitives[0].material]
         assert material.pbrMetallicRoughness.baseColorFactor == pytest.approx(list(Color(part.color)), abs=1e-6)
-    assert all(len(m) == 1 for m in symbols.values()), symbols     # every instance uses one mesh
+    assert all(len(m) == 1 for m in symbols.values()), symbols  # every instance uses one mesh
     assert len(doc.meshes) == len(symbols)
     if model == "car":
-        assert len({nodes[w].mesh for w in ("front_left_wheel", "front_right_wheel", "rear_left_wheel",
-                                            "rear_right_wheel")}) == 1
+        assert (
+            len(
+                {
+                    nodes[w].mesh
+                    for w in ("front_left_wheel", "front_right_wheel", "rear_left_wheel", "rear_right_wheel")
+                }
+            )
+            == 1
+        )
     # the geometry unposed, in the part's own frame: the same vertices the kit tessellates
     part = next(p for p in root.walk() if p.shape is not None)
     vertices = accessor(doc, doc.meshes[nodes[part.name].mesh].primitives[0].attributes.POSITION)
@@ -233,8 +244,14 @@ def validate(path) -> dict:
     script = ROOT / "tests" / "tools" / "validate_gltf.cjs"
     if not (NODE_MODULES / "gltf-validator").is_dir():
         pytest.fail(f"the Khronos glTF validator is missing from {NODE_MODULES}: run `make setup`", pytrace=False)
-    proc = subprocess.run(["node", str(script), str(path)], capture_output=True, text=True, timeout=120,
-                          env={**os.environ, "NODE_PATH": str(NODE_MODULES)}, stdin=subprocess.DEVNULL)
+    proc = subprocess.run(
+        ["node", str(script), str(path)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env={**os.environ, "NODE_PATH": str(NODE_MODULES)},
+        stdin=subprocess.DEVNULL,
+    )
     assert proc.returncode == 0, proc.stderr
     return json.loads(proc.stdout)
 
@@ -260,9 +277,13 @@ def test_blender_imports_every_models_glb(glbs):
     tree's nodes under the model's root, and the one action spans the animation's frames."""
     if not BLENDER_PYTHON.exists():
         pytest.fail(f"{BLENDER_PYTHON} is missing: run `make setup` (it installs PyPI's bpy there)", pytrace=False)
-    proc = subprocess.run([str(BLENDER_PYTHON), str(ROOT / "tests" / "tools" / "blender_import.py"),
-                           *map(str, glbs.values())], capture_output=True, text=True, timeout=300,
-                          stdin=subprocess.DEVNULL)
+    proc = subprocess.run(
+        [str(BLENDER_PYTHON), str(ROOT / "tests" / "tools" / "blender_import.py"), *map(str, glbs.values())],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        stdin=subprocess.DEVNULL,
+    )
     assert proc.returncode == 0, proc.stderr[-2000:]
     reports = [json.loads(line) for line in proc.stdout.splitlines() if line.startswith("{")]
     assert len(reports) == len(glbs)
@@ -272,8 +293,9 @@ def test_blender_imports_every_models_glb(glbs):
         assert report["result"] == ["FINISHED"] and report["blender"].startswith("4.5")
         root = gltf.root_name(model)
         assert report["objects"] == {root: None, **{d["name"]: d["parent"] or root for d in described}}
-        assert {d["name"] for d in described if d["name"] in report["meshes"]} == \
-            {n.name for n in models.get(model).build(anim.pose_at(0)).walk() if n.shape is not None}
+        assert {d["name"] for d in described if d["name"] in report["meshes"]} == {
+            n.name for n in models.get(model).build(anim.pose_at(0)).walk() if n.shape is not None
+        }
         (frame_range,) = report["actions"].values()
         assert report["fps"] == FPS
         assert frame_range == pytest.approx([0, anim.duration * FPS], abs=1e-3), (model, frame_range)

@@ -50,14 +50,14 @@ EDITED = {"theta": "12", "phi": "-15", "psi": "-50"}
 SCREEN = (1200, 960)
 WINDOW = (1200, 940)
 # Customizer widgets, in screen pixels, for WINDOW at 0,0 with DejaVu Sans at 96 dpi.
-PRESET = (960, 83)        # the preset drop-down (its editable line: typing there renames a set)
+PRESET = (960, 83)  # the preset drop-down (its editable line: typing there renames a set)
 PRESET_WHITE = (960, 76)  # white only once the Customizer is enabled (after the first parse)
-ADD = (1031, 83)          # "+": asks for a name, then writes a new set
+ADD = (1031, 83)  # "+": asks for a name, then writes a new set
 ADD_FACE = (1031, 76)
-SAVE = (1147, 83)         # "save preset": writes the current set
+SAVE = (1147, 83)  # "save preset": writes the current set
 SAVE_FACE = (1147, 76)
-JOINTS = (878, 112)       # the "Joints" group header (closed at start)
-THETA = (1150, 146)       # theta's spin box, once the group is open
+JOINTS = (878, 112)  # the "Joints" group header (closed at start)
+THETA = (1150, 146)  # theta's spin box, once the group is open
 THETA_WHITE = (1160, 140)
 
 TOOLS = {"Xvfb": "xvfb", "xdotool": "xdotool", "import": "imagemagick", "openscad": "openscad"}
@@ -83,10 +83,25 @@ class Gui:
         read, write = os.pipe()
         try:
             proc = subprocess.Popen(
-                ["Xvfb", "-displayfd", str(write), "-screen", "0", f"{SCREEN[0]}x{SCREEN[1]}x24",
-                 "-dpi", "96", "-nolisten", "tcp", "-noreset"],
-                pass_fds=(write,), stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                stderr=open(self.work / "xvfb.log", "wb"), start_new_session=True)
+                [
+                    "Xvfb",
+                    "-displayfd",
+                    str(write),
+                    "-screen",
+                    "0",
+                    f"{SCREEN[0]}x{SCREEN[1]}x24",
+                    "-dpi",
+                    "96",
+                    "-nolisten",
+                    "tcp",
+                    "-noreset",
+                ],
+                pass_fds=(write,),
+                stdin=subprocess.DEVNULL,
+                stdout=subprocess.DEVNULL,
+                stderr=open(self.work / "xvfb.log", "wb"),
+                start_new_session=True,
+            )
             self.procs.append(proc)
             os.close(write)
             write = -1
@@ -95,8 +110,10 @@ class Gui:
                 ready, _, _ = select.select([read], [], [], self.left(10))
                 chunk = os.read(read, 16) if ready else b""
                 if not chunk:
-                    self.fail(f"Xvfb gave no display number (exit status {proc.poll()}); "
-                              f"see {self.work / 'xvfb.log'}", shot=False)
+                    self.fail(
+                        f"Xvfb gave no display number (exit status {proc.poll()}); see {self.work / 'xvfb.log'}",
+                        shot=False,
+                    )
                 number += chunk
         finally:
             os.close(read)
@@ -114,16 +131,32 @@ class Gui:
             '<?xml version="1.0"?>\n<!DOCTYPE fontconfig SYSTEM "fonts.dtd">\n<fontconfig>\n'
             f"  <dir>{dejavu_dir()}</dir>\n  <cachedir>{self.work / 'fontcache'}</cachedir>\n"
             '  <match target="pattern"><edit name="family" mode="prepend" binding="strong">'
-            "<string>DejaVu Sans</string></edit></match>\n</fontconfig>\n")
-        env = {"PATH": os.environ.get("PATH", "/usr/bin:/bin"), "DISPLAY": self.display,
-               "HOME": str(home), "XDG_CONFIG_HOME": str(home / ".config"),
-               "XDG_CACHE_HOME": str(home / ".cache"), "XDG_DATA_HOME": str(home / ".local/share"),
-               "XDG_RUNTIME_DIR": str(runtime), "QT_QPA_PLATFORM": "xcb",
-               "FONTCONFIG_FILE": str(fonts), "LANG": "C.UTF-8", "LC_ALL": "C.UTF-8"}
-        self.procs.append(subprocess.Popen(
-            [shutil.which("openscad") or "openscad", str(scad)], cwd=scad.parent, env=env,
-            stdin=subprocess.DEVNULL, stdout=open(self.openscad_log, "wb"), stderr=subprocess.STDOUT,
-            start_new_session=True))
+            "<string>DejaVu Sans</string></edit></match>\n</fontconfig>\n"
+        )
+        env = {
+            "PATH": os.environ.get("PATH", "/usr/bin:/bin"),
+            "DISPLAY": self.display,
+            "HOME": str(home),
+            "XDG_CONFIG_HOME": str(home / ".config"),
+            "XDG_CACHE_HOME": str(home / ".cache"),
+            "XDG_DATA_HOME": str(home / ".local/share"),
+            "XDG_RUNTIME_DIR": str(runtime),
+            "QT_QPA_PLATFORM": "xcb",
+            "FONTCONFIG_FILE": str(fonts),
+            "LANG": "C.UTF-8",
+            "LC_ALL": "C.UTF-8",
+        }
+        self.procs.append(
+            subprocess.Popen(
+                [shutil.which("openscad") or "openscad", str(scad)],
+                cwd=scad.parent,
+                env=env,
+                stdin=subprocess.DEVNULL,
+                stdout=open(self.openscad_log, "wb"),
+                stderr=subprocess.STDOUT,
+                start_new_session=True,
+            )
+        )
 
     def stop(self) -> None:
         """OpenSCAD first, then Xvfb: each by its own process group, TERM then KILL."""
@@ -165,25 +198,40 @@ class Gui:
     def x(self, *args: str, timeout: float = 10) -> str:
         """Run an X client (xdotool, import) on our display."""
         try:
-            proc = subprocess.run(args, env={**os.environ, "DISPLAY": self.display},
-                                  capture_output=True, timeout=self.left(timeout), stdin=subprocess.DEVNULL)
+            proc = subprocess.run(
+                args,
+                env={**os.environ, "DISPLAY": self.display},
+                capture_output=True,
+                timeout=self.left(timeout),
+                stdin=subprocess.DEVNULL,
+            )
         except subprocess.TimeoutExpired:
             self.fail(f"{' '.join(args)}: no answer in {timeout} s")
         if proc.returncode != 0:
-            self.fail(f"{' '.join(args)}: exit status {proc.returncode}: "
-                      f"{proc.stderr.decode(errors='replace').strip()}", shot=False)
+            self.fail(
+                f"{' '.join(args)}: exit status {proc.returncode}: {proc.stderr.decode(errors='replace').strip()}",
+                shot=False,
+            )
         return proc.stdout.decode(errors="replace")
 
     def screenshot(self, name: str) -> Path:
         self.shots += 1
         path = self.work / f"{self.shots:02d}-{name}.png"
-        subprocess.run(["import", "-display", self.display, "-window", "root", str(path)],
-                       capture_output=True, timeout=10, stdin=subprocess.DEVNULL)
+        subprocess.run(
+            ["import", "-display", self.display, "-window", "root", str(path)],
+            capture_output=True,
+            timeout=10,
+            stdin=subprocess.DEVNULL,
+        )
         return path
 
     def pixels(self) -> bytes:
-        raw = subprocess.run(["import", "-display", self.display, "-window", "root", "-depth", "8", "rgb:-"],
-                             capture_output=True, timeout=self.left(10), stdin=subprocess.DEVNULL).stdout
+        raw = subprocess.run(
+            ["import", "-display", self.display, "-window", "root", "-depth", "8", "rgb:-"],
+            capture_output=True,
+            timeout=self.left(10),
+            stdin=subprocess.DEVNULL,
+        ).stdout
         if len(raw) != SCREEN[0] * SCREEN[1] * 3:
             self.fail(f"import gave {len(raw)} bytes for a {SCREEN[0]}x{SCREEN[1]} screen", shot=False)
         return raw
@@ -203,9 +251,11 @@ class Gui:
             if all(colour_is(seen[name], colour) for name, (_, colour) in points.items()):
                 return
             if time.monotonic() > end:
-                self.fail(f"{what}: the Customizer does not look as expected "
-                          f"(pixels {seen}, wanted {{{', '.join(f'{n}: {c}' for n, (_, c) in points.items())}}}); "
-                          "a different OpenSCAD build or font changes the layout")
+                self.fail(
+                    f"{what}: the Customizer does not look as expected "
+                    f"(pixels {seen}, wanted {{{', '.join(f'{n}: {c}' for n, (_, c) in points.items())}}}); "
+                    "a different OpenSCAD build or font changes the layout"
+                )
             time.sleep(0.2)
 
     def click(self, at: tuple[int, int]) -> None:
@@ -214,9 +264,16 @@ class Gui:
     def find_window(self, pattern: str, timeout: float) -> str:
         end = time.monotonic() + timeout
         while True:
-            proc = subprocess.run(["xdotool", "search", "--onlyvisible", "--name", pattern],
-                                  env={**os.environ, "DISPLAY": self.display}, capture_output=True,
-                                  text=True, encoding="utf-8", errors="replace", timeout=self.left(10), stdin=subprocess.DEVNULL)
+            proc = subprocess.run(
+                ["xdotool", "search", "--onlyvisible", "--name", pattern],
+                env={**os.environ, "DISPLAY": self.display},
+                capture_output=True,
+                text=True,
+                encoding="utf-8",
+                errors="replace",
+                timeout=self.left(10),
+                stdin=subprocess.DEVNULL,
+            )
             found = proc.stdout.split()
             if found:
                 return found[0]
@@ -251,15 +308,20 @@ def dejavu_dir() -> str:
     for folder in DEJAVU:
         if Path(folder, "DejaVuSans.ttf").exists():
             return folder
-    pytest.fail("the GUI test pins the font to DejaVu Sans: install fonts-dejavu-core "
-                f"(looked for DejaVuSans.ttf in {', '.join(DEJAVU)})", pytrace=False)
+    pytest.fail(
+        "the GUI test pins the font to DejaVu Sans: install fonts-dejavu-core "
+        f"(looked for DejaVuSans.ttf in {', '.join(DEJAVU)})",
+        pytrace=False,
+    )
 
 
 def check_tools() -> None:
     missing = sorted({pkg for tool, pkg in TOOLS.items() if shutil.which(tool) is None})
     if missing:
-        pytest.fail(f"the GUI test needs {', '.join(missing)}: apt-get install {' '.join(missing)} "
-                    "(make setup installs them)", pytrace=False)
+        pytest.fail(
+            f"the GUI test needs {', '.join(missing)}: apt-get install {' '.join(missing)} (make setup installs them)",
+            pytrace=False,
+        )
     dejavu_dir()
 
 
@@ -268,8 +330,9 @@ def copy_tree(dest: Path) -> Path:
     for name in ("scad", "poses"):
         shutil.copytree(ROOT / name, dest / name, symlinks=True)
     link = dest / "scad" / f"{MODEL}.json"
-    assert link.is_symlink() and os.readlink(link) == f"../poses/{MODEL}.json", \
+    assert link.is_symlink() and os.readlink(link) == f"../poses/{MODEL}.json", (
         f"{ROOT / 'scad' / (MODEL + '.json')} should be a link to ../poses/{MODEL}.json"
+    )
     return dest
 
 
@@ -313,8 +376,9 @@ def round_trip(tmp_path_factory):
         gui.place_main_window()
         # Enabled once OpenSCAD has parsed the file; "+" and "save preset" also
         # tell the file was found writable.
-        gui.wait_for_pixels("start", 20, preset=(PRESET_WHITE, "white"), add=(ADD_FACE, "face"),
-                            save=(SAVE_FACE, "face"))
+        gui.wait_for_pixels(
+            "start", 20, preset=(PRESET_WHITE, "white"), add=(ADD_FACE, "face"), save=(SAVE_FACE, "face")
+        )
         gui.screenshot("started")
 
         # 1. wave: the wheel walks the drop-down, whatever has the keyboard focus
@@ -337,8 +401,7 @@ def round_trip(tmp_path_factory):
         gui.x("xdotool", "type", "--delay", "30", POSE)
         gui.screenshot("named")
         gui.x("xdotool", "key", "Return")
-        added = wait_for_file(pose_file, lambda d: POSE in d.get("parameterSets", {}),
-                              f'"+" then {POSE!r}', gui)
+        added = wait_for_file(pose_file, lambda d: POSE in d.get("parameterSets", {}), f'"+" then {POSE!r}', gui)
         link_after_add = link.is_symlink()
 
         # 3. theta = 12 in the Joints group, then "save preset" on gui_pose.
@@ -351,13 +414,21 @@ def round_trip(tmp_path_factory):
         time.sleep(0.3)
         gui.screenshot("theta")
         gui.click(SAVE)
-        saved = wait_for_file(pose_file, lambda d: joints_of(d, POSE)["theta"] == EDITED["theta"],
-                              '"save preset" with theta = 12', gui)
+        saved = wait_for_file(
+            pose_file, lambda d: joints_of(d, POSE)["theta"] == EDITED["theta"], '"save preset" with theta = 12', gui
+        )
         gui.screenshot("saved")
-        return {"root": root, "original": original, "added": added, "saved": saved,
-                "link_after_add": link_after_add, "link_after_save": link.is_symlink(),
-                "link_target": os.readlink(link) if link.is_symlink() else None,
-                "seconds": time.monotonic() - started, "work": work}
+        return {
+            "root": root,
+            "original": original,
+            "added": added,
+            "saved": saved,
+            "link_after_add": link_after_add,
+            "link_after_save": link.is_symlink(),
+            "link_target": os.readlink(link) if link.is_symlink() else None,
+            "seconds": time.monotonic() - started,
+            "work": work,
+        }
     finally:
         gui.stop()
 
@@ -365,8 +436,9 @@ def round_trip(tmp_path_factory):
 def test_the_customizer_lists_applies_and_saves_presets(round_trip):
     added, saved = json.loads(round_trip["added"]), json.loads(round_trip["saved"])
     # The GUI wrote through scad/robot_arm.json into poses/robot_arm.json: the link is still a link.
-    assert round_trip["link_after_add"] and round_trip["link_after_save"], \
+    assert round_trip["link_after_add"] and round_trip["link_after_save"], (
         "the GUI replaced scad/robot_arm.json (a link) with a file"
+    )
     assert round_trip["link_target"] == f"../poses/{MODEL}.json"
     # "+" copied the preset picked in the drop-down: wave was listed and applied.
     assert joints_of(added, POSE) == WAVE, round_trip["added"]
@@ -388,13 +460,22 @@ def test_the_kit_reads_and_exports_the_pose_the_gui_saved(round_trip, tmp_path):
     env = {**os.environ, "ARMATURE_ROOT": str(root)}
 
     def armature(*args: str, timeout: float) -> subprocess.CompletedProcess:
-        return subprocess.run([*ARMATURE, *args], cwd=root, env=env, capture_output=True, text=True, encoding="utf-8", errors="replace",
-                              stdin=subprocess.DEVNULL, timeout=timeout)
+        return subprocess.run(
+            [*ARMATURE, *args],
+            cwd=root,
+            env=env,
+            capture_output=True,
+            text=True,
+            encoding="utf-8",
+            errors="replace",
+            stdin=subprocess.DEVNULL,
+            timeout=timeout,
+        )
 
     listed = armature("poses", MODEL, "--json", timeout=60)
     assert listed.returncode == 0, (
-        f"armature poses {MODEL} refuses the file the GUI wrote:\n{listed.stderr}\n"
-        f"the file:\n{round_trip['saved']}")
+        f"armature poses {MODEL} refuses the file the GUI wrote:\n{listed.stderr}\nthe file:\n{round_trip['saved']}"
+    )
     assert json.loads(listed.stdout)[POSE] == {k: float(v) for k, v in EDITED.items()}
 
     animations = armature("animations", MODEL, "--json", timeout=60)
@@ -405,5 +486,6 @@ def test_the_kit_reads_and_exports_the_pose_the_gui_saved(round_trip, tmp_path):
     done = armature("export", MODEL, POSE, "--out", str(out), timeout=120)
     assert done.returncode == 0, done.stderr
     assert sorted(p.name for p in out.iterdir()) == sorted(
-        f"{MODEL}-{POSE}-{side}.{ext}" for side in ("openscad", "build123d") for ext in ("stl", "3mf"))
+        f"{MODEL}-{POSE}-{side}.{ext}" for side in ("openscad", "build123d") for ext in ("stl", "3mf")
+    )
     assert all((out / name).stat().st_size > 0 for name in os.listdir(out))

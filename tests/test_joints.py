@@ -77,6 +77,5 @@ def test_unknown_model():
 
 
 def test_customizer_names_are_the_shown_literals():
-    text = ('a = 1; // [0:5]\nb = "x";\nc = 2 * a;\nd = true;\n/* [Hidden] */\npart = "all";\n'
-            "module m() {}\ne = 3;\n")
+    text = 'a = 1; // [0:5]\nb = "x";\nc = 2 * a;\nd = true;\n/* [Hidden] */\npart = "all";\nmodule m() {}\ne = 3;\n'
     assert joints.customizer_names(text) == {"a", "b", "d"}

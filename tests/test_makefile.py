@@ -18,15 +18,26 @@ MAKE_ENV = {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MFLAG
 
 
 def make(*args, env=None, **kw):
-    return subprocess.run(["make", "--no-print-directory", *args], cwd=ROOT, capture_output=True,
-                          text=True, encoding="utf-8", errors="replace", stdin=subprocess.DEVNULL, timeout=900,
-                          env={**MAKE_ENV, **(env or {})}, **kw)
+    return subprocess.run(
+        ["make", "--no-print-directory", *args],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        encoding="utf-8",
+        errors="replace",
+        stdin=subprocess.DEVNULL,
+        timeout=900,
+        env={**MAKE_ENV, **(env or {})},
+        **kw,
+    )
 
 
 def tree(folder):
     """Every file and folder below ``folder`` -> sha256 of a file, "dir" for a folder."""
-    return {str(p.relative_to(folder)): "dir" if p.is_dir() else hashlib.sha256(p.read_bytes()).hexdigest()
-            for p in sorted(folder.rglob("*"))}
+    return {
+        str(p.relative_to(folder)): "dir" if p.is_dir() else hashlib.sha256(p.read_bytes()).hexdigest()
+        for p in sorted(folder.rglob("*"))
+    }
 
 
 def test_export_writes_then_does_nothing_when_warm(tmp_path):
@@ -149,10 +160,12 @@ def test_the_refusals_read_well(tmp_path):
     bad = f"wave; touch {tmp_path}/x"
     assert _refused(make("export", f"POSE={bad}"), "POSE", bad).endswith(
         f"POSE='{bad}': a pose name may hold only ASCII letters, digits and _ "
-        "(the kit's rule for pose and model names).  Stop.")
+        "(the kit's rule for pose and model names).  Stop."
+    )
     assert not (tmp_path / "x").exists()
     assert _refused(make("export", "POSE=wave", "MODEL=spaceship"), "MODEL", "spaceship").endswith(
-        f"MODEL='spaceship': not a model of the kit (models: {', '.join(models.names())}).  Stop.")
+        f"MODEL='spaceship': not a model of the kit (models: {', '.join(models.names())}).  Stop."
+    )
     line = _refused(make("export", "POSE=wave", "OUT=/tmp/My Prints"), "OUT", "/tmp/My Prints")
     assert "make cannot name files with spaces" in line and "armature export MODEL POSE --out DIR" in line
 
@@ -166,7 +179,9 @@ def test_gui_refuses_a_hostile_model_before_opening_anything(tmp_path, value):
     _refused(proc, "MODEL", value)
 
 
-@pytest.mark.parametrize("value", ["{tmp}/My Prints", "{tmp}/x; rm -rf {tmp}/victim", "{tmp}/$(shell rm -rf {tmp}/victim)"])
+@pytest.mark.parametrize(
+    "value", ["{tmp}/My Prints", "{tmp}/x; rm -rf {tmp}/victim", "{tmp}/$(shell rm -rf {tmp}/victim)"]
+)
 def test_clean_refuses_a_hostile_folder_and_removes_nothing(tmp_path, value):
     victim = tmp_path / "victim"
     victim.mkdir()

@@ -10,7 +10,7 @@ from armature.mesh import SAMPLE_SPACING, faces_of, surface_samples, tessellate,
 from armature.surfaces import point_distances
 from armature.tree import posed_parts
 
-DISC_OF_1_MM2 = (1 / np.pi) ** 0.5   # radius of a disc of 1 mm2
+DISC_OF_1_MM2 = (1 / np.pi) ** 0.5  # radius of a disc of 1 mm2
 
 
 @pytest.mark.parametrize("model", ["robot_arm", "car", "humanoid"])
@@ -21,7 +21,7 @@ def test_samples_leave_no_disc_of_1_mm2_without_a_sample(model):
     for name, shape in parts.items():
         mesh = tessellate_faces(shape).mesh
         points, triangles = surface_samples(mesh)
-        inside = np.isin(np.arange(len(mesh.faces)), triangles)    # a sample labelled with the triangle
+        inside = np.isin(np.arange(len(mesh.faces)), triangles)  # a sample labelled with the triangle
         vertex_sampled = cKDTree(points).query(mesh.vertices)[0] == 0
         assert np.all(vertex_sampled), f"{name}: a vertex without a sample"
         assert np.all(inside | vertex_sampled[mesh.faces].all(axis=1)), f"{name}: a triangle without a sample"
@@ -29,14 +29,14 @@ def test_samples_leave_no_disc_of_1_mm2_without_a_sample(model):
         gap, _ = cKDTree(points).query(probe)
         assert gap.max() < DISC_OF_1_MM2, (name, gap.max())
         on_surface = point_distances(points[:: max(1, len(points) // 5000)], mesh)[0]
-        assert on_surface.max() < 1e-5, name   # vertices merged to 1e-6 mm
+        assert on_surface.max() < 1e-5, name  # vertices merged to 1e-6 mm
 
 
 def test_samples_of_a_long_thin_facet_are_not_wasted():
     """A 100 x 1 mm face: rows along its length, not a square lattice of its length."""
     box = trimesh.creation.box((100, 1, 16))
     points, _ = surface_samples(box)
-    assert len(points) < 2 * box.area / SAMPLE_SPACING ** 2
+    assert len(points) < 2 * box.area / SAMPLE_SPACING**2
 
 
 def test_a_wider_spacing_is_a_sparser_cover():

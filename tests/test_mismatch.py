@@ -17,8 +17,7 @@ def test_the_offset_is_measured_where_it_is_largest_and_points_the_right_way():
     """build123d's elbow 1 degree further than OpenSCAD's: the worst point is
     at the far end of the arm, the offset is the rotation's own (towards +X),
     the turn is found about the elbow's axis, and the camera looks along it."""
-    r = compare.compare("robot_arm", "rest", python_pose={"psi": 1.0}, whole=None, parts=["gripper"],
-                        keep_meshes=True)
+    r = compare.compare("robot_arm", "rest", python_pose={"psi": 1.0}, whole=None, parts=["gripper"], keep_meshes=True)
     (gripper,) = r.parts
     where = mismatch.locate(r, "gripper")
     assert np.linalg.norm(where.point - where.other) == pytest.approx(where.figure.value, rel=1e-3)
@@ -28,14 +27,17 @@ def test_the_offset_is_measured_where_it_is_largest_and_points_the_right_way():
     assert where.turned and where.angle == pytest.approx(1.0, abs=0.02)
     assert where.axis @ [0, 1, 0] == pytest.approx(1.0, abs=1e-3)  # +1 degree about +Y, right-handed
     meshes = r.meshes["gripper"]
-    direction = mismatch.view_direction(np.vstack([m.vertices for m in meshes]), where.vector,
-                                      where.point - meshes[0].vertices.mean(axis=0), where.axis)
+    direction = mismatch.view_direction(
+        np.vstack([m.vertices for m in meshes]), where.vector, where.point - meshes[0].vertices.mean(axis=0), where.axis
+    )
     assert abs(direction @ where.vector) < 1e-9 * np.linalg.norm(where.vector)  # the offset lies in the image
     assert abs(direction[1]) > 0.999  # the camera looks along the elbow's axis
 
 
-@pytest.mark.parametrize("axis, degrees, shift", [
-    ((0, 0, 1), 1.0, (0, 0, 0)), ((1, 2, 3), 0.5, (0.3, -0.2, 0.1)), ((1, 0, 0), 0.0, (0.5, 0, 0))])
+@pytest.mark.parametrize(
+    "axis, degrees, shift",
+    [((0, 0, 1), 1.0, (0, 0, 0)), ((1, 2, 3), 0.5, (0.3, -0.2, 0.1)), ((1, 0, 0), 0.0, (0.5, 0, 0))],
+)
 def test_rotation_axis_finds_the_turn_between_two_meshes(axis, degrees, shift):
     """Iterative closest points between two meshes of different tessellation
     (as OpenSCAD's and OCCT's are): a turn is found with its axis, a pure

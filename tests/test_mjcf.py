@@ -107,8 +107,9 @@ def test_each_poses_key_puts_every_body_where_the_tree_puts_its_node(sims, model
         got = np.eye(4)
         got[:3, :3], got[:3, 3] = body.xmat.reshape(3, 3), body.xpos
         np.testing.assert_allclose(got, world, atol=FK_ATOL, err_msg=f"{model} {pose_name}: {name}")
-    np.testing.assert_allclose(sim.data.ctrl, [sim.data.qpos[sim.mj.joint(p.name).qposadr[0]]
-                                               for p in joints.joints(model)])
+    np.testing.assert_allclose(
+        sim.data.ctrl, [sim.data.qpos[sim.mj.joint(p.name).qposadr[0]] for p in joints.joints(model)]
+    )
 
 
 def _second_under_gravity(sim):
@@ -179,8 +180,9 @@ def test_simulate_tracks_pick_and_place(tmp_path, capsys):
     assert max(float(r["largest_mm"]) for r in table) > SETTLE_MM  # between keyframes the servos lag: it measures
     from PIL import Image
 
-    for png in [out / "robot_arm-pick_and_place.png"] + [out / f"robot_arm-pick_and_place-{i}-{k.pose}.png"
-                                                          for i, k in enumerate(anim.keyframes, start=1)]:
+    for png in [out / "robot_arm-pick_and_place.png"] + [
+        out / f"robot_arm-pick_and_place-{i}-{k.pose}.png" for i, k in enumerate(anim.keyframes, start=1)
+    ]:
         with Image.open(png) as image:
             pixels = np.asarray(image.convert("RGB"))
         assert pixels.shape[0] > 300 and pixels.std() > 10, png  # a picture, not a blank
@@ -194,19 +196,25 @@ def test_a_scene_is_not_one_robot(tmp_path, capsys, command, scene):
 
     args = [command, scene] + ([animation.available(scene)[0]] if command == "simulate" else [])
     assert cli_main(*args, "--out", str(tmp_path / "out")) == 2
-    end = {"mjcf": "MJCF meaning; write the MJCF of the model it places",
-           "simulate": "simulation meaning; simulate the model it places"}[command]
+    end = {
+        "mjcf": "MJCF meaning; write the MJCF of the model it places",
+        "simulate": "simulation meaning; simulate the model it places",
+    }[command]
     assert capsys.readouterr().err.strip() == (
-        f"armature: error: {scene} is a scene (its Customizer has a Scene tab), many models in one: it has no {end}")
+        f"armature: error: {scene} is a scene (its Customizer has a Scene tab), many models in one: it has no {end}"
+    )
     assert not (tmp_path / "out").exists()
 
 
-@pytest.mark.parametrize("args, message", [
-    (["robot_arm", "nope"], "animation 'nope': no such animation for robot_arm (it has: pick_and_place)"),
-    (["robot_arm", "pick_and_place", "--settle", "-1"], "--settle -1.0: seconds must be a number from 0 to 600"),
-    (["robot_arm", "pick_and_place", "--fps", "0"], "--fps 0.0: frames per second must be a positive number"),
-    (["dragon", "wave"], "unknown model 'dragon' (models: car, crowd, humanoid, robot_arm, traffic)"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["robot_arm", "nope"], "animation 'nope': no such animation for robot_arm (it has: pick_and_place)"),
+        (["robot_arm", "pick_and_place", "--settle", "-1"], "--settle -1.0: seconds must be a number from 0 to 600"),
+        (["robot_arm", "pick_and_place", "--fps", "0"], "--fps 0.0: frames per second must be a positive number"),
+        (["dragon", "wave"], "unknown model 'dragon' (models: car, crowd, humanoid, robot_arm, traffic)"),
+    ],
+)
 def test_simulate_refuses_in_one_line_and_writes_nothing(tmp_path, capsys, args, message):
     assert cli_main("simulate", *args, "--out", str(tmp_path / "out")) == 2
     err = capsys.readouterr().err
@@ -231,19 +239,26 @@ def test_a_chain_with_fixed_factors_between_and_after_its_joints_is_one_body_in_
     rng = np.random.default_rng(23)
     origins = [_place(rng) for _ in range(3)]
     axes = [tuple(v / np.linalg.norm(v)) for v in rng.normal(size=(2, 3))]
-    chain = [robot.RobotJoint("a", "revolute", "world", "a_link", origins[0], axes[0], (-3, 3)),
-             robot.RobotJoint("b", "prismatic", "a_link", "b_link", origins[1], axes[1], (-1, 1)),
-             robot.RobotJoint("n_mount", "fixed", "b_link", "n", origins[2])]
+    chain = [
+        robot.RobotJoint("a", "revolute", "world", "a_link", origins[0], axes[0], (-3, 3)),
+        robot.RobotJoint("b", "prismatic", "a_link", "b_link", origins[1], axes[1], (-1, 1)),
+        robot.RobotJoint("n_mount", "fixed", "b_link", "n", origins[2]),
+    ]
     frame, placed = mjcf.body_frame(chain)
 
     def text(values):
         return " ".join(repr(float(v)) for v in values)
 
-    joints_xml = "".join(f'<joint name="{j.name}" type="{"slide" if j.kind == "prismatic" else "hinge"}" '
-                         f'axis="{text(axis)}" pos="{text(anchor)}"/>' for j, axis, anchor in placed)
-    xml = (f'<mujoco><worldbody><body name="n" pos="{text(frame[:3, 3])}" '
-           f'quat="{text(mjcf.quaternion(frame[:3, :3]))}">'
-           f'<inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>{joints_xml}</body></worldbody></mujoco>')
+    joints_xml = "".join(
+        f'<joint name="{j.name}" type="{"slide" if j.kind == "prismatic" else "hinge"}" '
+        f'axis="{text(axis)}" pos="{text(anchor)}"/>'
+        for j, axis, anchor in placed
+    )
+    xml = (
+        f'<mujoco><worldbody><body name="n" pos="{text(frame[:3, 3])}" '
+        f'quat="{text(mjcf.quaternion(frame[:3, :3]))}">'
+        f'<inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>{joints_xml}</body></worldbody></mujoco>'
+    )
     mj = mujoco.MjModel.from_xml_string(xml)
     data = mujoco.MjData(mj)
     for q in rng.uniform(-1, 1, size=(5, 2)):
@@ -261,7 +276,7 @@ def test_the_quaternion_is_mujocos_for_every_kind_of_rotation():
     rng = np.random.default_rng(5)
     rotations = [_place(rng)[:3, :3] for _ in range(50)]
     rotations += [np.diag(d) for d in ((1, -1, -1), (-1, 1, -1), (-1, -1, 1))]  # half turns: trace -1
-    rotations += [np.array([[0, -1, 0], [0, 0, -1], [1, 0, 0.]])]  # the gripper's mount: trace 0
+    rotations += [np.array([[0, -1, 0], [0, 0, -1], [1, 0, 0.0]])]  # the gripper's mount: trace 0
     for r in rotations:
         want = np.zeros(4)
         mujoco.mju_mat2Quat(want, r.flatten())

@@ -56,7 +56,7 @@ def measured_turn(before, after):
     a = a[:: max(1, len(a) // 400)]  # 400 vertices pin the turn down as well as all
     v = np.ascontiguousarray(after.vertices - after.vertices.mean(axis=0), dtype=float)
     f = np.ascontiguousarray(after.faces, dtype=np.int64)
-    tree = igl.AABB()   # built once: the search below asks about a hundred turns
+    tree = igl.AABB()  # built once: the search below asks about a hundred turns
     tree.init(v, f)
 
     def misfit(deg):
@@ -102,11 +102,11 @@ def test_an_edited_copy_leaves_the_instances_alone():
     root = car.build(poses.resolve("car", "parked"))
     symbol = root.find("front_left_wheel").solid
     volume = symbol.volume
-    duplicate = copy.deepcopy(symbol)                      # a copy: a geometry of its own
+    duplicate = copy.deepcopy(symbol)  # a copy: a geometry of its own
     assert not duplicate.wrapped.IsPartner(symbol.wrapped)
     edited = duplicate.fuse(frames.translate((0, 0, car.WHEEL_RADIUS)) * cube((6, 6, 6), center=True))
     assert edited.volume > volume + 100
-    for w in WHEELS:                                       # the instances are as they were
+    for w in WHEELS:  # the instances are as they were
         assert root.find(w).solid.wrapped.IsPartner(symbol.wrapped)
         assert root.find(w).solid.volume == pytest.approx(volume)
 
@@ -121,9 +121,13 @@ def test_steered_rear_wheels_on_one_side_are_found(monkeypatch):
     def steered_rear(side):
         def wheel(spin, shape, *children, prefix=""):
             y = car.TRACK / 2 if side == "left" else -car.TRACK / 2
-            loc = (frames.translate((car.REAR_AXLE_X, y, car.WHEEL_RADIUS)) * frames.rotate((0, 0, 25))
-                   * frames.rotate((0, spin, 0)))
+            loc = (
+                frames.translate((car.REAR_AXLE_X, y, car.WHEEL_RADIUS))
+                * frames.rotate((0, 0, 25))
+                * frames.rotate((0, spin, 0))
+            )
             return Node(f"{prefix}rear_{side}_wheel", loc, shape, list(children), colors.of("car", "wheel"), "wheel")
+
         return wheel
 
     monkeypatch.setattr(car, "rear_left_wheel", steered_rear("left"))
@@ -138,6 +142,6 @@ def test_steer_turns_only_the_front_wheels_about_their_vertical_axes():
     for w in ("rear_left_wheel", "rear_right_wheel", "chassis"):
         np.testing.assert_allclose(turned[w], straight[w], atol=1e-12)
     for w in ("front_left_wheel", "front_right_wheel"):
-        axle = turned[w][:3, 1]                               # the wheel's Y axis: its axle
-        assert axle[2] == pytest.approx(0, abs=1e-12)          # stays horizontal
+        axle = turned[w][:3, 1]  # the wheel's Y axis: its axle
+        assert axle[2] == pytest.approx(0, abs=1e-12)  # stays horizontal
         assert math.degrees(math.atan2(-axle[0], axle[1])) == pytest.approx(30, abs=1e-9)

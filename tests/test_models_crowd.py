@@ -29,7 +29,7 @@ def test_the_wave_swings_each_columns_arms_in_turn():
     assert swing[0] == pytest.approx(crowd.WAVE_SWING)
     assert all(a > b for a, b in itertools.pairwise(swing))
     assert swing[5:] == [0.0] * (crowd.COLUMNS - 5)
-    assert crowd.wave_swing(90 + 180 + 1, 0) == pytest.approx(0.0, abs=1e-9)    # passed: down again
+    assert crowd.wave_swing(90 + 180 + 1, 0) == pytest.approx(0.0, abs=1e-9)  # passed: down again
     root = crowd.build(poses.resolve("crowd", "stadium"))
     world = world_matrices_recursive(root)
     groups = layout.instance_poses(root, world)
@@ -92,7 +92,7 @@ def test_the_whole_by_instance_pose_fails_on_a_moved_node_and_gives_way_where_in
     root, world, scad_world, scad_mesh, py_mesh = _instances({"count": 3, "spacing": 100, "phase": 20})
     groups = layout.instance_poses(root, world)
     assert groups is not None
-    assert [len(g.instances) for g in groups] == [1, 2]     # figure 0 on the wave, 1 and 2 at rest
+    assert [len(g.instances) for g in groups] == [1, 2]  # figure 0 on the wave, 1 and 2 at rest
     moved = dict(scad_world)
     shift = np.eye(4)
     shift[0, 3] = 0.1
@@ -103,5 +103,6 @@ def test_the_whole_by_instance_pose_fails_on_a_moved_node_and_gives_way_where_in
     assert bad.name == "whole (by instance pose: 1 of 1 instances)"
     crowded = dict(scad_world)
     crowded["figure1_torso"] = scad_world["figure0_torso"]
-    assert scene.compare_instances(groups, root, world, crowded, scad_mesh, py_mesh,
-                                   compare.WHOLE_SAMPLE_SPACING) is None
+    assert (
+        scene.compare_instances(groups, root, world, crowded, scad_mesh, py_mesh, compare.WHOLE_SAMPLE_SPACING) is None
+    )

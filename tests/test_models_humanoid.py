@@ -29,8 +29,13 @@ def _shoulder(worlds, side):
 def test_the_tree_is_the_lectures():
     root = humanoid.build(poses.resolve("humanoid", "stand"))
     assert root.name == "torso"
-    assert [c.name for c in root.children] == ["head", "left_upper_arm", "right_upper_arm",
-                                               "left_upper_leg", "right_upper_leg"]
+    assert [c.name for c in root.children] == [
+        "head",
+        "left_upper_arm",
+        "right_upper_arm",
+        "left_upper_leg",
+        "right_upper_leg",
+    ]
     for limb in ("arm", "leg"):
         for side in ("left", "right"):
             (lower,) = root.find(f"{side}_upper_{limb}").children
@@ -56,9 +61,9 @@ def test_standing_it_is_180_mm_tall_on_the_ground():
 def test_wave_raises_the_right_hand_above_the_shoulder_and_out_to_the_side():
     w = _worlds("wave")
     hand, shoulder = _hand(w, "right"), _shoulder(w, "right")
-    assert hand[2] > shoulder[2] + humanoid.UPPER_ARM_LENGTH * 0.5   # well above the shoulder
-    assert hand[1] < shoulder[1]                                     # out to the right (-Y)
-    assert _hand(w, "left")[2] < _shoulder(w, "left")[2]             # the other arm hangs
+    assert hand[2] > shoulder[2] + humanoid.UPPER_ARM_LENGTH * 0.5  # well above the shoulder
+    assert hand[1] < shoulder[1]  # out to the right (-Y)
+    assert _hand(w, "left")[2] < _shoulder(w, "left")[2]  # the other arm hangs
 
 
 def test_walk_swings_arms_opposite_to_the_legs():
@@ -67,10 +72,12 @@ def test_walk_swings_arms_opposite_to_the_legs():
     assert np.sign(pose["left_shoulder"]) == -np.sign(pose["left_hip"])
     assert np.sign(pose["right_shoulder"]) == -np.sign(pose["right_hip"])
     w = _worlds("walk")
+
     def knee(side):
         return _point(w, f"{side}_lower_leg", (0, 0, 0))
+
     front, back = sorted(("left", "right"), key=lambda s: -knee(s)[0])
-    assert knee(front)[0] - knee(back)[0] > 10                      # mid-stride
+    assert knee(front)[0] - knee(back)[0] > 10  # mid-stride
 
 
 def test_sit_has_level_thighs_and_hanging_shins():
@@ -89,8 +96,7 @@ def test_a_one_degree_left_elbow_on_one_side_is_found():
 
 def test_the_head_turned_about_the_wrong_axis_is_found(monkeypatch):
     def head(nod, turn, *children, prefix=""):
-        loc = (frames.translate((0, 0, humanoid.NECK_HEIGHT)) * frames.rotate((turn, 0, 0))
-               * frames.rotate((0, nod, 0)))
+        loc = frames.translate((0, 0, humanoid.NECK_HEIGHT)) * frames.rotate((turn, 0, 0)) * frames.rotate((0, nod, 0))
         return Node(f"{prefix}head", loc, humanoid._head_shape(), list(children), "bisque", "head")
 
     monkeypatch.setattr(humanoid, "head", head)

@@ -66,17 +66,30 @@ def test_a_tilted_tray_is_found():
 def test_a_cup_moved_on_the_tray_in_the_scad_alone_fails_on_that_cup(tmp_path):
     root = tmp_path / "checkout"
     for name in ("scad", "poses", "py"):
-        shutil.copytree(ROOT / name, root / name, symlinks=True,
-                        ignore=shutil.ignore_patterns("__pycache__", "*.egg-info", "animations"))
+        shutil.copytree(
+            ROOT / name,
+            root / name,
+            symlinks=True,
+            ignore=shutil.ignore_patterns("__pycache__", "*.egg-info", "animations"),
+        )
     scad = root / "scad" / "tray.scad"
     old = "CUPS_AT = [[-6, 11], [6, 12]];"
     assert scad.read_text().count(old) == 1
     scad.write_text(scad.read_text().replace(old, "CUPS_AT = [[-6, 11], [6.2, 12]];"))
-    script = ("import json, sys; from armature import compare; "
-              "r = compare.compare('tray', 'offer', whole=None, parts=['tray', 'teapot', 'cup0', 'cup1', 'plate']); "
-              "print(json.dumps(r.failed))")
+    script = (
+        "import json, sys; from armature import compare; "
+        "r = compare.compare('tray', 'offer', whole=None, parts=['tray', 'teapot', 'cup0', 'cup1', 'plate']); "
+        "print(json.dumps(r.failed))"
+    )
     env = {**os.environ, "ARMATURE_ROOT": str(root), "PYTHONPATH": str(root / "py")}
-    proc = subprocess.run([sys.executable, "-c", script], cwd=root, env=env, capture_output=True, text=True,
-                          timeout=600, stdin=subprocess.DEVNULL)
+    proc = subprocess.run(
+        [sys.executable, "-c", script],
+        cwd=root,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+        stdin=subprocess.DEVNULL,
+    )
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     assert json.loads(proc.stdout.splitlines()[-1]) == ["cup1"]

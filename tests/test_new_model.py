@@ -19,14 +19,19 @@ ANIMATION_TESTS = ("tests/test_gltf.py", "tests/test_animation_frames.py", "test
 def _copy_with_a_still_arm(tmp_path):
     root = tmp_path / "checkout"
     for name in ("scad", "poses", "py", "tests"):
-        shutil.copytree(ROOT / name, root / name, symlinks=True,
-                        ignore=shutil.ignore_patterns("__pycache__", "*.egg-info", "animations"))
+        shutil.copytree(
+            ROOT / name,
+            root / name,
+            symlinks=True,
+            ignore=shutil.ignore_patterns("__pycache__", "*.egg-info", "animations"),
+        )
     shutil.copy(ROOT / "pyproject.toml", root)
     shutil.copy(ROOT / "scad" / "robot_arm.scad", root / "scad" / "still_arm.scad")
     source = (ROOT / "py" / "armature" / "models" / "robot_arm.py").read_text()
     assert source.count('NAME = "robot_arm"') == 1
     (root / "py" / "armature" / "models" / "still_arm.py").write_text(
-        source.replace('NAME = "robot_arm"', 'NAME = "still_arm"'))
+        source.replace('NAME = "robot_arm"', 'NAME = "still_arm"')
+    )
     doc = json.loads((ROOT / "poses" / "robot_arm.json").read_text())
     del doc["animations"]
     (root / "poses" / "still_arm.json").write_text(json.dumps(doc, indent=4))
@@ -37,12 +42,20 @@ def _copy_with_a_still_arm(tmp_path):
 def test_a_model_without_an_animation_gets_one_line_not_a_collection_error(tmp_path):
     root = _copy_with_a_still_arm(tmp_path)
     env = {**os.environ, "ARMATURE_ROOT": str(root), "PYTHONPATH": str(root / "py")}
-    proc = subprocess.run([sys.executable, "-m", "pytest", "--collect-only", "-q", "-p", "no:cacheprovider",
-                           "-n", "0", *ANIMATION_TESTS], cwd=root, env=env, capture_output=True, text=True,
-                          timeout=300, stdin=subprocess.DEVNULL)
+    proc = subprocess.run(
+        [sys.executable, "-m", "pytest", "--collect-only", "-q", "-p", "no:cacheprovider", "-n", "0", *ANIMATION_TESTS],
+        cwd=root,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        stdin=subprocess.DEVNULL,
+    )
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     ids = [line for line in proc.stdout.splitlines() if "::" in line]
     assert any("robot_arm" in i for i in ids) and not any("still_arm" in i for i in ids), ids
     lines = [line for line in proc.stdout.splitlines() if line.startswith("still_arm:")]
-    assert lines == ['still_arm: no animation in poses/still_arm.json ("animations"): the animation tests '
-                     "(glTF, OpenSCAD's $t, frames) leave it out"], proc.stdout[-2000:]
+    assert lines == [
+        'still_arm: no animation in poses/still_arm.json ("animations"): the animation tests '
+        "(glTF, OpenSCAD's $t, frames) leave it out"
+    ], proc.stdout[-2000:]

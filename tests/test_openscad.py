@@ -24,10 +24,13 @@ def test_run_writes_the_output_and_passes_parameters(tmp_path):
     assert _leftovers(out.parent) == []
 
 
-@pytest.mark.parametrize("text, what", [
-    ("cube(undefined_size);\n", "WARNING"),
-    ("cube(10)\n", "ERROR"),
-])
+@pytest.mark.parametrize(
+    "text, what",
+    [
+        ("cube(undefined_size);\n", "WARNING"),
+        ("cube(10)\n", "ERROR"),
+    ],
+)
 def test_warnings_and_errors_fail_and_keep_the_earlier_file(tmp_path, text, what):
     out = tmp_path / "m.stl"
     out.write_bytes(b"earlier")
@@ -47,9 +50,17 @@ def test_a_run_past_its_time_is_killed_and_leaves_nothing(tmp_path):
     assert _leftovers(tmp_path) == []
 
 
-@pytest.mark.parametrize("value", [
-    '0); import("/etc/passwd"); (0', "1 + 1", float("nan"), float("inf"), [1, 2], None,
-])
+@pytest.mark.parametrize(
+    "value",
+    [
+        '0); import("/etc/passwd"); (0',
+        "1 + 1",
+        float("nan"),
+        float("inf"),
+        [1, 2],
+        None,
+    ],
+)
 def test_only_checked_plain_values_reach_openscad(tmp_path, value):
     out = tmp_path / "m.csg"
     with pytest.raises(ValueError, match="size"):
@@ -67,10 +78,16 @@ def test_a_missing_openscad_says_what_to_do(monkeypatch):
         openscad.find.cache_clear()
 
 
-@pytest.mark.parametrize("text, ok", [
-    ("OpenSCAD version 2021.01", True), ("OpenSCAD version 2025.01.19", True),
-    ("OpenSCAD version 2019.05", False), ("OpenSCAD version 2015.03-2", False), ("bash: no such thing", False),
-])
+@pytest.mark.parametrize(
+    "text, ok",
+    [
+        ("OpenSCAD version 2021.01", True),
+        ("OpenSCAD version 2025.01.19", True),
+        ("OpenSCAD version 2019.05", False),
+        ("OpenSCAD version 2015.03-2", False),
+        ("bash: no such thing", False),
+    ],
+)
 def test_an_openscad_too_old_says_what_to_do(text, ok):
     if ok:
         assert openscad.check_version(text)[:2] >= (2021, 1)
@@ -94,8 +111,10 @@ def test_hidden_and_shown_parameters_reach_both_engines(tmp_path, backend):
     as ``-D``, since OpenSCAD 2025 applies a set to shown parameters only."""
     from armature import engine_choice
 
-    scad = _scad(tmp_path, 'size = 10; // [1:20]\n/* [Hidden] */\npart = "all";\n'
-                           'if (part == "box") cube(size); else sphere(size);\n')
+    scad = _scad(
+        tmp_path,
+        'size = 10; // [1:20]\n/* [Hidden] */\npart = "all";\nif (part == "box") cube(size); else sphere(size);\n',
+    )
     out = tmp_path / "m.csg"
     with engine_choice.using(backend):
         openscad.run(scad, out, {"size": 7, "part": "box"})

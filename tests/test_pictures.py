@@ -5,8 +5,15 @@ from armature import pictures
 
 from conftest import ROOT, run_cli
 
-FOREIGN = ["notes.png", "freecad-humanoid.png", "car-ghost.jpg", "car-bad name.png", "spaceship-x.png",
-           "humanoid-wave-old.png", "car-.png"]
+FOREIGN = [
+    "notes.png",
+    "freecad-humanoid.png",
+    "car-ghost.jpg",
+    "car-bad name.png",
+    "spaceship-x.png",
+    "humanoid-wave-old.png",
+    "car-.png",
+]
 """Files that are no picture of a kit's pose name: never removed."""
 
 
@@ -39,8 +46,10 @@ def test_the_command_renders_then_prunes(tmp_path):
     from armature import animation, poses
 
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
-        ["car-ghost.png", "notes.png"] + [f"robot_arm-{p}.png" for p in poses.available("robot_arm")]
-        + [f"robot_arm-{a}.gif" for a in animation.resolve_all("robot_arm")])
+        ["car-ghost.png", "notes.png"]
+        + [f"robot_arm-{p}.png" for p in poses.available("robot_arm")]
+        + [f"robot_arm-{a}.gif" for a in animation.resolve_all("robot_arm")]
+    )
 
 
 def test_the_readmes_pictures_are_all_of_existing_poses():

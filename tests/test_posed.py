@@ -54,15 +54,16 @@ def test_a_scene_streamed_by_instance_pose_is_its_union_made_whole(scene, tmp_pa
     stl = tmp_path / "by_instance.stl"
     count = posed.write_stl(stl, lay, posed.group_unions(lay, mesh))
 
-    whole = layout.Layout([[layout.Drawn(n.name, n.symbol, world[n.name]) for n in root.walk() if n.drawn]],
-                         [("crowd", 0, np.eye(4))])
+    whole = layout.Layout(
+        [[layout.Drawn(n.name, n.symbol, world[n.name]) for n in root.walk() if n.drawn]], [("crowd", 0, np.eye(4))]
+    )
     reference = tmp_path / "whole.stl"
     assert abs(posed.write_stl(reference, whole, posed.group_unions(whole, mesh)) - count) < 1e-3 * count
     assert _difference(stl, reference) < SAME
     assert trimesh.load_mesh(stl).is_watertight
 
     data = stl.read_bytes()
-    records = [data[i:i + 50] for i in range(84, len(data), 50)]
+    records = [data[i : i + 50] for i in range(84, len(data), 50)]
     size = len(posed.group_unions(layout.Layout([lay.groups[lay.instances[0][1]]], lay.instances[:1]), mesh)[0].faces)
     assert records[:size] == sorted(records[:size]), "an instance's facets are not sorted"
     assert records != sorted(records), "the scene is sorted whole, not instance by instance"
@@ -95,7 +96,7 @@ def test_instances_that_meet_are_unioned_whole(scene):
     root, world, mesh = scene
     crowded = dict(world)
     onto_figure0 = world["figure0"] @ np.linalg.inv(world["figure1"])
-    for n in root.children[1].walk():   # figure1 stands where figure0 does
+    for n in root.children[1].walk():  # figure1 stands where figure0 does
         crowded[n.name] = onto_figure0 @ world[n.name]
     lay = layout.layout(root, crowded, lambda s: mesh(s).bounds)
     assert len(lay.groups) == 1 and len(lay.groups[0]) == 100
@@ -107,7 +108,7 @@ def test_clean_merges_equal_points_and_drops_zero_area_facets():
     v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [1e-9, 0, 0], [2, 0, 0]], dtype=float)
     f = np.array([[0, 2, 1], [4, 1, 3], [0, 3, 2], [1, 2, 3], [0, 1, 5]])
     out = posed.clean(posed.Mesh(v, f))
-    assert len(out.vertices) == 4 and len(out.faces) == 4     # 4 == 0 merged; [0, 1, 5] has no area
+    assert len(out.vertices) == 4 and len(out.faces) == 4  # 4 == 0 merged; [0, 1, 5] has no area
     assert trimesh.Trimesh(out.vertices, out.faces, process=False).is_watertight
 
 
@@ -133,8 +134,12 @@ def test_a_large_scenes_3mf_holds_each_symbol_once_and_every_part_as_a_component
     by_symbol = trimesh.load_scene(tmp_path / "components" / name)
     assert len(by_symbol.geometry) == 6 and len(by_part.geometry) == 100
     assert _lib3mf_components(tmp_path / "components" / name) == parts
-    info = subprocess.run([tool("prusa-slicer"), "--info", str(tmp_path / "components" / name)],
-                          capture_output=True, text=True, timeout=120)
+    info = subprocess.run(
+        [tool("prusa-slicer"), "--info", str(tmp_path / "components" / name)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert info.returncode == 0 and info.stdout.count("manifold = yes") == 100, info.stdout[-2000:]
     a, b = by_part.to_mesh(), by_symbol.to_mesh()
     assert b.volume == pytest.approx(a.volume, rel=1e-6)  # float32 corners, placed before or after writing
@@ -169,8 +174,10 @@ def test_an_export_whose_symbols_are_cached_imports_neither_build123d_nor_trimes
     cached (the first export makes them), ``armature export`` loads neither
     build123d (2 to 4 s to import) nor trimesh (0.7 s)."""
     args = ["export", "humanoid", "wave", "--out", str(tmp_path / "first")]
-    code = ("import sys; from armature import cli; rc = cli.main(sys.argv[1:]); "
-            "print(rc, 'build123d' in sys.modules, 'trimesh' in sys.modules, file=sys.stderr)")
+    code = (
+        "import sys; from armature import cli; rc = cli.main(sys.argv[1:]); "
+        "print(rc, 'build123d' in sys.modules, 'trimesh' in sys.modules, file=sys.stderr)"
+    )
     first = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True)
     assert first.returncode == 0, first.stderr
     args[-1] = str(tmp_path / "second")

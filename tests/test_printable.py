@@ -32,9 +32,11 @@ printed model's and OpenSCAD's of the crowd, so that every model's OpenSCAD
 
 def unprintable_line(model: str, pose: str, part: str) -> str:
     """The one line for a pose PrusaSlicer will not slice because a part prints nothing on its first layer."""
-    return (f"{model} pose {pose!r}: PrusaSlicer prints nothing of part {part!r} on the first layer (each part "
-            "is dropped onto the bed as it is posed; this one rests on an edge or a point), so it slices no "
-            f"G-code: put first in poses/{model}.json a pose in which every part rests on a face")
+    return (
+        f"{model} pose {pose!r}: PrusaSlicer prints nothing of part {part!r} on the first layer (each part "
+        "is dropped onto the bed as it is posed; this one rests on an edge or a point), so it slices no "
+        f"G-code: put first in poses/{model}.json a pose in which every part rests on a face"
+    )
 
 
 @pytest.fixture(params=PRINTED)
@@ -44,7 +46,9 @@ def files(request, exported):
 
 
 def _admesh(path):
-    out = subprocess.run([tool("admesh"), str(path)], capture_output=True, text=True, encoding="utf-8", errors="replace", timeout=120).stdout
+    out = subprocess.run(
+        [tool("admesh"), str(path)], capture_output=True, text=True, encoding="utf-8", errors="replace", timeout=120
+    ).stdout
     figures = {}
     for key in ("Total disconnected facets", "Degenerate facets", "Backwards edges"):
         m = re.search(rf"{key}\s*:\s*(\d+)", out)
@@ -79,13 +83,37 @@ def test_prusaslicer_slices_the_3mf_and_names_its_parts(exported, model, impl, t
     every object it printed (``; printing object <name> id:<n> copy 0``)."""
     paths = exported(model)
     gcode = tmp_path / f"{model}.gcode"
-    proc = subprocess.run([tool("prusa-slicer"), "--export-gcode", "--gcode-label-objects", "--layer-height", "0.3",
-                           "--fill-density", "0", "--perimeters", "1", "--skirts", "0",
-                           "--bed-shape", "0x0,600x0,600x600,0x600", "--center", "300,300",
-                           "--output", str(gcode), str(paths[f"{impl}.3mf"])],
-                          capture_output=True, text=True, encoding="utf-8", errors="replace", timeout=300, stdin=subprocess.DEVNULL)
-    empty = re.search(r"There is an object with no extrusions in the first layer\.\s*Object name: (\S+)",
-                      proc.stdout + proc.stderr)
+    proc = subprocess.run(
+        [
+            tool("prusa-slicer"),
+            "--export-gcode",
+            "--gcode-label-objects",
+            "--layer-height",
+            "0.3",
+            "--fill-density",
+            "0",
+            "--perimeters",
+            "1",
+            "--skirts",
+            "0",
+            "--bed-shape",
+            "0x0,600x0,600x600,0x600",
+            "--center",
+            "300,300",
+            "--output",
+            str(gcode),
+            str(paths[f"{impl}.3mf"]),
+        ],
+        capture_output=True,
+        text=True,
+        encoding="utf-8",
+        errors="replace",
+        timeout=300,
+        stdin=subprocess.DEVNULL,
+    )
+    empty = re.search(
+        r"There is an object with no extrusions in the first layer\.\s*Object name: (\S+)", proc.stdout + proc.stderr
+    )
     if proc.returncode != 0 and empty:
         pytest.skip(unprintable_line(model, export_pose(model), empty.group(1)))
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]

@@ -20,8 +20,10 @@ def test_a_terminal_gets_one_line_rewritten_after_a_while():
     assert report is not None
     for i in range(1, 4):
         report(i, 3)
-    assert out.getvalue() == ("\rcrowd stadium: instances written: 1/3\rcrowd stadium: instances written: 2/3"
-                              "\rcrowd stadium: instances written: 3/3\n")
+    assert out.getvalue() == (
+        "\rcrowd stadium: instances written: 1/3\rcrowd stadium: instances written: 2/3"
+        "\rcrowd stadium: instances written: 3/3\n"
+    )
 
 
 def test_a_quick_job_stays_silent_on_a_terminal():

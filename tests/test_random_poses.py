@@ -75,11 +75,12 @@ def test_random_poses_agree(model, example, record):
     for name, frame in theirs.items():
         np.testing.assert_allclose(frame.matrix[:3, :3], ours[name][:3, :3], atol=1e-4, err_msg=f"{where}: {name}")
         np.testing.assert_allclose(frame.matrix[:3, 3], ours[name][:3, 3], atol=2e-3, err_msg=f"{where}: {name}")
-    instances = [n.name for n in root.children]      # car0, car1, ... or figure0, figure1, ...
+    instances = [n.name for n in root.children]  # car0, car1, ... or figure0, figure1, ...
     count = len(instances)
     chosen = sorted({0, count - 1, int(rng.integers(0, count))})
     names = {instances[i] for i in chosen}
     parts = [n.name for n in root.walk() if n.shape is not None and n.name.split("_", 1)[0] in names]
-    report = record(compare.compare_pose(model, pose, f"{label} ({count} instances: {chosen})", whole=None,
-                                         parts=parts))
+    report = record(
+        compare.compare_pose(model, pose, f"{label} ({count} instances: {chosen})", whole=None, parts=parts)
+    )
     assert report.ok, f"{where}\n{report.table()}"

@@ -47,8 +47,16 @@ def run(*args: str, root: Path | None = None, cwd: Path = ROOT, **env: str) -> s
     environ.pop("ARMATURE_ROOT", None)
     if root is not None:
         environ["ARMATURE_ROOT"] = str(root)
-    return subprocess.run(list(args), cwd=cwd, env=environ, capture_output=True, text=True, encoding="utf-8",
-                          stdin=subprocess.DEVNULL, timeout=900)
+    return subprocess.run(
+        list(args),
+        cwd=cwd,
+        env=environ,
+        capture_output=True,
+        text=True,
+        encoding="utf-8",
+        stdin=subprocess.DEVNULL,
+        timeout=900,
+    )
 
 
 def colour_pixels(png: Path) -> dict[str, int]:
@@ -85,12 +93,15 @@ def test_a_joint_off_in_the_scad_file_shows_in_a_picture_per_mismatching_part(br
         assert abs(np.dot(p["turn_axis"], elbow)) > 0.999, p
         figures = next(x for x in comparison["parts"] if x["name"] == p["part"])["figures"]
         assert np.linalg.norm(p["offset"]) == pytest.approx(
-            max(f["value"] for f in figures if f["where"] is not None), rel=1e-3)
+            max(f["value"] for f in figures if f["where"] is not None), rel=1e-3
+        )
     assert re.match(r"\d{4}\.\d{2}", data["engine"]["OpenSCAD"]), data["engine"]
     assert set(data["engine"]) >= {"OpenSCAD", "build123d", "armature"}
     for part in comparison["parts"]:
-        for figure in part["figures"]:   # the surface figures say where; a volume is everywhere
-            assert (figure["where"] is not None and len(figure["where"]) == 3) == (figure["name"] != "symmetric difference mm3")
+        for figure in part["figures"]:  # the surface figures say where; a volume is everywhere
+            assert (figure["where"] is not None and len(figure["where"]) == 3) == (
+                figure["name"] != "symmetric difference mm3"
+            )
 
     md = (out / "report.md").read_text(encoding="utf-8")
     assert "## robot_arm wave: FAIL" in md and "### whole (parts)" in md
@@ -132,9 +143,21 @@ def test_the_suite_writes_junit_xml_the_failing_reports_and_the_step_summary(bro
     GITHUB_STEP_SUMMARY names receives the comparison table."""
     reports, summary, junit = tmp_path / "reports", tmp_path / "summary.md", tmp_path / "junit.xml"
     summary.write_text("earlier steps' summary\n", encoding="utf-8")
-    proc = run(sys.executable, "-m", "pytest", "-p", "no:cacheprovider", "-q", f"--junitxml={junit}",
-               "tests/test_compare.py", "-k", "every_model and robot_arm-wave",
-               root=broken_root, ARMATURE_REPORTS=str(reports), GITHUB_STEP_SUMMARY=str(summary))
+    proc = run(
+        sys.executable,
+        "-m",
+        "pytest",
+        "-p",
+        "no:cacheprovider",
+        "-q",
+        f"--junitxml={junit}",
+        "tests/test_compare.py",
+        "-k",
+        "every_model and robot_arm-wave",
+        root=broken_root,
+        ARMATURE_REPORTS=str(reports),
+        GITHUB_STEP_SUMMARY=str(summary),
+    )
     assert proc.returncode == 1, proc.stdout + proc.stderr
 
     cases = {c.get("name"): c for c in ET.parse(junit).getroot().iter("testcase")}
@@ -152,8 +175,12 @@ def test_the_suite_writes_junit_xml_the_failing_reports_and_the_step_summary(bro
     text = summary.read_text(encoding="utf-8")
     assert text.startswith("earlier steps' summary\n")  # appended, not replaced
     assert "| model | pose | parts | worst part |" in text
-    assert re.search(r"^\| robot_arm \| wave \| 4 \| gripper \| (?:surface|placement)[^|]+ \| [0-9.]+ \| [0-9.]+ \| .*\*\*FAIL\*\*: upper_arm, "
-                     r"gripper, whole \|$", text, re.M), text
+    assert re.search(
+        r"^\| robot_arm \| wave \| 4 \| gripper \| (?:surface|placement)[^|]+ \| [0-9.]+ \| [0-9.]+ \| .*\*\*FAIL\*\*: upper_arm, "
+        r"gripper, whole \|$",
+        text,
+        re.M,
+    ), text
 
 
 def test_there_is_one_comparison_case_per_model_and_pose():

@@ -52,11 +52,25 @@ def freecad(tmp_path_factory):
     (work / "jobs.json").write_text(json.dumps(jobs))
     home = work / "home"  # FreeCAD's user preferences stay below tmp_path
     home.mkdir()
-    env = {**os.environ, "HOME": str(home), "XDG_CONFIG_HOME": str(home / ".config"),
-           "XDG_DATA_HOME": str(home / ".local"), "XDG_CACHE_HOME": str(home / ".cache"),
-           "ARMATURE_FREECAD_JOBS": str(work / "jobs.json"), "ARMATURE_FREECAD_OUT": str(work / "out.json")}
-    proc = subprocess.run([freecadcmd, str(ROOT / "tests" / "freecad_step_parts.py")], env=env, cwd=work,
-                          capture_output=True, text=True, errors="replace", timeout=600, stdin=subprocess.DEVNULL)
+    env = {
+        **os.environ,
+        "HOME": str(home),
+        "XDG_CONFIG_HOME": str(home / ".config"),
+        "XDG_DATA_HOME": str(home / ".local"),
+        "XDG_CACHE_HOME": str(home / ".cache"),
+        "ARMATURE_FREECAD_JOBS": str(work / "jobs.json"),
+        "ARMATURE_FREECAD_OUT": str(work / "out.json"),
+    }
+    proc = subprocess.run(
+        [freecadcmd, str(ROOT / "tests" / "freecad_step_parts.py")],
+        env=env,
+        cwd=work,
+        capture_output=True,
+        text=True,
+        errors="replace",
+        timeout=600,
+        stdin=subprocess.DEVNULL,
+    )
     assert proc.returncode == 0 and (work / "out.json").exists(), proc.stdout[-3000:] + proc.stderr[-3000:]
     # OCCT's STEP reader counts what it could not parse and FreeCAD prints it:
     # "**** ERR StepFile : Incorrect Syntax : Fails Count : 20 ****"
@@ -83,8 +97,16 @@ def freecad_parts(objects, root):
     """
     nodes = {n.name: n for n in root.walk()}
     # With "Reduce number of objects" off, FreeCAD puts a group for the file around the root.
-    objects = [o for o in objects if not (o["type"] in GROUPS and o["elements"] == [root.name]
-                                          and o["label"].startswith(root.name) and o["label"] != root.name)]
+    objects = [
+        o
+        for o in objects
+        if not (
+            o["type"] in GROUPS
+            and o["elements"] == [root.name]
+            and o["label"].startswith(root.name)
+            and o["label"] != root.name
+        )
+    ]
     by_label = {o["label"]: o for o in objects if o["type"] != "App::Origin" and o["label"] in nodes}
     assert sorted(by_label) == sorted(nodes), "FreeCAD's part names differ from the tree's"
     labels = {o["label"]: o for o in objects}
@@ -136,6 +158,7 @@ def test_the_same_pose_gives_the_same_bytes(tmp_path):
 def test_an_unknown_format_is_one_line_and_writes_nothing(tmp_path):
     proc = run_cli("export", "robot_arm", "wave", "--format", "stl,obj", "--out", str(tmp_path / "out"))
     assert proc.returncode == 2
-    assert proc.stderr.strip() == ("armature: error: --format 'stl,obj': unknown format 'obj' "
-                                   "(formats: stl, 3mf, step, glb)")
+    assert proc.stderr.strip() == (
+        "armature: error: --format 'stl,obj': unknown format 'obj' (formats: stl, 3mf, step, glb)"
+    )
     assert not (tmp_path / "out").exists()

@@ -44,8 +44,11 @@ def _figures(report: figures.PartReport) -> list:
 
 
 SYMBOLS = {
-    "tube": ("tube(h = 20, r = 10, ir = 8, center = true);", lambda: shapes.tube(20, 10, 8, center=True),
-             {"cylinder", "plane"}),
+    "tube": (
+        "tube(h = 20, r = 10, ir = 8, center = true);",
+        lambda: shapes.tube(20, 10, 8, center=True),
+        {"cylinder", "plane"},
+    ),
     "torus": ("torus(r_maj = 20, r_min = 4);", lambda: shapes.torus(20, 4), {"torus"}),
     "small_torus": ("torus(r_maj = 2, r_min = 1);", lambda: shapes.torus(2, 1), {"torus"}),  # 19 x 7 facets
     "geosphere": ("geosphere(r = 10, subdivisions = 2);", lambda: shapes.geosphere(10, 2), {"plane"}),
@@ -66,22 +69,26 @@ def test_the_geosphere_is_the_same_polyhedron_on_both_sides(render):
     mesh = render("geosphere(r = 10, subdivisions = 2);")
     ours = np.unique(np.round(np.array(shapes.geosphere_triangles(10, 2)).reshape(-1, 3), 4), axis=0)
     theirs = np.unique(np.round(mesh.vertices, 4), axis=0)
-    assert len(mesh.faces) == 20 * 4 ** 2 and len(ours) == 10 * 4 ** 2 + 2
+    assert len(mesh.faces) == 20 * 4**2 and len(ours) == 10 * 4**2 + 2
     assert np.array_equal(ours, theirs)
 
 
-@pytest.mark.parametrize("source, make, kind", [
-    # the torus 0.2 mm farther out in OpenSCAD only (its tolerance is 0.07 mm)
-    ("torus(r_maj = 20.2, r_min = 4);", lambda: shapes.torus(20, 4), "torus"),
-    # its tube 0.2 mm thinner in build123d only
-    ("torus(r_maj = 20, r_min = 4);", lambda: shapes.torus(20, 3.8), "torus"),
-    # the bore 0.2 mm wider in OpenSCAD only (the cylinder's tolerance is 0.02 mm)
-    ("tube(h = 20, r = 10, ir = 8.2, center = true);", lambda: shapes.tube(20, 10, 8, center=True), "cylinder"),
-    # the geosphere 0.05 mm larger in OpenSCAD only: planes, held to 0.002 mm
-    ("geosphere(r = 10.05, subdivisions = 2);", lambda: shapes.geosphere(10, 2), "plane"),
-    # one subdivision fewer in build123d: the same sphere, other planes
-    ("geosphere(r = 10, subdivisions = 2);", lambda: shapes.geosphere(10, 1), "plane"),
-], ids=["torus_out", "torus_thin", "bore_wide", "geosphere_big", "geosphere_coarse"])
+@pytest.mark.parametrize(
+    "source, make, kind",
+    [
+        # the torus 0.2 mm farther out in OpenSCAD only (its tolerance is 0.07 mm)
+        ("torus(r_maj = 20.2, r_min = 4);", lambda: shapes.torus(20, 4), "torus"),
+        # its tube 0.2 mm thinner in build123d only
+        ("torus(r_maj = 20, r_min = 4);", lambda: shapes.torus(20, 3.8), "torus"),
+        # the bore 0.2 mm wider in OpenSCAD only (the cylinder's tolerance is 0.02 mm)
+        ("tube(h = 20, r = 10, ir = 8.2, center = true);", lambda: shapes.tube(20, 10, 8, center=True), "cylinder"),
+        # the geosphere 0.05 mm larger in OpenSCAD only: planes, held to 0.002 mm
+        ("geosphere(r = 10.05, subdivisions = 2);", lambda: shapes.geosphere(10, 2), "plane"),
+        # one subdivision fewer in build123d: the same sphere, other planes
+        ("geosphere(r = 10, subdivisions = 2);", lambda: shapes.geosphere(10, 1), "plane"),
+    ],
+    ids=["torus_out", "torus_thin", "bore_wide", "geosphere_big", "geosphere_coarse"],
+)
 def test_a_one_sided_change_fails_on_its_own_face_kind(render, source, make, kind):
     report = surfaces.compare_shape("symbol", render(source), make())
     assert set(report.failed_figures) & set(figures.SURFACE_FIGURES), _figures(report)
@@ -101,10 +108,18 @@ def test_the_teapots_handle_edited_in_the_lib_alone_fails_on_the_torus(tmp_path,
     assert "torus" in _failing_kinds(report) <= {"torus", "plane"}, report.kinds
 
 
-@pytest.mark.parametrize("call", [lambda: shapes.tube(10, 5, 5), lambda: shapes.tube(0, 5, 1),
-                                  lambda: shapes.torus(3, 3), lambda: shapes.geosphere(10, 6),
-                                  lambda: shapes.geosphere(10, 1.5), lambda: shapes.geosphere(0),
-                                  lambda: shapes.teapot(-1)])
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: shapes.tube(10, 5, 5),
+        lambda: shapes.tube(0, 5, 1),
+        lambda: shapes.torus(3, 3),
+        lambda: shapes.geosphere(10, 6),
+        lambda: shapes.geosphere(10, 1.5),
+        lambda: shapes.geosphere(0),
+        lambda: shapes.teapot(-1),
+    ],
+)
 def test_bad_arguments_are_refused_in_python(call):
     with pytest.raises(ValueError):
         call()

@@ -30,7 +30,7 @@ def test_a_cylinder_is_held_to_its_sagitta_and_its_caps_only_near_the_rim():
     kinds = sorted(f.kind for f in tol.faces)
     assert kinds == ["cylinder", "plane", "plane"]
     side = next(f for f in tol.faces if f.kind == "cylinder")
-    assert faceting.sagitta(20) < side.bound < faceting.sagitta(20) + 0.03   # plus OCCT's deflection
+    assert faceting.sagitta(20) < side.bound < faceting.sagitta(20) + 0.03  # plus OCCT's deflection
     cap = next(f for f in tol.faces if f.kind == "plane")
     centre, rim = np.array([[0.0, 0, 10], [19.99, 0, 10]]), None
     values, kinds = tol.at(centre[:1], np.array([cap.index]))
@@ -38,7 +38,7 @@ def test_a_cylinder_is_held_to_its_sagitta_and_its_caps_only_near_the_rim():
     rim = np.array([[20 * math.cos(0.3) - 0.01, 20 * math.sin(0.3), 10.0]])
     values, kinds = tol.at(rim, np.array([cap.index]))
     assert values[0] == pytest.approx(side.bound + FILE_PRECISION) and kinds[0] == "plane near curved edge"
-    inside = np.array([[20 * math.cos(0.3) - 1.0, 20 * math.sin(0.3), 10.0]])   # 1 mm in from the rim
+    inside = np.array([[20 * math.cos(0.3) - 1.0, 20 * math.sin(0.3), 10.0]])  # 1 mm in from the rim
     assert tol.at(inside, np.array([cap.index]))[0][0] == FILE_PRECISION
 
 
@@ -77,8 +77,8 @@ def test_a_torus_is_held_to_its_tube_and_sweep_sagittas():
     assert face.kind == "torus"
     bound = faceting.torus_bound(20, 4)
     assert bound == pytest.approx(faceting.sagitta(4) + 24 * (1 - math.cos(math.pi / faceting.fragments(24))))
-    assert bound < face.bound < bound + 0.03   # plus OCCT's deflection
-    assert len(tol.zones.points) == 0           # its seams are the face meeting itself
+    assert bound < face.bound < bound + 0.03  # plus OCCT's deflection
+    assert len(tol.zones.points) == 0  # its seams are the face meeting itself
 
 
 def test_a_cut_torus_zones_its_cut_and_keeps_its_kind():

@@ -9,7 +9,7 @@ from armature.tree import Node, to_assembly, world_locations, world_matrices_rec
 
 from conftest import model_poses
 
-MATRIX_ATOL = 1e-4   # csg numbers have 6 significant digits
+MATRIX_ATOL = 1e-4  # csg numbers have 6 significant digits
 TRANSLATION_ATOL = 2e-3
 
 
@@ -80,8 +80,12 @@ def test_stack_traversal_of_a_branching_tree():
 
     def leaf(n, x):
         return Node(n, translate((x, 0, 0)))
-    root = Node("r", translate((1, 0, 0)), children=[
-        Node("a", translate((0, 1, 0)), children=[leaf("a1", 1), leaf("a2", 2)]), leaf("b", 5)])
+
+    root = Node(
+        "r",
+        translate((1, 0, 0)),
+        children=[Node("a", translate((0, 1, 0)), children=[leaf("a1", 1), leaf("a2", 2)]), leaf("b", 5)],
+    )
     stack = world_matrices_stack(root)
     assert list(stack) == ["r", "a", "a1", "a2", "b"]
     assert stack["a2"][:3, 3].tolist() == [3, 1, 0]

@@ -48,8 +48,13 @@ def test_the_robots():
 
 @pytest.mark.parametrize("model", ROBOTS)
 def test_check_urdf_accepts_it(urdf_dir, model):
-    proc = subprocess.run([tool("check_urdf", "liburdfdom-tools"), str(urdf_dir / model / f"{model}.urdf")], capture_output=True, text=True,
-                          timeout=60, stdin=subprocess.DEVNULL)
+    proc = subprocess.run(
+        [tool("check_urdf", "liburdfdom-tools"), str(urdf_dir / model / f"{model}.urdf")],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        stdin=subprocess.DEVNULL,
+    )
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "Successfully Parsed XML" in proc.stdout and "root Link: world" in proc.stdout
     root = models.get(model).build(poses.resolve(model, poses.available(model)[0]))
@@ -80,8 +85,12 @@ def test_forward_kinematics_equal_the_trees_world_matrices(loaded, model, pose_n
     for node in nodes:
         world = np.array(node["world"])
         world[:3, 3] /= 1000
-        np.testing.assert_allclose(robot.get_transform(node["name"], "world"), world, atol=FK_ATOL,
-                                   err_msg=f"{model} {pose_name}: {node['name']}")
+        np.testing.assert_allclose(
+            robot.get_transform(node["name"], "world"),
+            world,
+            atol=FK_ATOL,
+            err_msg=f"{model} {pose_name}: {node['name']}",
+        )
 
 
 @pytest.mark.parametrize("model", ROBOTS)
@@ -130,8 +139,10 @@ def test_a_value_outside_the_slider_is_outside_the_urdf_limits(loaded, model):
 def test_a_scene_has_no_urdf(tmp_path):
     proc = run_cli("urdf", "traffic", "--out", str(tmp_path / "out"))
     assert proc.returncode == 2
-    assert proc.stderr.strip() == ("armature: error: traffic is a scene (its Customizer has a Scene tab), many "
-                                   "models in one: it has no URDF meaning; write the URDF of the model it places")
+    assert proc.stderr.strip() == (
+        "armature: error: traffic is a scene (its Customizer has a Scene tab), many "
+        "models in one: it has no URDF meaning; write the URDF of the model it places"
+    )
     assert not (tmp_path / "out").exists()
 
 
@@ -142,9 +153,15 @@ def test_writing_again_replaces_the_folder_whole(urdf_dir, tmp_path):
     (out / "robot_arm" / "meshes" / "stale.stl").write_text("from an older version")
     urdf.write("robot_arm", out)  # again, in this process: the command line's path is the one above
     assert sorted(p.name for p in (out / "robot_arm" / "meshes").iterdir()) == [
-        "base.stl", "gripper.stl", "lower_arm.stl", "upper_arm.stl"]
+        "base.stl",
+        "gripper.stl",
+        "lower_arm.stl",
+        "upper_arm.stl",
+    ]
     assert sorted(p.name for p in out.iterdir()) == ["robot_arm"]
-    assert (out / "robot_arm" / "robot_arm.urdf").read_bytes() == (urdf_dir / "robot_arm" / "robot_arm.urdf").read_bytes()
+    assert (out / "robot_arm" / "robot_arm.urdf").read_bytes() == (
+        urdf_dir / "robot_arm" / "robot_arm.urdf"
+    ).read_bytes()
 
 
 def _density(model):
@@ -168,8 +185,13 @@ def test_every_inertial_is_the_exact_solids_mass_properties(loaded, model):
         solid = node.shape
         size = solid.bounding_box().diagonal / 1000
         assert got.mass == pytest.approx(solid.volume * 1e-9 * rho, rel=1e-6), node.name
-        np.testing.assert_allclose(got.origin[:3, 3], np.array(tuple(solid.center(CenterOf.MASS))) / 1000,
-                                   rtol=0, atol=1e-6 * size, err_msg=node.name)
+        np.testing.assert_allclose(
+            got.origin[:3, 3],
+            np.array(tuple(solid.center(CenterOf.MASS))) / 1000,
+            rtol=0,
+            atol=1e-6 * size,
+            err_msg=node.name,
+        )
         np.testing.assert_allclose(got.origin[:3, :3], np.eye(3), atol=1e-12)
         want = np.array(solid.matrix_of_inertia) * 1e-15 * rho
         assert np.abs(got.inertia - want).max() <= 1e-6 * np.abs(want).max(), (node.name, got.inertia, want)
@@ -213,8 +235,9 @@ def test_effort_and_velocity_are_the_named_constants(loaded, model):
         if joint.type == "fixed":
             continue
         assert joint.limit.effort == getattr(module, "EFFORT", {}).get(joint.name, robot.DEFAULT_EFFORT[joint.type])
-        assert joint.limit.velocity == getattr(module, "VELOCITY", {}).get(joint.name,
-                                                                           robot.DEFAULT_VELOCITY[joint.type])
+        assert joint.limit.velocity == getattr(module, "VELOCITY", {}).get(
+            joint.name, robot.DEFAULT_VELOCITY[joint.type]
+        )
 
 
 def _world_in_metres(model, pose):
@@ -287,7 +310,7 @@ def test_pinocchios_forward_kinematics_equal_the_trees_world_matrices(pinocchio_
     for name, value in values.items():
         joint = pm.joints[pm.getJointId(name)]
         if joint.nq == 2:  # a continuous joint: (cos, sin)
-            q[joint.idx_q:joint.idx_q + 2] = math.cos(value), math.sin(value)
+            q[joint.idx_q : joint.idx_q + 2] = math.cos(value), math.sin(value)
         else:
             q[joint.idx_q] = value
     pinocchio.forwardKinematics(pm, data, q)
@@ -295,4 +318,3 @@ def test_pinocchios_forward_kinematics_equal_the_trees_world_matrices(pinocchio_
     for name, world in _world_in_metres(model, pose).items():
         got = data.oMf[pm.getFrameId(name)].homogeneous
         np.testing.assert_allclose(got, world, atol=FK_ATOL, err_msg=f"{model} {pose_name}: {name}")
-

@@ -54,12 +54,33 @@ def opening_view(scad: Path, pose: dict, tmp_path: Path) -> tuple[list, list, fl
     """($vpr, $vpt, $vpd, the node markers' CSG) as the GUI would get them."""
     sets = tmp_path / "pose.json"
     shown = joints.customizer_names(scad.read_text())
-    sets.write_text(json.dumps({"fileFormatVersion": "1", "parameterSets": {
-        "armature": {k: v for k, v in pose.items() if k in shown}}}))
+    sets.write_text(
+        json.dumps(
+            {"fileFormatVersion": "1", "parameterSets": {"armature": {k: v for k, v in pose.items() if k in shown}}}
+        )
+    )
     out = tmp_path / "view.csg"
-    done = subprocess.run([tool("openscad"), "-p", str(sets), "-P", "armature", "-D", "show_frames=true",
-                           "-D", "_echo_view = echo(view = [$vpr, $vpt, $vpd]) 0;", "-o", str(out), str(scad)],
-                          capture_output=True, text=True, timeout=120, cwd=scad.parent, check=False)
+    done = subprocess.run(
+        [
+            tool("openscad"),
+            "-p",
+            str(sets),
+            "-P",
+            "armature",
+            "-D",
+            "show_frames=true",
+            "-D",
+            "_echo_view = echo(view = [$vpr, $vpt, $vpd]) 0;",
+            "-o",
+            str(out),
+            str(scad),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=scad.parent,
+        check=False,
+    )
     log = done.stdout + done.stderr
     bad = [line for line in log.splitlines() if line.startswith(("WARNING:", "ERROR:")) and line != ALLOWED]
     assert done.returncode == 0 and not bad, f"{scad.name}: {bad or log[-500:]}"
@@ -110,5 +131,7 @@ def test_the_gui_opens_on_the_whole_model_from_three_quarters(model, pose_name, 
         angle = float(np.degrees(np.arccos(np.clip(along / np.linalg.norm(world, axis=1), -1, 1))).max())
         if angle > worst:
             worst, where = angle, f.name
-    assert worst <= HALF_ANGLE, (f"{model} {pose_name}: {where} is {worst:.1f} degrees off the view's axis "
-                                 f"(at most {HALF_ANGLE}): out of the GUI's opening view ($vpt {vpt}, $vpd {vpd:.0f})")
+    assert worst <= HALF_ANGLE, (
+        f"{model} {pose_name}: {where} is {worst:.1f} degrees off the view's axis "
+        f"(at most {HALF_ANGLE}): out of the GUI's opening view ($vpt {vpt}, $vpd {vpd:.0f})"
+    )

@@ -17,8 +17,9 @@ from armature.whole import PlacedSymbol, seam_zones, union_faced
 def _whole(model: str, pose_name: str):
     root = models.get(model).build(poses.resolve(model, pose_name))
     world = world_matrices_recursive(root)
-    placed = [PlacedSymbol(n.name, *compare.symbol_mesh(n.shape), world[n.name])
-              for n in root.walk() if n.shape is not None]
+    placed = [
+        PlacedSymbol(n.name, *compare.symbol_mesh(n.shape), world[n.name]) for n in root.walk() if n.shape is not None
+    ]
     return root, placed, union_faced(placed)
 
 

@@ -40,6 +40,7 @@ def _guarded(step):
 
             traceback.print_exc()
             os._exit(1)
+
     return run
 
 
@@ -57,7 +58,7 @@ def load():
             vo = obj.ViewObject
             vo.DisplayMode = "Shaded"
             vo.LineColor = vo.ShapeColor
-    FreeCADGui.ActiveDocument.getObject("Pose").doubleClicked()   # the sheet's view, as a double click opens it
+    FreeCADGui.ActiveDocument.getObject("Pose").doubleClicked()  # the sheet's view, as a double click opens it
     QtCore.QTimer.singleShot(2000, arrange)
 
 
@@ -90,14 +91,15 @@ def pose(i):
     def choose():
         doc = FreeCAD.ActiveDocument
         root = doc.getObject("Model")
-        root.Pose = POSES[i]            # what picking it in the property view does
+        root.Pose = POSES[i]  # what picking it in the property view does
         doc.recompute()
         FreeCADGui.Selection.clearSelection()
         FreeCADGui.Selection.addSelection(doc.Name, root.Name)
-        view = [v for v in FreeCADGui.ActiveDocument.mdiViewsOfType("Gui::View3DInventor")][0]
+        view = next(iter(FreeCADGui.ActiveDocument.mdiViewsOfType("Gui::View3DInventor")))
         view.viewIsometric()
         view.fitAll()
         QtCore.QTimer.singleShot(2500, lambda: shoot(i))
+
     choose()
 
 

@@ -40,6 +40,7 @@ def _guarded(step):
 
             traceback.print_exc()
             os._exit(1)
+
     return run
 
 
@@ -63,10 +64,10 @@ def arrange():
         shape = getattr(obj, "Shape", None)
         view_object = obj.ViewObject
         if obj.TypeId != "Part::Feature" or view_object is None or shape is None:
-            continue   # groups and links show their solid's own mode
+            continue  # groups and links show their solid's own mode
         if len(shape.Faces) > MANY_FACES:
             view_object.DisplayMode = "Shaded"
-            view_object.LineColor = view_object.ShapeColor   # what a link to it draws, too
+            view_object.LineColor = view_object.ShapeColor  # what a link to it draws, too
             view_object.PointColor = view_object.ShapeColor
     view.viewIsometric()
     window = FreeCADGui.getMainWindow()

@@ -34,10 +34,26 @@ MODELS = sorted(p.stem for p in (ROOT / "scad").glob("*.scad"))
 
 def _start_xvfb(size: tuple[int, int], log: Path) -> tuple[subprocess.Popen, str]:
     read, write = os.pipe()
-    proc = subprocess.Popen(["Xvfb", "-displayfd", str(write), "-screen", "0", f"{size[0]}x{size[1]}x24",
-                             "-dpi", "96", "-nolisten", "tcp", "-noreset"], pass_fds=(write,),
-                            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=open(log, "wb"),
-                            start_new_session=True)
+    proc = subprocess.Popen(
+        [
+            "Xvfb",
+            "-displayfd",
+            str(write),
+            "-screen",
+            "0",
+            f"{size[0]}x{size[1]}x24",
+            "-dpi",
+            "96",
+            "-nolisten",
+            "tcp",
+            "-noreset",
+        ],
+        pass_fds=(write,),
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.DEVNULL,
+        stderr=open(log, "wb"),
+        start_new_session=True,
+    )
     os.close(write)
     number = b""
     while not number.endswith(b"\n"):
@@ -67,13 +83,26 @@ def shoot(model: str, out: Path, size: tuple[int, int], settle: float, scad: Pat
     with tempfile.TemporaryDirectory(prefix="armature-gui-") as work_dir:
         work = Path(work_dir)
         xvfb, display = _start_xvfb(size, work / "xvfb.log")
-        env = {"PATH": os.environ.get("PATH", "/usr/bin:/bin"), "DISPLAY": display, "HOME": str(work),
-               "XDG_CONFIG_HOME": str(work / ".config"), "XDG_RUNTIME_DIR": str(work),
-               "LANG": "C.UTF-8", "LC_ALL": "C.UTF-8", "MODEL": model}
+        env = {
+            "PATH": os.environ.get("PATH", "/usr/bin:/bin"),
+            "DISPLAY": display,
+            "HOME": str(work),
+            "XDG_CONFIG_HOME": str(work / ".config"),
+            "XDG_RUNTIME_DIR": str(work),
+            "LANG": "C.UTF-8",
+            "LC_ALL": "C.UTF-8",
+            "MODEL": model,
+        }
         command = ["openscad", str(scad)] if scad else ["make", "-s", "gui", f"MODEL={model}"]
-        gui = subprocess.Popen(command, cwd=scad.parent if scad else ROOT, env=env,
-                               stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                               start_new_session=True)
+        gui = subprocess.Popen(
+            command,
+            cwd=scad.parent if scad else ROOT,
+            env=env,
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            start_new_session=True,
+        )
         try:
             x = {**os.environ, "DISPLAY": display}
             end = time.monotonic() + 30
@@ -82,11 +111,19 @@ def shoot(model: str, out: Path, size: tuple[int, int], settle: float, scad: Pat
                 if time.monotonic() > end:
                     raise SystemExit(f"{model}: no OpenSCAD window after 30 s")
                 time.sleep(0.5)
-                window = subprocess.run(["xdotool", "search", "--onlyvisible", "--name", rf"^{model}\.scad"],
-                                        env=x, capture_output=True, text=True, check=False).stdout.split("\n")[0]
+                window = subprocess.run(
+                    ["xdotool", "search", "--onlyvisible", "--name", rf"^{model}\.scad"],
+                    env=x,
+                    capture_output=True,
+                    text=True,
+                    check=False,
+                ).stdout.split("\n")[0]
             for _ in range(3):  # no window manager: the window takes its size when it is mapped
-                subprocess.run(["xdotool", "windowmove", window, "0", "0", "windowsize", window, str(size[0]),
-                                str(size[1])], env=x, check=True)
+                subprocess.run(
+                    ["xdotool", "windowmove", window, "0", "0", "windowsize", window, str(size[0]), str(size[1])],
+                    env=x,
+                    check=True,
+                )
                 time.sleep(1)
             time.sleep(settle)
             raw = work / "shot.png"

@@ -71,8 +71,15 @@ class AnimationError(ValueError):
         keyframe: the keyframe, counted from 1, or ``None``.
     """
 
-    def __init__(self, path: Path | str, reason: str, animation: str | None = None,
-                 keyframe: int | None = None, key: str | None = None, value: Any = None) -> None:
+    def __init__(
+        self,
+        path: Path | str,
+        reason: str,
+        animation: str | None = None,
+        keyframe: int | None = None,
+        key: str | None = None,
+        value: Any = None,
+    ) -> None:
         self.path, self.animation, self.keyframe = Path(path), animation, keyframe
         where = str(path)
         if animation is not None:
@@ -263,7 +270,7 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
     if not poses.SET_NAME.match(name):
         raise AnimationError(path, "an animation name may hold only letters, digits and _ (it names files)", name)
     if not isinstance(body, dict):
-        raise AnimationError(path, f"is a JSON {poses._json_type(body)}, not an object with \"keyframes\"", name)
+        raise AnimationError(path, f'is a JSON {poses._json_type(body)}, not an object with "keyframes"', name)
     if poses.duplicates(body):
         key, value = poses.duplicates(body)[0]
         raise AnimationError(path, "the key appears twice in the animation", name, key=key, value=value)
@@ -276,22 +283,25 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
     if not isinstance(raw, list):
         raise AnimationError(path, f'"keyframes" is a JSON {poses._json_type(raw)}, not an array', name)
     if len(raw) < 2:
-        raise AnimationError(path, f"has {len(raw)} keyframe{'' if len(raw) == 1 else 's'}; "
-                                   "an animation needs at least 2", name)
+        raise AnimationError(
+            path, f"has {len(raw)} keyframe{'' if len(raw) == 1 else 's'}; an animation needs at least 2", name
+        )
     layout = [p.name for p in _joints.parameters(model) if p.tab != _joints.JOINT_TAB]
     frames: list[Keyframe] = []
     resolved: dict[str, poses.Pose] = {}
     for i, item in enumerate(raw, start=1):
         if not isinstance(item, dict):
-            raise AnimationError(path, f"is a JSON {poses._json_type(item)}, not an object with "
-                                       "pose, time and easing", name, i)
+            raise AnimationError(
+                path, f"is a JSON {poses._json_type(item)}, not an object with pose, time and easing", name, i
+            )
         if poses.duplicates(item):
             key, value = poses.duplicates(item)[0]
             raise AnimationError(path, "the key appears twice in the keyframe", name, i, key, value)
         for key, value in item.items():
             if key not in _KEYFRAME_KEYS:
-                raise AnimationError(path, f"unknown key in a keyframe (it has: {', '.join(_KEYFRAME_KEYS)})",
-                                     name, i, key, value)
+                raise AnimationError(
+                    path, f"unknown key in a keyframe (it has: {', '.join(_KEYFRAME_KEYS)})", name, i, key, value
+                )
         for key in _KEYFRAME_KEYS:
             if key not in item:
                 raise AnimationError(path, f'has no "{key}"', name, i)
@@ -299,8 +309,9 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
         if not isinstance(pose, str):
             raise AnimationError(path, f"is a JSON {poses._json_type(pose)}, not a pose name", name, i, "pose", pose)
         if pose not in sets:
-            raise AnimationError(path, f"no such pose for {model} (it has: {', '.join(sets) or 'none'})",
-                                 name, i, "pose", pose)
+            raise AnimationError(
+                path, f"no such pose for {model} (it has: {', '.join(sets) or 'none'})", name, i, "pose", pose
+            )
         if pose not in resolved:
             try:
                 resolved[pose] = poses.resolve(model, pose, path)
@@ -314,20 +325,26 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
         if i == 1 and time != 0:
             raise AnimationError(path, "the first keyframe is at time 0", name, i, "time", raw_time)
         if frames and time <= frames[-1].time:
-            raise AnimationError(path, f"times must increase (keyframe {i - 1} is at {frames[-1].time:g} s)",
-                                 name, i, "time", raw_time)
+            raise AnimationError(
+                path, f"times must increase (keyframe {i - 1} is at {frames[-1].time:g} s)", name, i, "time", raw_time
+            )
         if time > MAX_DURATION:
-            raise AnimationError(path, f"is past {MAX_DURATION:g} s, the longest animation the kit makes",
-                                 name, i, "time", raw_time)
+            raise AnimationError(
+                path, f"is past {MAX_DURATION:g} s, the longest animation the kit makes", name, i, "time", raw_time
+            )
         if not isinstance(easing, str) or easing not in EASINGS:
             raise AnimationError(path, f"is not an easing (easings: {', '.join(EASINGS)})", name, i, "easing", easing)
         first = resolved[frames[0].pose] if frames else resolved[pose]
         for key in layout:
             if resolved[pose][key] != first[key]:
                 raise AnimationError(
-                    path, f"pose {pose!r} has {key} = {resolved[pose][key]:g}, keyframe 1's "
-                          f"{first[key]:g}: the scene's layout ({', '.join(layout)}) cannot change "
-                          "during an animation", name, i)
+                    path,
+                    f"pose {pose!r} has {key} = {resolved[pose][key]:g}, keyframe 1's "
+                    f"{first[key]:g}: the scene's layout ({', '.join(layout)}) cannot change "
+                    "during an animation",
+                    name,
+                    i,
+                )
         frames.append(Keyframe(pose, time, easing))
     return Animation(model, name, tuple(frames), resolved, path)
 

@@ -91,8 +91,9 @@ def matrix_errors(anim: Animation, fps: float, openscad_animation: Animation | N
     return errors
 
 
-def compare_frames(anim: Animation, fps: float, openscad_animation: Animation | None = None,
-                   which: list[int] | None = None) -> list:
+def compare_frames(
+    anim: Animation, fps: float, openscad_animation: Animation | None = None, which: list[int] | None = None
+) -> list:
     """Mesh comparisons (:func:`armature.compare.compare_pose`) of the first,
     middle and last frame (or the frames ``which``), the whole against the
     union of OpenSCAD's parts.
@@ -105,5 +106,7 @@ def compare_frames(anim: Animation, fps: float, openscad_animation: Animation | 
     scad_anim = openscad_animation or anim
     every = frames(anim, fps)
     picked = chosen(every) if which is None else [every[i] for i in which]
-    return [compare.compare_pose(anim.model, scad_anim.pose_at(f.time), f.name, python_pose=f.pose, whole="parts")
-            for f in picked]
+    return [
+        compare.compare_pose(anim.model, scad_anim.pose_at(f.time), f.name, python_pose=f.pose, whole="parts")
+        for f in picked
+    ]

@@ -88,8 +88,9 @@ def source(anim: Animation, scad_dir: Path | str) -> str:
     first = anim.poses[anim.keyframes[0].pose]
     for name in anim.parameters:
         if name in moving:
-            table = ", ".join(f'[{_number(k.time)}, {_number(anim.poses[k.pose][name])}, "{k.easing}"]'
-                              for k in anim.keyframes)
+            table = ", ".join(
+                f'[{_number(k.time)}, {_number(anim.poses[k.pose][name])}, "{k.easing}"]' for k in anim.keyframes
+            )
             lines.append(f"{name} = armature_animate([{table}], $t * {_number(anim.duration)});")
         else:
             lines.append(f"{name} = {_number(first[name])};")

@@ -137,8 +137,10 @@ def batch(folder: Path | str) -> Iterator[Path]:
         _remove_stale_batches(folder)
         work = Path(tempfile.mkdtemp(prefix=f".armature-{os.getpid()}-", dir=folder))
     except OSError as exc:
-        raise OSError(f"cannot write to {folder}: {exc.strerror or exc}; choose another folder "
-                      "(--out DIR, or OUT=DIR for make) or make it writable") from None
+        raise OSError(
+            f"cannot write to {folder}: {exc.strerror or exc}; choose another folder "
+            "(--out DIR, or OUT=DIR for make) or make it writable"
+        ) from None
     try:
         yield work
         if _cancelled.is_set():

@@ -107,15 +107,17 @@ def _canonical_mesh(match: re.Match) -> bytes:
     roll = (shift + np.arange(3)) % 3
     tri = np.take_along_axis(tri, roll, axis=1)
     r = np.take_along_axis(r, roll, axis=1)
-    order = np.lexsort((r[:, 2], r[:, 1], r[:, 0]))      # stable: equal triangles keep their order
+    order = np.lexsort((r[:, 2], r[:, 1], r[:, 0]))  # stable: equal triangles keep their order
     tri, kept = tri[order], kept[order]
     used, at = np.unique(tri.reshape(-1), return_index=True)
     in_order = used[np.argsort(at)]
     number = np.empty(len(keys), dtype=np.int64)
     number[in_order] = np.arange(len(in_order))
     vx = b"".join(b'<vertex x="%s" y="%s" z="%s"/>' % vertices[i] for i in in_order.tolist())
-    tx = b"".join(b'<triangle v1="%d" v2="%d" v3="%d"%s/>' % (a, b, c, rest[k])
-                  for (a, b, c), k in zip(number[tri].tolist(), kept.tolist()))
+    tx = b"".join(
+        b'<triangle v1="%d" v2="%d" v3="%d"%s/>' % (a, b, c, rest[k])
+        for (a, b, c), k in zip(number[tri].tolist(), kept.tolist())
+    )
     return match.group(1) + vx + match.group(3) + tx + match.group(5)
 
 
@@ -125,8 +127,9 @@ def model_bytes(xml: bytes, seed: str, meshes: bool = True) -> bytes:
     if meshes:
         xml = _MESH.sub(_canonical_mesh, xml)
     counter = iter(range(1 << 30))
-    return _UUID.sub(lambda m: m.group(1) + str(uuid.uuid5(_NAMESPACE, f"{seed}/{next(counter)}")).encode()
-                     + m.group(2), xml)
+    return _UUID.sub(
+        lambda m: m.group(1) + str(uuid.uuid5(_NAMESPACE, f"{seed}/{next(counter)}")).encode() + m.group(2), xml
+    )
 
 
 _OCCURRENCE = re.compile(rb"NEXT_ASSEMBLY_USAGE_OCCURRENCE\('[^']*'([^;]*);")
@@ -139,8 +142,10 @@ def step_bytes(data: bytes) -> bytes:
     identifier's width puts the 80th column.
     """
     counter = iter(range(1, 1 << 30))
-    return _OCCURRENCE.sub(lambda m: b"NEXT_ASSEMBLY_USAGE_OCCURRENCE('%d'%s;"
-                           % (next(counter), re.sub(rb"\r?\n\s*", b"", m.group(1))), data)
+    return _OCCURRENCE.sub(
+        lambda m: b"NEXT_ASSEMBLY_USAGE_OCCURRENCE('%d'%s;" % (next(counter), re.sub(rb"\r?\n\s*", b"", m.group(1))),
+        data,
+    )
 
 
 def rewrite(path: Path | str, meshes: bool = True) -> Path:
@@ -173,6 +178,5 @@ def rewrite(path: Path | str, meshes: bool = True) -> Path:
             body = entries[name]
             if name.endswith(".model"):
                 body = model_bytes(body, f"{path.name}/{name}", meshes)
-            z.writestr(zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0)), body,
-                       compress_type=zipfile.ZIP_DEFLATED)
+            z.writestr(zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0)), body, compress_type=zipfile.ZIP_DEFLATED)
     return path

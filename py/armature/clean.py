@@ -145,11 +145,15 @@ def report(folder: Path | str, found: list[Found], dry_run: bool = False) -> lis
     if not folder.exists():
         return [f"armature clean: {folder} does not exist; nothing to remove"]
     verb = "would remove" if dry_run else "removed"
-    lines = [f"{verb} {f.path}" + ("/ (work folder of a stopped export)" if f.kind == "work folder" else "")
-             for f in found]
+    lines = [
+        f"{verb} {f.path}" + ("/ (work folder of a stopped export)" if f.kind == "work folder" else "") for f in found
+    ]
     gone = {f.path.name for f in found}
     others = sum(1 for p in folder.iterdir() if p.name not in gone)
-    what = f"{verb} {len(found)} of the kit's exports and work files from {folder}" if found \
+    what = (
+        f"{verb} {len(found)} of the kit's exports and work files from {folder}"
+        if found
         else f"nothing the kit wrote in {folder}"
+    )
     lines.append(f"armature clean: {what}; {others} other {'entry' if others == 1 else 'entries'} left as they were")
     return lines

@@ -203,8 +203,9 @@ def rgba(name: str) -> tuple[float, float, float, float]:
     """
     rgb = CSS.get(name)
     if rgb is None:
-        raise ValueError(f"{name!r} is not a CSS colour name (OpenSCAD and build123d know the 147 of "
-                         "armature.colors.CSS)")
+        raise ValueError(
+            f"{name!r} is not a CSS colour name (OpenSCAD and build123d know the 147 of armature.colors.CSS)"
+        )
     r, g, b = rgb
     return (r / 255, g / 255, b / 255, 1.0)
 
@@ -246,8 +247,10 @@ def parse_table(text: str, model: str, source: str = "<scad>") -> dict[str, str]
         if symbol in out:
             raise ValueError(f"{where}: {model}_colours(): symbol {symbol!r} is listed twice")
         if colour not in CSS:
-            raise ValueError(f"{where}: {model}_colours(): {symbol}: {colour!r} is not a CSS colour name "
-                             "(OpenSCAD and build123d know the 147 of armature.colors.CSS)")
+            raise ValueError(
+                f"{where}: {model}_colours(): {symbol}: {colour!r} is not a CSS colour name "
+                "(OpenSCAD and build123d know the 147 of armature.colors.CSS)"
+            )
         out[symbol] = colour
     raise ValueError(f"{source}:{start + 1}: {model}_colours(): no closing '];'")
 

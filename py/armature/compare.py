@@ -59,8 +59,8 @@ WHOLE_SAMPLE_SPACING = 2.0
 curves where parts cut each other), and every triangle of it is still
 sampled at its corners and along its longest edge."""
 
-def compare(model: str, pose_name: str, *, poses_file: Path | str | None = None,
-            **options) -> Report:
+
+def compare(model: str, pose_name: str, *, poses_file: Path | str | None = None, **options) -> Report:
     """Compare the two implementations of ``model`` in the named pose.
 
     Args:
@@ -76,11 +76,17 @@ def compare(model: str, pose_name: str, *, poses_file: Path | str | None = None,
     return compare_pose(model, poses.resolve(model, pose_name, poses_file), pose_name, **options)
 
 
-def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
-                 python_pose: Mapping[str, float] | None = None,
-                 openscad_overrides: Mapping[str, float] | None = None,
-                 whole: str | None = "auto", parts: list[str] | None = None,
-                 keep_meshes: bool = False) -> Report:
+def compare_pose(
+    model: str,
+    pose: poses.Pose,
+    label: str = "pose",
+    *,
+    python_pose: Mapping[str, float] | None = None,
+    openscad_overrides: Mapping[str, float] | None = None,
+    whole: str | None = "auto",
+    parts: list[str] | None = None,
+    keep_meshes: bool = False,
+) -> Report:
     """Compare the two implementations of ``model`` in a checked pose.
 
     Args:
@@ -131,19 +137,21 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
     nodes = {n.name: n for n in root.walk() if n.drawn}
     names = list(nodes) if parts is None else parts
     py_world = world_matrices_recursive(root)
-    frames = csg.node_frames(model, scad_params)    # OpenSCAD's own world matrices (its CSG tree)
+    frames = csg.node_frames(model, scad_params)  # OpenSCAD's own world matrices (its CSG tree)
     meshes: dict[str, tuple[trimesh.Trimesh, trimesh.Trimesh]] = {}
 
     with ThreadPoolExecutor(max_workers=WORKERS) as pool:
         whole_future = pool.submit(_render_whole, model, scad_params) if whole == "openscad" else None
         wanted = sorted({nodes[n].symbol for n in names})
         keys = {sym: symbols.openscad_key(model, sym, overrides=overrides) for sym in wanted}  # read the files once
-        scad_symbols = dict(zip(wanted, pool.map(lambda sym: symbols.openscad_symbol(model, sym, overrides, keys[sym]),
-                                                 wanted)))
+        scad_symbols = dict(
+            zip(wanted, pool.map(lambda sym: symbols.openscad_symbol(model, sym, overrides, keys[sym]), wanted))
+        )
         reports = []
 
         def placed_scad(n: str) -> trimesh.Trimesh:  # OpenSCAD's symbol mesh of n where OpenSCAD puts it
             return symbols.place(scad_symbols[nodes[n].symbol], frames[n].matrix)
+
         shown = progress.reporter(f"{model} {label}: parts compared")
         for i, n in enumerate(names, start=1):
             node = nodes[n]
@@ -154,21 +162,32 @@ def compare_pose(model: str, pose: poses.Pose, label: str = "pose", *,
             report = _placed(n, symbol_report, scad_symbols[node.symbol], py_world[n], frame, node.symbol)
             reports.append(report)
             if keep_meshes:
-                meshes[n] = (placed_scad(n) if frame is not None else scad_symbols[node.symbol],
-                             symbols.place(faced.mesh, py_world[n]))
+                meshes[n] = (
+                    placed_scad(n) if frame is not None else scad_symbols[node.symbol],
+                    symbols.place(faced.mesh, py_world[n]),
+                )
         whole_report = None
         groups = layout.instance_poses(root, py_world) if whole == "parts" else None
         if groups is not None and all(n in frames for g in groups for n in g.instances):
             whole_report = scene.compare_instances(
-                groups, root, py_world, {n: f.matrix for n, f in frames.items()},
-                lambda n: scad_symbols[nodes[n].symbol], lambda n: symbol_mesh(nodes[n].shape),
-                WHOLE_SAMPLE_SPACING)
+                groups,
+                root,
+                py_world,
+                {n: f.matrix for n, f in frames.items()},
+                lambda n: scad_symbols[nodes[n].symbol],
+                lambda n: symbol_mesh(nodes[n].shape),
+                WHOLE_SAMPLE_SPACING,
+            )
         if whole is not None and whole_report is None:
             py_whole = union_faced([PlacedSymbol(n, *symbol_mesh(nodes[n].shape), py_world[n]) for n in nodes])
-            scad_whole = whole_future.result() if whole_future is not None else \
-                union_meshes([placed_scad(n) for n in names if n in frames])
-            whole_report = compare_faced(f"whole ({whole})", scad_whole, py_whole.faced, py_whole.tolerance,
-                                         WHOLE_SAMPLE_SPACING)
+            scad_whole = (
+                whole_future.result()
+                if whole_future is not None
+                else union_meshes([placed_scad(n) for n in names if n in frames])
+            )
+            whole_report = compare_faced(
+                f"whole ({whole})", scad_whole, py_whole.faced, py_whole.tolerance, WHOLE_SAMPLE_SPACING
+            )
             if keep_meshes:
                 meshes["whole"] = (scad_whole, py_whole.faced.mesh)
     return Report(model, label, reports, whole_report, meshes)
@@ -184,7 +203,6 @@ OpenSCAD's CSG tree prints its matrices to 6 significant digits, so a car
 PLACEMENT_RELATIVE = 1e-5
 """The relative part of the placement tolerance: twice the 6 significant
 digits' rounding (5e-6)."""
-
 
 
 def placement_tolerance(points: np.ndarray) -> float:
@@ -226,11 +244,13 @@ def _symbol_report(scad_key: str, symbol: str, shape, scad_mesh: trimesh.Trimesh
     return hit[1], faced
 
 
-def _placed(name: str, symbol: PartReport, scad_mesh: trimesh.Trimesh, py_matrix: np.ndarray,
-            frame, symbol_name: str) -> PartReport:
+def _placed(
+    name: str, symbol: PartReport, scad_mesh: trimesh.Trimesh, py_matrix: np.ndarray, frame, symbol_name: str
+) -> PartReport:
     """A part's report: its symbol's figures (their worst points carried into
     the world by the Python matrix) and the placement figure: the farthest
     any vertex of the symbol lies between OpenSCAD's placement and Python's."""
+
     def carried(f: Figure) -> Figure:
         where = None if f.where is None else point(py_matrix[:3, :3] @ f.where + py_matrix[:3, 3])
         return Figure(f.name, f.value, f.tolerance, where, f.kind)  # no other: nearest point of the other mesh
@@ -245,8 +265,9 @@ def _placed(name: str, symbol: PartReport, scad_mesh: trimesh.Trimesh, py_matrix
         b = v @ py_matrix[:3, :3].T + py_matrix[:3, 3]
         d = np.linalg.norm(a - b, axis=1)
         w = int(np.argmax(d))
-        figures.append(Figure(PLACEMENT_FIGURE, float(d[w]), placement_tolerance(b), point(b[w]),
-                              "placement", point(a[w])))
+        figures.append(
+            Figure(PLACEMENT_FIGURE, float(d[w]), placement_tolerance(b), point(b[w]), "placement", point(a[w]))
+        )
     return PartReport(name, figures, symbol.vertices, symbol.samples, symbol.kinds)
 
 

@@ -194,8 +194,20 @@ def animated_trees(scad: Path | str, steps: int, params: Mapping[str, float | bo
         set_file = Path(work) / "pose.json"
         set_file.write_text(json.dumps({"fileFormatVersion": "1", "parameterSets": {"armature": checked}}))
         out = Path(work) / "frame.csg"
-        cmd = [openscad.find().path, "--hardwarnings", "-p", str(set_file), "-P", "armature", "-o", str(out),
-               "--animate", str(steps), openscad.CAMERA, str(scad)]
+        cmd = [
+            openscad.find().path,
+            "--hardwarnings",
+            "-p",
+            str(set_file),
+            "-P",
+            "armature",
+            "-o",
+            str(out),
+            "--animate",
+            str(steps),
+            openscad.CAMERA,
+            str(scad),
+        ]
         openscad._execute(cmd, openscad.DEFAULT_TIMEOUT, scad)
         texts = []
         for i in range(steps):

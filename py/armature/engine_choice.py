@@ -108,8 +108,11 @@ def _note_once(choice: Choice, missing: list[Missing]) -> None:
             return
         _noted.add("cgal")
     why = "; ".join(m.reason for m in missing if m.kind == "wasm") or "no engine with the Manifold backend"
-    print(f"armature: rendering meshes with {choice.describe()}, the slow engine ({why}); "
-          "`make setup` installs the fast one (OpenSCAD 2025.01.19 with Manifold, under Node)", file=sys.stderr)
+    print(
+        f"armature: rendering meshes with {choice.describe()}, the slow engine ({why}); "
+        "`make setup` installs the fast one (OpenSCAD 2025.01.19 with Manifold, under Node)",
+        file=sys.stderr,
+    )
 
 
 def choose(output: str = "mesh", *, note: bool = True) -> Choice:
@@ -131,17 +134,21 @@ def choose(output: str = "mesh", *, note: bool = True) -> Choice:
     if output == "png":
         gl = [e for e in engines if e.gl]
         if not gl:
-            raise OpenSCADError("rendering a PNG needs a native OpenSCAD with OpenGL (`make setup` installs "
-                                f"Debian's openscad); found only {', '.join(e.describe() for e in engines)}")
+            raise OpenSCADError(
+                "rendering a PNG needs a native OpenSCAD with OpenGL (`make setup` installs "
+                f"Debian's openscad); found only {', '.join(e.describe() for e in engines)}"
+            )
         engine = gl[0]
         return Choice(engine, "manifold" if want == "manifold" and engine.manifold else "cgal")
     with_manifold = [e for e in engines if e.manifold]
     if want == "manifold":
         if not with_manifold:
             why = "; ".join(m.reason for m in missing if m.kind == "wasm")
-            raise OpenSCADError(f"the manifold engine was asked for, but no OpenSCAD here has the Manifold backend "
-                                f"({', '.join(e.describe() for e in engines)} has CGAL only"
-                                f"{'; ' + why if why else ''})")
+            raise OpenSCADError(
+                f"the manifold engine was asked for, but no OpenSCAD here has the Manifold backend "
+                f"({', '.join(e.describe() for e in engines)} has CGAL only"
+                f"{'; ' + why if why else ''})"
+            )
         return Choice(with_manifold[0], "manifold")
     if want == "cgal":
         native = [e for e in engines if e.kind == "native"]
@@ -172,19 +179,26 @@ def report() -> dict:
             renders[output] = {"engine": c.engine.as_dict(), "backend": c.backend, "describe": c.describe()}
         except OpenSCADError as exc:
             renders[output] = {"error": str(exc)}
-    return {"forced": forced(), "engines": [e.as_dict() for e in engines],
-            "missing": [asdict(m) for m in missing], "renders": renders}
+    return {
+        "forced": forced(),
+        "engines": [e.as_dict() for e in engines],
+        "missing": [asdict(m) for m in missing],
+        "renders": renders,
+    }
 
 
 def format_report(data: dict) -> str:
     """:func:`report` as text."""
     rows = [f"{'engine':<8}{'version':<12}{'backends':<16}{'png':<5}{'3mf':<5}command"]
     for e in data["engines"]:
-        rows.append(f"{e['kind']:<8}{e['version']:<12}{', '.join(e['backends']):<16}{'yes' if e['png'] else 'no':<5}"
-                    f"{'yes' if e['3mf'] else 'no':<5}{' '.join(e['command'])}")
+        rows.append(
+            f"{e['kind']:<8}{e['version']:<12}{', '.join(e['backends']):<16}{'yes' if e['png'] else 'no':<5}"
+            f"{'yes' if e['3mf'] else 'no':<5}{' '.join(e['command'])}"
+        )
     for m in data["missing"]:
-        rows.append(f"{m['kind']:<8}{'-':<12}{'-':<16}{'-':<5}{'-':<5}not found: {m['reason']} "
-                    "(`make setup` installs it)")
+        rows.append(
+            f"{m['kind']:<8}{'-':<12}{'-':<16}{'-':<5}{'-':<5}not found: {m['reason']} (`make setup` installs it)"
+        )
     rows.append("")
     forced_by = f" (forced: {data['forced']})" if data["forced"] else ""
     for output, label in (("mesh", "meshes (STL, 3MF)"), ("csg", "CSG tree"), ("png", "pictures (PNG)")):

@@ -96,6 +96,7 @@ def deflection(linear: float | None) -> tuple[float, float]:
         return EXPORT_DEFLECTION
     return linear, COARSE_ANGULAR if linear >= EXPORT_DEFLECTION[0] else ANGULAR_TOLERANCE
 
+
 DEFAULT_FORMATS = ("stl", "3mf")
 """What ``armature export`` and ``make export`` write unless told otherwise."""
 MAKES = {"openscad": ("stl", "3mf"), "build123d": ("stl", "3mf", "step", "glb")}
@@ -125,9 +126,13 @@ def parse_formats(text: str) -> tuple[str, ...]:
     return tuple(f for f in FORMATS if f in asked)
 
 
-def export_paths(model: str, pose: str, out_dir: Path | str | None = None,
-                 formats: tuple[str, ...] = DEFAULT_FORMATS,
-                 implementations: tuple[str, ...] = IMPLEMENTATIONS) -> list[Path]:
+def export_paths(
+    model: str,
+    pose: str,
+    out_dir: Path | str | None = None,
+    formats: tuple[str, ...] = DEFAULT_FORMATS,
+    implementations: tuple[str, ...] = IMPLEMENTATIONS,
+) -> list[Path]:
     """The files :func:`export` writes for ``model`` in ``pose``."""
     out = Path(out_dir) if out_dir is not None else paths.EXPORTS_DIR
     return [out / export_name(model, pose, i, e) for i in implementations for e in formats if e in MAKES[i]]
@@ -179,8 +184,9 @@ def plan(pose_name: str, model: str | None = None, poses_file: Path | str | None
     return jobs
 
 
-def export_openscad(job: Plan, out_dir: Path, root: Node | None = None,
-                    formats: tuple[str, ...] = DEFAULT_FORMATS) -> list[Path]:
+def export_openscad(
+    job: Plan, out_dir: Path, root: Node | None = None, formats: tuple[str, ...] = DEFAULT_FORMATS
+) -> list[Path]:
     """OpenSCAD's STL of the whole posed model and 3MF of its parts, made of its symbols.
 
     Each node's mesh is OpenSCAD's own mesh of the node's symbol (its shape
@@ -219,8 +225,15 @@ memory, unfinished, so a larger model or scene whose instances meet is
 refused."""
 
 
-def _write_meshes(job: Plan, out_dir: Path, implementation: str, formats: tuple[str, ...], root: Node,
-                  world: dict[str, np.ndarray], symbol_mesh: Callable[[str], Mesh]) -> list[Path]:
+def _write_meshes(
+    job: Plan,
+    out_dir: Path,
+    implementation: str,
+    formats: tuple[str, ...],
+    root: Node,
+    world: dict[str, np.ndarray],
+    symbol_mesh: Callable[[str], Mesh],
+) -> list[Path]:
     """Write the STL (the union of the placed symbol meshes, streamed) and
     the 3MF (one named, coloured object per part) of one implementation,
     each through a temporary, in canonical form.
@@ -237,9 +250,14 @@ def _write_meshes(job: Plan, out_dir: Path, implementation: str, formats: tuple[
     lay = layout.layout(root, world, lambda s: mesh(s).bounds)
     if len(lay.groups) == 1 and len(lay.groups[0]) > MAX_EXPORT_PARTS:
         count = job.pose.get("count")
-        raise poses.PoseError(job.poses_file, f"that makes {len(drawn)} parts unioned whole (its instances meet); "
-                              f"an export unions at most {MAX_EXPORT_PARTS} whole", job.pose_name,
-                              "count" if count is not None else None, int(count) if count is not None else None)
+        raise poses.PoseError(
+            job.poses_file,
+            f"that makes {len(drawn)} parts unioned whole (its instances meet); "
+            f"an export unions at most {MAX_EXPORT_PARTS} whole",
+            job.pose_name,
+            "count" if count is not None else None,
+            int(count) if count is not None else None,
+        )
     label = f"{job.model} {job.pose_name} ({implementation})"
     written: list[Path] = []
     if "stl" in formats:
@@ -252,20 +270,30 @@ def _write_meshes(job: Plan, out_dir: Path, implementation: str, formats: tuple[
         three_mf = out_dir / export_name(job.model, job.pose_name, implementation, "3mf")
         with atomic_target(three_mf) as tmp:
             if len(drawn) <= MESH_PARTS:
-                threemf.write(tmp, ((n.name, n.color, posed.place(mesh(n.symbol), world[n.name])) for n in drawn),
-                              [n.symbol for n in drawn])
+                threemf.write(
+                    tmp,
+                    ((n.name, n.color, posed.place(mesh(n.symbol), world[n.name])) for n in drawn),
+                    [n.symbol for n in drawn],
+                )
             else:
-                threemf.write_components(tmp, {(n.symbol, n.color): mesh(n.symbol) for n in drawn},
-                                         [(n.name, (n.symbol, n.color), world[n.name]) for n in drawn])
+                threemf.write_components(
+                    tmp,
+                    {(n.symbol, n.color): mesh(n.symbol) for n in drawn},
+                    [(n.name, (n.symbol, n.color), world[n.name]) for n in drawn],
+                )
         canonical.rewrite(three_mf, meshes=False)  # meshes and STL are canonical as written (armature.posed)
         written.append(three_mf)
     return written
 
 
-def export_build123d(job: Plan, out_dir: Path, root: Node | None = None,
-                     formats: tuple[str, ...] = DEFAULT_FORMATS,
-                     deflection: tuple[float, float] = EXPORT_DEFLECTION,
-                     checkpoint: Callable[[], None] = atomic.check) -> list[Path]:
+def export_build123d(
+    job: Plan,
+    out_dir: Path,
+    root: Node | None = None,
+    formats: tuple[str, ...] = DEFAULT_FORMATS,
+    deflection: tuple[float, float] = EXPORT_DEFLECTION,
+    checkpoint: Callable[[], None] = atomic.check,
+) -> list[Path]:
     """build123d's STL (the whole posed model), 3MF (one named, coloured object
     per part) and STEP (the exact solids, nested as the tree).
 
@@ -291,8 +319,15 @@ def export_build123d(job: Plan, out_dir: Path, root: Node | None = None,
     written: list[Path] = []
     mesh_formats = tuple(f for f in formats if f in ("stl", "3mf"))
     if mesh_formats:
-        written += _write_meshes(job, out_dir, "build123d", mesh_formats, root, world,
-                                 lambda s: _after(checkpoint, symbols.build123d_mesh, job.model, s, root, deflection))
+        written += _write_meshes(
+            job,
+            out_dir,
+            "build123d",
+            mesh_formats,
+            root,
+            world,
+            lambda s: _after(checkpoint, symbols.build123d_mesh, job.model, s, root, deflection),
+        )
     if "step" in formats:
         from armature.step import write_step
 
@@ -310,10 +345,13 @@ def _after(checkpoint: Callable[[], None], work: Callable, *args):
     return work(*args)
 
 
-def export(job: Plan, out_dir: Path | str | None = None,
-           implementations: tuple[str, ...] = IMPLEMENTATIONS,
-           formats: tuple[str, ...] = DEFAULT_FORMATS,
-           deflection: tuple[float, float] = EXPORT_DEFLECTION) -> list[Path]:
+def export(
+    job: Plan,
+    out_dir: Path | str | None = None,
+    implementations: tuple[str, ...] = IMPLEMENTATIONS,
+    formats: tuple[str, ...] = DEFAULT_FORMATS,
+    deflection: tuple[float, float] = EXPORT_DEFLECTION,
+) -> list[Path]:
     """Write the files of one checked job; OpenSCAD runs while build123d works.
 
     All or nothing: the files are made in a work folder inside ``out_dir``
@@ -337,8 +375,11 @@ def export(job: Plan, out_dir: Path | str | None = None,
     written: list[Path] = []
     scad_formats = tuple(f for f in formats if f in MAKES["openscad"])
     with atomic.batch(out) as work, ThreadPoolExecutor(max_workers=1) as pool:
-        scad_future = pool.submit(export_openscad, job, work, root, scad_formats) \
-            if "openscad" in implementations and scad_formats else None
+        scad_future = (
+            pool.submit(export_openscad, job, work, root, scad_formats)
+            if "openscad" in implementations and scad_formats
+            else None
+        )
 
         def checkpoint() -> None:
             """Stop build123d's side at its next symbol once told to or once OpenSCAD's failed."""

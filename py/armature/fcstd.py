@@ -46,6 +46,7 @@ import tempfile
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -142,8 +143,9 @@ def _number(v: float) -> str:
     return f"({text})" if text.startswith("-") else text
 
 
-def frames_of(node: Node, joint_expr: Callable[[Joint], str | None],
-              scaled: Mapping[int, str] | None = None) -> list[Frame]:
+def frames_of(
+    node: Node, joint_expr: Callable[[Joint], str | None], scaled: Mapping[int, str] | None = None
+) -> list[Frame]:
     """The FreeCAD placements of ``node``'s chain, parent side first; their
     product is the node's ``M_local``.
 
@@ -160,12 +162,12 @@ def frames_of(node: Node, joint_expr: Callable[[Joint], str | None],
     """
     scaled = dict(scaled or {})
     groups: list[dict] = []
-    current: dict | None = None
+    current: Any = None  # the frame being made (a dict of groups'), None before the first
     for k, factor in enumerate(node.chain):
         expr = joint_expr(factor) if isinstance(factor, Joint) else None
         bound_translate = k in scaled
         if isinstance(factor, Joint) and expr is None:
-            factor = factor.place   # a joint held at its value: a fixed factor
+            factor = factor.place  # a joint held at its value: a fixed factor
         if isinstance(factor, Place) and not bound_translate:
             if current is None or current["bound"]:
                 current = {"matrix": np.eye(4), "bound": False, "exprs": {}, "axis": None, "joints": []}
@@ -173,17 +175,26 @@ def frames_of(node: Node, joint_expr: Callable[[Joint], str | None],
             current["matrix"] = current["matrix"] @ factor.matrix
             continue
         if bound_translate:  # a translation bound to the sheet: it must start a frame
-            current = {"matrix": factor.matrix.copy(), "bound": True, "exprs": {}, "axis": None, "joints": [],
-                       "translated": True}
+            assert isinstance(factor, Place), f"{node.name}: factor {k} is laid out, so it is a fixed one"
+            current = {
+                "matrix": factor.matrix.copy(),
+                "bound": True,
+                "exprs": {},
+                "axis": None,
+                "joints": [],
+                "translated": True,
+            }
             for axis, text in zip("xyz", scaled[k].split(";")):
                 current["exprs"][f".Placement.Base.{axis}"] = f"({text}) * 1 mm"
             groups.append(current)
             continue
-        joint: Joint = factor
+        assert isinstance(factor, Joint)
+        joint = factor
         m = current["matrix"] if current is not None else None
         pure_translation = m is not None and not current["bound"] and np.allclose(m[:3, :3], np.eye(3), atol=1e-12)
-        can_rotate = current is not None and (pure_translation or (current["bound"] and current["axis"] is None
-                                                                     and current.get("translated")))
+        can_rotate = current is not None and (
+            pure_translation or (current["bound"] and current["axis"] is None and current.get("translated"))
+        )
         if joint.kind == "prismatic" or not can_rotate:
             current = {"matrix": np.eye(4), "bound": True, "exprs": {}, "axis": None, "joints": []}
             groups.append(current)
@@ -244,8 +255,15 @@ class Plan:
     nodes: list[dict]
 
     def as_dict(self) -> dict:
-        return {"model": self.model, "sheet": SHEET, "header": self.header, "rows": self.rows,
-                "joint_rows": self.joint_rows, "symbols": self.symbols, "nodes": self.nodes}
+        return {
+            "model": self.model,
+            "sheet": SHEET,
+            "header": self.header,
+            "rows": self.rows,
+            "joint_rows": self.joint_rows,
+            "symbols": self.symbols,
+            "nodes": self.nodes,
+        }
 
 
 def _layout_expressions(model: str, root: Node, pose: Mapping[str, float]) -> dict[str, dict[int, str]]:
@@ -264,8 +282,9 @@ def _layout_expressions(model: str, root: Node, pose: Mapping[str, float]) -> di
         for k, (a, b) in enumerate(zip(node.chain, twin.chain)):
             if not (isinstance(a, Place) and isinstance(b, Place)) or np.allclose(a.matrix, b.matrix, atol=1e-12):
                 continue
-            if not np.allclose(a.matrix[:3, :3], b.matrix[:3, :3], atol=1e-12) or \
-                    not np.allclose(a.matrix[:3, :3], np.eye(3), atol=1e-12):
+            if not np.allclose(a.matrix[:3, :3], b.matrix[:3, :3], atol=1e-12) or not np.allclose(
+                a.matrix[:3, :3], np.eye(3), atol=1e-12
+            ):
                 raise ValueError(f"{model}: node {node.name}: spacing changes a factor that is no translation")
             per = (b.matrix[:3, 3] - a.matrix[:3, 3]) / step
             base = a.matrix[:3, 3] - per * pose["spacing"]
@@ -278,8 +297,12 @@ def _layout_expressions(model: str, root: Node, pose: Mapping[str, float]) -> di
     return out
 
 
-def plan(model: str, pose_names: list[str], poses_file: Path | str | None = None,
-         symbol_files: Mapping[str, dict] | None = None) -> Plan:
+def plan(
+    model: str,
+    pose_names: list[str],
+    poses_file: Path | str | None = None,
+    symbol_files: Mapping[str, dict] | None = None,
+) -> Plan:
     """The document of ``model`` listing ``pose_names`` (one layout).
 
     Args:
@@ -310,8 +333,9 @@ def plan(model: str, pose_names: list[str], poses_file: Path | str | None = None
             if joint.parameter in names:
                 value = first[joint.parameter] * joint.ratio
                 if not math.isclose(value, joint.value, rel_tol=1e-9, abs_tol=1e-9):
-                    raise ValueError(f"{model}: joint {joint.name} = {joint.value:g} is not "
-                                     f"{joint.ratio:g} * {joint.parameter}")
+                    raise ValueError(
+                        f"{model}: joint {joint.name} = {joint.value:g} is not {joint.ratio:g} * {joint.parameter}"
+                    )
                 cell = f"Pose.{joint.parameter}"
                 return cell if joint.ratio == 1 else f"{_number(joint.ratio)} * {cell}"
             made = driver(joint, node.name) if driver is not None else None
@@ -323,20 +347,35 @@ def plan(model: str, pose_names: list[str], poses_file: Path | str | None = None
 
     def visit(node: Node, parent: str | None) -> None:
         fr = frames_of(node, joint_expr_for(node), layout.get(node.name))
-        nodes.append({"name": node.name, "parent": parent, "symbol": node.symbol if node.drawn else None,
-                      "color": list(_rgba(node.color)),
-                      "frames": [{"label": f.label, "matrix": np.asarray(f.matrix).tolist(), "axis": f.axis,
-                                  "expressions": f.expressions} for f in fr]})
+        nodes.append(
+            {
+                "name": node.name,
+                "parent": parent,
+                "symbol": node.symbol if node.drawn else None,
+                "color": list(_rgba(node.color)),
+                "frames": [
+                    {
+                        "label": f.label,
+                        "matrix": np.asarray(f.matrix).tolist(),
+                        "axis": f.axis,
+                        "expressions": f.expressions,
+                    }
+                    for f in fr
+                ],
+            }
+        )
         for child in node.children:
             visit(child, node.name)
 
     visit(root, None)
     drawn = {n.symbol: n for n in root.walk() if n.drawn}
-    symbols = [{"name": s, "color": list(_rgba(n.color)), **(dict(symbol_files or {}).get(s, {}))}
-               for s, n in sorted(drawn.items())]
+    symbols = [
+        {"name": s, "color": list(_rgba(n.color)), **(dict(symbol_files or {}).get(s, {}))}
+        for s, n in sorted(drawn.items())
+    ]
     header = ["pose", *names]
     rows = [[name, *(table[name][p] for p in names)] for name in pose_names]
-    joint_rows = [["parameter", "minimum", "maximum", "step", "default", "description", "tab"]]
+    joint_rows: list[list] = [["parameter", "minimum", "maximum", "step", "default", "description", "tab"]]
     joint_rows += [[p.name, p.minimum, p.maximum, p.step, p.default, p.description, p.tab] for p in params]
     return Plan(model, header, rows, joint_rows, symbols, nodes)
 
@@ -358,7 +397,7 @@ def _csg_scales(text: str) -> bool:
     for lineno, line in enumerate(text.splitlines(), start=1):
         line = line.strip()
         if line.startswith("multmatrix("):
-            m = csg._matrix(line[len("multmatrix("):line.rindex(")")], lineno)
+            m = csg._matrix(line[len("multmatrix(") : line.rindex(")")], lineno)
             r = m[:3, :3]
             if not np.allclose(r @ r.T, np.eye(3), atol=1e-5):
                 return True
@@ -396,7 +435,7 @@ def symbol_files(model: str, work: Path, root: Node) -> dict[str, dict]:
                 from OCP.BRepTools import BRepTools
 
                 with atomic.target(brep) as tmp:
-                    BRepTools.Write_s(node.shape.wrapped, str(tmp))
+                    BRepTools.Write_s(node.solid.wrapped, str(tmp))
             out[symbol] = {"kind": "brep", "path": str(brep), "why": BREP_WHY}
         else:
             out[symbol] = {"kind": "csg", "path": str(csg_path), "why": CSG_WHY}
@@ -404,8 +443,10 @@ def symbol_files(model: str, work: Path, root: Node) -> dict[str, dict]:
 
 
 CSG_WHY = "importCSG of OpenSCAD's CSG of the shape module: native FreeCAD features"
-BREP_WHY = ("its CSG scales a sphere (an ellipsoid), which importCSG freezes into a non-parametric B-spline "
-            "shape: the kit's exact build123d solid (OpenSCAD's own facets) stands in, as a Part::Feature")
+BREP_WHY = (
+    "its CSG scales a sphere (an ellipsoid), which importCSG freezes into a non-parametric B-spline "
+    "shape: the kit's exact build123d solid (OpenSCAD's own facets) stands in, as a Part::Feature"
+)
 
 
 # --- running FreeCAD ----------------------------------------------------------------------------------------
@@ -414,8 +455,13 @@ BREP_WHY = ("its CSG scales a sphere (an ellipsoid), which importCSG freezes int
 def freecad_env(home: Path) -> dict[str, str]:
     """The environment of a freecadcmd run: its preferences below ``home``."""
     home.mkdir(parents=True, exist_ok=True)
-    return {**os.environ, "HOME": str(home), "XDG_CONFIG_HOME": str(home / ".config"),
-            "XDG_DATA_HOME": str(home / ".local"), "XDG_CACHE_HOME": str(home / ".cache")}
+    return {
+        **os.environ,
+        "HOME": str(home),
+        "XDG_CONFIG_HOME": str(home / ".config"),
+        "XDG_DATA_HOME": str(home / ".local"),
+        "XDG_CACHE_HOME": str(home / ".cache"),
+    }
 
 
 ERROR_WORDS = ("Traceback", "Error", "Exception", "failed", "Failed")
@@ -446,9 +492,17 @@ def run_freecad(script: str, job: dict, work: Path, timeout: float | None = None
     job_file.write_text(json.dumps({**job, "openscad_mod": [p for p in OPENSCAD_MOD if Path(p).is_dir()]}))
     env = {**freecad_env(work / "home"), "ARMATURE_FCSTD_JOB": str(job_file), "ARMATURE_FCSTD_RESULT": str(result_file)}
     try:
-        proc = subprocess.run([exe, str(Path(__file__).with_name(script))], env=env, cwd=work,
-                              capture_output=True, text=True, errors="replace", stdin=subprocess.DEVNULL, check=False,
-                              timeout=timeout if timeout is not None else TIMEOUT)
+        proc = subprocess.run(
+            [exe, str(Path(__file__).with_name(script))],
+            env=env,
+            cwd=work,
+            capture_output=True,
+            text=True,
+            errors="replace",
+            stdin=subprocess.DEVNULL,
+            check=False,
+            timeout=timeout if timeout is not None else TIMEOUT,
+        )
     except subprocess.TimeoutExpired:
         raise FreeCADError(f"freecadcmd {script} ran longer than {timeout or TIMEOUT:g} s and was stopped") from None
     log = proc.stdout + proc.stderr
@@ -458,8 +512,13 @@ def run_freecad(script: str, job: dict, work: Path, timeout: float | None = None
     return json.loads(result_file.read_text()), log
 
 
-def write(model: str, out: Path | str | None = None, poses_file: Path | str | None = None,
-          counts: list[int] | None = None, edit: Callable[[dict], None] | None = None) -> list[Path]:
+def write(
+    model: str,
+    out: Path | str | None = None,
+    poses_file: Path | str | None = None,
+    counts: list[int] | None = None,
+    edit: Callable[[dict], None] | None = None,
+) -> list[Path]:
     """Write ``model``'s FCStd document(s) into ``out`` (default ``exports/``), atomically.
 
     Args:
@@ -482,9 +541,12 @@ def write(model: str, out: Path | str | None = None, poses_file: Path | str | No
     return write_many([(model, counts)], out, poses_file, edit)[model]
 
 
-def write_many(requests: list[tuple[str, list[int] | None]], out: Path | str | None = None,
-               poses_file: Path | str | None = None,
-               edit: Callable[[dict], None] | None = None) -> dict[str, list[Path]]:
+def write_many(
+    requests: list[tuple[str, list[int] | None]],
+    out: Path | str | None = None,
+    poses_file: Path | str | None = None,
+    edit: Callable[[dict], None] | None = None,
+) -> dict[str, list[Path]]:
     """:func:`write` for several models, every document built by ONE freecadcmd run.
 
     Args:
@@ -497,7 +559,8 @@ def write_many(requests: list[tuple[str, list[int] | None]], out: Path | str | N
     folder = Path(out) if out is not None else paths.EXPORTS_DIR
     with tempfile.TemporaryDirectory(prefix="armature-fcstd-") as tmp:
         work = Path(tmp)
-        jobs, targets = [], {}
+        jobs: list[dict] = []
+        targets: dict[str, list[Path]] = {}
         for model, counts in requests:
             chosen = {c: n for c, n in layouts(model, poses_file).items() if counts is None or c in counts}
             files: dict[str, dict] | None = None
@@ -518,7 +581,7 @@ def write_many(requests: list[tuple[str, list[int] | None]], out: Path | str | N
         for job in jobs:
             made = built[job["out"]]
             add_view(Path(job["out"]), {made["symbols"][s["name"]]: s["color"] for s in job["symbols"]}, made["shown"])
-        for model, made in targets.items():
+        for made in targets.values():
             for target in made:
                 with atomic.target(target) as doc_tmp:
                     shutil.copyfile(work / target.name, doc_tmp)
@@ -532,8 +595,10 @@ def packed_colour(rgba: tuple[float, float, float, float] | list[float]) -> int:
     return (r << 24) | (g << 16) | (b << 8) | (255 - a)
 
 
-CAMERA = ("OrthographicCamera {\n  viewportMapping ADJUST_CAMERA\n  position 0 0 1\n  orientation 0 0 1  0\n"
-          "  aspectRatio 1\n  focalDistance 5\n  height 4.1421356\n\n}\n")
+CAMERA = (
+    "OrthographicCamera {\n  viewportMapping ADJUST_CAMERA\n  position 0 0 1\n  orientation 0 0 1  0\n"
+    "  aspectRatio 1\n  focalDistance 5\n  height 4.1421356\n\n}\n"
+)
 """The camera FreeCAD 0.20's GUI writes for a new document (its reader wants one)."""
 
 
@@ -553,26 +618,34 @@ def add_view(document: Path, colours: Mapping[str, tuple[float, float, float, fl
     from xml.sax.saxutils import quoteattr
 
     def visible(on: bool) -> str:
-        return (f'                <Property name="Visibility" type="App::PropertyBool" status="1">\n'
-                f'                    <Bool value="{"true" if on else "false"}"/>\n'
-                f'                </Property>\n')
+        return (
+            f'                <Property name="Visibility" type="App::PropertyBool" status="1">\n'
+            f'                    <Bool value="{"true" if on else "false"}"/>\n'
+            f"                </Property>\n"
+        )
 
     providers = "".join(
         f'        <ViewProvider name={quoteattr(name)} expanded="0">\n'
         f'            <Properties Count="2" TransientCount="0">\n'
         f'                <Property name="ShapeColor" type="App::PropertyColor" status="1">\n'
         f'                    <PropertyColor value="{packed_colour(rgba)}"/>\n'
-        f'                </Property>\n{visible(False)}'
-        f'            </Properties>\n'
-        f'        </ViewProvider>\n' for name, rgba in colours.items())
+        f"                </Property>\n{visible(False)}"
+        f"            </Properties>\n"
+        f"        </ViewProvider>\n"
+        for name, rgba in colours.items()
+    )
     providers += "".join(
         f'        <ViewProvider name={quoteattr(name)} expanded="0">\n'
         f'            <Properties Count="1" TransientCount="0">\n{visible(True)}'
-        f'            </Properties>\n'
-        f'        </ViewProvider>\n' for name in shown)
-    xml = ("<?xml version='1.0' encoding='utf-8'?>\n<Document SchemaVersion=\"1\" HasExpansion=\"1\">\n    <Expand />\n"
-           f'    <ViewProviderData Count="{len(colours) + len(shown)}">\n{providers}    </ViewProviderData>\n'
-           f'    <Camera settings={quoteattr(CAMERA)}/>\n</Document>\n')
+        f"            </Properties>\n"
+        f"        </ViewProvider>\n"
+        for name in shown
+    )
+    xml = (
+        "<?xml version='1.0' encoding='utf-8'?>\n<Document SchemaVersion=\"1\" HasExpansion=\"1\">\n    <Expand />\n"
+        f'    <ViewProviderData Count="{len(colours) + len(shown)}">\n{providers}    </ViewProviderData>\n'
+        f"    <Camera settings={quoteattr(CAMERA)}/>\n</Document>\n"
+    )
     with zipfile.ZipFile(document, "a", compression=zipfile.ZIP_DEFLATED) as z:
         if "GuiDocument.xml" not in z.namelist():
             z.writestr("GuiDocument.xml", xml)
@@ -605,8 +678,12 @@ def probe(documents: list[dict], timeout: float | None = None) -> tuple[dict, st
     return result, log
 
 
-def placement_errors(model: str, reported: dict, poses_file: Path | str | None = None,
-                     table: Mapping[str, Mapping[str, float]] | None = None) -> list[str]:
+def placement_errors(
+    model: str,
+    reported: dict,
+    poses_file: Path | str | None = None,
+    table: Mapping[str, Mapping[str, float]] | None = None,
+) -> list[str]:
     """Where FreeCAD's global placements differ from the tree's world matrices.
 
     Args:
@@ -632,8 +709,10 @@ def placement_errors(model: str, reported: dict, poses_file: Path | str | None =
                 continue
             off = float(np.abs(got - m).max())
             if off > PLACEMENT_MM:
-                out.append(f"{model} {pose_name}: part {name} is off by {off:.3g} (FreeCAD's global placement "
-                           f"against the tree's world matrix)")
+                out.append(
+                    f"{model} {pose_name}: part {name} is off by {off:.3g} (FreeCAD's global placement "
+                    f"against the tree's world matrix)"
+                )
     return out
 
 

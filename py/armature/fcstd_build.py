@@ -103,7 +103,7 @@ def _symbol(doc, sym, group):
         shape.read(sym["path"])
         obj = doc.addObject("Part::Feature", f"{sym['name']}_symbol")
         obj.Shape = shape
-        obj.Visibility = False   # shown by its links, where the nodes put it
+        obj.Visibility = False  # shown by its links, where the nodes put it
     else:
         import importCSG
 
@@ -191,16 +191,22 @@ def build(job):
     doc.recompute()
     doc.saveAs(job["out"])
     shown = [o.Name for o in doc.Objects if o.TypeId in ("App::Part", "App::Link")]
-    result = {"aliases": aliases, "shown": shown, "symbols": {name: obj.Name for name, obj in symbols.items()},
-              "objects": len(doc.Objects), "links": links, "build_s": built - started,
-              "save_s": time.time() - built}
+    result = {
+        "aliases": aliases,
+        "shown": shown,
+        "symbols": {name: obj.Name for name, obj in symbols.items()},
+        "objects": len(doc.Objects),
+        "links": links,
+        "build_s": built - started,
+        "save_s": time.time() - built,
+    }
     App.closeDocument(doc.Name)
     return result
 
 
 try:
     main()
-except BaseException:  # noqa: BLE001 - any failure: its traceback, then exit 1
+except BaseException:
     import traceback
 
     traceback.print_exc()

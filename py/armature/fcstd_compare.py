@@ -10,7 +10,7 @@ the comparison's own figures against OpenSCAD's, as
 their names; "build123d" in them is the exact side, FreeCAD's solid here):
 
 - the symbol, once: OpenSCAD's mesh of its shape module against FreeCAD's
-  solid (:func:`armature.compare.compare_shape`: both surface figures and
+  solid (:func:`armature.surfaces.compare_shape`: both surface figures and
   the symmetric difference, each point held to its face's tolerance);
 - the placement, per part and pose: the farthest any vertex of the symbol
   lies between OpenSCAD's world matrix (its CSG tree) and FreeCAD's global
@@ -29,15 +29,14 @@ from pathlib import Path
 
 import numpy as np
 
-from armature import fcstd, poses
+from armature import fcstd, poses, surfaces
+from armature.figures import PLACEMENT_FIGURE, SURFACE_FIGURES, VOLUME_FIGURE, Figure, PartReport, Report, point
 
 
 def _failed(node: str, why: str):
     """A part that cannot be compared: every figure NaN (a mismatch), ``why`` on its placement."""
-    from armature import compare
-
-    figures = [compare.Figure(n, math.nan, 0.0) for n in (*compare.SURFACE_FIGURES, compare.VOLUME_FIGURE)]
-    return compare.PartReport(node, [*figures, compare.Figure(compare.PLACEMENT_FIGURE, math.nan, 0.0, None, why)])
+    failed = [Figure(n, math.nan, 0.0) for n in (*SURFACE_FIGURES, VOLUME_FIGURE)]
+    return PartReport(node, [*failed, Figure(PLACEMENT_FIGURE, math.nan, 0.0, None, why)])
 
 
 def load_brep(path: Path | str):
@@ -63,14 +62,16 @@ def symbol_report(model: str, symbol: str, brep: Path | str):
     """OpenSCAD's mesh of ``symbol`` against FreeCAD's solid of it, in the symbol's frame."""
     import hashlib
 
-    from armature import compare, symbols
+    from armature import symbols
 
     scad = symbols.openscad_symbol(model, symbol)
-    drawn = hashlib.sha256(np.ascontiguousarray(scad.vertices, dtype=float).tobytes()
-                           + np.ascontiguousarray(scad.faces, dtype=np.int64).tobytes())
+    drawn = hashlib.sha256(
+        np.ascontiguousarray(scad.vertices, dtype=float).tobytes()
+        + np.ascontiguousarray(scad.faces, dtype=np.int64).tobytes()
+    )
     key = (drawn.hexdigest(), hashlib.sha256(Path(brep).read_bytes()).hexdigest())
     if key not in _SYMBOLS:
-        _SYMBOLS[key] = compare.compare_shape(symbol, scad, load_brep(brep))
+        _SYMBOLS[key] = surfaces.compare_shape(symbol, scad, load_brep(brep))
     return _SYMBOLS[key]
 
 
@@ -81,8 +82,7 @@ def _placement_figure(vertices: np.ndarray, scad: np.ndarray, freecad: np.ndarra
     b = vertices @ freecad[:3, :3].T + freecad[:3, 3]
     d = np.linalg.norm(a - b, axis=1)
     w = int(np.argmax(d))
-    return compare.Figure(compare.PLACEMENT_FIGURE, float(d[w]), compare.placement_tolerance(b),
-                          tuple(float(c) for c in b[w]), "placement", tuple(float(c) for c in a[w]))
+    return Figure(PLACEMENT_FIGURE, float(d[w]), compare.placement_tolerance(b), point(b[w]), "placement", point(a[w]))
 
 
 def pose_report(model: str, pose_name: str, reported: dict, pose: Mapping[str, float]):
@@ -96,9 +96,9 @@ def pose_report(model: str, pose_name: str, reported: dict, pose: Mapping[str, f
         pose: the pose's values, checked (for OpenSCAD's tree).
 
     Returns:
-        An :class:`armature.compare.Report` (no whole).
+        An :class:`armature.figures.Report` (no whole).
     """
-    from armature import compare, csg, symbols
+    from armature import csg, symbols
 
     seen = reported["poses"][pose_name]
     frames = csg.node_frames(model, pose)
@@ -111,22 +111,25 @@ def pose_report(model: str, pose_name: str, reported: dict, pose: Mapping[str, f
         figures: list = []
         frame = frames.get(node)
         if target not in breps or frame is None or frame.symbol != symbol:
-            why = "no such node in OpenSCAD's tree" if frame is None else \
-                f"FreeCAD shows {target!r} where OpenSCAD draws {frame.symbol!r}"
+            why = (
+                "no such node in OpenSCAD's tree"
+                if frame is None
+                else f"FreeCAD shows {target!r} where OpenSCAD draws {frame.symbol!r}"
+            )
             parts.append(_failed(node, why))
             continue
         sym = symbol_report(model, symbol, breps[target]["path"])
         world = seen["links"][link]
         for f in sym.figures:
-            where = None if f.where is None else tuple(float(c) for c in world[:3, :3] @ f.where + world[:3, 3])
-            figures.append(compare.Figure(f.name, f.value, f.tolerance, where, f.kind))
+            where = None if f.where is None else point(world[:3, :3] @ f.where + world[:3, 3])
+            figures.append(Figure(f.name, f.value, f.tolerance, where, f.kind))
         vertices = np.asarray(symbols.openscad_symbol(model, symbol).vertices, dtype=float)
         figures.append(_placement_figure(vertices, frame.matrix, world))
-        parts.append(compare.PartReport(node, figures, sym.vertices, sym.samples, sym.kinds))
+        parts.append(PartReport(node, figures, sym.vertices, sym.samples, sym.kinds))
     drawn = {f.name for f in frames.values() if f"{f.symbol}_shape" in breps}
     for missing in sorted(drawn - {p.name for p in parts}):
         parts.append(_failed(missing, "FreeCAD shows nothing for this node"))
-    return compare.Report(model, f"{pose_name} (freecad)", parts, None)
+    return Report(model, f"{pose_name} (freecad)", parts, None)
 
 
 def compare_freecad(model: str, pose_names: list[str], poses_file: Path | str | None = None) -> list:

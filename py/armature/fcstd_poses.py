@@ -19,6 +19,7 @@ import json
 import re
 import zipfile
 from pathlib import Path
+from typing import Any
 from xml.etree import ElementTree
 
 from armature import atomic, joints, paths, poses
@@ -92,8 +93,9 @@ def read(model: str, path: Path | str) -> dict[str, poses.Pose]:
         if col == 0:
             continue
         if name not in params:
-            raise poses.PoseError(path, f"{SHEET}.{address}: the column {name!r} is no parameter of {model} "
-                                        f"(it has: {', '.join(params)})")
+            raise poses.PoseError(
+                path, f"{SHEET}.{address}: the column {name!r} is no parameter of {model} (it has: {', '.join(params)})"
+            )
         if name in columns.values():
             raise poses.PoseError(path, f"{SHEET}.{address}: the column {name!r} appears twice")
         columns[col] = name
@@ -164,8 +166,11 @@ def merge(model: str, read_poses: dict[str, poses.Pose], target: Path | str | No
         PoseError: the merged file is refused (the old one is left as it was).
     """
     target = Path(target) if target is not None else paths.pose_file(model)
-    doc = json.loads(target.read_text(encoding="utf-8")) if target.exists() else \
-        {"fileFormatVersion": "1", "parameterSets": {}}
+    doc: dict[str, Any] = (
+        json.loads(target.read_text(encoding="utf-8"))
+        if target.exists()
+        else {"fileFormatVersion": "1", "parameterSets": {}}
+    )
     sets = doc.setdefault("parameterSets", {})
     for name, pose in read_poses.items():
         old = sets.get(name, {})

@@ -18,13 +18,14 @@ import json
 import os
 import sys
 import time
+from typing import Any
 
 import FreeCAD as App
 
 
 def _matrix(placement):
     m = placement.toMatrix()
-    return [list(m.A[4 * i:4 * i + 4]) for i in range(4)]
+    return [list(m.A[4 * i : 4 * i + 4]) for i in range(4)]
 
 
 def _link_placement(link):
@@ -38,10 +39,16 @@ def _document(spec):
     doc = App.openDocument(spec["path"])
     opened = time.time() - started
     root = doc.getObject("Model")  # the outermost part (fcstd_build.ROOT), labelled with the model
-    objects = [{"name": o.Name, "type": o.TypeId, "label": o.Label,
-                "parent": (o.getParentGeoFeatureGroup().Label if o.getParentGeoFeatureGroup() else None)}
-               for o in doc.Objects]
-    out = {"objects": objects, "open_s": opened, "poses": {}}
+    objects = [
+        {
+            "name": o.Name,
+            "type": o.TypeId,
+            "label": o.Label,
+            "parent": (o.getParentGeoFeatureGroup().Label if o.getParentGeoFeatureGroup() else None),
+        }
+        for o in doc.Objects
+    ]
+    out: dict[str, Any] = {"objects": objects, "open_s": opened, "poses": {}}
     if root is None or not hasattr(root, "Pose"):
         return out
     out["enum"] = list(root.getEnumerationsOfProperty("Pose"))
@@ -58,12 +65,14 @@ def _document(spec):
         o["linked"] = linked.Label if linked is not None else None
     wanted = spec.get("poses")
     started = time.time()
-    for pose in (out["enum"] if wanted is None else wanted):
+    for pose in out["enum"] if wanted is None else wanted:
         root.Pose = pose
         doc.recompute()
-        out["poses"][pose] = {"chosen": root.Pose,
-                              "world": {o.Label: _matrix(o.getGlobalPlacement()) for o in parts},
-                              "links": {o.Label: _matrix(_link_placement(o)) for o in links}}
+        out["poses"][pose] = {
+            "chosen": root.Pose,
+            "world": {o.Label: _matrix(o.getGlobalPlacement()) for o in parts},
+            "links": {o.Label: _matrix(_link_placement(o)) for o in links},
+        }
     out["poses_s"] = time.time() - started
     if spec.get("breps"):
         group = doc.getObject("Symbols")
@@ -71,8 +80,7 @@ def _document(spec):
         for sym in group.Group if group is not None else []:
             path = os.path.join(spec["breps"], f"{sym.Label}.brep")
             sym.Shape.exportBrep(path)
-            out["breps"][sym.Label] = {"path": path, "type": sym.TypeId,
-                                       "source": getattr(sym, "ArmatureSource", "")}
+            out["breps"][sym.Label] = {"path": path, "type": sym.TypeId, "source": getattr(sym, "ArmatureSource", "")}
     App.closeDocument(doc.Name)
     return out
 
@@ -87,7 +95,7 @@ def main():
 
 try:
     main()
-except BaseException:  # noqa: BLE001 - any failure: its traceback, then exit 1
+except BaseException:
     import traceback
 
     traceback.print_exc()

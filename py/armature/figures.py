@@ -69,9 +69,15 @@ class Figure:
         return self.value / self.tolerance if self.tolerance > 0 else math.inf
 
     def as_dict(self) -> dict:
-        return {"name": self.name, "value": self.value, "tolerance": self.tolerance, "ok": self.ok,
-                "where": list(self.where) if self.where is not None else None, "kind": self.kind,
-                "other": list(self.other) if self.other is not None else None}
+        return {
+            "name": self.name,
+            "value": self.value,
+            "tolerance": self.tolerance,
+            "ok": self.ok,
+            "where": list(self.where) if self.where is not None else None,
+            "kind": self.kind,
+            "other": list(self.other) if self.other is not None else None,
+        }
 
 
 @dataclass
@@ -95,8 +101,14 @@ class KindRow:
     ok: bool
 
     def as_dict(self) -> dict:
-        return {"direction": self.direction, "kind": self.kind, "samples": self.samples,
-                "largest": self.largest, "tolerance": list(self.tolerance), "ok": self.ok}
+        return {
+            "direction": self.direction,
+            "kind": self.kind,
+            "samples": self.samples,
+            "largest": self.largest,
+            "tolerance": list(self.tolerance),
+            "ok": self.ok,
+        }
 
 
 @dataclass
@@ -158,7 +170,6 @@ class PartReport:
 # the cap planes it spills over), a joint off as the millimetres it moves a vertex.
 
 INDENT = "    "
-
 
 
 def _mm(value: float) -> str:
@@ -247,10 +258,15 @@ class Report:
         return out
 
     def as_dict(self) -> dict:
-        return {"model": self.model, "pose": self.pose, "ok": self.ok, "failed": self.failed,
-                "parts": [_part_dict(p) for p in self.parts],
-                "whole": _part_dict(self.whole) if self.whole else None,
-                "tolerance_per_face_kind": list(self.face_kinds())}
+        return {
+            "model": self.model,
+            "pose": self.pose,
+            "ok": self.ok,
+            "failed": self.failed,
+            "parts": [_part_dict(p) for p in self.parts],
+            "whole": _part_dict(self.whole) if self.whole else None,
+            "tolerance_per_face_kind": list(self.face_kinds()),
+        }
 
     def face_kinds(self) -> list[dict]:
         """Over every part (not the whole): per face kind, the samples, the
@@ -258,8 +274,9 @@ class Report:
         merged: dict[str, dict] = {}
         for p in self.parts:
             for r in p.kinds:
-                m = merged.setdefault(r.kind, {"kind": r.kind, "samples": 0, "largest": 0.0,
-                                               "tolerance": [math.inf, 0.0], "ok": True})
+                m = merged.setdefault(
+                    r.kind, {"kind": r.kind, "samples": 0, "largest": 0.0, "tolerance": [math.inf, 0.0], "ok": True}
+                )
                 m["samples"] += r.samples
                 m["largest"] = max(m["largest"], r.largest)
                 m["tolerance"] = [min(m["tolerance"][0], r.tolerance[0]), max(m["tolerance"][1], r.tolerance[1])]
@@ -270,31 +287,47 @@ class Report:
         """The report as text: one row per part (its worst surface distance
         and its symmetric difference), the whole model's figures, and the
         tolerance per face kind."""
-        rows = [f"{self.model} {self.pose}: {'PASS' if self.ok else 'FAIL'}",
-                f"{'part':<22}{'surface mm':>11}{'tolerance':>11}  {'held by':<27}{'sym diff mm3':>13}"
-                f"{'bound':>10}  result"]
+        rows = [
+            f"{self.model} {self.pose}: {'PASS' if self.ok else 'FAIL'}",
+            f"{'part':<22}{'surface mm':>11}{'tolerance':>11}  {'held by':<27}{'sym diff mm3':>13}"
+            f"{'bound':>10}  result",
+        ]
         for p in self.parts:
             d, v = p.distance, p.figure(VOLUME_FIGURE)
-            rows.append(f"{p.name:<22}{d.value:>11.5f}{d.tolerance:>11.5f}  {d.kind or '-':<27}{v.value:>13.3f}"
-                        f"{v.tolerance:>10.3f}  {'ok' if p.ok else 'MISMATCH: ' + ', '.join(p.failed_figures)}")
+            rows.append(
+                f"{p.name:<22}{d.value:>11.5f}{d.tolerance:>11.5f}  {d.kind or '-':<27}{v.value:>13.3f}"
+                f"{v.tolerance:>10.3f}  {'ok' if p.ok else 'MISMATCH: ' + ', '.join(p.failed_figures)}"
+            )
             rows.extend(failure_lines(p))  # each failing figure: value > tolerance, and what held it
         if self.whole is not None:
             rows.append(f"{self.whole.name}:")
             for f in self.whole.figures:
-                rows.append(f"  {f.name:<30}{f.value:>11.5f}  <= {f.tolerance:<11.5f} {f.kind or '-':<27}"
-                            f"{'ok' if f.ok else 'MISMATCH'}")
+                rows.append(
+                    f"  {f.name:<30}{f.value:>11.5f}  <= {f.tolerance:<11.5f} {f.kind or '-':<27}"
+                    f"{'ok' if f.ok else 'MISMATCH'}"
+                )
             if not self.whole.ok and failing_kinds(self.whole):
-                rows.append(INDENT + "out of tolerance: " + ", ".join(
-                    f"{k} {d:.5f}" for k, d, _, _ in failing_kinds(self.whole)))
+                rows.append(
+                    INDENT
+                    + "out of tolerance: "
+                    + ", ".join(f"{k} {d:.5f}" for k, d, _, _ in failing_kinds(self.whole))
+                )
         rows.append("tolerance per face kind (parts):")
         for k in self.face_kinds():
             lo, hi = k["tolerance"]
             span = f"{lo:.4f}" if abs(hi - lo) < 5e-5 else f"{lo:.4f}-{hi:.4f}"
-            rows.append(f"  {k['kind']:<28}{span:>15} mm  largest distance {k['largest']:.5f}  "
-                        f"({k['samples']} samples)")
+            rows.append(
+                f"  {k['kind']:<28}{span:>15} mm  largest distance {k['largest']:.5f}  ({k['samples']} samples)"
+            )
         return "\n".join(rows)
 
 
 def _part_dict(p: PartReport) -> dict:
-    return {"name": p.name, "ok": p.ok, "vertices": list(p.vertices), "samples": list(p.samples),
-            "figures": [f.as_dict() for f in p.figures], "kinds": [k.as_dict() for k in p.kinds]}
+    return {
+        "name": p.name,
+        "ok": p.ok,
+        "vertices": list(p.vertices),
+        "samples": list(p.samples),
+        "figures": [f.as_dict() for f in p.figures],
+        "kinds": [k.as_dict() for k in p.kinds],
+    }

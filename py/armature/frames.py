@@ -213,8 +213,9 @@ class Joint:
         return Location(TopLoc_Location(trsf))
 
 
-def turn(name: str, value: float, axis: Sequence[float], *, parameter: str = "", ratio: float = 1.0,
-         continuous: bool = False) -> Joint:
+def turn(
+    name: str, value: float, axis: Sequence[float], *, parameter: str = "", ratio: float = 1.0, continuous: bool = False
+) -> Joint:
     """A revolute (or continuous) joint: turn by ``value`` degrees about ``axis``."""
     return Joint(name, "continuous" if continuous else "revolute", _axis(axis), float(value), parameter, ratio)
 

@@ -95,11 +95,13 @@ def matrix_quaternion(r: np.ndarray) -> np.ndarray:
 def quaternion_matrix(q) -> np.ndarray:
     """The rotation matrix of a quaternion (x, y, z, w), (3, 3) float."""
     x, y, z, w = np.asarray(q, dtype=float) / np.linalg.norm(q)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 class _Buffer:
@@ -110,8 +112,7 @@ class _Buffer:
         self.views: list[dict[str, Any]] = []
         self.accessors: list[dict[str, Any]] = []
 
-    def add(self, array: np.ndarray, kind: str, component: int, target: int | None = None,
-            bounds: bool = False) -> int:
+    def add(self, array: np.ndarray, kind: str, component: int, target: int | None = None, bounds: bool = False) -> int:
         """Append ``array`` (rows of ``kind``: SCALAR, VEC3, VEC4); returns its accessor index."""
         raw = np.ascontiguousarray(array, dtype=np.float32 if component == _FLOAT else np.uint32)
         while len(self.data) % 4:
@@ -122,8 +123,12 @@ class _Buffer:
         self.data += raw.tobytes()
         self.views.append(view)
         rows = raw.reshape(len(raw), -1)
-        accessor: dict[str, Any] = {"bufferView": len(self.views) - 1, "componentType": component,
-                                    "count": len(rows), "type": kind}
+        accessor: dict[str, Any] = {
+            "bufferView": len(self.views) - 1,
+            "componentType": component,
+            "count": len(rows),
+            "type": kind,
+        }
         if bounds:
             accessor["min"] = [float(v) for v in rows.min(axis=0)]
             accessor["max"] = [float(v) for v in rows.max(axis=0)]
@@ -159,8 +164,14 @@ def _document(root: Node, model: str, buffer: _Buffer) -> tuple[dict[str, Any], 
     material_of: dict[str, int] = {}
     meshes: list[dict[str, Any]] = []
     mesh_of: dict[tuple[int, str], int] = {}
-    nodes: list[dict[str, Any]] = [{"name": root_name(model), "rotation": list(ROOT_ROTATION), "scale": list(ROOT_SCALE),
-                                    "children": [index[id(root)]]}]
+    nodes: list[dict[str, Any]] = [
+        {
+            "name": root_name(model),
+            "rotation": list(ROOT_ROTATION),
+            "scale": list(ROOT_SCALE),
+            "children": [index[id(root)]],
+        }
+    ]
     for node in tree:
         translation, rotation = _trs(node.local_matrix())
         entry: dict[str, Any] = {"name": node.name, "translation": translation, "rotation": rotation}
@@ -171,15 +182,33 @@ def _document(root: Node, model: str, buffer: _Buffer) -> tuple[dict[str, Any], 
             if key not in mesh_of:
                 if node.color not in material_of:
                     material_of[node.color] = len(materials)
-                    materials.append({"name": node.color, "pbrMetallicRoughness": {
-                        "baseColorFactor": _rgba(node.color), "metallicFactor": 0.0, "roughnessFactor": 0.8}})
+                    materials.append(
+                        {
+                            "name": node.color,
+                            "pbrMetallicRoughness": {
+                                "baseColorFactor": _rgba(node.color),
+                                "metallicFactor": 0.0,
+                                "roughnessFactor": 0.8,
+                            },
+                        }
+                    )
                 mesh = tessellate(node.shape)
                 position = buffer.add(np.asarray(mesh.vertices), "VEC3", _FLOAT, _ARRAY_BUFFER, bounds=True)
                 indices = buffer.add(np.asarray(mesh.faces).reshape(-1), "SCALAR", _UINT32, _ELEMENT_ARRAY_BUFFER)
                 mesh_of[key] = len(meshes)
-                meshes.append({"name": node.symbol, "primitives": [{
-                    "attributes": {"POSITION": position}, "indices": indices, "mode": 4,
-                    "material": material_of[node.color]}]})
+                meshes.append(
+                    {
+                        "name": node.symbol,
+                        "primitives": [
+                            {
+                                "attributes": {"POSITION": position},
+                                "indices": indices,
+                                "mode": 4,
+                                "material": material_of[node.color],
+                            }
+                        ],
+                    }
+                )
             entry["mesh"] = mesh_of[key]
         nodes.append(entry)
     doc: dict[str, Any] = {
@@ -218,8 +247,9 @@ def _animation(anim: Animation, fps: float, tree: list[Node], buffer: _Buffer) -
         for path, series, kind in (("translation", translations[:, j], "VEC3"), ("rotation", rotations[:, j], "VEC4")):
             if np.ptp(series, axis=0).max() <= 1e-9:
                 continue
-            samplers.append({"input": time_accessor, "output": buffer.add(series, kind, _FLOAT),
-                             "interpolation": "LINEAR"})
+            samplers.append(
+                {"input": time_accessor, "output": buffer.add(series, kind, _FLOAT), "interpolation": "LINEAR"}
+            )
             channels.append({"sampler": len(samplers) - 1, "target": {"node": j + 1, "path": path}})
     if not channels:
         raise ValueError(f"{anim.model} {anim.name}: nothing moves")
@@ -233,8 +263,13 @@ def _glb(doc: dict[str, Any], buffer: _Buffer) -> bytes:
     text = json.dumps(doc, separators=(",", ":"), allow_nan=False).encode("utf-8")
     text += b" " * (-len(text) % 4)
     total = 12 + 8 + len(text) + 8 + len(data)
-    return (struct.pack("<4sII", b"glTF", 2, total) + struct.pack("<I4s", len(text), b"JSON") + text
-            + struct.pack("<I4s", len(data), b"BIN\0") + data)
+    return (
+        struct.pack("<4sII", b"glTF", 2, total)
+        + struct.pack("<I4s", len(text), b"JSON")
+        + text
+        + struct.pack("<I4s", len(data), b"BIN\0")
+        + data
+    )
 
 
 def animation_bytes(anim: Animation, fps: float = 24.0) -> bytes:

@@ -25,9 +25,7 @@ from pathlib import Path
 from armature import paths
 
 _TAB = re.compile(r"^\s*/\*\s*\[(?P<tab>[^\]]+)\]\s*\*/\s*$")
-_ASSIGN = re.compile(
-    r"^\s*(?P<name>[A-Za-z_][A-Za-z0-9_]*)\s*=\s*(?P<value>[^;]+?)\s*;\s*(?://\s*(?P<widget>.*))?$"
-)
+_ASSIGN = re.compile(r"^\s*(?P<name>[A-Za-z_][A-Za-z0-9_]*)\s*=\s*(?P<value>[^;]+?)\s*;\s*(?://\s*(?P<widget>.*))?$")
 _SLIDER = re.compile(r"^\[\s*(?P<a>[-+0-9.eE]+)\s*:\s*(?P<b>[-+0-9.eE]+)\s*(?::\s*(?P<c>[-+0-9.eE]+)\s*)?\]")
 _NUMBER = re.compile(r"^[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$")
 
@@ -122,8 +120,16 @@ def _assignments(text: str) -> list[_Assignment]:
             continue
         m = _ASSIGN.match(line)
         if m:
-            out.append(_Assignment(lineno, tab, last_comment, m.group("name"), m.group("value").strip(),
-                                   (m.group("widget") or "").strip()))
+            out.append(
+                _Assignment(
+                    lineno,
+                    tab,
+                    last_comment,
+                    m.group("name"),
+                    m.group("value").strip(),
+                    (m.group("widget") or "").strip(),
+                )
+            )
         last_comment = ""
     return out
 

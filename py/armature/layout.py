@@ -87,9 +87,12 @@ def instance_boxes(root: Node, world: Mapping[str, np.ndarray], bounds: Callable
     """
     out = np.empty((len(root.children), 2, 3))
     for i, inst in enumerate(root.children):
-        corners = [(lo + _CORNERS * (hi - lo)) @ m[:3, :3].T + m[:3, 3]
-                   for n in inst.walk() if n.drawn and (m := world.get(n.name)) is not None
-                   for lo, hi in [bounds(n)]]
+        corners = [
+            (lo + _CORNERS * (hi - lo)) @ m[:3, :3].T + m[:3, 3]
+            for n in inst.walk()
+            if n.drawn and (m := world.get(n.name)) is not None
+            for lo, hi in [bounds(n)]
+        ]
         pts = np.vstack(corners) if corners else np.array([[np.inf] * 3, [-np.inf] * 3])
         out[i] = pts.min(axis=0), pts.max(axis=0)
     return out
@@ -106,7 +109,6 @@ def boxes_apart(boxes: np.ndarray) -> bool:
                 return False
             j += 1
     return True
-
 
 
 @dataclass(frozen=True)
@@ -144,6 +146,7 @@ def layout(root: Node, world: Mapping[str, np.ndarray], bounds: Callable[[str], 
         world: node name -> (4, 4) float, this implementation's world matrices.
         bounds: symbol -> (2, 3) float, its mesh's box in its own frame.
     """
+
     def drawn(node: Node) -> list[Drawn]:
         return [Drawn(n.name, n.symbol, world[n.name]) for n in node.walk() if n.drawn]
 

@@ -38,8 +38,7 @@ def face_triangulation(face) -> tuple[float, float]:
     return float(poly.Deflection()), float((nodes.max(axis=0) - nodes.min(axis=0)).max())
 
 
-def triangulate(shape, tolerance: float = TESSELLATION_TOLERANCE,
-                angular_tolerance: float = ANGULAR_TOLERANCE) -> None:
+def triangulate(shape, tolerance: float = TESSELLATION_TOLERANCE, angular_tolerance: float = ANGULAR_TOLERANCE) -> None:
     """Mesh ``shape`` in place with an ABSOLUTE deflection of ``tolerance`` mm.
 
     build123d's ``tessellate``, ``export_stl`` and ``Mesher`` ask OCCT for a
@@ -54,8 +53,9 @@ def triangulate(shape, tolerance: float = TESSELLATION_TOLERANCE,
     BRepMesh_IncrementalMesh(shape.wrapped, tolerance, False, angular_tolerance, True)
 
 
-def tessellate(shape, tolerance: float = TESSELLATION_TOLERANCE,
-               angular_tolerance: float = ANGULAR_TOLERANCE) -> trimesh.Trimesh:
+def tessellate(
+    shape, tolerance: float = TESSELLATION_TOLERANCE, angular_tolerance: float = ANGULAR_TOLERANCE
+) -> trimesh.Trimesh:
     """A build123d shape as a trimesh, vertices merged across faces.
 
     Every vertex lies on the exact surface; every facet within ``tolerance``
@@ -110,8 +110,9 @@ def faces_of(shape) -> list:
     return [Face(TopoDS.Face(face_map.FindKey(i))) for i in range(1, face_map.Extent() + 1)]
 
 
-def tessellate_faces(shape, tolerance: float = TESSELLATION_TOLERANCE,
-                     angular_tolerance: float = ANGULAR_TOLERANCE) -> FacedMesh:
+def tessellate_faces(
+    shape, tolerance: float = TESSELLATION_TOLERANCE, angular_tolerance: float = ANGULAR_TOLERANCE
+) -> FacedMesh:
     """A build123d shape as a :class:`FacedMesh`: OCCT's triangulation, face by face.
 
     The same triangles as :func:`tessellate` (every vertex on the exact
@@ -134,8 +135,10 @@ def tessellate_faces(shape, tolerance: float = TESSELLATION_TOLERANCE,
         trsf = loc.Transformation()
         nodes = [poly.Node(i).Transformed(trsf) for i in range(1, poly.NbNodes() + 1)]
         vertices.append(np.array([(p.X(), p.Y(), p.Z()) for p in nodes], dtype=float).reshape(-1, 3))
-        tris = np.array([poly.Triangle(i).Get() for i in range(1, poly.NbTriangles() + 1)],
-                        dtype=np.int64).reshape(-1, 3) - 1
+        tris = (
+            np.array([poly.Triangle(i).Get() for i in range(1, poly.NbTriangles() + 1)], dtype=np.int64).reshape(-1, 3)
+            - 1
+        )
         if face.wrapped.Orientation() == TopAbs_REVERSED:
             tris = tris[:, ::-1]
         triangles.append(tris + offset)
@@ -183,7 +186,7 @@ def surface_samples(mesh: trimesh.Trimesh, spacing: float = SAMPLE_SPACING) -> t
     """
     if not spacing > 0:
         raise ValueError(f"spacing {spacing}: must be positive")
-    tri = np.asarray(mesh.triangles, dtype=float)               # (m, 3, 3)
+    tri = np.asarray(mesh.triangles, dtype=float)  # (m, 3, 3)
     if len(tri) == 0:
         return np.zeros((0, 3)), np.zeros(0, dtype=np.int64)
     edges = np.stack([tri[:, 2] - tri[:, 1], tri[:, 0] - tri[:, 2], tri[:, 1] - tri[:, 0]], axis=1)
@@ -195,7 +198,7 @@ def surface_samples(mesh: trimesh.Trimesh, spacing: float = SAMPLE_SPACING) -> t
     base = np.linalg.norm(c - b, axis=1)
     area2 = np.linalg.norm(np.cross(c - b, apex - b), axis=1)
     height = np.divide(area2, base, out=np.zeros_like(base), where=base > 0)
-    rows = np.ceil(height / spacing).astype(np.int64) + 1     # v = 0, 1/(rows-1), ..., 1
+    rows = np.ceil(height / spacing).astype(np.int64) + 1  # v = 0, 1/(rows-1), ..., 1
     row_tri = np.repeat(m, rows)
     first = np.cumsum(rows) - rows
     k = np.arange(len(row_tri)) - np.repeat(first, rows)
@@ -217,7 +220,7 @@ def surface_samples(mesh: trimesh.Trimesh, spacing: float = SAMPLE_SPACING) -> t
     points = b[t] + u[:, None] * (c[t] - b[t]) + vv[:, None] * (apex[t] - b[t])
     faces = np.asarray(mesh.faces, dtype=np.int64)
     owner = np.full(len(mesh.vertices), -1, dtype=np.int64)
-    owner[faces.reshape(-1)] = np.repeat(m, 3)                 # a triangle each vertex is a corner of
+    owner[faces.reshape(-1)] = np.repeat(m, 3)  # a triangle each vertex is a corner of
     used = np.flatnonzero(owner >= 0)
     return np.vstack([np.asarray(mesh.vertices, dtype=float)[used], points]), np.concatenate([owner[used], t])
 

@@ -87,9 +87,9 @@ def _nearest(point: np.ndarray, mesh: trimesh.Trimesh) -> np.ndarray:
     """(3,) float: the point of ``mesh``'s surface nearest to ``point``."""
     import igl
 
-    _, _, closest = igl.point_mesh_squared_distance(np.asarray([point], dtype=float),
-                                                     np.asarray(mesh.vertices, dtype=float),
-                                                     np.asarray(mesh.faces, dtype=np.int64))
+    _, _, closest = igl.point_mesh_squared_distance(
+        np.asarray([point], dtype=float), np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces, dtype=np.int64)
+    )
     return np.asarray(closest, dtype=float).reshape(3)
 
 
@@ -116,8 +116,9 @@ def offset(part: PartReport, meshes: tuple[trimesh.Trimesh, trimesh.Trimesh]) ->
     return point, _nearest(point, b123d if on_openscad else scad), on_openscad
 
 
-def rotation_axis(meshes: tuple[trimesh.Trimesh, trimesh.Trimesh], iterations: int = 40,
-                  limit: int = 3000) -> tuple[np.ndarray, float]:
+def rotation_axis(
+    meshes: tuple[trimesh.Trimesh, trimesh.Trimesh], iterations: int = 40, limit: int = 3000
+) -> tuple[np.ndarray, float]:
     """How build123d's part is turned against OpenSCAD's: the axis and angle of the rigid motion.
 
     Iterative closest points: OpenSCAD's vertices (at most ``limit``, evenly
@@ -199,8 +200,9 @@ def locate(report: Report, part: str) -> Where:
         ValueError: the report has no meshes of the part, or no point for it.
     """
     if part not in report.meshes:
-        raise ValueError(f"{report.model} {report.pose}: no meshes of {part!r} on the report; "
-                         "compare with keep_meshes=True")
+        raise ValueError(
+            f"{report.model} {report.pose}: no meshes of {part!r} on the report; compare with keep_meshes=True"
+        )
     comparison = next(p for p in report.parts if p.name == part)
     point, other, on_openscad = offset(comparison, report.meshes[part])
     axis, angle = rotation_axis(report.meshes[part])
@@ -208,8 +210,9 @@ def locate(report: Report, part: str) -> Where:
     return Where(worst(comparison), point, other, vector, axis, angle)
 
 
-def view_direction(points: np.ndarray, vector: np.ndarray, outward: np.ndarray,
-                   turn: np.ndarray | None = None) -> np.ndarray:
+def view_direction(
+    points: np.ndarray, vector: np.ndarray, outward: np.ndarray, turn: np.ndarray | None = None
+) -> np.ndarray:
     """The camera's direction (from the scene towards the eye) that shows ``vector``.
 
     Perpendicular to ``vector``, so that it lies in the image plane. Of those
@@ -260,8 +263,15 @@ def _vec(v) -> str:
     return "[" + ", ".join(f"{float(c):.6g}" for c in v) + "]"
 
 
-def _scene(folder: Path, part: str, meshes: tuple[trimesh.Trimesh, trimesh.Trimesh],
-           rest: list[trimesh.Trimesh], point: np.ndarray, other: np.ndarray, towards_eye: np.ndarray) -> Path:
+def _scene(
+    folder: Path,
+    part: str,
+    meshes: tuple[trimesh.Trimesh, trimesh.Trimesh],
+    rest: list[trimesh.Trimesh],
+    point: np.ndarray,
+    other: np.ndarray,
+    towards_eye: np.ndarray,
+) -> Path:
     """Write the STLs and the ``.scad`` file that draws them; returns the .scad.
 
     Its parameters: ``marker``, the radius (mm) of the worst-point dot;
@@ -279,7 +289,7 @@ def _scene(folder: Path, part: str, meshes: tuple[trimesh.Trimesh, trimesh.Trime
         "nudge = 0;",
         "show_rest = true;",
         f'color({rgb["openscad"]}) import("openscad.stl");',
-        f'color({_vec((*COLOURS["build123d"], B123D_ALPHA))}) translate(nudge * {_vec(towards_eye)}) '
+        f"color({_vec((*COLOURS['build123d'], B123D_ALPHA))}) translate(nudge * {_vec(towards_eye)}) "
         'import("build123d.stl");',
         f"color({rgb['marker']}) {{",
         f"    translate({_vec(point)}) sphere(r = marker, $fn = 24);",
@@ -295,16 +305,21 @@ def _scene(folder: Path, part: str, meshes: tuple[trimesh.Trimesh, trimesh.Trime
     return scad
 
 
-def _render(scad: Path, out: Path, centre: np.ndarray, direction: np.ndarray, radius: float,
-            marker: float, show_rest: bool) -> Path:
+def _render(
+    scad: Path, out: Path, centre: np.ndarray, direction: np.ndarray, radius: float, marker: float, show_rest: bool
+) -> Path:
     """OpenSCAD's preview of ``scad``, the eye on ``direction`` from ``centre``,
     framing a sphere of ``radius``."""
     distance = radius / math.tan(math.radians(FOV_DEGREES / 2))
     eye = centre + direction * distance
     camera = ",".join(f"{c:.6f}" for c in (*eye, *centre))
     params = {"marker": marker, "nudge": radius * NUDGE, "show_rest": show_rest}
-    openscad.run(scad, out, params, extra_args=(
-        f"--camera={camera}", f"--imgsize={PANEL[0]},{PANEL[1]}", "--colorscheme=Tomorrow"))
+    openscad.run(
+        scad,
+        out,
+        params,
+        extra_args=(f"--camera={camera}", f"--imgsize={PANEL[0]},{PANEL[1]}", "--colorscheme=Tomorrow"),
+    )
     return out
 
 
@@ -369,26 +384,40 @@ def picture(report: Report, part: str, out: Path | str, where: Where | None = No
             canvas.paste(panel, (pad + i * (PANEL[0] + pad), head))
         draw = ImageDraw.Draw(canvas)
         big, small = _font(17), _font(13)
-        draw.text((pad, 6), f"{report.model} {report.pose}: {part} is off by {figure.value:.3f} mm "
-                            f"(tolerance {figure.tolerance:.3f} mm)", fill="black", font=big)
+        draw.text(
+            (pad, 6),
+            f"{report.model} {report.pose}: {part} is off by {figure.value:.3f} mm "
+            f"(tolerance {figure.tolerance:.3f} mm)",
+            fill="black",
+            font=big,
+        )
         for i, line in enumerate(where.lines()):
             draw.text((pad, 30 + 18 * i), line, fill="black", font=small)
         x = pad
-        r, g, b = (B123D_ALPHA * b + (1 - B123D_ALPHA) * o * 0.8  # as OpenCSG's shading blends them, roughly
-                   for b, o in zip(COLOURS["build123d"], COLOURS["openscad"]))
+        r, g, b = (
+            B123D_ALPHA * b + (1 - B123D_ALPHA) * o * 0.8  # as OpenCSG's shading blends them, roughly
+            for b, o in zip(COLOURS["build123d"], COLOURS["openscad"])
+        )
         both = (r, g, b)
-        for rgb, label in ((COLOURS["openscad"], "OpenSCAD"), (COLOURS["build123d"], "build123d"), (both, "both"),
-                           (COLOURS["rest"], "rest of the model"),
-                           (COLOURS["marker"], "worst point, and the way to the other mesh")):
+        for rgb, label in (
+            (COLOURS["openscad"], "OpenSCAD"),
+            (COLOURS["build123d"], "build123d"),
+            (both, "both"),
+            (COLOURS["rest"], "rest of the model"),
+            (COLOURS["marker"], "worst point, and the way to the other mesh"),
+        ):
             draw.rectangle((x, 70, x + 14, 84), fill=_rgb255(rgb))
             x += 20
             draw.text((x, 70), label, fill="black", font=small)
             x += int(draw.textlength(label, font=small)) + 18
         eye = ", ".join(f"{c:+.2f}" for c in direction)
         draw.text((pad, head + PANEL[1] + 6), f"{part}, seen from ({eye})", fill="black", font=small)
-        draw.text((2 * pad + PANEL[0], head + PANEL[1] + 6),
-                  f"zoom: {2 * zoom:.1f} mm across, at ({', '.join(f'{c:.1f}' for c in point)})",
-                  fill="black", font=small)
+        draw.text(
+            (2 * pad + PANEL[0], head + PANEL[1] + 6),
+            f"zoom: {2 * zoom:.1f} mm across, at ({', '.join(f'{c:.1f}' for c in point)})",
+            fill="black",
+            font=small,
+        )
         with atomic.target(out) as tmp:
             canvas.save(tmp, format="PNG", optimize=True)
     return out
@@ -396,8 +425,10 @@ def picture(report: Report, part: str, out: Path | str, where: Where | None = No
 
 def caption(report: Report, part: str, where: Where) -> str:
     """The Markdown caption of a part's picture: how it is off, what each colour is."""
-    return (f"*{part}: off by {where.figure.value:.3f} mm (tolerance {where.figure.tolerance:.3f} mm); "
-            f"{'; '.join(where.lines())}. OpenSCAD's mesh {COLOUR_NAMES['openscad']}, build123d's {COLOUR_NAMES['build123d']}, "
-            f"both, where they overlap, grey-violet (build123d's is drawn translucent); "
-            f"the rest of the model {COLOUR_NAMES['rest']}; the black dot is the worst vertex, the rod runs "
-            "to the nearest point of the other mesh. Left the part, right a zoom on the worst point.*")
+    return (
+        f"*{part}: off by {where.figure.value:.3f} mm (tolerance {where.figure.tolerance:.3f} mm); "
+        f"{'; '.join(where.lines())}. OpenSCAD's mesh {COLOUR_NAMES['openscad']}, build123d's {COLOUR_NAMES['build123d']}, "
+        f"both, where they overlap, grey-violet (build123d's is drawn translucent); "
+        f"the rest of the model {COLOUR_NAMES['rest']}; the black dot is the worst vertex, the rod runs "
+        "to the nearest point of the other mesh. Left the part, right a zoom on the worst point.*"
+    )

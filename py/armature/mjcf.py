@@ -142,7 +142,7 @@ def body_frame(chain: list[RobotJoint]) -> tuple[np.ndarray, list[tuple[RobotJoi
         if not joint.moves:
             continue
         after = np.eye(4)
-        for later in chain[i + 1:]:
+        for later in chain[i + 1 :]:
             after = after @ later.origin
         inverse = np.linalg.inv(after)
         placed.append((joint, inverse[:3, :3] @ np.asarray(joint.axis), inverse[:3, 3].copy()))
@@ -196,7 +196,9 @@ def gains(view: Robot, bandwidth: float = BANDWIDTH) -> dict[str, tuple[float, f
         joint name -> (kp N m/rad or N/m, kv N m s/rad or N s/m).
     """
     omega = 2 * math.pi * bandwidth
-    configurations: list[dict[str, float]] = [{}] + [view.configuration(pose) for pose in poses.resolve_all(view.model).values()]
+    configurations: list[dict[str, float]] = [{}] + [
+        view.configuration(pose) for pose in poses.resolve_all(view.model).values()
+    ]
     inertias = [joint_inertias(view, q) for q in configurations]
     largest = {p.name: max(i[p.name] for i in inertias) for p in view.sliders}
     return {name: (inertia * omega**2, 2 * inertia * omega) for name, inertia in largest.items()}
@@ -220,12 +222,17 @@ def document(model: str) -> tuple[ET.Element, dict[str, Shape]]:
     view = robot_view.view(model, "MJCF")
     chains = body_chains(view)
     xml = ET.Element("mujoco", model=model)
-    xml.append(ET.Comment(f" Armature: {model}, from scad/{model}.scad's Customizer and py/armature/models/{model}.py. "
-                          f"Metres, radians, kilograms; density {_num(view.density)} kg/m^3; servos of "
-                          f"{_num(BANDWIDTH)} Hz (armature.mjcf). "))
+    xml.append(
+        ET.Comment(
+            f" Armature: {model}, from scad/{model}.scad's Customizer and py/armature/models/{model}.py. "
+            f"Metres, radians, kilograms; density {_num(view.density)} kg/m^3; servos of "
+            f"{_num(BANDWIDTH)} Hz (armature.mjcf). "
+        )
+    )
     ET.SubElement(xml, "compiler", angle="radian", autolimits="true", inertiafromgeom="false")
-    option = ET.SubElement(xml, "option", timestep=_num(TIMESTEP), gravity=f"0 0 {_num(-GRAVITY)}",
-                           integrator="implicitfast")
+    option = ET.SubElement(
+        xml, "option", timestep=_num(TIMESTEP), gravity=f"0 0 {_num(-GRAVITY)}", integrator="implicitfast"
+    )
     ET.SubElement(option, "flag", contact="disable")
     visual = ET.SubElement(xml, "visual")
     ET.SubElement(visual, "global", offwidth="1280", offheight="960")
@@ -234,8 +241,17 @@ def document(model: str) -> tuple[ET.Element, dict[str, Shape]]:
     ET.SubElement(default, "geom", contype="0", conaffinity="0")
     ET.SubElement(default, "joint", solreflimit=f"{_num(LIMIT_TIMECONST)} 1")
     asset = ET.SubElement(xml, "asset")
-    ET.SubElement(asset, "texture", name="sky", type="skybox", builtin="gradient", rgb1="0.95 0.97 1",
-                  rgb2="0.62 0.7 0.8", width="256", height="256")
+    ET.SubElement(
+        asset,
+        "texture",
+        name="sky",
+        type="skybox",
+        builtin="gradient",
+        rgb1="0.95 0.97 1",
+        rgb2="0.62 0.7 0.8",
+        width="256",
+        height="256",
+    )
     for symbol in view.shapes:
         ET.SubElement(asset, "mesh", name=symbol, file=f"meshes/{symbol}.stl")
     for color in dict.fromkeys(link.color for link in view.links if link.color is not None):
@@ -250,42 +266,70 @@ def document(model: str) -> tuple[ET.Element, dict[str, Shape]]:
         chain = chains[link.name]
         parent = chain[0].parent
         frame, placed = body_frame(chain)
-        body = ET.SubElement(world if parent == robot_view.ROOT_LINK else bodies[parent], "body", name=link.name,
-                             pos=_vec(frame[:3, 3]), quat=_vec(quaternion(frame[:3, :3])))
+        body = ET.SubElement(
+            world if parent == robot_view.ROOT_LINK else bodies[parent],
+            "body",
+            name=link.name,
+            pos=_vec(frame[:3, 3]),
+            quat=_vec(quaternion(frame[:3, :3])),
+        )
         bodies[link.name] = body
         props = link.mass_properties
         i = props.inertia
-        ET.SubElement(body, "inertial", pos=_vec(props.com), mass=_num(props.mass),
-                      fullinertia=_vec((i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2])))
+        ET.SubElement(
+            body,
+            "inertial",
+            pos=_vec(props.com),
+            mass=_num(props.mass),
+            fullinertia=_vec((i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2])),
+        )
         for joint, axis, anchor in placed:
-            attributes = {"name": joint.name, "type": "slide" if joint.kind == "prismatic" else "hinge",
-                          "axis": _vec(axis), "pos": _vec(anchor)}
+            attributes = {
+                "name": joint.name,
+                "type": "slide" if joint.kind == "prismatic" else "hinge",
+                "axis": _vec(axis),
+                "pos": _vec(anchor),
+            }
             if joint.limits is not None:
                 attributes["range"] = _vec(joint.limits)
             ET.SubElement(body, "joint", attributes)
-        if link.symbol is not None and link.color is not None:   # a link with geometry has its colour
+        if link.symbol is not None and link.color is not None:  # a link with geometry has its colour
             ET.SubElement(body, "geom", name=link.name, type="mesh", mesh=link.symbol, material=link.color)
     actuators = ET.SubElement(xml, "actuator")
     for name, (kp, kv) in gains(view).items():
         joint = view.joint(name)
         assert joint.effort is not None, f"{name}: a slider's joint moves, so it has an effort"
-        ET.SubElement(actuators, "position", name=name, joint=name, kp=_num(kp), kv=_num(kv),
-                      ctrlrange=_vec(view.slider_range(name)),
-                      forcerange=f"{_num(-joint.effort)} {_num(joint.effort)}")
+        ET.SubElement(
+            actuators,
+            "position",
+            name=name,
+            joint=name,
+            kp=_num(kp),
+            kv=_num(kv),
+            ctrlrange=_vec(view.slider_range(name)),
+            forcerange=f"{_num(-joint.effort)} {_num(joint.effort)}",
+        )
     followers = [j for j in view.joints if j.moves and j.master is not None]
     if followers:
         equality = ET.SubElement(xml, "equality")
         for joint in followers:
             assert joint.master is not None
-            ET.SubElement(equality, "joint", name=f"{joint.name}_follows_{joint.master}", joint1=joint.name,
-                          joint2=joint.master, polycoef=f"0 {_num(joint.multiplier)} 0 0 0",
-                          solref=f"{_num(LIMIT_TIMECONST)} 1")
+            ET.SubElement(
+                equality,
+                "joint",
+                name=f"{joint.name}_follows_{joint.master}",
+                joint1=joint.name,
+                joint2=joint.master,
+                polycoef=f"0 {_num(joint.multiplier)} 0 0 0",
+                solref=f"{_num(LIMIT_TIMECONST)} 1",
+            )
     keyframes = ET.SubElement(xml, "keyframe")
     order = qpos_order(view)
     for name, pose in poses.resolve_all(model).items():
         q = view.configuration(pose)
-        ET.SubElement(keyframes, "key", name=name, qpos=_vec(q[j] for j in order),
-                      ctrl=_vec(q[p.name] for p in view.sliders))
+        ET.SubElement(
+            keyframes, "key", name=name, qpos=_vec(q[j] for j in order), ctrl=_vec(q[p.name] for p in view.sliders)
+        )
     return xml, view.shapes
 
 

@@ -74,8 +74,14 @@ def _scad_value(value: Value) -> str:
     return f'"{value}"'
 
 
-def run(scad: Path | str, out: Path | str, params: Mapping[str, Value] | None = None,
-        *, timeout: float | None = None, extra_args: tuple[str, ...] = ()) -> str:
+def run(
+    scad: Path | str,
+    out: Path | str,
+    params: Mapping[str, Value] | None = None,
+    *,
+    timeout: float | None = None,
+    extra_args: tuple[str, ...] = (),
+) -> str:
     """Run OpenSCAD on ``scad`` and write ``out`` atomically.
 
     Args:
@@ -113,15 +119,27 @@ def run(scad: Path | str, out: Path | str, params: Mapping[str, Value] | None = 
     choice = engine_choice.choose(_OUTPUTS.get(suffix, "mesh"))
     with tempfile.TemporaryDirectory(prefix="armature-") as work:
         set_file = Path(work) / "pose.json"
-        set_file.write_text(json.dumps({"fileFormatVersion": "1",
-                                        "parameterSets": {"armature": in_set}}))
+        set_file.write_text(json.dumps({"fileFormatVersion": "1", "parameterSets": {"armature": in_set}}))
         via_stl = suffix == ".3mf" and not choice.engine.three_mf
         with atomic.target(out) as tmp:
             rendered = Path(work) / "model.stl" if via_stl else tmp
             fmt = _FORMATS[rendered.suffix]
             camera = [] if any(a.startswith("--camera") for a in extra_args) else [CAMERA]
-            cmd = [*_display(suffix), *choice.argv(), "-p", str(set_file), "-P", "armature", *defines,
-                   "-o", str(rendered), *(["--export-format", fmt] if fmt else []), *camera, *extra_args, str(scad)]
+            cmd = [
+                *_display(suffix),
+                *choice.argv(),
+                "-p",
+                str(set_file),
+                "-P",
+                "armature",
+                *defines,
+                "-o",
+                str(rendered),
+                *(["--export-format", fmt] if fmt else []),
+                *camera,
+                *extra_args,
+                str(scad),
+            ]
             log = _execute(cmd, timeout if timeout is not None else DEFAULT_TIMEOUT, scad, choice.environment())
             if rendered.stat().st_size == 0:
                 raise OpenSCADError(f"{scad}: OpenSCAD wrote nothing to {out.name}")
@@ -169,9 +187,16 @@ def _execute(cmd: list[str], timeout: float, scad: Path, env: dict[str, str] | N
     with _running_lock:
         if atomic.is_cancelled():
             raise atomic.Cancelled(f"{scad}: not started, stopping")
-        proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                                stderr=subprocess.PIPE, text=True, start_new_session=True,
-                                cwd=scad.parent, env=env)
+        proc = subprocess.Popen(
+            cmd,
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            start_new_session=True,
+            cwd=scad.parent,
+            env=env,
+        )
         _running.add(proc)
     try:
         return _wait(proc, timeout, scad)

@@ -25,8 +25,14 @@ VIEWS = {
 front, "side" at their right side, "iso" from front right, above."""
 
 
-def render(model: str, pose_name: str, out: Path | str, view: str = "iso",
-           size: tuple[int, int] = (480, 480), poses_file: Path | str | None = None) -> Path:
+def render(
+    model: str,
+    pose_name: str,
+    out: Path | str,
+    view: str = "iso",
+    size: tuple[int, int] = (480, 480),
+    poses_file: Path | str | None = None,
+) -> Path:
     """Render ``model`` in ``pose_name`` to the PNG ``out``.
 
     Raises:
@@ -38,9 +44,19 @@ def render(model: str, pose_name: str, out: Path | str, view: str = "iso",
         raise KeyError(f"unknown view {view!r} (views: {', '.join(VIEWS)})")
     pose = poses.resolve(model, pose_name, poses_file)
     out = Path(out)
-    openscad.run(models.scad(model), out, pose, extra_args=(
-        "--preview", f"--camera={VIEWS[view]}", "--viewall", "--autocenter", f"--imgsize={size[0]},{size[1]}",
-        "--colorscheme=Tomorrow"))
+    openscad.run(
+        models.scad(model),
+        out,
+        pose,
+        extra_args=(
+            "--preview",
+            f"--camera={VIEWS[view]}",
+            "--viewall",
+            "--autocenter",
+            f"--imgsize={size[0]},{size[1]}",
+            "--colorscheme=Tomorrow",
+        ),
+    )
     return out
 
 
@@ -56,9 +72,17 @@ def symbols(out: Path | str, size: tuple[int, int] = (720, 480)) -> Path:
         OpenSCADError: the render failed.
     """
     out = Path(out)
-    openscad.run(SYMBOLS_SCAD, out, extra_args=(
-        "--camera=60,-230,260,0,0,0", "--viewall", "--autocenter", f"--imgsize={size[0]},{size[1]}",
-        "--colorscheme=Tomorrow"))
+    openscad.run(
+        SYMBOLS_SCAD,
+        out,
+        extra_args=(
+            "--camera=60,-230,260,0,0,0",
+            "--viewall",
+            "--autocenter",
+            f"--imgsize={size[0]},{size[1]}",
+            "--colorscheme=Tomorrow",
+        ),
+    )
     return out
 
 
@@ -84,7 +108,7 @@ def stale(out_dir: Path | str, model_names: tuple[str, ...] | list[str] | None =
     for model in chosen:
         kept = set(poses.available(model))
         for path in out.glob(f"{model}-*.png"):
-            pose_name = path.name[len(model) + 1:-len(".png")]
+            pose_name = path.name[len(model) + 1 : -len(".png")]
             if poses.SET_NAME.match(pose_name) and pose_name not in kept:
                 found.append(path)
     return sorted(found)

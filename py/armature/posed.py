@@ -60,7 +60,7 @@ class Mesh:
 
 def place(mesh: Mesh, matrix: np.ndarray) -> Mesh:
     """``mesh`` moved by the (4, 4) ``matrix`` (a mirror turns the facets back out)."""
-    vertices = np.asarray(mesh.vertices) @ matrix[:3, :3].T + matrix[:3, 3] + 0.0   # + 0.0: no -0
+    vertices = np.asarray(mesh.vertices) @ matrix[:3, :3].T + matrix[:3, 3] + 0.0  # + 0.0: no -0
     faces = np.asarray(mesh.faces)
     return Mesh(vertices, faces[:, ::-1] if np.linalg.det(matrix[:3, :3]) < 0 else faces)
 
@@ -112,8 +112,9 @@ def solid(mesh) -> tuple[Any, object]:
     import manifold3d
 
     try:
-        m = manifold3d.Manifold(manifold3d.Mesh(np.asarray(mesh.vertices, np.float32),
-                                                np.asarray(mesh.faces, np.uint32)))
+        m = manifold3d.Manifold(
+            manifold3d.Mesh(np.asarray(mesh.vertices, np.float32), np.asarray(mesh.faces, np.uint32))
+        )
         status = m.status()
     except Exception as error:
         return None, error
@@ -139,8 +140,9 @@ def union(meshes: Sequence[Mesh], names: Sequence[str] | None = None) -> Mesh:
     return Mesh(np.asarray(out.vert_properties, dtype=float)[:, :3], np.asarray(out.tri_verts, dtype=np.int64))
 
 
-def group_unions(lay: Layout, symbol_mesh: Callable[[str], Mesh],
-                 progress: Callable[[int, int], None] | None = None) -> list[Mesh]:
+def group_unions(
+    lay: Layout, symbol_mesh: Callable[[str], Mesh], progress: Callable[[int, int], None] | None = None
+) -> list[Mesh]:
     """Each group's union, in the group's frame."""
     out = []
     for i, group in enumerate(lay.groups):
@@ -173,8 +175,9 @@ def _records(mesh: Mesh) -> np.ndarray:
     return canonical.sorted_facets(facets)
 
 
-def write_stl(path: Path | str, lay: Layout, unions: Sequence[Mesh],
-              progress: Callable[[int, int], None] | None = None) -> int:
+def write_stl(
+    path: Path | str, lay: Layout, unions: Sequence[Mesh], progress: Callable[[int, int], None] | None = None
+) -> int:
     """Write the binary STL of the layout's union, instance by instance.
 
     Each instance's facets are its group's union placed by its matrix, sorted

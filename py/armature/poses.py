@@ -45,8 +45,9 @@ class PoseError(ValueError):
         value: the offending value, or ``None``.
     """
 
-    def __init__(self, path: Path | str, reason: str, set_name: str | None = None,
-                 key: str | None = None, value: Any = None) -> None:
+    def __init__(
+        self, path: Path | str, reason: str, set_name: str | None = None, key: str | None = None, value: Any = None
+    ) -> None:
         self.path, self.set_name, self.key, self.value = Path(path), set_name, key, value
         where = str(path)
         if set_name is not None:
@@ -89,8 +90,16 @@ class _Constant(str):
     reader does. Kept as a marker so the refusal can name its set and key."""
 
 
-_JSON_TYPES = {bool: "boolean", list: "array", dict: "object", _Object: "object", str: "string",
-               type(None): "null", int: "number", float: "number"}
+_JSON_TYPES = {
+    bool: "boolean",
+    list: "array",
+    dict: "object",
+    _Object: "object",
+    str: "string",
+    type(None): "null",
+    int: "number",
+    float: "number",
+}
 
 
 def _json_type(value: Any) -> str:
@@ -141,20 +150,20 @@ def read_document(path: Path | str) -> dict[str, Any]:
         doc = json.loads(text, object_pairs_hook=_object, parse_constant=_Constant)
     except json.JSONDecodeError as exc:
         raise PoseError(path, f"malformed JSON at line {exc.lineno} column {exc.colno}: {exc.msg}") from None
-    if not isinstance(doc, _Object):   # every JSON object is read as one
+    if not isinstance(doc, _Object):  # every JSON object is read as one
         raise PoseError(path, f"top level is a JSON {_json_type(doc)}, not an object with parameterSets")
     if doc.duplicates:
         raise PoseError(path, f"the key {doc.duplicates[0][0]!r} appears twice at the top level")
     version = doc.get("fileFormatVersion", "1")
     if str(version) != "1":
-        raise PoseError(path, f"fileFormatVersion {version!r} is not \"1\"")
+        raise PoseError(path, f'fileFormatVersion {version!r} is not "1"')
     sets = doc.get("parameterSets")
     if sets is None:
-        raise PoseError(path, "has no \"parameterSets\"")
+        raise PoseError(path, 'has no "parameterSets"')
     if not isinstance(sets, _Object):
-        raise PoseError(path, f"\"parameterSets\" is a JSON {_json_type(sets)}, not an object")
+        raise PoseError(path, f'"parameterSets" is a JSON {_json_type(sets)}, not an object')
     if sets.duplicates:
-        raise PoseError(path, "appears twice in \"parameterSets\"", sets.duplicates[0][0])
+        raise PoseError(path, 'appears twice in "parameterSets"', sets.duplicates[0][0])
     for name, body in sets.items():
         if not isinstance(body, _Object):
             raise PoseError(path, f"is a JSON {_json_type(body)}, not an object of parameters", name)
@@ -233,12 +242,12 @@ def validate(model: str, set_name: str, body: dict[str, Any], path: Path | str) 
     for key, raw in body.items():
         if key in fixed:
             if not _same_literal(raw, fixed[key]):
-                raise PoseError(path, f"is fixed in {model}.scad as {fixed[key]}; a pose may not change it",
-                                set_name, key, raw)
+                raise PoseError(
+                    path, f"is fixed in {model}.scad as {fixed[key]}; a pose may not change it", set_name, key, raw
+                )
             continue
         if key not in params:
-            raise PoseError(path, f"unknown parameter for {model} (it has: {', '.join(params)})",
-                            set_name, key, raw)
+            raise PoseError(path, f"unknown parameter for {model} (it has: {', '.join(params)})", set_name, key, raw)
     pose: Pose = {}
     for name, param in params.items():
         if name not in body:

@@ -43,16 +43,19 @@ def camera(anim: Animation, times: np.ndarray) -> str:
     from armature.tree import world_matrices_recursive
 
     build = models.get(anim.model).build
-    points = np.array([m[:3, 3] for t in times for m in world_matrices_recursive(build(anim.pose_at(float(t)))).values()])
-    low, high = points.min(axis=0) - 60, points.max(axis=0) + 60   # the parts reach past their frames
+    points = np.array(
+        [m[:3, 3] for t in times for m in world_matrices_recursive(build(anim.pose_at(float(t)))).values()]
+    )
+    low, high = points.min(axis=0) - 60, points.max(axis=0) + 60  # the parts reach past their frames
     centre = (low + high) / 2
-    distance = max(float(np.linalg.norm(high - low)) * 2.4, 300.0)   # OpenSCAD's 22.5 degree field of view
+    distance = max(float(np.linalg.norm(high - low)) * 2.4, 300.0)  # OpenSCAD's 22.5 degree field of view
     eye = centre + DIRECTION * distance
     return ",".join(f"{v:.3f}" for v in (*eye, *centre))
 
 
-def render_frames(anim: Animation, folder: Path, fps: float = 8.0, size: tuple[int, int] = (240, 240),
-                  progress: bool = True) -> list[Path]:
+def render_frames(
+    anim: Animation, folder: Path, fps: float = 8.0, size: tuple[int, int] = (240, 240), progress: bool = True
+) -> list[Path]:
     """Render every frame to ``folder/frame<i>.png``, two OpenSCAD runs at a time.
 
     Returns:
@@ -62,8 +65,13 @@ def render_frames(anim: Animation, folder: Path, fps: float = 8.0, size: tuple[i
     view = camera(anim, times)
     scad = models.scad(anim.model)
     paths = [folder / f"frame{i:04d}.png" for i in range(len(times))]
-    args = ("--preview", f"--camera={view}", f"--imgsize={size[0]},{size[1]}", "--colorscheme=Tomorrow",
-            "--projection=p")
+    args = (
+        "--preview",
+        f"--camera={view}",
+        f"--imgsize={size[0]},{size[1]}",
+        "--colorscheme=Tomorrow",
+        "--projection=p",
+    )
     done = 0
 
     def one(i: int) -> Path:
@@ -80,8 +88,9 @@ def render_frames(anim: Animation, folder: Path, fps: float = 8.0, size: tuple[i
     return paths
 
 
-def write_gif(anim: Animation, out: Path | str, fps: float = 8.0, size: tuple[int, int] = (240, 240),
-              progress: bool = True) -> Path:
+def write_gif(
+    anim: Animation, out: Path | str, fps: float = 8.0, size: tuple[int, int] = (240, 240), progress: bool = True
+) -> Path:
     """Render ``anim`` frame by frame and write the looping GIF ``out`` (atomically).
 
     Raises:
@@ -95,6 +104,13 @@ def write_gif(anim: Animation, out: Path | str, fps: float = 8.0, size: tuple[in
         palette = frames[len(frames) // 2].quantize(colors=64, method=Image.Quantize.MEDIANCUT)
         images = [f.quantize(palette=palette, dither=Image.Dither.NONE) for f in frames]
         with atomic.target(out) as tmp:
-            images[0].save(tmp, format="GIF", save_all=True, append_images=images[1:],
-                           duration=max(20, math.floor(1000 / fps / 10) * 10), loop=0, optimize=False)
+            images[0].save(
+                tmp,
+                format="GIF",
+                save_all=True,
+                append_images=images[1:],
+                duration=max(20, math.floor(1000 / fps / 10) * 10),
+                loop=0,
+                optimize=False,
+            )
     return out

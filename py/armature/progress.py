@@ -15,8 +15,7 @@ AFTER = 1.0
 """Seconds a job runs before its progress shows (a quick one stays silent)."""
 
 
-def reporter(label: str, stream: TextIO | None = None,
-             after: float = AFTER) -> Callable[[int, int], None] | None:
+def reporter(label: str, stream: TextIO | None = None, after: float = AFTER) -> Callable[[int, int], None] | None:
     """A ``(done, total)`` callback that rewrites ``label: done/total`` on
     ``stream`` (default stderr), or ``None`` when ``stream`` is not a terminal.
 

@@ -65,8 +65,9 @@ def _f(value: float) -> str:
     return "nan" if math.isnan(value) else f"{value:.5f}"
 
 
-def markdown(reports: Sequence[Report], pictures: dict[tuple[str, str, str], tuple[str, Where]],
-             versions: dict[str, str]) -> str:
+def markdown(
+    reports: Sequence[Report], pictures: dict[tuple[str, str, str], tuple[str, Where]], versions: dict[str, str]
+) -> str:
     """``report.md``: every comparison, its pictures, then the engine.
 
     Args:
@@ -79,18 +80,24 @@ def markdown(reports: Sequence[Report], pictures: dict[tuple[str, str, str], tup
         out += [f"## {r.model} {r.pose}: {'PASS' if r.ok else 'FAIL'}", ""]
         if not r.ok:
             out += [f"Out of tolerance: {', '.join(r.failed)}.", ""]
-        out += ["| part | worst figure | value, mm | tolerance, mm | where, mm | result |",
-                "|---|---|---:|---:|---|---|"]
+        out += [
+            "| part | worst figure | value, mm | tolerance, mm | where, mm | result |",
+            "|---|---|---:|---:|---|---|",
+        ]
         for p in r.parts:
             d = headline(p)
             at = "(" + ", ".join(f"{c:.2f}" for c in d.where) + ")" if d.where is not None else ""
-            out.append(f"| {p.name} | {d.name} | {_f(d.value)} | {_f(d.tolerance)} | {at} "
-                       f"| {'ok' if p.ok else '**MISMATCH**'} |")
+            out.append(
+                f"| {p.name} | {d.name} | {_f(d.value)} | {_f(d.tolerance)} | {at} "
+                f"| {'ok' if p.ok else '**MISMATCH**'} |"
+            )
         out.append("")
         if r.whole is not None:
             out += [f"### {r.whole.name}", "", "| figure | value | tolerance | result |", "|---|---:|---:|---|"]
-            out += [f"| {f.name} | {_f(f.value)} | {_f(f.tolerance)} | {'ok' if f.ok else '**MISMATCH**'} |"
-                    for f in r.whole.figures]
+            out += [
+                f"| {f.name} | {_f(f.value)} | {_f(f.tolerance)} | {'ok' if f.ok else '**MISMATCH**'} |"
+                for f in r.whole.figures
+            ]
             out.append("")
         for p in r.parts:
             if (r.model, r.pose, p.name) in pictures:
@@ -103,30 +110,41 @@ def markdown(reports: Sequence[Report], pictures: dict[tuple[str, str, str], tup
 
 def summary_markdown(reports: Sequence[Report]) -> str:
     """One Markdown table row per comparison: the worst part and the whole (CI's job summary)."""
-    rows = ["### Mesh comparisons: OpenSCAD against build123d", "",
-            "| model | pose | parts | worst part | its figure | value | tolerance "
-            "| whole: worst figure | value | tolerance | result |",
-            "|---|---|---:|---|---|---:|---:|---|---:|---:|---|"]
+    rows = [
+        "### Mesh comparisons: OpenSCAD against build123d",
+        "",
+        "| model | pose | parts | worst part | its figure | value | tolerance "
+        "| whole: worst figure | value | tolerance | result |",
+        "|---|---|---:|---|---|---:|---:|---|---:|---:|---|",
+    ]
     for r in reports:
         whole = headline(r.whole) if r.whole is not None else None
         if r.parts:
             worst_part = max(r.parts, key=lambda p: _ratio(headline(p)))
             d = headline(worst_part)
             part = f"{worst_part.name} | {d.name} | {_f(d.value)} | {_f(d.tolerance)}"
-        else:   # the whole alone (an export read back)
+        else:  # the whole alone (an export read back)
             part = "- | - | - | -"
-        rows.append(f"| {r.model} | {r.pose} | {len(r.parts)} | {part} | "
-                    + (f"{whole.name} | {_f(whole.value)} | {_f(whole.tolerance)}" if whole else "- | - | -")
-                    + f" | {'PASS' if r.ok else '**FAIL**: ' + ', '.join(r.failed)} |")
+        rows.append(
+            f"| {r.model} | {r.pose} | {len(r.parts)} | {part} | "
+            + (f"{whole.name} | {_f(whole.value)} | {_f(whole.tolerance)}" if whole else "- | - | -")
+            + f" | {'PASS' if r.ok else '**FAIL**: ' + ', '.join(r.failed)} |"
+        )
     return "\n".join(rows) + "\n"
 
 
 def _where_dict(name: str, where: Where, part: str) -> dict:
     """A picture in report.json: its file, its part, where and how the part is off."""
-    return {"file": name, "part": part, "figure": where.figure.name, "point": where.point.tolist(),
-            "other": where.other.tolist(), "offset": where.vector.tolist(),
-            "turn_axis": where.axis.tolist() if where.turned else None,
-            "turn_degrees": where.angle if where.turned else 0.0}
+    return {
+        "file": name,
+        "part": part,
+        "figure": where.figure.name,
+        "point": where.point.tolist(),
+        "other": where.other.tolist(),
+        "offset": where.vector.tolist(),
+        "turn_axis": where.axis.tolist() if where.turned else None,
+        "turn_degrees": where.angle if where.turned else 0.0,
+    }
 
 
 def _clean(value):
@@ -183,8 +201,9 @@ def write(reports: Report | Sequence[Report], folder: Path | str) -> list[Path]:
     for r in reports:
         missing = [p.name for p in r.parts if not p.ok and p.name not in r.meshes]
         if missing:
-            raise ValueError(f"{r.model} {r.pose}: no meshes of {', '.join(missing)} on the report; "
-                             "compare with keep_meshes=True")
+            raise ValueError(
+                f"{r.model} {r.pose}: no meshes of {', '.join(missing)} on the report; compare with keep_meshes=True"
+            )
     folder = check_folder(folder)
     versions = engine()
     pictures: dict[tuple[str, str, str], tuple[str, Where]] = {}
@@ -196,12 +215,22 @@ def write(reports: Report | Sequence[Report], folder: Path | str) -> list[Path]:
                     picture(r, p.name, work / name, where)
                     pictures[(r.model, r.pose, p.name)] = (name, where)
         (work / "report.md").write_text(markdown(reports, pictures, versions), encoding="utf-8")
-        data = {"ok": all(r.ok for r in reports), "engine": versions,
-                "comparisons": [dict(r.as_dict(), pictures=[_where_dict(*pictures[(r.model, r.pose, p.name)], p.name)
-                                                            for p in r.parts if (r.model, r.pose, p.name) in pictures])
-                                for r in reports]}
-        (work / "report.json").write_text(json.dumps(_clean(data), indent=2, allow_nan=False) + "\n",
-                                          encoding="utf-8")
+        data = {
+            "ok": all(r.ok for r in reports),
+            "engine": versions,
+            "comparisons": [
+                dict(
+                    r.as_dict(),
+                    pictures=[
+                        _where_dict(*pictures[(r.model, r.pose, p.name)], p.name)
+                        for p in r.parts
+                        if (r.model, r.pose, p.name) in pictures
+                    ],
+                )
+                for r in reports
+            ],
+        }
+        (work / "report.json").write_text(json.dumps(_clean(data), indent=2, allow_nan=False) + "\n", encoding="utf-8")
     made = {name for name, _ in pictures.values()}
     for r in reports:
         for stale in folder.glob(f"{r.model}-{r.pose}-*.png"):

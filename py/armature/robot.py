@@ -337,8 +337,10 @@ def refuse_scene(model: str, what: str, advice: str = "") -> None:
         KeyError: an unknown model.
     """
     if joints.is_scene(model):
-        raise ValueError(f"{model} is a scene (its Customizer has a {joints.SCENE_TAB} tab), many models in one: "
-                         f"it has no {what} meaning; {advice or f'write the {what} of the model it places'}")
+        raise ValueError(
+            f"{model} is a scene (its Customizer has a {joints.SCENE_TAB} tab), many models in one: "
+            f"it has no {what} meaning; {advice or f'write the {what} of the model it places'}"
+        )
 
 
 def view(model: str, what: str = "robot") -> Robot:
@@ -382,12 +384,25 @@ def view(model: str, what: str = "robot") -> Robot:
         if joint.name != joint.parameter:
             leader = all_joints.get(joint.parameter)
             if leader is None:
-                raise ValueError(f"{model}: joint {joint.name!r} follows {joint.parameter!r}, "
-                                 "but no joint has that name")
+                raise ValueError(
+                    f"{model}: joint {joint.name!r} follows {joint.parameter!r}, but no joint has that name"
+                )
             master, multiplier = leader.name, joint.ratio * unit(joint.kind) / unit(leader.kind)
-        out_joints.append(RobotJoint(name, joint.kind, parent, child, origin, joint.axis,
-                                     limits, float(efforts.get(name, DEFAULT_EFFORT[joint.kind])),
-                                     float(velocities.get(name, DEFAULT_VELOCITY[joint.kind])), master, multiplier))
+        out_joints.append(
+            RobotJoint(
+                name,
+                joint.kind,
+                parent,
+                child,
+                origin,
+                joint.axis,
+                limits,
+                float(efforts.get(name, DEFAULT_EFFORT[joint.kind])),
+                float(velocities.get(name, DEFAULT_VELOCITY[joint.kind])),
+                master,
+                multiplier,
+            )
+        )
 
     def visit(node: Node, parent_link: str) -> None:
         pending: list = []
@@ -487,6 +502,7 @@ def write_document(model: str, xml: ET.Element, shapes: dict[str, Shape], out: P
     Returns:
         The XML file.
     """
+
     def files(work: Path) -> None:
         ET.indent(xml)
         (work / f"{model}{suffix}").write_bytes(ET.tostring(xml, encoding="utf-8", xml_declaration=True) + b"\n")

@@ -44,10 +44,16 @@ if TYPE_CHECKING:
     from armature.tolerance import SurfaceTolerance
     from armature.tree import Node
 
-def compare_instances(poses_: list[InstancePose], root: Node, py_world: Mapping[str, np.ndarray],
-                      scad_world: Mapping[str, np.ndarray], scad_mesh: Callable[[str], trimesh.Trimesh],
-                      py_mesh: Callable[[str], tuple[FacedMesh, SurfaceTolerance]],
-                      spacing: float) -> PartReport | None:
+
+def compare_instances(
+    poses_: list[InstancePose],
+    root: Node,
+    py_world: Mapping[str, np.ndarray],
+    scad_world: Mapping[str, np.ndarray],
+    scad_mesh: Callable[[str], trimesh.Trimesh],
+    py_mesh: Callable[[str], tuple[FacedMesh, SurfaceTolerance]],
+    spacing: float,
+) -> PartReport | None:
     """The whole of a scene of instances, pose by pose (see the module).
 
     Args:
@@ -70,8 +76,10 @@ def compare_instances(poses_: list[InstancePose], root: Node, py_world: Mapping[
 
     py_boxes = instance_boxes(root, py_world, lambda n: py_mesh(n.name)[0].mesh.bounds)
     scad_boxes = instance_boxes(root, scad_world, lambda n: scad_mesh(n.name).bounds)
-    boxes = np.stack([np.minimum(py_boxes[:, 0], scad_boxes[:, 0]), np.maximum(py_boxes[:, 1], scad_boxes[:, 1])], axis=1)
-    if not boxes_apart(boxes):   # both implementations' boxes of an instance, against every other's
+    boxes = np.stack(
+        [np.minimum(py_boxes[:, 0], scad_boxes[:, 0]), np.maximum(py_boxes[:, 1], scad_boxes[:, 1])], axis=1
+    )
+    if not boxes_apart(boxes):  # both implementations' boxes of an instance, against every other's
         return None
 
     reports = []
@@ -93,9 +101,12 @@ def compare_instances(poses_: list[InstancePose], root: Node, py_world: Mapping[
     bound = sum(len(g.instances) * r.figure(VOLUME_FIGURE).tolerance for g, r in reports)
     figures.append(Figure(VOLUME_FIGURE, float(volume), float(bound)))
     counts = [len(g.instances) for g, _ in reports]
-    vertices = (sum(c * r.vertices[0] for c, (_, r) in zip(counts, reports)),
-                sum(c * r.vertices[1] for c, (_, r) in zip(counts, reports)))
+    vertices = (
+        sum(c * r.vertices[0] for c, (_, r) in zip(counts, reports)),
+        sum(c * r.vertices[1] for c, (_, r) in zip(counts, reports)),
+    )
     samples = (sum(r.samples[0] for _, r in reports), sum(r.samples[1] for _, r in reports))
     kinds = [row for _, r in reports for row in r.kinds]
-    return PartReport(f"whole (by instance pose: {len(reports)} of {sum(counts)} instances)", figures,
-                      vertices, samples, kinds)
+    return PartReport(
+        f"whole (by instance pose: {len(reports)} of {sum(counts)} instances)", figures, vertices, samples, kinds
+    )

@@ -39,8 +39,9 @@ def _align(center: bool, z_min: bool = True):
     return (Align.CENTER, Align.CENTER, Align.MIN) if z_min else (Align.MIN, Align.MIN, Align.MIN)
 
 
-def cylinder(h: float, r: float | None = None, *, r1: float | None = None,
-             r2: float | None = None, center: bool = False) -> Shape:
+def cylinder(
+    h: float, r: float | None = None, *, r1: float | None = None, r2: float | None = None, center: bool = False
+) -> Shape:
     """OpenSCAD's ``cylinder(h, r, r1, r2, center)``: along Z, from z = 0 to h.
 
     Args:
@@ -132,9 +133,16 @@ def ellipsoid(r: tuple[float, float, float]) -> Shape:
     ring = []
     for i in range(rings):
         polar = math.pi * (i + 0.5) / rings
-        ring.append([(rx * math.sin(polar) * math.cos(2 * math.pi * j / n),
-                      ry * math.sin(polar) * math.sin(2 * math.pi * j / n),
-                      rz * math.cos(polar)) for j in range(n)])
+        ring.append(
+            [
+                (
+                    rx * math.sin(polar) * math.cos(2 * math.pi * j / n),
+                    ry * math.sin(polar) * math.sin(2 * math.pi * j / n),
+                    rz * math.cos(polar),
+                )
+                for j in range(n)
+            ]
+        )
     polygons = [ring[0]]  # counter-clockwise seen from outside: normals point out
     for i in range(rings - 1):
         for j in range(n):
@@ -228,15 +236,44 @@ def torus(r_maj: float, r_min: float) -> Shape:
 
 
 GOLDEN = (1 + math.sqrt(5)) / 2
-ICOSAHEDRON_CORNERS = ((-1, GOLDEN, 0), (1, GOLDEN, 0), (-1, -GOLDEN, 0), (1, -GOLDEN, 0),
-                       (0, -1, GOLDEN), (0, 1, GOLDEN), (0, -1, -GOLDEN), (0, 1, -GOLDEN),
-                       (GOLDEN, 0, -1), (GOLDEN, 0, 1), (-GOLDEN, 0, -1), (-GOLDEN, 0, 1))
+ICOSAHEDRON_CORNERS = (
+    (-1, GOLDEN, 0),
+    (1, GOLDEN, 0),
+    (-1, -GOLDEN, 0),
+    (1, -GOLDEN, 0),
+    (0, -1, GOLDEN),
+    (0, 1, GOLDEN),
+    (0, -1, -GOLDEN),
+    (0, 1, -GOLDEN),
+    (GOLDEN, 0, -1),
+    (GOLDEN, 0, 1),
+    (-GOLDEN, 0, -1),
+    (-GOLDEN, 0, 1),
+)
 """The regular icosahedron's corners before they are put on the unit sphere
 (the same list, in the same order, as ``_ICOSAHEDRON_CORNERS`` of the lib)."""
-ICOSAHEDRON_FACES = ((0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11),
-                     (1, 5, 9), (5, 11, 4), (11, 10, 2), (10, 7, 6), (7, 1, 8),
-                     (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8), (3, 8, 9),
-                     (4, 9, 5), (2, 4, 11), (6, 2, 10), (8, 6, 7), (9, 8, 1))
+ICOSAHEDRON_FACES = (
+    (0, 11, 5),
+    (0, 5, 1),
+    (0, 1, 7),
+    (0, 7, 10),
+    (0, 10, 11),
+    (1, 5, 9),
+    (5, 11, 4),
+    (11, 10, 2),
+    (10, 7, 6),
+    (7, 1, 8),
+    (3, 9, 4),
+    (3, 4, 2),
+    (3, 2, 6),
+    (3, 6, 8),
+    (3, 8, 9),
+    (4, 9, 5),
+    (2, 4, 11),
+    (6, 2, 10),
+    (8, 6, 7),
+    (9, 8, 1),
+)
 """Its 20 triangles, counter-clockwise seen from outside."""
 GEOSPHERE_MAX_SUBDIVISIONS = 5
 
@@ -263,8 +300,9 @@ def geosphere_triangles(r: float, subdivisions: int) -> list[tuple[tuple[float, 
         ValueError: a radius that is not positive, or subdivisions not a whole 0 to 5.
     """
     if not (r > 0 and isinstance(subdivisions, int) and 0 <= subdivisions <= GEOSPHERE_MAX_SUBDIVISIONS):
-        raise ValueError(f"geosphere(r={r}, subdivisions={subdivisions!r}): need r > 0 and a whole 0 to "
-                         f"{GEOSPHERE_MAX_SUBDIVISIONS}")
+        raise ValueError(
+            f"geosphere(r={r}, subdivisions={subdivisions!r}): need r > 0 and a whole 0 to {GEOSPHERE_MAX_SUBDIVISIONS}"
+        )
     corners = [_unit(p) for p in ICOSAHEDRON_CORNERS]
     tris = [(corners[f[0]], corners[f[1]], corners[f[2]]) for f in ICOSAHEDRON_FACES]
     for _ in range(subdivisions):
@@ -311,8 +349,10 @@ def teapot(size: float) -> Shape:
     if size <= 0:
         raise ValueError(f"teapot(size={size}): the size must be positive")
     s = float(size)
-    handle = intersection(translate((-0.9 * s, 0, 0.8 * s)) * rotate((90, 0, 0)) * torus(0.4 * s, 0.08 * s),
-                          translate((-1.5 * s, -0.1 * s, 0.3 * s)) * cube((0.75 * s, 0.2 * s, s)))
+    handle = intersection(
+        translate((-0.9 * s, 0, 0.8 * s)) * rotate((90, 0, 0)) * torus(0.4 * s, 0.08 * s),
+        translate((-1.5 * s, -0.1 * s, 0.3 * s)) * cube((0.75 * s, 0.2 * s, s)),
+    )
     return union(
         cylinder(0.12 * s, 0.6 * s),
         translate((0, 0, 0.8 * s)) * ellipsoid((s, s, 0.75 * s)),
@@ -324,8 +364,7 @@ def teapot(size: float) -> Shape:
     )
 
 
-def linear_array(symbol: Shape, count: int, spacing: float,
-                 axis: Sequence[float] = (1, 0, 0)) -> list[Shape]:
+def linear_array(symbol: Shape, count: int, spacing: float, axis: Sequence[float] = (1, 0, 0)) -> list[Shape]:
     """The lecture's linear array: ``count`` instances of ``symbol``, the i-th
     moved by ``i * spacing`` along ``axis``.
 
@@ -351,8 +390,7 @@ def radial_array(symbol: Shape, count: int, radius: float) -> list[Shape]:
     """
     if count < 1:
         raise ValueError(f"radial_array: count {count} must be at least 1")
-    return [symbol.moved((rotate(360.0 * i / count) * translate((radius, 0, 0))).to_location())
-            for i in range(count)]
+    return [symbol.moved((rotate(360.0 * i / count) * translate((radius, 0, 0))).to_location()) for i in range(count)]
 
 
 def union(*shapes: Shape | Sequence[Shape]) -> Shape:
@@ -378,8 +416,11 @@ def intersection(first: Shape, *others: Shape) -> Shape:
     common = first
     for other in others:
         found = common.intersect(other)
-        solids = [] if found is None else [s for item in (found if isinstance(found, list) else [found])
-                                           for s in item.solids()]
+        solids = (
+            []
+            if found is None
+            else [s for item in (found if isinstance(found, list) else [found]) for s in item.solids()]
+        )
         if not solids:
             raise ValueError("intersection() of shapes with nothing in common")
         common = solids[0] if len(solids) == 1 else union(solids)

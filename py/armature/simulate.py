@@ -58,8 +58,8 @@ class Simulation:
     """
 
     model: str
-    mj: Any     # mujoco.MjModel (mujoco's bindings carry no type information mypy reads)
-    data: Any   # mujoco.MjData
+    mj: Any  # mujoco.MjModel (mujoco's bindings carry no type information mypy reads)
+    data: Any  # mujoco.MjData
     view: robot_view.Robot
     points: dict[str, np.ndarray] = field(default_factory=dict)
     _renderer: Any = field(default=None, repr=False)
@@ -166,12 +166,15 @@ class Simulation:
             try:
                 self._renderer = mujoco.Renderer(self.mj, height, width)
             except Exception as exc:
-                raise ValueError(f"MuJoCo cannot render offscreen ({exc}); set MUJOCO_GL=egl or MUJOCO_GL=osmesa "
-                                 "(Debian: libegl1, libosmesa6)") from None
+                raise ValueError(
+                    f"MuJoCo cannot render offscreen ({exc}); set MUJOCO_GL=egl or MUJOCO_GL=osmesa "
+                    "(Debian: libegl1, libosmesa6)"
+                ) from None
             self._renderer_size = (width, height)
         camera = mujoco.MjvCamera()
-        corners = np.concatenate([pts @ self.data.body(n).xmat.reshape(3, 3).T + self.data.body(n).xpos
-                                  for n, pts in self.points.items()])
+        corners = np.concatenate(
+            [pts @ self.data.body(n).xmat.reshape(3, 3).T + self.data.body(n).xpos for n, pts in self.points.items()]
+        )
         lo, hi = corners.min(axis=0), corners.max(axis=0)
         camera.lookat[:] = (lo + hi) / 2
         camera.distance = 1.25 * float(np.linalg.norm(hi - lo))
@@ -236,8 +239,9 @@ class Tracking:
         return self.keyframes[-1]
 
 
-def track(sim: Simulation, anim: _animation.Animation, fps: float = 24.0, settle: float = 1.0,
-          render_dir: Path | None = None) -> Tracking:
+def track(
+    sim: Simulation, anim: _animation.Animation, fps: float = 24.0, settle: float = 1.0, render_dir: Path | None = None
+) -> Tracking:
     """Drive ``sim``'s servos through ``anim`` and measure every body against the kit's tree.
 
     Args:
@@ -332,8 +336,16 @@ def plot(tracking: Tracking, path: Path) -> Path:
         ax.plot(tracking.times, tracking.errors.max(axis=1), color="black", linewidth=2, label="largest")
         for k in tracking.keyframes[:-1]:
             ax.axvline(k.time, color="gray", linewidth=0.8, linestyle=":")
-            ax.annotate(k.pose, (k.time, 1), xycoords=("data", "axes fraction"), rotation=90, va="top",
-                        ha="right", fontsize=8, color="dimgray")
+            ax.annotate(
+                k.pose,
+                (k.time, 1),
+                xycoords=("data", "axes fraction"),
+                rotation=90,
+                va="top",
+                ha="right",
+                fontsize=8,
+                color="dimgray",
+            )
         ax.axhline(SETTLED_MM, color="crimson", linewidth=1, linestyle="--", label=f"{SETTLED_MM:g} mm")
         ax.set_xlabel("time (s)")
         ax.set_ylabel("distance from the kit's tree (mm)")
@@ -350,8 +362,15 @@ def plot(tracking: Tracking, path: Path) -> Path:
     return path
 
 
-def run_command(model: str, name: str, out_dir: Path | str | None = None, poses_file: Path | str | None = None,
-                fps: float = 24.0, settle: float = 1.0, render: bool = False) -> Tracking:
+def run_command(
+    model: str,
+    name: str,
+    out_dir: Path | str | None = None,
+    poses_file: Path | str | None = None,
+    fps: float = 24.0,
+    settle: float = 1.0,
+    render: bool = False,
+) -> Tracking:
     """``armature simulate``: write the MJCF, track the animation, write the CSV and the plot (and renders).
 
     Raises:
@@ -381,8 +400,10 @@ def run_command(model: str, name: str, out_dir: Path | str | None = None, poses_
 
 def format_report(tracking: Tracking) -> str:
     """The keyframe table: per keyframe its time, pose, the largest error and the body that has it."""
-    lines = [f"{tracking.model} {tracking.animation}: each body's distance from the kit's tree (mm)",
-             f"{'keyframe':>8}  {'time_s':>7}  {'pose':<14}{'largest':>9}  body"]
+    lines = [
+        f"{tracking.model} {tracking.animation}: each body's distance from the kit's tree (mm)",
+        f"{'keyframe':>8}  {'time_s':>7}  {'pose':<14}{'largest':>9}  body",
+    ]
     for k in tracking.keyframes:
         body = max(k.errors, key=lambda name: k.errors[name])
         label = str(k.index) if k.index else "settled"

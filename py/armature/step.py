@@ -64,6 +64,6 @@ def write_step(root: Node, path: Path | str) -> Path:
     top.parent = None  # the root part alone: OCCT writes a part that has a parent as nothing
     written = BytesIO()
     export_step(top, written, write_pcurves=WRITE_PCURVES, timestamp=STEP_TIMESTAMP)  # raises where OCCT fails
-    with atomic.target(path) as tmp:   # canonical as written: one file, one rename
+    with atomic.target(path) as tmp:  # canonical as written: one file, one rename
         tmp.write_bytes(canonical.step_bytes(written.getvalue()))
     return path

@@ -54,9 +54,9 @@ def point_distances(points: np.ndarray, mesh: trimesh.Trimesh) -> tuple[np.ndarr
 
     if len(points) == 0:
         return np.zeros(0), np.zeros(0, dtype=np.int64)
-    squared, triangle, _ = igl.point_mesh_squared_distance(np.asarray(points, dtype=float),
-                                                            np.asarray(mesh.vertices, dtype=float),
-                                                            np.asarray(mesh.faces, dtype=np.int64))
+    squared, triangle, _ = igl.point_mesh_squared_distance(
+        np.asarray(points, dtype=float), np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces, dtype=np.int64)
+    )
     return np.sqrt(np.asarray(squared, dtype=float)), np.asarray(triangle, dtype=np.int64)
 
 
@@ -93,8 +93,7 @@ def symmetric_difference(a: trimesh.Trimesh, b: trimesh.Trimesh) -> float:
     return float(max(va + vb - 2 * (sa ^ sb).volume(), 0.0))
 
 
-def _worst(name: str, distance: np.ndarray, tolerance: np.ndarray, points: np.ndarray,
-           kinds: np.ndarray) -> Figure:
+def _worst(name: str, distance: np.ndarray, tolerance: np.ndarray, points: np.ndarray, kinds: np.ndarray) -> Figure:
     if len(distance) == 0:
         return Figure(name, math.nan, 0.0)
     w = int(np.argmax(distance / tolerance))  # every tolerance is at least the precision
@@ -105,14 +104,26 @@ def _kind_rows(direction: str, distance: np.ndarray, tolerance: np.ndarray, kind
     rows = []
     for kind in sorted(set(kinds.tolist())):
         sel = kinds == kind
-        rows.append(KindRow(direction, kind, int(sel.sum()), float(distance[sel].max()),
-                            (float(tolerance[sel].min()), float(tolerance[sel].max())),
-                            bool(np.all(distance[sel] <= tolerance[sel]))))
+        rows.append(
+            KindRow(
+                direction,
+                kind,
+                int(sel.sum()),
+                float(distance[sel].max()),
+                (float(tolerance[sel].min()), float(tolerance[sel].max())),
+                bool(np.all(distance[sel] <= tolerance[sel])),
+            )
+        )
     return rows
 
 
-def compare_faced(name: str, scad_mesh: trimesh.Trimesh, faced: FacedMesh,
-                  tolerance: SurfaceTolerance, spacing: float = SAMPLE_SPACING) -> PartReport:
+def compare_faced(
+    name: str,
+    scad_mesh: trimesh.Trimesh,
+    faced: FacedMesh,
+    tolerance: SurfaceTolerance,
+    spacing: float = SAMPLE_SPACING,
+) -> PartReport:
     """Compare OpenSCAD's mesh of one shape against build123d's, both ways.
 
     Args:
@@ -137,10 +148,12 @@ def compare_faced(name: str, scad_mesh: trimesh.Trimesh, faced: FacedMesh,
         _worst(SURFACE_FIGURES[1], b_dist, b_tol, b_points, b_kind),
         Figure(VOLUME_FIGURE, symmetric_difference(scad_mesh, b123d), tolerance.gap_volume),
     ]
-    kinds = (_kind_rows("openscad->build123d", a_dist, a_tol, a_kind)
-             + _kind_rows("build123d->openscad", b_dist, b_tol, b_kind))
-    return PartReport(name, figures, (len(scad_mesh.vertices), len(b123d.vertices)),
-                      (len(a_points), len(b_points)), kinds)
+    kinds = _kind_rows("openscad->build123d", a_dist, a_tol, a_kind) + _kind_rows(
+        "build123d->openscad", b_dist, b_tol, b_kind
+    )
+    return PartReport(
+        name, figures, (len(scad_mesh.vertices), len(b123d.vertices)), (len(a_points), len(b_points)), kinds
+    )
 
 
 def compare_shape(name: str, scad_mesh: trimesh.Trimesh, shape, spacing: float = SAMPLE_SPACING) -> PartReport:

@@ -102,15 +102,23 @@ def shape_module(model: str, symbol: str) -> str:
     raise KeyError(f"{model}: no module _{symbol}_shape() draws the symbol {symbol!r}")
 
 
-def openscad_key(model: str, symbol: str, scad: Path | str | None = None,
-                 overrides: Mapping[str, float] | None = None) -> str:
+def openscad_key(
+    model: str, symbol: str, scad: Path | str | None = None, overrides: Mapping[str, float] | None = None
+) -> str:
     """The cache key of the OpenSCAD mesh of ``symbol``: the content of its
     files (``scad``, default the model's, and what it includes and uses), the
     engine that renders, the faceting, and any dimension ``overrides``."""
     choice = engine_choice.choose("mesh")
     extra = ";".join(f"{k}={float(v)!r}" for k, v in sorted((overrides or {}).items()))
-    return _digest(scad_sources(scad or models.scad(model)), "openscad", symbol, choice.engine.version_text,
-                   choice.backend, f"{faceting.FN}/{faceting.FA}/{faceting.FS}", extra)
+    return _digest(
+        scad_sources(scad or models.scad(model)),
+        "openscad",
+        symbol,
+        choice.engine.version_text,
+        choice.backend,
+        f"{faceting.FN}/{faceting.FA}/{faceting.FS}",
+        extra,
+    )
 
 
 def _cache(key: str) -> Path:
@@ -145,8 +153,9 @@ NO_PART = "__symbol__"
 """The ``part`` a symbol render sets: no node draws, only the shape module called."""
 
 
-def openscad_symbol(model: str, symbol: str, overrides: Mapping[str, float] | None = None,
-                    key: str | None = None) -> trimesh.Trimesh:
+def openscad_symbol(
+    model: str, symbol: str, overrides: Mapping[str, float] | None = None, key: str | None = None
+) -> trimesh.Trimesh:
     """OpenSCAD's mesh of ``symbol`` at the origin, rendered once and cached.
 
     The render file ``include``s the model (its dimensions, the lib's
@@ -175,8 +184,9 @@ def openscad_symbol(model: str, symbol: str, overrides: Mapping[str, float] | No
     module = shape_module(model, symbol)
     with tempfile.TemporaryDirectory(prefix="armature-symbol-") as work:
         scad = Path(work) / f"{symbol}.scad"
-        scad.write_text(f"include <{models.scad(model).resolve()}>\npart = \"{NO_PART}\";\n{module}();\n",
-                        encoding="utf-8")
+        scad.write_text(
+            f'include <{models.scad(model).resolve()}>\npart = "{NO_PART}";\n{module}();\n', encoding="utf-8"
+        )
         out = Path(work) / f"{symbol}.stl"
         openscad.run(scad, out, dict(overrides or {}))
         mesh = read(out)
@@ -241,8 +251,9 @@ def openscad_meshes(model: str, names) -> dict[str, Mesh]:
 
 def build123d_mesh(model: str, symbol: str, root=None, deflection: tuple[float, float] | None = None) -> Mesh:
     """:func:`build123d_symbol` as arrays (a cached one read without trimesh nor build123d)."""
-    return _arrays(build123d_key(model, symbol, deflection),
-                   lambda key: build123d_symbol(model, symbol, root, deflection, key))
+    return _arrays(
+        build123d_key(model, symbol, deflection), lambda key: build123d_symbol(model, symbol, root, deflection, key)
+    )
 
 
 def instanced_openscad(model: str, pose: Mapping[str, float]) -> trimesh.Trimesh:
@@ -280,14 +291,18 @@ def build123d_key(model: str, symbol: str, deflection: tuple[float, float] | Non
     from importlib.metadata import version
 
     package = Path(__file__).parent
-    files = sorted(f for name in _PYTHON_SOURCES for f in
-                   ((package / name).glob("*.py") if (package / name).is_dir() else [package / name]))
+    files = sorted(
+        f
+        for name in _PYTHON_SOURCES
+        for f in ((package / name).glob("*.py") if (package / name).is_dir() else [package / name])
+    )
     linear, angular = deflection or (faceting.TESSELLATION_TOLERANCE, faceting.ANGULAR_TOLERANCE)
     return _digest(files, "build123d", model, symbol, version("build123d"), f"{linear}/{angular}")
 
 
-def build123d_symbol(model: str, symbol: str, root=None,
-                     deflection: tuple[float, float] | None = None, key: str | None = None) -> trimesh.Trimesh:
+def build123d_symbol(
+    model: str, symbol: str, root=None, deflection: tuple[float, float] | None = None, key: str | None = None
+) -> trimesh.Trimesh:
     """build123d's mesh of ``symbol`` in its own frame (the solid of a node of
     that symbol, meshed by OCCT), meshed once and cached.
 
@@ -335,4 +350,3 @@ def clear(cache: Path | None = None) -> None:
     folder = (cache or engines.cache_dir()) / "symbols"
     for f in folder.glob("*.npz") if folder.is_dir() else []:
         f.unlink()
-

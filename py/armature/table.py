@@ -100,7 +100,6 @@ def decompose(m: np.ndarray) -> tuple[Triple, Triple, Triple]:
     return _triple(scale), angles, _triple(m[:3, 3])
 
 
-
 def _triple(values: Iterable[float]) -> Triple:
     """Three numbers, each :func:`_clean`."""
     a, b, c = (_clean(v) for v in values)
@@ -136,11 +135,15 @@ def openscad_table(model: str, pose: Mapping[str, float]) -> list[Row]:
 
 def format_table(rows: list[Row]) -> str:
     """The table as text, as in the lecture: symbol, scale, rotate, translate."""
+
     def vec(v, fmt):
         return "  ".join(format(c, fmt) for c in v)
 
-    lines = [f"{'instance':<24}{'symbol':<12}{'scale sx sy sz':<24}{'rotate ux uy uz (deg)':<30}translate dx dy dz (mm)"]
+    lines = [
+        f"{'instance':<24}{'symbol':<12}{'scale sx sy sz':<24}{'rotate ux uy uz (deg)':<30}translate dx dy dz (mm)"
+    ]
     for r in rows:
-        lines.append(f"{r.node:<24}{r.symbol:<12}{vec(r.scale, '6.3f'):<24}{vec(r.rotate, '8.2f'):<30}"
-                     f"{vec(r.translate, '9.3f')}")
+        lines.append(
+            f"{r.node:<24}{r.symbol:<12}{vec(r.scale, '6.3f'):<24}{vec(r.rotate, '8.2f'):<30}{vec(r.translate, '9.3f')}"
+        )
     return "\n".join(lines)

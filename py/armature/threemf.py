@@ -45,8 +45,9 @@ def _model():
     return wrapper, model
 
 
-def _mesh_object(wrapper, model, path, name: str, color: str | None, mesh: MeshLike, materials: dict,
-                 validate: bool = True):
+def _mesh_object(
+    wrapper, model, path, name: str, color: str | None, mesh: MeshLike, materials: dict, validate: bool = True
+):
     obj = model.AddMeshObject()
     obj.SetName(name)
     _set_geometry(wrapper, obj, mesh)
@@ -84,23 +85,30 @@ def write(path, objects: Iterable[tuple[str, str | None, MeshLike]], kinds: Sequ
 
 
 CORE = "http://schemas.microsoft.com/3dmanufacturing/core/2015/02"
-_CONTENT_TYPES = ('<?xml version="1.0" encoding="UTF-8"?>\n'
-                  '<Types xmlns="http://schemas.openxmlformats.org/package/2006/content-types">'
-                  '<Default Extension="rels" ContentType="application/vnd.openxmlformats-package.relationships+xml"/>'
-                  '<Default Extension="model" ContentType="application/vnd.ms-package.3dmanufacturing-3dmodel+xml"/>'
-                  "</Types>")
-_RELS = ('<?xml version="1.0" encoding="UTF-8"?>\n'
-         '<Relationships xmlns="http://schemas.openxmlformats.org/package/2006/relationships">'
-         '<Relationship Target="/3D/3dmodel.model" Id="rel0" '
-         'Type="http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"/></Relationships>')
+_CONTENT_TYPES = (
+    '<?xml version="1.0" encoding="UTF-8"?>\n'
+    '<Types xmlns="http://schemas.openxmlformats.org/package/2006/content-types">'
+    '<Default Extension="rels" ContentType="application/vnd.openxmlformats-package.relationships+xml"/>'
+    '<Default Extension="model" ContentType="application/vnd.ms-package.3dmanufacturing-3dmodel+xml"/>'
+    "</Types>"
+)
+_RELS = (
+    '<?xml version="1.0" encoding="UTF-8"?>\n'
+    '<Relationships xmlns="http://schemas.openxmlformats.org/package/2006/relationships">'
+    '<Relationship Target="/3D/3dmodel.model" Id="rel0" '
+    'Type="http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"/></Relationships>'
+)
 
 
 def _xml_name(text: str) -> str:
     return text.replace("&", "&amp;").replace("<", "&lt;").replace('"', "&quot;")
 
 
-def write_components(path, meshes: Mapping[tuple[str, str | None], MeshLike],
-                     parts: Sequence[tuple[str, tuple[str, str | None], np.ndarray]]) -> None:
+def write_components(
+    path,
+    meshes: Mapping[tuple[str, str | None], MeshLike],
+    parts: Sequence[tuple[str, tuple[str, str | None], np.ndarray]],
+) -> None:
     """Write a 3MF of each symbol's mesh once and each part a component of it.
 
     The XML is written here, not by lib3mf: lib3mf's ``AddComponentsObject``
@@ -127,8 +135,10 @@ def write_components(path, meshes: Mapping[tuple[str, str | None], MeshLike],
     from armature.colors import rgba
 
     colours = sorted({c for _, c in meshes if c is not None})
-    out = [f'<?xml version="1.0" encoding="UTF-8"?>\n<model unit="millimeter" xml:lang="en-US" xmlns="{CORE}">',
-           "<resources>"]
+    out = [
+        f'<?xml version="1.0" encoding="UTF-8"?>\n<model unit="millimeter" xml:lang="en-US" xmlns="{CORE}">',
+        "<resources>",
+    ]
     if colours:
         out.append('<basematerials id="1">')
         for c in colours:
@@ -143,18 +153,23 @@ def write_components(path, meshes: Mapping[tuple[str, str | None], MeshLike],
         prop = f' pid="1" pindex="{colours.index(key[1])}"' if key[1] is not None else ""
         v = np.asarray(mesh.vertices, dtype=np.float32).astype(float)
         vertices = "".join(f'<vertex x="{x:.9g}" y="{y:.9g}" z="{z:.9g}"/>' for x, y, z in v.tolist())
-        triangles = "".join(f'<triangle v1="{a}" v2="{b}" v3="{c}"/>'
-                            for a, b, c in np.asarray(mesh.faces, dtype=np.int64).tolist())
-        out.append(f'<object id="{ids[key]}" name="{_xml_name(key[0])}" type="model"{prop}><mesh>'
-                   f"<vertices>{vertices}</vertices><triangles>{triangles}</triangles></mesh></object>")
+        triangles = "".join(
+            f'<triangle v1="{a}" v2="{b}" v3="{c}"/>' for a, b, c in np.asarray(mesh.faces, dtype=np.int64).tolist()
+        )
+        out.append(
+            f'<object id="{ids[key]}" name="{_xml_name(key[0])}" type="model"{prop}><mesh>'
+            f"<vertices>{vertices}</vertices><triangles>{triangles}</triangles></mesh></object>"
+        )
     first = len(ids) + 2
     items = []
     for i, (name, key, m) in enumerate(parts):
         if np.linalg.det(m[:3, :3]) < 0:
             raise ValueError(f"{path}: part {name!r} is placed by a mirror, which a 3MF component cannot be")
         fields = " ".join(f"{float(m[row, col]):.9g}" for col in range(4) for row in range(3))
-        out.append(f'<object id="{first + i}" name="{_xml_name(name)}" type="model"><components>'
-                   f'<component objectid="{ids[key]}" transform="{fields}"/></components></object>')
+        out.append(
+            f'<object id="{first + i}" name="{_xml_name(name)}" type="model"><components>'
+            f'<component objectid="{ids[key]}" transform="{fields}"/></components></object>'
+        )
         items.append(f'<item objectid="{first + i}"/>')
     out += ["</resources>", "<build>", *items, "</build>", "</model>"]
     with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as z:
@@ -177,8 +192,12 @@ def _set_geometry(wrapper, obj, mesh: MeshLike) -> None:
     f = np.ascontiguousarray(mesh.faces, dtype=np.uint32)
     vertices = (lib3mf.Position * len(v)).from_buffer_copy(v.tobytes())
     triangles = (lib3mf.Triangle * len(f)).from_buffer_copy(f.tobytes())
-    wrapper.checkError(obj, wrapper.lib.lib3mf_meshobject_setgeometry(
-        obj._handle, ctypes.c_uint64(len(v)), vertices, ctypes.c_uint64(len(f)), triangles))
+    wrapper.checkError(
+        obj,
+        wrapper.lib.lib3mf_meshobject_setgeometry(
+            obj._handle, ctypes.c_uint64(len(v)), vertices, ctypes.c_uint64(len(f)), triangles
+        ),
+    )
 
 
 def _set_color(wrapper, model, obj, color: str, materials: dict) -> None:

@@ -208,8 +208,12 @@ def _largest_radius(face, cone) -> float:
     axis = cone.Axis()
     origin = np.array([axis.Location().X(), axis.Location().Y(), axis.Location().Z()])
     direction = np.array([axis.Direction().X(), axis.Direction().Y(), axis.Direction().Z()])
-    nodes = np.array([(p.X(), p.Y(), p.Z()) for p in
-                      (poly.Node(i).Transformed(trsf) for i in range(1, poly.NbNodes() + 1))]) - origin
+    nodes = (
+        np.array(
+            [(p.X(), p.Y(), p.Z()) for p in (poly.Node(i).Transformed(trsf) for i in range(1, poly.NbNodes() + 1))]
+        )
+        - origin
+    )
     radial = nodes - np.outer(nodes @ direction, direction)
     return float(np.linalg.norm(radial, axis=1).max())
 
@@ -308,7 +312,9 @@ def surface_tolerance(shape, faced) -> SurfaceTolerance:
         points.append(along)
         tolerance.append(np.full(len(along), edge_tolerance(edge_bound, factor)))
         reach.append(np.full(len(along), edge_reach(edge_bound, factor, spacing)))
-    zones = EdgeZone(np.vstack(points) if points else np.zeros((0, 3)),
-                     np.concatenate(tolerance) if tolerance else np.zeros(0),
-                     np.concatenate(reach) if reach else np.zeros(0))
+    zones = EdgeZone(
+        np.vstack(points) if points else np.zeros((0, 3)),
+        np.concatenate(tolerance) if tolerance else np.zeros(0),
+        np.concatenate(reach) if reach else np.zeros(0),
+    )
     return SurfaceTolerance(tuple(bounds), zones)

@@ -128,8 +128,9 @@ class Node:
         return self.place.matrix.copy()
 
 
-def instance_array(name: str, symbol: str, count: int, place: Callable[[int], Place],
-                   body: Callable[[int, str], Node]) -> Node:
+def instance_array(
+    name: str, symbol: str, count: int, place: Callable[[int], Place], body: Callable[[int, str], Node]
+) -> Node:
     """A scene: node ``name`` (its frame, no geometry) and ``count`` instance
     nodes ``<symbol><i>`` (symbol ``symbol``, no geometry), the i-th placed
     by ``place(i)``, the compound symbol ``body(i, "<symbol><i>_")`` hanging
@@ -178,13 +179,13 @@ def world_matrices_stack(root: Node) -> dict[str, np.ndarray]:
     todo: list[tuple[str, Node | None]] = [("visit", root)]
     while todo:
         _, node = todo.pop()
-        if node is None:   # ("pop", None)
+        if node is None:  # ("pop", None)
             current = stack.pop()
             continue
-        stack.append(current)          # glPushMatrix
-        current = current @ node.local_matrix()   # glMultMatrix
+        stack.append(current)  # glPushMatrix
+        current = current @ node.local_matrix()  # glMultMatrix
         out[node.name] = current
-        todo.append(("pop", None))     # glPopMatrix once the subtree is done
+        todo.append(("pop", None))  # glPopMatrix once the subtree is done
         for child in reversed(node.children):
             todo.append(("visit", child))
     return out
@@ -287,16 +288,18 @@ def describe(root: Node, traversal: str = "recursive") -> list[dict]:
     out: list[dict] = []
 
     def visit(node: Node, parent: Node | None, sibling: Node | None) -> None:
-        out.append({
-            "name": node.name,
-            "symbol": node.symbol,
-            "parent": parent.name if parent else None,
-            "child": node.children[0].name if node.children else None,
-            "sibling": sibling.name if sibling else None,
-            "children": [c.name for c in node.children],
-            "local": np.round(node.local_matrix(), 9).tolist(),
-            "world": np.round(worlds[node.name], 9).tolist(),
-        })
+        out.append(
+            {
+                "name": node.name,
+                "symbol": node.symbol,
+                "parent": parent.name if parent else None,
+                "child": node.children[0].name if node.children else None,
+                "sibling": sibling.name if sibling else None,
+                "children": [c.name for c in node.children],
+                "local": np.round(node.local_matrix(), 9).tolist(),
+                "world": np.round(worlds[node.name], 9).tolist(),
+            }
+        )
         for i, child in enumerate(node.children):
             visit(child, node, node.children[i + 1] if i + 1 < len(node.children) else None)
 
@@ -311,7 +314,7 @@ def format_tree(root: Node, traversal: str = "recursive") -> str:
 
     def rows(m: list[list[float]]) -> list[str]:
         def num(v: float, width: int, digits: int) -> str:
-            return f"{(v if abs(v) >= 0.5 * 10 ** -digits else 0.0):{width}.{digits}f}"  # no -0
+            return f"{(v if abs(v) >= 0.5 * 10**-digits else 0.0):{width}.{digits}f}"  # no -0
 
         return ["[" + " ".join(num(v, 9, 4) for v in r[:3]) + f" {num(r[3], 10, 3)}]" for r in m]
 

@@ -78,8 +78,14 @@ def rpy(rotation: np.ndarray) -> tuple[float, float, float]:
 
 
 def _rotation(roll: float, pitch: float, yaw: float) -> np.ndarray:
-    cr, sr, cp, sp, cy, sy = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch), \
-        math.cos(yaw), math.sin(yaw)
+    cr, sr, cp, sp, cy, sy = (
+        math.cos(roll),
+        math.sin(roll),
+        math.cos(pitch),
+        math.sin(pitch),
+        math.cos(yaw),
+        math.sin(yaw),
+    )
     rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
     ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
     rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
@@ -97,8 +103,9 @@ def _num(v: float) -> str:
 
 def _origin(parent: ET.Element, m: np.ndarray) -> None:
     """An ``<origin>`` of a (4, 4) matrix in metres."""
-    ET.SubElement(parent, "origin", xyz=" ".join(_num(c) for c in m[:3, 3]),
-                  rpy=" ".join(_num(a) for a in rpy(m[:3, :3])))
+    ET.SubElement(
+        parent, "origin", xyz=" ".join(_num(c) for c in m[:3, 3]), rpy=" ".join(_num(a) for a in rpy(m[:3, :3]))
+    )
 
 
 def _inertial(parent: ET.Element, inertial: robot_view.Inertial) -> None:
@@ -106,8 +113,16 @@ def _inertial(parent: ET.Element, inertial: robot_view.Inertial) -> None:
     ET.SubElement(element, "origin", xyz=" ".join(_num(c) for c in inertial.com), rpy="0 0 0")
     ET.SubElement(element, "mass", value=_num(inertial.mass))
     i = inertial.inertia
-    ET.SubElement(element, "inertia", ixx=_num(i[0, 0]), ixy=_num(i[0, 1]), ixz=_num(i[0, 2]), iyy=_num(i[1, 1]),
-                  iyz=_num(i[1, 2]), izz=_num(i[2, 2]))
+    ET.SubElement(
+        element,
+        "inertia",
+        ixx=_num(i[0, 0]),
+        ixy=_num(i[0, 1]),
+        ixz=_num(i[0, 2]),
+        iyy=_num(i[1, 1]),
+        iyz=_num(i[1, 2]),
+        izz=_num(i[2, 2]),
+    )
 
 
 def robot(model: str) -> tuple[ET.Element, dict[str, Shape]]:
@@ -125,9 +140,13 @@ def robot(model: str) -> tuple[ET.Element, dict[str, Shape]]:
 
     view = robot_view.view(model, "URDF")
     xml = ET.Element("robot", name=model)
-    xml.append(ET.Comment(f" Armature: {model}, from scad/{model}.scad's Customizer and "
-                          f"py/armature/models/{model}.py. Metres, radians, kilograms; density "
-                          f"{_num(view.density)} kg/m^3. "))
+    xml.append(
+        ET.Comment(
+            f" Armature: {model}, from scad/{model}.scad's Customizer and "
+            f"py/armature/models/{model}.py. Metres, radians, kilograms; density "
+            f"{_num(view.density)} kg/m^3. "
+        )
+    )
     # MuJoCo reads this block (other readers skip it): keep the fixed-joint bodies (the gripper) apart, and the
     # mesh paths as written.
     extension = ET.SubElement(xml, "mujoco")
@@ -145,14 +164,14 @@ def robot(model: str) -> tuple[ET.Element, dict[str, Shape]]:
                 part = ET.SubElement(element, tag)
                 geometry = ET.SubElement(part, "geometry")
                 ET.SubElement(geometry, "mesh", filename=f"meshes/{link.symbol}.stl")
-                if tag == "visual" and link.color is not None:   # a link with geometry has its colour
+                if tag == "visual" and link.color is not None:  # a link with geometry has its colour
                     ET.SubElement(part, "material", name=link.color)
     for joint in view.joints:
         element = ET.SubElement(xml, "joint", name=joint.name, type=joint.kind)
         ET.SubElement(element, "parent", link=joint.parent)
         ET.SubElement(element, "child", link=joint.child)
         _origin(element, joint.origin)
-        if joint.axis is None or joint.effort is None or joint.velocity is None:   # fixed
+        if joint.axis is None or joint.effort is None or joint.velocity is None:  # fixed
             continue
         ET.SubElement(element, "axis", xyz=" ".join(_num(c) for c in joint.axis))
         limit = {"effort": _num(joint.effort), "velocity": _num(joint.velocity)}

@@ -107,9 +107,11 @@ def union_faced(placed: list[PlacedSymbol]) -> FacedWhole:
         faces = np.asarray(p.faced.mesh.faces, dtype=np.uint64)
         if np.linalg.det(p.matrix[:3, :3]) < 0:  # a mirror turns the facets inside out
             faces = faces[:, ::-1]
-        mesh = manifold3d.Mesh64(np.ascontiguousarray(_moved(p.faced.mesh.vertices, p.matrix)),
-                                 np.ascontiguousarray(faces),
-                                 face_id=np.ascontiguousarray(p.faced.face_index + offsets[k], dtype=np.uint64))
+        mesh = manifold3d.Mesh64(
+            np.ascontiguousarray(_moved(p.faced.mesh.vertices, p.matrix)),
+            np.ascontiguousarray(faces),
+            face_id=np.ascontiguousarray(p.faced.face_index + offsets[k], dtype=np.uint64),
+        )
         try:
             solid = manifold3d.Manifold(mesh)
             status = solid.status()
@@ -119,21 +121,36 @@ def union_faced(placed: list[PlacedSymbol]) -> FacedWhole:
             raise ValueError(f"{p.name}: its symbol mesh is not a closed manifold ({status})")
         solids.append(solid)
     out = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add).to_mesh64()
-    mesh = trimesh.Trimesh(np.asarray(out.vert_properties)[:, :3], np.asarray(out.tri_verts, dtype=np.int64),
-                           process=False)
+    mesh = trimesh.Trimesh(
+        np.asarray(out.vert_properties)[:, :3], np.asarray(out.tri_verts, dtype=np.int64), process=False
+    )
     face_index = np.asarray(out.face_id, dtype=np.int64)
     part = np.searchsorted(offsets, face_index, side="right") - 1
 
     bounds = [f for p in placed for f in p.tolerance.faces]
     areas = np.bincount(face_index, weights=mesh.area_faces, minlength=len(bounds))
-    kept = tuple(FaceTolerance(int(offsets[k] + f.index), f.kind, f.bound, float(areas[offsets[k] + f.index]))
-                  for k, p in enumerate(placed) for f in p.tolerance.faces)
-    zones = [EdgeZone(_moved(p.tolerance.zones.points, p.matrix).reshape(-1, 3), p.tolerance.zones.tolerance,
-                      p.tolerance.zones.reach) for p in placed]
+    kept = tuple(
+        FaceTolerance(int(offsets[k] + f.index), f.kind, f.bound, float(areas[offsets[k] + f.index]))
+        for k, p in enumerate(placed)
+        for f in p.tolerance.faces
+    )
+    zones = [
+        EdgeZone(
+            _moved(p.tolerance.zones.points, p.matrix).reshape(-1, 3),
+            p.tolerance.zones.tolerance,
+            p.tolerance.zones.reach,
+        )
+        for p in placed
+    ]
     zones.append(seam_zones(mesh, face_index, part, np.array([f.bound for f in kept])))
-    field = SurfaceTolerance(kept, EdgeZone(np.vstack([z.points for z in zones]),
-                                             np.concatenate([z.tolerance for z in zones]),
-                                             np.concatenate([z.reach for z in zones])))
+    field = SurfaceTolerance(
+        kept,
+        EdgeZone(
+            np.vstack([z.points for z in zones]),
+            np.concatenate([z.tolerance for z in zones]),
+            np.concatenate([z.reach for z in zones]),
+        ),
+    )
     return FacedWhole(FacedMesh(mesh, face_index), field, part, tuple(p.name for p in placed))
 
 
@@ -151,7 +168,7 @@ def seam_zones(mesh: trimesh.Trimesh, face_index: np.ndarray, part: np.ndarray, 
         curved face on at least one side: points along the edge at the edge
         rule's spacing, each with the edge's tolerance and reach.
     """
-    pairs = mesh.face_adjacency                                   # (e, 2) triangles sharing an edge
+    pairs = mesh.face_adjacency  # (e, 2) triangles sharing an edge
     seam = part[pairs[:, 0]] != part[pairs[:, 1]]
     b = bound[face_index[pairs[seam, 0]]] + bound[face_index[pairs[seam, 1]]]
     curved = b > 0

@@ -140,7 +140,8 @@ def car(distance: float = 0, steer: float = 0, heading: float = 0, prefix: str =
     wheel = _wheel_shape
     spin = wheel_spin(distance)
     return chassis(
-        distance, heading,
+        distance,
+        heading,
         front_left_wheel(steer, spin, wheel, prefix=prefix),
         front_right_wheel(steer, spin, wheel, prefix=prefix),
         rear_left_wheel(spin, wheel, prefix=prefix),
@@ -161,13 +162,16 @@ def chassis(distance: float, heading: float, *children: Node, prefix: str = "") 
     Returns:
         The node, symbol ``chassis``.
     """
-    chain = (frames.turn(f"{prefix}heading", heading, Z, parameter="heading"),
-             frames.slide(f"{prefix}distance", distance, X, parameter="distance"))
+    chain = (
+        frames.turn(f"{prefix}heading", heading, Z, parameter="heading"),
+        frames.slide(f"{prefix}distance", distance, X, parameter="distance"),
+    )
     return Node(f"{prefix}chassis", chain, _chassis_shape, list(children), colors.of(NAME, "chassis"), "chassis")
 
 
-def front_left_wheel(steer: float, spin: float, wheel: Shape | Callable[[], Shape], *children: Node,
-                     prefix: str = "") -> Node:
+def front_left_wheel(
+    steer: float, spin: float, wheel: Shape | Callable[[], Shape], *children: Node, prefix: str = ""
+) -> Node:
     """Node ``front_left_wheel``: front axle, left (+Y), steered about Z, then spun about Y.
 
     Args:
@@ -180,13 +184,17 @@ def front_left_wheel(steer: float, spin: float, wheel: Shape | Callable[[], Shap
     Returns:
         The node, symbol ``wheel``.
     """
-    chain = (frames.translate((FRONT_AXLE_X, TRACK / 2, WHEEL_RADIUS)),
-             frames.turn(f"{prefix}steer", steer, Z, parameter="steer"), _spin(f"{prefix}front_left_wheel", spin))
+    chain = (
+        frames.translate((FRONT_AXLE_X, TRACK / 2, WHEEL_RADIUS)),
+        frames.turn(f"{prefix}steer", steer, Z, parameter="steer"),
+        _spin(f"{prefix}front_left_wheel", spin),
+    )
     return Node(f"{prefix}front_left_wheel", chain, wheel, list(children), colors.of(NAME, "wheel"), "wheel")
 
 
-def front_right_wheel(steer: float, spin: float, wheel: Shape | Callable[[], Shape], *children: Node,
-                      prefix: str = "") -> Node:
+def front_right_wheel(
+    steer: float, spin: float, wheel: Shape | Callable[[], Shape], *children: Node, prefix: str = ""
+) -> Node:
     """Node ``front_right_wheel``: front axle, right (-Y), steered about Z, then spun about Y.
 
     Args:
@@ -199,9 +207,11 @@ def front_right_wheel(steer: float, spin: float, wheel: Shape | Callable[[], Sha
     Returns:
         The node, symbol ``wheel``.
     """
-    chain = (frames.translate((FRONT_AXLE_X, -TRACK / 2, WHEEL_RADIUS)),
-             frames.turn(f"{prefix}front_right_wheel_steer", steer, Z, parameter="steer"),
-             _spin(f"{prefix}front_right_wheel", spin))
+    chain = (
+        frames.translate((FRONT_AXLE_X, -TRACK / 2, WHEEL_RADIUS)),
+        frames.turn(f"{prefix}front_right_wheel_steer", steer, Z, parameter="steer"),
+        _spin(f"{prefix}front_right_wheel", spin),
+    )
     return Node(f"{prefix}front_right_wheel", chain, wheel, list(children), colors.of(NAME, "wheel"), "wheel")
 
 
@@ -261,9 +271,15 @@ def _chassis_shape() -> Shape:
         x = end * (BODY_SIZE[0] + BUMPER_SIZE[0]) / 2 - end
         pieces.append(frames.translate((x, 0, BUMPER_BOTTOM)) * slab(BUMPER_SIZE))
     for side in (-1, 1):
-        pieces.append(frames.translate((BODY_SIZE[0] / 2 - 1, side * HEADLIGHT_Y, HEADLIGHT_Z))
-                      * frames.rotate((0, 90, 0)) * cylinder(HEADLIGHT_DEPTH, HEADLIGHT_RADIUS))
-        pieces.append(frames.translate((-BODY_SIZE[0] / 2 + 1 - TAIL_LIGHT_SIZE[0],
-                                        side * TAIL_LIGHT_Y - TAIL_LIGHT_SIZE[1] / 2, TAIL_LIGHT_Z))
-                      * cube(TAIL_LIGHT_SIZE))
+        pieces.append(
+            frames.translate((BODY_SIZE[0] / 2 - 1, side * HEADLIGHT_Y, HEADLIGHT_Z))
+            * frames.rotate((0, 90, 0))
+            * cylinder(HEADLIGHT_DEPTH, HEADLIGHT_RADIUS)
+        )
+        pieces.append(
+            frames.translate(
+                (-BODY_SIZE[0] / 2 + 1 - TAIL_LIGHT_SIZE[0], side * TAIL_LIGHT_Y - TAIL_LIGHT_SIZE[1] / 2, TAIL_LIGHT_Z)
+            )
+            * cube(TAIL_LIGHT_SIZE)
+        )
     return union(pieces)

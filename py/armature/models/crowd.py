@@ -54,9 +54,23 @@ def figure_pose(phase: float, column: int) -> dict[str, float]:
     return pose
 
 
-_HUMANOID_JOINTS = ("torso_turn", "head_nod", "head_turn", "left_shoulder", "left_shoulder_raise", "left_elbow",
-                    "right_shoulder", "right_shoulder_raise", "right_elbow", "left_hip", "left_hip_raise",
-                    "left_knee", "right_hip", "right_hip_raise", "right_knee")
+_HUMANOID_JOINTS = (
+    "torso_turn",
+    "head_nod",
+    "head_turn",
+    "left_shoulder",
+    "left_shoulder_raise",
+    "left_elbow",
+    "right_shoulder",
+    "right_shoulder_raise",
+    "right_elbow",
+    "left_hip",
+    "left_hip_raise",
+    "left_knee",
+    "right_hip",
+    "right_hip_raise",
+    "right_knee",
+)
 
 
 def build(pose: Mapping[str, float]) -> Node:
@@ -90,6 +104,10 @@ def crowd(count: int, spacing: float, phase: float) -> Node:
     Raises:
         ValueError: ``count`` below 1.
     """
-    return instance_array("crowd", "figure", count,
-                          lambda i: frames.translate((-(i // COLUMNS) * spacing, (i % COLUMNS) * spacing, 0)),
-                          lambda i, prefix: _humanoid.humanoid(figure_pose(phase, i % COLUMNS), prefix=prefix))
+    return instance_array(
+        "crowd",
+        "figure",
+        count,
+        lambda i: frames.translate((-(i // COLUMNS) * spacing, (i % COLUMNS) * spacing, 0)),
+        lambda i, prefix: _humanoid.humanoid(figure_pose(phase, i % COLUMNS), prefix=prefix),
+    )

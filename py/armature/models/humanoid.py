@@ -137,14 +137,27 @@ def humanoid(pose: Mapping[str, float], prefix: str = "") -> Node:
     return torso(
         pose["torso_turn"],
         head(pose["head_nod"], pose["head_turn"], prefix=prefix),
-        left_upper_arm(pose["left_shoulder"], pose["left_shoulder_raise"],
-                       left_lower_arm(pose["left_elbow"], prefix=prefix), prefix=prefix),
-        right_upper_arm(pose["right_shoulder"], pose["right_shoulder_raise"],
-                        right_lower_arm(pose["right_elbow"], prefix=prefix), prefix=prefix),
-        left_upper_leg(pose["left_hip"], pose["left_hip_raise"], left_lower_leg(pose["left_knee"], prefix=prefix),
-                       prefix=prefix),
-        right_upper_leg(pose["right_hip"], pose["right_hip_raise"], right_lower_leg(pose["right_knee"], prefix=prefix),
-                        prefix=prefix),
+        left_upper_arm(
+            pose["left_shoulder"],
+            pose["left_shoulder_raise"],
+            left_lower_arm(pose["left_elbow"], prefix=prefix),
+            prefix=prefix,
+        ),
+        right_upper_arm(
+            pose["right_shoulder"],
+            pose["right_shoulder_raise"],
+            right_lower_arm(pose["right_elbow"], prefix=prefix),
+            prefix=prefix,
+        ),
+        left_upper_leg(
+            pose["left_hip"], pose["left_hip_raise"], left_lower_leg(pose["left_knee"], prefix=prefix), prefix=prefix
+        ),
+        right_upper_leg(
+            pose["right_hip"],
+            pose["right_hip_raise"],
+            right_lower_leg(pose["right_knee"], prefix=prefix),
+            prefix=prefix,
+        ),
         prefix=prefix,
     )
 
@@ -170,8 +183,11 @@ def head(nod: float, turn: float, *children: Node, prefix: str = "") -> Node:
         *children: the nodes that hang from the head.
         prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
-    chain = (frames.translate((0, 0, NECK_HEIGHT)), frames.turn(f"{prefix}head_turn", turn, Z, parameter="head_turn"),
-             frames.turn(f"{prefix}head_nod", nod, Y, parameter="head_nod"))
+    chain = (
+        frames.translate((0, 0, NECK_HEIGHT)),
+        frames.turn(f"{prefix}head_turn", turn, Z, parameter="head_turn"),
+        frames.turn(f"{prefix}head_nod", nod, Y, parameter="head_nod"),
+    )
     return Node(f"{prefix}head", chain, _head_shape, list(children), colors.of(NAME, "head"), "head")
 
 
@@ -184,10 +200,14 @@ def left_upper_arm(swing: float, raise_: float, *children: Node, prefix: str = "
         *children: the nodes that hang from it (the lower arm).
         prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
-    chain = (frames.translate((0, SHOULDER_OFFSET, SHOULDER_HEIGHT)),  # rotate([raise, swing, 0])
-             frames.turn(f"{prefix}left_shoulder", swing, Y, parameter="left_shoulder"),
-             frames.turn(f"{prefix}left_shoulder_raise", raise_, X, parameter="left_shoulder_raise"))
-    return Node(f"{prefix}left_upper_arm", chain, _upper_arm_shape, list(children), colors.of(NAME, "upper_arm"), "upper_arm")
+    chain = (
+        frames.translate((0, SHOULDER_OFFSET, SHOULDER_HEIGHT)),  # rotate([raise, swing, 0])
+        frames.turn(f"{prefix}left_shoulder", swing, Y, parameter="left_shoulder"),
+        frames.turn(f"{prefix}left_shoulder_raise", raise_, X, parameter="left_shoulder_raise"),
+    )
+    return Node(
+        f"{prefix}left_upper_arm", chain, _upper_arm_shape, list(children), colors.of(NAME, "upper_arm"), "upper_arm"
+    )
 
 
 def left_lower_arm(elbow: float, *children: Node, prefix: str = "") -> Node:
@@ -198,9 +218,13 @@ def left_lower_arm(elbow: float, *children: Node, prefix: str = "") -> Node:
         *children: the nodes that hang from it.
         prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
-    chain = (frames.translate((0, 0, -UPPER_ARM_LENGTH)),
-             frames.turn(f"{prefix}left_elbow", elbow, MINUS_Y, parameter="left_elbow"))
-    return Node(f"{prefix}left_lower_arm", chain, _lower_arm_shape, list(children), colors.of(NAME, "lower_arm"), "lower_arm")
+    chain = (
+        frames.translate((0, 0, -UPPER_ARM_LENGTH)),
+        frames.turn(f"{prefix}left_elbow", elbow, MINUS_Y, parameter="left_elbow"),
+    )
+    return Node(
+        f"{prefix}left_lower_arm", chain, _lower_arm_shape, list(children), colors.of(NAME, "lower_arm"), "lower_arm"
+    )
 
 
 def right_upper_arm(swing: float, raise_: float, *children: Node, prefix: str = "") -> Node:
@@ -212,10 +236,14 @@ def right_upper_arm(swing: float, raise_: float, *children: Node, prefix: str = 
         *children: the nodes that hang from it (the lower arm).
         prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
-    chain = (frames.translate((0, -SHOULDER_OFFSET, SHOULDER_HEIGHT)),  # rotate([-raise, swing, 0])
-             frames.turn(f"{prefix}right_shoulder", swing, Y, parameter="right_shoulder"),
-             frames.turn(f"{prefix}right_shoulder_raise", raise_, MINUS_X, parameter="right_shoulder_raise"))
-    return Node(f"{prefix}right_upper_arm", chain, _upper_arm_shape, list(children), colors.of(NAME, "upper_arm"), "upper_arm")
+    chain = (
+        frames.translate((0, -SHOULDER_OFFSET, SHOULDER_HEIGHT)),  # rotate([-raise, swing, 0])
+        frames.turn(f"{prefix}right_shoulder", swing, Y, parameter="right_shoulder"),
+        frames.turn(f"{prefix}right_shoulder_raise", raise_, MINUS_X, parameter="right_shoulder_raise"),
+    )
+    return Node(
+        f"{prefix}right_upper_arm", chain, _upper_arm_shape, list(children), colors.of(NAME, "upper_arm"), "upper_arm"
+    )
 
 
 def right_lower_arm(elbow: float, *children: Node, prefix: str = "") -> Node:
@@ -226,9 +254,13 @@ def right_lower_arm(elbow: float, *children: Node, prefix: str = "") -> Node:
         *children: the nodes that hang from it.
         prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
-    chain = (frames.translate((0, 0, -UPPER_ARM_LENGTH)),
-             frames.turn(f"{prefix}right_elbow", elbow, MINUS_Y, parameter="right_elbow"))
-    return Node(f"{prefix}right_lower_arm", chain, _lower_arm_shape, list(children), colors.of(NAME, "lower_arm"), "lower_arm")
+    chain = (
+        frames.translate((0, 0, -UPPER_ARM_LENGTH)),
+        frames.turn(f"{prefix}right_elbow", elbow, MINUS_Y, parameter="right_elbow"),
+    )
+    return Node(
+        f"{prefix}right_lower_arm", chain, _lower_arm_shape, list(children), colors.of(NAME, "lower_arm"), "lower_arm"
+    )
 
 
 def left_upper_leg(swing: float, raise_: float, *children: Node, prefix: str = "") -> Node:
@@ -240,10 +272,14 @@ def left_upper_leg(swing: float, raise_: float, *children: Node, prefix: str = "
         *children: the nodes that hang from it (the lower leg).
         prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
-    chain = (frames.translate((0, HIP_OFFSET, 0)),  # rotate([raise, swing, 0])
-             frames.turn(f"{prefix}left_hip", swing, Y, parameter="left_hip"),
-             frames.turn(f"{prefix}left_hip_raise", raise_, X, parameter="left_hip_raise"))
-    return Node(f"{prefix}left_upper_leg", chain, _upper_leg_shape, list(children), colors.of(NAME, "upper_leg"), "upper_leg")
+    chain = (
+        frames.translate((0, HIP_OFFSET, 0)),  # rotate([raise, swing, 0])
+        frames.turn(f"{prefix}left_hip", swing, Y, parameter="left_hip"),
+        frames.turn(f"{prefix}left_hip_raise", raise_, X, parameter="left_hip_raise"),
+    )
+    return Node(
+        f"{prefix}left_upper_leg", chain, _upper_leg_shape, list(children), colors.of(NAME, "upper_leg"), "upper_leg"
+    )
 
 
 def left_lower_leg(knee: float, *children: Node, prefix: str = "") -> Node:
@@ -254,9 +290,13 @@ def left_lower_leg(knee: float, *children: Node, prefix: str = "") -> Node:
         *children: the nodes that hang from it.
         prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
-    chain = (frames.translate((0, 0, -UPPER_LEG_LENGTH)),
-             frames.turn(f"{prefix}left_knee", knee, Y, parameter="left_knee"))
-    return Node(f"{prefix}left_lower_leg", chain, _lower_leg_shape, list(children), colors.of(NAME, "lower_leg"), "lower_leg")
+    chain = (
+        frames.translate((0, 0, -UPPER_LEG_LENGTH)),
+        frames.turn(f"{prefix}left_knee", knee, Y, parameter="left_knee"),
+    )
+    return Node(
+        f"{prefix}left_lower_leg", chain, _lower_leg_shape, list(children), colors.of(NAME, "lower_leg"), "lower_leg"
+    )
 
 
 def right_upper_leg(swing: float, raise_: float, *children: Node, prefix: str = "") -> Node:
@@ -268,10 +308,14 @@ def right_upper_leg(swing: float, raise_: float, *children: Node, prefix: str = 
         *children: the nodes that hang from it (the lower leg).
         prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
-    chain = (frames.translate((0, -HIP_OFFSET, 0)),  # rotate([-raise, swing, 0])
-             frames.turn(f"{prefix}right_hip", swing, Y, parameter="right_hip"),
-             frames.turn(f"{prefix}right_hip_raise", raise_, MINUS_X, parameter="right_hip_raise"))
-    return Node(f"{prefix}right_upper_leg", chain, _upper_leg_shape, list(children), colors.of(NAME, "upper_leg"), "upper_leg")
+    chain = (
+        frames.translate((0, -HIP_OFFSET, 0)),  # rotate([-raise, swing, 0])
+        frames.turn(f"{prefix}right_hip", swing, Y, parameter="right_hip"),
+        frames.turn(f"{prefix}right_hip_raise", raise_, MINUS_X, parameter="right_hip_raise"),
+    )
+    return Node(
+        f"{prefix}right_upper_leg", chain, _upper_leg_shape, list(children), colors.of(NAME, "upper_leg"), "upper_leg"
+    )
 
 
 def right_lower_leg(knee: float, *children: Node, prefix: str = "") -> Node:
@@ -282,9 +326,13 @@ def right_lower_leg(knee: float, *children: Node, prefix: str = "") -> Node:
         *children: the nodes that hang from it.
         prefix: put before the node and joint names (a scene\'s ``"figure0_"``).
     """
-    chain = (frames.translate((0, 0, -UPPER_LEG_LENGTH)),
-             frames.turn(f"{prefix}right_knee", knee, Y, parameter="right_knee"))
-    return Node(f"{prefix}right_lower_leg", chain, _lower_leg_shape, list(children), colors.of(NAME, "lower_leg"), "lower_leg")
+    chain = (
+        frames.translate((0, 0, -UPPER_LEG_LENGTH)),
+        frames.turn(f"{prefix}right_knee", knee, Y, parameter="right_knee"),
+    )
+    return Node(
+        f"{prefix}right_lower_leg", chain, _lower_leg_shape, list(children), colors.of(NAME, "lower_leg"), "lower_leg"
+    )
 
 
 def _limb(length: float, radii: tuple[float, float]) -> Shape:

@@ -41,8 +41,7 @@ def build(pose: Mapping[str, float]) -> Node:
     return traffic(int(pose["count"]), pose["spacing"], pose["distance"], pose["steer"], pose["heading"])
 
 
-def traffic(count: int, spacing: float, distance: float = 0, steer: float = 0,
-            heading: float = 0) -> Node:
+def traffic(count: int, spacing: float, distance: float = 0, steer: float = 0, heading: float = 0) -> Node:
     """Node ``traffic``, the scene's frame, and ``count`` cars in a linear array.
 
     Node ``car<i>`` (symbol ``car``, no geometry) is the i-th instance
@@ -62,6 +61,10 @@ def traffic(count: int, spacing: float, distance: float = 0, steer: float = 0,
     Raises:
         ValueError: ``count`` below 1.
     """
-    return instance_array("traffic", "car", count,
-                          lambda i: frames.translate(tuple(i * spacing * c for c in QUEUE_AXIS)),
-                          lambda i, prefix: _car.car(distance, steer, heading, prefix=prefix))
+    return instance_array(
+        "traffic",
+        "car",
+        count,
+        lambda i: frames.translate(tuple(i * spacing * c for c in QUEUE_AXIS)),
+        lambda i, prefix: _car.car(distance, steer, heading, prefix=prefix),
+    )

@@ -58,15 +58,20 @@ def build(pose: Mapping[str, float]) -> Node:
     Returns:
         The root node, ``torso``.
     """
-    objects = [on_tray("teapot", TEAPOT_AT, _teapot_shape),
-               *(on_tray(f"cup{i}", at, _cup_shape, "cup") for i, at in enumerate(CUPS_AT)),
-               on_tray("plate", PLATE_AT, _plate_shape)]
+    objects = [
+        on_tray("teapot", TEAPOT_AT, _teapot_shape),
+        *(on_tray(f"cup{i}", at, _cup_shape, "cup") for i, at in enumerate(CUPS_AT)),
+        on_tray("plate", PLATE_AT, _plate_shape),
+    ]
     return h.torso(
         pose["torso_turn"],
         h.head(pose["head_nod"], pose["head_turn"]),
         h.left_upper_arm(pose["left_shoulder"], pose["left_shoulder_raise"], h.left_lower_arm(pose["left_elbow"])),
-        h.right_upper_arm(pose["right_shoulder"], pose["right_shoulder_raise"],
-                          h.right_lower_arm(pose["right_elbow"], tray(pose["wrist"], *objects))),
+        h.right_upper_arm(
+            pose["right_shoulder"],
+            pose["right_shoulder_raise"],
+            h.right_lower_arm(pose["right_elbow"], tray(pose["wrist"], *objects)),
+        ),
         h.left_upper_leg(pose["left_hip"], pose["left_hip_raise"], h.left_lower_leg(pose["left_knee"])),
         h.right_upper_leg(pose["right_hip"], pose["right_hip_raise"], h.right_lower_leg(pose["right_knee"])),
     )
@@ -75,16 +80,25 @@ def build(pose: Mapping[str, float]) -> Node:
 def tray(wrist: float, *children: Node) -> Node:
     """Node ``tray``: at the hand of the right forearm, turned by ``wrist``
     about Y, its floor on the hand ball, its centre :data:`TRAY_REACH` ahead."""
-    chain = (frames.translate((0, 0, -(h.LOWER_ARM_LENGTH + h.HAND_CENTER))), frames.turn("wrist", wrist, Y),
-             frames.translate((TRAY_REACH, 0, h.HAND_RADIUS - TRAY_SINK)))
+    chain = (
+        frames.translate((0, 0, -(h.LOWER_ARM_LENGTH + h.HAND_CENTER))),
+        frames.turn("wrist", wrist, Y),
+        frames.translate((TRAY_REACH, 0, h.HAND_RADIUS - TRAY_SINK)),
+    )
     return Node("tray", chain, _tray_shape, list(children), colors.of(NAME, "tray"))
 
 
 def on_tray(name: str, at: tuple[float, float], shape, symbol: str = "") -> Node:
     """A node fixed on the tray's floor at ``at`` (x, y), sunk :data:`SINK` into it, in its symbol's colour
     (``tray_colours()`` of scad/tray.scad)."""
-    return Node(name, frames.translate((at[0], at[1], TRAY_THICKNESS - SINK)), shape, [],
-                colors.of(NAME, symbol or name), symbol)
+    return Node(
+        name,
+        frames.translate((at[0], at[1], TRAY_THICKNESS - SINK)),
+        shape,
+        [],
+        colors.of(NAME, symbol or name),
+        symbol,
+    )
 
 
 @cache
@@ -99,8 +113,7 @@ def _teapot_shape():
 
 @cache
 def _cup_shape():
-    return union(tube(CUP_HEIGHT, CUP_RADIUS, CUP_RADIUS - CUP_WALL),
-                 cylinder(CUP_BOTTOM, CUP_RADIUS - CUP_WALL + 0.5))
+    return union(tube(CUP_HEIGHT, CUP_RADIUS, CUP_RADIUS - CUP_WALL), cylinder(CUP_BOTTOM, CUP_RADIUS - CUP_WALL + 0.5))
 
 
 @cache
