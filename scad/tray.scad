@@ -57,6 +57,10 @@ scene = true;                  // humanoid.scad: draw nothing of your own
 
 include <lib/armature.scad>
 
+// Material: the density of every part, kg/m^3 (PLA), the figure's and the tray's
+// (the URDF's and the MJCF's masses; the Python twin's DENSITY must equal it).
+DENSITY = 1240;
+
 // Dimensions (mm).
 TRAY_RADIUS = 24;
 TRAY_THICKNESS = 1.5;          // the tray's floor

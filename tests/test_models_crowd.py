@@ -27,7 +27,7 @@ def test_the_wave_swings_each_columns_arms_in_turn():
     figures, row after row, are posed alike."""
     swing = [crowd.wave_swing(90, c) for c in range(crowd.COLUMNS)]
     assert swing[0] == pytest.approx(crowd.WAVE_SWING)
-    assert all(a > b for a, b in itertools.pairwise(swing))
+    assert all(a > b for a, b in itertools.pairwise(swing[:5]))
     assert swing[5:] == [0.0] * (crowd.COLUMNS - 5)
     assert crowd.wave_swing(90 + 180 + 1, 0) == pytest.approx(0.0, abs=1e-9)  # passed: down again
     root = crowd.build(poses.resolve("crowd", "stadium"))

@@ -28,6 +28,8 @@ from armature.tree import Node
 
 NAME = "tray"
 
+DENSITY = 1240
+"""kg/m^3 (PLA): the figure's and the tray's, as scad/tray.scad's DENSITY (the URDF's and the MJCF's masses)."""
 TRAY_RADIUS = 24
 TRAY_THICKNESS = 1.5
 TRAY_RIM = (3, 1.5)
