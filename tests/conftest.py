@@ -116,6 +116,14 @@ def kit_cache(tmp_path_factory):
         os.environ["ARMATURE_CACHE"] = before
 
 
+WIDE = os.environ.get("ARMATURE_WIDE") == "1"
+"""``ARMATURE_WIDE=1``: the slowest consumers on every case, not one a model
+(FreeCAD reads every shipped pose's STEP, not each model's first; PrusaSlicer
+slices both implementations' 3MFs, not one a model) and three random poses a
+model, not one (docs/make.md, "make test"). ``make test`` runs one of each so
+that it keeps under five minutes; a change to a format or a slicer setting
+is worth a wide run."""
+
 LARGE_POSES = {("crowd", "stadium")}
 """Poses too big for every per-pose test of the suite: the 1000-figure
 stadium is held by tests/test_models_crowd.py (every figure's frames, one

@@ -15,7 +15,7 @@ import trimesh
 
 from armature import models, poses
 
-from conftest import export_pose, tool
+from conftest import WIDE, export_pose, tool
 
 PRINTED = [m for m in models.names() if m != "crowd"]
 """The models whose every export is checked here: not the crowd, whose
@@ -24,10 +24,16 @@ humanoid is printed, and the traffic scene shows a scene's objects named),
 so that the suite keeps under five minutes (PrusaSlicer took 17 s for the
 crowd's two 3MFs). The crowd's OpenSCAD 3MF is sliced too (:data:`SLICED`)."""
 
-SLICED = [(m, impl) for m in PRINTED for impl in ("openscad", "build123d")] + [("crowd", "openscad")]
-"""(model, implementation) of the 3MFs PrusaSlicer slices: both of every
-printed model's and OpenSCAD's of the crowd, so that every model's OpenSCAD
-3MF is sliced."""
+SLICED = [
+    (m, impl)
+    for i, m in enumerate(PRINTED)
+    for impl in ("openscad", "build123d")
+    if WIDE or impl == ("openscad", "build123d")[i % 2]
+] + [("crowd", "openscad")]
+"""(model, implementation) of the 3MFs PrusaSlicer slices: one of each printed
+model's, the implementations taken in turn (both writers are sliced every
+run), and OpenSCAD's of the crowd; with ``ARMATURE_WIDE=1`` both of every
+model's. Both 3MFs of every model are read and held watertight above."""
 
 
 def unprintable_line(model: str, pose: str, part: str) -> str:

@@ -5,7 +5,7 @@ printed in pytest's header and in every failure, so a failing pose can be
 drawn again (``ARMATURE_SEED=<seed> make test``). Every parameter is drawn
 uniformly across its whole slider, scene sizes too (a traffic scene's
 ``count``, 1 to 30 cars, a crowd's 1 to 1000 figures); ``ARMATURE_RANDOM_POSES``
-examples per model (default 3). The comparison is ``armature compare``'s: every part, then the
+examples per model (default 1; ``ARMATURE_WIDE=1`` makes it 3). The comparison is ``armature compare``'s: every part, then the
 whole model against the union of OpenSCAD's parts. A scene is compared part
 by part on three of its instances (cars or figures: the first, the last and
 one drawn at random) and by the world matrix of every node of every
@@ -22,9 +22,9 @@ import pytest
 from armature import compare, csg, joints, models, poses
 from armature.tree import world_matrices_recursive
 
-from conftest import SEED
+from conftest import SEED, WIDE
 
-EXAMPLES = int(os.environ.get("ARMATURE_RANDOM_POSES", "3"))
+EXAMPLES = int(os.environ.get("ARMATURE_RANDOM_POSES", "3" if WIDE else "1"))
 
 
 def random_pose(model: str, rng: np.random.Generator) -> dict[str, float]:

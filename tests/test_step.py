@@ -11,7 +11,7 @@ import pytest
 from armature import models, poses
 from armature.step import write_step
 
-from conftest import ROOT, model_poses, run_cli, tool
+from conftest import ROOT, WIDE, model_poses, run_cli, tool
 
 VOLUME_RTOL = 1e-3
 MERGE_OFF = {"hSTEP/ReadShapeCompoundMode": False, "ReduceObjects": True}
@@ -24,10 +24,14 @@ BEYOND_FREECAD = {("crowd", "stadium")}
 1000-figure stadium (11,000 parts; 42 MB, 6 minutes and 9.4 GB to write) was
 still being imported after 20 minutes (2026-12-16, docs/freecad.md). Left out even
 with ``ARMATURE_LARGE=1``, where the test could only time out."""
-STEP_POSES = [mp for mp in model_poses() if mp not in BEYOND_FREECAD]
-"""Every other shipped pose of every model. The humanoid's six and the
-crowd's four cost the fixture about 30 s (2026-12-16: 45 s alone, 16 s
-before they were added)."""
+STEP_POSES = [
+    (model, pose)
+    for model, pose in model_poses()
+    if (model, pose) not in BEYOND_FREECAD and (WIDE or pose == poses.available(model)[0])
+]
+"""Each model's first shipped pose; with ``ARMATURE_WIDE=1`` every other
+shipped pose too (the fixture took 69 s so, of a suite over five minutes;
+2026-12-17)."""
 
 
 def _tree(model, pose_name):
