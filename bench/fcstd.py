@@ -79,7 +79,7 @@ def _open(paths: list[Path], work: Path) -> dict:
 
 
 def main() -> None:
-    from armature import fcstd, joints, models, poses
+    from armature import fcstd, fcstd_plan, joints, models, poses
     from armature.step import write_step
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -97,10 +97,12 @@ def main() -> None:
     with tempfile.TemporaryDirectory(prefix="bench-fcstd-") as tmp:
         work = Path(tmp)
         for model in args.models:
-            first = next(iter(fcstd.layouts(model).values()))[0]  # warm: the symbols' CSG, BREP and solids made
-            fcstd.write(model, work / "warm", counts=[min(fcstd.layouts(model))] if joints.is_scene(model) else None)
+            first = next(iter(fcstd_plan.layouts(model).values()))[0]  # warm: the symbols' CSG, BREP and solids made
+            fcstd.write(
+                model, work / "warm", counts=[min(fcstd_plan.layouts(model))] if joints.is_scene(model) else None
+            )
             write_step(models.get(model).build(poses.resolve(model, first)), work / "warm" / "warm.step")
-            for count, names in fcstd.layouts(model).items():
+            for count, names in fcstd_plan.layouts(model).items():
                 if count == 1000 and not args.stadium:
                     continue
                 label = model if count is None else f"{model} count {count} ({', '.join(names)})"

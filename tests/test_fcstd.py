@@ -16,7 +16,7 @@ import time
 import numpy as np
 import pytest
 
-from armature import fcstd, fcstd_compare, joints, models, poses
+from armature import fcstd, fcstd_compare, fcstd_plan, joints, models, poses
 from armature.tree import describe
 
 from conftest import model_poses, run_cli, tool
@@ -183,8 +183,8 @@ def test_a_scene_s_spacing_is_bound_to_its_cell(documents, tmp_path):
     (doc,) = [p for p, _ in documents["docs"]["traffic"] if p.name == "traffic-count10.FCStd"]
     edited = tmp_path / doc.name
     shutil.copyfile(doc, edited)
-    header = fcstd.plan("traffic", ["jam"]).header
-    cell = f"{fcstd.column(header.index('spacing'))}3"  # row 3: jam
+    header = fcstd_plan.plan("traffic", ["jam"]).header
+    cell = f"{fcstd_plan.column(header.index('spacing'))}3"  # row 3: jam
     report, _ = fcstd.probe([{"path": str(edited), "model": "traffic", "poses": ["jam"], "set": {cell: "300"}}])
     jam = {**poses.resolve("traffic", "jam"), "spacing": 300.0}
     assert fcstd.placement_errors("traffic", report[str(edited)], table={"jam": jam}) == []
@@ -193,9 +193,9 @@ def test_a_scene_s_spacing_is_bound_to_its_cell(documents, tmp_path):
 
 
 def test_the_joints_sheet_and_the_layouts(documents):
-    assert fcstd.layouts("traffic") == {1: ["single"], 10: ["jam", "moving_off"], 3: ["turning"]}
+    assert fcstd_plan.layouts("traffic") == {1: ["single"], 10: ["jam", "moving_off"], 3: ["turning"]}
     assert [p.name for p in joints.parameters("robot_arm")] == ["theta", "phi", "psi"]
-    plan = fcstd.plan("robot_arm", poses.available("robot_arm"))
+    plan = fcstd_plan.plan("robot_arm", poses.available("robot_arm"))
     assert plan.header == ["pose", "theta", "phi", "psi"]
     assert [r[0] for r in plan.rows] == poses.available("robot_arm")
     assert plan.joint_rows[1][:5] == ["theta", -180.0, 180.0, 1.0, 0.0]

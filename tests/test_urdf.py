@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from armature import joints, models, poses, robot, tree, urdf
+from armature import inertia, joints, models, poses, robot, tree, urdf
 from armature.joints import is_scene
 
 from conftest import run_cli, tool
@@ -221,8 +221,8 @@ def test_a_link_between_two_turns_has_a_milligram_and_every_inertia_is_physical(
             assert link.inertial is None
             continue
         if name in between:
-            assert link.inertial.mass == robot.GIMBAL_MASS and not link.visuals, name
-            np.testing.assert_array_equal(link.inertial.inertia, np.eye(3) * robot.GIMBAL_INERTIA)
+            assert link.inertial.mass == inertia.GIMBAL_MASS and not link.visuals, name
+            np.testing.assert_array_equal(link.inertial.inertia, np.eye(3) * inertia.GIMBAL_INERTIA)
         moments = np.linalg.eigvalsh(link.inertial.inertia)
         assert link.inertial.mass > 0 and moments.min() > 0, name
         assert 2 * moments.max() <= moments.sum() * (1 + 1e-9), name  # the triangle inequality MuJoCo checks

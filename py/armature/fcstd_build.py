@@ -1,6 +1,6 @@
 """Run by FreeCAD's own Python (``freecadcmd fcstd_build.py``), not by the kit's.
 
-Builds the posed document that :func:`armature.fcstd.plan` describes and
+Builds the posed document that :func:`armature.fcstd_plan.plan` describes and
 saves it: the ``Pose`` configuration table and the ``Joints`` sheet, the
 model's outermost ``App::Part`` with the enumeration ``Pose``, one
 ``App::Part`` per node (and per extra frame of its chain) nested as the

@@ -13,7 +13,7 @@ joints); :mod:`armature.mjcf` is the other, so the two cannot disagree.
 - each link with geometry has an ``<inertial>``: mass, centre of mass and
   inertia tensor about it in the link's frame, from OCCT's mass properties
   of the part's exact solid at the model's ``DENSITY``; a link between two
-  turns gets a milligram's (:data:`armature.robot.GIMBAL_MASS`).
+  turns gets a milligram's (:data:`armature.inertia.GIMBAL_MASS`).
 - each joint of a node's chain becomes a URDF joint of its kind
   (``revolute``, ``continuous``, ``prismatic``), its origin the product of
   the fixed factors before it, its axis the joint's. A node moved by two
