@@ -23,8 +23,8 @@ from typing import Any
 from xml.etree import ElementTree
 
 from armature import atomic, joints, paths, poses
+from armature.fcstd_plan import SHEET, column
 
-SHEET = "Pose"
 _ADDRESS = re.compile(r"^([A-Z]+)([0-9]+)$")
 _NUMBER = re.compile(r"^[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$")
 
@@ -114,7 +114,7 @@ def read(model: str, path: Path | str) -> dict[str, poses.Pose]:
             raise poses.PoseError(path, f"{SHEET}.A{row}: the pose name appears twice", name)
         pose: poses.Pose = {}
         for col, param in columns.items():
-            address, content = cells_of_row.get(col, (f"{_letters(col)}{row}", ""))
+            address, content = cells_of_row.get(col, (f"{column(col)}{row}", ""))
             key = f"{SHEET}.{address} ({param})"
             if not content.strip():
                 raise poses.PoseError(path, "is empty", name, key, content)
@@ -133,15 +133,6 @@ def read(model: str, path: Path | str) -> dict[str, poses.Pose]:
     if not out:
         raise poses.PoseError(path, f"its {SHEET} sheet holds no pose (rows 3 and below)")
     return out
-
-
-def _letters(i: int) -> str:
-    name = ""
-    i += 1
-    while i:
-        i, r = divmod(i - 1, 26)
-        name = chr(ord("A") + r) + name
-    return name
 
 
 def _text(value: float) -> str:
