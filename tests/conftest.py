@@ -317,3 +317,39 @@ def pytest_terminal_summary(terminalreporter):
             + (f"{whole.value:>10.5f}{whole.tolerance:>11.5f}" if whole else f"{'-':>10}{'-':>11}")
             + f"  {'PASS' if r.ok else 'FAIL'}"
         )
+
+
+def checkout_copy(tmp_path: Path, *extra: str) -> Path:
+    """scad/, poses/ and py/ of the checkout (and ``extra`` folders) copied to ``tmp_path/checkout``: a place to
+    edit one side. The kit finds it through ``ARMATURE_ROOT`` (:func:`run_in_copy`)."""
+    root = tmp_path / "checkout"
+    for name in ("scad", "poses", "py", *extra):
+        shutil.copytree(
+            ROOT / name,
+            root / name,
+            symlinks=True,
+            ignore=shutil.ignore_patterns("__pycache__", "*.egg-info", "animations"),
+        )
+    return root
+
+
+def edit_once(path: Path, old: str, new: str) -> None:
+    """Replace ``old``, which must stand in ``path`` exactly once, by ``new``."""
+    text = path.read_text(encoding="utf-8")
+    assert text.count(old) == 1, f"{path}: {old!r} is not there once"
+    path.write_text(text.replace(old, new), encoding="utf-8")
+
+
+def run_in_copy(root: Path, *args: str, timeout: float = 600) -> subprocess.CompletedProcess:
+    """``python ARGS`` run against the copy at ``root`` (its py/ imported, its scad/ and poses/ read)."""
+    env = {**os.environ, "ARMATURE_ROOT": str(root), "PYTHONPATH": str(root / "py")}
+    return subprocess.run(
+        [sys.executable, *args],
+        cwd=root,
+        env=env,
+        capture_output=True,
+        text=True,
+        encoding="utf-8",
+        stdin=subprocess.DEVNULL,
+        timeout=timeout,
+    )

@@ -8,10 +8,7 @@ which it alone fails.
 """
 
 import json
-import os
 import shutil
-import subprocess
-import sys
 
 import pytest
 import trimesh
@@ -25,7 +22,7 @@ from armature.models import humanoid, robot_arm
 from armature.shapes import cube, union
 from armature.tolerance import FILE_PRECISION
 
-from conftest import REPORTS, ROOT, export_pose, model_poses
+from conftest import REPORTS, checkout_copy, edit_once, export_pose, model_poses, run_in_copy
 
 A_TO_B, B_TO_A = SURFACE_FIGURES
 PLANE_LIMIT = 0.005
@@ -135,35 +132,9 @@ def test_the_base_turn_is_seen_on_the_base_itself():
 # -- features in one implementation only: holes, slots, a removed nose, a moved face -------
 
 
-def _checkout_copy(tmp_path):
-    """scad/, poses/ and py/ of the checkout in tmp_path: a place to edit one side."""
-    root = tmp_path / "checkout"
-    for name in ("scad", "poses", "py"):
-        shutil.copytree(
-            ROOT / name, root / name, symlinks=True, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info")
-        )
-    return root
-
-
-def _edit(path, old, new):
-    text = path.read_text()
-    assert text.count(old) == 1, f"{path}: {old!r} is not there once"
-    path.write_text(text.replace(old, new))
-
-
 def _compare_cli(root, *args):
     """``armature compare`` run from the edited copy (its py/ and its scad/)."""
-    env = {**os.environ, "ARMATURE_ROOT": str(root), "PYTHONPATH": str(root / "py")}
-    return subprocess.run(
-        [sys.executable, "-m", "armature", "compare", *args, "--json"],
-        cwd=root,
-        env=env,
-        capture_output=True,
-        text=True,
-        encoding="utf-8",
-        stdin=subprocess.DEVNULL,
-        timeout=600,
-    )
+    return run_in_copy(root, "-m", "armature", "compare", *args, "--json")
 
 
 def _failed_parts(proc):
@@ -175,8 +146,8 @@ def _failed_parts(proc):
 def test_a_2_mm_hole_through_the_base_plate_in_the_scad_alone_is_found(tmp_path):
     """The blind spot of a vertex comparison: the hole's vertices lie on faces
     both meshes have. Drilled in scad/robot_arm.scad only."""
-    root = _checkout_copy(tmp_path)
-    _edit(
+    root = checkout_copy(tmp_path)
+    edit_once(
         root / "scad" / "robot_arm.scad",
         "    cylinder(h = BASE_PLATE_HEIGHT, r = BASE_RADIUS);\n",
         "    difference() {\n        cylinder(h = BASE_PLATE_HEIGHT, r = BASE_RADIUS);\n"
@@ -193,8 +164,8 @@ def test_a_2_mm_hole_through_the_base_plate_in_the_scad_alone_is_found(tmp_path)
 
 
 def test_a_2_by_2_mm_slot_through_the_car_body_in_car_py_alone_is_found(tmp_path):
-    root = _checkout_copy(tmp_path)
-    _edit(
+    root = checkout_copy(tmp_path)
+    edit_once(
         root / "py" / "armature" / "models" / "car.py",
         "    return union(pieces)\n",
         "    slot = frames.translate((40, 0, BODY_BOTTOM + BODY_SIZE[2] / 2)) * cube((2, 2, BODY_SIZE[2] + 2),"
@@ -250,7 +221,7 @@ def _scad_copy(tmp_path, monkeypatch, old, new, model="robot_arm"):
     """The model's .scad edited in a copy of scad/ that the kit then reads."""
     scad_dir = tmp_path / "scad"
     shutil.copytree(paths.SCAD_DIR, scad_dir, symlinks=True)
-    _edit(scad_dir / f"{model}.scad", old, new)
+    edit_once(scad_dir / f"{model}.scad", old, new)
     monkeypatch.setattr(paths, "SCAD_DIR", scad_dir)
     return scad_dir
 

@@ -6,15 +6,11 @@ the .scad file only (the placement of the upper arm and the gripper), and
 its base plate made a cone on both sides whose top radius is 0.5 mm larger
 in the .scad file only (a cone, and the top cap it spills over)."""
 
-import os
 import re
-import shutil
-import subprocess
-import sys
 
 import pytest
 
-from conftest import ROOT
+from conftest import checkout_copy, edit_once, run_in_copy
 
 ROW = re.compile(r"^(?P<part>\w+)\s+[\d.]+\s+[\d.]+\s+.*(?P<result>ok|MISMATCH: .*)$")
 FIGURE = re.compile(
@@ -23,50 +19,28 @@ FIGURE = re.compile(
 )
 
 
-def _edit(path, old, new):
-    text = path.read_text()
-    assert text.count(old) == 1, f"{path}: {old!r} is not there once"
-    path.write_text(text.replace(old, new))
-
-
 @pytest.fixture(scope="module")
 def table(tmp_path_factory):
     """The terminal table of ``armature compare robot_arm wave`` in the edited copy:
     part -> (its row's result, [(figure, value, tolerance, the rest of its line)])."""
-    root = tmp_path_factory.mktemp("checkout")
-    for name in ("scad", "poses", "py"):
-        shutil.copytree(
-            ROOT / name,
-            root / name,
-            symlinks=True,
-            ignore=shutil.ignore_patterns("__pycache__", "*.egg-info", "animations"),
-        )
+    root = checkout_copy(tmp_path_factory.mktemp("figures"))
     scad, py = root / "scad" / "robot_arm.scad", root / "py" / "armature" / "models" / "robot_arm.py"
-    _edit(
+    edit_once(
         scad,
         "translate([0, ELBOW_OFFSET, LOWER_ARM_LENGTH]) rotate([0, psi, 0])",
         "translate([0, ELBOW_OFFSET, LOWER_ARM_LENGTH]) rotate([0, psi + 1, 0])",
     )
-    _edit(
+    edit_once(
         scad,
         "cylinder(h = BASE_PLATE_HEIGHT, r = BASE_RADIUS);",
         "cylinder(h = BASE_PLATE_HEIGHT, r1 = BASE_RADIUS, r2 = BASE_RADIUS - 5 + 0.5);",
     )
-    _edit(
+    edit_once(
         py,
         "cylinder(BASE_PLATE_HEIGHT, BASE_RADIUS)",
         "cylinder(BASE_PLATE_HEIGHT, r1=BASE_RADIUS, r2=BASE_RADIUS - 5)",
     )
-    env = {**os.environ, "ARMATURE_ROOT": str(root), "PYTHONPATH": str(root / "py")}
-    proc = subprocess.run(
-        [sys.executable, "-m", "armature", "compare", "robot_arm", "wave", "--whole", "none"],
-        cwd=root,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=600,
-        stdin=subprocess.DEVNULL,
-    )
+    proc = run_in_copy(root, "-m", "armature", "compare", "robot_arm", "wave", "--whole", "none")
     assert proc.returncode == 1, proc.stdout[-3000:] + proc.stderr[-3000:]
     parts: dict[str, tuple[str, list]] = {}
     current = None

@@ -7,17 +7,13 @@ relative to the tray is the same. A cup moved 0.2 mm on the tray in a copy
 of scad/tray.scad alone fails the comparison on that cup alone."""
 
 import json
-import os
-import shutil
-import subprocess
-import sys
 
 import numpy as np
 
 from armature import animation, animation_frames, models, poses
 from armature.tree import world_matrices_recursive
 
-from conftest import ROOT
+from conftest import checkout_copy, edit_once, run_in_copy
 
 OBJECTS = ("teapot", "cup0", "cup1", "plate")
 LEVEL_DEGREES = 1.0
@@ -64,32 +60,13 @@ def test_a_tilted_tray_is_found():
 
 
 def test_a_cup_moved_on_the_tray_in_the_scad_alone_fails_on_that_cup(tmp_path):
-    root = tmp_path / "checkout"
-    for name in ("scad", "poses", "py"):
-        shutil.copytree(
-            ROOT / name,
-            root / name,
-            symlinks=True,
-            ignore=shutil.ignore_patterns("__pycache__", "*.egg-info", "animations"),
-        )
-    scad = root / "scad" / "tray.scad"
-    old = "CUPS_AT = [[-6, 11], [6, 12]];"
-    assert scad.read_text().count(old) == 1
-    scad.write_text(scad.read_text().replace(old, "CUPS_AT = [[-6, 11], [6.2, 12]];"))
+    root = checkout_copy(tmp_path)
+    edit_once(root / "scad" / "tray.scad", "CUPS_AT = [[-6, 11], [6, 12]];", "CUPS_AT = [[-6, 11], [6.2, 12]];")
     script = (
         "import json, sys; from armature import compare; "
         "r = compare.compare('tray', 'offer', whole=None, parts=['tray', 'teapot', 'cup0', 'cup1', 'plate']); "
         "print(json.dumps(r.failed))"
     )
-    env = {**os.environ, "ARMATURE_ROOT": str(root), "PYTHONPATH": str(root / "py")}
-    proc = subprocess.run(
-        [sys.executable, "-c", script],
-        cwd=root,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=600,
-        stdin=subprocess.DEVNULL,
-    )
+    proc = run_in_copy(root, "-c", script)
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     assert json.loads(proc.stdout.splitlines()[-1]) == ["cup1"]

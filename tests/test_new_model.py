@@ -6,25 +6,15 @@ collects in that copy (no IndexError from the animation tests' tables),
 leaves the model out of the animation tests, and says so in one line."""
 
 import json
-import os
 import shutil
-import subprocess
-import sys
 
-from conftest import ROOT
+from conftest import ROOT, checkout_copy, run_in_copy
 
 ANIMATION_TESTS = ("tests/test_gltf.py", "tests/test_animation_frames.py", "tests/test_animation_scad.py")
 
 
 def _copy_with_a_still_arm(tmp_path):
-    root = tmp_path / "checkout"
-    for name in ("scad", "poses", "py", "tests"):
-        shutil.copytree(
-            ROOT / name,
-            root / name,
-            symlinks=True,
-            ignore=shutil.ignore_patterns("__pycache__", "*.egg-info", "animations"),
-        )
+    root = checkout_copy(tmp_path, "tests")
     shutil.copy(ROOT / "pyproject.toml", root)
     shutil.copy(ROOT / "scad" / "robot_arm.scad", root / "scad" / "still_arm.scad")
     source = (ROOT / "py" / "armature" / "models" / "robot_arm.py").read_text()
@@ -41,15 +31,8 @@ def _copy_with_a_still_arm(tmp_path):
 
 def test_a_model_without_an_animation_gets_one_line_not_a_collection_error(tmp_path):
     root = _copy_with_a_still_arm(tmp_path)
-    env = {**os.environ, "ARMATURE_ROOT": str(root), "PYTHONPATH": str(root / "py")}
-    proc = subprocess.run(
-        [sys.executable, "-m", "pytest", "--collect-only", "-q", "-p", "no:cacheprovider", "-n", "0", *ANIMATION_TESTS],
-        cwd=root,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=300,
-        stdin=subprocess.DEVNULL,
+    proc = run_in_copy(
+        root, "-m", "pytest", "--collect-only", "-q", "-p", "no:cacheprovider", "-n", "0", *ANIMATION_TESTS, timeout=300
     )
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     ids = [line for line in proc.stdout.splitlines() if "::" in line]
