@@ -4,6 +4,7 @@ write only below pytest's ``tmp_path``."""
 from __future__ import annotations
 
 import copy
+import fcntl
 import hashlib
 import json
 import os
@@ -228,17 +229,29 @@ def export_pose(model: str) -> str:
 
 @pytest.fixture(scope="session")
 def exported(tmp_path_factory):
-    """Export one pose of a model (once a session): {"<impl>.<ext>": path}."""
+    """Export one pose of a model once a run: {"<impl>.<ext>": path}. Read them,
+    never change them: every xdist worker gets the same files, from the run's
+    shared folder (``ARMATURE_TEST_CACHE``), the first to ask exporting while
+    the others wait on its lock (test_export, test_printable, test_clean run on
+    different workers: a model exported once, not once a worker)."""
     from armature import export
 
+    shared = os.environ.get("ARMATURE_TEST_CACHE")
+    base = Path(shared) / "exports" if shared else tmp_path_factory.mktemp("exports")
+    base.mkdir(parents=True, exist_ok=True)
     done: dict[str, dict[str, Path]] = {}
 
     def get(model: str) -> dict[str, Path]:
         if model not in done:
-            out = tmp_path_factory.mktemp(f"export-{model}")
-            (job,) = export.plan(export_pose(model), model)
-            files = export.export(job, out)
-            done[model] = {p.name.rsplit("-", 1)[1]: p for p in files}
+            out, finished = base / model, base / f"{model}.done"
+            with open(base / f"{model}.lock", "w") as lock:
+                fcntl.flock(lock, fcntl.LOCK_EX)
+                if not finished.exists():
+                    shutil.rmtree(out, ignore_errors=True)
+                    (job,) = export.plan(export_pose(model), model)
+                    export.export(job, out)
+                    finished.touch()
+            done[model] = {p.name.rsplit("-", 1)[1]: p for p in sorted(out.iterdir())}
         return done[model]
 
     return get

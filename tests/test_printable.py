@@ -102,6 +102,15 @@ def test_prusaslicer_slices_the_3mf_and_names_its_parts(exported, model, impl, t
             "1",
             "--skirts",
             "0",
+            # Where each perimeter starts (the seam) and how perimeters are
+            # traced change the G-code's quality, not what is sliced: PrusaSlicer's
+            # default seam (aligned) ray-casts every object for visibility, 1 s
+            # an object (the tray's 3MF: 13 s), and Arachne's variable-width
+            # perimeters cost twice the classic ones; with these it is 1.9 s.
+            "--seam-position",
+            "random",
+            "--perimeter-generator",
+            "classic",
             "--bed-shape",
             "0x0,600x0,600x600,0x600",
             "--center",
