@@ -56,6 +56,9 @@ def test_bodies_joints_servos_and_constraints_are_the_robot_views(sims, model):
         assert body.mass[0] == pytest.approx(inertial.mass, rel=1e-9)
         np.testing.assert_allclose(body.ipos, inertial.com, atol=1e-12)
         np.testing.assert_allclose(np.sort(body.inertia), np.sort(np.linalg.eigvalsh(inertial.inertia)), rtol=1e-6)
+        if not node.drawn:  # a frame without a part (the solar system's orbits): a body with no geom
+            assert mj.body_geomnum[body.id] == 0, node.name
+            continue
         geom = mj.geom(node.name)
         assert mj.material(geom.matid[0]).name == node.color
         np.testing.assert_allclose(mj.mat_rgba[geom.matid[0]], colors.rgba(node.color), atol=1e-6)
@@ -79,7 +82,8 @@ def test_bodies_joints_servos_and_constraints_are_the_robot_views(sims, model):
         np.testing.assert_allclose(actuator.forcerange, (-effort, effort))
         assert actuator.gainprm[0] > 0 and actuator.biasprm[2] < 0  # a servo: kp, and a damping kv
     followers = [j for j in moving if j.master is not None]
-    assert mj.neq == len(followers) == {"car": 5}.get(model, 0)
+    driven = [j for n in nodes for j in n.joints if j.name != j.parameter]  # the tree's joints driven by another's
+    assert mj.neq == len(followers) == len(driven)
     for i, j in enumerate(followers):
         assert mj.joint(mj.eq_obj1id[i]).name == j.name and mj.joint(mj.eq_obj2id[i]).name == j.master
         np.testing.assert_allclose(mj.eq_data[i][:5], [0, j.multiplier, 0, 0, 0])

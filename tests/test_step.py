@@ -17,8 +17,8 @@ VOLUME_RTOL = 1e-3
 MERGE_OFF = {"hSTEP/ReadShapeCompoundMode": False, "ReduceObjects": True}
 """What docs/freecad.md asks of a FreeCAD user: untick "Enable STEP Compound merge"."""
 KEEP_EVERY_NODE = {"hSTEP/ReadShapeCompoundMode": False, "ReduceObjects": False}
-"""The scenes' frames without geometry (traffic, crowd) need "Reduce number of objects" off too (docs/freecad.md)."""
-PREFS = {"traffic": KEEP_EVERY_NODE, "crowd": KEEP_EVERY_NODE}
+"""A tree with frames without geometry (the scenes' ``car<i>`` and ``figure<i>``, the solar system's orbits)
+needs "Reduce number of objects" off too (docs/freecad.md): :func:`_prefs`."""
 BEYOND_FREECAD = {("crowd", "stadium")}
 """Poses whose STEP FreeCAD 0.20 does not read in any time a suite has: the
 1000-figure stadium (11,000 parts; 42 MB, 6 minutes and 9.4 GB to write) was
@@ -38,6 +38,11 @@ def _tree(model, pose_name):
     return models.get(model).build(poses.resolve(model, pose_name))
 
 
+def _prefs(root):
+    """:data:`KEEP_EVERY_NODE` for a tree with a frame without geometry, else :data:`MERGE_OFF`."""
+    return KEEP_EVERY_NODE if any(not n.drawn for n in root.walk()) else MERGE_OFF
+
+
 @pytest.fixture(scope="session")
 def freecad(tmp_path_factory):
     """Every model's STEP in every shipped pose, imported by ONE freecadcmd process.
@@ -50,8 +55,9 @@ def freecad(tmp_path_factory):
     jobs, keys = [], {}
     for model, pose_name in STEP_POSES:
         step = work / f"{model}-{pose_name}.step"
-        write_step(_tree(model, pose_name), step)
-        jobs.append({"step": str(step), "prefs": PREFS.get(model, MERGE_OFF)})
+        root = _tree(model, pose_name)
+        write_step(root, step)
+        jobs.append({"step": str(step), "prefs": _prefs(root)})
         keys[str(step)] = (model, pose_name)
     (work / "jobs.json").write_text(json.dumps(jobs))
     home = work / "home"  # FreeCAD's user preferences stay below tmp_path

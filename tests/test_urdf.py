@@ -98,6 +98,9 @@ def test_each_link_carries_its_symbols_mesh_in_metres(urdf_dir, loaded, model):
     root = models.get(model).build(poses.resolve(model, poses.available(model)[0]))
     robot = loaded[model]
     for node in root.walk():
+        if not node.drawn:  # a frame without a part (the solar system's orbits): a link with no visual
+            assert not robot.link_map[node.name].visuals, node.name
+            continue
         (visual,) = robot.link_map[node.name].visuals
         assert visual.geometry.mesh.filename == f"meshes/{node.symbol}.stl"
         assert visual.origin is None or np.allclose(visual.origin, np.eye(4))
@@ -105,7 +108,7 @@ def test_each_link_carries_its_symbols_mesh_in_metres(urdf_dir, loaded, model):
         assert mesh.is_watertight
         bb = node.shape.bounding_box()
         np.testing.assert_allclose(mesh.bounds, np.array([tuple(bb.min), tuple(bb.max)]) / 1000, atol=5e-5)
-    assert len(robot.scene.geometry) >= len({n.symbol for n in root.walk()})
+    assert len(robot.scene.geometry) >= len({n.symbol for n in root.walk() if n.drawn})
 
 
 @pytest.mark.parametrize("model", ROBOTS)
@@ -182,6 +185,10 @@ def test_every_inertial_is_the_exact_solids_mass_properties(loaded, model):
     rho = _density(model)
     for node in models.get(model).build(poses.resolve(model, poses.available(model)[0])).walk():
         got = loaded[model].link_map[node.name].inertial
+        if not node.drawn:  # a frame without a part: a link between two turns' milligram
+            assert got.mass == inertia.GIMBAL_MASS, node.name
+            np.testing.assert_array_equal(got.inertia, np.eye(3) * inertia.GIMBAL_INERTIA)
+            continue
         solid = node.shape
         size = solid.bounding_box().diagonal / 1000
         assert got.mass == pytest.approx(solid.volume * 1e-9 * rho, rel=1e-6), node.name
@@ -202,6 +209,8 @@ def test_every_inertial_agrees_with_its_mesh(urdf_dir, loaded, model):
     """trimesh's mass properties of the link's own STL: centre of mass within 0.5 mm, inertia within 2 %."""
     rho = _density(model)
     for node in models.get(model).build(poses.resolve(model, poses.available(model)[0])).walk():
+        if not node.drawn:  # a frame without a part has no mesh (its milligram: the test above)
+            continue
         got = loaded[model].link_map[node.name].inertial
         mesh = trimesh.load_mesh(urdf_dir / model / "meshes" / f"{node.symbol}.stl")
         mesh.density = rho
