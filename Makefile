@@ -149,7 +149,7 @@ SCAD_LIB := $(wildcard scad/lib/*.scad)
 ANIMATIONS_STAMP := scad/animations/.generated
 PY_SOURCES := $(shell find py/armature -name '*.py' 2>/dev/null)
 
-.PHONY: help setup _setup system engine export _export lint docs test pictures bench gui clean animations animate
+.PHONY: help setup _setup _test_ready system engine export _export lint docs test pictures bench gui clean animations animate
 
 help: ## List the targets
 	@echo "Armature: articulated models in OpenSCAD and build123d"
@@ -270,7 +270,14 @@ lint: $(STAMP) ## Lint (ruff), check the format (ruff format), types (mypy) and 
 	$(VENV)/bin/mypy --cache-dir $(VENV)/cache/mypy
 	$(VENV)/bin/lint-imports --no-logo --cache-dir $(VENV)/cache/import-linter
 
-test: setup lint docs $(ANIMATIONS_STAMP) ## Run make lint and make docs, then the test suite (after writing scad/animations/ where stale); JUnit XML and the reports of failing comparisons go to REPORTS (reports/)
+# What the suite needs, three at a time: on a fresh clone lint, docs and the
+# animation files run while Blender's bpy still installs (they need the kit's
+# virtualenv only).
+_test_ready: _setup lint docs $(ANIMATIONS_STAMP)
+	@:
+
+test: system ## Run make lint and make docs, then the test suite (after writing scad/animations/ where stale); JUnit XML and the reports of failing comparisons go to REPORTS (reports/)
+	@$(MAKE) --no-print-directory $(if $(filter -j%,$(MAKEFLAGS)),,-j3) --output-sync=target _test_ready
 	@mkdir -p "$$REPORTS"; rc=0; ARMATURE_REPORTS="$$(cd "$$REPORTS" && pwd)" $(VENV)/bin/python -c \
 	  'import os, shlex, sys, pytest; sys.exit(pytest.main(["--junitxml=" + os.path.join(os.environ["ARMATURE_REPORTS"], "junit.xml"), "-n", os.environ.get("ARMATURE_TEST_WORKERS", "2"), "--dist", "loadgroup", *shlex.split(os.environ["PYTEST_ARGS"])]))' \
 	  || rc=$$?; \
@@ -295,7 +302,7 @@ animations: setup ## Write scad/animations/<model>-<animation>.scad (open one in
 
 # The animation files are generated (git-ignored): make test writes them when a
 # pose file, a model or the writer changed since, and otherwise touches nothing.
-$(ANIMATIONS_STAMP): $(wildcard poses/*.json scad/*.scad) $(SCAD_LIB) py/armature/animation_scad.py py/armature/animation.py | setup
+$(ANIMATIONS_STAMP): $(wildcard poses/*.json scad/*.scad) $(SCAD_LIB) py/armature/animation_scad.py py/armature/animation.py | $(STAMP)
 	$(ARMATURE) scad-animations
 	@touch "$@"
 

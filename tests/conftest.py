@@ -310,9 +310,10 @@ def pytest_terminal_summary(terminalreporter):
         with open(summary, "a", encoding="utf-8") as f:
             f.write(report.summary_markdown(comparisons) + "\n")
     tr = terminalreporter
+    width = max(len("model"), *(len(r.model) for r in comparisons)) + 1  # solar_system is 12 characters
     tr.section("mesh comparisons: OpenSCAD against build123d (largest surface distance / its tolerance, mm)")
     tr.write_line(
-        f"{'model':<11}{'pose':<20}{'parts':>6}  {'worst part':<22}{'distance':>10}{'tolerance':>11}"
+        f"{'model':<{width}}{'pose':<20}{'parts':>6}  {'worst part':<22}{'distance':>10}{'tolerance':>11}"
         f"  {'held by':<27}{'whole':>10}{'tolerance':>11}  result"
     )
     for r in comparisons:
@@ -326,7 +327,7 @@ def pytest_terminal_summary(terminalreporter):
         else:
             part = f"{'-':<22}{'-':>10}{'-':>11}  {'-':<27}"
         tr.write_line(
-            f"{r.model:<11}{r.pose:<20}{len(r.parts):>6}  {part}"
+            f"{r.model:<{width}}{r.pose:<20}{len(r.parts):>6}  {part}"
             + (f"{whole.value:>10.5f}{whole.tolerance:>11.5f}" if whole else f"{'-':>10}{'-':>11}")
             + f"  {'PASS' if r.ok else 'FAIL'}"
         )
