@@ -20,7 +20,9 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from functools import cache
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
 
 from armature import faceting
 from armature.frames import rotate, translate
@@ -153,38 +155,74 @@ def ellipsoid(r: tuple[float, float, float]) -> Shape:
 
 
 def polyhedron(polygons: Sequence[Sequence[tuple[float, float, float]]]) -> Shape:
-    """A closed solid from planar polygons (OpenSCAD's ``polyhedron``), sewn so
-    that neighbours share their edges.
+    """A closed solid from planar polygons (OpenSCAD's ``polyhedron``) whose
+    neighbours share their edges.
+
+    Built as OCCT's topology directly, not sewn: one vertex per distinct
+    point, one edge per pair of neighbouring points, used by both its faces
+    (reversed in one), each face on the plane of its polygon's (Newell)
+    normal, so that a polygon counter-clockwise seen from outside faces out.
+    BRepBuilderAPI_Sewing found the same shared edges by distance, ten times
+    slower (a 1742-facet ellipsoid of the humanoid: 6.1 s against 0.64 s,
+    2026-12-19; the same faces, edges, vertices and volume).
+
+    Args:
+        polygons: each face's corners, ``(k, 3) float`` with k >= 3, in order,
+            counter-clockwise seen from outside; corners that are one point
+            are the same float triple.
 
     Raises:
-        ValueError: the polygons do not close into a solid.
+        ValueError: a polygon that is not planar, or polygons that do not close
+            into a solid with outward faces.
     """
     from build123d import Solid
+    from OCP.BRep import BRep_Builder
     from OCP.BRepBuilderAPI import (
+        BRepBuilderAPI_MakeEdge,
         BRepBuilderAPI_MakeFace,
-        BRepBuilderAPI_MakePolygon,
         BRepBuilderAPI_MakeSolid,
-        BRepBuilderAPI_Sewing,
+        BRepBuilderAPI_MakeVertex,
+        BRepBuilderAPI_MakeWire,
     )
-    from OCP.gp import gp_Pnt
-    from OCP.TopoDS import TopoDS
+    from OCP.gp import gp_Dir, gp_Pln, gp_Pnt
+    from OCP.TopoDS import TopoDS, TopoDS_Shell
 
-    # OCCT's own polygon and planar face makers: the same faces as build123d's
-    # Face(Wire.make_polygon(...)) without its per-face ShapeFix, about 3x
-    # faster for the humanoid's 1742-facet ellipsoids (the first build of the
-    # humanoid, hence its cold glTF export, is mostly these).
-    sewing = BRepBuilderAPI_Sewing(1e-6)
+    Point = tuple[float, float, float]
+    vertices: dict[Point, Any] = {}
+    edges: dict[tuple[Point, Point], Any] = {}  # (start, end) as first made -> the edge
+    builder = BRep_Builder()
+    shell = TopoDS_Shell()
+    builder.MakeShell(shell)
     for poly in polygons:
-        wire = BRepBuilderAPI_MakePolygon()
-        for p in poly:
-            wire.Add(gp_Pnt(*(float(c) for c in p)))
-        wire.Close()
-        face = BRepBuilderAPI_MakeFace(wire.Wire(), True)
+        corners = [(float(p[0]), float(p[1]), float(p[2])) for p in poly]
+        for c in corners:
+            if c not in vertices:
+                vertices[c] = BRepBuilderAPI_MakeVertex(gp_Pnt(*c)).Vertex()
+        pairs = list(zip(corners, corners[1:] + corners[:1]))
+        normal = np.zeros(3)
+        for a, b in pairs:  # Newell's normal: the polygon's area vector
+            normal += ((a[1] - b[1]) * (a[2] + b[2]), (a[2] - b[2]) * (a[0] + b[0]), (a[0] - b[0]) * (a[1] + b[1]))
+        length = float(np.linalg.norm(normal))
+        centre = np.mean(corners, axis=0)
+        size = max(float(np.ptp(np.asarray(corners), axis=0).max()), 1e-9)
+        if length <= 1e-12 * size * size or any(
+            abs(float(np.dot(np.subtract(c, centre), normal))) / length > 1e-7 * size + 1e-9 for c in corners
+        ):
+            raise ValueError(f"polyhedron(): the polygon {corners[:4]}... is not planar")
+        wire = BRepBuilderAPI_MakeWire()
+        for a, b in pairs:
+            if (a, b) in edges:
+                wire.Add(TopoDS.Edge(edges[(a, b)]))
+            elif (b, a) in edges:
+                wire.Add(TopoDS.Edge(edges[(b, a)].Reversed()))
+            else:
+                edge = edges[(a, b)] = BRepBuilderAPI_MakeEdge(vertices[a], vertices[b]).Edge()
+                wire.Add(edge)
+        plane = gp_Pln(gp_Pnt(*(float(c) for c in centre)), gp_Dir(*(float(c) for c in normal)))
+        face = BRepBuilderAPI_MakeFace(plane, wire.Wire(), True)
         if not face.IsDone():
-            raise ValueError(f"polyhedron(): the polygon {list(poly)[:4]}... is not planar")
-        sewing.Add(face.Face())
-    sewing.Perform()
-    shell = TopoDS.Shell(sewing.SewedShape())
+            raise ValueError(f"polyhedron(): the polygon {corners[:4]}... makes no face")
+        builder.Add(shell, face.Face())
     solid = Solid(BRepBuilderAPI_MakeSolid(shell).Solid())
     if not solid.is_valid or solid.volume <= 0:
         raise ValueError("polyhedron(): the polygons do not close into a solid with outward faces")
