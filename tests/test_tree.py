@@ -103,3 +103,28 @@ def test_a_node_whose_shape_is_a_bare_primitive_makes_an_assembly():
     assembly = to_assembly(root)
     volumes = sorted(round(s.volume, 3) for s in assembly.solids())
     assert volumes == sorted(round(s.volume, 3) for s in (cylinder(1, 6), torus(5, 1)))
+
+
+def test_an_instance_array_names_its_instances_and_prefixes_their_nodes():
+    """``<symbol><i>`` by default (the traffic's car3), or the scene's own
+    names (the hotel's room_3_07), each instance's nodes prefixed with its
+    name; two instances of one name are refused, naming the scene."""
+    from armature.frames import translate
+    from armature.tree import instance_array
+
+    def body(i, prefix):
+        return Node(f"{prefix}seat", translate((0, 0, i)), children=[Node(f"{prefix}back", translate((0, 0, 1)))])
+
+    default = instance_array("row", "chair", 3, lambda i: translate((i, 0, 0)), body)
+    assert [n.name for n in default.walk()] == [
+        "row",
+        *[name for i in range(3) for name in (f"chair{i}", f"chair{i}_seat", f"chair{i}_back")],
+    ]
+    assert {n.symbol for n in default.children} == {"chair"}
+    named = instance_array("hall", "chair", 4, lambda i: translate((i, 0, 0)), body, lambda i: f"chair_{i // 2}_{i % 2}")
+    assert [n.name for n in named.children] == ["chair_0_0", "chair_0_1", "chair_1_0", "chair_1_1"]
+    assert named.find("chair_1_0_back").name == "chair_1_0_back"
+    with pytest.raises(ValueError, match="hall: two instances have one name"):
+        instance_array("hall", "chair", 2, lambda i: translate((i, 0, 0)), body, lambda i: "chair")
+    with pytest.raises(ValueError, match="hall: count 0"):
+        instance_array("hall", "chair", 0, lambda i: translate((i, 0, 0)), body)

@@ -129,23 +129,43 @@ class Node:
 
 
 def instance_array(
-    name: str, symbol: str, count: int, place: Callable[[int], Place], body: Callable[[int, str], Node]
+    name: str,
+    symbol: str,
+    count: int,
+    place: Callable[[int], Place],
+    body: Callable[[int, str], Node],
+    instance_name: Callable[[int], str] | None = None,
 ) -> Node:
     """A scene: node ``name`` (its frame, no geometry) and ``count`` instance
-    nodes ``<symbol><i>`` (symbol ``symbol``, no geometry), the i-th placed
-    by ``place(i)``, the compound symbol ``body(i, "<symbol><i>_")`` hanging
-    from it (its nodes named with that prefix). The traffic and the crowd
-    are built so, as their .scad files place ``car(...)`` and
-    ``humanoid(...)`` in a loop.
+    nodes (symbol ``symbol``, no geometry), the i-th placed by ``place(i)``,
+    the compound symbol ``body(i, "<instance name>_")`` hanging from it (its
+    nodes named with that prefix). The traffic and the crowd are built so,
+    as their .scad files place ``car(...)`` and ``humanoid(...)`` in a loop.
+
+    Args:
+        name: the scene's root node.
+        symbol: the compound symbol every instance node instances.
+        count: how many instances.
+        place: instance index -> its placement in the scene's frame.
+        body: (instance index, prefix) -> the compound symbol's root node,
+            every node of it named with the prefix.
+        instance_name: instance index -> the instance node's name; default
+            ``<symbol><i>`` (``car3``, ``figure537``). The hotel's rooms are
+            ``room_<floor>_<room>`` (``room_3_07``), their parts then
+            ``room_3_07_chair_1``.
 
     Raises:
-        ValueError: ``count`` below 1 (the message names the scene).
+        ValueError: ``count`` below 1 (the message names the scene), or two
+            instances of one name.
     """
     from armature.frames import translate
 
     if count < 1:
         raise ValueError(f"{name}: count {count} must be at least 1")
-    instances = [Node(f"{symbol}{i}", place(i), None, [body(i, f"{symbol}{i}_")], symbol=symbol) for i in range(count)]
+    named = instance_name or (lambda i: f"{symbol}{i}")
+    instances = [Node(named(i), place(i), None, [body(i, f"{named(i)}_")], symbol=symbol) for i in range(count)]
+    if len({n.name for n in instances}) != count:
+        raise ValueError(f"{name}: two instances have one name")
     return Node(name, translate((0, 0, 0)), None, instances)
 
 
