@@ -78,11 +78,11 @@ def test_random_poses_agree(model, example, record):
     for name, frame in theirs.items():
         np.testing.assert_allclose(frame.matrix[:3, :3], ours[name][:3, :3], atol=1e-4, err_msg=f"{where}: {name}")
         np.testing.assert_allclose(frame.matrix[:3, 3], ours[name][:3, 3], atol=2e-3, err_msg=f"{where}: {name}")
-    instances = [n.name for n in root.children]  # car0, car1, ... or figure0, figure1, ...
+    instances = root.children  # car0, car1, ... or figure0, ..., or room_0_00, room_0_01, ...
     count = len(instances)
     chosen = sorted({0, count - 1, int(rng.integers(0, count))})
-    names = {instances[i] for i in chosen}
-    parts = [n.name for n in root.walk() if n.shape is not None and n.name.split("_", 1)[0] in names]
+    parts = [n.name for i in chosen for n in instances[i].walk() if n.drawn]  # each instance's own subtree
+    assert parts, f"{where}: the chosen instances {chosen} draw nothing"
     report = record(
         compare.compare_pose(model, pose, f"{label} ({count} instances: {chosen})", whole=None, parts=parts)
     )
