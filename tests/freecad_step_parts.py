@@ -3,7 +3,8 @@
 Imports each STEP file of the job list into a new document, as FreeCAD's STEP
 importer does with the preferences docs/freecad.md asks a user to set, and
 writes what FreeCAD made: every object's type, label, volume (not a
-group's) and, for a group, its elements' labels.
+group's), for a group its elements' labels, and for a link the label of
+the object it links to.
 
 Environment: ``ARMATURE_FREECAD_JOBS`` names a JSON file
 ``[{"step": path, "prefs": {"hSTEP/ReadShapeCompoundMode": false, ...}}, ...]``
@@ -30,12 +31,14 @@ def _objects(doc):
     for obj in doc.Objects:
         shape = None if obj.TypeId in GROUPS else getattr(obj, "Shape", None)
         elements = getattr(obj, "ElementList", None) or getattr(obj, "Group", None) or []
+        linked = obj.LinkedObject if obj.TypeId == "App::Link" else None
         out.append(
             {
                 "type": obj.TypeId,
                 "label": obj.Label,
                 "volume": shape.Volume if shape is not None and not shape.isNull() else None,
                 "elements": [e.Label for e in elements],
+                "linked": linked.Label if linked is not None else None,
             }
         )
     return out

@@ -5,11 +5,16 @@ the volume of the kit's exact solid."""
 import json
 import os
 import subprocess
+from pathlib import Path
 
+import numpy as np
 import pytest
 
 from armature import models, poses
+from armature.frames import translate
+from armature.joints import is_scene
 from armature.step import write_step
+from armature.tree import world_matrices_recursive
 
 from conftest import ROOT, WIDE, model_poses, run_cli, tool
 
@@ -17,8 +22,9 @@ VOLUME_RTOL = 1e-3
 MERGE_OFF = {"hSTEP/ReadShapeCompoundMode": False, "ReduceObjects": True}
 """What docs/freecad.md asks of a FreeCAD user: untick "Enable STEP Compound merge"."""
 KEEP_EVERY_NODE = {"hSTEP/ReadShapeCompoundMode": False, "ReduceObjects": False}
-"""The scenes' frames without geometry (traffic, crowd) need "Reduce number of objects" off too (docs/freecad.md)."""
-PREFS = {"traffic": KEEP_EVERY_NODE, "crowd": KEEP_EVERY_NODE}
+"""A scene's frames without geometry (its root, its instances) need "Reduce number of objects" off too (docs/freecad.md)."""
+SHARED_POSE = ("traffic", "jam")
+"""A scene of instances posed alike, read by FreeCAD besides the first poses: its STEP's compound symbols."""
 BEYOND_FREECAD = {("crowd", "stadium")}
 """Poses whose STEP FreeCAD 0.20 does not read in any time a suite has: the
 1000-figure stadium (11,000 parts; 42 MB, 6 minutes and 9.4 GB to write) was
@@ -48,10 +54,10 @@ def freecad(tmp_path_factory):
     freecadcmd = tool("freecadcmd", "freecad")
     work = tmp_path_factory.mktemp("freecad")
     jobs, keys = [], {}
-    for model, pose_name in STEP_POSES:
+    for model, pose_name in dict.fromkeys([*STEP_POSES, SHARED_POSE]):
         step = work / f"{model}-{pose_name}.step"
         write_step(_tree(model, pose_name), step)
-        jobs.append({"step": str(step), "prefs": PREFS.get(model, MERGE_OFF)})
+        jobs.append({"step": str(step), "prefs": KEEP_EVERY_NODE if is_scene(model) else MERGE_OFF})
         keys[str(step)] = (model, pose_name)
     (work / "jobs.json").write_text(json.dumps(jobs))
     home = work / "home"  # FreeCAD's user preferences stay below tmp_path
@@ -80,26 +86,35 @@ def freecad(tmp_path_factory):
     # "**** ERR StepFile : Incorrect Syntax : Fails Count : 20 ****"
     complaints = [line for line in (proc.stdout + proc.stderr).splitlines() if "ERR StepFile" in line]
     assert complaints == [], complaints[:5]
-    return {keys[path]: objects for path, objects in json.loads((work / "out.json").read_text()).items()}
+    found = {keys[path]: objects for path, objects in json.loads((work / "out.json").read_text()).items()}
+    return {**found, "files": {key: path for path, key in keys.items()}}
 
 
 GROUPS = ("App::LinkGroup", "App::Part")
 
 
-def freecad_parts(objects, root):
-    """The parts FreeCAD shows, by name: part name -> volume of its solid.
+def freecad_parts(objects, root, shared=None):
+    """The parts FreeCAD shows, by name: part name -> volume of its solid,
+    and each shared instance's link: instance -> (linked label, volume).
 
     A node is a group labelled with its name holding its solid (labelled
     ``<symbol>_shape``, a Part::Feature or, for a second instance of a
     symbol, an App::Link) and its child nodes; a leaf node, whose group has
     one element, FreeCAD folds into its solid, which then takes the node's name
-    ("Reduce number of objects", on by default).
+    ("Reduce number of objects", on by default). A scene's instance that
+    shares another's compound symbol (``shared``,
+    :func:`armature.step.shared_instances`) holds, for each child part of
+    that one, an App::Link to it: its own parts have no objects of their own.
 
     Raises:
         AssertionError: labels FreeCAD made that are neither a node's nor a
-            node's solid's, or a group without exactly one solid.
+            node's solid's (nor a shared instance's link), or a group without
+            exactly one solid.
     """
-    nodes = {n.name: n for n in root.walk()}
+    shared = shared or {}
+    by_node = {n.name: n for n in root.walk()}
+    hidden = {d.name for i in shared for c in by_node[i].children for d in c.walk()}  # inside a shared instance
+    nodes = {name: n for name, n in by_node.items() if name not in hidden}
     # With "Reduce number of objects" off, FreeCAD puts a group for the file around the root.
     objects = [
         o
@@ -114,10 +129,17 @@ def freecad_parts(objects, root):
     by_label = {o["label"]: o for o in objects if o["type"] != "App::Origin" and o["label"] in nodes}
     assert sorted(by_label) == sorted(nodes), "FreeCAD's part names differ from the tree's"
     labels = {o["label"]: o for o in objects}
-    out = {}
+    out, links = {}, {}
     seen = set(nodes)
     for name, node in nodes.items():
         obj = by_label[name]
+        if name in shared:
+            assert obj["type"] in GROUPS, f"{name}: a shared instance is a group of links"
+            held = [labels[e] for e in obj["elements"]]
+            assert [h["type"] for h in held] == ["App::Link"] * len(node.children), (name, held)
+            links[name] = [(h["linked"], h["volume"]) for h in held]
+            seen.update(h["label"] for h in held)
+            continue
         if obj["type"] not in GROUPS:
             assert node.shape is not None and not node.children, f"{name}: folded, but it is not a leaf part"
             out[name] = obj["volume"]
@@ -130,17 +152,58 @@ def freecad_parts(objects, root):
         out[name] = solids[0]["volume"]
         seen.add(solids[0]["label"])
     assert sorted(labels) == sorted(seen), "FreeCAD made objects that are no part"
-    return out
+    return out, links
+
+
+def _check_freecad(objects, root):
+    """FreeCAD's objects of ``root``'s STEP: every part FreeCAD shows by
+    name, with its solid's volume; every shared instance (the STEP's
+    compound symbols) a link to its pose's first instance's parts, with
+    their volume, and posed as that one indeed (the Python tree)."""
+    from armature.step import shared_instances
+
+    shared = shared_instances(root)
+    found, links = freecad_parts(objects, root, shared)
+    nodes = {n.name: n for n in root.walk()}
+    exact = {n.name: n.shape.volume for n in root.walk() if n.shape is not None}
+    assert sorted(found) == sorted(n for n in exact if not any(n.startswith(f"{i}_") for i in shared))
+    for name, volume in found.items():
+        assert volume == pytest.approx(exact[name], rel=VOLUME_RTOL), name
+    assert sorted(links) == sorted(shared)
+    world = world_matrices_recursive(root)
+    for inst, source in shared.items():
+        for (linked, volume), mine, theirs in zip(links[inst], nodes[inst].children, nodes[source].children):
+            assert linked == theirs.name, (inst, linked)
+            assert volume == pytest.approx(sum(exact[d.name] for d in mine.walk() if d.drawn), rel=VOLUME_RTOL)
+            here, there = np.linalg.inv(world[inst]), np.linalg.inv(world[source])
+            for a, b in zip(mine.walk(), theirs.walk()):
+                assert a.symbol == b.symbol, (a.name, b.name)
+                np.testing.assert_allclose(here @ world[a.name], there @ world[b.name], atol=1e-6, err_msg=a.name)
+    return found, links
 
 
 @pytest.mark.parametrize("model, pose_name", STEP_POSES)
 def test_freecad_reads_every_part_by_name_with_its_volume(freecad, model, pose_name):
-    root = _tree(model, pose_name)
-    found = freecad_parts(freecad[(model, pose_name)], root)
-    exact = {n.name: n.shape.volume for n in root.walk() if n.shape is not None}
-    assert sorted(found) == sorted(exact)
-    for name, volume in exact.items():
-        assert found[name] == pytest.approx(volume, rel=VOLUME_RTOL), name
+    _check_freecad(freecad[(model, pose_name)], _tree(model, pose_name))
+
+
+def test_a_scenes_instances_posed_alike_are_one_compound_symbol_in_the_step(freecad):
+    """The traffic's jam: ten cars posed alike; the STEP holds car0's parts
+    once and cars 1 to 9 as further uses of them, and FreeCAD shows each as
+    a link to car0's chassis, with its volume. The check fails where the
+    sharing is wrong: a car moved in the tree alone no longer matches."""
+    from armature.step import shared_instances
+
+    root = _tree(*SHARED_POSE)
+    assert shared_instances(root) == {f"car{i}": "car0" for i in range(1, 10)}
+    text = Path(freecad["files"][SHARED_POSE]).read_text()
+    assert text.count("PRODUCT('car0_chassis'") == 1 and "PRODUCT('car1_chassis'" not in text
+    assert all(f"PRODUCT('car{i}'" in text for i in range(10))
+    found, links = _check_freecad(freecad[SHARED_POSE], root)
+    assert links["car9"][0][0] == "car0_chassis" and "car9_chassis" not in found
+    root.find("car3_front_left_wheel").location = translate((0, 0, 1)) * root.find("car3_front_left_wheel").place
+    with pytest.raises(AssertionError):
+        _check_freecad(freecad[SHARED_POSE], root)
 
 
 def test_export_writes_the_step_file_with_format_step(tmp_path):

@@ -18,7 +18,7 @@ placement as a build123d Location, holding the part's geometry (labelled
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, cast
 
@@ -258,21 +258,42 @@ def instance(shape: Shape) -> Shape:
     return cls(shape.wrapped.Located(shape.wrapped.Location()))
 
 
-def to_assembly(root: Node, label: str | None = None) -> Compound:
+def to_assembly(root: Node, label: str | None = None, shared: Mapping[str, str] | None = None) -> Compound:
     """A labelled build123d assembly of the tree.
 
     Args:
         root: the tree.
         label: the label of the top Compound; default the root's name.
+        shared: node name -> the name of an earlier node (in tree order)
+            whose children this node holds instead of its own: a reference
+            to each of that node's child parts, the same OCCT shape at the
+            same location, labelled as it, which a STEP writes as one more
+            use of the same product (a scene's instances posed alike: every
+            room of the hotel whose door stands as room_0_00's holds
+            room_0_00's room group). The node keeps its own name, location
+            and geometry.
 
     Returns:
         A Compound whose single child is the root part. Each part is a
         Compound labelled with its name, ``location`` = its local Location;
         its children are its geometry (``<symbol>_shape``, sharing the node's
         shape, an instance) and its child parts.
+
+    Raises:
+        ValueError: a ``shared`` node whose source is not an earlier node
+            of the tree, or holds another number of children.
     """
 
     from build123d import Color, Compound
+
+    shared = dict(shared or {})
+    nodes = {n.name: n for n in root.walk()}
+    built: dict[str, Compound] = {}
+
+    def reference(part: Compound) -> Compound:
+        ref = Compound(part.wrapped)  # the same TShape at the same location; no children of its own
+        ref.label = part.label
+        return ref
 
     def build(node: Node) -> Compound:
         kids: list[Shape] = []
@@ -281,9 +302,19 @@ def to_assembly(root: Node, label: str | None = None) -> Compound:
             geometry.label = f"{node.symbol}_shape"
             geometry.color = Color(node.color)
             kids.append(geometry)
-        kids.extend(build(child) for child in node.children)
+        source = shared.get(node.name)
+        if source is None:
+            kids.extend(build(child) for child in node.children)
+        else:
+            other = nodes.get(source)
+            if other is None or any(c.name not in built for c in other.children):
+                raise ValueError(f"{node.name}: shares the children of {source!r}, which is no earlier node")
+            if len(other.children) != len(node.children):
+                raise ValueError(f"{node.name}: shares the children of {source!r}, which has another number of them")
+            kids.extend(reference(built[c.name]) for c in other.children)
         part = Compound(label=node.name, children=kids)
         part.location = node.place.to_location()
+        built[node.name] = part
         return part
 
     return Compound(label=label or root.name, children=[build(root)])
