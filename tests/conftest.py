@@ -226,9 +226,71 @@ def export_pose(model: str) -> str:
     return wanted if wanted in poses.available(model) else poses.available(model)[0]
 
 
+def suite_size(model: str) -> dict[str, float]:
+    """The scene parameters ``model``'s module asks the suite's whole-file checks to take
+    (``SUITE_SIZE``, docs/new-model.md), or nothing.
+
+    Raises:
+        AssertionError: a name that is not a parameter of the model's Scene tab.
+    """
+    from armature import joints
+
+    size = dict(getattr(models.get(model), "SUITE_SIZE", {}))
+    scene = {p.name for p in joints.parameters(model) if p.tab == joints.SCENE_TAB}
+    assert set(size) <= scene, f"{model}.SUITE_SIZE: {sorted(set(size) - scene)} are not Scene parameters of {model}"
+    return size
+
+
+def suite_poses(model: str) -> Path | None:
+    """The pose file the suite's whole-file checks read for ``model``: ``None``
+    (``poses/<model>.json`` itself) unless the model sets :func:`suite_size`;
+    then a copy of it with those values in every parameter set, its
+    animations as they are, written once a run below the run's folder."""
+    size = suite_size(model)
+    if not size:
+        return None
+    from armature import paths
+
+    text = paths.pose_file(model).read_text(encoding="utf-8")
+    key = hashlib.sha256(json.dumps([text, size], sort_keys=True).encode()).hexdigest()[:16]
+    folder = Path(os.environ.get("ARMATURE_TEST_CACHE") or tempfile.gettempdir()) / "suite-poses" / key
+    path = folder / f"{model}.json"  # named by its content: never stale
+    if not path.exists():
+        doc = json.loads(text)
+        for values in doc["parameterSets"].values():
+            values.update({k: f"{v:g}" for k, v in size.items()})
+        folder.mkdir(parents=True, exist_ok=True)
+        tmp = folder / f".{model}.{os.getpid()}.json"
+        tmp.write_text(json.dumps(doc, indent=4), encoding="utf-8")
+        tmp.replace(path)  # xdist's workers may write it at once: each a whole file
+    return path
+
+
+def suite_pose(model: str, pose_name: str) -> poses.Pose:
+    """``pose_name`` of ``model`` as the suite's whole-file checks take it (:func:`suite_poses`)."""
+    return poses.resolve(model, pose_name, suite_poses(model))
+
+
+def suite_animation(model: str, name: str):
+    """The animation ``name`` of ``model`` as the suite's whole-file checks take it (:func:`suite_poses`)."""
+    from armature import animation
+
+    return animation.resolve(model, name, suite_poses(model))
+
+
+def suite_size_line(model: str) -> str:
+    """The suite's one line about a model whose whole-file checks take another size."""
+    size = ", ".join(f"{k} = {v:g}" for k, v in suite_size(model).items())
+    return (
+        f"{model}: the whole-file checks (exports, admesh, PrusaSlicer, colours, OpenSCAD's own render, glTF and "
+        f"Blender, the animation's frames and $t file) take {size} (SUITE_SIZE, py/armature/models/{model}.py); "
+        "every shipped pose and the random ones are compared at their own size"
+    )
+
+
 @pytest.fixture(scope="session")
 def exported(tmp_path_factory):
-    """Export one pose of a model (once a session): {"<impl>.<ext>": path}."""
+    """Export one pose of a model (once a session), at the suite's size (:func:`suite_poses`): {"<impl>.<ext>": path}."""
     from armature import export
 
     done: dict[str, dict[str, Path]] = {}
@@ -236,7 +298,7 @@ def exported(tmp_path_factory):
     def get(model: str) -> dict[str, Path]:
         if model not in done:
             out = tmp_path_factory.mktemp(f"export-{model}")
-            (job,) = export.plan(export_pose(model), model)
+            (job,) = export.plan(export_pose(model), model, suite_poses(model))
             files = export.export(job, out)
             done[model] = {p.name.rsplit("-", 1)[1]: p for p in files}
         return done[model]
@@ -287,6 +349,8 @@ def pytest_terminal_summary(terminalreporter):
     for model in models.names():
         if model not in animated_models():
             terminalreporter.write_line(unanimated_line(model))
+        if suite_size(model):
+            terminalreporter.write_line(suite_size_line(model))
     comparisons = _comparisons()
     if not comparisons:
         return

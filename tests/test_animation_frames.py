@@ -9,7 +9,7 @@ import pytest
 
 from armature import animation, animation_frames, models, poses
 
-from conftest import animated_models, first_animation, run_cli
+from conftest import animated_models, first_animation, run_cli, suite_animation
 
 MATRIX_TOLERANCE = 2e-3  # the .csg's 6 significant digits
 MESH_MODELS = ("robot_arm",) if os.environ.get("ARMATURE_ANIMATION_FRAMES") != "all" else animated_models()
@@ -36,7 +36,7 @@ def shifted(anim: animation.Animation, index: int, factor: float) -> animation.A
 
 @pytest.mark.parametrize("model", animated_models())
 def test_every_frames_world_matrices_are_openscads(model):
-    anim = animation.resolve(model, first_animation(model))
+    anim = suite_animation(model, first_animation(model))
     fps = max(2, math.ceil(6 / anim.duration))  # 2 fps, or more for a short animation: at least 7 frames
     errors = animation_frames.matrix_errors(anim, fps)
     assert len(errors) == len(animation_frames.frames(anim, fps)) >= 7
@@ -51,7 +51,7 @@ def test_a_keyframe_shifted_on_the_openscad_side_moves_its_matrices():
 
 @pytest.mark.parametrize("model", MESH_MODELS)
 def test_the_first_middle_and_last_frames_meshes_agree(model, record):
-    anim = animation.resolve(model, first_animation(model))
+    anim = suite_animation(model, first_animation(model))
     reports = [record(r) for r in animation_frames.compare_frames(anim, 24)]
     assert [r.pose for r in reports] == [f.name for f in animation_frames.chosen(animation_frames.frames(anim, 24))]
     for r in reports:
@@ -62,7 +62,7 @@ def test_the_first_middle_and_last_frames_meshes_agree(model, record):
 def test_every_animations_middle_frame_meshes_agree(model, record):
     """The middle frame of every model's animation: a pose between keyframes,
     in no pose file, compared as poses are."""
-    anim = animation.resolve(model, first_animation(model))
+    anim = suite_animation(model, first_animation(model))
     every = animation_frames.frames(anim, 24)
     (report,) = animation_frames.compare_frames(anim, 24, which=[len(every) // 2])
     record(report)

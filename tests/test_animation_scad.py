@@ -13,7 +13,7 @@ import pytest
 from armature import animation, animation_scad, csg, models
 from armature.tree import world_matrices_recursive
 
-from conftest import ROOT, run_cli
+from conftest import ROOT, run_cli, suite_animation, suite_poses
 
 STEPS = 10
 MATRIX_ATOL = 1e-4  # the .csg's 6 significant digits
@@ -59,9 +59,16 @@ def test_make_animations_removes_the_files_of_gone_animations(tmp_path):
 
 
 @pytest.mark.parametrize("model, name", ANIMATIONS)
-def test_openscads_matrices_at_each_t_equal_the_kits(generated, model, name):
-    anim = animation.resolve(model, name)
-    scad = generated[animation_scad.file_name(model, name)]
+def test_openscads_matrices_at_each_t_equal_the_kits(generated, model, name, tmp_path):
+    """Played at the suite's size (conftest.suite_poses): a model that sets
+    one is played from a file written for it, as make animations writes the
+    shipped one."""
+    anim = suite_animation(model, name)
+    scad = (
+        generated[animation_scad.file_name(model, name)]
+        if suite_poses(model) is None
+        else animation_scad.write(anim, tmp_path / animation_scad.file_name(model, name))
+    )
     frames = csg.animated_frames(scad, STEPS)
     build = models.get(model).build
     assert len(frames) == STEPS

@@ -23,7 +23,7 @@ import pytest
 
 from armature import colors, csg, export, models, paths, poses
 
-from conftest import LARGE_POSES, tool
+from conftest import LARGE_POSES, suite_poses, tool
 
 CORE = "{http://schemas.microsoft.com/3dmanufacturing/core/2015/02}"
 
@@ -82,7 +82,7 @@ def gltf_colours(path: Path) -> dict[str, tuple[int, ...]]:
 @pytest.mark.parametrize("model", models.names())
 def test_openscad_3mf_and_gltf_give_every_drawn_node_the_same_colour(model, tmp_path):
     pose_name = first_pose(model)
-    job = export.plan(pose_name, model)[0]
+    job = export.plan(pose_name, model, suite_poses(model))[0]
     root = models.get(model).build(job.pose)
     drawn = [n.name for n in root.walk() if n.drawn]
 

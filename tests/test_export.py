@@ -10,7 +10,7 @@ import trimesh
 
 from armature import export, figures, models, poses, surfaces
 
-from conftest import cli_main, export_pose, snapshot
+from conftest import cli_main, export_pose, snapshot, suite_pose
 
 PARTS = {"base", "lower_arm", "upper_arm", "gripper"}
 POSE = export_pose("robot_arm")
@@ -75,7 +75,7 @@ def _named_colours(path):
 def test_openscad_3mf_has_the_parts_named_and_coloured_as_build123d(model, exported):
     """One object per part, OpenSCAD's own mesh of it, with the build123d 3MF's names and colours."""
     files = exported(model)
-    root = models.get(model).build(poses.resolve(model, export_pose(model)))
+    root = models.get(model).build(suite_pose(model, export_pose(model)))
     parts = [n.name for n in root.walk() if n.shape is not None]
     ours = _named_colours(files["openscad.3mf"])
     assert sorted(ours) == sorted(parts)
@@ -105,7 +105,7 @@ def _build123d_whole(model: str):
     from armature.tree import world_matrices_recursive
     from armature.whole import PlacedSymbol, union_faced
 
-    root = models.get(model).build(poses.resolve(model, export_pose(model)))
+    root = models.get(model).build(suite_pose(model, export_pose(model)))
     world = world_matrices_recursive(root)
     return union_faced(
         [PlacedSymbol(n.name, *compare.symbol_mesh(n.shape), world[n.name]) for n in root.walk() if n.shape is not None]
@@ -177,7 +177,7 @@ def test_exported_whole_meshes_agree(model, exported, record):
     record(figures.Report(model, export_pose(model) + " (export)", [], report))
     print(model, "\n".join(f"  {f.name}: {f.value:.5f} <= {f.tolerance:.5f}" for f in report.figures))
     assert report.ok, [(f.name, f.value, f.tolerance, f.kind, f.where) for f in report.figures]
-    fused = union(list(posed_parts(models.get(model).build(poses.resolve(model, export_pose(model)))).values()))
+    fused = union(list(posed_parts(models.get(model).build(suite_pose(model, export_pose(model)))).values()))
     exported_b123d, faced = read(files["build123d.stl"]), tessellate(fused)
     bound = TESSELLATION_TOLERANCE + export.EXPORT_DEFLECTION[0] + export.EXPORT_SEAM + FILE_PRECISION
     assert exported_b123d.is_watertight

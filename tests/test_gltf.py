@@ -25,7 +25,7 @@ from armature import animation, gltf, models, poses, tree
 from armature.mesh import tessellate
 from armature.tree import world_matrices_recursive
 
-from conftest import ROOT, animated_models, cli_main, first_animation, run_cli, snapshot
+from conftest import ROOT, animated_models, cli_main, first_animation, run_cli, snapshot, suite_animation
 
 FPS = 24
 ANIMATIONS = {m: first_animation(m) for m in animated_models()}
@@ -37,9 +37,9 @@ ROTATION_ATOL = 1e-6
 
 @pytest.fixture(scope="module")
 def glbs(tmp_path_factory):
-    """Each model's first animation as .glb, written once for the module."""
+    """Each model's first animation as .glb (at the suite's size: conftest.suite_poses), written once for the module."""
     out = tmp_path_factory.mktemp("glb")
-    return {m: gltf.write_animation(animation.resolve(m, a), out / f"{m}-{a}.glb", FPS) for m, a in ANIMATIONS.items()}
+    return {m: gltf.write_animation(suite_animation(m, a), out / f"{m}-{a}.glb", FPS) for m, a in ANIMATIONS.items()}
 
 
 # -- an independent reader: pygltflib for the file, our own evaluation of it ----------
@@ -140,7 +140,7 @@ def check_times(anim: animation.Animation) -> list[float]:
 @pytest.mark.parametrize("model", animated_models())
 def test_nodes_and_hierarchy_are_the_trees(model, glbs):
     doc = pygltflib.GLTF2().load_binary(str(glbs[model]))
-    anim = animation.resolve(model, ANIMATIONS[model])
+    anim = suite_animation(model, ANIMATIONS[model])
     described = tree.describe(models.get(model).build(anim.pose_at(0)))
     root = doc.nodes[doc.scenes[doc.scene].nodes[0]]
     assert doc.scenes[doc.scene].nodes == [0] and root.name == gltf.root_name(model) == f"{model} (Y up, m)"
@@ -169,7 +169,7 @@ def test_world_matrices_from_the_samplers_are_the_kits(model, glbs):
     matrix, computed from the file's own animation samplers, is the kit's tree
     at the interpolated pose, to 1e-3 mm, once the root's conversion is out."""
     doc = pygltflib.GLTF2().load_binary(str(glbs[model]))
-    anim = animation.resolve(model, ANIMATIONS[model])
+    anim = suite_animation(model, ANIMATIONS[model])
     np.testing.assert_allclose(worlds_at(doc, 0)[gltf.root_name(model)], gltf.root_matrix(), atol=1e-12)
     build = models.get(model).build
     for t in check_times(anim):
@@ -188,7 +188,7 @@ def test_world_matrices_from_the_samplers_are_the_kits(model, glbs):
 @pytest.mark.parametrize("model", animated_models())
 def test_channels_move_the_nodes_that_move_at_the_frame_rate(model, glbs):
     doc = pygltflib.GLTF2().load_binary(str(glbs[model]))
-    anim = animation.resolve(model, ANIMATIONS[model])
+    anim = suite_animation(model, ANIMATIONS[model])
     (clip,) = doc.animations
     assert clip.name == anim.name
     build = models.get(model).build
@@ -209,7 +209,7 @@ def test_channels_move_the_nodes_that_move_at_the_frame_rate(model, glbs):
 @pytest.mark.parametrize("model", animated_models())
 def test_one_mesh_per_symbol_with_its_colour_in_its_own_frame(model, glbs):
     doc = pygltflib.GLTF2().load_binary(str(glbs[model]))
-    root = models.get(model).build(animation.resolve(model, ANIMATIONS[model]).pose_at(0))
+    root = models.get(model).build(suite_animation(model, ANIMATIONS[model]).pose_at(0))
     nodes = {n.name: n for n in doc.nodes}
     symbols: dict[str, set[int | None]] = {}
     for part in root.walk():
@@ -288,7 +288,7 @@ def test_blender_imports_every_models_glb(glbs):
     reports = [json.loads(line) for line in proc.stdout.splitlines() if line.startswith("{")]
     assert len(reports) == len(glbs)
     for model, report in zip(glbs, reports):
-        anim = animation.resolve(model, ANIMATIONS[model])
+        anim = suite_animation(model, ANIMATIONS[model])
         described = tree.describe(models.get(model).build(anim.pose_at(0)))
         assert report["result"] == ["FINISHED"] and report["blender"].startswith("4.5")
         root = gltf.root_name(model)

@@ -8,6 +8,8 @@ leaves the model out of the animation tests, and says so in one line."""
 import json
 import shutil
 
+import pytest
+
 from conftest import ROOT, checkout_copy, run_in_copy
 
 ANIMATION_TESTS = ("tests/test_gltf.py", "tests/test_animation_frames.py", "tests/test_animation_scad.py")
@@ -42,3 +44,30 @@ def test_a_model_without_an_animation_gets_one_line_not_a_collection_error(tmp_p
         'still_arm: no animation in poses/still_arm.json ("animations"): the animation tests '
         "(glTF, OpenSCAD's $t, frames) leave it out"
     ], proc.stdout[-2000:]
+
+
+def test_a_scene_may_take_another_size_in_the_whole_file_checks_and_the_suite_says_so(monkeypatch):
+    """``SUITE_SIZE`` in a scene's module (the hotel's 200 rooms): the
+    whole-file checks read a pose file of that size, every set, animations as
+    they were; the suite says so in one line; a name that is no Scene
+    parameter is refused. (The traffic given one here, in this process.)"""
+    from armature import animation, models, poses
+
+    from conftest import suite_animation, suite_pose, suite_poses, suite_size, suite_size_line
+
+    assert suite_poses("traffic") is None and suite_size("traffic") == {}
+    monkeypatch.setattr(models.get("traffic"), "SUITE_SIZE", {"count": 2}, raising=False)
+    path = suite_poses("traffic")
+    assert path is not None and path == suite_poses("traffic")
+    assert list(poses.read_sets(path)) == poses.available("traffic")
+    for name in poses.available("traffic"):
+        assert suite_pose("traffic", name) == {**poses.resolve("traffic", name), "count": 2.0}, name
+    anim = suite_animation("traffic", "move_off")
+    assert anim.keyframes == animation.resolve("traffic", "move_off").keyframes
+    assert {p["count"] for p in anim.poses.values()} == {2.0}
+    assert suite_size_line("traffic").startswith("traffic: the whole-file checks") and "count = 2" in suite_size_line(
+        "traffic"
+    )
+    monkeypatch.setattr(models.get("traffic"), "SUITE_SIZE", {"steer": 2}, raising=False)
+    with pytest.raises(AssertionError, match=r"traffic.SUITE_SIZE: \['steer'\] are not Scene parameters"):
+        suite_size("traffic")

@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 import trimesh
 
-from armature import models, poses
+from armature import models
 
-from conftest import WIDE, export_pose, tool
+from conftest import WIDE, export_pose, suite_pose, tool
 
 PRINTED = [m for m in models.names() if m != "crowd"]
 """The models whose every export is checked here: not the crowd, whose
@@ -126,5 +126,5 @@ def test_prusaslicer_slices_the_3mf_and_names_its_parts(exported, model, impl, t
     text = gcode.read_text()
     assert text.count(";LAYER_CHANGE") > 10
     printed = set(re.findall(r"^; printing object (\S+) id:\d+ copy \d+$", text, re.M))
-    root = models.get(model).build(poses.resolve(model, export_pose(model)))
+    root = models.get(model).build(suite_pose(model, export_pose(model)))
     assert printed == {n.name for n in root.walk() if n.shape is not None}

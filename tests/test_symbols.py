@@ -9,7 +9,7 @@ import pytest
 from armature import models, openscad, posed, poses, surfaces, symbols
 from armature.mesh import read
 
-from conftest import ROOT
+from conftest import ROOT, suite_pose
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -36,7 +36,7 @@ def test_the_instanced_mesh_is_openscads_own_render(model, tmp_path):
     """Each node's symbol mesh times OpenSCAD's world matrix of the node,
     unioned with manifold3d, against OpenSCAD's render of the whole posed
     model: the same surface to 1e-3 mm, the same volume to 1e-6."""
-    pose = poses.resolve(model, _last_pose(model))
+    pose = suite_pose(model, _last_pose(model))
     instanced = symbols.instanced_openscad(model, pose)
     out = tmp_path / "whole.stl"
     openscad.run(models.scad(model), out, pose)

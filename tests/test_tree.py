@@ -121,7 +121,9 @@ def test_an_instance_array_names_its_instances_and_prefixes_their_nodes():
         *[name for i in range(3) for name in (f"chair{i}", f"chair{i}_seat", f"chair{i}_back")],
     ]
     assert {n.symbol for n in default.children} == {"chair"}
-    named = instance_array("hall", "chair", 4, lambda i: translate((i, 0, 0)), body, lambda i: f"chair_{i // 2}_{i % 2}")
+    named = instance_array(
+        "hall", "chair", 4, lambda i: translate((i, 0, 0)), body, lambda i: f"chair_{i // 2}_{i % 2}"
+    )
     assert [n.name for n in named.children] == ["chair_0_0", "chair_0_1", "chair_1_0", "chair_1_1"]
     assert named.find("chair_1_0_back").name == "chair_1_0_back"
     with pytest.raises(ValueError, match="hall: two instances have one name"):
