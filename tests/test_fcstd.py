@@ -201,6 +201,52 @@ def test_the_joints_sheet_and_the_layouts(documents):
     assert plan.joint_rows[1][:5] == ["theta", -180.0, 180.0, 1.0, 0.0]
 
 
+def test_a_scenes_count_is_its_number_of_instances_and_one_document_one_tree(monkeypatch):
+    """A document of a scene holds the poses whose trees have one count of
+    instances and the same nodes: a pose of as many instances under other
+    names (a hotel of 20 x 10 rooms beside one of 10 x 20) is refused in one line."""
+    from armature.models import traffic
+
+    assert fcstd_plan.layouts("crowd") == {
+        1: ["single"],
+        10: ["small", "small_calm", "small_passed"],
+        1000: ["stadium"],
+    }
+    build = traffic.build
+
+    def renamed(pose):  # moving_off's ten cars named otherwise than the jam's
+        root = build(pose)
+        if pose["distance"] == 600:
+            for n in root.walk():
+                n.name = n.name.replace("car", "auto")
+        return root
+
+    monkeypatch.setattr(traffic, "build", renamed)
+    with pytest.raises(
+        ValueError, match="traffic: the poses jam and moving_off have 10 instances each, but other nodes"
+    ):
+        fcstd_plan.layouts("traffic")
+    with pytest.raises(ValueError, match="traffic: the poses jam, moving_off do not share one count"):
+        fcstd_plan.plan("traffic", ["jam", "moving_off"])
+    monkeypatch.setattr(traffic, "build", build)
+    assert fcstd_plan.layouts("traffic") == {1: ["single"], 10: ["jam", "moving_off"], 3: ["turning"]}
+
+
+def test_a_model_drives_its_formula_joints_from_its_own_module(monkeypatch):
+    """A joint driven by no cell (the crowd's arms, a function of ``phase``):
+    the crowd's maker in fcstd_plan.DRIVERS, or a model's own
+    ``freecad_joint`` (the hotel's doors); with neither the plan is refused."""
+    from armature.models import crowd
+
+    made = fcstd_plan.plan("crowd", ["small"])
+    driver = fcstd_plan.DRIVERS["crowd"](poses.resolve("crowd", "small"))
+    monkeypatch.delitem(fcstd_plan.DRIVERS, "crowd")
+    with pytest.raises(ValueError, match="joint figure0_torso_turn is driven by torso_turn, not on the sheet"):
+        fcstd_plan.plan("crowd", ["small"])
+    monkeypatch.setattr(crowd, "freecad_joint", driver, raising=False)
+    assert fcstd_plan.plan("crowd", ["small"]).nodes == made.nodes
+
+
 EDITS = {
     "changed": {"C5": "-42"},  # wave's phi (row 5: the 3rd pose), a value within the slider
     "past": {"C5": "95"},  # phi's slider is [-90, 90]

@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from armature import fcstd, poses, surfaces
+from armature import fcstd, fcstd_plan, poses, surfaces
 from armature.figures import PLACEMENT_FIGURE, SURFACE_FIGURES, VOLUME_FIGURE, Figure, PartReport, Report, point
 
 
@@ -141,10 +141,11 @@ def compare_freecad(model: str, pose_names: list[str], poses_file: Path | str | 
         PoseError: a pose is refused.
     """
     table = {n: poses.resolve(model, n, poses_file) for n in pose_names}
-    counts = sorted({int(p["count"]) for p in table.values()}) if "count" in next(iter(table.values())) else None
+    documents = fcstd_plan.layouts(model, poses_file)
+    counts = sorted(c for c, names in documents.items() if c is not None and set(names) & set(table))
     with tempfile.TemporaryDirectory(prefix="armature-fcstd-compare-") as tmp:
         work = Path(tmp)
-        written = fcstd.write(model, work, poses_file, counts=counts)
+        written = fcstd.write(model, work, poses_file, counts=counts or None)  # None: a model's one document
         specs = [{"path": str(p), "model": model, "breps": str(work / p.stem), "poses": None} for p in written]
         reported, _ = fcstd.probe(specs)
         reports = []

@@ -44,13 +44,31 @@ def document_name(model: str, count: int | None = None) -> str:
 
 def layouts(model: str, poses_file: Path | str | None = None) -> dict[int | None, list[str]]:
     """The documents of a model: count (``None`` for a model that is no
-    scene) -> the pose names of that count, in file order."""
+    scene) -> the pose names of that count, in file order.
+
+    A scene's count is its number of instances (the traffic's and the
+    crowd's ``count``, the hotel's ``floors`` x ``rooms_per_floor``): the
+    poses of one document have one tree, node for node.
+
+    Raises:
+        ValueError: two poses of one count whose trees differ (a hotel of
+            10 x 20 rooms and one of 20 x 10).
+    """
     table = poses.resolve_all(model, poses_file)
     if not joints.is_scene(model):
         return {None: list(table)}
     out: dict[int | None, list[str]] = {}
+    trees: dict[int, tuple[str, list[str]]] = {}
     for name, pose in table.items():
-        out.setdefault(int(pose["count"]), []).append(name)
+        root = models.get(model).build(pose)
+        count, nodes = len(root.children), [n.name for n in root.walk()]
+        first = trees.setdefault(count, (name, nodes))
+        if first[1] != nodes:
+            raise ValueError(
+                f"{model}: the poses {first[0]} and {name} have {count} instances each, but other nodes: "
+                "one document of a count holds one tree"
+            )
+        out.setdefault(count, []).append(name)
     return out
 
 
@@ -259,11 +277,13 @@ def plan(
     params = joints.parameters(model)
     names = [p.name for p in params]
     first = table[pose_names[0]]
-    if "count" in first and len({int(p["count"]) for p in table.values()}) != 1:
-        raise ValueError(f"{model}: the poses {', '.join(pose_names)} do not share one count")
     root = models.get(model).build(first)
+    nodes_of_first = [n.name for n in root.walk()]
+    for name in pose_names[1:]:
+        if [n.name for n in models.get(model).build(table[name]).walk()] != nodes_of_first:
+            raise ValueError(f"{model}: the poses {', '.join(pose_names)} do not share one count")
     layout = _layout_expressions(model, root, first)
-    driver = DRIVERS[model](first) if model in DRIVERS else None
+    driver = DRIVERS[model](first) if model in DRIVERS else getattr(models.get(model), "freecad_joint", None)
     nodes: list[dict] = []
 
     def joint_expr_for(node: Node) -> Callable[[Joint], str | None]:
@@ -320,7 +340,13 @@ def plan(
 
 DRIVERS: dict[str, Callable] = {"crowd": _crowd_driver}
 """Model -> a maker of its joints' expressions where a joint is driven by
-no parameter of the sheet (the crowd's figures, driven by ``phase``)."""
+no parameter of the sheet (the crowd's figures, driven by ``phase``). A
+model of its own three files gives them itself: a function
+``freecad_joint(joint, node_name) -> str | float | None`` in its module
+(the hotel's doors, ``door`` times a function of ``phase``): the joint's
+expression in the sheet's cells (``Pose.<parameter>``, degrees or mm), a
+float to hold it fixed at its value, or ``None`` for a joint it does not
+drive (refused)."""
 
 
 def _rgba(name: str) -> tuple[float, float, float, float]:
