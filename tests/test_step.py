@@ -165,7 +165,11 @@ def _check_freecad(objects, root):
     shared = shared_instances(root)
     found, links = freecad_parts(objects, root, shared)
     nodes = {n.name: n for n in root.walk()}
-    exact = {n.name: n.shape.volume for n in root.walk() if n.shape is not None}
+    volumes: dict[int, float] = {}  # a symbol's solid's volume, once (the hotel's 1400 parts are six solids)
+    for n in root.walk():
+        if n.shape is not None and id(n.shape) not in volumes:
+            volumes[id(n.shape)] = n.shape.volume
+    exact = {n.name: volumes[id(n.shape)] for n in root.walk() if n.shape is not None}
     assert sorted(found) == sorted(n for n in exact if not any(n.startswith(f"{i}_") for i in shared))
     for name, volume in found.items():
         assert volume == pytest.approx(exact[name], rel=VOLUME_RTOL), name
