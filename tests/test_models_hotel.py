@@ -100,17 +100,18 @@ def test_armature_table_prints_every_rooms_rows(capsys):
 
 def test_one_chair_of_one_room_moved_in_the_scad_alone_fails_on_that_chair(tmp_path, monkeypatch, capsys):
     """``armature compare hotel open`` (its own code, in this process: the
-    tree's symbols stay meshed) on a copy of the checkout whose
-    scad/hotel.scad moves room 7's first chair on floor 3 by 0.2 mm:
-    exactly that part fails, on its placement (its symbol is every
-    chair's, which agrees)."""
+    tree's symbols stay meshed; on the GUI's engine, OpenSCAD 2021.01, which
+    renders the copy's six symbols in 2 s, not 8: test_compare holds both
+    engines equal) on a copy of the checkout whose scad/hotel.scad moves
+    room 7's first chair on floor 3 by 0.2 mm: exactly that part fails, on
+    its placement (its symbol is every chair's, which agrees)."""
     root = checkout_copy(tmp_path)
     old = "translate([i == 1 ? -CHAIR_OFFSET : CHAIR_OFFSET, 0, 0])"
     moved = old.replace("0, 0])", '0, 0] + [prefix == "room_3_07_" && i == 1 ? 0.2 : 0, 0, 0])')
     edit_once(root / "scad" / "hotel.scad", old, moved)
     monkeypatch.setattr(paths, "SCAD_DIR", root / "scad")
     monkeypatch.setattr(paths, "POSES_DIR", root / "poses")
-    assert cli_main("compare", "hotel", "open", "--json") == 1
+    assert cli_main("compare", "hotel", "open", "--json", "--engine", "cgal") == 1  # 2021.01's: 0.3 s a symbol
     (report,) = json.loads(capsys.readouterr().out)
     assert report["failed"] == ["room_3_07_chair_1"], report["failed"][:10]
     (part,) = [p for p in report["parts"] if p["name"] == "room_3_07_chair_1"]
