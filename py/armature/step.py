@@ -25,10 +25,11 @@ pose (:func:`armature.layout.instance_poses`) are each a product of their
 own, named and placed as the instance, but the first one's child parts are
 written once and the others hold further uses of them (their
 ``NEXT_ASSEMBLY_USAGE_OCCURRENCE`` s refer to the same products). The
-hotel's 200 rooms stand in ten instance poses at most: its STEP holds the
-room group ten times, not 200 (0.8 MB against 5.4 MB, written in 3 s), and
-FreeCAD shows each other room as an ``App::Link`` to its pose's first
-room's group and reads the file in 5 s instead of 198 s.
+hotel's 200 rooms stand in eleven instance poses at most (ten in
+``opening``): its STEP holds the room group ten times, not 200 (0.8 MB
+against 5.4 MB, written in 2.3 s), and FreeCAD shows each other room as an
+``App::Link`` to its pose's first room's group and reads the file in 5 s
+instead of 198 s.
 """
 
 from __future__ import annotations
