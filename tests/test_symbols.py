@@ -11,14 +11,10 @@ from armature.mesh import read
 
 from conftest import ROOT, suite_pose
 
-
-@pytest.fixture(scope="module", autouse=True)
-def cache(tmp_path_factory):
-    """A cache of this module's own, below pytest's temporary folder."""
-    folder = tmp_path_factory.mktemp("cache")
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setenv("ARMATURE_CACHE", str(folder))
-        yield folder
+# The run's one kit cache (conftest.kit_cache), not one of this module's own:
+# every symbol's key is the content of the files it comes from, so a mesh
+# another test cached is the one this module would render (and rendering every
+# model's symbols again cost the run 20 s, 2026-12-19).
 
 
 TURNED = {"robot_arm": "fold", "car": "turn_left", "humanoid": "cheer", "traffic": "turning", "crowd": "single"}
