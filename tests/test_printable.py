@@ -102,15 +102,14 @@ def test_prusaslicer_slices_the_3mf_and_names_its_parts(exported, model, impl, t
             "1",
             "--skirts",
             "0",
-            # Where each perimeter starts (the seam) and how perimeters are
-            # traced change the G-code's quality, not what is sliced: PrusaSlicer's
-            # default seam (aligned) ray-casts every object for visibility, 1 s
-            # an object (the tray's 3MF: 13 s), and Arachne's variable-width
-            # perimeters cost twice the classic ones; with these it is 1.9 s.
+            # Where each perimeter starts (the seam) changes the G-code's
+            # quality, not what is sliced: PrusaSlicer's default seam (aligned)
+            # ray-casts every object for visibility, 1 s an object (the tray's
+            # 3MF: 13 s; random: 3 s). Its perimeters stay Arachne's: the classic
+            # generator (1.9 s) drops walls thinner than two extrusions, and the
+            # hotel's 0.7 mm chair legs then print nothing on the first layer.
             "--seam-position",
             "random",
-            "--perimeter-generator",
-            "classic",
             "--bed-shape",
             "0x0,600x0,600x600,0x600",
             "--center",
