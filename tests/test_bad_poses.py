@@ -10,7 +10,7 @@ import subprocess
 
 import pytest
 
-from conftest import ROOT, run_cli, snapshot
+from conftest import ROOT, cli_main, run_cli, snapshot
 
 CORPUS = ROOT / "tests" / "bad_poses"
 
@@ -63,7 +63,29 @@ def test_every_corpus_file_has_an_expectation():
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
-def test_cli_refuses(name, exports_dir):
+def test_cli_refuses(name, exports_dir, capsys):
+    """Every corpus file through the command's own code in this process
+    (``cli.main``: 43 new interpreters cost the run 17 s of CPU); the same
+    refusals by the installed command in a process of its own:
+    :func:`test_the_command_refuses_in_a_process_of_its_own`, and by make:
+    :func:`test_make_export_refuses`."""
+    pose, message = EXPECTED[name]
+    path = CORPUS / name
+    before = snapshot(exports_dir)
+    code = cli_main("export", "robot_arm", pose, "--poses", str(path), "--out", str(exports_dir))
+    out, err = capsys.readouterr()
+    assert code == 2
+    assert out == ""
+    lines = err.splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith(f"armature: error: {path}: ")
+    assert message in lines[0]
+    assert snapshot(exports_dir) == before
+
+
+@pytest.mark.parametrize("name", ["value_out_of_range.json", "value_nan_literal.json", "unknown_joint.json"])
+def test_the_command_refuses_in_a_process_of_its_own(name, exports_dir):
+    """Three of the corpus by ``python -m armature``: its exit status and its one line on stderr."""
     pose, message = EXPECTED[name]
     path = CORPUS / name
     before = snapshot(exports_dir)
