@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from armature import figures, openscad, paths, shapes, surfaces
+from armature import figures, openscad, paths, polyhedra, shapes, surfaces
 from armature.engines import OpenSCADError
 from armature.mesh import read
 
@@ -67,7 +67,7 @@ def test_each_symbol_agrees(render, name):
 def test_the_geosphere_is_the_same_polyhedron_on_both_sides(render):
     """Corner for corner: OpenSCAD's mesh has exactly the Python triangles' corners."""
     mesh = render("geosphere(r = 10, subdivisions = 2);")
-    ours = np.unique(np.round(np.array(shapes.geosphere_triangles(10, 2)).reshape(-1, 3), 4), axis=0)
+    ours = np.unique(np.round(np.array(polyhedra.geosphere_triangles(10, 2)).reshape(-1, 3), 4), axis=0)
     theirs = np.unique(np.round(mesh.vertices, 4), axis=0)
     assert len(mesh.faces) == 20 * 4**2 and len(ours) == 10 * 4**2 + 2
     assert np.array_equal(ours, theirs)
