@@ -48,6 +48,7 @@ JOBS = ("manifold whole", "cgal whole", "kit openscad", "kit build123d", "compar
 _JOB = r"""
 import json, os, resource, sys, time
 sys.path.insert(0, {py!r})
+sys.path.insert(0, {bench!r})
 job, poses_file, pose, out, limit = {args!r}
 start = time.perf_counter()
 ok = True
@@ -66,27 +67,13 @@ elif job == "compare":
     from armature import compare
     ok = compare.compare("crowd", pose, poses_file=poses_file).ok
 elif job == "baseline":
-    import struct
-    import numpy as np
     from armature import symbols
     instances = symbols.openscad_instances("crowd", _poses.resolve("crowd", pose, poses_file))
     meshes = {{s: symbols.openscad_mesh("crowd", s) for s in {{i.symbol for i in instances}}}}
+    placed = [(meshes[i.symbol].vertices, meshes[i.symbol].faces, i.matrix) for i in instances]
     start = time.perf_counter()            # no kit code from here on
-    import manifold3d
-    solids = []
-    for i in instances:
-        v = meshes[i.symbol].vertices @ i.matrix[:3, :3].T + i.matrix[:3, 3]
-        solids.append(manifold3d.Manifold(manifold3d.Mesh(v.astype(np.float32),
-                                                          meshes[i.symbol].faces.astype(np.uint32))))
-    mesh = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add).to_mesh()
-    v = np.asarray(mesh.vert_properties, dtype=np.float32)[:, :3][np.asarray(mesh.tri_verts)]
-    n = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
-    n /= np.maximum(np.linalg.norm(n, axis=1), 1e-30)[:, None]
-    facets = np.zeros(len(v), dtype=[("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")])
-    facets["n"], facets["v"] = n, v
-    with open(os.path.join(out, "baseline.stl"), "wb") as f:
-        f.write(b" " * 80 + struct.pack("<I", len(facets)))
-        f.write(facets.tobytes())
+    from manifold_baseline import union_to_stl
+    union_to_stl(placed, os.path.join(out, "baseline.stl"))
 seconds = time.perf_counter() - start
 peak = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
 print(json.dumps({{"seconds": seconds, "peak_mb": peak / 1024, "ok": ok}}))
@@ -96,7 +83,9 @@ print(json.dumps({{"seconds": seconds, "peak_mb": peak / 1024, "ok": ok}}))
 def run_job(job: str, poses_file: Path, pose: str, out: Path, limit: float) -> dict:
     """One job in a process of its own; its seconds, peak MB and whether it finished."""
     out.mkdir(parents=True, exist_ok=True)
-    code = _JOB.format(py=str(ROOT / "py"), args=(job, str(poses_file), pose, str(out), limit))
+    code = _JOB.format(
+        py=str(ROOT / "py"), bench=str(ROOT / "bench"), args=(job, str(poses_file), pose, str(out), limit)
+    )
     try:
         done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=limit + 120)
     except subprocess.TimeoutExpired:

@@ -59,6 +59,7 @@ TARGET_MB = 4096
 _JOB = r"""
 import json, os, sys, time
 sys.path.insert(0, {py!r})
+sys.path.insert(0, {bench!r})
 job, pose_name, out = {args!r}
 start = time.perf_counter()
 from armature import export, models, poses
@@ -76,8 +77,6 @@ elif job == "freecad document":
     from armature import fcstd
     fcstd.write("hotel", out)
 else:  # a baseline: the meshes and matrices read first, then manifold3d alone
-    import struct
-    import numpy as np
     from armature import csg, symbols
     root = models.get("hotel").build(pose)
     drawn = [n for n in root.walk() if n.drawn]
@@ -91,22 +90,10 @@ else:  # a baseline: the meshes and matrices read first, then manifold3d alone
         world = world_matrices_recursive(root)
         matrices = [world[n.name] for n in drawn]
         meshes = {{s: symbols.build123d_mesh("hotel", s, root, EXPORT_DEFLECTION) for s in {{n.symbol for n in drawn}}}}
+    placed = [(meshes[n.symbol].vertices, meshes[n.symbol].faces, m) for n, m in zip(drawn, matrices)]
     start = time.perf_counter()            # no kit code from here on
-    import manifold3d
-    solids = []
-    for n, m in zip(drawn, matrices):
-        v = meshes[n.symbol].vertices @ m[:3, :3].T + m[:3, 3]
-        solids.append(manifold3d.Manifold(manifold3d.Mesh(v.astype(np.float32),
-                                                          meshes[n.symbol].faces.astype(np.uint32))))
-    mesh = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add).to_mesh()
-    v = np.asarray(mesh.vert_properties, dtype=np.float32)[:, :3][np.asarray(mesh.tri_verts)]
-    n = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
-    n /= np.maximum(np.linalg.norm(n, axis=1), 1e-30)[:, None]
-    facets = np.zeros(len(v), dtype=[("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")])
-    facets["n"], facets["v"] = n, v
-    with open(os.path.join(out, "baseline.stl"), "wb") as f:
-        f.write(b" " * 80 + struct.pack("<I", len(facets)))
-        f.write(facets.tobytes())
+    from manifold_baseline import union_to_stl
+    union_to_stl(placed, os.path.join(out, "baseline.stl"))
 print(json.dumps({{"seconds": time.perf_counter() - start}}))
 """
 
@@ -116,7 +103,7 @@ def run_job(job: str, pose: str, out: Path) -> dict:
     import psutil
 
     out.mkdir(parents=True, exist_ok=True)
-    code = _JOB.format(py=str(ROOT / "py"), args=(job, pose, str(out)))
+    code = _JOB.format(py=str(ROOT / "py"), bench=str(ROOT / "bench"), args=(job, pose, str(out)))
     proc = subprocess.Popen(
         [sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT
     )

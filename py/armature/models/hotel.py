@@ -25,13 +25,17 @@ corridor as ``phase`` runs, to ``door`` degrees (:func:`door_swing`).
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Iterable, Mapping
 from functools import cache
+from typing import TYPE_CHECKING
 
 from armature import colors, frames
 from armature.frames import Joint
 from armature.shapes import cube, cylinder, union
 from armature.tree import Node, instance_array
+
+if TYPE_CHECKING:
+    from build123d import Shape
 
 NAME = "hotel"
 
@@ -172,21 +176,21 @@ def room(swing: float, prefix: str = "") -> Node:
     )
 
 
+def _part(
+    symbol: str, location: frames.Place, shape: Callable[[], Shape], children: Iterable[Node], prefix: str
+) -> Node:
+    """Node ``<prefix><symbol>`` of the room, drawing its own symbol in the symbol's colour."""
+    return Node(f"{prefix}{symbol}", location, shape, list(children), colors.of(NAME, symbol), symbol)
+
+
 def slab(*children: Node, prefix: str = "") -> Node:
     """Node ``slab``, the room's floor slab, at the room's frame."""
-    return Node(f"{prefix}slab", frames.IDENTITY, _slab_shape, list(children), colors.of(NAME, "slab"), "slab")
+    return _part("slab", frames.IDENTITY, _slab_shape, children, prefix)
 
 
 def walls(*children: Node, prefix: str = "") -> Node:
     """Node ``walls``: the four walls on the slab, sunk :data:`SINK` into it; the door hangs from it."""
-    return Node(
-        f"{prefix}walls",
-        _WALLS_AT,
-        _walls_shape,
-        list(children),
-        colors.of(NAME, "walls"),
-        "walls",
-    )
+    return _part("walls", _WALLS_AT, _walls_shape, children, prefix)
 
 
 def room_door(swing: float, prefix: str = "") -> Node:
@@ -200,26 +204,12 @@ def room_door(swing: float, prefix: str = "") -> Node:
 
 def bed(prefix: str = "") -> Node:
     """Node ``bed``, its head against the back wall, on the slab."""
-    return Node(
-        f"{prefix}bed",
-        _BED_AT,
-        _bed_shape,
-        [],
-        colors.of(NAME, "bed"),
-        "bed",
-    )
+    return _part("bed", _BED_AT, _bed_shape, (), prefix)
 
 
 def table(*children: Node, prefix: str = "") -> Node:
     """Node ``table``, round, on the slab; the chairs hang from its frame (its centre, on the floor)."""
-    return Node(
-        f"{prefix}table",
-        _TABLE_AT,
-        _table_shape,
-        list(children),
-        colors.of(NAME, "table"),
-        "table",
-    )
+    return _part("table", _TABLE_AT, _table_shape, children, prefix)
 
 
 def chair(i: int, prefix: str = "") -> Node:
