@@ -198,11 +198,15 @@ system: ## Check for OpenSCAD, Xvfb, xdotool, admesh, PrusaSlicer, Go, FreeCAD, 
 # wheels in parallel where pip takes them one by one (a fresh clone's kit
 # packages: 50 s with pip, 2026-12-17), and compiles their bytecode as pip does
 # (without it the suite paid it instead: its Blender and command-line tests
-# 30 s longer). The virtualenvs stay plain venvs with pip in them.
+# 30 s longer; where PYTHONDONTWRITEBYTECODE is set, as on the machines here,
+# every process compiled them again). Files are hard links into uv's cache
+# (uv copies where the cache is on another file system): the kit's packages
+# took 32 s to install as copies, 20 s as links (2026-12-19, warm cache).
+# The virtualenvs stay plain venvs with pip in them.
 $(UV): | $(VENV)/pyvenv.cfg
 	$(VENV)/bin/pip install --quiet --disable-pip-version-check uv==$(UV_VERSION)
 
-UV_INSTALL = $(UV) pip install --quiet --link-mode=copy --compile-bytecode --python
+UV_INSTALL = $(UV) pip install --quiet --link-mode=hardlink --compile-bytecode --python
 
 $(STAMP): pyproject.toml | $(UV)
 	$(UV_INSTALL) $(VENV)/bin/python -e '.[test]'

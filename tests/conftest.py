@@ -398,6 +398,20 @@ def pytest_terminal_summary(terminalreporter):
         )
 
 
+def scad_copy(tmp_path: Path, monkeypatch) -> Path:
+    """scad/ of the checkout copied to ``tmp_path/scad``, and the kit in this
+    process reading its models from there (``paths.SCAD_DIR``): a .scad-only
+    edit compared in the worker, without an interpreter and build123d of its
+    own (a copy's ``python -m armature`` cost 4 to 5 s before any comparison).
+    An edit of py/ needs :func:`checkout_copy` and :func:`run_in_copy`."""
+    from armature import paths
+
+    folder = tmp_path / "scad"
+    shutil.copytree(paths.SCAD_DIR, folder, symlinks=True, ignore=shutil.ignore_patterns("animations"))
+    monkeypatch.setattr(paths, "SCAD_DIR", folder)
+    return folder
+
+
 def checkout_copy(tmp_path: Path, *extra: str) -> Path:
     """scad/, poses/ and py/ of the checkout (and ``extra`` folders) copied to ``tmp_path/checkout``: a place to
     edit one side. The kit finds it through ``ARMATURE_ROOT`` (:func:`run_in_copy`)."""

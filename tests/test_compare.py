@@ -22,7 +22,7 @@ from armature.models import humanoid, robot_arm
 from armature.shapes import cube, union
 from armature.tolerance import FILE_PRECISION
 
-from conftest import REPORTS, checkout_copy, edit_once, export_pose, model_poses, run_in_copy
+from conftest import REPORTS, checkout_copy, edit_once, export_pose, model_poses, run_in_copy, scad_copy
 
 A_TO_B, B_TO_A = SURFACE_FIGURES
 PLANE_LIMIT = 0.005
@@ -143,24 +143,21 @@ def _failed_parts(proc):
     return [p for p in report["failed"] if p != "whole"], report
 
 
-def test_a_2_mm_hole_through_the_base_plate_in_the_scad_alone_is_found(tmp_path):
+def test_a_2_mm_hole_through_the_base_plate_in_the_scad_alone_is_found(tmp_path, monkeypatch):
     """The blind spot of a vertex comparison: the hole's vertices lie on faces
-    both meshes have. Drilled in scad/robot_arm.scad only."""
-    root = checkout_copy(tmp_path)
+    both meshes have. Drilled in scad/robot_arm.scad only (read from a copy by
+    this process: conftest.scad_copy)."""
     edit_once(
-        root / "scad" / "robot_arm.scad",
+        scad_copy(tmp_path, monkeypatch) / "robot_arm.scad",
         "    cylinder(h = BASE_PLATE_HEIGHT, r = BASE_RADIUS);\n",
         "    difference() {\n        cylinder(h = BASE_PLATE_HEIGHT, r = BASE_RADIUS);\n"
         "        translate([35, 0, -1]) cylinder(h = BASE_PLATE_HEIGHT + 2, r = 1);\n    }\n",
     )
-    failed, report = _failed_parts(_compare_cli(root, "robot_arm", "wave"))
-    assert failed == ["base"]
-    base = next(p for p in report["parts"] if p["name"] == "base")
-    bad = {f["name"] for f in base["figures"] if not f["ok"]}
-    assert bad == {A_TO_B, B_TO_A}, base["figures"]  # the walls, and the plate over the hole
-    assert not any(f["name"] == VOLUME_FIGURE and not f["ok"] for f in base["figures"]), (
-        "37.7 mm3 hides in the volume bound: the surfaces find it"
-    )
+    report = compare.compare("robot_arm", "wave", whole="parts")
+    assert report.failed == ["base", "whole"]
+    (base,) = [p for p in report.parts if p.name == "base"]
+    assert set(base.failed_figures) == {A_TO_B, B_TO_A}, base.figures  # the walls, and the plate over the hole
+    assert VOLUME_FIGURE not in base.failed_figures, "37.7 mm3 hides in the volume bound: the surfaces find it"
 
 
 def test_a_2_by_2_mm_slot_through_the_car_body_in_car_py_alone_is_found(tmp_path):

@@ -26,14 +26,14 @@ SUITE_COUNTS = {"crowd": [1, 10]}
 bench/fcstd.py's."""
 
 LARGE = os.environ.get("ARMATURE_LARGE") == "1"
-MODELS = sorted({m for m, _ in model_poses()}) if LARGE else ["car", "robot_arm", "traffic"]
+MODELS = sorted({m for m, _ in model_poses()}) if LARGE else ["car", "crowd", "humanoid", "robot_arm", "traffic"]
 """The models whose documents the suite writes, opens, poses and compares in
-every shipped pose: the robot arm, the car and the traffic; with
-``ARMATURE_LARGE=1`` the humanoid and the crowd too. Their torso's and
-head's build123d solids (polyhedral ellipsoids, the Part::Feature symbols)
-take 10 to 25 s to build and the crowd's 10-figure document has 1166
-objects: with them the file cost 51 s of CPU (2026-12-17; 238 s wall on a
-machine shared by six), without them it is what make test can afford."""
+every shipped pose: the robot arm, the car, the humanoid, the traffic and
+the crowd (its documents of 1 and 10 figures); with ``ARMATURE_LARGE=1``
+every model's (the tray's, the solar system's, the hotel's too). The
+humanoid's and the crowd's cost the file 12 s more on one core (25 s -> 37 s,
+2026-12-19: their polyhedral torso and head take 0.6 s each to build since
+shapes.polyhedron stopped sewing; 10 to 25 s before)."""
 
 
 @pytest.fixture(scope="session")
@@ -81,8 +81,9 @@ def test_every_node_is_an_app_part_labelled_with_its_name_nested_as_the_tree(doc
         parts = {o["label"]: o for o in reported["objects"] if o["type"] == "App::Part"}
         assert len(parts) == len(_labels(reported, "App::Part")), f"{path.name}: two parts share a label"
         outer = [o for o in parts.values() if o["parent"] is None]
-        assert [o["label"] for o in outer] == [model], f"{path.name}: the outermost part is not {model}"
         names = {n.name for n in root.walk()}
+        label = f"{model}_model" if model in names and root.name != model else model  # the tray's tray is a node
+        assert [o["label"] for o in outer] == [label], f"{path.name}: the outermost part is not {label}"
         for node in root.walk():
             assert node.name in parts, f"{path.name}: no App::Part labelled {node.name}"
             up = parts[node.name]["parent"]  # through the node's extra frames (<node>__<joint>) to its parent node

@@ -2,14 +2,15 @@
 compared symbol by symbol, node by node and instance pose by instance pose."""
 
 import itertools
-import shutil
 
 import numpy as np
 import pytest
 
-from armature import compare, csg, figures, joints, layout, paths, poses, scene
+from armature import compare, csg, figures, joints, layout, poses, scene
 from armature.models import crowd
 from armature.tree import world_matrices_recursive
+
+from conftest import edit_once, scad_copy
 
 
 def test_the_crowd_has_the_issues_parameters_and_a_stadium_of_1000():
@@ -56,14 +57,8 @@ def test_one_joint_of_one_figure_among_1000_off_on_one_side_is_found(tmp_path, m
     """Figure 537's left elbow bent 1 degree in the .scad file alone: the
     comparison of the stadium (its 10,000 parts; the whole is the next
     test's) fails on that figure's forearm's placement, and on nothing else."""
-    scad_dir = tmp_path / "scad"
-    shutil.copytree(paths.SCAD_DIR, scad_dir, symlinks=True)
-    path = scad_dir / "crowd.scad"
-    text = path.read_text(encoding="utf-8")
     old = "humanoid(left_shoulder = swing, right_shoulder = swing,"
-    assert text.count(old) == 1
-    path.write_text(text.replace(old, old + " left_elbow = i == 537 ? 1 : 0,"), encoding="utf-8")
-    monkeypatch.setattr(paths, "SCAD_DIR", scad_dir)
+    edit_once(scad_copy(tmp_path, monkeypatch) / "crowd.scad", old, old + " left_elbow = i == 537 ? 1 : 0,")
     report = compare.compare("crowd", "stadium", whole=None)
     assert report.failed == ["figure537_left_lower_arm"], report.failed[:10]
     (part,) = [p for p in report.parts if not p.ok]

@@ -6,14 +6,12 @@ tray's up axis is within 1 degree of world Z, and each object's placement
 relative to the tray is the same. A cup moved 0.2 mm on the tray in a copy
 of scad/tray.scad alone fails the comparison on that cup alone."""
 
-import json
-
 import numpy as np
 
-from armature import animation, animation_frames, models, poses
+from armature import animation, animation_frames, compare, models, poses
 from armature.tree import world_matrices_recursive
 
-from conftest import checkout_copy, edit_once, run_in_copy
+from conftest import edit_once, scad_copy
 
 OBJECTS = ("teapot", "cup0", "cup1", "plate")
 LEVEL_DEGREES = 1.0
@@ -59,14 +57,11 @@ def test_a_tilted_tray_is_found():
     assert _tilt(w["tray"]) > LEVEL_DEGREES
 
 
-def test_a_cup_moved_on_the_tray_in_the_scad_alone_fails_on_that_cup(tmp_path):
-    root = checkout_copy(tmp_path)
-    edit_once(root / "scad" / "tray.scad", "CUPS_AT = [[-6, 11], [6, 12]];", "CUPS_AT = [[-6, 11], [6.2, 12]];")
-    script = (
-        "import json, sys; from armature import compare; "
-        "r = compare.compare('tray', 'offer', whole=None, parts=['tray', 'teapot', 'cup0', 'cup1', 'plate']); "
-        "print(json.dumps(r.failed))"
+def test_a_cup_moved_on_the_tray_in_the_scad_alone_fails_on_that_cup(tmp_path, monkeypatch):
+    edit_once(
+        scad_copy(tmp_path, monkeypatch) / "tray.scad",
+        "CUPS_AT = [[-6, 11], [6, 12]];",
+        "CUPS_AT = [[-6, 11], [6.2, 12]];",
     )
-    proc = run_in_copy(root, "-c", script)
-    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
-    assert json.loads(proc.stdout.splitlines()[-1]) == ["cup1"]
+    report = compare.compare("tray", "offer", whole=None, parts=["tray", "teapot", "cup0", "cup1", "plate"])
+    assert report.failed == ["cup1"]

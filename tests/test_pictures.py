@@ -40,7 +40,8 @@ def test_prune_of_one_model_leaves_the_others(tmp_path):
 
 def test_the_command_renders_then_prunes(tmp_path):
     _fill(tmp_path, ["robot_arm-ghost.png", "car-ghost.png", "notes.png"])
-    proc = run_cli("pictures", "--model", "robot_arm", "--out", str(tmp_path), "--size", "64x64")
+    # --fps 1: the GIF's frames a second, not the README's 8 (its 37 frames were most of the test's 10 s)
+    proc = run_cli("pictures", "--model", "robot_arm", "--out", str(tmp_path), "--size", "64x64", "--fps", "1")
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.splitlines()[-1] == f"removed {tmp_path / 'robot_arm-ghost.png'} (no such pose)"
     from armature import animation, poses
@@ -50,6 +51,19 @@ def test_the_command_renders_then_prunes(tmp_path):
         + [f"robot_arm-{p}.png" for p in poses.available("robot_arm")]
         + [f"robot_arm-{a}.gif" for a in animation.resolve_all("robot_arm")]
     )
+    from PIL import Image
+
+    from armature.preview import frame_times
+
+    for anim in animation.resolve_all("robot_arm").values():
+        with Image.open(tmp_path / f"robot_arm-{anim.name}.gif") as gif:
+            assert gif.n_frames == len(frame_times(anim, 1.0)), anim.name
+
+
+def test_a_bad_fps_is_refused_before_any_picture(tmp_path):
+    proc = run_cli("pictures", "--model", "robot_arm", "--out", str(tmp_path / "out"), "--fps", "0")
+    assert proc.returncode == 2 and "--fps 0.0" in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "out").exists()
 
 
 def test_the_readmes_pictures_are_all_of_existing_poses():

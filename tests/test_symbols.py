@@ -2,6 +2,7 @@
 equal to OpenSCAD's own render of the whole model."""
 
 import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -45,6 +46,28 @@ def test_the_instanced_mesh_is_openscads_own_render(model, tmp_path):
     (a, _), (b, _) = posed.solid(instanced), posed.solid(whole)
     sym = (a - b).volume() + (b - a).volume()
     assert sym < 1e-4 * whole.area  # a mean gap under 0.1 um
+
+
+def test_two_asking_for_one_symbol_at_once_render_it_once(monkeypatch, tmp_path):
+    """Two threads (as two workers of the suite, or two exports) asking for the
+    same uncached symbol at the same moment: one OpenSCAD run, the other waits on
+    the symbol's lock and reads its mesh; two symbols still render side by side."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    monkeypatch.setenv("ARMATURE_CACHE", str(tmp_path / "cache"))
+    rendered: list[str] = []
+    real = openscad.run
+
+    def counted(scad, out, *args, **kwargs):  # the real OpenSCAD, its runs counted
+        rendered.append(Path(out).stem)
+        return real(scad, out, *args, **kwargs)
+
+    monkeypatch.setattr(openscad, "run", counted)
+    asked = ["wheel", "wheel", "chassis", "wheel"]
+    with ThreadPoolExecutor(max_workers=len(asked)) as pool:
+        meshes = list(pool.map(lambda s: symbols.openscad_symbol("car", s), asked))
+    assert sorted(rendered) == ["chassis", "wheel"]
+    assert all(np.array_equal(m.vertices, meshes[0].vertices) for m in (meshes[1], meshes[3]))
 
 
 def test_a_cached_symbol_is_not_rendered_again(monkeypatch):

@@ -238,6 +238,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=Path("docs/pictures"), metavar="DIR")
     p.add_argument("--view", default="iso", help="front, side or iso (default)")
     p.add_argument("--size", default="360x360", help="WIDTHxHEIGHT in pixels")
+    p.add_argument(
+        "--fps", type=float, default=8.0, help="the animations' GIFs: frames per second (default 8, the README's)"
+    )
     _engine_arg(p)
 
     p = sub.add_parser("compare", help="compare OpenSCAD's and build123d's meshes, part by part")

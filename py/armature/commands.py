@@ -228,13 +228,14 @@ def _cmd_render(args: argparse.Namespace) -> int:
 def _cmd_pictures(args: argparse.Namespace) -> int:
     from armature import animation, pictures, preview
 
+    animation.sample_times(1.0, args.fps)  # a bad --fps is refused before any picture
     chosen = [args.model] if args.model else list(models.names())
     for model in chosen:
         for pose in poses.available(model):
             out = args.out / pictures.picture_name(model, pose)
             print(pictures.render(model, pose, out, args.view, _size(args.size)))
         for anim in animation.resolve_all(model).values():
-            print(preview.write_gif(anim, args.out / f"{model}-{anim.name}.gif"))
+            print(preview.write_gif(anim, args.out / f"{model}-{anim.name}.gif", args.fps))
     if not args.model:
         print(pictures.symbols(args.out / "symbols.png"))
     for path in pictures.prune(args.out, chosen):

@@ -105,6 +105,14 @@ def pose_report(model: str, pose_name: str, reported: dict, pose: Mapping[str, f
     linked = {o["label"]: o["linked"] for o in reported["objects"] if o["type"] == "App::Link"}
     breps = reported["breps"]
     parts = []
+    by_symbol: dict[str, tuple[PartReport, np.ndarray]] = {}  # a symbol's figures and vertices, once a pose
+
+    def of_symbol(symbol: str, brep: str) -> tuple[PartReport, np.ndarray]:
+        if symbol not in by_symbol:
+            vertices = np.asarray(symbols.openscad_symbol(model, symbol).vertices, dtype=float)
+            by_symbol[symbol] = (symbol_report(model, symbol, brep), vertices)
+        return by_symbol[symbol]
+
     for link, target in linked.items():
         node = link.removesuffix("_link")
         symbol = (target or "").removesuffix("_shape")
@@ -118,12 +126,11 @@ def pose_report(model: str, pose_name: str, reported: dict, pose: Mapping[str, f
             )
             parts.append(_failed(node, why))
             continue
-        sym = symbol_report(model, symbol, breps[target]["path"])
+        sym, vertices = of_symbol(symbol, breps[target]["path"])
         world = seen["links"][link]
         for f in sym.figures:
             where = None if f.where is None else point(world[:3, :3] @ f.where + world[:3, 3])
             figures.append(Figure(f.name, f.value, f.tolerance, where, f.kind))
-        vertices = np.asarray(symbols.openscad_symbol(model, symbol).vertices, dtype=float)
         figures.append(_placement_figure(vertices, frame.matrix, world))
         parts.append(PartReport(node, figures, sym.vertices, sym.samples, sym.kinds))
     drawn = {f.name for f in frames.values() if f"{f.symbol}_shape" in breps}

@@ -26,11 +26,13 @@ is a new key, so a cached mesh is never stale.
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import hashlib
 import os
 import re
 import tempfile
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -125,6 +127,18 @@ def _cache(key: str) -> Path:
     return engines.cache_dir() / "symbols" / f"{key}.npz"
 
 
+@contextlib.contextmanager
+def _making(path: Path) -> Iterator[None]:
+    """Hold the lock of the cached mesh ``path`` while it is made: another
+    process or thread making the same mesh waits, then reads the first one's
+    (the suite's two workers asked for the same symbols at the same moment
+    and rendered each twice)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path.with_suffix(".lock"), "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        yield
+
+
 def _load_arrays(path: Path) -> Mesh | None:
     try:
         with np.load(path) as data:
@@ -179,6 +193,12 @@ def openscad_symbol(
     cached = _load(path)
     if cached is not None:
         return cached
+    with _making(path):
+        cached = _load(path)
+        return cached if cached is not None else _render_symbol(model, symbol, overrides, path)
+
+
+def _render_symbol(model: str, symbol: str, overrides: Mapping[str, float] | None, path: Path) -> trimesh.Trimesh:
     from armature.mesh import read
 
     module = shape_module(model, symbol)
@@ -325,6 +345,12 @@ def build123d_symbol(
     cached = _load(path)
     if cached is not None:
         return cached
+    with _making(path):
+        cached = _load(path)
+        return cached if cached is not None else _mesh_symbol(model, symbol, root, deflection, path)
+
+
+def _mesh_symbol(model: str, symbol: str, root, deflection: tuple[float, float] | None, path: Path) -> trimesh.Trimesh:
     from armature import joints
     from armature.mesh import tessellate
 
@@ -346,7 +372,7 @@ def build123d_symbol(
 
 
 def clear(cache: Path | None = None) -> None:
-    """Remove the cached symbol meshes (of ``cache``, default the kit's cache)."""
+    """Remove the cached symbol meshes and their locks (of ``cache``, default the kit's cache)."""
     folder = (cache or engines.cache_dir()) / "symbols"
-    for f in folder.glob("*.npz") if folder.is_dir() else []:
+    for f in [*folder.glob("*.npz"), *folder.glob("*.lock")] if folder.is_dir() else []:
         f.unlink()
