@@ -22,7 +22,7 @@ from PIL import Image
 
 from armature import compare, mismatch, models, report
 
-from conftest import ARMATURE, ROOT, model_poses
+from conftest import ARMATURE, ROOT, cli_main, model_poses
 
 ELBOW = "translate([0, ELBOW_OFFSET, LOWER_ARM_LENGTH]) rotate([0, psi, 0]) {"
 MISMATCHING = ["upper_arm", "gripper"]
@@ -70,14 +70,20 @@ def colour_pixels(png: Path) -> dict[str, int]:
     return {"openscad": int(((r - b > 0.4) & (r > g)).sum()), "build123d": int(((b - r > 0.3) & (b > g)).sum())}
 
 
-def test_a_joint_off_in_the_scad_file_shows_in_a_picture_per_mismatching_part(broken_root, tmp_path):
+def test_a_joint_off_in_the_scad_file_shows_in_a_picture_per_mismatching_part(broken_root, tmp_path, monkeypatch):
     """The issue's 1 and 2: exit 1, the report, one picture per mismatching
     part and none for the parts that pass; then, restored, exit 0 and the
-    report only (the earlier pictures gone from the folder)."""
+    report only (the earlier pictures gone from the folder). ``armature
+    compare`` through cli.main in this process (a new interpreter's imports
+    were 4 s a run; the junit test below runs pytest as make test does)."""
+    from armature import paths
+
     out = tmp_path / "report"
     # --whole parts: the whole against the union of OpenSCAD's parts (the default's CGAL union is slow)
-    proc = run(*ARMATURE, "compare", "robot_arm", "wave", "--whole", "parts", "--report", str(out), root=broken_root)
-    assert proc.returncode == 1, proc.stderr + proc.stdout
+    with monkeypatch.context() as broken:
+        broken.setattr(paths, "SCAD_DIR", broken_root / "scad")
+        code = cli_main("compare", "robot_arm", "wave", "--whole", "parts", "--report", str(out))
+    assert code == 1
     pictures = [f"robot_arm-wave-{p}.png" for p in MISMATCHING]
     assert sorted(p.name for p in out.iterdir()) == sorted(["report.md", "report.json", *pictures])
 
@@ -121,8 +127,7 @@ def test_a_joint_off_in_the_scad_file_shows_in_a_picture_per_mismatching_part(br
         counts = colour_pixels(png)
         assert min(counts.values()) > 500, (name, counts)
 
-    restored = run(*ARMATURE, "compare", "robot_arm", "wave", "--whole", "parts", "--report", str(out))
-    assert restored.returncode == 0, restored.stderr + restored.stdout
+    assert cli_main("compare", "robot_arm", "wave", "--whole", "parts", "--report", str(out)) == 0
     assert sorted(p.name for p in out.iterdir()) == ["report.json", "report.md"]
     data = json.loads((out / "report.json").read_text(encoding="utf-8"))
     assert data["ok"] is True and data["comparisons"][0]["pictures"] == []
