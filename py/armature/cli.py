@@ -13,7 +13,7 @@
     armature tree MODEL --pose P [--json]       the tree, each node's local and world matrix
     armature table MODEL --pose P [--json] [--source python|openscad]   the linear model table
     armature render MODEL POSE --out F.png [--view front|side|iso]
-    armature pictures [--model M] [--out DIR]   every pose to DIR/<model>-<pose>.png; removes those of gone poses
+    armature pictures [--model M] [--out DIR] [--fps 8]   every pose to DIR/<model>-<pose>.png, each animation a GIF; removes those of gone poses
     armature compare MODEL [POSE] [--poses F] [--json] [--whole openscad|parts|none] [--report DIR] [--with freecad]
     armature freecad MODEL [--out DIR] [--poses F]   DIR/<model>.FCStd, posed by its Pose sheet (docs/freecad-document.md)
     armature clean [--out DIR] [--dry-run]      remove the kit's exports from DIR, nothing else
