@@ -121,6 +121,8 @@ endif
 $(if $(value FPS),$(if $(call _left,$(value FPS),$(_DIGITS) .),$(call _refuse,FPS,frames per second is a \
   number like 24 or 29.97)))
 export POSE MODEL POSES OUT PYTEST_ARGS REPORTS FORMAT ANIM ENGINE FPS
+# Python keeps the bytecode it compiles (see UV_INSTALL below)
+unexport PYTHONDONTWRITEBYTECODE
 
 ARMATURE := $(VENV)/bin/armature
 STAMP := $(VENV)/.installed
@@ -196,17 +198,17 @@ system: ## Check for OpenSCAD, Xvfb, xdotool, admesh, PrusaSlicer, Go, FreeCAD, 
 
 # uv (PyPI's, pinned) installs into the virtualenvs: it fetches and unpacks the
 # wheels in parallel where pip takes them one by one (a fresh clone's kit
-# packages: 50 s with pip, 2026-12-17), and compiles their bytecode as pip does
-# (without it the suite paid it instead: its Blender and command-line tests
-# 30 s longer; where PYTHONDONTWRITEBYTECODE is set, as on the machines here,
-# every process compiled them again). Files are hard links into uv's cache
-# (uv copies where the cache is on another file system): the kit's packages
-# took 32 s to install as copies, 20 s as links (2026-12-19, warm cache).
-# The virtualenvs stay plain venvs with pip in them.
-$(UV): | $(VENV)/pyvenv.cfg
-	$(VENV)/bin/pip install --quiet --disable-pip-version-check uv==$(UV_VERSION)
-
-UV_INSTALL = $(UV) pip install --quiet --link-mode=hardlink --compile-bytecode --python
+# packages: 50 s with pip, 2026-12-17). Files are hard links into uv's cache
+# (uv copies where the cache is on another file system): 32 s to install the
+# kit's packages as copies, 20 s as links, 3.5 s as links without compiling
+# their bytecode (2026-12-19, warm cache). The bytecode is not compiled at
+# install: Python compiles what a process imports and keeps it, which is a
+# fraction of the packages (uv's --compile-bytecode was 31 s of CPU on the
+# setup's critical path). Where PYTHONDONTWRITEBYTECODE is set (the machines
+# here have it), every process would compile its imports again (the Blender
+# and command-line tests were 30 s longer so, 2026-12-17): make does not
+# pass it on to its commands. The virtualenvs stay plain venvs with pip in them.
+UV_INSTALL = $(UV) pip install --quiet --link-mode=hardlink --python
 
 $(STAMP): pyproject.toml | $(UV)
 	$(UV_INSTALL) $(VENV)/bin/python -e '.[test]'
