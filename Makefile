@@ -208,6 +208,9 @@ system: ## Check for OpenSCAD, Xvfb, xdotool, admesh, PrusaSlicer, Go, FreeCAD, 
 # here have it), every process would compile its imports again (the Blender
 # and command-line tests were 30 s longer so, 2026-12-17): make does not
 # pass it on to its commands. The virtualenvs stay plain venvs with pip in them.
+$(UV): | $(VENV)/pyvenv.cfg
+	$(VENV)/bin/pip install --quiet --disable-pip-version-check uv==$(UV_VERSION)
+
 UV_INSTALL = $(UV) pip install --quiet --link-mode=hardlink --python
 
 $(STAMP): pyproject.toml | $(UV)
