@@ -121,3 +121,28 @@ def test_the_build123d_symbol_is_the_node_solid_meshed_once(monkeypatch):
     monkeypatch.setattr(mesh, "tessellate", lambda *a, **k: pytest.fail("meshed a cached symbol"))
     again = symbols.build123d_symbol("car", "wheel")
     assert np.array_equal(again.vertices, wheel.vertices)
+
+
+def test_a_solids_faced_mesh_is_made_once_a_run_keyed_by_its_geometry(monkeypatch, tmp_path):
+    """The build123d side of a symbol (its faced mesh and tolerance) is made
+    once and kept for every process that asks with the same geometry (the
+    suite's other worker, a command in a copy): asked again with this process's
+    memory cleared, nothing is meshed; a solid of other geometry is meshed."""
+    from build123d import Box
+
+    from armature import compare
+
+    monkeypatch.setenv("ARMATURE_CACHE", str(tmp_path / "cache"))
+    first, _ = compare.symbol_mesh(Box(10, 20, 30))
+    monkeypatch.setattr(compare, "_SYMBOL_MESHES", {})  # as a process of its own
+
+    def meshed(shape):
+        raise AssertionError("meshed a solid whose faced mesh was kept")
+
+    monkeypatch.setattr(compare, "tessellate_faces", meshed)
+    again, _ = compare.symbol_mesh(Box(10, 20, 30))  # another solid, the same geometry
+    assert np.array_equal(again.mesh.vertices, first.mesh.vertices) and np.array_equal(
+        again.face_index, first.face_index
+    )
+    with pytest.raises(AssertionError, match="meshed a solid"):
+        compare.symbol_mesh(Box(10, 20, 31))

@@ -212,21 +212,30 @@ def placement_tolerance(points: np.ndarray) -> float:
 
 _SYMBOLS: dict[tuple, tuple] = {}
 """(OpenSCAD symbol key, the build123d shape's id) -> (shape, PartReport):
-each symbol compared once a process, in its own frame."""
+each symbol compared once a run in its own frame (:func:`armature.symbols.kept`,
+keyed by OpenSCAD's files and the solid's geometry), looked up once a process."""
 
 _SYMBOL_MESHES: dict[int, tuple] = {}
-"""The build123d shape's id -> (shape, FacedMesh, SurfaceTolerance): each
-symbol's solid meshed and bounded once a process."""
+"""The build123d shape's id -> (shape, FacedMesh, SurfaceTolerance, its
+geometry's digest): each symbol's solid meshed and bounded once a run
+(:func:`armature.symbols.kept`), looked up once a process."""
 
 
 def symbol_mesh(shape) -> tuple[FacedMesh, SurfaceTolerance]:
     """A symbol's solid (its own frame) meshed face by face, and its tolerance
-    field; made once a process and kept (the models build a symbol's solid
-    once, so every pose's nodes share it)."""
+    field; made once a run (:func:`armature.symbols.kept`, keyed by the
+    solid's geometry) and kept in the process (the models build a symbol's
+    solid once, so every pose's nodes share it)."""
     hit = _SYMBOL_MESHES.get(id(shape))
     if hit is None or hit[0] is not shape:
-        faced = tessellate_faces(shape)
-        hit = (shape, faced, surface_tolerance(shape, faced))
+        from armature import symbols
+
+        def make() -> tuple[FacedMesh, SurfaceTolerance]:
+            faced = tessellate_faces(shape)
+            return faced, surface_tolerance(shape, faced)
+
+        digest = symbols.shape_digest(shape)  # before OCCT meshes it
+        hit = (shape, *symbols.kept(("faced mesh", digest), make), digest)
         _SYMBOL_MESHES[id(shape)] = hit
     return hit[1], hit[2]
 
@@ -239,7 +248,10 @@ def _symbol_report(scad_key: str, symbol: str, shape, scad_mesh: trimesh.Trimesh
     key = (scad_key, id(shape))
     hit = _SYMBOLS.get(key)
     if hit is None or hit[0] is not shape:
-        hit = (shape, compare_faced(symbol, scad_mesh, faced, tolerance))
+        from armature import symbols
+
+        what = ("symbol report", symbol, scad_key, _SYMBOL_MESHES[id(shape)][3])
+        hit = (shape, symbols.kept(what, lambda: compare_faced(symbol, scad_mesh, faced, tolerance)))
         _SYMBOLS[key] = hit
     return hit[1], faced
 

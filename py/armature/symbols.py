@@ -28,14 +28,17 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
+import functools
 import hashlib
+import io
 import os
+import pickle
 import re
 import tempfile
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TypeVar
 
 import numpy as np
 
@@ -376,3 +379,71 @@ def clear(cache: Path | None = None) -> None:
     folder = (cache or engines.cache_dir()) / "symbols"
     for f in [*folder.glob("*.npz"), *folder.glob("*.lock")] if folder.is_dir() else []:
         f.unlink()
+
+
+T = TypeVar("T")
+
+_KEPT_VERSIONS = ("build123d", "cadquery-ocp", "trimesh", "libigl", "manifold3d", "numpy")
+"""The packages a kept result depends on besides the kit's own code."""
+
+
+@functools.cache
+def _kit_digest() -> str:
+    """The digest of every module of this package and of :data:`_KEPT_VERSIONS`' versions."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    def installed(name: str) -> str:
+        try:
+            return f"{name}={version(name)}"
+        except PackageNotFoundError:
+            return f"{name}=-"
+
+    return _digest(sorted(Path(__file__).parent.rglob("*.py")), *map(installed, _KEPT_VERSIONS))
+
+
+def shape_digest(shape) -> str:
+    """The digest of a build123d solid's exact geometry: its BREP without
+    triangulation. The same solid built in two processes has the same digest;
+    a solid OCCT has meshed since may have another (the mesh updates it), which
+    only costs a cache miss."""
+    from OCP.BRepTools import BRepTools
+    from OCP.TopTools import TopTools_FormatVersion
+
+    out = io.BytesIO()
+    BRepTools.Write_s(shape.wrapped, out, False, False, TopTools_FormatVersion.TopTools_FormatVersion_CURRENT)
+    return hashlib.sha256(out.getvalue()).hexdigest()[:32]
+
+
+def kept(what: tuple[str, ...], make: Callable[[], T]) -> T:
+    """``make()``'s result for ``what``, made once and kept in the kit's cache
+    (``<cache>/kept/``, pickled, under its lock) for every process that asks
+    the same: the build123d side of a symbol (its faced mesh and tolerance, its
+    comparison against OpenSCAD's mesh), which each of the suite's workers
+    and each command in a copy had made again.
+
+    Args:
+        what: the key's parts (what is made, of which symbol, from which
+            geometry: :func:`shape_digest`, :func:`openscad_key`); the
+            package's code and the versions of its numeric libraries are
+            added, so an edit of either is a new key.
+        make: makes it.
+    """
+    path = engines.cache_dir() / "kept" / f"{_digest([], _kit_digest(), *what)}.pkl"
+    hit = _load_kept(path)
+    if hit is not None:
+        return hit
+    with _making(path):
+        hit = _load_kept(path)
+        if hit is None:
+            hit = make()
+            tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp")
+            tmp.write_bytes(pickle.dumps(hit, protocol=pickle.HIGHEST_PROTOCOL))
+            tmp.replace(path)
+    return hit
+
+
+def _load_kept(path: Path):
+    try:
+        return pickle.loads(path.read_bytes())
+    except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ImportError):
+        return None
