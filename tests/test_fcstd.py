@@ -82,7 +82,7 @@ def test_every_node_is_an_app_part_labelled_with_its_name_nested_as_the_tree(doc
         assert len(parts) == len(_labels(reported, "App::Part")), f"{path.name}: two parts share a label"
         outer = [o for o in parts.values() if o["parent"] is None]
         names = {n.name for n in root.walk()}
-        label = f"{model}_model" if model in names and root.name != model else model  # the tray's tray is a node
+        label = fcstd_plan.plan(model, reported["enum"]).as_dict()["label"]  # the plan's (below): FreeCAD's is it
         assert [o["label"] for o in outer] == [label], f"{path.name}: the outermost part is not {label}"
         for node in root.walk():
             assert node.name in parts, f"{path.name}: no App::Part labelled {node.name}"
@@ -320,3 +320,18 @@ def test_a_bad_cell_is_refused_in_one_line_naming_file_pose_and_cell(edited, tmp
         assert w in lines[0], lines[0]
     assert target.read_text() == original
     assert [p.name for p in tmp_path.iterdir()] == ["robot_arm.json"]
+
+
+@pytest.mark.parametrize("model, label", [("robot_arm", "robot_arm"), ("traffic", "traffic"), ("tray", "tray_model")])
+def test_the_outermost_part_is_the_model_unless_a_node_has_its_name(model, label):
+    """The traffic's root is named as the model and is the outermost part itself;
+    the tray has a node ``tray``, so the outermost part is ``tray_model``."""
+    names = poses.available(model)
+    if joints.is_scene(model):
+        names = next(iter(fcstd_plan.layouts(model).values()))
+    plan = fcstd_plan.plan(model, names).as_dict()
+    assert plan["label"] == label
+    first = plan["nodes"][0]
+    merged = first["name"] == model and len(first["frames"]) == 1  # the root is the outermost part
+    labels = [f["label"] for n in plan["nodes"] for f in n["frames"] if not (merged and n is first)]
+    assert plan["label"] not in labels and len(set(labels)) == len(labels)  # every part's label its own

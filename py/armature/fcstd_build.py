@@ -132,13 +132,6 @@ model's name, which is also the document's, and ``robot_arm.Pose`` in an
 expression would name the document's object Pose, not the part's property."""
 
 
-def outer_label(model, names, merged):
-    """The outermost part's label: the model's name; ``<model>_model`` where a
-    node other than the merged root has it (the tray's ``tray``), as labels are unique."""
-    clash = model in (names[1:] if merged else names)
-    return f"{model}_model" if clash else model
-
-
 def main():
     with open(os.environ["ARMATURE_FCSTD_JOB"]) as f:
         jobs = json.load(f)
@@ -162,7 +155,7 @@ def build(job):
     merged = nodes[0]["name"] == model and len(nodes[0]["frames"]) == 1
     # A scene's root node is named as the model (traffic): it is the outermost part itself.
     root = doc.addObject("App::Part", ROOT)
-    root.Label = outer_label(model, [n["name"] for n in nodes], merged)
+    root.Label = job["label"]  # fcstd_plan.outer_label
     aliases = _sheets(doc, job, root)
     renamed = {name: alias for name, alias in aliases.items() if alias != name}
     pattern = re.compile(r"\bPose\.(" + "|".join(map(re.escape, renamed)) + r")\b") if renamed else None

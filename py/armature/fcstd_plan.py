@@ -199,6 +199,16 @@ def _crowd_driver(model_pose: Mapping[str, float]) -> Callable[[Joint, str], str
     return driver
 
 
+def outer_label(model: str, nodes: list[dict]) -> str:
+    """The outermost App::Part's label: the model's name; ``<model>_model``
+    where a node other than a root merged into that part (a scene's root named
+    as the model, with one frame: the traffic's) has the name, as the tray's
+    ``tray`` does: labels are unique, the node keeps its name."""
+    merged = nodes[0]["name"] == model and len(nodes[0]["frames"]) == 1
+    clash = model in [n["name"] for n in (nodes[1:] if merged else nodes)]
+    return f"{model}_model" if clash else model
+
+
 @dataclass
 class Plan:
     """What :mod:`armature.fcstd_build` makes, as JSON-ready data (:meth:`as_dict`)."""
@@ -213,6 +223,7 @@ class Plan:
     def as_dict(self) -> dict:
         return {
             "model": self.model,
+            "label": outer_label(self.model, self.nodes),
             "sheet": SHEET,
             "header": self.header,
             "rows": self.rows,
