@@ -8,12 +8,12 @@ times scaled, so the motion is the same, faster or slower) at ``--fps``:
 - ``glb cold``: ``armature animate MODEL ANIM --poses <re-timed file>`` in a
   fresh process, as a user runs it: Python and build123d imports, the
   model's first build (its cached shapes), tessellation, sampling, writing;
-- ``glb warm``: :func:`armature.gltf.animation_bytes` again in this process,
+- ``glb warm``: :func:`armature.formats.gltf.animation_bytes` again in this process,
   the shapes already built (the median of ``--repeat``);
 - ``scad frames``: OpenSCAD's evaluated tree of every frame of the model's
   OpenSCAD animation file (``--animate N`` to .csg, markers on);
 - ``preview``: the GIF, every frame rendered to PNG by OpenSCAD
-  (:func:`armature.preview.write_gif` at ``--fps``);
+  (:func:`armature.scad.preview.write_gif` at ``--fps``);
 - ``frame export``: with ``--frames``, the export of the first, middle and
   last frame from both implementations (STL and 3MF, OpenSCAD's whole CGAL
   union), the mean per frame, and that times the number of frames
@@ -37,7 +37,8 @@ sys.path.insert(0, str(ROOT / "py"))
 
 def retimed(model: str, name: str, seconds: float, folder: Path) -> Path:
     """A copy of the model's pose file whose animation ``name`` lasts ``seconds``."""
-    from armature import animation, paths
+    from armature import paths
+    from armature.hierarchy import animation
 
     doc = json.loads(paths.pose_file(model).read_text())
     anim = animation.resolve(model, name)
@@ -50,7 +51,10 @@ def retimed(model: str, name: str, seconds: float, folder: Path) -> Path:
 
 
 def main() -> int:
-    from armature import animation, animation_scad, csg, gltf, models
+    from armature import models
+    from armature.formats import gltf
+    from armature.hierarchy import animation
+    from armature.scad import csg, gui_animations
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--models", nargs="*", default=list(models.names()))
@@ -60,7 +64,9 @@ def main() -> int:
     parser.add_argument("--no-preview", action="store_true", help="skip the GIF")
     parser.add_argument("--frames", action="store_true", help="also time the frames' export (slow: CGAL unions)")
     args = parser.parse_args()
-    from armature import animation_frames, export, preview
+    from armature.comparison import animation_frames
+    from armature.exports import export
+    from armature.scad import preview
 
     rows = []
     with tempfile.TemporaryDirectory(prefix="armature-bench-") as work:
@@ -97,8 +103,8 @@ def main() -> int:
                 start = time.perf_counter()
                 gltf.animation_bytes(anim, args.fps)
                 warm.append(time.perf_counter() - start)
-            scad = animation_scad.write(anim, work / "scad" / animation_scad.file_name(model, name))
-            steps = animation_scad.steps(anim, args.fps)
+            scad = gui_animations.write(anim, work / "scad" / gui_animations.file_name(model, name))
+            steps = gui_animations.steps(anim, args.fps)
             start = time.perf_counter()
             csg.animated_frames(scad, steps)
             frames = time.perf_counter() - start

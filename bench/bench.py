@@ -42,7 +42,8 @@ def timed(fn, repeat: int) -> float:
 
 
 def main() -> int:
-    from armature import models, poses
+    from armature import models
+    from armature.hierarchy import poses
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--models", nargs="*", default=list(models.names()))
@@ -55,7 +56,8 @@ def main() -> int:
     import build123d  # noqa: F401
 
     import_s = time.perf_counter() - start
-    from armature import compare, export
+    from armature.comparison import compare
+    from armature.exports import export
 
     rows = []
     with tempfile.TemporaryDirectory(prefix="armature-bench-") as work:
@@ -105,7 +107,9 @@ def traffic_rows(counts: list[int], out: Path, limit: float) -> list[tuple]:
     """Export the traffic scene with each count of cars from both implementations."""
     import json
 
-    from armature import export, openscad, poses
+    from armature.exports import export
+    from armature.hierarchy import poses
+    from armature.scad import openscad
 
     path = out / "traffic-bench.json"
     base = poses.resolve("traffic", "single")

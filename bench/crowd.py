@@ -100,7 +100,7 @@ def run_job(job: str, poses_file: Path, pose: str, out: Path, limit: float) -> d
 
 
 def main() -> int:
-    from armature import poses
+    from armature.hierarchy import poses
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--counts", nargs="*", type=int, default=[1, 10, 100, 1000])

@@ -43,7 +43,9 @@ def main() -> int:
     import build123d  # noqa: F401
 
     import_s = time.perf_counter() - start
-    from armature import compare, engine_choice, engines, export
+    from armature.comparison import compare
+    from armature.exports import export
+    from armature.scad import engine_choice, engines
 
     found, _ = engines.survey()
     rows = []

@@ -66,7 +66,7 @@ os._exit(0)
 
 
 def _open(paths: list[Path], work: Path) -> dict:
-    from armature import fcstd
+    from armature.freecad import fcstd
 
     script, job, out = work / "open.py", work / "open.json", work / "opened.json"
     script.write_text(_OPEN)
@@ -79,8 +79,10 @@ def _open(paths: list[Path], work: Path) -> dict:
 
 
 def main() -> None:
-    from armature import fcstd, fcstd_plan, joints, models, poses
-    from armature.step import write_step
+    from armature import models
+    from armature.formats.step import write_step
+    from armature.freecad import fcstd, plan
+    from armature.hierarchy import joints, poses
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--models", nargs="*", default=list(models.names()))
@@ -97,12 +99,10 @@ def main() -> None:
     with tempfile.TemporaryDirectory(prefix="bench-fcstd-") as tmp:
         work = Path(tmp)
         for model in args.models:
-            first = next(iter(fcstd_plan.layouts(model).values()))[0]  # warm: the symbols' CSG, BREP and solids made
-            fcstd.write(
-                model, work / "warm", counts=[min(fcstd_plan.layouts(model))] if joints.is_scene(model) else None
-            )
+            first = next(iter(plan.layouts(model).values()))[0]  # warm: the symbols' CSG, BREP and solids made
+            fcstd.write(model, work / "warm", counts=[min(plan.layouts(model))] if joints.is_scene(model) else None)
             write_step(models.get(model).build(poses.resolve(model, first)), work / "warm" / "warm.step")
-            for count, names in fcstd_plan.layouts(model).items():
+            for count, names in plan.layouts(model).items():
                 if count == 1000 and not args.stadium:
                     continue
                 label = model if count is None else f"{model} count {count} ({', '.join(names)})"

@@ -71,7 +71,7 @@ elif job == "compare":
     from armature import compare
     assert compare.compare("hotel", pose_name).ok
 elif job == "build123d step":
-    from armature.step import write_step
+    from armature.formats.step import write_step
     write_step(models.get("hotel").build(pose), os.path.join(out, "hotel.step"))
 elif job == "freecad document":
     from armature import fcstd
@@ -85,8 +85,8 @@ else:  # a baseline: the meshes and matrices read first, then manifold3d alone
         matrices = [frames[n.name].matrix for n in drawn]
         meshes = {{s: symbols.openscad_mesh("hotel", s) for s in {{n.symbol for n in drawn}}}}
     else:
-        from armature.export import EXPORT_DEFLECTION
-        from armature.tree import world_matrices_recursive
+        from armature.exports.export import EXPORT_DEFLECTION
+        from armature.hierarchy.tree import world_matrices_recursive
         world = world_matrices_recursive(root)
         matrices = [world[n.name] for n in drawn]
         meshes = {{s: symbols.build123d_mesh("hotel", s, root, EXPORT_DEFLECTION) for s in {{n.symbol for n in drawn}}}}
@@ -127,7 +127,7 @@ def run_job(job: str, pose: str, out: Path) -> dict:
 
 
 def main() -> int:
-    from armature import poses
+    from armature.hierarchy import poses
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--pose", default="opening", help="a shipped pose (default: opening, its 10 instance poses)")

@@ -1,6 +1,6 @@
 // The lecture's symbol set, as scad/lib/armature.scad draws it: the picture
 // docs/pictures/symbols.png (`armature pictures` renders it with the kit's
-// OpenSCAD runner; py/armature/shapes.py has the build123d twin of each).
+// OpenSCAD runner; py/armature/solids/shapes.py has the build123d twin of each).
 // Back row: cone, sphere, geosphere, teapot; front row: box, tube, cylinder,
 // torus. Each stands on z = 0 with its name on the floor in front of it.
 

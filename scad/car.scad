@@ -74,9 +74,9 @@ FRONT_AXLE_X = WHEELBASE / 2;
 REAR_AXLE_X = -WHEELBASE / 2;
 
 // Colours: each symbol's colour, a CSS colour name (OpenSCAD's color() and
-// build123d's Color know the same 147 names: py/armature/colors.py). node()
+// build123d's Color know the same 147 names: py/armature/hierarchy/colors.py). node()
 // tints the part with it (lib: symbol_colour()); the Python twin reads this
-// table (armature.colors.table), so the exports carry the same colours. One
+// table (armature.hierarchy.colors.table), so the exports carry the same colours. One
 // ["symbol", "colour"] pair a line. A function, not a variable: the
 // Customizer, and a preset the GUI saves, never see it.
 function car_colours() = [

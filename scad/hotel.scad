@@ -81,7 +81,7 @@ CHAIR_BACK = [0.8, 4, 5];      // at the seat's back edge (-X)
 DOOR_STEP = 10;                // phase (degrees) from one room's door to the next's
 
 // Colours: each symbol's colour, a CSS colour name; node() tints the part
-// with it and the Python twin reads this table (armature.colors). One
+// with it and the Python twin reads this table (armature.hierarchy.colors). One
 // ["symbol", "colour"] pair a line.
 function hotel_colours() = [
     ["slab", "lightgray"],

@@ -15,7 +15,7 @@
 // rotate([a, b, 0]) is OpenSCAD's extrinsic order, R_y(b) * R_x(a): the limb
 // is first raised sideways about X, then swung forward or back about the
 // torso's Y. The Python twin (py/armature/models/humanoid.py) uses the same
-// order through armature.frames.rotate, never build123d's intrinsic Rot.
+// order through armature.hierarchy.frames.rotate, never build123d's intrinsic Rot.
 //
 // Sign conventions (the figure faces +X; its left is +Y; Z is up):
 //   torso_turn   + turns the whole figure to its left (counter-clockwise seen from above).
@@ -114,9 +114,9 @@ FOOT_HEEL = 6;                 // the foot reaches this far behind the ankle
 DENSITY = 1240;
 
 // Colours: each symbol's colour, a CSS colour name (OpenSCAD's color() and
-// build123d's Color know the same 147 names: py/armature/colors.py). node()
+// build123d's Color know the same 147 names: py/armature/hierarchy/colors.py). node()
 // tints the part with it (lib: symbol_colour()); the Python twin reads this
-// table (armature.colors.table), so the exports carry the same colours. One
+// table (armature.hierarchy.colors.table), so the exports carry the same colours. One
 // ["symbol", "colour"] pair a line. A function, not a variable: the
 // Customizer, and a preset the GUI saves, never see it.
 function humanoid_colours() = [

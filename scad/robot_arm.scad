@@ -57,9 +57,9 @@ GRIPPER_INSET = 1;             // the palm sits 1 mm into the flange
 DENSITY = 1240;
 
 // Colours: each symbol's colour, a CSS colour name (OpenSCAD's color() and
-// build123d's Color know the same 147 names: py/armature/colors.py). node()
+// build123d's Color know the same 147 names: py/armature/hierarchy/colors.py). node()
 // tints the part with it (lib: symbol_colour()); the Python twin reads this
-// table (armature.colors.table), so the exports carry the same colours. One
+// table (armature.hierarchy.colors.table), so the exports carry the same colours. One
 // ["symbol", "colour"] pair a line. A function, not a variable: the
 // Customizer, and a preset the GUI saves, never see it.
 function robot_arm_colours() = [

@@ -77,7 +77,7 @@ DENSITY = 1240;
 
 // Colours: each symbol's colour, a CSS colour name, one ["symbol", "colour"]
 // pair a line; node() tints the part with it and the Python twin reads it
-// (armature.colors). The orbit frames draw nothing and have none.
+// (armature.hierarchy.colors). The orbit frames draw nothing and have none.
 function solar_system_colours() = [
     ["sun", "gold"],
     ["earth", "royalblue"],

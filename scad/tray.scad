@@ -81,7 +81,7 @@ PLATE_AT = [-10, -7];
 
 // Colours: the tray's own symbols' (the figure's are humanoid_colours()), a
 // CSS colour name each, one ["symbol", "colour"] pair a line; node() tints the
-// part with it and the Python twin reads it (armature.colors).
+// part with it and the Python twin reads it (armature.hierarchy.colors).
 function tray_colours() = [
     ["tray", "slategray"],
     ["teapot", "gold"],

@@ -19,7 +19,8 @@ from pathlib import Path
 
 import pytest
 
-from armature import models, poses
+from armature import models
+from armature.hierarchy import poses
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -35,14 +36,14 @@ def animated_models() -> list[str]:
     """The models whose pose file has at least one animation, for parametrize:
     the animation tests run on these; a model without one gets one line at the
     end of the run (:func:`unanimated_line`), not a broken collection."""
-    from armature import animation
+    from armature.hierarchy import animation
 
     return [m for m in models.names() if animation.available(m)]
 
 
 def first_animation(model: str) -> str:
     """The name of ``model``'s first animation (a model of :func:`animated_models`)."""
-    from armature import animation
+    from armature.hierarchy import animation
 
     return animation.available(model)[0]
 
@@ -153,11 +154,11 @@ def cli_main(*argv: str) -> int:
     (``SystemExit``) is returned as its exit code."""
     import signal
 
-    from armature import cli
+    from armature.cli import app
 
     saved = {sig: signal.getsignal(sig) for sig in (signal.SIGTERM, signal.SIGINT)}
     try:
-        return cli.main(list(argv))
+        return app.main(list(argv))
     except SystemExit as stop:
         assert isinstance(stop.code, int), stop.code
         return stop.code
@@ -234,7 +235,7 @@ def suite_size(model: str) -> dict[str, float]:
     Raises:
         AssertionError: a name that is not a parameter of the model's Scene tab.
     """
-    from armature import joints
+    from armature.hierarchy import joints
 
     size = dict(getattr(models.get(model), "SUITE_SIZE", {}))
     scene = {p.name for p in joints.parameters(model) if p.tab == joints.SCENE_TAB}
@@ -274,7 +275,7 @@ def suite_pose(model: str, pose_name: str) -> poses.Pose:
 
 def suite_animation(model: str, name: str):
     """The animation ``name`` of ``model`` as the suite's whole-file checks take it (:func:`suite_poses`)."""
-    from armature import animation
+    from armature.hierarchy import animation
 
     return animation.resolve(model, name, suite_poses(model))
 
@@ -297,7 +298,7 @@ def exported(tmp_path_factory):
     shared folder (``ARMATURE_TEST_CACHE``), the first to ask exporting while
     the others wait on its lock (test_export, test_printable, test_clean run on
     different workers: a model exported once, not once a worker)."""
-    from armature import export
+    from armature.exports import export
 
     shared = os.environ.get("ARMATURE_TEST_CACHE")
     base = Path(shared) / "exports" if shared else tmp_path_factory.mktemp("exports")
@@ -321,7 +322,7 @@ def exported(tmp_path_factory):
 
 
 COMPARISONS: list = []
-"""Every armature.figures.Report the suite made through ``record``, printed at the end."""
+"""Every armature.comparison.figures.Report the suite made through ``record``, printed at the end."""
 
 
 @pytest.fixture
@@ -370,7 +371,7 @@ def pytest_terminal_summary(terminalreporter):
         return
     summary = os.environ.get("GITHUB_STEP_SUMMARY")
     if summary:
-        from armature import report
+        from armature.comparison import report
 
         with open(summary, "a", encoding="utf-8") as f:
             f.write(report.summary_markdown(comparisons) + "\n")

@@ -272,7 +272,7 @@ def make_says(target: str, make_dir: Path) -> str | None:
 
 def subcommands() -> set[str]:
     """The subcommands of ``armature`` (armature.cli.build_parser())."""
-    from armature.cli import build_parser
+    from armature.cli.app import build_parser
 
     parser = build_parser()
     names: set[str] = set()

@@ -1,4 +1,4 @@
-"""armature.animation: keyframes read strictly, the pose at any time, in joint space."""
+"""armature.hierarchy.animation: keyframes read strictly, the pose at any time, in joint space."""
 
 import itertools
 import json
@@ -8,8 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from armature import animation, joints, models, poses
-from armature.animation import Animation, Keyframe, blend, ease, sample_times
+from armature import models
+from armature.hierarchy import animation, joints, poses
+from armature.hierarchy.animation import Animation, Keyframe, blend, ease, sample_times
 
 from conftest import SEED, run_cli
 
@@ -105,7 +106,7 @@ def _series(model, name, n=97):
 
 
 def test_the_robot_arm_picks_something_up_and_puts_it_down():
-    from armature.tree import world_matrices_recursive
+    from armature.hierarchy.tree import world_matrices_recursive
 
     anim = animation.resolve("robot_arm", "pick_and_place")
     build = models.get("robot_arm").build

@@ -1,4 +1,4 @@
-"""armature.animation_frames: an animation's frames from both implementations,
+"""armature.comparison.animation_frames: an animation's frames from both implementations,
 compared like poses (OpenSCAD against build123d, the real programs)."""
 
 import json
@@ -7,7 +7,9 @@ import os
 
 import pytest
 
-from armature import animation, animation_frames, models, poses
+from armature import models
+from armature.comparison import animation_frames
+from armature.hierarchy import animation, poses
 
 from conftest import animated_models, first_animation, run_cli, suite_animation
 

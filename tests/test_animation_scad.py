@@ -1,7 +1,7 @@
-"""armature.animation_scad: the OpenSCAD animation files, played by the real OpenSCAD.
+"""armature.scad.gui_animations: the OpenSCAD animation files, played by the real OpenSCAD.
 
 OpenSCAD runs each file with ``--animate N`` (``$t = i / N``) and writes its
-evaluated tree per frame; the node markers' world matrices (armature.csg) are
+evaluated tree per frame; the node markers' world matrices (armature.scad.csg) are
 held equal to the kit's tree at the interpolated pose of the same time, for
 every model's animation. The same files render their real geometry with no
 warning (the runner's ``--hardwarnings`` and WARNING check).
@@ -10,8 +10,10 @@ warning (the runner's ``--hardwarnings`` and WARNING check).
 import numpy as np
 import pytest
 
-from armature import animation, animation_scad, csg, models
-from armature.tree import world_matrices_recursive
+from armature import models
+from armature.hierarchy import animation
+from armature.hierarchy.tree import world_matrices_recursive
+from armature.scad import csg, gui_animations
 
 from conftest import ROOT, run_cli, suite_animation, suite_poses
 
@@ -27,7 +29,7 @@ ANIMATIONS = [(m, a) for m in models.names() for a in animation.available(m)]
 def generated(tmp_path_factory):
     """Every animation's file as ``make animations`` writes it, written to a
     temporary folder: <file name> -> path."""
-    return {p.name: p for p in animation_scad.write_all(tmp_path_factory.mktemp("animations"))}
+    return {p.name: p for p in gui_animations.write_all(tmp_path_factory.mktemp("animations"))}
 
 
 def test_the_generated_files_are_every_animations_and_not_in_git(generated):
@@ -37,15 +39,15 @@ def test_the_generated_files_are_every_animations_and_not_in_git(generated):
     must be the fresh ones (make wrote them; a stale one says to run it)."""
     import subprocess
 
-    assert sorted(generated) == sorted(animation_scad.file_name(m, a) for m, a in ANIMATIONS)
-    probe = animation_scad.ANIMATIONS_DIR / "any_model-any_animation.scad"
+    assert sorted(generated) == sorted(gui_animations.file_name(m, a) for m, a in ANIMATIONS)
+    probe = gui_animations.ANIMATIONS_DIR / "any_model-any_animation.scad"
     ignored = subprocess.run(["git", "check-ignore", "-q", str(probe)], cwd=ROOT, stdin=subprocess.DEVNULL)
     assert ignored.returncode == 0, "scad/animations/*.scad must be git-ignored (make animations writes them)"
     tracked = subprocess.run(["git", "ls-files", "scad/animations"], cwd=ROOT, capture_output=True, text=True)
     assert tracked.stdout.strip() in ("", "scad/animations/.gitignore"), tracked.stdout
-    for path in animation_scad.ANIMATIONS_DIR.glob("*.scad"):
+    for path in gui_animations.ANIMATIONS_DIR.glob("*.scad"):
         assert path.name in generated, f"scad/animations/{path.name}: no such animation; run `make animations`"
-        fresh = animation_scad.source(animation.resolve(*path.stem.split("-", 1)), animation_scad.ANIMATIONS_DIR)
+        fresh = gui_animations.source(animation.resolve(*path.stem.split("-", 1)), gui_animations.ANIMATIONS_DIR)
         assert path.read_text() == fresh, f"scad/animations/{path.name} is stale: run `make animations`"
 
 
@@ -54,7 +56,7 @@ def test_make_animations_removes_the_files_of_gone_animations(tmp_path):
     gone.write_text("// Armature animation 'old_dance' of robot_arm: 1 s, 2 keyframes\n")
     mine = tmp_path / "notes.scad"
     mine.write_text("// not the kit's\n")
-    written = animation_scad.write_all(tmp_path)
+    written = gui_animations.write_all(tmp_path)
     assert not gone.exists() and mine.exists() and all(p.exists() for p in written)
 
 
@@ -65,9 +67,9 @@ def test_openscads_matrices_at_each_t_equal_the_kits(generated, model, name, tmp
     shipped one."""
     anim = suite_animation(model, name)
     scad = (
-        generated[animation_scad.file_name(model, name)]
+        generated[gui_animations.file_name(model, name)]
         if suite_poses(model) is None
-        else animation_scad.write(anim, tmp_path / animation_scad.file_name(model, name))
+        else gui_animations.write(anim, tmp_path / gui_animations.file_name(model, name))
     )
     frames = csg.animated_frames(scad, STEPS)
     build = models.get(model).build
@@ -96,7 +98,7 @@ def test_openscads_matrices_at_each_t_equal_the_kits(generated, model, name, tmp
 @pytest.mark.parametrize("model, name", ANIMATIONS)
 def test_the_file_renders_its_geometry_without_a_warning(generated, model, name):
     """Every module with its real geometry (show_frames off), two frames."""
-    scad = generated[animation_scad.file_name(model, name)]
+    scad = generated[gui_animations.file_name(model, name)]
     texts = csg.animated_trees(scad, 2, {"show_frames": False})
     assert len(texts) == 2 and all("cylinder(" in t or "cube(" in t for t in texts)
 
@@ -112,7 +114,7 @@ def test_a_frame_of_openscad_eased_otherwise_is_found(tmp_path):
         anim.poses,
         anim.path,
     )
-    frames = csg.animated_frames(animation_scad.write(shifted, tmp_path / "shifted.scad"), STEPS)
+    frames = csg.animated_frames(gui_animations.write(shifted, tmp_path / "shifted.scad"), STEPS)
     build = models.get("robot_arm").build
     worst = 0.0
     for i, theirs in enumerate(frames):

@@ -10,7 +10,8 @@ import time
 
 import pytest
 
-from armature import atomic, engine_choice, engines
+from armature import atomic
+from armature.scad import engine_choice, engines
 
 from conftest import ROOT, snapshot
 

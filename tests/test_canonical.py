@@ -1,4 +1,4 @@
-"""armature.canonical: one pose exported twice gives byte-identical files."""
+"""armature.meshes.canonical: one pose exported twice gives byte-identical files."""
 
 import re
 import struct
@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 import trimesh
 
-from armature import canonical, export
-from armature.surfaces import union_meshes
+from armature.comparison.surfaces import union_meshes
+from armature.exports import export
+from armature.meshes import canonical
 
 from conftest import snapshot
 
@@ -97,8 +98,9 @@ def test_the_canonical_step_keeps_every_entity_well_formed(tmp_path):
     80th column; renumbered and unwrapped, each entity must keep its one
     closing parenthesis (an extra one made OCCT's reader count a syntax
     failure per part, and FreeCAD print it)."""
-    from armature import models, poses
-    from armature.step import write_step
+    from armature import models
+    from armature.formats.step import write_step
+    from armature.hierarchy import poses
 
     root = models.get("car").build(poses.resolve("car", "turn_left"))
     path = write_step(root, tmp_path / "car.step")

@@ -7,7 +7,9 @@ import shutil
 import subprocess
 import sys
 
-from armature import atomic, clean, export, models, poses
+from armature import atomic, models
+from armature.exports import clean, export
+from armature.hierarchy import poses
 from test_makefile import make, tree
 
 from conftest import ROOT, export_pose, run_cli
@@ -143,7 +145,7 @@ def test_make_clean_runs_without_the_virtualenv(tmp_path):
     """`make clean` runs the checkout's py/ on the system's Python: clean loads neither numpy nor build123d."""
     (tmp_path / "robot_arm-wave-openscad.stl").write_bytes(b"x")
     code = (
-        "import sys; from armature import cli; code = cli.main(['clean', '--out', sys.argv[1]]); "
+        "import sys; from armature.cli import app; code = app.main(['clean', '--out', sys.argv[1]]); "
         "assert not {'numpy', 'build123d'} & set(sys.modules), 'clean loaded numpy'; sys.exit(code)"
     )
     proc = subprocess.run(

@@ -4,7 +4,8 @@ import json
 
 import pytest
 
-from armature import cli, frames, joints
+from armature.cli import app
+from armature.hierarchy import frames, joints
 
 from conftest import run_cli
 
@@ -52,7 +53,7 @@ def test_compare_exits_1_on_a_mismatch(monkeypatch, capsys):
     from build123d import Location
 
     monkeypatch.setattr(frames, "rotate", lambda a: frames.from_location(Location((0, 0, 0), tuple(a))))
-    assert cli.main(["compare", "robot_arm", "rest", "--whole", "none"]) == 1
+    assert app.main(["compare", "robot_arm", "rest", "--whole", "none"]) == 1
     rows = {
         line.split()[0]: line
         for line in capsys.readouterr().out.splitlines()

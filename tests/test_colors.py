@@ -6,7 +6,7 @@ around each node's marker with ``show_frames``) gives each drawn node a
 colour, and the build123d 3MF and the glTF the kit writes (read back from
 the files: the 3MF's base materials, the glTF's ``baseColorFactor``) give
 the part of the same name the same RGBA, byte for byte (the 3MF holds bytes).
-The CSS table (:data:`armature.colors.CSS`) is held equal to build123d's
+The CSS table (:data:`armature.hierarchy.colors.CSS`) is held equal to build123d's
 ``Color`` and to OpenSCAD's own ``color()`` for every one of its 147 names.
 """
 
@@ -21,7 +21,10 @@ from pathlib import Path
 
 import pytest
 
-from armature import colors, csg, export, models, paths, poses
+from armature import models, paths
+from armature.exports import export
+from armature.hierarchy import colors, poses
+from armature.scad import csg
 
 from conftest import LARGE_POSES, suite_poses, tool
 
@@ -115,7 +118,7 @@ def test_every_symbol_of_the_table_is_drawn_and_every_drawn_one_listed(model):
     own = colors.table(model)
     # A model that includes another's .scad (a scene of cars, the tray's figure) draws that model's
     # symbols in that model's colours: its own table lists only its own symbols (a scene's none).
-    from armature import symbols
+    from armature.exports import symbols
 
     included = [
         p.stem for p in symbols.scad_sources(paths.scad_file(model)) if p.parent == paths.SCAD_DIR and p.stem != model

@@ -1,4 +1,4 @@
-"""armature.compare: the two implementations agree, and the comparison can fail.
+"""armature.comparison.compare: the two implementations agree, and the comparison can fail.
 
 The fault tests change ONE side only and require the comparison to report
 exactly the parts the fault moves, naming them, and, where a test is about
@@ -14,13 +14,16 @@ import pytest
 import trimesh
 from build123d import Location
 
-from armature import compare, engine_choice, frames, joints, models, openscad, paths, poses, surfaces
-from armature import report as reports
-from armature.figures import PLACEMENT_FIGURE, SURFACE_FIGURES, VOLUME_FIGURE
-from armature.mesh import read
+from armature import models, paths
+from armature.comparison import compare, surfaces
+from armature.comparison import report as reports
+from armature.comparison.figures import PLACEMENT_FIGURE, SURFACE_FIGURES, VOLUME_FIGURE
+from armature.comparison.tolerance import FILE_PRECISION
+from armature.hierarchy import frames, joints, poses
+from armature.meshes.mesh import read
 from armature.models import humanoid, robot_arm
-from armature.shapes import cube, union
-from armature.tolerance import FILE_PRECISION
+from armature.scad import engine_choice, openscad
+from armature.solids.shapes import cube, union
 
 from conftest import REPORTS, checkout_copy, edit_once, export_pose, model_poses, run_in_copy, scad_copy
 
@@ -41,7 +44,7 @@ def test_every_model_in_every_pose_agrees(model, pose_name, record):
     model: that render is the slow CGAL union). A mismatch writes its report
     and pictures to reports/<model>-<pose>/ and names them."""
     scene = joints.is_scene(model)
-    # A scene's whole is compared instance pose by instance pose (armature.scene).
+    # A scene's whole is compared instance pose by instance pose (armature.comparison.scene).
     report = compare.compare(model, pose_name, whole="parts", keep_meshes=True)
     try:
         written = [] if report.ok else reports.write(report, REPORTS / f"{model}-{pose_name}")
@@ -262,7 +265,7 @@ def _inside_out(mesh):
 
 def test_part_symmetric_difference_alone_fails(tmp_path):
     """An inside-out mesh lies exactly on the other surface: only the volume sees it."""
-    from armature.tree import posed_parts
+    from armature.hierarchy.tree import posed_parts
 
     solid = posed_parts(robot_arm.build(poses.resolve("robot_arm", "wave")))["upper_arm"]
     report = surfaces.compare_shape(
@@ -286,7 +289,7 @@ def test_whole_surface_openscad_to_build123d_alone_fails(tmp_path, monkeypatch):
 
 
 def test_whole_surface_build123d_to_openscad_alone_fails(tmp_path):
-    from armature.tree import posed_parts
+    from armature.hierarchy.tree import posed_parts
 
     solids = posed_parts(robot_arm.build(poses.resolve("robot_arm", "wave")))
     scad_whole = surfaces.union_meshes([_rendered("robot_arm", "wave", n, tmp_path) for n in solids])
@@ -296,7 +299,7 @@ def test_whole_surface_build123d_to_openscad_alone_fails(tmp_path):
 
 
 def test_whole_symmetric_difference_alone_fails(tmp_path):
-    from armature.tree import posed_parts
+    from armature.hierarchy.tree import posed_parts
 
     solids = posed_parts(robot_arm.build(poses.resolve("robot_arm", "wave")))
     scad_whole = surfaces.union_meshes([_rendered("robot_arm", "wave", n, tmp_path) for n in solids])

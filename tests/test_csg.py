@@ -1,9 +1,9 @@
-"""armature.csg: OpenSCAD's evaluated tree read back as world matrices."""
+"""armature.scad.csg: OpenSCAD's evaluated tree read back as world matrices."""
 
 import numpy as np
 import pytest
 
-from armature import csg
+from armature.scad import csg
 
 TREE = """group() {
 multmatrix([[1, 0, 0, 5], [0, 1, 0, -2.5], [0, 0, 1, 1e-05], [0, 0, 0, 1]]) {

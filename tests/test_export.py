@@ -1,4 +1,4 @@
-"""armature.export: the files per model and pose, watertight, named parts, atomic."""
+"""armature.exports.export: the files per model and pose, watertight, named parts, atomic."""
 
 import functools
 import xml.etree.ElementTree as ET
@@ -8,7 +8,10 @@ import numpy as np
 import pytest
 import trimesh
 
-from armature import export, figures, models, poses, surfaces
+from armature import models
+from armature.comparison import figures, surfaces
+from armature.exports import export
+from armature.hierarchy import poses
 
 from conftest import cli_main, export_pose, snapshot, suite_pose
 
@@ -101,9 +104,9 @@ every model's OpenSCAD 3MF, the crowd's too, is compared below."""
 def _build123d_whole(model: str):
     """build123d's whole of the model's export pose: its placed symbols' union
     (made once a worker: two tests below read it, neither changes it)."""
-    from armature import compare
-    from armature.tree import world_matrices_recursive
-    from armature.whole import PlacedSymbol, union_faced
+    from armature.comparison import compare
+    from armature.comparison.whole import PlacedSymbol, union_faced
+    from armature.hierarchy.tree import world_matrices_recursive
 
     root = models.get(model).build(suite_pose(model, export_pose(model)))
     world = world_matrices_recursive(root)
@@ -115,10 +118,10 @@ def _build123d_whole(model: str):
 @pytest.mark.parametrize("model", models.names())
 def test_the_union_of_the_openscad_3mfs_parts_agrees_with_build123d(model, exported):
     """manifold3d's union of the OpenSCAD 3MF's objects against build123d's
-    whole (the union of its placed symbols, :mod:`armature.whole`, OCCT's
+    whole (the union of its placed symbols, :mod:`armature.comparison.whole`, OCCT's
     fused solid to within the deflection: test_whole): the comparison the
     whole STL passes (test_exported_whole_meshes_agree)."""
-    from armature import compare
+    from armature.comparison import compare
 
     files = exported(model)
     scene = trimesh.load_scene(files["openscad.3mf"], process=False)
@@ -162,12 +165,12 @@ def test_exported_whole_meshes_agree(model, exported, record):
     export.EXPORT_SEAM, where the union's seams stray), both ways, and the
     volumes apart by at most the area times the export's deflection. The
     mesh comparison CI prints."""
-    from armature import compare
-    from armature.faceting import TESSELLATION_TOLERANCE
-    from armature.mesh import read, surface_samples, tessellate
-    from armature.shapes import union
-    from armature.tolerance import FILE_PRECISION
-    from armature.tree import posed_parts
+    from armature.comparison import compare
+    from armature.comparison.tolerance import FILE_PRECISION
+    from armature.hierarchy.tree import posed_parts
+    from armature.meshes.faceting import TESSELLATION_TOLERANCE
+    from armature.meshes.mesh import read, surface_samples, tessellate
+    from armature.solids.shapes import union
 
     files = exported(model)
     whole = _build123d_whole(model)
@@ -227,7 +230,7 @@ def test_the_default_deflection_is_the_exports_own_and_a_finer_one_the_compariso
     """The exports' default mesh is coarser than the comparison's; a
     ``--deflection`` at least as coarse takes the exports' angle, a finer one
     the comparison's (``0.02`` is the comparison's own mesh)."""
-    from armature import faceting
+    from armature.meshes import faceting
 
     assert export.deflection(None) == export.EXPORT_DEFLECTION == (0.1, export.COARSE_ANGULAR)
     assert export.EXPORT_DEFLECTION[0] > faceting.TESSELLATION_TOLERANCE

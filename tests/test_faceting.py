@@ -1,11 +1,14 @@
-"""armature.faceting: the Python rule equals OpenSCAD's own faceting."""
+"""armature.meshes.faceting: the Python rule equals OpenSCAD's own faceting."""
 
 import re
 
 import pytest
 import trimesh
 
-from armature import csg, faceting, openscad, paths, poses
+from armature import paths
+from armature.hierarchy import poses
+from armature.meshes import faceting
+from armature.scad import csg, openscad
 
 
 @pytest.mark.parametrize("r", [0.4, 3, 10, 45])

@@ -1,4 +1,4 @@
-"""armature.fcstd: the parametric FreeCAD document, checked by the real freecadcmd.
+"""armature.freecad.fcstd: the parametric FreeCAD document, checked by the real freecadcmd.
 
 The documents of the robot arm, the car and the traffic (every model's with
 ``ARMATURE_LARGE=1``, the crowd's 1000-figure stadium aside: bench/fcstd.py)
@@ -16,8 +16,11 @@ import time
 import numpy as np
 import pytest
 
-from armature import fcstd, fcstd_compare, fcstd_plan, joints, models, poses
-from armature.tree import describe
+from armature import models
+from armature.freecad import fcstd, third_side
+from armature.freecad import plan as fcstd_plan
+from armature.hierarchy import joints, poses
+from armature.hierarchy.tree import describe
 
 from conftest import model_poses, run_cli, tool
 
@@ -132,7 +135,7 @@ def test_freecad_passes_the_comparison_against_openscad_in_every_pose(documents,
     expressions put it against OpenSCAD's own world matrix."""
     for _path, reported in documents["docs"][model]:
         for pose_name in reported["enum"]:
-            report = fcstd_compare.pose_report(model, pose_name, reported, poses.resolve(model, pose_name))
+            report = third_side.pose_report(model, pose_name, reported, poses.resolve(model, pose_name))
             assert report.ok, report.table()
             drawn = {n.name for n in models.get(model).build(poses.resolve(model, pose_name)).walk() if n.drawn}
             assert {p.name for p in report.parts} == drawn
@@ -171,8 +174,8 @@ def test_a_wrong_cell_or_a_factor_left_out_fails_naming_the_part(tmp_path):
     assert errors_b and "part upper_arm " in errors_b[0], errors_b
     assert not any("part lower_arm " in e or "part base " in e for e in errors_b)
     wave = poses.resolve("robot_arm", "wave")
-    failed_a = fcstd_compare.pose_report("robot_arm", "wave", report[str(a)], wave).failed
-    failed_b = fcstd_compare.pose_report("robot_arm", "wave", report[str(b)], wave).failed
+    failed_a = third_side.pose_report("robot_arm", "wave", report[str(a)], wave).failed
+    failed_b = third_side.pose_report("robot_arm", "wave", report[str(b)], wave).failed
     assert failed_a[0] == "lower_arm" and "base" not in failed_a, failed_a  # the comparison names them too
     assert failed_b[0] == "upper_arm" and "lower_arm" not in failed_b, failed_b
 

@@ -1,4 +1,4 @@
-"""armature.figures: the comparison's terminal table says what failed, with numbers.
+"""armature.comparison.figures: the comparison's terminal table says what failed, with numbers.
 
 Real one-sided edits in a copy of the checkout, compared by ``armature
 compare`` as a user runs it: the robot arm's elbow turned 1 degree more in

@@ -1,9 +1,10 @@
-"""armature.frames: translate/rotate equal OpenSCAD's, and the rotation-order trap."""
+"""armature.hierarchy.frames: translate/rotate equal OpenSCAD's, and the rotation-order trap."""
 
 import numpy as np
 from build123d import Rot
 
-from armature import csg, frames, openscad
+from armature.hierarchy import frames
+from armature.scad import csg, openscad
 
 ANGLES = [(30, 40, 50), (90, -90, 0), (-120, 15, 170), (0, 0, 33)]
 

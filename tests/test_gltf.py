@@ -1,4 +1,4 @@
-"""armature.gltf: the animated .glb, read by other programs than the kit's writer.
+"""armature.formats.gltf: the animated .glb, read by other programs than the kit's writer.
 
 The kit writes glTF with its own code (json, struct, numpy); here it is read
 by pygltflib, evaluated by this file's own sampler interpolation (LINEAR:
@@ -21,9 +21,11 @@ import pygltflib
 import pytest
 from build123d import Color
 
-from armature import animation, gltf, models, poses, tree
-from armature.mesh import tessellate
-from armature.tree import world_matrices_recursive
+from armature import models
+from armature.formats import gltf
+from armature.hierarchy import animation, poses, tree
+from armature.hierarchy.tree import world_matrices_recursive
+from armature.meshes.mesh import tessellate
 
 from conftest import ROOT, animated_models, cli_main, first_animation, run_cli, snapshot, suite_animation
 
@@ -338,6 +340,6 @@ def test_export_format_glb_writes_the_still_glb_alone(tmp_path, capsys):
     doc = pygltflib.GLTF2().load(str(out / "robot_arm-wave.glb"))
     names = {n.name for n in doc.nodes}
     assert {"base", "lower_arm", "upper_arm", "gripper"} <= names, names
-    from armature import export
+    from armature.exports import export
 
     assert [p.name for p in export.export_paths("robot_arm", "wave", out, ("glb",))] == ["robot_arm-wave.glb"]

@@ -1,10 +1,11 @@
-"""armature.joints: the Customizer parameters are the one source of the joints."""
+"""armature.hierarchy.joints: the Customizer parameters are the one source of the joints."""
 
 import re
 
 import pytest
 
-from armature import joints, models, paths
+from armature import models, paths
+from armature.hierarchy import joints
 
 SCAD = """
 /* [Joints] */

@@ -9,7 +9,8 @@ import subprocess
 
 import pytest
 
-from armature import models, poses
+from armature import models
+from armature.hierarchy import poses
 
 from conftest import ROOT, snapshot
 
@@ -203,7 +204,7 @@ def test_export_without_a_pose_is_a_usage_line_before_setup():
 
 def test_make_takes_exactly_the_characters_of_the_kits_name_rule():
     """Every printable ASCII character (and two others) in a pose name: make
-    takes it exactly when ``armature.poses.SET_NAME`` does."""
+    takes it exactly when ``armature.hierarchy.poses.SET_NAME`` does."""
     for char in [*string.printable.strip(), "\u00e9", "\u00df"]:
         name = f"wa{char}ve"
         proc = make("-n", "help", f"POSE={name}")

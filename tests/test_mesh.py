@@ -1,14 +1,15 @@
-"""armature.mesh: build123d's triangulation face by face, and samples that cover a surface."""
+"""armature.meshes.mesh: build123d's triangulation face by face, and samples that cover a surface."""
 
 import numpy as np
 import pytest
 import trimesh
 from scipy.spatial import cKDTree
 
-from armature import models, poses
-from armature.mesh import SAMPLE_SPACING, faces_of, surface_samples, tessellate, tessellate_faces
-from armature.surfaces import point_distances
-from armature.tree import posed_parts
+from armature import models
+from armature.comparison.surfaces import point_distances
+from armature.hierarchy import poses
+from armature.hierarchy.tree import posed_parts
+from armature.meshes.mesh import SAMPLE_SPACING, faces_of, surface_samples, tessellate, tessellate_faces
 
 DISC_OF_1_MM2 = (1 / np.pi) ** 0.5  # radius of a disc of 1 mm2
 

@@ -1,4 +1,4 @@
-"""armature.mismatch: a mismatch's picture shows where a part is off and which way.
+"""armature.comparison.mismatch: a mismatch's picture shows where a part is off and which way.
 
 The worst point, the offset and the turn are found from both meshes of a
 part (the elbow 1 degree off on one side), and the camera is placed so the
@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from armature import compare, mismatch
+from armature.comparison import compare, mismatch
 
 
 def test_the_offset_is_measured_where_it_is_largest_and_points_the_right_way():

@@ -1,4 +1,4 @@
-"""armature.mjcf and armature.simulate: MuJoCo loads every model's MJCF, its
+"""armature.robots.mjcf and armature.robots.simulate: MuJoCo loads every model's MJCF, its
 bodies, joints, servos and constraints are the robot view's (the URDF's), its
 forward kinematics equal the tree's in every shipped pose, one second under
 gravity breaks nothing, the servos take the robot arm and the humanoid to
@@ -13,8 +13,10 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco's first import in thi
 import numpy as np
 import pytest
 
-from armature import colors, joints, mjcf, models, poses, robot, simulate, tree
-from armature.joints import is_scene
+from armature import models
+from armature.hierarchy import colors, joints, poses, tree
+from armature.hierarchy.joints import is_scene
+from armature.robots import mjcf, robot, simulate
 
 from conftest import cli_main
 
@@ -167,7 +169,7 @@ def test_simulate_tracks_pick_and_place(tmp_path, capsys):
     assert code == 0, printed.err
     lines = printed.out.splitlines()
     assert lines[0] == "robot_arm pick_and_place: each body's distance from the kit's tree (mm)"
-    from armature import animation
+    from armature.hierarchy import animation
 
     anim = animation.resolve("robot_arm", "pick_and_place")
     rows = [line.split() for line in lines[2:-1]]
@@ -198,7 +200,7 @@ def test_simulate_tracks_pick_and_place(tmp_path, capsys):
 @pytest.mark.parametrize("command", ["mjcf", "simulate"])
 @pytest.mark.parametrize("scene", SCENES)
 def test_a_scene_is_not_one_robot(tmp_path, capsys, command, scene):
-    from armature import animation
+    from armature.hierarchy import animation
 
     args = [command, scene] + ([animation.available(scene)[0]] if command == "simulate" else [])
     assert cli_main(*args, "--out", str(tmp_path / "out")) == 2

@@ -13,11 +13,12 @@ import igl
 import numpy as np
 import pytest
 
-from armature import colors, compare, frames, poses
-from armature.mesh import tessellate
+from armature.comparison import compare
+from armature.hierarchy import colors, frames, poses
+from armature.hierarchy.tree import Node, posed_parts, to_assembly, world_matrices_recursive
+from armature.meshes.mesh import tessellate
 from armature.models import car
-from armature.shapes import cube
-from armature.tree import Node, posed_parts, to_assembly, world_matrices_recursive
+from armature.solids.shapes import cube
 
 WHEELS = ["front_left_wheel", "front_right_wheel", "rear_left_wheel", "rear_right_wheel"]
 
@@ -32,7 +33,8 @@ def _openscad_wheels(distance):
     """Each wheel as OpenSCAD places it: OpenSCAD's own mesh of the wheel
     symbol times OpenSCAD's world matrix of the wheel's node (its CSG tree;
     tests/test_symbols.py holds that equal to OpenSCAD's render)."""
-    from armature import csg, symbols
+    from armature.exports import symbols
+    from armature.scad import csg
 
     frames = csg.node_frames("car", _pose(distance=distance))
     wheel = symbols.openscad_symbol("car", "wheel")

@@ -1,4 +1,4 @@
-"""armature.models.crowd and armature.scene: a stadium wave of humanoids,
+"""armature.models.crowd and armature.comparison.scene: a stadium wave of humanoids,
 compared symbol by symbol, node by node and instance pose by instance pose."""
 
 import itertools
@@ -6,9 +6,11 @@ import itertools
 import numpy as np
 import pytest
 
-from armature import compare, csg, figures, joints, layout, poses, scene
+from armature.comparison import compare, figures, scene
+from armature.hierarchy import joints, layout, poses
+from armature.hierarchy.tree import world_matrices_recursive
 from armature.models import crowd
-from armature.tree import world_matrices_recursive
+from armature.scad import csg
 
 from conftest import edit_once, scad_copy
 
@@ -67,7 +69,7 @@ def test_one_joint_of_one_figure_among_1000_off_on_one_side_is_found(tmp_path, m
 
 
 def _instances(raw):
-    from armature import symbols
+    from armature.exports import symbols
 
     pose = poses.validate("crowd", "three", raw, "<test>")
     root = crowd.build(pose)

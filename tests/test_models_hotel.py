@@ -17,10 +17,11 @@ import json
 import numpy as np
 import pytest
 
-from armature import models, paths, poses
-from armature.figures import PLACEMENT_FIGURE
+from armature import models, paths
+from armature.comparison.figures import PLACEMENT_FIGURE
+from armature.hierarchy import poses
+from armature.hierarchy.tree import world_matrices_recursive
 from armature.models import hotel
-from armature.tree import world_matrices_recursive
 
 from conftest import checkout_copy, cli_main, edit_once
 

@@ -4,10 +4,11 @@ their names (checked on the world matrices), and faults the comparison finds."""
 import numpy as np
 import pytest
 
-from armature import compare, frames, joints, poses
-from armature.mesh import tessellate
+from armature.comparison import compare
+from armature.hierarchy import frames, joints, poses
+from armature.hierarchy.tree import Node, posed_parts, world_matrices_recursive
+from armature.meshes.mesh import tessellate
 from armature.models import humanoid
-from armature.tree import Node, posed_parts, world_matrices_recursive
 
 
 def _worlds(pose_name):

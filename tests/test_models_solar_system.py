@@ -15,8 +15,12 @@ import json
 import numpy as np
 import pytest
 
-from armature import compare, csg, models, poses, symbols
-from armature.tree import world_matrices_recursive
+from armature import models
+from armature.comparison import compare
+from armature.exports import symbols
+from armature.hierarchy import poses
+from armature.hierarchy.tree import world_matrices_recursive
+from armature.scad import csg
 
 from conftest import checkout_copy, edit_once, run_in_copy
 

@@ -8,8 +8,10 @@ of scad/tray.scad alone fails the comparison on that cup alone."""
 
 import numpy as np
 
-from armature import animation, animation_frames, compare, models, poses
-from armature.tree import world_matrices_recursive
+from armature import models
+from armature.comparison import animation_frames, compare
+from armature.hierarchy import animation, poses
+from armature.hierarchy.tree import world_matrices_recursive
 
 from conftest import edit_once, scad_copy
 

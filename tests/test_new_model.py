@@ -51,7 +51,8 @@ def test_a_scene_may_take_another_size_in_the_whole_file_checks_and_the_suite_sa
     whole-file checks read a pose file of that size, every set, animations as
     they were; the suite says so in one line; a name that is no Scene
     parameter is refused. (The traffic given one here, in this process.)"""
-    from armature import animation, models, poses
+    from armature import models
+    from armature.hierarchy import animation, poses
 
     from conftest import suite_animation, suite_pose, suite_poses, suite_size, suite_size_line
 

@@ -1,8 +1,8 @@
-"""armature.openscad: the one strict runner (real OpenSCAD, real failures)."""
+"""armature.scad.openscad: the one strict runner (real OpenSCAD, real failures)."""
 
 import pytest
 
-from armature import openscad
+from armature.scad import openscad
 
 CUBE = "size = 10;\ncube(size);\n"
 
@@ -109,7 +109,7 @@ def test_unknown_output_format_is_refused(tmp_path):
 def test_hidden_and_shown_parameters_reach_both_engines(tmp_path, backend):
     """A Customizer parameter goes in the parameter set; a hidden one (``part``)
     as ``-D``, since OpenSCAD 2025 applies a set to shown parameters only."""
-    from armature import engine_choice
+    from armature.scad import engine_choice
 
     scad = _scad(
         tmp_path,

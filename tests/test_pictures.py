@@ -1,7 +1,7 @@
-"""armature.pictures: `make pictures` removes the pictures of poses that no
+"""armature.scad.pictures: `make pictures` removes the pictures of poses that no
 longer exist, and nothing else."""
 
-from armature import pictures
+from armature.scad import pictures
 
 from conftest import ROOT, run_cli
 
@@ -44,7 +44,7 @@ def test_the_command_renders_then_prunes(tmp_path):
     proc = run_cli("pictures", "--model", "robot_arm", "--out", str(tmp_path), "--size", "64x64", "--fps", "1")
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.splitlines()[-1] == f"removed {tmp_path / 'robot_arm-ghost.png'} (no such pose)"
-    from armature import animation, poses
+    from armature.hierarchy import animation, poses
 
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
         ["car-ghost.png", "notes.png"]
@@ -53,7 +53,7 @@ def test_the_command_renders_then_prunes(tmp_path):
     )
     from PIL import Image
 
-    from armature.preview import frame_times
+    from armature.scad.preview import frame_times
 
     for anim in animation.resolve_all("robot_arm").values():
         with Image.open(tmp_path / f"robot_arm-{anim.name}.gif") as gif:

@@ -1,4 +1,4 @@
-"""armature.posed (and the export paths it makes): a scene unioned instance pose by
+"""armature.meshes.posed (and the export paths it makes): a scene unioned instance pose by
 instance pose and streamed equals its union made whole; the 3MF of a large scene
 holds symbols once and parts as components; a cached export imports neither
 build123d nor trimesh."""
@@ -12,8 +12,12 @@ import numpy as np
 import pytest
 import trimesh
 
-from armature import csg, export, layout, models, posed, poses, symbols
-from armature.tree import world_matrices_recursive
+from armature import models
+from armature.exports import export, symbols
+from armature.hierarchy import layout, poses
+from armature.hierarchy.tree import world_matrices_recursive
+from armature.meshes import posed
+from armature.scad import csg
 
 from conftest import tool
 
@@ -29,7 +33,7 @@ the instance's frame a few facets differently from the world's (measured
 
 def _difference(a, b) -> float:
     """The symmetric difference (mm3) of two STL files' solids."""
-    from armature.surfaces import symmetric_difference
+    from armature.comparison.surfaces import symmetric_difference
 
     return symmetric_difference(trimesh.load_mesh(a), trimesh.load_mesh(b))
 
@@ -160,7 +164,7 @@ def _lib3mf_components(path) -> list[str]:
 
 
 def test_a_model_unioned_whole_beyond_the_limit_is_refused_by_name(monkeypatch, tmp_path):
-    from armature.poses import PoseError
+    from armature.hierarchy.poses import PoseError
 
     monkeypatch.setattr(export, "MAX_EXPORT_PARTS", 5)
     (job,) = export.plan("wave", "humanoid")
@@ -175,7 +179,7 @@ def test_an_export_whose_symbols_are_cached_imports_neither_build123d_nor_trimes
     build123d (2 to 4 s to import) nor trimesh (0.7 s)."""
     args = ["export", "humanoid", "wave", "--out", str(tmp_path / "first")]
     code = (
-        "import sys; from armature import cli; rc = cli.main(sys.argv[1:]); "
+        "import sys; from armature.cli import app; rc = app.main(sys.argv[1:]); "
         "print(rc, 'build123d' in sys.modules, 'trimesh' in sys.modules, file=sys.stderr)"
     )
     first = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True)

@@ -1,10 +1,11 @@
-"""armature.poses: pose files are read strictly; every refusal names file, set, key, value."""
+"""armature.hierarchy.poses: pose files are read strictly; every refusal names file, set, key, value."""
 
 import json
 
 import pytest
 
-from armature import paths, poses
+from armature import paths
+from armature.hierarchy import poses
 
 from conftest import pose_set, run_cli, snapshot
 
@@ -72,7 +73,7 @@ def test_every_pose_of_every_pose_file_is_valid():
 def test_a_set_saved_by_the_gui_is_read(pose_file):
     """The GUI writes every assignment before the first '{', as strings: the
     hidden ones and the dimensions too. They are accepted when unchanged."""
-    from armature import joints
+    from armature.hierarchy import joints
 
     body = {name: text.strip('"') for name, text in joints.fixed("robot_arm").items()}
     body.update(theta="12", phi="-15", psi="-50")

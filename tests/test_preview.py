@@ -1,9 +1,10 @@
-"""armature.preview: an animation as a GIF, rendered by the real OpenSCAD, assembled by Pillow."""
+"""armature.scad.preview: an animation as a GIF, rendered by the real OpenSCAD, assembled by Pillow."""
 
 import numpy as np
 from PIL import GifImagePlugin, Image
 
-from armature import animation, preview
+from armature.hierarchy import animation
+from armature.scad import preview
 
 from conftest import run_cli
 

@@ -19,8 +19,11 @@ import zlib
 import numpy as np
 import pytest
 
-from armature import compare, csg, joints, models, poses
-from armature.tree import world_matrices_recursive
+from armature import models
+from armature.comparison import compare
+from armature.hierarchy import joints, poses
+from armature.hierarchy.tree import world_matrices_recursive
+from armature.scad import csg
 
 from conftest import SEED, WIDE
 

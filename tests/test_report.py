@@ -1,4 +1,4 @@
-"""armature.report: a failed comparison shows where, in files a person and CI can read.
+"""armature.comparison.report: a failed comparison shows where, in files a person and CI can read.
 
 The fault is real: a copy of scad/ and poses/ whose robot arm has the elbow
 1 degree off in the .scad file alone (``rotate([0, psi + 1, 0])``), found by
@@ -20,7 +20,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from armature import compare, mismatch, models, report
+from armature import models
+from armature.comparison import compare, mismatch, report
 
 from conftest import ARMATURE, ROOT, cli_main, model_poses
 

@@ -1,4 +1,4 @@
-"""armature.step: FreeCAD 0.20 (the real freecadcmd) reads every model's STEP in
+"""armature.formats.step: FreeCAD 0.20 (the real freecadcmd) reads every model's STEP in
 every shipped pose and finds exactly the model's parts, by name, each with
 the volume of the kit's exact solid."""
 
@@ -10,10 +10,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from armature import models, poses
-from armature.frames import translate
-from armature.step import write_step
-from armature.tree import world_matrices_recursive
+from armature import models
+from armature.formats.step import write_step
+from armature.hierarchy import poses
+from armature.hierarchy.frames import translate
+from armature.hierarchy.tree import world_matrices_recursive
 
 from conftest import ROOT, WIDE, model_poses, run_cli, tool
 
@@ -109,7 +110,7 @@ def freecad_parts(objects, root, shared=None):
     one element, FreeCAD folds into its solid, which then takes the node's name
     ("Reduce number of objects", on by default). A scene's instance that
     shares another's compound symbol (``shared``,
-    :func:`armature.step.shared_instances`) holds, for each child part of
+    :func:`armature.formats.step.shared_instances`) holds, for each child part of
     that one, an App::Link to it: its own parts have no objects of their own.
 
     Raises:
@@ -166,7 +167,7 @@ def _check_freecad(objects, root):
     name, with its solid's volume; every shared instance (the STEP's
     compound symbols) a link to its pose's first instance's parts, with
     their volume, and posed as that one indeed (the Python tree)."""
-    from armature.step import shared_instances
+    from armature.formats.step import shared_instances
 
     shared = shared_instances(root)
     found, links = freecad_parts(objects, root, shared)
@@ -202,7 +203,7 @@ def test_a_scenes_instances_posed_alike_are_one_compound_symbol_in_the_step(free
     once and cars 1 to 9 as further uses of them, and FreeCAD shows each as
     a link to car0's chassis, with its volume. The check fails where the
     sharing is wrong: a car moved in the tree alone no longer matches."""
-    from armature.step import shared_instances
+    from armature.formats.step import shared_instances
 
     root = _tree(*SHARED_POSE)
     assert shared_instances(root) == {f"car{i}": "car0" for i in range(1, 10)}

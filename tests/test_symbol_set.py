@@ -1,6 +1,6 @@
 """The lecture's symbol set beyond boxes, cylinders, cones and spheres: tube,
 torus, geosphere and teapot, drawn by scad/lib/armature.scad and built by
-armature.shapes, compared mesh against mesh as a model's parts are
+armature.solids.shapes, compared mesh against mesh as a model's parts are
 (surfaces.compare_shape: both surface figures and the symmetric difference,
 each point held to its own face's tolerance). Each fault test changes ONE
 side and requires the samples of the face kind the fault is on to fail.
@@ -10,9 +10,12 @@ import numpy as np
 import pytest
 import trimesh
 
-from armature import figures, openscad, paths, polyhedra, shapes, surfaces
-from armature.engines import OpenSCADError
-from armature.mesh import read
+from armature import paths
+from armature.comparison import figures, surfaces
+from armature.meshes.mesh import read
+from armature.scad import openscad
+from armature.scad.engines import OpenSCADError
+from armature.solids import polyhedra, shapes
 
 LIB = paths.SCAD_DIR / "lib" / "armature.scad"
 

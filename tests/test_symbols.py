@@ -1,4 +1,4 @@
-"""armature.symbols: symbol meshes rendered once, placed by OpenSCAD's own matrices,
+"""armature.exports.symbols: symbol meshes rendered once, placed by OpenSCAD's own matrices,
 equal to OpenSCAD's own render of the whole model."""
 
 import shutil
@@ -7,8 +7,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from armature import models, openscad, posed, poses, surfaces, symbols
-from armature.mesh import read
+from armature import models
+from armature.comparison import surfaces
+from armature.exports import symbols
+from armature.hierarchy import poses
+from armature.meshes import posed
+from armature.meshes.mesh import read
+from armature.scad import openscad
 
 from conftest import ROOT, suite_pose
 
@@ -106,7 +111,8 @@ def test_the_build123d_symbol_is_the_node_solid_meshed_once(monkeypatch):
     """The cached mesh of a symbol is OCCT's mesh of a node's solid, placed
     by the Python tree's world matrix it lies on the posed part; a second call
     meshes nothing."""
-    from armature import faceting, mesh, tree
+    from armature.hierarchy import tree
+    from armature.meshes import faceting, mesh
 
     wheel = symbols.build123d_symbol("car", "wheel")
     root = models.get("car").build(poses.resolve("car", "reverse"))
@@ -130,7 +136,7 @@ def test_a_solids_faced_mesh_is_made_once_a_run_keyed_by_its_geometry(monkeypatc
     memory cleared, nothing is meshed; a solid of other geometry is meshed."""
     from build123d import Box
 
-    from armature import compare
+    from armature.comparison import compare
 
     monkeypatch.setenv("ARMATURE_CACHE", str(tmp_path / "cache"))
     first, _ = compare.symbol_mesh(Box(10, 20, 30))

@@ -1,9 +1,11 @@
-"""armature.table: the linear model table, from Python and from OpenSCAD's own tree."""
+"""armature.hierarchy.table: the linear model table, from Python and from OpenSCAD's own tree."""
 
 import numpy as np
 import pytest
 
-from armature import frames, poses, table
+from armature import models
+from armature.hierarchy import frames, poses, table
+from armature.scad import csg
 
 from conftest import model_poses
 
@@ -31,7 +33,7 @@ def test_decompose_refuses_a_degenerate_matrix():
 @pytest.mark.parametrize("model, pose_name", model_poses())
 def test_python_table_equals_openscads_row_by_row(model, pose_name):
     pose = poses.resolve(model, pose_name)
-    ours, theirs = table.python_table(model, pose), table.openscad_table(model, pose)
+    ours, theirs = table.of_tree(models.get(model).build(pose)), csg.table(model, pose)
     assert [(r.node, r.symbol) for r in ours] == [(r.node, r.symbol) for r in theirs]
     for a, b in zip(ours, theirs):
         np.testing.assert_allclose(a.scale, b.scale, atol=1e-4, err_msg=a.node)
@@ -40,7 +42,7 @@ def test_python_table_equals_openscads_row_by_row(model, pose_name):
 
 
 def test_format_has_the_lectures_columns():
-    text = table.format_table(table.python_table("robot_arm", poses.resolve("robot_arm", "wave")))
+    text = table.format_table(table.of_tree(models.get("robot_arm").build(poses.resolve("robot_arm", "wave"))))
     head = text.splitlines()[0]
     for column in ("symbol", "scale", "rotate", "translate"):
         assert column in head

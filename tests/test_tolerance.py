@@ -1,15 +1,15 @@
-"""armature.tolerance: a tolerance per face, and near curved edges only where they are."""
+"""armature.comparison.tolerance: a tolerance per face, and near curved edges only where they are."""
 
 import math
 
 import numpy as np
 import pytest
 
-from armature import faceting
-from armature.frames import translate
-from armature.mesh import tessellate_faces
-from armature.shapes import cube, cylinder, sphere, union
-from armature.tolerance import FILE_PRECISION, SHALLOW_ANGLE_CAP, surface_tolerance
+from armature.comparison.tolerance import FILE_PRECISION, SHALLOW_ANGLE_CAP, surface_tolerance
+from armature.hierarchy.frames import translate
+from armature.meshes import faceting
+from armature.meshes.mesh import tessellate_faces
+from armature.solids.shapes import cube, cylinder, sphere, union
 
 
 def _tolerance(shape):
@@ -70,7 +70,7 @@ def test_gap_volume_counts_curved_area_times_bound():
 
 
 def test_a_torus_is_held_to_its_tube_and_sweep_sagittas():
-    from armature.shapes import torus
+    from armature.solids.shapes import torus
 
     _, tol = _tolerance(torus(20, 4))
     (face,) = tol.faces
@@ -84,7 +84,7 @@ def test_a_torus_is_held_to_its_tube_and_sweep_sagittas():
 def test_a_cut_torus_zones_its_cut_and_keeps_its_kind():
     """The teapot's handle: a torus cut by a box has planes on its cut ends
     and a curved edge (zoned) where they meet the torus."""
-    from armature.shapes import intersection, torus
+    from armature.solids.shapes import intersection, torus
 
     _faced, tol = _tolerance(intersection(torus(20, 4), translate((-30, -30, -10)) * cube((40, 60, 20))))
     assert sorted({f.kind for f in tol.faces}) == ["plane", "torus"]
@@ -93,7 +93,7 @@ def test_a_cut_torus_zones_its_cut_and_keeps_its_kind():
 
 def test_a_geosphere_is_all_planes_held_to_the_precision():
     """The same polyhedron on both sides: 320 planes, no curved edge."""
-    from armature.shapes import geosphere
+    from armature.solids.shapes import geosphere
 
     _faced, tol = _tolerance(geosphere(10, 2))
     assert len(tol.faces) == 320 and {f.kind for f in tol.faces} == {"plane"}

@@ -1,11 +1,13 @@
-"""armature.tree: the model tree, both traversals, the assembly, OpenSCAD's own matrices."""
+"""armature.hierarchy.tree: the model tree, both traversals, the assembly, OpenSCAD's own matrices."""
 
 import numpy as np
 import pytest
 
-from armature import csg, joints, models, poses
-from armature.frames import matrix
-from armature.tree import Node, to_assembly, world_locations, world_matrices_recursive, world_matrices_stack
+from armature import models
+from armature.hierarchy import joints, poses
+from armature.hierarchy.frames import matrix
+from armature.hierarchy.tree import Node, to_assembly, world_locations, world_matrices_recursive, world_matrices_stack
+from armature.scad import csg
 
 from conftest import model_poses
 
@@ -76,7 +78,7 @@ def test_find_reports_a_missing_node():
 
 
 def test_stack_traversal_of_a_branching_tree():
-    from armature.frames import translate
+    from armature.hierarchy.frames import translate
 
     def leaf(n, x):
         return Node(n, translate((x, 0, 0)))
@@ -95,9 +97,9 @@ def test_stack_traversal_of_a_branching_tree():
 def test_a_node_whose_shape_is_a_bare_primitive_makes_an_assembly():
     """A shape function may return cylinder(...) itself (a build123d Cylinder, whose class
     takes dimensions): the assembly's instance of it is a Part of the same TShape."""
-    from armature import frames
-    from armature.shapes import cylinder, torus
-    from armature.tree import Node, to_assembly
+    from armature.hierarchy import frames
+    from armature.hierarchy.tree import Node, to_assembly
+    from armature.solids.shapes import cylinder, torus
 
     root = Node("plate", frames.IDENTITY, cylinder(1, 6), [Node("ring", frames.translate((0, 0, 2)), torus(5, 1))])
     assembly = to_assembly(root)
@@ -109,8 +111,8 @@ def test_an_instance_array_names_its_instances_and_prefixes_their_nodes():
     """``<symbol><i>`` by default (the traffic's car3), or the scene's own
     names (the hotel's room_3_07), each instance's nodes prefixed with its
     name; two instances of one name are refused, naming the scene."""
-    from armature.frames import translate
-    from armature.tree import instance_array
+    from armature.hierarchy.frames import translate
+    from armature.hierarchy.tree import instance_array
 
     def body(i, prefix):
         return Node(f"{prefix}seat", translate((0, 0, i)), children=[Node(f"{prefix}back", translate((0, 0, 1)))])

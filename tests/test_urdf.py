@@ -1,4 +1,4 @@
-"""armature.urdf: check_urdf accepts every model's URDF, yourdfpy's, MuJoCo's and
+"""armature.robots.urdf: check_urdf accepts every model's URDF, yourdfpy's, MuJoCo's and
 Pinocchio's forward kinematics put every link where the tree puts its node in
 every shipped pose, the joint limits are the Customizer's sliders, and every
 link's inertial is its exact solid's mass properties (and agrees with its mesh's)."""
@@ -13,8 +13,10 @@ import numpy as np
 import pytest
 import trimesh
 
-from armature import inertia, joints, models, poses, robot, tree, urdf
-from armature.joints import is_scene
+from armature import models
+from armature.hierarchy import joints, poses, tree
+from armature.hierarchy.joints import is_scene
+from armature.robots import inertia, robot, urdf
 
 from conftest import run_cli, tool
 

@@ -24,7 +24,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from armature import csg, joints, poses, symbols
+from armature.exports import symbols
+from armature.hierarchy import joints, poses
+from armature.scad import csg
 
 from conftest import ROOT, model_poses, tool
 

@@ -1,17 +1,20 @@
-"""armature.whole: the union of placed symbol meshes is OCCT's fuse, and keeps
+"""armature.comparison.whole: the union of placed symbol meshes is OCCT's fuse, and keeps
 each triangle's part, face and tolerance."""
 
 import numpy as np
 import pytest
 import trimesh
 
-from armature import compare, figures, models, poses, surfaces, symbols
-from armature.faceting import TESSELLATION_TOLERANCE
-from armature.mesh import surface_samples, tessellate
-from armature.shapes import cube, union
-from armature.tolerance import FILE_PRECISION, EdgeZone, SurfaceTolerance
-from armature.tree import posed_parts, world_matrices_recursive
-from armature.whole import PlacedSymbol, seam_zones, union_faced
+from armature import models
+from armature.comparison import compare, figures, surfaces
+from armature.comparison.tolerance import FILE_PRECISION, EdgeZone, SurfaceTolerance
+from armature.comparison.whole import PlacedSymbol, seam_zones, union_faced
+from armature.exports import symbols
+from armature.hierarchy import poses
+from armature.hierarchy.tree import posed_parts, world_matrices_recursive
+from armature.meshes.faceting import TESSELLATION_TOLERANCE
+from armature.meshes.mesh import surface_samples, tessellate
+from armature.solids.shapes import cube, union
 
 
 def _whole(model: str, pose_name: str):

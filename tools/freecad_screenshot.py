@@ -13,7 +13,7 @@ It unticks the one preference docs/freecad.md names ("Enable STEP Compound
 merge"), imports the STEP as File > Import does (``ImportGui.insert``),
 expands the tree, and grabs the screen (ImageMagick's ``import``). The
 torso's and head's ellipsoids are polyhedra of about 1700 planar faces (as
-OpenSCAD facets them, :func:`armature.shapes.ellipsoid`): in FreeCAD's
+OpenSCAD facets them, :func:`armature.solids.shapes.ellipsoid`): in FreeCAD's
 default "Flat Lines" every face's edges are drawn in black, which made the
 head a black ball; solids of more than :data:`MANY_FACES` faces are shown
 "Shaded" with their edges in their own colour, as a user would switch them.

@@ -2,6 +2,6 @@
 
 import sys
 
-from armature.cli import main
+from armature.cli.app import main
 
 sys.exit(main())

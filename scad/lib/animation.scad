@@ -1,6 +1,6 @@
 // LibFile: animation.scad
 //   Keyframed animation driven by OpenSCAD's $t: the interpolation of the
-//   kit's py/armature/animation.py, written out in OpenSCAD (the same
+//   kit's py/armature/hierarchy/animation.py, written out in OpenSCAD (the same
 //   formulas, in the same order, so both give the same numbers). The files in
 //   scad/animations/ (written by `make animations`) `use` it: each sets a
 //   model's joints from $t, and View > Animate in the GUI plays them.

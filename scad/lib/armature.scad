@@ -14,7 +14,7 @@
 // (see symbol_colour()).
 
 // Faceting. The Python side computes its comparison tolerance from the same
-// rule (py/armature/faceting.py); a test holds the two equal.
+// rule (py/armature/meshes/faceting.py); a test holds the two equal.
 $fn = 0;
 $fa = 6;
 $fs = 1;
@@ -248,7 +248,7 @@ module torus(r_maj, r_min) {
 //   triangle split into four `subdivisions` times at the midpoints of its
 //   edges pushed out onto the unit sphere, then scaled by `r`.
 //   20 * 4^subdivisions triangles, each [a, b, c] counter-clockwise seen from
-//   outside. py/armature/shapes.py builds the same points in the same order.
+//   outside. py/armature/solids/shapes.py builds the same points in the same order.
 // Arguments:
 //   r = radius of the sphere through every corner, mm.
 //   subdivisions = how many times each triangle is split (0: the icosahedron).

@@ -26,7 +26,7 @@
 
 The commands that run OpenSCAD (export, table --source openscad, render,
 pictures, compare) take ``--engine manifold|cgal``, as
-``ARMATURE_ENGINE`` does (:mod:`armature.engines`).
+``ARMATURE_ENGINE`` does (:mod:`armature.scad.engines`).
 
 Exit codes: 0 success; 1 ``compare`` found a mismatch; 2 refused input or a
 failed run (the one-line message names the file, the pose and the value).
@@ -41,7 +41,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import NoReturn
 
-from armature import models, poses
+from armature import models
+from armature.hierarchy import poses
 
 
 class _Parser(argparse.ArgumentParser):
@@ -335,8 +336,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
-    from armature import atomic, commands, engine_choice, openscad
-    from armature.openscad import OpenSCADError
+    from armature import atomic
+    from armature.cli import commands
+    from armature.scad import engine_choice, openscad
+    from armature.scad.openscad import OpenSCADError
 
     args = build_parser().parse_args(argv)
     for stream in (sys.stdout, sys.stderr):  # the tree's box drawing, under LANG=C too

@@ -12,11 +12,13 @@ import argparse
 import json
 import sys
 
-from armature import joints, models, poses
+from armature import models
+from armature.hierarchy import joints, poses
 
 
 def _cmd_preview(args: argparse.Namespace) -> int:
-    from armature import animation, preview
+    from armature.hierarchy import animation
+    from armature.scad import preview
 
     anim = animation.resolve(args.model, args.animation, args.poses)
     print(preview.write_gif(anim, args.out, args.fps, _size(args.size)))
@@ -24,7 +26,8 @@ def _cmd_preview(args: argparse.Namespace) -> int:
 
 
 def _cmd_gltf(args: argparse.Namespace) -> int:
-    from armature import gltf, paths
+    from armature import paths
+    from armature.formats import gltf
 
     pose = poses.resolve(args.model, args.pose, args.poses)
     out = args.out if args.out is not None else paths.EXPORTS_DIR
@@ -33,15 +36,15 @@ def _cmd_gltf(args: argparse.Namespace) -> int:
 
 
 def _cmd_scad_animations(args: argparse.Namespace) -> int:
-    from armature import animation_scad
+    from armature.scad import gui_animations
 
-    for path in animation_scad.write_all(args.out):
+    for path in gui_animations.write_all(args.out):
         print(path)
     return 0
 
 
 def _cmd_animations(args: argparse.Namespace) -> int:
-    from armature import animation
+    from armature.hierarchy import animation
 
     table = animation.resolve_all(args.model, args.poses)
     if args.json:
@@ -54,28 +57,29 @@ def _cmd_animations(args: argparse.Namespace) -> int:
 
 
 def _cmd_animate(args: argparse.Namespace) -> int:
-    from armature import animation
+    from armature.hierarchy import animation
 
     anim = animation.resolve(args.model, args.animation, args.poses)
     animation.sample_times(anim.duration, args.fps)  # a bad --fps is refused before build123d loads
     if args.scad is not None:
-        from armature import animation_scad
+        from armature.scad import gui_animations
 
-        print(animation_scad.write(anim, args.scad))
+        print(gui_animations.write(anim, args.scad))
         return 0
-    from armature import gltf, paths
+    from armature import paths
+    from armature.formats import gltf
 
     out = args.out if args.out is not None else paths.EXPORTS_DIR
     print(gltf.write_animation(anim, out / f"{anim.model}-{anim.name}.glb", args.fps))
     if not args.frames:
         return 0
-    from armature import animation_frames
+    from armature.comparison import animation_frames
 
     every = animation_frames.frames(anim, args.fps)
     for i, frame in enumerate(every, start=1):
         if sys.stderr.isatty():
             print(f"\rframe {i}/{len(every)}", end="", file=sys.stderr, flush=True)
-        from armature import export
+        from armature.exports import export
 
         for path in export.export(export.Plan(anim.model, frame.name, frame.pose, anim.path), out):
             print(path)
@@ -110,11 +114,11 @@ def _cmd_poses(args: argparse.Namespace) -> int:
     if args.write and args.from_fcstd is None:
         raise ValueError("--write takes the poses of --from FILE.FCStd")
     if args.from_fcstd is not None:
-        from armature import fcstd_poses
+        from armature.freecad import pose_sheet
 
-        table = fcstd_poses.read(args.model, args.from_fcstd)
+        table = pose_sheet.read(args.model, args.from_fcstd)
         if args.write:
-            print(f"wrote {fcstd_poses.merge(args.model, table, args.poses)}", file=sys.stderr)
+            print(f"wrote {pose_sheet.merge(args.model, table, args.poses)}", file=sys.stderr)
     else:
         table = poses.resolve_all(args.model, args.poses)
     if args.json:
@@ -126,7 +130,7 @@ def _cmd_poses(args: argparse.Namespace) -> int:
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
-    from armature import export
+    from armature.exports import export
 
     for job in export.plan(args.pose, args.model, args.poses):
         print(job.model)
@@ -134,7 +138,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 
 def _cmd_export(args: argparse.Namespace) -> int:
-    from armature import engine_choice, export
+    from armature.exports import export
+    from armature.scad import engine_choice
 
     formats = export.parse_formats(args.format)
     (job,) = export.plan(args.pose, args.model, args.poses)
@@ -147,7 +152,7 @@ def _cmd_export(args: argparse.Namespace) -> int:
 
 
 def _cmd_freecad(args: argparse.Namespace) -> int:
-    from armature import fcstd
+    from armature.freecad import fcstd
 
     for path in fcstd.write(args.model, args.out, args.poses):
         print(path)
@@ -155,21 +160,21 @@ def _cmd_freecad(args: argparse.Namespace) -> int:
 
 
 def _cmd_urdf(args: argparse.Namespace) -> int:
-    from armature import urdf
+    from armature.robots import urdf
 
     print(urdf.write(args.model, args.out))
     return 0
 
 
 def _cmd_mjcf(args: argparse.Namespace) -> int:
-    from armature import mjcf
+    from armature.robots import mjcf
 
     print(mjcf.write(args.model, args.out))
     return 0
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    from armature import simulate
+    from armature.robots import simulate
 
     print(
         simulate.format_report(
@@ -188,7 +193,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
 
 def _cmd_tree(args: argparse.Namespace) -> int:
-    from armature import tree
+    from armature.hierarchy import tree
 
     root = models.get(args.model).build(poses.resolve(args.model, args.pose, args.poses))
     if args.json:
@@ -199,10 +204,13 @@ def _cmd_tree(args: argparse.Namespace) -> int:
 
 
 def _cmd_table(args: argparse.Namespace) -> int:
-    from armature import table
+    from armature.hierarchy import table
+    from armature.scad import csg
 
     pose = poses.resolve(args.model, args.pose, args.poses)
-    rows = table.openscad_table(args.model, pose) if args.source == "openscad" else table.python_table(args.model, pose)
+    rows = (
+        csg.table(args.model, pose) if args.source == "openscad" else table.of_tree(models.get(args.model).build(pose))
+    )
     if args.json:
         print(json.dumps([r.as_dict() for r in rows], indent=2))
     else:
@@ -219,14 +227,15 @@ def _size(text: str) -> tuple[int, int]:
 
 
 def _cmd_render(args: argparse.Namespace) -> int:
-    from armature import pictures
+    from armature.scad import pictures
 
     print(pictures.render(args.model, args.pose, args.out, args.view, _size(args.size), args.poses))
     return 0
 
 
 def _cmd_pictures(args: argparse.Namespace) -> int:
-    from armature import animation, pictures, preview
+    from armature.hierarchy import animation
+    from armature.scad import pictures, preview
 
     animation.sample_times(1.0, args.fps)  # a bad --fps is refused before any picture
     chosen = [args.model] if args.model else list(models.names())
@@ -244,13 +253,13 @@ def _cmd_pictures(args: argparse.Namespace) -> int:
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
-    from armature import compare
+    from armature.comparison import compare
 
     names = [args.pose] if args.pose else poses.available(args.model, args.poses)
     if args.with_side == "freecad":
-        from armature import fcstd_compare
+        from armature.freecad import third_side
 
-        reports = fcstd_compare.compare_freecad(args.model, names, args.poses)
+        reports = third_side.compare_freecad(args.model, names, args.poses)
         print(
             json.dumps([r.as_dict() for r in reports], indent=2)
             if args.json
@@ -260,7 +269,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     whole = {"none": None}.get(args.whole, args.whole)  # "auto": compare_pose's own rule
     keep = args.report is not None
     if keep:
-        from armature import report
+        from armature.comparison import report
 
         report.check_folder(args.report)  # before the comparisons, which take a while
     reports = [compare.compare(args.model, n, poses_file=args.poses, whole=whole, keep_meshes=keep) for n in names]
@@ -275,7 +284,8 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 
 def _cmd_clean(args: argparse.Namespace) -> int:
-    from armature import clean, paths
+    from armature import paths
+    from armature.exports import clean
 
     folder = args.out if args.out is not None else paths.EXPORTS_DIR
     found = clean.clean(folder, dry_run=args.dry_run)
@@ -284,7 +294,7 @@ def _cmd_clean(args: argparse.Namespace) -> int:
 
 
 def _cmd_engines(args: argparse.Namespace) -> int:
-    from armature import engine_choice
+    from armature.scad import engine_choice
 
     data = engine_choice.report()
     print(json.dumps(data, indent=2) if args.json else engine_choice.format_report(data))

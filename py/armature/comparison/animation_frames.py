@@ -1,13 +1,13 @@
 """An animation's frames from both implementations, compared like poses.
 
 Frame i is the pose at ``i / fps`` seconds (and the last at the end), by
-:meth:`armature.animation.Animation.pose_at`: the same motion the glTF and
+:meth:`armature.hierarchy.animation.Animation.pose_at`: the same motion the glTF and
 the ``scad/animations/`` files carry. Each frame is a pose named
-``<animation>_f<iiii>``, exported like any pose (:func:`armature.export.export`:
+``<animation>_f<iiii>``, exported like any pose (:func:`armature.exports.export.export`:
 OpenSCAD's and build123d's STL and 3MF) and compared like any pose: every
 frame's world matrices (OpenSCAD's evaluated tree against the kit's tree),
 and the meshes of the first, the middle and the last frame
-(:func:`armature.compare.compare_pose`).
+(:func:`armature.comparison.compare.compare_pose`).
 
 For fault injection, the OpenSCAD side may play another animation than the
 build123d side (``openscad_animation``): one keyframe's time shifted on one
@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from armature import animation as _animation
-from armature.animation import Animation
+from armature.hierarchy import animation as _animation
+from armature.hierarchy.animation import Animation
 
 
 @dataclass(frozen=True)
@@ -55,12 +55,12 @@ def chosen(all_frames: list[Frame]) -> list[Frame]:
 
 
 def export_frames(anim: Animation, out_dir: Path | str, fps: float) -> list[Path]:
-    """Every frame's files from both implementations (as :func:`armature.export.export`).
+    """Every frame's files from both implementations (as :func:`armature.exports.export.export`).
 
     Returns:
         The files written, frame by frame.
     """
-    from armature import export
+    from armature.exports import export
 
     written: list[Path] = []
     for frame in frames(anim, fps):
@@ -76,8 +76,9 @@ def matrix_errors(anim: Animation, fps: float, openscad_animation: Animation | N
     Raises:
         ValueError: the two trees have other nodes.
     """
-    from armature import csg, models
-    from armature.tree import world_matrices_recursive
+    from armature import models
+    from armature.hierarchy.tree import world_matrices_recursive
+    from armature.scad import csg
 
     scad_anim = openscad_animation or anim
     build = models.get(anim.model).build
@@ -94,14 +95,14 @@ def matrix_errors(anim: Animation, fps: float, openscad_animation: Animation | N
 def compare_frames(
     anim: Animation, fps: float, openscad_animation: Animation | None = None, which: list[int] | None = None
 ) -> list:
-    """Mesh comparisons (:func:`armature.compare.compare_pose`) of the first,
+    """Mesh comparisons (:func:`armature.comparison.compare.compare_pose`) of the first,
     middle and last frame (or the frames ``which``), the whole against the
     union of OpenSCAD's parts.
 
     Returns:
-        One :class:`armature.compare.Report` per frame.
+        One :class:`armature.comparison.compare.Report` per frame.
     """
-    from armature import compare
+    from armature.comparison import compare
 
     scad_anim = openscad_animation or anim
     every = frames(anim, fps)

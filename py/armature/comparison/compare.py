@@ -5,22 +5,22 @@ build123d keeps the exact surface and OCCT meshes it within a deflection it
 reports. A part is a symbol (its shape in its own frame) placed by its
 node's world matrix, so a pose is compared as the lecture builds it:
 
-- each **symbol** once (:mod:`armature.symbols`: OpenSCAD renders the
+- each **symbol** once (:mod:`armature.exports.symbols`: OpenSCAD renders the
   shape module at the origin, cached by the content of its files; build123d
   meshes the node's solid), by the three figures below;
 - each **node's placement**: OpenSCAD's own world matrix (its CSG tree,
-  :mod:`armature.csg`) against the Python tree's, as the farthest any vertex
+  :mod:`armature.scad.csg`) against the Python tree's, as the farthest any vertex
   of the symbol lies between the two placements (``placement mm``, held to
   :data:`PLACEMENT_TOLERANCE`);
 - and the **whole** posed model, against OpenSCAD's own render of it or the
   union of its placed symbols, by the same three figures; build123d's whole
   is the union of its placed symbol meshes, each triangle keeping its part
-  and face (:mod:`armature.whole`), so each point keeps its face's
+  and face (:mod:`armature.comparison.whole`), so each point keeps its face's
   tolerance and the seams where parts cut each other are zoned as OCCT's
   fuse zoned them.
 
-The three figures of a shape are :mod:`armature.surfaces`'; the figures and
-reports themselves :mod:`armature.figures`.
+The three figures of a shape are :mod:`armature.comparison.surfaces`'; the figures and
+reports themselves :mod:`armature.comparison.figures`.
 
 Each figure can fail alone, which the tests prove: a small body in one mesh
 only fails one surface figure, an inside-out mesh only the volume one, a
@@ -44,18 +44,20 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from armature import models, openscad, poses
-from armature.figures import PLACEMENT_FIGURE, Figure, PartReport, Report, point
-from armature.mesh import FacedMesh, read, tessellate_faces
-from armature.surfaces import compare_faced, union_meshes
-from armature.tolerance import SurfaceTolerance, surface_tolerance
+from armature import models
+from armature.comparison.figures import PLACEMENT_FIGURE, Figure, PartReport, Report, point
+from armature.comparison.surfaces import compare_faced, union_meshes
+from armature.comparison.tolerance import SurfaceTolerance, surface_tolerance
+from armature.hierarchy import poses
+from armature.meshes.mesh import FacedMesh, read, tessellate_faces
+from armature.scad import openscad
 
 WORKERS = 2
 """OpenSCAD renders run this many at a time (the CI machine has 2 cores)."""
 
 WHOLE_SAMPLE_SPACING = 2.0
 """Sample spacing (mm) for the whole model, whose parts were each sampled at
-:data:`armature.mesh.SAMPLE_SPACING` already: the whole adds the union (the
+:data:`armature.meshes.mesh.SAMPLE_SPACING` already: the whole adds the union (the
 curves where parts cut each other), and every triangle of it is still
 sampled at its corners and along its longest edge."""
 
@@ -91,8 +93,8 @@ def compare_pose(
 
     Args:
         model: the model.
-        pose: every parameter -> value (:func:`armature.poses.resolve`, or
-            :func:`armature.poses.validate` for one made in code).
+        pose: every parameter -> value (:func:`armature.hierarchy.poses.resolve`, or
+            :func:`armature.hierarchy.poses.validate` for one made in code).
         label: the pose's name in the report.
         python_pose: values that the build123d side alone takes instead of the
             pose's (fault injection in the tests: one side's joint off).
@@ -102,7 +104,7 @@ def compare_pose(
             OpenSCAD's own render of it; ``"parts"``, against the union of
             OpenSCAD's placed symbol meshes (manifold3d, fast; a scene of
             instances apart instance pose by instance pose,
-            :mod:`armature.scene`); ``None``, not at all; ``"auto"`` (the
+            :mod:`armature.comparison.scene`); ``None``, not at all; ``"auto"`` (the
             default, as ``armature compare``): ``"parts"`` for a scene (a
             whole render of 100 figures against 100 figures' fine meshes
             took 168 s and 10 GB), ``"openscad"`` for a model.
@@ -117,12 +119,16 @@ def compare_pose(
     Raises:
         OpenSCADError: an OpenSCAD run failed.
     """
-    from armature import csg, layout, progress, scene, symbols
-    from armature.tree import world_matrices_recursive
-    from armature.whole import PlacedSymbol, union_faced
+    from armature import progress
+    from armature.comparison import scene
+    from armature.comparison.whole import PlacedSymbol, union_faced
+    from armature.exports import symbols
+    from armature.hierarchy import layout
+    from armature.hierarchy.tree import world_matrices_recursive
+    from armature.scad import csg
 
     if whole == "auto":
-        from armature import joints
+        from armature.hierarchy import joints
 
         whole = "parts" if joints.is_scene(model) else "openscad"
     if whole not in ("openscad", "parts", None):
@@ -212,23 +218,23 @@ def placement_tolerance(points: np.ndarray) -> float:
 
 _SYMBOLS: dict[tuple, tuple] = {}
 """(OpenSCAD symbol key, the build123d shape's id) -> (shape, PartReport):
-each symbol compared once a run in its own frame (:func:`armature.symbols.kept`,
+each symbol compared once a run in its own frame (:func:`armature.exports.symbols.kept`,
 keyed by OpenSCAD's files and the solid's geometry), looked up once a process."""
 
 _SYMBOL_MESHES: dict[int, tuple] = {}
 """The build123d shape's id -> (shape, FacedMesh, SurfaceTolerance, its
 geometry's digest): each symbol's solid meshed and bounded once a run
-(:func:`armature.symbols.kept`), looked up once a process."""
+(:func:`armature.exports.symbols.kept`), looked up once a process."""
 
 
 def symbol_mesh(shape) -> tuple[FacedMesh, SurfaceTolerance]:
     """A symbol's solid (its own frame) meshed face by face, and its tolerance
-    field; made once a run (:func:`armature.symbols.kept`, keyed by the
+    field; made once a run (:func:`armature.exports.symbols.kept`, keyed by the
     solid's geometry) and kept in the process (the models build a symbol's
     solid once, so every pose's nodes share it)."""
     hit = _SYMBOL_MESHES.get(id(shape))
     if hit is None or hit[0] is not shape:
-        from armature import symbols
+        from armature.exports import symbols
 
         def make() -> tuple[FacedMesh, SurfaceTolerance]:
             faced = tessellate_faces(shape)
@@ -248,7 +254,7 @@ def _symbol_report(scad_key: str, symbol: str, shape, scad_mesh: trimesh.Trimesh
     key = (scad_key, id(shape))
     hit = _SYMBOLS.get(key)
     if hit is None or hit[0] is not shape:
-        from armature import symbols
+        from armature.exports import symbols
 
         what = ("symbol report", symbol, scad_key, _SYMBOL_MESHES[id(shape)][3])
         hit = (shape, symbols.kept(what, lambda: compare_faced(symbol, scad_mesh, faced, tolerance)))

@@ -3,9 +3,9 @@
 A :class:`Figure` is one measured quantity held to its bound (a surface
 distance, a symmetric difference, a placement); a :class:`PartReport` holds
 one part's figures (or the whole model's), a :class:`Report` one model in one
-pose. The figures are made by :mod:`armature.surfaces` (a shape against a
-shape) and :mod:`armature.compare` (a posed model, part by part); the
-Markdown and JSON reports by :mod:`armature.report`.
+pose. The figures are made by :mod:`armature.comparison.surfaces` (a shape against a
+shape) and :mod:`armature.comparison.compare` (a posed model, part by part); the
+Markdown and JSON reports by :mod:`armature.comparison.report`.
 """
 
 from __future__ import annotations

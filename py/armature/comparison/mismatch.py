@@ -22,9 +22,9 @@ the offset and the part's longest axis (its extent and the offset both
 show). The eye is on the side where the worst point stands out of the part.
 
 A comparison must be made with ``keep_meshes=True``
-(:func:`armature.compare.compare_pose`) for its pictures.
+(:func:`armature.comparison.compare.compare_pose`) for its pictures.
 
-:mod:`armature.report` writes them beside its Markdown and JSON.
+:mod:`armature.comparison.report` writes them beside its Markdown and JSON.
 """
 
 from __future__ import annotations
@@ -37,8 +37,9 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from armature import atomic, openscad
-from armature.figures import Figure, PartReport, Report
+from armature import atomic
+from armature.comparison.figures import Figure, PartReport, Report
+from armature.scad import openscad
 
 COLOURS: dict[str, tuple[float, float, float]] = {
     "openscad": (0.96, 0.47, 0.05),
@@ -284,7 +285,7 @@ def _scene(
     meshes[1].export(folder / "build123d.stl")
     rgb = {k: _vec(v) for k, v in COLOURS.items()}
     lines = [
-        f"// {part}: OpenSCAD's mesh and build123d's, overlaid (written by armature.report)",
+        f"// {part}: OpenSCAD's mesh and build123d's, overlaid (written by armature.comparison.report)",
         "marker = 1;",
         "nudge = 0;",
         "show_rest = true;",

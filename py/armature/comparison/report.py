@@ -5,11 +5,11 @@
 - ``report.md``: per model and pose, the per-part table, the whole-model
   figures, pass or fail, a picture per part out of tolerance, and the engine
   and versions that made them (OpenSCAD, build123d, the kit);
-- ``report.json``: the same as data (:meth:`armature.figures.Report.as_dict`
+- ``report.json``: the same as data (:meth:`armature.comparison.figures.Report.as_dict`
   per comparison, and per picture its file, the worst point, the offset and
   the turn; the versions);
 - ``<model>-<pose>-<part>.png`` for every part out of tolerance, and for no
-  other: :mod:`armature.mismatch` draws it.
+  other: :mod:`armature.comparison.mismatch` draws it.
 """
 
 from __future__ import annotations
@@ -22,9 +22,10 @@ from collections.abc import Sequence
 from importlib import metadata
 from pathlib import Path
 
-from armature import atomic, openscad
-from armature.figures import Figure, PartReport, Report
-from armature.mismatch import Where, caption, locate, picture, picture_name
+from armature import atomic
+from armature.comparison.figures import Figure, PartReport, Report
+from armature.comparison.mismatch import Where, caption, locate, picture, picture_name
+from armature.scad import openscad
 
 
 def engine() -> dict[str, str]:

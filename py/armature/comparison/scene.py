@@ -15,10 +15,10 @@ many are posed alike. So (:func:`compare_instances`):
   same symbols at the same matrices, on the Python side, to 1e-6 mm) have
   one whole: each such **instance pose** is compared once, in the instance's
   frame (OpenSCAD's symbols placed by OpenSCAD's matrices, against
-  build123d's union of its placed symbols: :func:`armature.surfaces.compare_faced`),
+  build123d's union of its placed symbols: :func:`armature.comparison.surfaces.compare_faced`),
   and its symmetric difference counted as often as the pose occurs;
 - that every instance of a pose is placed as the Python tree places it,
-  node by node, is each node's placement figure (:mod:`armature.compare`),
+  node by node, is each node's placement figure (:mod:`armature.comparison.compare`),
   which names the node: one joint of one figure among a thousand off on one
   side fails it.
 
@@ -33,16 +33,16 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from armature.figures import SURFACE_FIGURES, VOLUME_FIGURE, Figure, PartReport, point
-from armature.layout import InstancePose, boxes_apart, instance_boxes
-from armature.surfaces import compare_faced, union_meshes
+from armature.comparison.figures import SURFACE_FIGURES, VOLUME_FIGURE, Figure, PartReport, point
+from armature.comparison.surfaces import compare_faced, union_meshes
+from armature.hierarchy.layout import InstancePose, boxes_apart, instance_boxes
 
 if TYPE_CHECKING:
     import trimesh
 
-    from armature.mesh import FacedMesh
-    from armature.tolerance import SurfaceTolerance
-    from armature.tree import Node
+    from armature.comparison.tolerance import SurfaceTolerance
+    from armature.hierarchy.tree import Node
+    from armature.meshes.mesh import FacedMesh
 
 
 def compare_instances(
@@ -57,7 +57,7 @@ def compare_instances(
     """The whole of a scene of instances, pose by pose (see the module).
 
     Args:
-        poses_: :func:`armature.layout.instance_poses`.
+        poses_: :func:`armature.hierarchy.layout.instance_poses`.
         root: the scene's tree.
         py_world: node name -> (4, 4) float, the Python tree's world matrices.
         scad_world: node name -> (4, 4) float, OpenSCAD's (its CSG tree),
@@ -67,12 +67,12 @@ def compare_instances(
         spacing: the sample spacing, mm.
 
     Returns:
-        The :class:`armature.figures.PartReport` named ``"whole (by instance
+        The :class:`armature.comparison.figures.PartReport` named ``"whole (by instance
         pose)"``, or ``None`` when two instances' boxes meet (compare the
         scene as one union then).
     """
-    from armature.symbols import place
-    from armature.whole import PlacedSymbol, union_faced
+    from armature.comparison.whole import PlacedSymbol, union_faced
+    from armature.exports.symbols import place
 
     py_boxes = instance_boxes(root, py_world, lambda n: py_mesh(n.name)[0].mesh.bounds)
     scad_boxes = instance_boxes(root, scad_world, lambda n: scad_mesh(n.name).bounds)

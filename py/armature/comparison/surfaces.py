@@ -3,8 +3,8 @@
 The three figures of a shape (:func:`compare_faced`, :func:`compare_shape`):
 
 - **surface openscad->build123d**: points spread over every triangle of
-  OpenSCAD's mesh, at most :data:`armature.mesh.SAMPLE_SPACING` apart
-  (corners included, :func:`armature.mesh.surface_samples`), each at its
+  OpenSCAD's mesh, at most :data:`armature.meshes.mesh.SAMPLE_SPACING` apart
+  (corners included, :func:`armature.meshes.mesh.surface_samples`), each at its
   exact distance from build123d's mesh, held to the tolerance of the
   build123d face nearest it;
 - **surface build123d->openscad**: the same, the other way, each point held
@@ -12,7 +12,7 @@ The three figures of a shape (:func:`compare_faced`, :func:`compare_shape`):
 - **symmetric difference mm3**: the volume in one solid and not in the
   other (manifold3d), held to the faces' gap volume.
 
-A face's tolerance is its own (:mod:`armature.tolerance`): a plane the
+A face's tolerance is its own (:mod:`armature.comparison.tolerance`): a plane the
 files' precision (0.002 mm), a curved face its faceting bound plus OCCT's
 deflection, and a band along each curved edge (a rim, or the curve where two
 parts or primitives cut each other) the bound of that edge. A figure's value
@@ -23,8 +23,8 @@ its walls far from the other surface, and the other's samples over its
 opening far from any surface: both surface figures see it.
 
 Each is held point by point to the tolerance of its face
-(:mod:`armature.tolerance`). The posed model's driver, part by part and
-whole, is :mod:`armature.compare`.
+(:mod:`armature.comparison.tolerance`). The posed model's driver, part by part and
+whole, is :mod:`armature.comparison.compare`.
 """
 
 from __future__ import annotations
@@ -34,9 +34,9 @@ import math
 import numpy as np
 import trimesh
 
-from armature.figures import SURFACE_FIGURES, VOLUME_FIGURE, Figure, KindRow, PartReport, point
-from armature.mesh import SAMPLE_SPACING, FacedMesh, surface_samples, tessellate_faces
-from armature.tolerance import SurfaceTolerance, surface_tolerance
+from armature.comparison.figures import SURFACE_FIGURES, VOLUME_FIGURE, Figure, KindRow, PartReport, point
+from armature.comparison.tolerance import SurfaceTolerance, surface_tolerance
+from armature.meshes.mesh import SAMPLE_SPACING, FacedMesh, surface_samples, tessellate_faces
 
 
 def point_distances(points: np.ndarray, mesh: trimesh.Trimesh) -> tuple[np.ndarray, np.ndarray]:
@@ -67,12 +67,12 @@ def vertex_distances(points: np.ndarray, mesh: trimesh.Trimesh) -> np.ndarray:
 
 def union_meshes(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
     """The union of closed meshes as one solid (manifold3d,
-    :func:`armature.posed.union`), as a trimesh with its vertices merged.
+    :func:`armature.meshes.posed.union`), as a trimesh with its vertices merged.
 
     Raises:
         ValueError: a mesh that is not a closed manifold.
     """
-    from armature import posed
+    from armature.meshes import posed
 
     out = posed.union([posed.Mesh(np.asarray(m.vertices), np.asarray(m.faces)) for m in meshes])
     return trimesh.Trimesh(out.vertices, out.faces, process=True)
@@ -81,7 +81,7 @@ def union_meshes(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
 def symmetric_difference(a: trimesh.Trimesh, b: trimesh.Trimesh) -> float:
     """The volume (mm3) in one closed mesh and not in the other; NaN when
     either is not a closed, outward-facing solid (a mismatch by itself)."""
-    from armature.posed import solid
+    from armature.meshes.posed import solid
 
     (sa, _), (sb, _) = solid(a), solid(b)
     if sa is None or sb is None:
@@ -130,8 +130,8 @@ def compare_faced(
         name: the part's name (or ``"whole"``).
         scad_mesh: OpenSCAD's mesh, world coordinates.
         faced: build123d's mesh of the shape, triangles labelled by face.
-        tolerance: the shape's :class:`~armature.tolerance.SurfaceTolerance`.
-        spacing: the sample spacing, mm (:func:`armature.mesh.surface_samples`).
+        tolerance: the shape's :class:`~armature.comparison.tolerance.SurfaceTolerance`.
+        spacing: the sample spacing, mm (:func:`armature.meshes.mesh.surface_samples`).
 
     Returns:
         The :class:`PartReport`: both surface figures and the symmetric difference.

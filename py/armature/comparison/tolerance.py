@@ -8,10 +8,10 @@ of a build123d shape (:func:`surface_tolerance`, once the shape is meshed):
 
 - a **plane** is held to :data:`FILE_PRECISION` (float32 files, OpenSCAD's
   rounding): both implementations put a flat face in the same place;
-- a **curved face** to its own faceting bound (:mod:`armature.faceting`:
+- a **curved face** to its own faceting bound (:mod:`armature.meshes.faceting`:
   the sagitta of a cylinder's or cone's largest radius with OpenSCAD's own
   fragment count, twice a sphere's, a torus's tube and sweep sagittas
-  (:func:`armature.faceting.torus_bound`); other surfaces by their size) plus the
+  (:func:`armature.meshes.faceting.torus_bound`); other surfaces by their size) plus the
   deflection OCCT reports for its triangulation, plus the precision;
 - **near a curved edge**: an edge with a curved face on at least one side
   (a cylinder's rim on its cap, the line where a plane cuts a cylinder, the
@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from armature import faceting
+from armature.meshes import faceting
 
 FILE_PRECISION = 2e-3
 """Allowance (mm) for float32 vertices and OpenSCAD's rounding: what a plane
@@ -55,7 +55,7 @@ class FaceTolerance:
     """The bound of one face of a build123d shape.
 
     Attributes:
-        index: the face's index in :func:`armature.mesh.faces_of` order.
+        index: the face's index in :func:`armature.meshes.mesh.faces_of` order.
         kind: ``plane`` (a polyhedron's faces too: the geosphere, the
             ellipsoid), ``cylinder``, ``cone``, ``sphere``, ``torus`` or
             ``curved`` (any other surface).
@@ -177,7 +177,7 @@ def _face_bound(face, kind: int) -> tuple[str, float]:
     from OCP.BRepAdaptor import BRepAdaptor_Surface
     from OCP.GeomAbs import GeomAbs_Cone, GeomAbs_Cylinder, GeomAbs_Plane, GeomAbs_Sphere, GeomAbs_Torus
 
-    from armature.mesh import face_triangulation
+    from armature.meshes.mesh import face_triangulation
 
     if kind == GeomAbs_Plane:
         return "plane", 0.0
@@ -253,8 +253,8 @@ def surface_tolerance(shape, faced) -> SurfaceTolerance:
 
     Args:
         shape: a solid (or compound); faces are indexed in
-            :func:`armature.mesh.faces_of` order.
-        faced: its :func:`armature.mesh.tessellate_faces` (the faces' areas
+            :func:`armature.meshes.mesh.faces_of` order.
+        faced: its :func:`armature.meshes.mesh.tessellate_faces` (the faces' areas
             are read from it: far faster than OCCT's exact areas for the
             ellipsoids' thousand facets, and as good for a volume bound).
 
@@ -271,7 +271,7 @@ def surface_tolerance(shape, faced) -> SurfaceTolerance:
     from OCP.TopExp import TopExp
     from OCP.TopoDS import TopoDS
 
-    from armature.mesh import faces_of
+    from armature.meshes.mesh import faces_of
 
     faces = faces_of(shape)
     face_map = TopTools_IndexedMapOfShape()

@@ -2,11 +2,11 @@
 
 build123d's whole used to be OCCT's fuse of the placed solids, meshed: 4.5 s
 a humanoid pose, 30 s for fifty cars. Here each symbol's faced mesh
-(:class:`armature.mesh.FacedMesh`, meshed once per symbol) is placed by its
+(:class:`armature.meshes.mesh.FacedMesh`, meshed once per symbol) is placed by its
 node's world matrix, and the placed meshes are unioned by manifold3d, which
 carries each triangle's face id through the boolean. So every triangle of
 the union still knows its part and its face, and the union's tolerance field
-(:class:`armature.tolerance.SurfaceTolerance`) is made of the placed
+(:class:`armature.comparison.tolerance.SurfaceTolerance`) is made of the placed
 symbols' fields:
 
 - each face keeps its own bound (a plane the precision, a curved face its
@@ -16,7 +16,7 @@ symbols' fields:
   side (the curve where a forearm enters a hand, a link sits on a plate):
   OCCT's fuse made these curves edges of the fused solid and zoned them;
   here they are the union's mesh edges between triangles of two parts, and
-  each is zoned by the same rule (:func:`armature.tolerance.edge_tolerance`:
+  each is zoned by the same rule (:func:`armature.comparison.tolerance.edge_tolerance`:
   the two faces' bounds, widened by the angle between them). Two planes
   meeting need no zone.
 
@@ -33,8 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 import trimesh
 
-from armature.mesh import FacedMesh
-from armature.tolerance import (
+from armature.comparison.tolerance import (
     EdgeZone,
     FaceTolerance,
     SurfaceTolerance,
@@ -43,6 +42,7 @@ from armature.tolerance import (
     edge_spacing,
     edge_tolerance,
 )
+from armature.meshes.mesh import FacedMesh
 
 
 @dataclass(frozen=True)
@@ -51,8 +51,8 @@ class PlacedSymbol:
 
     Attributes:
         name: the node.
-        faced: the symbol's :class:`~armature.mesh.FacedMesh`, symbol frame.
-        tolerance: the symbol's :class:`~armature.tolerance.SurfaceTolerance`.
+        faced: the symbol's :class:`~armature.meshes.mesh.FacedMesh`, symbol frame.
+        tolerance: the symbol's :class:`~armature.comparison.tolerance.SurfaceTolerance`.
         matrix: (4, 4) float, the node's world matrix.
     """
 
@@ -164,7 +164,7 @@ def seam_zones(mesh: trimesh.Trimesh, face_index: np.ndarray, part: np.ndarray, 
         bound: (f,) float, each face's bound (mm; 0 for a plane).
 
     Returns:
-        The :class:`~armature.tolerance.EdgeZone` of every seam edge with a
+        The :class:`~armature.comparison.tolerance.EdgeZone` of every seam edge with a
         curved face on at least one side: points along the edge at the edge
         rule's spacing, each with the edge's tolerance and reach.
     """

@@ -7,13 +7,13 @@ folder itself (never below it) only when its name is one the kit makes:
 
 - an export, ``<model>-<pose>-<implementation>.<ext>``: ``model`` one of the
   kit's models (``scad/<model>.scad``), ``pose`` a pose name (letters,
-  digits, ``_``: :data:`armature.poses.SET_NAME`), ``implementation`` one of
+  digits, ``_``: :data:`armature.hierarchy.poses.SET_NAME`), ``implementation`` one of
   :data:`IMPLEMENTATIONS`, ``ext`` one of :data:`EXTENSIONS`; a regular file
   (a link or a folder of that name is not the kit's);
 - a glTF, ``<model>-<name>.glb``: a pose's (``export --format glb``,
   ``armature gltf``) or an animation's (``armature animate``);
 - a FreeCAD document of ``armature freecad``, ``<model>.FCStd`` or a
-  scene's ``<model>-count<N>.FCStd`` (:mod:`armature.fcstd`);
+  scene's ``<model>-count<N>.FCStd`` (:mod:`armature.freecad.fcstd`);
 - a temporary of :func:`armature.atomic.target` left by a killed run,
   ``.<export stem>.<random>.tmp.<ext>``;
 - a work folder of :func:`armature.atomic.batch`, ``.armature-<pid>-<random>``,
@@ -23,7 +23,7 @@ Everything else stays: ``notes.txt``, ``sub/`` and all below it,
 ``spaceship-wave-openscad.stl`` (no such model), ``robot_arm-wave-openscad.stl.bak``,
 the ``.gitignore`` and ``README.md`` of ``exports/``.
 
-The names are listed here, not imported from :mod:`armature.export` (which
+The names are listed here, not imported from :mod:`armature.exports.export` (which
 loads numpy), so that ``make clean`` runs on the system's Python without the
 virtualenv; ``tests/test_clean.py`` holds the two lists together. The glTF
 (``<model>-<pose>.glb`` of ``export --format glb`` and ``armature gltf``,
@@ -46,7 +46,7 @@ EXTENSIONS: tuple[str, ...] = ("stl", "3mf", "step", "glb")
 """The extensions of the kit's exports: every one of ``export.FORMATS``, and
 the STEP and binary glTF the kit's planned exporters write."""
 
-_NAME = r"[A-Za-z0-9_]+"  # armature.poses.SET_NAME, without the anchors
+_NAME = r"[A-Za-z0-9_]+"  # armature.hierarchy.poses.SET_NAME, without the anchors
 _RANDOM = r"[A-Za-z0-9_]+"  # tempfile's random part (8 characters of [a-z0-9_])
 
 

@@ -3,7 +3,7 @@
 For a model and a pose, ``<model>-<pose>-<implementation>.<ext>``:
 
 Every mesh is made of the model's symbols, as the lecture draws a scene: each
-symbol meshed once (cached, :mod:`armature.symbols`), each node's mesh that
+symbol meshed once (cached, :mod:`armature.exports.symbols`), each node's mesh that
 symbol placed by the node's world matrix, so a pose edit costs one CSG
 evaluation and one mesh union:
 
@@ -23,21 +23,21 @@ evaluation and one mesh union:
 - ``-build123d.3mf``: one named, coloured object per part (the part names of
   the .scad file).
 - ``-build123d.step``: the exact solids as an assembly nested as the tree
-  (:mod:`armature.step`); only with ``formats`` naming ``step``.
-- ``<model>-<pose>.glb``: the tree as a still binary glTF (:mod:`armature.gltf`,
+  (:mod:`armature.formats.step`); only with ``formats`` naming ``step``.
+- ``<model>-<pose>.glb``: the tree as a still binary glTF (:mod:`armature.formats.gltf`,
   as ``armature gltf`` writes it); only with ``formats`` naming ``glb``.
 
 ``formats`` picks the extensions (default STL and 3MF); OpenSCAD writes no
 STEP. The pose is checked before anything runs, and every file is written to
 a temporary beside it and renamed into place, so a refused pose or a failed
 run leaves ``exports/`` as it was. Every mesh file is in canonical form
-(:mod:`armature.canonical`): the same pose gives the same bytes.
+(:mod:`armature.meshes.canonical`): the same pose gives the same bytes.
 
-The meshes are made on plain arrays by :mod:`armature.posed`: a scene of
+The meshes are made on plain arrays by :mod:`armature.meshes.posed`: a scene of
 instances apart is unioned once per instance pose and its STL streamed
 instance by instance (the stadium's 1000 figures in 10 s and 90 MB); a 3MF
 of more than :data:`MESH_PARTS` parts holds each symbol once and its parts
-as components (:mod:`armature.threemf`). With every symbol mesh cached, an
+as components (:mod:`armature.formats.threemf`). With every symbol mesh cached, an
 export imports neither build123d nor trimesh.
 """
 
@@ -49,13 +49,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from armature import atomic, canonical, models, paths, poses
+from armature import atomic, models, paths
+from armature.hierarchy import poses
+from armature.meshes import canonical
 
 if TYPE_CHECKING:
     import numpy as np
 
-    from armature.posed import Mesh
-    from armature.tree import Node
+    from armature.hierarchy.tree import Node
+    from armature.meshes.posed import Mesh
 
 IMPLEMENTATIONS = ("openscad", "build123d")
 FORMATS = ("stl", "3mf", "step", "glb")
@@ -63,7 +65,7 @@ FORMATS = ("stl", "3mf", "step", "glb")
 EXPORT_DEFLECTION = (0.1, 0.25)
 """(linear mm, angular radians) of OCCT's mesh of build123d's exports by
 default: the exports' own tessellation, coarser than the comparison's
-(:data:`armature.faceting.TESSELLATION_TOLERANCE`, 0.02 mm and 0.1 rad, which
+(:data:`armature.meshes.faceting.TESSELLATION_TOLERANCE`, 0.02 mm and 0.1 rad, which
 the comparison keeps). Every facet is within 0.1 mm of the exact surface; a
 humanoid is 20,744 triangles, 1.56 times OpenSCAD's 13,324 (0.02 mm: 69,342),
 a robot arm 0.82 times, a car 0.99 times: within twice OpenSCAD's
@@ -90,7 +92,7 @@ def deflection(linear: float | None) -> tuple[float, float]:
     (:data:`EXPORT_DEFLECTION`) for ``None``; one at least as coarse takes
     :data:`COARSE_ANGULAR` with it, a finer one the comparison's angle (so
     ``--deflection 0.02`` is the comparison's own mesh)."""
-    from armature.faceting import ANGULAR_TOLERANCE
+    from armature.meshes.faceting import ANGULAR_TOLERANCE
 
     if linear is None:
         return EXPORT_DEFLECTION
@@ -101,7 +103,7 @@ DEFAULT_FORMATS = ("stl", "3mf")
 """What ``armature export`` and ``make export`` write unless told otherwise."""
 MAKES = {"openscad": ("stl", "3mf"), "build123d": ("stl", "3mf", "step", "glb")}
 """The formats each implementation writes (the glTF is the kit's tree with
-build123d's meshes, :mod:`armature.gltf`)."""
+build123d's meshes, :mod:`armature.formats.gltf`)."""
 
 
 def export_name(model: str, pose: str, implementation: str, ext: str) -> str:
@@ -191,16 +193,17 @@ def export_openscad(
 
     Each node's mesh is OpenSCAD's own mesh of the node's symbol (its shape
     module rendered alone at the origin, once, cached:
-    :func:`armature.symbols.openscad_symbol`) placed by OpenSCAD's own world
+    :func:`armature.exports.symbols.openscad_symbol`) placed by OpenSCAD's own world
     matrix of the node (its CSG tree, one evaluation): the STL is their
-    union (manifold3d; a scene's by instance pose, :mod:`armature.posed`),
+    union (manifold3d; a scene's by instance pose, :mod:`armature.meshes.posed`),
     the 3MF one object per node, named and coloured as the node of the
     Python tree of the same name (the comparison holds the names equal).
     tests/test_symbols.py holds the union equal to OpenSCAD's render of the
     whole model, for every model. ``root`` is the posed tree (built here
     when not given; no solid is built).
     """
-    from armature import csg, symbols
+    from armature.exports import symbols
+    from armature.scad import csg
 
     root = root if root is not None else models.get(job.model).build(job.pose)
     world = {name: f.matrix for name, f in csg.node_frames(job.model, job.pose).items()}
@@ -212,14 +215,14 @@ MESH_PARTS = 200
 """The most parts a 3MF holds as one mesh object each (placed in the world):
 every model, a traffic scene of 30 cars (150 parts), 20 figures of a crowd.
 A larger scene's 3MF holds each symbol's mesh once and each part as a
-components object that places it (:func:`armature.threemf.write_components`):
+components object that places it (:func:`armature.formats.threemf.write_components`):
 100 figures' 3MF of meshes took 7 s to write and squeeze (1.3 million
 triangles of XML), the stadium's would be 13.7 million; as components they
 are 11 meshes and 1000 (10,000) small objects."""
 
 MAX_EXPORT_PARTS = 2000
 """The most parts an export unions whole. A scene of instances whose boxes
-are apart is unioned instance pose by instance pose (:mod:`armature.posed`)
+are apart is unioned instance pose by instance pose (:mod:`armature.meshes.posed`)
 at any size; the stadium's 10,000 parts unioned whole passed 8.7 GB of
 memory, unfinished, so a larger model or scene whose instances meet is
 refused."""
@@ -240,10 +243,13 @@ def _write_meshes(
 
     Args:
         world: node name -> (4, 4) float, this implementation's world matrices.
-        symbol_mesh: symbol -> :class:`armature.posed.Mesh` in its own frame.
+        symbol_mesh: symbol -> :class:`armature.meshes.posed.Mesh` in its own frame.
     """
-    from armature import layout, posed, progress, threemf
+    from armature import progress
     from armature.atomic import target as atomic_target
+    from armature.formats import threemf
+    from armature.hierarchy import layout
+    from armature.meshes import posed
 
     mesh = posed.cleaned(symbol_mesh)
     drawn = [n for n in root.walk() if n.drawn]
@@ -281,7 +287,7 @@ def _write_meshes(
                     {(n.symbol, n.color): mesh(n.symbol) for n in drawn},
                     [(n.name, (n.symbol, n.color), world[n.name]) for n in drawn],
                 )
-        canonical.rewrite(three_mf, meshes=False)  # meshes and STL are canonical as written (armature.posed)
+        canonical.rewrite(three_mf, meshes=False)  # meshes and STL are canonical as written (armature.meshes.posed)
         written.append(three_mf)
     return written
 
@@ -299,7 +305,7 @@ def export_build123d(
 
     The meshes are made as OpenSCAD's are: each symbol's solid meshed once
     by OCCT at ``deflection`` (:data:`EXPORT_DEFLECTION`;
-    :func:`armature.symbols.build123d_symbol`, cached; every vertex on the
+    :func:`armature.exports.symbols.build123d_symbol`, cached; every vertex on the
     exact surface), placed by the Python tree's world matrix of each node;
     the STL is their union (manifold3d, a scene's by instance pose: OCCT's
     fuse of the solids to within the deflection, tests/test_export.py), the
@@ -311,8 +317,8 @@ def export_build123d(
     raises to stop the work there (default :func:`armature.atomic.check`: a
     signal; :func:`export` adds OpenSCAD's side having failed).
     """
-    from armature import symbols
-    from armature.tree import world_matrices_recursive
+    from armature.exports import symbols
+    from armature.hierarchy.tree import world_matrices_recursive
 
     root = root if root is not None else models.get(job.model).build(job.pose)
     world = world_matrices_recursive(root)
@@ -329,12 +335,12 @@ def export_build123d(
             lambda s: _after(checkpoint, symbols.build123d_mesh, job.model, s, root, deflection),
         )
     if "step" in formats:
-        from armature.step import write_step
+        from armature.formats.step import write_step
 
         checkpoint()
         written.append(write_step(root, out_dir / export_name(job.model, job.pose_name, "build123d", "step")))
     if "glb" in formats:
-        from armature import gltf
+        from armature.formats import gltf
 
         written.append(gltf.write_pose(job.model, job.pose, out_dir / export_name(job.model, job.pose_name, "", "glb")))
     return written

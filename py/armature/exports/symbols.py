@@ -12,11 +12,11 @@ node's frame. So each symbol is meshed once and cached:
 
 A posed model is then each node's symbol mesh times the node's world matrix
 (on the OpenSCAD side OpenSCAD's own, read from its CSG tree:
-:func:`armature.csg.node_frames`), unioned as meshes with manifold3d, the
+:func:`armature.scad.csg.node_frames`), unioned as meshes with manifold3d, the
 library OpenSCAD's Manifold backend is built on: a pose edit costs one CSG
 evaluation and one mesh union.
 
-Cached symbol meshes live in ``<cache>/symbols/`` (:func:`armature.engines.cache_dir`,
+Cached symbol meshes live in ``<cache>/symbols/`` (:func:`armature.scad.engines.cache_dir`,
 outside ``exports/``), keyed by the content of every file the symbol comes
 from (the model's .scad and what it includes and uses, recursively; the
 Python package's model and shape modules on the build123d side), the
@@ -42,9 +42,11 @@ from typing import TYPE_CHECKING, TypeVar
 
 import numpy as np
 
-from armature import engine_choice, engines, faceting, models, openscad
-from armature.csg import Frame
-from armature.posed import Mesh
+from armature import models
+from armature.meshes import faceting
+from armature.meshes.posed import Mesh
+from armature.scad import engine_choice, engines, openscad
+from armature.scad.csg import Frame
 
 if TYPE_CHECKING:  # trimesh takes 0.7 s to import: an export whose symbols are cached needs none
     import trimesh
@@ -57,7 +59,7 @@ WORKERS = 2
 
 Instance = Frame
 """One node placed: its name, the symbol it instances and its world matrix
-(OpenSCAD's, from its CSG tree: :class:`armature.csg.Frame`)."""
+(OpenSCAD's, from its CSG tree: :class:`armature.scad.csg.Frame`)."""
 
 
 def scad_sources(scad: Path | str) -> list[Path]:
@@ -202,7 +204,7 @@ def openscad_symbol(
 
 
 def _render_symbol(model: str, symbol: str, overrides: Mapping[str, float] | None, path: Path) -> trimesh.Trimesh:
-    from armature.mesh import read
+    from armature.meshes.mesh import read
 
     module = shape_module(model, symbol)
     with tempfile.TemporaryDirectory(prefix="armature-symbol-") as work:
@@ -224,7 +226,7 @@ def openscad_instances(model: str, pose: Mapping[str, float]) -> list[Instance]:
     Nodes that only carry a frame (a scene's root, a car's frame) are left out:
     they have no shape module.
     """
-    from armature import csg
+    from armature.scad import csg
 
     frames = csg.node_frames(model, pose)
     drawn = {s for s in {f.symbol for f in frames.values()} if _has_shape(model, s)}
@@ -243,7 +245,7 @@ def place(mesh: trimesh.Trimesh, matrix: np.ndarray) -> trimesh.Trimesh:
     """``mesh`` moved by the (4, 4) ``matrix`` (a copy; a mirror turns the facets back out)."""
     import trimesh
 
-    from armature import posed
+    from armature.meshes import posed
 
     moved = posed.place(posed.Mesh(np.asarray(mesh.vertices), np.asarray(mesh.faces)), matrix)
     return trimesh.Trimesh(moved.vertices, moved.faces, process=False)
@@ -283,7 +285,7 @@ def instanced_openscad(model: str, pose: Mapping[str, float]) -> trimesh.Trimesh
     """The posed model as OpenSCAD draws it, made of cached symbol meshes, as
     ``armature export`` makes its OpenSCAD STL: OpenSCAD's symbol meshes placed
     by OpenSCAD's matrices (its CSG tree), unioned by manifold3d instance pose
-    by instance pose (:mod:`armature.posed`), held whole.
+    by instance pose (:mod:`armature.meshes.posed`), held whole.
 
     Raises:
         OpenSCADError: an OpenSCAD run failed.
@@ -291,7 +293,9 @@ def instanced_openscad(model: str, pose: Mapping[str, float]) -> trimesh.Trimesh
     """
     import trimesh
 
-    from armature import csg, layout, posed
+    from armature.hierarchy import layout
+    from armature.meshes import posed
+    from armature.scad import csg
 
     root = models.get(model).build(pose)
     world = {name: f.matrix for name, f in csg.node_frames(model, pose).items()}
@@ -302,23 +306,20 @@ def instanced_openscad(model: str, pose: Mapping[str, float]) -> trimesh.Trimesh
     return trimesh.Trimesh(out.vertices, out.faces, process=True)
 
 
-_PYTHON_SOURCES = ("models", "shapes.py", "frames.py", "tree.py", "mesh.py")
-"""What a symbol's build123d mesh comes from, in this package."""
+_PYTHON_SOURCES = ("models", "solids", "meshes", "hierarchy")
+"""The packages a symbol's build123d mesh comes from: the build123d twin (its import contract keeps it to these
+and the kit's top-level modules, which the key covers too)."""
 
 
 def build123d_key(model: str, symbol: str, deflection: tuple[float, float] | None = None) -> str:
     """The cache key of the build123d mesh of ``symbol``: the content of the
-    package's model, shape, frame, tree and mesh modules, build123d's version,
+    twin's packages (:data:`_PYTHON_SOURCES`) and the kit's top-level modules, build123d's version,
     the tessellation's (linear, angular) deflection (default the
     comparison's; no build123d import)."""
     from importlib.metadata import version
 
-    package = Path(__file__).parent
-    files = sorted(
-        f
-        for name in _PYTHON_SOURCES
-        for f in ((package / name).glob("*.py") if (package / name).is_dir() else [package / name])
-    )
+    package = Path(__file__).parents[1]
+    files = sorted([*package.glob("*.py"), *(f for name in _PYTHON_SOURCES for f in (package / name).rglob("*.py"))])
     linear, angular = deflection or (faceting.TESSELLATION_TOLERANCE, faceting.ANGULAR_TOLERANCE)
     return _digest(files, "build123d", model, symbol, version("build123d"), f"{linear}/{angular}")
 
@@ -335,8 +336,8 @@ def build123d_symbol(
         root: a built tree of the model to take the solid from; default the
             model in its default pose (a symbol's solid is the same in every pose).
         deflection: (linear mm, angular radians) of OCCT's mesh; default the
-            comparison's (:data:`armature.faceting.TESSELLATION_TOLERANCE`,
-            :data:`armature.faceting.ANGULAR_TOLERANCE`). Another deflection
+            comparison's (:data:`armature.meshes.faceting.TESSELLATION_TOLERANCE`,
+            :data:`armature.meshes.faceting.ANGULAR_TOLERANCE`). Another deflection
             meshes a copy of the solid, so the comparison's fine mesh, which
             lives on the solid, is kept.
         key: its :func:`build123d_key`, when the caller has it already.
@@ -354,8 +355,8 @@ def build123d_symbol(
 
 
 def _mesh_symbol(model: str, symbol: str, root, deflection: tuple[float, float] | None, path: Path) -> trimesh.Trimesh:
-    from armature import joints
-    from armature.mesh import tessellate
+    from armature.hierarchy import joints
+    from armature.meshes.mesh import tessellate
 
     if root is None:
         root = models.get(model).build({p.name: p.default for p in joints.parameters(model)})
@@ -398,7 +399,7 @@ def _kit_digest() -> str:
         except PackageNotFoundError:
             return f"{name}=-"
 
-    return _digest(sorted(Path(__file__).parent.rglob("*.py")), *map(installed, _KEPT_VERSIONS))
+    return _digest(sorted(Path(__file__).parents[1].rglob("*.py")), *map(installed, _KEPT_VERSIONS))
 
 
 def shape_digest(shape) -> str:

@@ -12,10 +12,10 @@ The layout follows the model's tree, the lecture's hierarchy:
   (``base`` > ``lower_arm`` > ...). Its local transform is its ``M_local``,
   as ``translation`` (mm) and ``rotation`` (a unit quaternion x, y, z, w).
 - **One mesh per symbol**: a part's geometry tessellated unposed, in its own
-  frame (:func:`armature.mesh.tessellate`), used by every node that
+  frame (:func:`armature.meshes.mesh.tessellate`), used by every node that
   instances it: the car's four wheels share one mesh, as they share one
   shape. Each mesh's primitive has the part's colour as a material
-  (``baseColorFactor``, :func:`armature.colors.rgba` of ``Node.color``,
+  (``baseColorFactor``, :func:`armature.hierarchy.colors.rgba` of ``Node.color``,
   build123d's ``Color`` of the name).
 - **One animation** (animated files only), named after the animation: for
   every node whose local transform changes, a ``rotation`` and/or a
@@ -40,8 +40,8 @@ from typing import Any
 import numpy as np
 
 from armature import atomic, models
-from armature.animation import Animation, sample_times
-from armature.tree import Node
+from armature.hierarchy.animation import Animation, sample_times
+from armature.hierarchy.tree import Node
 
 ROOT_ROTATION = (-math.sqrt(0.5), 0.0, 0.0, math.sqrt(0.5))
 """The root's rotation (x, y, z, w): -90 degrees about X, so the kit's +Z is glTF's +Y."""
@@ -145,7 +145,7 @@ class _Layout:
 
 
 def _rgba(color: str) -> list[float]:
-    from armature.colors import rgba
+    from armature.hierarchy.colors import rgba
 
     return [round(float(c), 6) for c in rgba(color)]
 
@@ -156,7 +156,7 @@ def _trs(local: np.ndarray) -> tuple[list[float], list[float]]:
 
 def _document(root: Node, model: str, buffer: _Buffer) -> tuple[dict[str, Any], list[Node]]:
     """The glTF JSON of the tree (no animation), its meshes in ``buffer``."""
-    from armature.mesh import tessellate
+    from armature.meshes.mesh import tessellate
 
     tree = list(root.walk())
     index = {id(n): i + 1 for i, n in enumerate(tree)}
@@ -212,7 +212,7 @@ def _document(root: Node, model: str, buffer: _Buffer) -> tuple[dict[str, Any], 
             entry["mesh"] = mesh_of[key]
         nodes.append(entry)
     doc: dict[str, Any] = {
-        "asset": {"version": "2.0", "generator": "Armature (py/armature/gltf.py)"},
+        "asset": {"version": "2.0", "generator": "Armature (py/armature/formats/gltf.py)"},
         "scene": 0,
         "scenes": [{"name": model, "nodes": [0]}],
         "nodes": nodes,

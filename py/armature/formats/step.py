@@ -1,7 +1,7 @@
 """STEP: a posed model as an assembly of exact solids, nested as its tree.
 
 The file is build123d's labelled assembly of the model tree
-(:func:`armature.tree.to_assembly`), written by OCCT's STEP writer
+(:func:`armature.hierarchy.tree.to_assembly`), written by OCCT's STEP writer
 (``export_step``): one product per node, named as the node (``base``,
 ``lower_arm``, ...), placed by the node's LOCAL matrix, holding the node's
 exact solid (a product named ``<symbol>_shape``, coloured as the node) and
@@ -21,7 +21,7 @@ option off, every node comes in by name; see docs/freecad.md.
 
 A scene's instances posed alike share their compound symbol, one level up
 from the symbols (:func:`shared_instances`): the instances of one instance
-pose (:func:`armature.layout.instance_poses`) are each a product of their
+pose (:func:`armature.hierarchy.layout.instance_poses`) are each a product of their
 own, named and placed as the instance, but the first one's child parts are
 written once and the others hold further uses of them (their
 ``NEXT_ASSEMBLY_USAGE_OCCURRENCE`` s refer to the same products). The
@@ -36,8 +36,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from armature import atomic, canonical, layout
-from armature.tree import Node, to_assembly, world_matrices_recursive
+from armature import atomic
+from armature.hierarchy import layout
+from armature.hierarchy.tree import Node, to_assembly, world_matrices_recursive
+from armature.meshes import canonical
 
 STEP_TIMESTAMP = "2000-01-01T00:00:00"
 """The header's time stamp: fixed, so the same pose gives the same bytes."""
@@ -57,7 +59,7 @@ def shared_instances(root: Node) -> dict[str, str]:
 
     Returns:
         Instance name -> the first instance of its instance pose
-        (:func:`armature.layout.instance_poses`: the same symbols at the
+        (:func:`armature.hierarchy.layout.instance_poses`: the same symbols at the
         same matrices in the instance's frame, to 1e-6 mm), for every
         instance but the first of each pose; empty for a model that is no
         scene of instances.
@@ -75,7 +77,7 @@ def write_step(root: Node, path: Path | str) -> Path:
         root: the posed model's tree.
         path: the ``.step`` file to write.
 
-    The same tree gives the same bytes (:func:`armature.canonical.step_bytes`).
+    The same tree gives the same bytes (:func:`armature.meshes.canonical.step_bytes`).
 
     Returns:
         ``path``.

@@ -8,13 +8,13 @@ Two layouts, both named and coloured part by part:
 - :func:`write_components`: each symbol's mesh once, as a mesh object, and
   each part a components object named as the part that places it by the
   part's world matrix (the 3MF's own instancing): the export of a scene of
-  more parts than :data:`armature.export.MESH_PARTS` (the stadium's 10,000
+  more parts than :data:`armature.exports.export.MESH_PARTS` (the stadium's 10,000
   parts are 11 meshes and 10,000 small components, not 13.7 million
   triangles of XML).
 
 A mesh is anything with ``vertices`` ((n, 3) float) and ``faces`` ((m, 3)
-int): closed, no zero-area facets (:func:`armature.posed.clean`). Colours
-are build123d ``Color`` names, read by :func:`armature.colors.rgba`.
+int): closed, no zero-area facets (:func:`armature.meshes.posed.clean`). Colours
+are build123d ``Color`` names, read by :func:`armature.hierarchy.colors.rgba`.
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ import numpy as np
 
 
 class MeshLike(Protocol):
-    """Anything with (n, 3) float ``vertices`` and (m, 3) int ``faces`` (a trimesh, an :class:`armature.posed.Mesh`)."""
+    """Anything with (n, 3) float ``vertices`` and (m, 3) int ``faces`` (a trimesh, an :class:`armature.meshes.posed.Mesh`)."""
 
     @property
     def vertices(self) -> np.ndarray: ...
@@ -132,7 +132,7 @@ def write_components(
     """
     import zipfile
 
-    from armature.colors import rgba
+    from armature.hierarchy.colors import rgba
 
     colours = sorted({c for _, c in meshes if c is not None})
     out = [
@@ -202,8 +202,8 @@ def _set_geometry(wrapper, obj, mesh: MeshLike) -> None:
 
 def _set_color(wrapper, model, obj, color: str, materials: dict) -> None:
     """Give a lib3mf mesh object a base material of a build123d colour name
-    (:func:`armature.colors.rgba`: no build123d import for the kit's own)."""
-    from armature.colors import rgba
+    (:func:`armature.hierarchy.colors.rgba`: no build123d import for the kit's own)."""
+    from armature.hierarchy.colors import rgba
 
     if color not in materials:
         group = model.AddBaseMaterialGroup()

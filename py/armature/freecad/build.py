@@ -1,6 +1,6 @@
-"""Run by FreeCAD's own Python (``freecadcmd fcstd_build.py``), not by the kit's.
+"""Run by FreeCAD's own Python (``freecadcmd build.py``), not by the kit's.
 
-Builds the posed document that :func:`armature.fcstd_plan.plan` describes and
+Builds the posed document that :func:`armature.freecad.plan.plan` describes and
 saves it: the ``Pose`` configuration table and the ``Joints`` sheet, the
 model's outermost ``App::Part`` with the enumeration ``Pose``, one
 ``App::Part`` per node (and per extra frame of its chain) nested as the
@@ -155,7 +155,7 @@ def build(job):
     merged = nodes[0]["name"] == model and len(nodes[0]["frames"]) == 1
     # A scene's root node is named as the model (traffic): it is the outermost part itself.
     root = doc.addObject("App::Part", ROOT)
-    root.Label = job["label"]  # fcstd_plan.outer_label
+    root.Label = job["label"]  # plan.outer_label
     aliases = _sheets(doc, job, root)
     renamed = {name: alias for name, alias in aliases.items() if alias != name}
     pattern = re.compile(r"\bPose\.(" + "|".join(map(re.escape, renamed)) + r")\b") if renamed else None

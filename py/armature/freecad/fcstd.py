@@ -2,7 +2,7 @@
 
 ``armature freecad MODEL`` writes ``<model>.FCStd``, the tree once more in
 FreeCAD 0.20's own terms, made by ``freecadcmd`` running
-:mod:`armature.fcstd_build` on a plan this module computes:
+:mod:`armature.freecad.build` on a plan this module computes:
 
 - a spreadsheet ``Pose``, a FreeCAD configuration table: row 1 the header
   (``A1`` = ``pose``, then one column per parameter, headed with its name),
@@ -47,9 +47,10 @@ from pathlib import Path
 
 import numpy as np
 
-from armature import atomic, models, paths, poses
-from armature.fcstd_plan import document_name, layouts, plan
-from armature.tree import Node
+from armature import atomic, models, paths
+from armature.freecad.plan import document_name, layouts, plan
+from armature.hierarchy import poses
+from armature.hierarchy.tree import Node
 
 FREECAD = "freecadcmd"
 """FreeCAD's command-line program (Debian's ``freecad`` package)."""
@@ -83,7 +84,7 @@ def freecadcmd() -> str:
 def _csg_scales(text: str) -> bool:
     """True when a CSG text has a multmatrix that is not a rotation (a scale):
     importCSG makes such a shape a non-parametric copy."""
-    from armature import csg
+    from armature.scad import csg
 
     for lineno, line in enumerate(text.splitlines(), start=1):
         line = line.strip()
@@ -97,7 +98,7 @@ def _csg_scales(text: str) -> bool:
 
 def symbol_files(model: str, work: Path, root: Node) -> dict[str, dict]:
     """Each drawn symbol's source for FreeCAD, cached in the kit's cache
-    (``<cache>/fcstd/``, keyed as the symbol meshes are: :mod:`armature.symbols`): OpenSCAD's
+    (``<cache>/fcstd/``, keyed as the symbol meshes are: :mod:`armature.exports.symbols`): OpenSCAD's
     CSG of its shape module (``use <model.scad>`` then ``_<symbol>_shape();``),
     or where that CSG scales (an ellipsoid), the build123d solid as BREP.
 
@@ -107,7 +108,8 @@ def symbol_files(model: str, work: Path, root: Node) -> dict[str, dict]:
     Raises:
         OpenSCADError: OpenSCAD failed.
     """
-    from armature import engines, openscad, symbols
+    from armature.exports import symbols
+    from armature.scad import engines, openscad
 
     out: dict[str, dict] = {}
     drawn = {n.symbol: n for n in root.walk() if n.drawn}
@@ -167,7 +169,7 @@ def run_freecad(script: str, job: dict, work: Path, timeout: float | None = None
     """Run ``freecadcmd`` on one of this package's FreeCAD scripts with a job.
 
     Args:
-        script: the module's file name in this package (``fcstd_build.py``).
+        script: the module's file name in this package (``build.py``).
         job: the JSON job it reads (``ARMATURE_FCSTD_JOB``).
         work: a folder for the job, the result and FreeCAD's preferences.
 
@@ -268,7 +270,7 @@ def write_many(
                 job["out"] = str(work / target.name)  # FreeCAD names the document after the file it saves
                 jobs.append(job)
                 targets[model].append(target)
-        built, _ = run_freecad("fcstd_build.py", {"documents": jobs}, work / "freecad")
+        built, _ = run_freecad("build.py", {"documents": jobs}, work / "freecad")
         for job in jobs:
             made = built[job["out"]]
             add_view(Path(job["out"]), {made["symbols"][s["name"]]: s["color"] for s in job["symbols"]}, made["shown"])
@@ -344,7 +346,7 @@ def add_view(document: Path, colours: Mapping[str, tuple[float, float, float, fl
 
 def probe(documents: list[dict], timeout: float | None = None) -> tuple[dict, str]:
     """Open FCStd documents in ONE freecadcmd run and read back what FreeCAD
-    computes (:mod:`armature.fcstd_probe`): objects, the ``Pose`` list, and
+    computes (:mod:`armature.freecad.probe`): objects, the ``Pose`` list, and
     per pose every part's global placement.
 
     Args:
@@ -361,7 +363,7 @@ def probe(documents: list[dict], timeout: float | None = None) -> tuple[dict, st
         if doc.get("breps"):
             Path(doc["breps"]).mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="armature-fcstd-") as tmp:
-        result, log = run_freecad("fcstd_probe.py", {"documents": documents}, Path(tmp), timeout)
+        result, log = run_freecad("probe.py", {"documents": documents}, Path(tmp), timeout)
     for doc in result.values():
         for pose in doc["poses"].values():
             for kind in ("world", "links"):
@@ -387,7 +389,7 @@ def placement_errors(
         One line per part and pose off by more than :data:`PLACEMENT_MM`
         (translation mm, or rotation entries), naming both; empty when all agree.
     """
-    from armature.tree import world_matrices_recursive
+    from armature.hierarchy.tree import world_matrices_recursive
 
     out = []
     for pose_name, seen in reported["poses"].items():

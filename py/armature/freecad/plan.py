@@ -1,4 +1,4 @@
-"""The plan of a parametric FreeCAD document: what :mod:`armature.fcstd` has FreeCAD build.
+"""The plan of a parametric FreeCAD document: what :mod:`armature.freecad.fcstd` has FreeCAD build.
 
 A model's tree as FreeCAD's terms (:func:`plan`, a :class:`Plan`): the
 ``Pose`` sheet's rows (a configuration table of the pose file's poses), the
@@ -18,9 +18,10 @@ from typing import Any
 
 import numpy as np
 
-from armature import joints, models, poses
-from armature.frames import Joint, Place
-from armature.tree import Node
+from armature import models
+from armature.hierarchy import joints, poses
+from armature.hierarchy.frames import Joint, Place
+from armature.hierarchy.tree import Node
 
 SHEET = "Pose"
 JOINT_SHEET = "Joints"
@@ -211,7 +212,7 @@ def outer_label(model: str, nodes: list[dict]) -> str:
 
 @dataclass
 class Plan:
-    """What :mod:`armature.fcstd_build` makes, as JSON-ready data (:meth:`as_dict`)."""
+    """What :mod:`armature.freecad.build` makes, as JSON-ready data (:meth:`as_dict`)."""
 
     model: str
     header: list[str]
@@ -361,6 +362,6 @@ drive (refused)."""
 
 
 def _rgba(name: str) -> tuple[float, float, float, float]:
-    from armature import colors
+    from armature.hierarchy import colors
 
     return colors.rgba(name)

@@ -4,10 +4,10 @@ An FCStd is a zip; its ``Document.xml`` holds every spreadsheet cell as
 ``<Cell address="C5" content="-15" />``. :func:`read` takes the ``Pose``
 sheet's rows (row 1 the header, ``pose`` then one parameter per column; row
 2 the chosen pose, skipped; then one pose per row, column A its name) and
-checks every value as a pose file's are (:mod:`armature.poses`): a column
+checks every value as a pose file's are (:mod:`armature.hierarchy.poses`): a column
 that is no parameter of the model, a cell that is not a number or lies
 outside its slider, an empty cell, a pose name twice: each refused with a
-:class:`armature.poses.PoseError` naming the file, the pose and the cell
+:class:`armature.hierarchy.poses.PoseError` naming the file, the pose and the cell
 (``Pose.C5``). :func:`merge` writes them into the model's pose file,
 atomically, keeping its animations, its other sets and the strings the
 OpenSCAD GUI writes.
@@ -22,8 +22,9 @@ from pathlib import Path
 from typing import Any
 from xml.etree import ElementTree
 
-from armature import atomic, joints, paths, poses
-from armature.fcstd_plan import SHEET, column
+from armature import atomic, paths
+from armature.freecad.plan import SHEET, column
+from armature.hierarchy import joints, poses
 
 _ADDRESS = re.compile(r"^([A-Z]+)([0-9]+)$")
 _NUMBER = re.compile(r"^[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$")
@@ -147,7 +148,7 @@ def merge(model: str, read_poses: dict[str, poses.Pose], target: Path | str | No
     strings for the values that did not change and the fixed keys the GUI
     writes (``part``, ``show_frames``); a new pose goes at the end. Other
     sets and the animations stay as they are. The merged file is checked as
-    a whole (every pose, :func:`armature.poses.resolve_all`) before it
+    a whole (every pose, :func:`armature.hierarchy.poses.resolve_all`) before it
     replaces the old one.
 
     Returns:

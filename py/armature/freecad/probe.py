@@ -1,4 +1,4 @@
-"""Run by FreeCAD's own Python (``freecadcmd fcstd_probe.py``), not by the kit's.
+"""Run by FreeCAD's own Python (``freecadcmd probe.py``), not by the kit's.
 
 Opens FCStd documents as a FreeCAD user would and reports what FreeCAD
 computes: for each document its objects (type, label), the model part's
@@ -38,7 +38,7 @@ def _document(spec):
     started = time.time()
     doc = App.openDocument(spec["path"])
     opened = time.time() - started
-    root = doc.getObject("Model")  # the outermost part (fcstd_build.ROOT), labelled with the model
+    root = doc.getObject("Model")  # the outermost part (build.ROOT), labelled with the model
     objects = [
         {
             "name": o.Name,

@@ -1,20 +1,20 @@
 """FreeCAD as a third side of the comparison: ``armature compare MODEL POSE --with freecad``.
 
-The model's FCStd (:mod:`armature.fcstd`) is opened by ``freecadcmd``, which
+The model's FCStd (:mod:`armature.freecad.fcstd`) is opened by ``freecadcmd``, which
 chooses each pose, recomputes, and reports where every ``App::Link`` shows
 its symbol (its part's global placement: FreeCAD's nesting and
 expressions, no kit code) and writes each symbol's solid once as BREP
 (importCSG's native features, or the Part::Feature). Each part then passes
 the comparison's own figures against OpenSCAD's, as
-:func:`armature.compare.compare_pose` holds build123d's (the figures keep
+:func:`armature.comparison.compare.compare_pose` holds build123d's (the figures keep
 their names; "build123d" in them is the exact side, FreeCAD's solid here):
 
 - the symbol, once: OpenSCAD's mesh of its shape module against FreeCAD's
-  solid (:func:`armature.surfaces.compare_shape`: both surface figures and
+  solid (:func:`armature.comparison.surfaces.compare_shape`: both surface figures and
   the symmetric difference, each point held to its face's tolerance);
 - the placement, per part and pose: the farthest any vertex of the symbol
   lies between OpenSCAD's world matrix (its CSG tree) and FreeCAD's global
-  placement, held to :func:`armature.compare.placement_tolerance`.
+  placement, held to :func:`armature.comparison.compare.placement_tolerance`.
 
 A wrong cell or a frame left out moves a part, and its placement figure
 fails naming it (tests/test_fcstd.py).
@@ -29,8 +29,18 @@ from pathlib import Path
 
 import numpy as np
 
-from armature import fcstd, fcstd_plan, poses, surfaces
-from armature.figures import PLACEMENT_FIGURE, SURFACE_FIGURES, VOLUME_FIGURE, Figure, PartReport, Report, point
+from armature.comparison import surfaces
+from armature.comparison.figures import (
+    PLACEMENT_FIGURE,
+    SURFACE_FIGURES,
+    VOLUME_FIGURE,
+    Figure,
+    PartReport,
+    Report,
+    point,
+)
+from armature.freecad import fcstd, plan
+from armature.hierarchy import poses
 
 
 def _failed(node: str, why: str):
@@ -62,7 +72,7 @@ def symbol_report(model: str, symbol: str, brep: Path | str):
     """OpenSCAD's mesh of ``symbol`` against FreeCAD's solid of it, in the symbol's frame."""
     import hashlib
 
-    from armature import symbols
+    from armature.exports import symbols
 
     scad = symbols.openscad_symbol(model, symbol)
     drawn = hashlib.sha256(
@@ -76,7 +86,7 @@ def symbol_report(model: str, symbol: str, brep: Path | str):
 
 
 def _placement_figure(vertices: np.ndarray, scad: np.ndarray, freecad: np.ndarray):
-    from armature import compare
+    from armature.comparison import compare
 
     a = vertices @ scad[:3, :3].T + scad[:3, 3]
     b = vertices @ freecad[:3, :3].T + freecad[:3, 3]
@@ -91,14 +101,15 @@ def pose_report(model: str, pose_name: str, reported: dict, pose: Mapping[str, f
     Args:
         model: the model.
         pose_name: the pose (a row of the document's Pose sheet).
-        reported: the document as :func:`armature.fcstd.probe` reported it
+        reported: the document as :func:`armature.freecad.fcstd.probe` reported it
             (with ``breps``; the pose recomputed).
         pose: the pose's values, checked (for OpenSCAD's tree).
 
     Returns:
-        An :class:`armature.figures.Report` (no whole).
+        An :class:`armature.comparison.figures.Report` (no whole).
     """
-    from armature import csg, symbols
+    from armature.exports import symbols
+    from armature.scad import csg
 
     seen = reported["poses"][pose_name]
     frames = csg.node_frames(model, pose)
@@ -148,7 +159,7 @@ def compare_freecad(model: str, pose_names: list[str], poses_file: Path | str | 
         PoseError: a pose is refused.
     """
     table = {n: poses.resolve(model, n, poses_file) for n in pose_names}
-    documents = fcstd_plan.layouts(model, poses_file)
+    documents = plan.layouts(model, poses_file)
     counts = sorted(c for c, names in documents.items() if c is not None and set(names) & set(table))
     with tempfile.TemporaryDirectory(prefix="armature-fcstd-compare-") as tmp:
         work = Path(tmp)

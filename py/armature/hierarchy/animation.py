@@ -28,8 +28,8 @@ space: each parameter is eased from its value at the keyframe before ``t`` to
 its value at the keyframe after. Both easings map [0, 1] onto [0, 1], and the
 result is clamped to its two keyframe values, so a joint between two
 in-range values stays in range at every time (in floating point too).
-:mod:`armature.animation_scad` writes the same formula in OpenSCAD, and
-:mod:`armature.gltf` samples this module: one interpolation for every output.
+:mod:`armature.scad.gui_animations` writes the same formula in OpenSCAD, and
+:mod:`armature.formats.gltf` samples this module: one interpolation for every output.
 
 Everything is checked before anything is written; each refusal is an
 :class:`AnimationError` whose one line names the file, the animation, the
@@ -46,9 +46,10 @@ from typing import Any
 
 import numpy as np
 
-from armature import joints as _joints
-from armature import paths, poses
-from armature.poses import Pose
+from armature import paths
+from armature.hierarchy import joints as _joints
+from armature.hierarchy import poses
+from armature.hierarchy.poses import Pose
 
 EASINGS = ("linear", "smooth")
 """The easings a keyframe may name."""

@@ -15,7 +15,7 @@ has its model's colours without a table of its own. A function, not a
 variable: the Customizer lists, and a preset the GUI saves holds, only the
 assignments before the file's first ``{`` (reference.md), and a function is
 not one, wherever it stands. :func:`table` reads it, as
-:mod:`armature.joints` reads the joints from the same file; the Python twin's
+:mod:`armature.hierarchy.joints` reads the joints from the same file; the Python twin's
 nodes take their colour from it (:func:`of`), so the 3MF, glTF, STEP and URDF
 carry what OpenSCAD's preview shows; tests/test_colors.py holds, for every
 model, OpenSCAD's ``color()`` of each drawn node in its CSG tree equal to the
@@ -204,7 +204,7 @@ def rgba(name: str) -> tuple[float, float, float, float]:
     rgb = CSS.get(name)
     if rgb is None:
         raise ValueError(
-            f"{name!r} is not a CSS colour name (OpenSCAD and build123d know the 147 of armature.colors.CSS)"
+            f"{name!r} is not a CSS colour name (OpenSCAD and build123d know the 147 of armature.hierarchy.colors.CSS)"
         )
     r, g, b = rgb
     return (r / 255, g / 255, b / 255, 1.0)
@@ -249,7 +249,7 @@ def parse_table(text: str, model: str, source: str = "<scad>") -> dict[str, str]
         if colour not in CSS:
             raise ValueError(
                 f"{where}: {model}_colours(): {symbol}: {colour!r} is not a CSS colour name "
-                "(OpenSCAD and build123d know the 147 of armature.colors.CSS)"
+                "(OpenSCAD and build123d know the 147 of armature.hierarchy.colors.CSS)"
             )
         out[symbol] = colour
     raise ValueError(f"{source}:{start + 1}: {model}_colours(): no closing '];'")

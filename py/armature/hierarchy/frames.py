@@ -155,8 +155,8 @@ class Joint:
 
     A model writes a node's placement as a chain of Locations and Joints
     (``(translate((0, 0, 56)), Joint("phi", "revolute", (0, 1, 0), phi))``);
-    the node's local matrix is their product (:class:`armature.tree.Node`),
-    and the URDF (:mod:`armature.urdf`) takes its joints, origins and axes
+    the node's local matrix is their product (:class:`armature.hierarchy.tree.Node`),
+    and the URDF (:mod:`armature.robots.urdf`) takes its joints, origins and axes
     from the same chain.
 
     Attributes:

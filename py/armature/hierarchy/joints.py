@@ -192,7 +192,7 @@ def customizer_names(text: str) -> set[str]:
     shows: a literal (number, string, boolean) assigned at the top of the
     file, before the first ``{``, outside ``/* [Hidden] */``. (2021.01 applied
     it to any such assignment, hidden ones too.) The runner passes the other
-    values with ``-D`` (:func:`armature.openscad.run`).
+    values with ``-D`` (:func:`armature.scad.openscad.run`).
     """
     return {a.name for a in _assignments(text) if a.tab != "Hidden" and _LITERAL.match(a.value)}
 

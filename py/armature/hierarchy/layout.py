@@ -4,7 +4,7 @@ A scene (a model whose Customizer has a ``Scene`` tab: the traffic, the
 crowd) is an array of instances of one compound symbol, a car or a figure:
 each instance node (``car3``, ``figure537``; no geometry of its own) is a
 transform, and the whole symbol hangs from it in its own pose. Both the
-export (:mod:`armature.posed`) and the comparison (:mod:`armature.scene`)
+export (:mod:`armature.meshes.posed`) and the comparison (:mod:`armature.comparison.scene`)
 work a scene the way the lecture draws it, which this module says once:
 
 - the instances are grouped by **instance pose** (:func:`instance_poses`):
@@ -29,7 +29,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
-    from armature.tree import Node
+    from armature.hierarchy.tree import Node
 
 DIGITS = 6
 """Matrices of two instances' nodes that agree to this many decimals (mm) are one pose."""
@@ -54,7 +54,7 @@ def instance_poses(root: Node, world: Mapping[str, np.ndarray]) -> list[Instance
     with any below it).
 
     Args:
-        root: the scene's tree (:class:`armature.tree.Node`).
+        root: the scene's tree (:class:`armature.hierarchy.tree.Node`).
         world: node name -> (4, 4) float, the Python tree's world matrices.
     """
     groups: dict[tuple, list[tuple[str, tuple[str, ...]]]] = {}
@@ -141,7 +141,7 @@ def layout(root: Node, world: Mapping[str, np.ndarray], bounds: Callable[[str], 
     a scene of instances whose boxes are apart, else one group, the whole model.
 
     Args:
-        root: the model's tree (:class:`armature.tree.Node`; names, symbols
+        root: the model's tree (:class:`armature.hierarchy.tree.Node`; names, symbols
             and structure only: no solid is built).
         world: node name -> (4, 4) float, this implementation's world matrices.
         bounds: symbol -> (2, 3) float, its mesh's box in its own frame.

@@ -25,8 +25,8 @@ import re
 from pathlib import Path
 from typing import Any
 
-from armature import joints as _joints
 from armature import paths
+from armature.hierarchy import joints as _joints
 
 Pose = dict[str, float]
 """Joint name -> value, in the model's parameter order."""

@@ -5,7 +5,7 @@ its world matrix is split into the table's columns: the symbol, the scale
 ``(sx, sy, sz)``, the rotation as OpenSCAD's ``rotate([x, y, z])`` angles
 (``Rz(z) Ry(y) Rx(x)``) and the translation ``(dx, dy, dz)``. The same table
 is made from the Python tree and from OpenSCAD's evaluated tree
-(:mod:`armature.csg`), so the two can be held equal row by row.
+(:func:`armature.scad.csg.table`), so the two can be held equal row by row.
 """
 
 from __future__ import annotations
@@ -13,8 +13,12 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Mapping
 from dataclasses import asdict, dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from armature.hierarchy.tree import Node
 
 
 @dataclass(frozen=True)
@@ -116,21 +120,11 @@ def rows_from_matrices(matrices: Mapping[str, np.ndarray], symbols: Mapping[str,
     return [Row(name, symbols[name], *decompose(m)) for name, m in matrices.items()]
 
 
-def python_table(model: str, pose: Mapping[str, float]) -> list[Row]:
-    """The table of ``model`` in ``pose`` from the Python (build123d) tree."""
-    from armature import models
-    from armature.tree import world_matrices_recursive
+def of_tree(root: Node) -> list[Row]:
+    """The table of a posed tree (the Python side; :func:`armature.scad.csg.table` is OpenSCAD's)."""
+    from armature.hierarchy.tree import world_matrices_recursive
 
-    root = models.get(model).build(pose)
     return rows_from_matrices(world_matrices_recursive(root), {n.name: n.symbol for n in root.walk()})
-
-
-def openscad_table(model: str, pose: Mapping[str, float]) -> list[Row]:
-    """The table of ``model`` in ``pose`` from OpenSCAD's own evaluated tree."""
-    from armature import csg
-
-    frames = csg.node_frames(model, pose)
-    return rows_from_matrices({n: f.matrix for n, f in frames.items()}, {n: f.symbol for n, f in frames.items()})
 
 
 def format_table(rows: list[Row]) -> str:

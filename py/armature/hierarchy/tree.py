@@ -2,7 +2,7 @@
 
 A model is a tree of :class:`Node`: a part's name, its local matrix (its
 placement relative to its parent, ``M_local``, a numpy
-:class:`armature.frames.Place`), its geometry in its own frame, and its
+:class:`armature.hierarchy.frames.Place`), its geometry in its own frame, and its
 children. The world matrix of a node is
 ``M_world = M_parent_world * M_local``; this module computes it twice, by a
 recursive depth-first traversal and by an explicit matrix stack (push on the
@@ -24,9 +24,9 @@ from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
-from armature.frames import Joint, Place, compose
+from armature.hierarchy.frames import Joint, Place, compose
 
-if TYPE_CHECKING:  # the tree itself needs no build123d: its frames are numpy (armature.frames)
+if TYPE_CHECKING:  # the tree itself needs no build123d: its frames are numpy (armature.hierarchy.frames)
     from build123d import Compound, Location, Shape
 
 
@@ -37,8 +37,8 @@ class Node:
     Attributes:
         name: the part's name, the same as in the .scad file's ``node(name)``.
         location: the node's placement relative to its parent (``M_local``),
-            a :class:`armature.frames.Place`. The constructor also takes it as
-            a chain of Places and :class:`armature.frames.Joint` s, parent
+            a :class:`armature.hierarchy.frames.Place`. The constructor also takes it as
+            a chain of Places and :class:`armature.hierarchy.frames.Joint` s, parent
             side first; ``location`` is then their product and ``chain``
             keeps them.
         geometry: the part's geometry in the node's own frame: a build123d
@@ -73,7 +73,7 @@ class Node:
 
     @property
     def place(self) -> Place:
-        """``M_local`` as one :class:`armature.frames.Place` (the chain's product)."""
+        """``M_local`` as one :class:`armature.hierarchy.frames.Place` (the chain's product)."""
         assert isinstance(self.location, Place), "a Node's chain is composed when it is made"
         return self.location
 
@@ -158,7 +158,7 @@ def instance_array(
         ValueError: ``count`` below 1 (the message names the scene), or two
             instances of one name.
     """
-    from armature.frames import translate
+    from armature.hierarchy.frames import translate
 
     if count < 1:
         raise ValueError(f"{name}: count {count} must be at least 1")

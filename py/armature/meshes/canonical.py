@@ -10,14 +10,14 @@ export into a canonical form without changing its geometry:
   dropped, triangles turned to start at their smallest vertex (winding kept)
   and sorted, vertices numbered in order of first use (the kit's own
   exports are written so, each part a canonical symbol mesh placed:
-  :func:`armature.posed.clean`); every
+  :func:`armature.meshes.posed.clean`); every
   ``UUID`` attribute replaced by one derived from the file's name and the
   element's place; zip entries in a fixed order with a fixed date;
 - STEP: the identifiers OCCT's writer gives assembly occurrences
   (``NEXT_ASSEMBLY_USAGE_OCCURRENCE('8', ...)``, from a counter that runs on
   through a process) numbered 1, 2, ... in file order, each such entity on
   one line (the time stamp is
-  fixed by the writer, :data:`armature.step.STEP_TIMESTAMP`).
+  fixed by the writer, :data:`armature.formats.step.STEP_TIMESTAMP`).
 """
 
 from __future__ import annotations
@@ -59,7 +59,7 @@ def sorted_facets(facets: np.ndarray) -> np.ndarray:
     out: zero-area facets dropped (their corners as float32), ``-0`` made
     ``0``, the attribute word cleared, sorted by their bytes (numpy orders
     void records so). :func:`stl_bytes` and the kit's own STL writer
-    (:func:`armature.posed.write_stl`) both call it."""
+    (:func:`armature.meshes.posed.write_stl`) both call it."""
     v = facets["v"].astype(np.float64)
     area2 = np.linalg.norm(np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]), axis=1)
     facets = facets[area2 > 0]
@@ -155,7 +155,7 @@ def rewrite(path: Path | str, meshes: bool = True) -> Path:
         path: the file.
         meshes: for a 3MF, put every mesh in canonical order too; ``False``
             for the kit's own exports, whose meshes are written canonical
-            (:func:`armature.posed.clean`): only the UUIDs and the zip's
+            (:func:`armature.meshes.posed.clean`): only the UUIDs and the zip's
             entries are then fixed.
     """
     path = Path(path)

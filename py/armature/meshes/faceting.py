@@ -18,7 +18,7 @@ FS = 1.0
 
 TESSELLATION_TOLERANCE = 0.02
 """Linear deflection (mm, absolute) asked of every build123d tessellation
-(build123d's side of the faceting; :mod:`armature.mesh` tessellates)."""
+(build123d's side of the faceting; :mod:`armature.meshes.mesh` tessellates)."""
 
 ANGULAR_TOLERANCE = 0.1
 """Angular deflection (radians) of every build123d tessellation: about 63

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from armature.faceting import ANGULAR_TOLERANCE, TESSELLATION_TOLERANCE
+from armature.meshes.faceting import ANGULAR_TOLERANCE, TESSELLATION_TOLERANCE
 
 
 def face_triangulation(face) -> tuple[float, float]:
@@ -97,7 +97,7 @@ def faces_of(shape) -> list:
     """The faces of a build123d shape, each once, in OCCT's indexed order.
 
     The one face order of the comparison: :func:`tessellate_faces` labels
-    triangles with it and :mod:`armature.tolerance` bounds faces by it.
+    triangles with it and :mod:`armature.comparison.tolerance` bounds faces by it.
     """
     from build123d import Face
     from OCP.collections import IndexedMap_TopoDS_Shape_TopTools_ShapeMapHasher as TopTools_IndexedMapOfShape
@@ -118,7 +118,7 @@ def tessellate_faces(
     The same triangles as :func:`tessellate` (every vertex on the exact
     surface, every facet within ``tolerance`` mm of it), each labelled with
     the face it belongs to, so that a point's tolerance can be the one of
-    its own face (:mod:`armature.tolerance`).
+    its own face (:mod:`armature.comparison.tolerance`).
     """
     from OCP.BRep import BRep_Tool
     from OCP.TopAbs import TopAbs_REVERSED

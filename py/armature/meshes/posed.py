@@ -1,14 +1,14 @@
 """A posed model's export meshes, made of its symbols, at any size.
 
 An export is each drawn node's symbol mesh placed by the node's world matrix
-(:mod:`armature.symbols`), unioned. This module does that on plain arrays
+(:mod:`armature.exports.symbols`), unioned. This module does that on plain arrays
 (no trimesh, no build123d: a pose edit whose symbols are cached imports
 neither), and for a scene of instances (the traffic, the crowd) it does it
 the way the lecture draws a scene:
 
 - the instances (the root's children: ``car3``, ``figure537``) are grouped
   by **instance pose**: the same symbols at the same matrices in the
-  instance's own frame (:func:`armature.layout.instance_poses`, with this
+  instance's own frame (:func:`armature.hierarchy.layout.instance_poses`, with this
   implementation's own matrices);
 - each instance pose is unioned once, in the instance's frame (manifold3d);
 - when no two instances' boxes meet, the scene's union is those unions,
@@ -19,10 +19,10 @@ the way the lecture draws a scene:
 A mesh here is a :class:`Mesh`: ``vertices`` (n, 3) float and ``faces``
 (m, 3) int, closed, outward facing.
 
-The STL's canonical form (:mod:`armature.canonical`): facets sorted by their
+The STL's canonical form (:mod:`armature.meshes.canonical`): facets sorted by their
 bytes within each instance, instances in tree order; a model that is not a
 scene of instances is one instance, so its STL is sorted whole, as
-:func:`armature.canonical.stl_bytes` sorts it.
+:func:`armature.meshes.canonical.stl_bytes` sorts it.
 """
 
 from __future__ import annotations
@@ -35,8 +35,8 @@ from typing import Any
 
 import numpy as np
 
-from armature import canonical
-from armature.layout import Layout
+from armature.hierarchy.layout import Layout
+from armature.meshes import canonical
 
 
 @dataclass(frozen=True)
@@ -181,7 +181,7 @@ def write_stl(
     """Write the binary STL of the layout's union, instance by instance.
 
     Each instance's facets are its group's union placed by its matrix, sorted
-    by their bytes (:mod:`armature.canonical`); one instance is in memory at
+    by their bytes (:mod:`armature.meshes.canonical`); one instance is in memory at
     a time.
 
     Returns:

@@ -1,7 +1,7 @@
 """The models: each module here is the build123d twin of ``scad/<name>.scad``.
 
 A model module has ``build(pose) -> Node`` (the root of its tree) and
-``NAME``; its joints are read from the .scad file (:mod:`armature.joints`).
+``NAME``; its joints are read from the .scad file (:mod:`armature.hierarchy.joints`).
 Importing a model imports build123d; :func:`names` does not.
 """
 

@@ -8,7 +8,7 @@
     spin          = distance / WHEEL_RADIUS radians
 
 Each node's placement is a chain of fixed Locations and named joints
-(:class:`armature.frames.Joint`), from which the URDF takes its joints:
+(:class:`armature.hierarchy.frames.Joint`), from which the URDF takes its joints:
 ``heading`` (a turn about Z) and ``distance`` (a slide along the turned X)
 place the chassis; ``steer`` turns the front left wheel and
 ``front_right_wheel_steer`` (driven by ``steer`` too) the front right one;
@@ -25,7 +25,7 @@ ranges and defaults come from the .scad file's Customizer parameters
 which the comparison holds. ``prefix`` is put before every node name, so that
 a scene of several cars (:mod:`armature.models.traffic`) has unique names.
 The colours are the .scad file's table, ``car_colours()``
-(:func:`armature.colors.of`).
+(:func:`armature.hierarchy.colors.of`).
 """
 
 from __future__ import annotations
@@ -35,9 +35,9 @@ from collections.abc import Callable, Mapping
 from functools import cache
 from typing import TYPE_CHECKING
 
-from armature import colors, frames
-from armature.shapes import cube, cylinder, hub, radial_array, slab, union
-from armature.tree import Node
+from armature.hierarchy import colors, frames
+from armature.hierarchy.tree import Node
+from armature.solids.shapes import cube, cylinder, hub, radial_array, slab, union
 
 if TYPE_CHECKING:
     from build123d import Shape
@@ -72,7 +72,7 @@ TAIL_LIGHT_Y = 24
 TAIL_LIGHT_Z = 27
 DENSITY = 1240
 """kg/m^3 (PLA): the density of every part, as ``DENSITY`` in the .scad file; the URDF's and the MJCF's
-masses and inertias are volume x DENSITY (:mod:`armature.robot`)."""
+masses and inertias are volume x DENSITY (:mod:`armature.robots.robot`)."""
 
 FRONT_AXLE_X = WHEELBASE / 2
 REAR_AXLE_X = -WHEELBASE / 2
@@ -80,7 +80,7 @@ REAR_AXLE_X = -WHEELBASE / 2
 EFFORT = {"distance": 100.0, "heading": 100.0}
 """N and N m: the drive and the turn about the origin move the whole car (0.7 kg, up to 1 m out), no hobby
 servo's work: at the MJCF's servo gains, stopping the heading of ``drive_away`` takes 50 N m
-(:mod:`armature.robot`; every other joint has the robot view's default)."""
+(:mod:`armature.robots.robot`; every other joint has the robot view's default)."""
 
 
 def build(pose: Mapping[str, float]) -> Node:
@@ -88,7 +88,7 @@ def build(pose: Mapping[str, float]) -> Node:
 
     Args:
         pose: joint -> value, with ``distance`` (mm), ``steer`` and
-            ``heading`` (degrees) (:func:`armature.poses.resolve` gives a
+            ``heading`` (degrees) (:func:`armature.hierarchy.poses.resolve` gives a
             checked one).
 
     Returns:

@@ -20,9 +20,9 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 
-from armature import frames
+from armature.hierarchy import frames
+from armature.hierarchy.tree import Node, instance_array
 from armature.models import humanoid as _humanoid
-from armature.tree import Node, instance_array
 
 NAME = "crowd"
 
@@ -78,7 +78,7 @@ def build(pose: Mapping[str, float]) -> Node:
 
     Args:
         pose: ``count``, ``spacing`` (mm) and ``phase`` (degrees)
-            (:func:`armature.poses.resolve` gives a checked one).
+            (:func:`armature.hierarchy.poses.resolve` gives a checked one).
 
     Returns:
         The root node, ``crowd``.

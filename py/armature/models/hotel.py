@@ -16,7 +16,7 @@ Instancing at depth: a room is ONE compound symbol, a group of instances
 (the slab, the walls with the door on its hinge, a bed, a table and two
 chairs, each an instance of a symbol of its own, whose shapes are built
 once), and the hotel places it ``floors`` x ``rooms_per_floor`` times
-(:func:`armature.tree.instance_array`), room ``r`` of floor ``f`` named
+(:func:`armature.hierarchy.tree.instance_array`), room ``r`` of floor ``f`` named
 ``room_<f>_<rr>`` and its parts prefixed so: ``room_3_07_chair_1`` is the
 first chair of room 7 on floor 3. The doors open in sequence along each
 corridor as ``phase`` runs, to ``door`` degrees (:func:`door_swing`).
@@ -29,10 +29,10 @@ from collections.abc import Callable, Iterable, Mapping
 from functools import cache
 from typing import TYPE_CHECKING
 
-from armature import colors, frames
-from armature.frames import Joint
-from armature.shapes import cube, cylinder, union
-from armature.tree import Node, instance_array
+from armature.hierarchy import colors, frames
+from armature.hierarchy.frames import Joint
+from armature.hierarchy.tree import Node, instance_array
+from armature.solids.shapes import cube, cylinder, union
 
 if TYPE_CHECKING:
     from build123d import Shape
@@ -104,7 +104,7 @@ def door_swing(door: float, phase: float, r: int) -> float:
 
 
 def freecad_joint(joint: Joint, node_name: str) -> str | None:
-    """The FreeCAD document's expression of a door's turn (:mod:`armature.fcstd_plan`):
+    """The FreeCAD document's expression of a door's turn (:mod:`armature.freecad.plan`):
     :func:`door_swing` of the ``Pose`` sheet's ``door`` and ``phase`` for
     the room of ``node_name`` (``room_3_07_door``: r = 7); ``None`` for
     any other joint."""
@@ -124,7 +124,7 @@ def build(pose: Mapping[str, float]) -> Node:
 
     Args:
         pose: ``floors``, ``rooms_per_floor``, ``door`` and ``phase``
-            (degrees) (:func:`armature.poses.resolve` gives a checked one).
+            (degrees) (:func:`armature.hierarchy.poses.resolve` gives a checked one).
 
     Returns:
         The root node, ``hotel``.

@@ -13,7 +13,7 @@ torso, each lower limb from its upper limb::
     M_lll = M_lul * T(0, 0, -UPPER_LEG_LENGTH) * R_y(left_knee)        (likewise right)
 
 ``rotate([a, b, 0])`` is OpenSCAD's extrinsic order, ``R_y(b) * R_x(a)``
-(:func:`armature.frames.rotate`; never build123d's intrinsic ``Rot``): the
+(:func:`armature.hierarchy.frames.rotate`; never build123d's intrinsic ``Rot``): the
 limb is raised sideways about X first, then swung about the torso's Y. Each
 node's placement is written as a chain of a fixed Location and named joints
 in that order (``frames.turn("left_shoulder", swing, Y)``,
@@ -47,7 +47,7 @@ the limb's XZ plane. Joints, ranges and defaults come from the .scad file's
 Customizer parameters (``armature joints humanoid``); the dimensions below
 must equal the .scad file's, which the comparison holds. Standing (every
 joint 0) the figure is 180 mm tall with its soles on z = 0. The colours are
-the .scad file's table, ``humanoid_colours()`` (:func:`armature.colors.of`).
+the .scad file's table, ``humanoid_colours()`` (:func:`armature.hierarchy.colors.of`).
 """
 
 from __future__ import annotations
@@ -56,9 +56,9 @@ from collections.abc import Mapping
 from functools import cache
 from typing import TYPE_CHECKING
 
-from armature import colors, frames
-from armature.shapes import cube, cylinder, ellipsoid, hub, sphere, union
-from armature.tree import Node
+from armature.hierarchy import colors, frames
+from armature.hierarchy.tree import Node
+from armature.solids.shapes import cube, cylinder, ellipsoid, hub, sphere, union
 
 if TYPE_CHECKING:
     from build123d import Shape
@@ -98,7 +98,7 @@ FOOT_SIZE = (22, 9, 6)
 FOOT_HEEL = 6
 DENSITY = 1240
 """kg/m^3 (PLA): the density of every part, as ``DENSITY`` in the .scad file; the URDF's and the MJCF's
-masses and inertias are volume x DENSITY (:mod:`armature.robot`)."""
+masses and inertias are volume x DENSITY (:mod:`armature.robots.robot`)."""
 
 X = (1, 0, 0)
 MINUS_X = (-1, 0, 0)
@@ -114,7 +114,7 @@ def build(pose: Mapping[str, float]) -> Node:
 
     Args:
         pose: joint -> degrees, with every joint of the model
-            (:func:`armature.poses.resolve` gives a checked one).
+            (:func:`armature.hierarchy.poses.resolve` gives a checked one).
 
     Returns:
         The root node, ``torso``.

@@ -14,7 +14,7 @@ and named joints (``frames.turn("phi", phi, Y)`` is ``rotate([0, phi, 0])``),
 from which the URDF takes its joints. Joints, ranges and defaults come from the .scad file's
 Customizer parameters (``armature joints robot_arm``); the dimensions below
 must equal the .scad file's, which the comparison holds. The colours are the
-.scad file's table, ``robot_arm_colours()`` (:func:`armature.colors.of`).
+.scad file's table, ``robot_arm_colours()`` (:func:`armature.hierarchy.colors.of`).
 """
 
 from __future__ import annotations
@@ -22,9 +22,9 @@ from __future__ import annotations
 from collections.abc import Mapping
 from functools import cache
 
-from armature import colors, frames
-from armature.shapes import cube, cylinder, hub, slab, union
-from armature.tree import Node
+from armature.hierarchy import colors, frames
+from armature.hierarchy.tree import Node
+from armature.solids.shapes import cube, cylinder, hub, slab, union
 
 NAME = "robot_arm"
 
@@ -53,7 +53,7 @@ GRIP_OPENING = 16
 GRIPPER_INSET = 1
 DENSITY = 1240
 """kg/m^3 (PLA): the density of every part, as ``DENSITY`` in the .scad file; the URDF's and the MJCF's
-masses and inertias are volume x DENSITY (:mod:`armature.robot`)."""
+masses and inertias are volume x DENSITY (:mod:`armature.robots.robot`)."""
 
 Y = (0, 1, 0)
 Z = (0, 0, 1)
@@ -64,7 +64,7 @@ def build(pose: Mapping[str, float]) -> Node:
 
     Args:
         pose: joint -> degrees, with ``theta``, ``phi`` and ``psi``
-            (:func:`armature.poses.resolve` gives a checked one).
+            (:func:`armature.hierarchy.poses.resolve` gives a checked one).
 
     Returns:
         The root node, ``base``.

@@ -34,10 +34,10 @@ its crank ``day`` and a gear train, which the URDF says exactly (``day`` a
 revolute joint over the slider's year, 0 to 2 pi; every other turn a
 continuous ``mimic`` of it with its ratio) and the MJCF as equality
 constraints, with MuJoCo's servo on the crank; PLA parts (``DENSITY``) on
-frames of a milligram (the orbit frames: :mod:`armature.robot` weighs a frame without a part as a gimbal link).
+frames of a milligram (the orbit frames: :mod:`armature.robots.robot` weighs a frame without a part as a gimbal link).
 
 Dimensions, periods and colours are the .scad file's (``solar_system_colours()``,
-:func:`armature.colors.of`); the comparison holds each part where OpenSCAD puts it.
+:func:`armature.hierarchy.colors.of`); the comparison holds each part where OpenSCAD puts it.
 """
 
 from __future__ import annotations
@@ -46,9 +46,9 @@ from collections.abc import Callable, Mapping, Sequence
 from functools import cache
 from typing import TYPE_CHECKING
 
-from armature import colors, frames
-from armature.shapes import geosphere, tube
-from armature.tree import Node
+from armature.hierarchy import colors, frames
+from armature.hierarchy.tree import Node
+from armature.solids.shapes import geosphere, tube
 
 if TYPE_CHECKING:
     from build123d import Shape
@@ -91,7 +91,7 @@ def build(pose: Mapping[str, float]) -> Node:
     """The posed system: ``solar_system(day)``.
 
     Args:
-        pose: ``day``, days since day 0 (:func:`armature.poses.resolve` gives a checked one).
+        pose: ``day``, days since day 0 (:func:`armature.hierarchy.poses.resolve` gives a checked one).
 
     Returns:
         The root node, ``ecliptic``.

@@ -17,9 +17,9 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from armature import frames
+from armature.hierarchy import frames
+from armature.hierarchy.tree import Node, instance_array
 from armature.models import car as _car
-from armature.tree import Node, instance_array
 
 NAME = "traffic"
 
@@ -32,7 +32,7 @@ def build(pose: Mapping[str, float]) -> Node:
     Args:
         pose: parameter -> value, with ``count`` and ``spacing`` (mm) of the
             scene and the car's joints ``distance`` (mm), ``steer`` and
-            ``heading`` (degrees) (:func:`armature.poses.resolve` gives a
+            ``heading`` (degrees) (:func:`armature.hierarchy.poses.resolve` gives a
             checked one).
 
     Returns:

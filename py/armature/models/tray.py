@@ -21,10 +21,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 from functools import cache
 
-from armature import colors, frames
+from armature.hierarchy import colors, frames
+from armature.hierarchy.tree import Node
 from armature.models import humanoid as h
-from armature.shapes import cylinder, teapot, tube, union
-from armature.tree import Node
+from armature.solids.shapes import cylinder, teapot, tube, union
 
 NAME = "tray"
 
@@ -62,7 +62,7 @@ def build(pose: Mapping[str, float]) -> Node:
 
     Args:
         pose: every humanoid joint and ``wrist``, degrees
-            (:func:`armature.poses.resolve` gives a checked one).
+            (:func:`armature.hierarchy.poses.resolve` gives a checked one).
 
     Returns:
         The root node, ``torso``.

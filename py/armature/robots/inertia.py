@@ -3,7 +3,7 @@
 OCCT's volume properties of a part's build123d solid (never a mesh's), at a
 density, in the part's own frame; and the small, valid inertial of a link
 with no geometry (between the two turns of a two-axis joint), which
-:mod:`armature.robot` gives the URDF's and the MJCF's links.
+:mod:`armature.robots.robot` gives the URDF's and the MJCF's links.
 """
 
 from __future__ import annotations

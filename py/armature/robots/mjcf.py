@@ -2,7 +2,7 @@
 
 ``armature mjcf MODEL --out DIR`` writes ``DIR/<model>/<model>.xml`` and
 ``DIR/<model>/meshes/<symbol>.stl`` (metres). Everything comes from the robot
-view (:mod:`armature.robot`), the one the URDF (:mod:`armature.urdf`) is
+view (:mod:`armature.robots.robot`), the one the URDF (:mod:`armature.robots.urdf`) is
 written from, so the two cannot disagree:
 
 - one ``<body>`` per node, named as the node, with its inertial (mass, centre
@@ -30,7 +30,7 @@ written from, so the two cannot disagree:
 - a joint driven by another's slider (the car's ``front_right_wheel_steer``
   by ``steer``, each wheel's spin by ``distance``) is an ``<equality>``
   joint constraint ``joint1 = multiplier * joint2``, the URDF's ``mimic``.
-- materials from the kit's colour table (:func:`armature.colors.rgba`),
+- materials from the kit's colour table (:func:`armature.hierarchy.colors.rgba`),
   gravity on (-9.81 m/s^2 along Z), a :data:`TIMESTEP` step with the
   ``implicitfast`` integrator, and one ``<key>`` per shipped pose (its
   ``qpos`` and its ``ctrl``), named as the pose.
@@ -50,9 +50,10 @@ import numpy as np
 if TYPE_CHECKING:
     from build123d import Shape
 
-from armature import models, paths, poses
-from armature import robot as robot_view
-from armature.robot import Robot, RobotJoint
+from armature import models, paths
+from armature.hierarchy import poses
+from armature.robots import robot as robot_view
+from armature.robots.robot import Robot, RobotJoint
 
 BANDWIDTH = 25.0
 """Hz: every actuated joint's natural frequency as a critically damped servo."""
@@ -217,7 +218,7 @@ def document(model: str) -> tuple[ET.Element, dict[str, Shape]]:
         ValueError: a scene, or a model the robot view refuses.
         KeyError: an unknown model.
     """
-    from armature.colors import rgba
+    from armature.hierarchy.colors import rgba
 
     view = robot_view.view(model, "MJCF")
     chains = body_chains(view)
@@ -226,7 +227,7 @@ def document(model: str) -> tuple[ET.Element, dict[str, Shape]]:
         ET.Comment(
             f" Armature: {model}, from scad/{model}.scad's Customizer and py/armature/models/{model}.py. "
             f"Metres, radians, kilograms; density {_num(view.density)} kg/m^3; servos of "
-            f"{_num(BANDWIDTH)} Hz (armature.mjcf). "
+            f"{_num(BANDWIDTH)} Hz (armature.robots.mjcf). "
         )
     )
     ET.SubElement(xml, "compiler", angle="radian", autolimits="true", inertiafromgeom="false")

@@ -1,8 +1,8 @@
 """The robot view of a model's tree: links, joints, limits, inertials and driven joints, in SI units.
 
-The URDF (:mod:`armature.urdf`) and the MJCF (:mod:`armature.mjcf`) are two
+The URDF (:mod:`armature.robots.urdf`) and the MJCF (:mod:`armature.robots.mjcf`) are two
 writers of this one view, so they cannot disagree. Everything comes from the
-Python tree (:mod:`armature.tree`) of the model at its default pose:
+Python tree (:mod:`armature.hierarchy.tree`) of the model at its default pose:
 
 - one :class:`Link` per node, named as the node, its frame the node's frame,
   its mesh the node's symbol; a link ``world`` is the model's origin. A node
@@ -10,7 +10,7 @@ Python tree (:mod:`armature.tree`) of the model at its default pose:
   shoulders and hips, the head's turn then nod) gets a link ``<joint>_link``
   between the two turns (a URDF joint has one axis).
 - one :class:`RobotJoint` per joint of a node's chain
-  (:class:`armature.frames.Joint`), its origin the product of the fixed
+  (:class:`armature.hierarchy.frames.Joint`), its origin the product of the fixed
   factors before it; a node with no joint, or fixed factors after its last
   one, hangs from a ``fixed`` joint ``<node>_mount``.
 - a joint's limits are its Customizer slider's range in radians or metres;
@@ -50,15 +50,16 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from armature import joints, models
-from armature.frames import Joint, compose, matrix
-from armature.inertia import MM, Inertial, gimbal_inertial, inertial
-from armature.joints import Parameter
+from armature import models
+from armature.hierarchy import joints
+from armature.hierarchy.frames import Joint, compose, matrix
+from armature.hierarchy.joints import Parameter
+from armature.robots.inertia import MM, Inertial, gimbal_inertial, inertial
 
 if TYPE_CHECKING:
     from build123d import Shape
 
-    from armature.tree import Node
+    from armature.hierarchy.tree import Node
 
 DEG = math.pi / 180
 """Radians per degree."""
@@ -154,7 +155,7 @@ class Robot:
         links: ``world`` first, then parents before children.
         joints: in the same order as their child links.
         shapes: symbol -> the build123d shape of its mesh (mm, the symbol's frame).
-        sliders: the Customizer joints (:func:`armature.joints.joints`), each
+        sliders: the Customizer joints (:func:`armature.hierarchy.joints.joints`), each
             the name of the joint it drives.
     """
 
@@ -199,7 +200,7 @@ class Robot:
         times the multiplier.
 
         Args:
-            pose: parameter -> value in the kit's units (degrees, mm), as :func:`armature.poses.resolve` gives.
+            pose: parameter -> value in the kit's units (degrees, mm), as :func:`armature.hierarchy.poses.resolve` gives.
         """
         out = {p.name: to_si(pose[p.name], self.joint(p.name).kind) for p in self.sliders}
         for joint in self.joints:
@@ -373,7 +374,7 @@ def view(model: str, what: str = "robot") -> Robot:
 def write_folder(model: str, out: Path, files: Callable[[Path], None], shapes: dict[str, Shape]) -> Path:
     """Write ``<out>/<model>/`` all at once: ``meshes/<symbol>.stl`` (metres) and what ``files`` writes.
 
-    The meshes are the kit's build123d meshes of the symbols (:func:`armature.symbols.build123d_symbol`:
+    The meshes are the kit's build123d meshes of the symbols (:func:`armature.exports.symbols.build123d_symbol`:
     OCCT's tessellation of the exact solid at the comparison's tolerance, cached).
 
     The folder is made beside its place and renamed into it when complete;
@@ -391,7 +392,8 @@ def write_folder(model: str, out: Path, files: Callable[[Path], None], shapes: d
     Raises:
         OSError: ``out`` cannot be written (the message names it).
     """
-    from armature import canonical, symbols
+    from armature.exports import symbols
+    from armature.meshes import canonical
 
     try:
         out.mkdir(parents=True, exist_ok=True)

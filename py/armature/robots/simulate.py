@@ -1,15 +1,15 @@
 """Simulation: MuJoCo drives the MJCF's servos through an animation and is held to the kit's tree.
 
 ``armature simulate MODEL ANIMATION --out DIR`` writes the model's MJCF
-(:mod:`armature.mjcf`) to ``DIR/<model>/``, starts MuJoCo in the first
+(:mod:`armature.robots.mjcf`) to ``DIR/<model>/``, starts MuJoCo in the first
 keyframe's pose (at rest) and, every step, sets each position actuator's
-target to the animation's pose at that time (:meth:`armature.animation.Animation.pose_at`,
+target to the animation's pose at that time (:meth:`armature.hierarchy.animation.Animation.pose_at`,
 the kit's own interpolation, the one the glTF samples); after the last
 keyframe it holds the last pose ``--settle`` seconds. It reports:
 
 - at every keyframe's time, and once settled, each body's tracking error: the
   largest distance between where MuJoCo and the kit's tree
-  (:func:`armature.tree.world_matrices_recursive` of that pose) put the
+  (:func:`armature.hierarchy.tree.world_matrices_recursive` of that pose) put the
   body's origin and the eight corners of its part's bounding box, so a turn
   counts as much as a shift;
 - ``DIR/<model>-<animation>.csv``: one row per frame (``--fps``, the glTF's
@@ -36,10 +36,10 @@ from typing import Any
 
 import numpy as np
 
-from armature import animation as _animation
 from armature import atomic, models, paths
-from armature import robot as robot_view
-from armature.tree import world_matrices_recursive
+from armature.hierarchy import animation as _animation
+from armature.hierarchy.tree import world_matrices_recursive
+from armature.robots import robot as robot_view
 
 SETTLED_MM = 2.0
 """mm: the tracking error a settled body must be within (the docs, the tests)."""
@@ -123,7 +123,7 @@ class Simulation:
             mujoco.mj_step(self.mj, self.data)
 
     def errors(self, pose: dict[str, float]) -> dict[str, float]:
-        """Each body's tracking error against the kit's tree of ``pose``, metres (:mod:`armature.simulate`)."""
+        """Each body's tracking error against the kit's tree of ``pose``, metres (:mod:`armature.robots.simulate`)."""
         kit = world_matrices_recursive(models.get(self.model).build(pose))
         out: dict[str, float] = {}
         for name, pts in self.points.items():
@@ -377,7 +377,7 @@ def run_command(
         ValueError: a scene, a bad animation, fps or settle time, or MuJoCo refusing the model.
         KeyError: an unknown model.
     """
-    from armature import mjcf
+    from armature.robots import mjcf
 
     if render and not os.environ.get("MUJOCO_GL") and not os.environ.get("DISPLAY"):
         os.environ["MUJOCO_GL"] = "egl"  # no display: MuJoCo's offscreen EGL (read when mujoco is first imported)

@@ -2,8 +2,8 @@
 
 ``armature urdf MODEL --out DIR`` writes ``DIR/<model>/<model>.urdf`` and
 ``DIR/<model>/meshes/<symbol>.stl``. It is one of two writers of the robot
-view (:mod:`armature.robot`: links, joints, limits, inertials, driven
-joints); :mod:`armature.mjcf` is the other, so the two cannot disagree.
+view (:mod:`armature.robots.robot`: links, joints, limits, inertials, driven
+joints); :mod:`armature.robots.mjcf` is the other, so the two cannot disagree.
 
 - one link per node, named as the node, its frame the node's frame; its
   visual and collision mesh is the node's symbol (``meshes/upper_arm.stl``
@@ -13,7 +13,7 @@ joints); :mod:`armature.mjcf` is the other, so the two cannot disagree.
 - each link with geometry has an ``<inertial>``: mass, centre of mass and
   inertia tensor about it in the link's frame, from OCCT's mass properties
   of the part's exact solid at the model's ``DENSITY``; a link between two
-  turns gets a milligram's (:data:`armature.inertia.GIMBAL_MASS`).
+  turns gets a milligram's (:data:`armature.robots.inertia.GIMBAL_MASS`).
 - each joint of a node's chain becomes a URDF joint of its kind
   (``revolute``, ``continuous``, ``prismatic``), its origin the product of
   the fixed factors before it, its axis the joint's. A node moved by two
@@ -25,7 +25,7 @@ joints); :mod:`armature.mjcf` is the other, so the two cannot disagree.
   ``Rz(y) Ry(p) Rx(r)``, in radians).
 - a joint's limits are its Customizer parameter's slider range, in radians
   (degrees * pi / 180) or metres (mm / 1000); its effort and velocity the
-  robot view's (:data:`armature.robot.DEFAULT_EFFORT`, a model's ``EFFORT``).
+  robot view's (:data:`armature.robots.robot.DEFAULT_EFFORT`, a model's ``EFFORT``).
   A joint driven by another's parameter (the car's
   ``front_right_wheel_steer`` by ``steer``, each ``<wheel>_spin`` by
   ``distance``) is a ``mimic`` of the joint named after the parameter, so a
@@ -51,8 +51,8 @@ if TYPE_CHECKING:
     from build123d import Shape
 
 from armature import models, paths
-from armature import robot as robot_view
-from armature.robot import DEG, MM, ROOT_LINK, to_si, unit  # noqa: F401  (this module's names before the robot view)
+from armature.robots import robot as robot_view
+from armature.robots.robot import DEG, MM, ROOT_LINK, to_si, unit  # noqa: F401  (this module's names before the robot view)
 
 
 def rpy(rotation: np.ndarray) -> tuple[float, float, float]:
@@ -136,7 +136,7 @@ def robot(model: str) -> tuple[ET.Element, dict[str, Shape]]:
             different geometry; a mimic whose joint is missing.
         KeyError: an unknown model.
     """
-    from armature.colors import rgba
+    from armature.hierarchy.colors import rgba
 
     view = robot_view.view(model, "URDF")
     xml = ET.Element("robot", name=model)

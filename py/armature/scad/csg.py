@@ -21,7 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
-from armature import models, openscad
+from armature import models
+from armature.hierarchy.table import Row, rows_from_matrices
+from armature.scad import openscad
 
 _MULTMATRIX = re.compile(r"^multmatrix\((\[.*\])\)\s*\{$")
 _MARKER = re.compile(r'^text\(text = "([A-Za-z0-9_]+)@([A-Za-z0-9_]+)"')
@@ -145,7 +147,7 @@ def node_frames(model: str, params: Mapping[str, float | str]) -> dict[str, Fram
 
     Args:
         model: the model.
-        params: its checked pose (:func:`armature.poses.resolve`).
+        params: its checked pose (:func:`armature.hierarchy.poses.resolve`).
 
     Returns:
         Node name -> :class:`Frame`, in OpenSCAD's tree order.
@@ -166,7 +168,7 @@ def animated_trees(scad: Path | str, steps: int, params: Mapping[str, float | bo
 
     OpenSCAD sets ``$t = i / steps`` for frame i and writes
     ``<name>00000.csg``, ``<name>00001.csg``, ... (not the ``-o`` name), so
-    this call does not go through :func:`armature.openscad.run`, which writes
+    this call does not go through :func:`armature.scad.openscad.run`, which writes
     one file; it uses the runner's own checks (its parameter literals, its
     time-out and cancelling, ``--hardwarnings``, and any ``ERROR:`` or
     ``WARNING:`` a failure) through ``openscad._literal`` and
@@ -236,3 +238,9 @@ def animated_frames(scad: Path | str, steps: int) -> list[dict[str, Frame]]:
             frames[frame.name] = frame
         out.append(frames)
     return out
+
+
+def table(model: str, pose: Mapping[str, float]) -> list[Row]:
+    """The linear model table of ``model`` in ``pose`` from OpenSCAD's own evaluated tree."""
+    frames = node_frames(model, pose)
+    return rows_from_matrices({n: f.matrix for n, f in frames.items()}, {n: f.symbol for n, f in frames.items()})

@@ -1,6 +1,6 @@
 """Which OpenSCAD engine renders what, and forcing a backend.
 
-The engines themselves are found by :mod:`armature.engines`. Which one
+The engines themselves are found by :mod:`armature.scad.engines`. Which one
 renders (:func:`choose`):
 
 - meshes (STL, 3MF, OFF): an engine with the Manifold backend
@@ -26,7 +26,7 @@ import threading
 from collections.abc import Iterator
 from dataclasses import asdict, dataclass
 
-from armature.engines import BACKENDS, ENGINE_ENV, Engine, Missing, OpenSCADError, survey
+from armature.scad.engines import BACKENDS, ENGINE_ENV, Engine, Missing, OpenSCADError, survey
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,7 @@ the model and sets each of its parameters from ``$t``::
 
 ``include`` then assignment overrides the model's own value everywhere,
 silently (reference.md); ``armature_animate`` (``scad/lib/animation.scad``)
-is :meth:`armature.animation.Animation.pose_at` written in OpenSCAD: the same
+is :meth:`armature.hierarchy.animation.Animation.pose_at` written in OpenSCAD: the same
 easing, the same blend, no sampled table, so OpenSCAD's joints at ``$t``
 equal the kit's at ``$t * duration`` (a test holds their world matrices
 equal). OpenSCAD's animation runs ``$t`` over [0, 1): View > Animate with
@@ -29,7 +29,7 @@ import os
 from pathlib import Path
 
 from armature import atomic, paths
-from armature.animation import Animation
+from armature.hierarchy.animation import Animation
 
 ANIMATIONS_DIR: Path = paths.SCAD_DIR / "animations"
 """Where the kit's OpenSCAD animation files live."""
@@ -113,7 +113,8 @@ def write_all(out_dir: Path | str | None = None) -> list[Path]:
     """Every animation of every model to ``out_dir`` (default ``scad/animations/``),
     and remove the files there of animations that no longer exist (only
     files this module wrote: their first line says ``// Armature animation``)."""
-    from armature import animation, models
+    from armature import models
+    from armature.hierarchy import animation
 
     out = Path(out_dir) if out_dir is not None else ANIMATIONS_DIR
     out.mkdir(parents=True, exist_ok=True)  # a fresh clone has no scad/animations/

@@ -1,6 +1,6 @@
 """The one strict OpenSCAD runner of the kit.
 
-Every OpenSCAD call goes through :func:`run`: it asks :mod:`armature.engines`
+Every OpenSCAD call goes through :func:`run`: it asks :mod:`armature.scad.engines`
 which engine renders the output (the Manifold one for meshes where there is
 one, a native binary for PNG; ``OPENSCAD`` may name the binary,
 ``ARMATURE_ENGINE`` or ``--engine`` force a backend), passes the pose as a
@@ -27,9 +27,10 @@ import threading
 from collections.abc import Mapping
 from pathlib import Path
 
-from armature import atomic, engine_choice
-from armature.engines import MIN_VERSION, OpenSCAD, OpenSCADError, check_version, find  # noqa: F401
-from armature.joints import customizer_names
+from armature import atomic
+from armature.hierarchy.joints import customizer_names
+from armature.scad import engine_choice
+from armature.scad.engines import MIN_VERSION, OpenSCAD, OpenSCADError, check_version, find  # noqa: F401
 
 DEFAULT_TIMEOUT = float(os.environ.get("ARMATURE_OPENSCAD_TIMEOUT", "600"))
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
@@ -93,7 +94,7 @@ def run(
             GUI's presets do; the others (``part``, ``show_frames``, a
             dimension) as ``-D name=value``, because OpenSCAD 2025 applies a
             set to the Customizer's parameters only
-            (:func:`armature.joints.customizer_names`). Only finite numbers,
+            (:func:`armature.hierarchy.joints.customizer_names`). Only finite numbers,
             booleans and identifier-like strings are accepted.
         timeout: seconds before the run is killed; default
             ``$ARMATURE_OPENSCAD_TIMEOUT`` or 600.
@@ -154,8 +155,8 @@ def stl_to_3mf(stl: Path | str, out: Path | str) -> None:
 
     ``out`` is written as it is: wrap it in :func:`armature.atomic.target`.
     """
-    from armature import threemf
-    from armature.mesh import clean, read
+    from armature.formats import threemf
+    from armature.meshes.mesh import clean, read
 
     threemf.write(out, [("OpenSCAD Model", None, clean(read(stl)))])
 

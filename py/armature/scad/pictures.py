@@ -5,7 +5,7 @@ pictures of poses that no longer exist (:func:`prune`).
 A picture is OpenSCAD's preview (``--preview``, OpenCSG: what the GUI's F5
 shows), not its render (``--render``, CGAL's one colour for everything): the
 parts carry the colours the lib's ``node()`` gives them from the model's
-table (:mod:`armature.colors`), the colours of the exports. 2021.01's PNG is
+table (:mod:`armature.hierarchy.colors`), the colours of the exports. 2021.01's PNG is
 the preview when neither is asked for; ``--preview`` says so, whatever a
 newer OpenSCAD's default."""
 
@@ -13,7 +13,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from armature import models, openscad, paths, poses
+from armature import models, paths
+from armature.hierarchy import poses
+from armature.scad import openscad
 
 VIEWS = {
     "front": "500,0,90,0,0,90",

@@ -2,7 +2,7 @@
 
 Each frame is the model rendered to PNG by OpenSCAD (under Xvfb where there
 is no display) in the kit's interpolated pose at the frame's time
-(:meth:`armature.animation.Animation.pose_at`, the same motion the
+(:meth:`armature.hierarchy.animation.Animation.pose_at`, the same motion the
 ``scad/animations/`` files play from ``$t``). OpenSCAD 2021.01 cannot render
 ``--animate`` frames to PNG headless: after a few frames its off-screen
 context dies with an X error (seen here), so each frame is its own run.
@@ -13,7 +13,7 @@ The camera is fixed for the whole animation, aimed at the middle of every
 node's path and far enough back to hold all of it, so a car that drives off
 is seen to drive off (``--viewall`` would follow it). Each frame is OpenSCAD's
 coloured preview (``--preview``: the parts in their table's colours, as
-:mod:`armature.pictures`' stills).
+:mod:`armature.scad.pictures`' stills).
 """
 
 from __future__ import annotations
@@ -26,8 +26,9 @@ from pathlib import Path
 
 import numpy as np
 
-from armature import atomic, models, openscad
-from armature.animation import Animation, sample_times
+from armature import atomic, models
+from armature.hierarchy.animation import Animation, sample_times
+from armature.scad import openscad
 
 DIRECTION = np.array([400.0, -300.0, 250.0]) / np.linalg.norm([400.0, -300.0, 250.0])
 """From the target to the eye: front right, above (the pictures' ``iso`` view)."""
@@ -40,7 +41,7 @@ def frame_times(anim: Animation, fps: float) -> np.ndarray:
 
 def camera(anim: Animation, times: np.ndarray) -> str:
     """OpenSCAD's ``--camera=eye,centre`` that holds every node at every time."""
-    from armature.tree import world_matrices_recursive
+    from armature.hierarchy.tree import world_matrices_recursive
 
     build = models.get(anim.model).build
     points = np.array(

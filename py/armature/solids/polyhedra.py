@@ -3,7 +3,7 @@
 :func:`polyhedron` (OpenSCAD's ``polyhedron``), and the two symbols made of
 it: :func:`ellipsoid` (OpenSCAD's facets of a scaled sphere, the one
 primitive the build123d side cannot keep exact) and :func:`geosphere` (an
-icosphere by definition). :mod:`armature.shapes` names them beside the exact
+icosphere by definition). :mod:`armature.solids.shapes` names them beside the exact
 primitives.
 """
 
@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from armature import faceting
+from armature.meshes import faceting
 
 if TYPE_CHECKING:  # build123d is imported where a solid is made
     from build123d import Shape

@@ -5,9 +5,9 @@ of ``scad/lib/armature.scad``, with OpenSCAD's conventions, so that a part
 reads the same in both languages (``cylinder`` spans z = 0..h unless
 ``center``; ``cube`` sits in the first octant unless ``center``). The solids
 are exact: build123d keeps true cylinders and spheres where OpenSCAD facets
-them (see :mod:`armature.faceting`); the ellipsoid is the one exception, and
+them (see :mod:`armature.meshes.faceting`); the ellipsoid is the one exception, and
 the geosphere a polyhedron on both sides by definition: both are made of
-planar faces in :mod:`armature.polyhedra` (and named here too). The teapot
+planar faces in :mod:`armature.solids.polyhedra` (and named here too). The teapot
 is built from the others.
 
 The symbol set of the lecture: :func:`cylinder` (a cone with ``r1``,
@@ -22,10 +22,10 @@ from collections.abc import Sequence
 from functools import cache
 from typing import TYPE_CHECKING
 
-from armature.frames import rotate, translate
-from armature.polyhedra import ellipsoid, geosphere, polyhedron
+from armature.hierarchy.frames import rotate, translate
+from armature.solids.polyhedra import ellipsoid, geosphere, polyhedron
 
-__all__ = [  # the polyhedra are symbols of the set too, made in armature.polyhedra
+__all__ = [  # the polyhedra are symbols of the set too, made in armature.solids.polyhedra
     "cube",
     "cylinder",
     "ellipsoid",
@@ -147,7 +147,7 @@ def torus(r_maj: float, r_min: float) -> Shape:
 
     OpenSCAD sweeps the circle of radius ``r_min`` at ``x = r_maj`` round
     the axis (``rotate_extrude``), faceting the circle by ``r_min`` and the
-    sweep by ``r_maj + r_min`` (:func:`armature.faceting.torus_bound`);
+    sweep by ``r_maj + r_min`` (:func:`armature.meshes.faceting.torus_bound`);
     build123d keeps the exact torus.
 
     Args:
