@@ -7,7 +7,7 @@ import pytest
 from armature.cli import app
 from armature.hierarchy import frames, joints
 
-from conftest import run_cli
+from conftest import ROOT, run_cli
 
 
 @pytest.mark.parametrize("command", ["joints", "poses", "plan", "export", "urdf", "compare"])
@@ -99,3 +99,52 @@ def test_render_writes_a_png(tmp_path):
     proc = run_cli("render", "robot_arm", "wave", "--out", str(out), "--size", "200x160")
     assert proc.returncode == 0, proc.stderr
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_commands_page_is_the_parser():
+    """docs/commands.md is every subcommand's help as the parser prints it (never written by hand)."""
+    page = (ROOT / "docs" / "commands.md").read_text(encoding="utf-8")
+    assert page == app.usage_markdown(), (
+        "docs/commands.md is not the parser's: write it again with "
+        ".venv/bin/python -c 'from armature.cli import app; print(app.usage_markdown(), end=\"\")' > docs/commands.md"
+    )
+    assert [c.name for c in app.commands()] == [line[3:] for line in page.splitlines() if line.startswith("## ")]
+
+
+@pytest.mark.parametrize("bug", [KeyError("theta"), ValueError("could not broadcast"), TypeError("unhashable")])
+def test_a_bug_inside_the_kit_exits_1_and_says_it_is_a_bug(monkeypatch, capsys, bug):
+    """A KeyError (or any other exception that is not the kit's own) raised by the kit's code is a bug:
+    its traceback, a line asking to report it, exit 1; never the one-line refusal of bad input."""
+    from armature.hierarchy import tree
+
+    def broken(root, traversal="recursive"):
+        raise bug
+
+    monkeypatch.setattr(tree, "format_tree", broken)
+    assert app.main(["tree", "robot_arm", "--pose", "wave"]) == 1
+    err = capsys.readouterr().err
+    assert "Traceback (most recent call last)" in err and type(bug).__name__ in err
+    assert err.rstrip().endswith(app.BUG)
+    assert "armature: error:" not in err
+
+
+def test_a_refusal_is_still_one_line_exit_2(capsys):
+    """The kit's own refusals (an unknown model, a pose file's bad value) stay one line, exit 2."""
+    assert app.main(["tree", "no_such_model", "--pose", "wave"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("armature: error: unknown model 'no_such_model'")
+    assert app.main(["tree", "robot_arm", "--pose", "no_such_pose"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "no_such_pose" in err and "Traceback" not in err
+
+
+def test_a_failure_of_the_machine_exits_1_in_one_line(tmp_path, capsys):
+    """A good request the machine cannot carry out (the output folder is a file) is one line naming it."""
+    from armature import errors
+
+    blocker = tmp_path / "exports"
+    blocker.write_text("a file where the folder should be")
+    code = app.main(["export", "robot_arm", "wave", "--only", "build123d", "--out", str(blocker / "sub")])
+    err = capsys.readouterr().err
+    assert code in (errors.Refused.exit_code, errors.Failed.exit_code) and err.count("\n") == 1, err
+    assert str(blocker) in err and "Traceback" not in err

@@ -20,6 +20,8 @@ import threading
 from collections.abc import Iterator
 from pathlib import Path
 
+from armature.errors import Refused
+
 _cancelled = threading.Event()
 
 
@@ -137,7 +139,7 @@ def batch(folder: Path | str) -> Iterator[Path]:
         _remove_stale_batches(folder)
         work = Path(tempfile.mkdtemp(prefix=f".armature-{os.getpid()}-", dir=folder))
     except OSError as exc:
-        raise OSError(
+        raise Refused(
             f"cannot write to {folder}: {exc.strerror or exc}; choose another folder "
             "(--out DIR, or OUT=DIR for make) or make it writable"
         ) from None

@@ -25,6 +25,7 @@ from pathlib import Path
 from armature import atomic
 from armature.comparison.figures import Figure, PartReport, Report
 from armature.comparison.mismatch import Where, caption, locate, picture, picture_name
+from armature.errors import Refused
 from armature.scad import openscad
 
 
@@ -167,13 +168,13 @@ def check_folder(folder: Path | str) -> Path:
     """
     folder = Path(folder)
     if folder.exists() and not folder.is_dir():
-        raise OSError(f"report folder {folder}: is a file, not a folder; give another")
+        raise Refused(f"report folder {folder}: is a file, not a folder; give another")
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise OSError(f"report folder {folder}: cannot be made: {exc.strerror or exc}") from None
+        raise Refused(f"report folder {folder}: cannot be made: {exc.strerror or exc}") from None
     if not os.access(folder, os.W_OK | os.X_OK):
-        raise OSError(f"report folder {folder}: not writable; give another or make it writable")
+        raise Refused(f"report folder {folder}: not writable; give another or make it writable")
     return folder
 
 

@@ -38,6 +38,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from armature import atomic, models
+from armature.errors import Refused
 
 IMPLEMENTATIONS: tuple[str, ...] = ("openscad", "build123d")
 """The implementations an export name may end in (``export.IMPLEMENTATIONS``)."""
@@ -102,7 +103,7 @@ def find(folder: Path | str) -> list[Found]:
     if not folder.exists():
         return []
     if not folder.is_dir():
-        raise NotADirectoryError(f"{folder}: not a folder; give the exports folder (OUT=DIR, --out DIR)")
+        raise Refused(f"{folder}: not a folder; give the exports folder (OUT=DIR, --out DIR)")
     found: list[Found] = []
     for entry in folder.iterdir():
         kind = kind_of(entry.name)

@@ -50,6 +50,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from armature import atomic, models, paths
+from armature.errors import InvalidValue
 from armature.hierarchy import poses
 from armature.meshes import canonical
 
@@ -124,7 +125,7 @@ def parse_formats(text: str) -> tuple[str, ...]:
     asked = [f.strip().lower() for f in text.split(",")]
     for f in asked:
         if f not in FORMATS:
-            raise ValueError(f"--format {text!r}: unknown format {f!r} (formats: {', '.join(FORMATS)})")
+            raise InvalidValue(f"--format {text!r}: unknown format {f!r} (formats: {', '.join(FORMATS)})")
     return tuple(f for f in FORMATS if f in asked)
 
 
@@ -169,7 +170,7 @@ def plan(pose_name: str, model: str | None = None, poses_file: Path | str | None
         ValueError: ``poses_file`` without ``model``.
     """
     if poses_file is not None and model is None:
-        raise ValueError("a pose file given with POSES=/--poses needs a model (MODEL=/argument) too")
+        raise InvalidValue("a pose file given with POSES=/--poses needs a model (MODEL=/argument) too")
     chosen = [model] if model is not None else list(models.names())
     for name in chosen:
         models.scad(name)  # KeyError for an unknown model

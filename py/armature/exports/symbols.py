@@ -43,6 +43,7 @@ from typing import TYPE_CHECKING, TypeVar
 import numpy as np
 
 from armature import models
+from armature.errors import UnknownName
 from armature.meshes import faceting
 from armature.meshes.posed import Mesh
 from armature.scad import engine_choice, engines, openscad
@@ -106,7 +107,7 @@ def shape_module(model: str, symbol: str) -> str:
     for name in (f"_{symbol}_shape", f"{symbol}_shape"):
         if re.search(rf"^\s*module\s+{name}\s*\(", text, re.M):
             return name
-    raise KeyError(f"{model}: no module _{symbol}_shape() draws the symbol {symbol!r}")
+    raise UnknownName(f"{model}: no module _{symbol}_shape() draws the symbol {symbol!r}")
 
 
 def openscad_key(
@@ -362,7 +363,7 @@ def _mesh_symbol(model: str, symbol: str, root, deflection: tuple[float, float] 
         root = models.get(model).build({p.name: p.default for p in joints.parameters(model)})
     node = next((n for n in root.walk() if n.symbol == symbol and n.drawn), None)
     if node is None:
-        raise KeyError(f"{model}: no node draws the symbol {symbol!r}")
+        raise UnknownName(f"{model}: no node draws the symbol {symbol!r}")
     if deflection is None or deflection == (faceting.TESSELLATION_TOLERANCE, faceting.ANGULAR_TOLERANCE):
         mesh = tessellate(node.shape)  # the comparison's mesh, which lives on the solid
     else:

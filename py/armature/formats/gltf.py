@@ -40,6 +40,7 @@ from typing import Any
 import numpy as np
 
 from armature import atomic, models
+from armature.errors import InvalidValue
 from armature.hierarchy.animation import Animation, sample_times
 from armature.hierarchy.tree import Node
 
@@ -232,7 +233,7 @@ def _animation(anim: Animation, fps: float, tree: list[Node], buffer: _Buffer) -
     for i, t in enumerate(times):
         posed = list(build(anim.pose_at(float(t))).walk())
         if [n.name for n in posed] != names:
-            raise ValueError(f"{anim.model} {anim.name}: the tree's nodes change at t = {t:g} s")
+            raise InvalidValue(f"{anim.model} {anim.name}: the tree's nodes change at t = {t:g} s")
         for j, node in enumerate(posed):
             local = node.local_matrix()
             translations[i, j] = local[:3, 3]
@@ -252,7 +253,7 @@ def _animation(anim: Animation, fps: float, tree: list[Node], buffer: _Buffer) -
             )
             channels.append({"sampler": len(samplers) - 1, "target": {"node": j + 1, "path": path}})
     if not channels:
-        raise ValueError(f"{anim.model} {anim.name}: nothing moves")
+        raise InvalidValue(f"{anim.model} {anim.name}: nothing moves")
     return {"name": anim.name, "samplers": samplers, "channels": channels}
 
 

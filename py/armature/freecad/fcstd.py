@@ -48,6 +48,7 @@ from pathlib import Path
 import numpy as np
 
 from armature import atomic, models, paths
+from armature.errors import Refused
 from armature.freecad.plan import document_name, layouts, plan
 from armature.hierarchy import poses
 from armature.hierarchy.tree import Node
@@ -62,8 +63,8 @@ TIMEOUT = float(os.environ.get("ARMATURE_FREECAD_TIMEOUT", "1800"))
 """Seconds a freecadcmd run may take (the stadium's document takes minutes)."""
 
 
-class FreeCADError(OSError):
-    """freecadcmd is missing, or its run failed (the message is one line)."""
+class FreeCADError(Refused, OSError):
+    """freecadcmd is missing, or its run failed (the message is one line; a refusal: exit 2)."""
 
 
 def freecadcmd() -> str:

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from armature import models
+from armature.errors import InvalidValue
 from armature.hierarchy import joints, poses
 from armature.hierarchy.frames import Joint, Place
 from armature.hierarchy.tree import Node
@@ -65,7 +66,7 @@ def layouts(model: str, poses_file: Path | str | None = None) -> dict[int | None
         count, nodes = len(root.children), [n.name for n in root.walk()]
         first = trees.setdefault(count, (name, nodes))
         if first[1] != nodes:
-            raise ValueError(
+            raise InvalidValue(
                 f"{model}: the poses {first[0]} and {name} have {count} instances each, but other nodes: "
                 "one document of a count holds one tree"
             )
@@ -253,7 +254,7 @@ def _layout_expressions(model: str, root: Node, pose: Mapping[str, float]) -> di
             if not np.allclose(a.matrix[:3, :3], b.matrix[:3, :3], atol=1e-12) or not np.allclose(
                 a.matrix[:3, :3], np.eye(3), atol=1e-12
             ):
-                raise ValueError(f"{model}: node {node.name}: spacing changes a factor that is no translation")
+                raise InvalidValue(f"{model}: node {node.name}: spacing changes a factor that is no translation")
             per = (b.matrix[:3, 3] - a.matrix[:3, 3]) / step
             base = a.matrix[:3, 3] - per * pose["spacing"]
             parts = []
@@ -293,7 +294,7 @@ def plan(
     nodes_of_first = [n.name for n in root.walk()]
     for name in pose_names[1:]:
         if [n.name for n in models.get(model).build(table[name]).walk()] != nodes_of_first:
-            raise ValueError(f"{model}: the poses {', '.join(pose_names)} do not share one count")
+            raise InvalidValue(f"{model}: the poses {', '.join(pose_names)} do not share one count")
     layout = _layout_expressions(model, root, first)
     driver = DRIVERS[model](first) if model in DRIVERS else getattr(models.get(model), "freecad_joint", None)
     nodes: list[dict] = []
@@ -303,14 +304,14 @@ def plan(
             if joint.parameter in names:
                 value = first[joint.parameter] * joint.ratio
                 if not math.isclose(value, joint.value, rel_tol=1e-9, abs_tol=1e-9):
-                    raise ValueError(
+                    raise InvalidValue(
                         f"{model}: joint {joint.name} = {joint.value:g} is not {joint.ratio:g} * {joint.parameter}"
                     )
                 cell = f"Pose.{joint.parameter}"
                 return cell if joint.ratio == 1 else f"{_number(joint.ratio)} * {cell}"
             made = driver(joint, node.name) if driver is not None else None
             if made is None:
-                raise ValueError(f"{model}: joint {joint.name} is driven by {joint.parameter}, not on the sheet")
+                raise InvalidValue(f"{model}: joint {joint.name} is driven by {joint.parameter}, not on the sheet")
             return None if isinstance(made, float) else made
 
         return expr

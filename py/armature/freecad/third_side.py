@@ -39,6 +39,7 @@ from armature.comparison.figures import (
     Report,
     point,
 )
+from armature.errors import Failed
 from armature.freecad import fcstd, plan
 from armature.hierarchy import poses
 
@@ -58,7 +59,7 @@ def load_brep(path: Path | str):
 
     shape = TopoDS_Shape()
     if not BRepTools.Read_s(shape, str(path), BRep_Builder()):
-        raise OSError(f"{path}: OCCT could not read the BREP FreeCAD wrote")
+        raise Failed(f"{path}: OCCT could not read the BREP FreeCAD wrote")
     return Shape.cast(shape)
 
 

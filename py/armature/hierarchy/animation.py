@@ -47,6 +47,7 @@ from typing import Any
 import numpy as np
 
 from armature import paths
+from armature.errors import InvalidValue
 from armature.hierarchy import joints as _joints
 from armature.hierarchy import poses
 from armature.hierarchy.poses import Pose
@@ -63,7 +64,7 @@ MAX_DURATION = 600.0
 _KEYFRAME_KEYS = ("pose", "time", "easing")
 
 
-class AnimationError(ValueError):
+class AnimationError(InvalidValue):
     """An animation the kit refuses.
 
     Attributes:
@@ -110,7 +111,7 @@ def ease(easing: str, u: float) -> float:
         return u
     if easing == "smooth":
         return u * u * (3.0 - 2.0 * u)
-    raise ValueError(f"unknown easing {easing!r} (easings: {', '.join(EASINGS)})")
+    raise InvalidValue(f"unknown easing {easing!r} (easings: {', '.join(EASINGS)})")
 
 
 def blend(a: float, b: float, e: float) -> float:
@@ -188,7 +189,7 @@ class Animation:
             ValueError: ``t`` is not a finite number.
         """
         if not math.isfinite(t):
-            raise ValueError(f"time {t!r} is not a finite number")
+            raise InvalidValue(f"time {t!r} is not a finite number")
         frames = self.keyframes
         if t <= 0:
             return dict(self.poses[frames[0].pose])
@@ -235,10 +236,10 @@ def sample_times(duration: float, fps: float) -> np.ndarray:
             100000 frames.
     """
     if not (math.isfinite(fps) and fps > 0):
-        raise ValueError(f"--fps {fps!r}: frames per second must be a positive number")
+        raise InvalidValue(f"--fps {fps!r}: frames per second must be a positive number")
     count = math.floor(duration * fps + 1e-9)
     if count > 100000:
-        raise ValueError(f"{duration:g} s at {fps:g} fps is {count} frames; at most 100000")
+        raise InvalidValue(f"{duration:g} s at {fps:g} fps is {count} frames; at most 100000")
     times = np.arange(count + 1) / fps
     if duration - times[-1] > 1e-9:
         times = np.append(times, duration)

@@ -39,6 +39,7 @@ from functools import cache
 from pathlib import Path
 
 from armature import paths
+from armature.errors import InvalidValue, UnknownName
 
 CSS = {
     "aliceblue": (240, 248, 255),
@@ -203,7 +204,7 @@ def rgba(name: str) -> tuple[float, float, float, float]:
     """
     rgb = CSS.get(name)
     if rgb is None:
-        raise ValueError(
+        raise InvalidValue(
             f"{name!r} is not a CSS colour name (OpenSCAD and build123d know the 147 of armature.hierarchy.colors.CSS)"
         )
     r, g, b = rgb
@@ -242,17 +243,17 @@ def parse_table(text: str, model: str, source: str = "<scad>") -> dict[str, str]
         m = _ROW.match(line)
         where = f"{source}:{i + 1}"
         if not m:
-            raise ValueError(f'{where}: {model}_colours(): a line must be one ["symbol", "colour"] pair: {line}')
+            raise InvalidValue(f'{where}: {model}_colours(): a line must be one ["symbol", "colour"] pair: {line}')
         symbol, colour = m.group("symbol"), m.group("colour")
         if symbol in out:
-            raise ValueError(f"{where}: {model}_colours(): symbol {symbol!r} is listed twice")
+            raise InvalidValue(f"{where}: {model}_colours(): symbol {symbol!r} is listed twice")
         if colour not in CSS:
-            raise ValueError(
+            raise InvalidValue(
                 f"{where}: {model}_colours(): {symbol}: {colour!r} is not a CSS colour name "
                 "(OpenSCAD and build123d know the 147 of armature.hierarchy.colors.CSS)"
             )
         out[symbol] = colour
-    raise ValueError(f"{source}:{start + 1}: {model}_colours(): no closing '];'")
+    raise InvalidValue(f"{source}:{start + 1}: {model}_colours(): no closing '];'")
 
 
 @cache
@@ -269,7 +270,7 @@ def table(model: str) -> dict[str, str]:
     """
     path = paths.scad_file(model)
     if not path.is_file():
-        raise KeyError(f"unknown model {model!r}: no {path}")
+        raise UnknownName(f"unknown model {model!r}: no {path}")
     return dict(_table_of_file(path, path.stat().st_mtime, model))
 
 
@@ -283,8 +284,8 @@ def of(model: str, symbol: str) -> str:
     try:
         mtime = path.stat().st_mtime
     except FileNotFoundError:
-        raise KeyError(f"unknown model {model!r}: no {path}") from None
+        raise UnknownName(f"unknown model {model!r}: no {path}") from None
     found = _table_of_file(path, mtime, model).get(symbol)  # no copy: a scene asks 10,000 times
     if found is None:
-        raise KeyError(f"{paths.scad_file(model)}: {model}_colours() has no colour for symbol {symbol!r}")
+        raise UnknownName(f"{paths.scad_file(model)}: {model}_colours() has no colour for symbol {symbol!r}")
     return found

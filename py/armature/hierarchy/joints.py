@@ -23,6 +23,7 @@ from functools import cache
 from pathlib import Path
 
 from armature import paths
+from armature.errors import InvalidValue, UnknownName
 
 _TAB = re.compile(r"^\s*/\*\s*\[(?P<tab>[^\]]+)\]\s*\*/\s*$")
 _ASSIGN = re.compile(r"^\s*(?P<name>[A-Za-z_][A-Za-z0-9_]*)\s*=\s*(?P<value>[^;]+?)\s*;\s*(?://\s*(?P<widget>.*))?$")
@@ -64,7 +65,7 @@ class Parameter:
             ValueError: it has no slider.
         """
         if self.minimum is None or self.maximum is None or self.step is None:
-            raise ValueError(f"{self.name} has no slider")
+            raise InvalidValue(f"{self.name} has no slider")
         return self.minimum, self.maximum, self.step
 
     @property
@@ -78,9 +79,9 @@ class Parameter:
         The message reads on from the value: ``"is outside the range of phi, [-90, 90]"``.
         """
         if not math.isfinite(value):
-            raise ValueError("is not a finite number")
+            raise InvalidValue("is not a finite number")
         if self.minimum is not None and self.maximum is not None and not self.minimum <= value <= self.maximum:
-            raise ValueError(f"is outside the range of {self.name}, [{self.minimum:g}, {self.maximum:g}]")
+            raise InvalidValue(f"is outside the range of {self.name}, [{self.minimum:g}, {self.maximum:g}]")
 
     def as_dict(self) -> dict:
         """The parameter as plain JSON-ready data."""
@@ -160,10 +161,10 @@ def parse_parameters(text: str, source: str = "<scad>") -> list[Parameter]:
             lo, hi = float(first), float(third if third is not None else second)
             step = float(second) if third is not None else 1.0
             if not lo < hi:
-                raise ValueError(f"{source}:{a.lineno}: {a.name}: slider range [{a.widget}] is empty")
+                raise InvalidValue(f"{source}:{a.lineno}: {a.name}: slider range [{a.widget}] is empty")
         p = Parameter(a.name, float(a.value), lo, hi, step, a.description, a.tab)
         if lo is not None and hi is not None and not lo <= p.default <= hi:
-            raise ValueError(f"{source}:{a.lineno}: {a.name} = {a.value} lies outside its slider {a.widget}")
+            raise InvalidValue(f"{source}:{a.lineno}: {a.name} = {a.value} lies outside its slider {a.widget}")
         params.append(p)
     return params
 
@@ -222,7 +223,7 @@ def parameters(model: str) -> tuple[Parameter, ...]:
     """
     path = paths.scad_file(model)
     if not path.is_file():
-        raise KeyError(f"unknown model {model!r}: no {path}")
+        raise UnknownName(f"unknown model {model!r}: no {path}")
     return _parameters_of_file(path, path.stat().st_mtime)
 
 

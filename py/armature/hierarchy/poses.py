@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from armature import paths
+from armature.errors import InvalidValue
 from armature.hierarchy import joints as _joints
 
 Pose = dict[str, float]
@@ -35,7 +36,7 @@ SET_NAME = re.compile(r"^[A-Za-z0-9_]+$")
 _NUMBER = re.compile(r"^[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$")
 
 
-class PoseError(ValueError):
+class PoseError(InvalidValue):
     """A pose file, set, key or value that the kit refuses.
 
     Attributes:
@@ -181,19 +182,19 @@ def parse_value(raw: Any) -> float:
             strings (``"30deg"``), and non-finite values (``"nan"``, ``1e999``).
     """
     if isinstance(raw, _Constant):
-        raise ValueError(f"is a bare {raw}, which JSON does not allow and no joint can take")
+        raise InvalidValue(f"is a bare {raw}, which JSON does not allow and no joint can take")
     if isinstance(raw, bool) or raw is None or isinstance(raw, (list, dict)):
-        raise ValueError(f"is a JSON {_json_type(raw)}, not a number")
+        raise InvalidValue(f"is a JSON {_json_type(raw)}, not a number")
     if isinstance(raw, str):
         if not _NUMBER.match(raw):
-            raise ValueError("is not a number" if raw.strip() else "is empty")
+            raise InvalidValue("is not a number" if raw.strip() else "is empty")
         value = float(raw)
     elif isinstance(raw, (int, float)):
         value = float(raw)
     else:  # pragma: no cover - json gives nothing else
-        raise ValueError(f"is a {type(raw).__name__}, not a number")
+        raise InvalidValue(f"is a {type(raw).__name__}, not a number")
     if not math.isfinite(value):
-        raise ValueError("is not a finite number")
+        raise InvalidValue("is not a finite number")
     return value
 
 

@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
+from armature.errors import InvalidValue, UnknownName
 from armature.hierarchy.frames import Joint, Place, compose
 
 if TYPE_CHECKING:  # the tree itself needs no build123d: its frames are numpy (armature.hierarchy.frames)
@@ -121,7 +122,7 @@ class Node:
         for node in self.walk():
             if node.name == name:
                 return node
-        raise KeyError(f"no node {name!r} under {self.name!r}")
+        raise UnknownName(f"no node {name!r} under {self.name!r}")
 
     def local_matrix(self) -> np.ndarray:
         """``M_local`` as a (4, 4) float array."""
@@ -161,11 +162,11 @@ def instance_array(
     from armature.hierarchy.frames import translate
 
     if count < 1:
-        raise ValueError(f"{name}: count {count} must be at least 1")
+        raise InvalidValue(f"{name}: count {count} must be at least 1")
     named = instance_name or (lambda i: f"{symbol}{i}")
     instances = [Node(named(i), place(i), None, [body(i, f"{named(i)}_")], symbol=symbol) for i in range(count)]
     if len({n.name for n in instances}) != count:
-        raise ValueError(f"{name}: two instances have one name")
+        raise InvalidValue(f"{name}: two instances have one name")
     return Node(name, translate((0, 0, 0)), None, instances)
 
 
@@ -308,9 +309,9 @@ def to_assembly(root: Node, label: str | None = None, shared: Mapping[str, str] 
         else:
             other = nodes.get(source)
             if other is None or any(c.name not in built for c in other.children):
-                raise ValueError(f"{node.name}: shares the children of {source!r}, which is no earlier node")
+                raise InvalidValue(f"{node.name}: shares the children of {source!r}, which is no earlier node")
             if len(other.children) != len(node.children):
-                raise ValueError(f"{node.name}: shares the children of {source!r}, which has another number of them")
+                raise InvalidValue(f"{node.name}: shares the children of {source!r}, which has another number of them")
             kids.extend(reference(built[c.name]) for c in other.children)
         part = Compound(label=node.name, children=kids)
         part.location = node.place.to_location()

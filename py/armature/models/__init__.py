@@ -12,6 +12,7 @@ from pathlib import Path
 from types import ModuleType
 
 from armature import paths
+from armature.errors import UnknownName
 
 
 def names() -> tuple[str, ...]:
@@ -45,4 +46,4 @@ def scad(name: str) -> Path:
 
 def _known(name: str) -> None:
     if name not in names():
-        raise KeyError(f"unknown model {name!r} (models: {', '.join(names())})")
+        raise UnknownName(f"unknown model {name!r} (models: {', '.join(names())})")

@@ -29,6 +29,7 @@ from collections.abc import Callable, Iterable, Mapping
 from functools import cache
 from typing import TYPE_CHECKING
 
+from armature.errors import InvalidValue
 from armature.hierarchy import colors, frames
 from armature.hierarchy.frames import Joint
 from armature.hierarchy.tree import Node, instance_array
@@ -148,7 +149,7 @@ def hotel(floors: int, rooms_per_floor: int, door: float, phase: float) -> Node:
         ValueError: ``floors`` or ``rooms_per_floor`` below 1.
     """
     if floors < 1 or rooms_per_floor < 1:
-        raise ValueError(f"hotel: {floors} floors of {rooms_per_floor} rooms: at least one of each")
+        raise InvalidValue(f"hotel: {floors} floors of {rooms_per_floor} rooms: at least one of each")
     n = rooms_per_floor
     return instance_array(
         "hotel",

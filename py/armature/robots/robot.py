@@ -51,6 +51,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from armature import models
+from armature.errors import InvalidValue, Refused, UnknownName
 from armature.hierarchy import joints
 from armature.hierarchy.frames import Joint, compose, matrix
 from armature.hierarchy.joints import Parameter
@@ -175,7 +176,7 @@ class Robot:
         for link in self.links:
             if link.name == name:
                 return link
-        raise KeyError(f"{self.model}: no link {name!r}")
+        raise UnknownName(f"{self.model}: no link {name!r}")
 
     def joint(self, name: str) -> RobotJoint:
         """The joint called ``name``.
@@ -186,7 +187,7 @@ class Robot:
         for joint in self.joints:
             if joint.name == name:
                 return joint
-        raise KeyError(f"{self.model}: no joint {name!r}")
+        raise UnknownName(f"{self.model}: no joint {name!r}")
 
     def slider_range(self, name: str) -> tuple[float, float]:
         """The Customizer slider ``name``'s range in SI units (radians or metres), low end first."""
@@ -253,7 +254,7 @@ def density(model: str) -> float:
     """
     value = float(getattr(models.get(model), "DENSITY", DEFAULT_DENSITY))
     if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"{model}: DENSITY {value!r} must be a positive number of kg/m^3")
+        raise InvalidValue(f"{model}: DENSITY {value!r} must be a positive number of kg/m^3")
     return value
 
 
@@ -270,7 +271,7 @@ def refuse_scene(model: str, what: str, advice: str = "") -> None:
         KeyError: an unknown model.
     """
     if joints.is_scene(model):
-        raise ValueError(
+        raise InvalidValue(
             f"{model} is a scene (its Customizer has a {joints.SCENE_TAB} tab), many models in one: "
             f"it has no {what} meaning; {advice or f'write the {what} of the model it places'}"
         )
@@ -297,7 +298,7 @@ def view(model: str, what: str = "robot") -> Robot:
     velocities: dict[str, float] = getattr(module, "VELOCITY", {})
     all_joints = {j.name: j for n in root.walk() for j in n.joints}
     if len(all_joints) != sum(len(n.joints) for n in root.walk()):
-        raise ValueError(f"{model}: two joints of one name")
+        raise InvalidValue(f"{model}: two joints of one name")
     shapes: dict[str, Shape] = {}
     links: list[Link] = [Link(ROOT_LINK, None, None, None, None)]
     out_joints: list[RobotJoint] = []
@@ -317,7 +318,7 @@ def view(model: str, what: str = "robot") -> Robot:
         if joint.name != joint.parameter:
             leader = all_joints.get(joint.parameter)
             if leader is None:
-                raise ValueError(
+                raise InvalidValue(
                     f"{model}: joint {joint.name!r} follows {joint.parameter!r}, but no joint has that name"
                 )
             master, multiplier = leader.name, joint.ratio * unit(joint.kind) / unit(leader.kind)
@@ -356,7 +357,7 @@ def view(model: str, what: str = "robot") -> Robot:
         if node.drawn:
             known = shapes.setdefault(node.symbol, node.solid)
             if known is not node.solid:
-                raise ValueError(f"{model}: nodes of symbol {node.symbol!r} have different geometry")
+                raise InvalidValue(f"{model}: nodes of symbol {node.symbol!r} have different geometry")
             links.append(Link(node.name, node.name, node.symbol, node.color, inertial(node.solid, rho)))
         else:
             links.append(Link(node.name, node.name, None, None, gimbal_inertial()))
@@ -367,7 +368,7 @@ def view(model: str, what: str = "robot") -> Robot:
     sliders = tuple(p for p in joints.joints(model))
     for p in sliders:
         if p.name not in all_joints:
-            raise ValueError(f"{model}: the Customizer joint {p.name!r} moves no joint of the tree")
+            raise InvalidValue(f"{model}: the Customizer joint {p.name!r} moves no joint of the tree")
     return Robot(model, rho, tuple(links), tuple(out_joints), shapes, sliders)
 
 
@@ -399,7 +400,7 @@ def write_folder(model: str, out: Path, files: Callable[[Path], None], shapes: d
         out.mkdir(parents=True, exist_ok=True)
         work = Path(tempfile.mkdtemp(prefix=f".{model}-", dir=out))
     except OSError as exc:
-        raise OSError(f"cannot write to {out}: {exc.strerror or exc}; choose another folder (--out DIR)") from None
+        raise Refused(f"cannot write to {out}: {exc.strerror or exc}; choose another folder (--out DIR)") from None
     final = out / model
     try:
         (work / "meshes").mkdir()

@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from armature import atomic, models, paths
+from armature.errors import Failed, InvalidValue, MissingTool
 from armature.hierarchy import animation as _animation
 from armature.hierarchy.tree import world_matrices_recursive
 from armature.robots import robot as robot_view
@@ -83,7 +84,7 @@ class Simulation:
         try:
             mj = mujoco.MjModel.from_xml_path(str(xml))
         except Exception as exc:  # mujoco raises ValueError; say which file
-            raise ValueError(f"{xml}: MuJoCo refuses it: {exc}") from None
+            raise InvalidValue(f"{xml}: MuJoCo refuses it: {exc}") from None
         view = robot_view.view(model, "MJCF")
         points: dict[str, np.ndarray] = {}
         for link in view.links:
@@ -166,7 +167,7 @@ class Simulation:
             try:
                 self._renderer = mujoco.Renderer(self.mj, height, width)
             except Exception as exc:
-                raise ValueError(
+                raise MissingTool(
                     f"MuJoCo cannot render offscreen ({exc}); set MUJOCO_GL=egl or MUJOCO_GL=osmesa "
                     "(Debian: libegl1, libosmesa6)"
                 ) from None
@@ -255,7 +256,7 @@ def track(
         ValueError: a bad ``fps`` or ``settle``; the simulation goes to NaN.
     """
     if not (math.isfinite(settle) and 0 <= settle <= _animation.MAX_DURATION):
-        raise ValueError(f"--settle {settle!r}: seconds must be a number from 0 to {_animation.MAX_DURATION:g}")
+        raise InvalidValue(f"--settle {settle!r}: seconds must be a number from 0 to {_animation.MAX_DURATION:g}")
     rows = anim.sample_times(fps)
     keys = {round(k.time, 9): (i, k) for i, k in enumerate(anim.keyframes, start=1)}
     dt = sim.mj.opt.timestep
@@ -272,7 +273,7 @@ def track(
             sim.step(dt)
             t += dt
         if not sim.finite():
-            raise ValueError(f"{anim.model} {anim.name}: the simulation went to NaN at {t:g} s")
+            raise Failed(f"{anim.model} {anim.name}: the simulation went to NaN at {t:g} s")
         pose = anim.pose_at(float(row))
         mm = {name: 1000 * e for name, e in sim.errors(pose).items()}
         errors[r] = [mm[name] for name in bodies]
@@ -292,7 +293,7 @@ def track(
         sim.step(row - t)
         t = row
         if not sim.finite():
-            raise ValueError(f"{anim.model} {anim.name}: the simulation went to NaN while settling, at {t:g} s")
+            raise Failed(f"{anim.model} {anim.name}: the simulation went to NaN while settling, at {t:g} s")
         mm = {name: 1000 * e for name, e in sim.errors(last).items()}
         more[r] = [mm[name] for name in bodies]
         sources.append("settling")
@@ -386,7 +387,7 @@ def run_command(
     anim = _animation.resolve(model, name, poses_file)
     _animation.sample_times(anim.duration, fps)  # a bad fps refused before any work
     if not (math.isfinite(settle) and 0 <= settle <= _animation.MAX_DURATION):
-        raise ValueError(f"--settle {settle!r}: seconds must be a number from 0 to {_animation.MAX_DURATION:g}")
+        raise InvalidValue(f"--settle {settle!r}: seconds must be a number from 0 to {_animation.MAX_DURATION:g}")
     out = Path(out_dir) if out_dir is not None else paths.EXPORTS_DIR / "simulation"
     sim = Simulation.load(model, mjcf.write(model, out))
     try:

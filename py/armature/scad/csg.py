@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from armature import models
+from armature.errors import InvalidValue
 from armature.hierarchy.table import Row, rows_from_matrices
 from armature.scad import openscad
 
@@ -158,7 +159,7 @@ def node_frames(model: str, params: Mapping[str, float | str]) -> dict[str, Fram
     out: dict[str, Frame] = {}
     for frame in parse_frames(evaluated_tree(model, params)):
         if frame.name in out:
-            raise ValueError(f"{model}: node {frame.name!r} appears twice in OpenSCAD's tree")
+            raise InvalidValue(f"{model}: node {frame.name!r} appears twice in OpenSCAD's tree")
         out[frame.name] = frame
     return out
 
@@ -190,7 +191,7 @@ def animated_trees(scad: Path | str, steps: int, params: Mapping[str, float | bo
 
     scad = Path(scad).resolve()
     if steps < 1:
-        raise ValueError(f"--animate {steps}: at least 1 frame")
+        raise InvalidValue(f"--animate {steps}: at least 1 frame")
     checked = {k: openscad._literal(k, v) for k, v in (params or {}).items()}
     with tempfile.TemporaryDirectory(prefix="armature-csg-") as work:
         set_file = Path(work) / "pose.json"
@@ -234,7 +235,7 @@ def animated_frames(scad: Path | str, steps: int) -> list[dict[str, Frame]]:
         frames: dict[str, Frame] = {}
         for frame in parse_frames(text):
             if frame.name in frames:
-                raise ValueError(f"{scad} frame {i}: node {frame.name!r} appears twice in OpenSCAD's tree")
+                raise InvalidValue(f"{scad} frame {i}: node {frame.name!r} appears twice in OpenSCAD's tree")
             frames[frame.name] = frame
         out.append(frames)
     return out

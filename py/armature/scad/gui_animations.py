@@ -29,6 +29,7 @@ import os
 from pathlib import Path
 
 from armature import atomic, paths
+from armature.errors import InvalidValue
 from armature.hierarchy.animation import Animation
 
 ANIMATIONS_DIR: Path = paths.SCAD_DIR / "animations"
@@ -46,7 +47,7 @@ def file_name(model: str, name: str) -> str:
 def _number(value: float) -> str:
     """A number as OpenSCAD reads it back exactly (Python's shortest repr)."""
     if not math.isfinite(value):
-        raise ValueError(f"{value!r} is not a finite number")
+        raise InvalidValue(f"{value!r} is not a finite number")
     text = repr(float(value))
     return text[:-2] if text.endswith(".0") else text
 

@@ -28,6 +28,7 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from armature import atomic
+from armature.errors import InvalidValue
 from armature.hierarchy.joints import customizer_names
 from armature.scad import engine_choice
 from armature.scad.engines import MIN_VERSION, OpenSCAD, OpenSCADError, check_version, find  # noqa: F401
@@ -54,16 +55,16 @@ def _literal(name: str, value: Value) -> Value:
     """A parameter value as the kit hands it to OpenSCAD: a checked number,
     a boolean, or a plain identifier-like string (a part name)."""
     if not _NAME.match(name):
-        raise ValueError(f"parameter name {name!r} is not an OpenSCAD identifier")
+        raise InvalidValue(f"parameter name {name!r} is not an OpenSCAD identifier")
     if isinstance(value, bool):
         return value
     if isinstance(value, (int, float)):
         if not math.isfinite(value):
-            raise ValueError(f"{name} = {value!r} is not a finite number")
+            raise InvalidValue(f"{name} = {value!r} is not a finite number")
         return float(value)
     if isinstance(value, str) and _TEXT.match(value):
         return value
-    raise ValueError(f"{name} = {value!r}: only numbers, booleans and names reach OpenSCAD")
+    raise InvalidValue(f"{name} = {value!r}: only numbers, booleans and names reach OpenSCAD")
 
 
 def _scad_value(value: Value) -> str:
@@ -112,7 +113,7 @@ def run(
     scad, out = Path(scad), Path(out)
     suffix = out.suffix.lower()
     if suffix not in _FORMATS:
-        raise ValueError(f"{out}: OpenSCAD cannot export {suffix or 'a file without suffix'}")
+        raise InvalidValue(f"{out}: OpenSCAD cannot export {suffix or 'a file without suffix'}")
     checked = {k: _literal(k, v) for k, v in (params or {}).items()}
     shown = customizer_names(scad.read_text(encoding="utf-8")) if scad.is_file() else set()
     in_set = {k: v for k, v in checked.items() if k in shown}

@@ -14,6 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from armature import models, paths
+from armature.errors import UnknownName
 from armature.hierarchy import poses
 from armature.scad import openscad
 
@@ -43,7 +44,7 @@ def render(
         OpenSCADError: the render failed.
     """
     if view not in VIEWS:
-        raise KeyError(f"unknown view {view!r} (views: {', '.join(VIEWS)})")
+        raise UnknownName(f"unknown view {view!r} (views: {', '.join(VIEWS)})")
     pose = poses.resolve(model, pose_name, poses_file)
     out = Path(out)
     openscad.run(
