@@ -230,16 +230,18 @@ def export_pose(model: str) -> str:
 
 def suite_size(model: str) -> dict[str, float]:
     """The scene parameters ``model``'s module asks the suite's whole-file checks to take
-    (``SUITE_SIZE``, docs/new-model.md), or nothing.
+    (its Model's ``suite_size``, docs/new-model.md), or nothing.
 
     Raises:
         AssertionError: a name that is not a parameter of the model's Scene tab.
     """
     from armature.hierarchy import joints
 
-    size = dict(getattr(models.get(model), "SUITE_SIZE", {}))
+    size = dict(models.get(model).suite_size)
     scene = {p.name for p in joints.parameters(model) if p.tab == joints.SCENE_TAB}
-    assert set(size) <= scene, f"{model}.SUITE_SIZE: {sorted(set(size) - scene)} are not Scene parameters of {model}"
+    assert set(size) <= scene, (
+        f"{model}: Model(suite_size=...): {sorted(set(size) - scene)} are not Scene parameters of {model}"
+    )
     return size
 
 
@@ -285,7 +287,7 @@ def suite_size_line(model: str) -> str:
     size = ", ".join(f"{k} = {v:g}" for k, v in suite_size(model).items())
     return (
         f"{model}: the whole-file checks (exports, admesh, PrusaSlicer, colours, OpenSCAD's own render, glTF and "
-        f"Blender, the animation's frames and $t file) take {size} (SUITE_SIZE, py/armature/models/{model}.py); "
+        f"Blender, the animation's frames and $t file) take {size} (Model(suite_size=...), py/armature/models/{model}.py); "
         "every shipped pose and the random ones are compared at their own size"
     )
 

@@ -15,12 +15,6 @@ from armature.hierarchy.animation import Animation, Keyframe, blend, ease, sampl
 from conftest import SEED, run_cli
 
 
-def test_every_model_ships_an_animation():
-    for model in models.names():
-        table = animation.resolve_all(model)
-        assert table, f"{model} has no animation"
-
-
 @pytest.mark.parametrize("model", models.names())
 def test_at_each_keyframe_the_pose_is_the_keyframes(model):
     for anim in animation.resolve_all(model).values():

@@ -225,29 +225,31 @@ def test_a_scenes_count_is_its_number_of_instances_and_one_document_one_tree(mon
                 n.name = n.name.replace("car", "auto")
         return root
 
-    monkeypatch.setattr(traffic, "build", renamed)
+    import dataclasses
+
+    monkeypatch.setattr(traffic, "MODEL", dataclasses.replace(traffic.MODEL, build=renamed))
     with pytest.raises(
         ValueError, match="traffic: the poses jam and moving_off have 10 instances each, but other nodes"
     ):
         fcstd_plan.layouts("traffic")
     with pytest.raises(ValueError, match="traffic: the poses jam, moving_off do not share one count"):
         fcstd_plan.plan("traffic", ["jam", "moving_off"])
-    monkeypatch.setattr(traffic, "build", build)
+    monkeypatch.setattr(traffic, "MODEL", dataclasses.replace(traffic.MODEL, build=build))
     assert fcstd_plan.layouts("traffic") == {1: ["single"], 10: ["jam", "moving_off"], 3: ["turning"]}
 
 
 def test_a_model_drives_its_formula_joints_from_its_own_module(monkeypatch):
-    """A joint driven by no cell (the crowd's arms, a function of ``phase``):
-    the crowd's maker in fcstd_plan.DRIVERS, or a model's own
-    ``freecad_joint`` (the hotel's doors); with neither the plan is refused."""
+    """A joint driven by no cell (the crowd's arms, a function of ``phase``; the hotel's doors) takes its
+    expression from the model's own ``freecad_joint``; without it the plan is refused."""
+    import dataclasses
+
     from armature.models import crowd
 
     made = fcstd_plan.plan("crowd", ["small"])
-    driver = fcstd_plan.DRIVERS["crowd"](poses.resolve("crowd", "small"))
-    monkeypatch.delitem(fcstd_plan.DRIVERS, "crowd")
+    monkeypatch.setattr(crowd, "MODEL", dataclasses.replace(crowd.MODEL, freecad_joint=None))
     with pytest.raises(ValueError, match="joint figure0_torso_turn is driven by torso_turn, not on the sheet"):
         fcstd_plan.plan("crowd", ["small"])
-    monkeypatch.setattr(crowd, "freecad_joint", driver, raising=False)
+    monkeypatch.setattr(crowd, "MODEL", dataclasses.replace(crowd.MODEL, freecad_joint=crowd.freecad_joint))
     assert fcstd_plan.plan("crowd", ["small"]).nodes == made.nodes
 
 

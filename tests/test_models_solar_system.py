@@ -32,7 +32,7 @@ DAY = 40.0
 
 
 def _period(moon: str) -> float:
-    return float(getattr(models.get(MODEL), f"{moon.upper()}_ORBIT")[3])
+    return float(getattr(models.module(MODEL), f"{moon.upper()}_ORBIT")[3])
 
 
 def _symbol(moon: str) -> str:
@@ -137,7 +137,7 @@ def _shells(m) -> dict[str, list[tuple[str, float, float]]]:
 def test_the_bodies_never_meet():
     """About each centre the shells its bodies sweep are apart, 0.5 mm at least, on every day: no two bodies meet
     (the whole is its parts side by side, and the animation shows no body through another)."""
-    shells = _shells(models.get(MODEL))
+    shells = _shells(models.module(MODEL))
     for centre, around in shells.items():
         for (a, _, a_far), (b, b_near, _) in itertools.pairwise(around):
             assert b_near - a_far >= 0.5, f"about {centre}: {a} reaches {a_far} mm, {b} comes to {b_near} mm"

@@ -1,49 +1,50 @@
 """A new model is three files (and the pose file's link), for the suite too.
 
-A copy of the checkout gains a model, ``still_arm``: the robot arm's .scad
-and Python twin under a new name, its poses without an animation. The suite
-collects in that copy (no IndexError from the animation tests' tables),
-leaves the model out of the animation tests, and says so in one line."""
+docs/new-model.md's example is a whole model, the desk lamp the kit ships (three joints, no animation):
+the page's files are the shipped files, byte for byte, so the model a reader copies from the page is the
+one ``make test`` passes. Every per-model test states its rule for any model; the lamp, with no animation
+and one joint a node, holds them to it.
+"""
 
-import json
-import shutil
+import re
 
 import pytest
 
-from conftest import ROOT, checkout_copy, run_in_copy
+from conftest import ROOT, animated_models, unanimated_line
 
-ANIMATION_TESTS = ("tests/test_gltf.py", "tests/test_animation_frames.py", "tests/test_animation_scad.py")
-
-
-def _copy_with_a_still_arm(tmp_path):
-    root = checkout_copy(tmp_path, "tests")
-    shutil.copy(ROOT / "pyproject.toml", root)
-    shutil.copy(ROOT / "scad" / "robot_arm.scad", root / "scad" / "still_arm.scad")
-    source = (ROOT / "py" / "armature" / "models" / "robot_arm.py").read_text()
-    assert source.count('NAME = "robot_arm"') == 1
-    (root / "py" / "armature" / "models" / "still_arm.py").write_text(
-        source.replace('NAME = "robot_arm"', 'NAME = "still_arm"')
-    )
-    doc = json.loads((ROOT / "poses" / "robot_arm.json").read_text())
-    del doc["animations"]
-    (root / "poses" / "still_arm.json").write_text(json.dumps(doc, indent=4))
-    (root / "scad" / "still_arm.json").symlink_to("../poses/still_arm.json")
-    return root
+PAGE = ROOT / "docs" / "new-model.md"
+EXAMPLE = ("scad/desk_lamp.scad", "py/armature/models/desk_lamp.py", "poses/desk_lamp.json")
 
 
-def test_a_model_without_an_animation_gets_one_line_not_a_collection_error(tmp_path):
-    root = _copy_with_a_still_arm(tmp_path)
-    proc = run_in_copy(
-        root, "-m", "pytest", "--collect-only", "-q", "-p", "no:cacheprovider", "-n", "0", *ANIMATION_TESTS, timeout=300
-    )
-    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
-    ids = [line for line in proc.stdout.splitlines() if "::" in line]
-    assert any("robot_arm" in i for i in ids) and not any("still_arm" in i for i in ids), ids
-    lines = [line for line in proc.stdout.splitlines() if line.startswith("still_arm:")]
-    assert lines == [
-        'still_arm: no animation in poses/still_arm.json ("animations"): the animation tests '
+def page_files() -> dict[str, str]:
+    """The page's code blocks that a line naming a file introduces (`` `scad/desk_lamp.scad`: ``)."""
+    text = PAGE.read_text(encoding="utf-8")
+    blocks = re.findall(r"^`([\w/.]+)`:\n\n```\w+\n(.*?)^```$", text, flags=re.M | re.S)
+    return dict(blocks)
+
+
+def test_the_pages_example_is_the_shipped_desk_lamp():
+    """Each file of the example, as the page shows it, is the shipped file; the link is shown too."""
+    shown = page_files()
+    assert sorted(shown) == sorted(EXAMPLE), f"docs/new-model.md shows {sorted(shown)}, not the lamp's three files"
+    for name in EXAMPLE:
+        assert shown[name] == (ROOT / name).read_text(encoding="utf-8"), (
+            f"docs/new-model.md's {name} is not the shipped file: copy the file into the page"
+        )
+    assert (ROOT / "scad" / "desk_lamp.json").readlink().as_posix() == "../poses/desk_lamp.json"
+    assert "ln -s ../poses/desk_lamp.json desk_lamp.json" in PAGE.read_text(encoding="utf-8")
+
+
+def test_a_model_without_an_animation_is_left_out_of_the_animation_tests_with_one_line():
+    """The lamp has no animation (the page says one is optional): the animation tests leave it out, and the
+    run says so in one line at its end, rather than failing or collecting nothing."""
+    from armature.hierarchy import animation
+
+    assert not animation.available("desk_lamp") and "desk_lamp" not in animated_models()
+    assert unanimated_line("desk_lamp") == (
+        'desk_lamp: no animation in poses/desk_lamp.json ("animations"): the animation tests '
         "(glTF, OpenSCAD's $t, frames) leave it out"
-    ], proc.stdout[-2000:]
+    )
 
 
 def test_a_scene_may_take_another_size_in_the_whole_file_checks_and_the_suite_says_so(monkeypatch):
@@ -57,7 +58,10 @@ def test_a_scene_may_take_another_size_in_the_whole_file_checks_and_the_suite_sa
     from conftest import suite_animation, suite_pose, suite_poses, suite_size, suite_size_line
 
     assert suite_poses("traffic") is None and suite_size("traffic") == {}
-    monkeypatch.setattr(models.get("traffic"), "SUITE_SIZE", {"count": 2}, raising=False)
+    import dataclasses
+
+    traffic = models.module("traffic")
+    monkeypatch.setattr(traffic, "MODEL", dataclasses.replace(traffic.MODEL, suite_size={"count": 2}))
     path = suite_poses("traffic")
     assert path is not None and path == suite_poses("traffic")
     assert list(poses.read_sets(path)) == poses.available("traffic")
@@ -69,6 +73,6 @@ def test_a_scene_may_take_another_size_in_the_whole_file_checks_and_the_suite_sa
     assert suite_size_line("traffic").startswith("traffic: the whole-file checks") and "count = 2" in suite_size_line(
         "traffic"
     )
-    monkeypatch.setattr(models.get("traffic"), "SUITE_SIZE", {"steer": 2}, raising=False)
-    with pytest.raises(AssertionError, match=r"traffic.SUITE_SIZE: \['steer'\] are not Scene parameters"):
+    monkeypatch.setattr(traffic, "MODEL", dataclasses.replace(traffic.MODEL, suite_size={"steer": 2}))
+    with pytest.raises(AssertionError, match=r"traffic: Model\(suite_size=...\): \[.steer.\] are not Scene parameters"):
         suite_size("traffic")

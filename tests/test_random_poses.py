@@ -70,7 +70,7 @@ def test_random_poses_agree(model, example, record):
     if not joints.is_scene(model):
         # A model may keep its whole out of random poses (its module's RANDOM_WHOLE = False, with why): its
         # parts and placements are compared here, its whole in every shipped pose.
-        whole = "parts" if getattr(models.get(model), "RANDOM_WHOLE", True) else None
+        whole = "parts" if getattr(models.module(model), "RANDOM_WHOLE", True) else None
         report = record(compare.compare_pose(model, pose, label, whole=whole))
         assert report.ok, f"{where}\n{report.table()}"
         return

@@ -37,7 +37,7 @@ def _last_pose(model: str) -> str:
 def test_the_instanced_mesh_is_openscads_own_render(model, tmp_path):
     """Each node's symbol mesh times OpenSCAD's world matrix of the node,
     unioned with manifold3d, against OpenSCAD's render of the whole posed
-    model: the same surface to 1e-3 mm, the same volume to 1e-6."""
+    model: the same surface to 1e-3 mm, the same volume to the files' float32 rounding."""
     pose = suite_pose(model, _last_pose(model))
     instanced = symbols.instanced_openscad(model, pose)
     out = tmp_path / "whole.stl"
@@ -47,7 +47,10 @@ def test_the_instanced_mesh_is_openscads_own_render(model, tmp_path):
     assert surfaces.vertex_distances(instanced.vertices, whole).max() < 1e-3
     assert surfaces.vertex_distances(whole.vertices, instanced).max() < 1e-3
     assert np.abs(instanced.bounds - whole.bounds).max() < 1e-3
-    assert instanced.volume == pytest.approx(whole.volume, rel=1e-6)
+    # both are float32 binary STL: each coordinate rounded by up to 2**-24 of the extent, so the volume by up
+    # to the area times that (a thin model's volume is small beside its area: no bound relative to the volume)
+    rounding = whole.area * np.abs(whole.bounds).max() * 2.0**-24
+    assert abs(instanced.volume - whole.volume) <= rounding, (instanced.volume, whole.volume, rounding)
     (a, _), (b, _) = posed.solid(instanced), posed.solid(whole)
     sym = (a - b).volume() + (b - a).volume()
     assert sym < 1e-4 * whole.area  # a mean gap under 0.1 um

@@ -108,6 +108,7 @@ def test_each_link_carries_its_symbols_mesh_in_metres(urdf_dir, loaded, model):
         assert visual.origin is None or np.allclose(visual.origin, np.eye(4))
         mesh = trimesh.load_mesh(urdf_dir / model / "meshes" / f"{node.symbol}.stl")
         assert mesh.is_watertight
+        assert node.shape is not None, node.name
         bb = node.shape.bounding_box()
         np.testing.assert_allclose(mesh.bounds, np.array([tuple(bb.min), tuple(bb.max)]) / 1000, atol=5e-5)
     assert len(robot.scene.geometry) >= len({n.symbol for n in root.walk() if n.drawn})
@@ -171,12 +172,19 @@ def test_writing_again_replaces_the_folder_whole(urdf_dir, tmp_path):
 
 def _density(model):
     """The model's density as its .scad file writes it (kg/m^3): the Python twin's must be the same."""
-    return float(joints.fixed(model)["DENSITY"])
+    fixed = joints.fixed(model)
+    assert "DENSITY" in fixed, (
+        f"scad/{model}.scad states no DENSITY: a robot (a model with no Scene tab) weighs its parts; add "
+        "`DENSITY = 1240;` (kg/m^3) as docs/new-model.md says"
+    )
+    return float(fixed["DENSITY"])
 
 
 @pytest.mark.parametrize("model", ROBOTS)
 def test_the_density_is_the_scad_files_and_the_python_twins(model):
-    assert _density(model) == models.get(model).DENSITY == robot.view(model).density == 1240
+    assert _density(model) == models.get(model).density == robot.view(model).density, (
+        f"the density of scad/{model}.scad is not the Python twin's (Model(density=...), docs/new-model.md)"
+    )
 
 
 @pytest.mark.parametrize("model", ROBOTS)
@@ -192,11 +200,12 @@ def test_every_inertial_is_the_exact_solids_mass_properties(loaded, model):
             np.testing.assert_array_equal(got.inertia, np.eye(3) * inertia.GIMBAL_INERTIA)
             continue
         solid = node.shape
+        assert solid is not None, node.name
         size = solid.bounding_box().diagonal / 1000
         assert got.mass == pytest.approx(solid.volume * 1e-9 * rho, rel=1e-6), node.name
         np.testing.assert_allclose(
             got.origin[:3, 3],
-            np.array(tuple(solid.center(CenterOf.MASS))) / 1000,
+            np.array(tuple(solid.center(CenterOf.MASS)), dtype=float) / 1000,
             rtol=0,
             atol=1e-6 * size,
             err_msg=node.name,
@@ -224,9 +233,12 @@ def test_every_inertial_agrees_with_its_mesh(urdf_dir, loaded, model):
 
 @pytest.mark.parametrize("model", ROBOTS)
 def test_a_link_between_two_turns_has_a_milligram_and_every_inertia_is_physical(loaded, model):
-    nodes = {n.name for n in models.get(model).build(poses.resolve(model, poses.available(model)[0])).walk()}
+    root = models.get(model).build(poses.resolve(model, poses.available(model)[0]))
+    nodes = {n.name for n in root.walk()}
     between = [name for name in loaded[model].link_map if name not in nodes | {"world"}]
-    assert between == [n for n in between if n.endswith("_link")] and (model == "robot_arm") == (not between)
+    assert between == [n for n in between if n.endswith("_link")], between
+    # a link between two turns exactly where one node's chain has two joints (the humanoid's shoulders)
+    assert bool(between) == any(len(n.joints) > 1 for n in root.walk()), between
     for name, link in loaded[model].link_map.items():
         if name == "world":
             assert link.inertial is None
@@ -241,14 +253,12 @@ def test_a_link_between_two_turns_has_a_milligram_and_every_inertia_is_physical(
 
 @pytest.mark.parametrize("model", ROBOTS)
 def test_effort_and_velocity_are_the_named_constants(loaded, model):
-    module = models.get(model)
+    described = models.get(model)
     for joint in loaded[model].robot.joints:
         if joint.type == "fixed":
             continue
-        assert joint.limit.effort == getattr(module, "EFFORT", {}).get(joint.name, robot.DEFAULT_EFFORT[joint.type])
-        assert joint.limit.velocity == getattr(module, "VELOCITY", {}).get(
-            joint.name, robot.DEFAULT_VELOCITY[joint.type]
-        )
+        assert joint.limit.effort == described.efforts.get(joint.name, robot.DEFAULT_EFFORT[joint.type])
+        assert joint.limit.velocity == described.velocities.get(joint.name, robot.DEFAULT_VELOCITY[joint.type])
 
 
 def _world_in_metres(model, pose):

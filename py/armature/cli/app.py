@@ -59,8 +59,8 @@ def usage_markdown() -> str:
     out = [
         "# Commands",
         "",
-        "Every subcommand of `armature`, as `armature COMMAND --help` prints it. This page is made from the",
-        "parser, and a test holds the two equal: after a change to a subcommand, write it again with",
+        "Every subcommand of `armature`, as its `--help` prints it (`armature export --help`). This page is made",
+        "from the parser, and a test holds the two equal: after a change to a subcommand, write it again with",
         "",
         "```sh",
         ".venv/bin/python -c 'from armature.cli import app; print(app.usage_markdown(), end=\"\")' > docs/commands.md",

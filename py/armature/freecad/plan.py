@@ -185,22 +185,6 @@ def frames_of(
 # --- the model's expressions -------------------------------------------------------------------------------
 
 
-def _crowd_driver(model_pose: Mapping[str, float]) -> Callable[[Joint, str], str | float | None]:
-    """The crowd's figures' joints: both shoulders swing with ``phase`` as
-    :func:`armature.models.crowd.wave_swing` says, every other joint is 0."""
-    from armature.models import crowd
-
-    def driver(joint: Joint, node_name: str) -> str | float | None:
-        index = int(node_name.split("_", 1)[0].removeprefix("figure"))
-        col = index % crowd.COLUMNS
-        if joint.parameter in ("left_shoulder", "right_shoulder"):
-            clamp = f"max(0; min(180; Pose.phase - {_number(col * crowd.WAVE_STEP)}))"
-            return f"-{_number(crowd.WAVE_SWING)} * sin({clamp} * 1 deg)"
-        return 0.0
-
-    return driver
-
-
 def outer_label(model: str, nodes: list[dict]) -> str:
     """The outermost App::Part's label: the model's name; ``<model>_model``
     where a node other than a root merged into that part (a scene's root named
@@ -296,7 +280,7 @@ def plan(
         if [n.name for n in models.get(model).build(table[name]).walk()] != nodes_of_first:
             raise InvalidValue(f"{model}: the poses {', '.join(pose_names)} do not share one count")
     layout = _layout_expressions(model, root, first)
-    driver = DRIVERS[model](first) if model in DRIVERS else getattr(models.get(model), "freecad_joint", None)
+    driver = models.get(model).freecad_joint
     nodes: list[dict] = []
 
     def joint_expr_for(node: Node) -> Callable[[Joint], str | None]:
@@ -349,17 +333,6 @@ def plan(
     joint_rows: list[list] = [["parameter", "minimum", "maximum", "step", "default", "description", "tab"]]
     joint_rows += [[p.name, p.minimum, p.maximum, p.step, p.default, p.description, p.tab] for p in params]
     return Plan(model, header, rows, joint_rows, symbols, nodes)
-
-
-DRIVERS: dict[str, Callable] = {"crowd": _crowd_driver}
-"""Model -> a maker of its joints' expressions where a joint is driven by
-no parameter of the sheet (the crowd's figures, driven by ``phase``). A
-model of its own three files gives them itself: a function
-``freecad_joint(joint, node_name) -> str | float | None`` in its module
-(the hotel's doors, ``door`` times a function of ``phase``): the joint's
-expression in the sheet's cells (``Pose.<parameter>``, degrees or mm), a
-float to hold it fixed at its value, or ``None`` for a joint it does not
-drive (refused)."""
 
 
 def _rgba(name: str) -> tuple[float, float, float, float]:

@@ -37,6 +37,7 @@ from typing import TYPE_CHECKING
 
 from armature.hierarchy import colors, frames
 from armature.hierarchy.tree import Node
+from armature.models import Model
 from armature.solids.shapes import cube, cylinder, hub, radial_array, slab, union
 
 if TYPE_CHECKING:
@@ -283,3 +284,7 @@ def _chassis_shape() -> Shape:
             * cube(TAIL_LIGHT_SIZE)
         )
     return union(pieces)
+
+
+MODEL = Model(NAME, build, density=DENSITY, efforts=EFFORT)
+"""What the kit reads of this model (:class:`armature.models.Model`)."""

@@ -21,7 +21,9 @@ import math
 from collections.abc import Mapping
 
 from armature.hierarchy import frames
+from armature.hierarchy.frames import Joint
 from armature.hierarchy.tree import Node, instance_array
+from armature.models import Model
 from armature.models import humanoid as _humanoid
 
 NAME = "crowd"
@@ -73,6 +75,16 @@ _HUMANOID_JOINTS = (
 )
 
 
+def freecad_joint(joint: Joint, node_name: str) -> str | float:
+    """A figure's joint in the FreeCAD document (:mod:`armature.freecad.plan`): both shoulders swing with the
+    ``Pose`` sheet's ``phase`` as :func:`wave_swing` says for the figure's column; every other joint is 0."""
+    index = int(node_name.split("_", 1)[0].removeprefix("figure"))
+    if joint.parameter in ("left_shoulder", "right_shoulder"):
+        clamp = f"max(0; min(180; Pose.phase - {index % COLUMNS * WAVE_STEP!r}))"
+        return f"-{WAVE_SWING!r} * sin({clamp} * 1 deg)"
+    return 0.0
+
+
 def build(pose: Mapping[str, float]) -> Node:
     """The posed crowd: ``crowd(count, spacing, phase)``.
 
@@ -111,3 +123,7 @@ def crowd(count: int, spacing: float, phase: float) -> Node:
         lambda i: frames.translate((-(i // COLUMNS) * spacing, (i % COLUMNS) * spacing, 0)),
         lambda i, prefix: _humanoid.humanoid(figure_pose(phase, i % COLUMNS), prefix=prefix),
     )
+
+
+MODEL = Model(NAME, build, freecad_joint=freecad_joint)
+"""What the kit reads of this model (:class:`armature.models.Model`)."""

@@ -33,6 +33,7 @@ from armature.errors import InvalidValue
 from armature.hierarchy import colors, frames
 from armature.hierarchy.frames import Joint
 from armature.hierarchy.tree import Node, instance_array
+from armature.models import Model
 from armature.solids.shapes import cube, cylinder, union
 
 if TYPE_CHECKING:
@@ -300,3 +301,7 @@ def _chair_shape():
         t((-CHAIR_SEAT[0] / 2, -CHAIR_SEAT[1] / 2, SEAT_HEIGHT)) * cube(CHAIR_SEAT),
         t((-CHAIR_SEAT[0] / 2, -CHAIR_BACK[1] / 2, SEAT_HEIGHT + CHAIR_SEAT[2] - SINK)) * cube(CHAIR_BACK),
     )
+
+
+MODEL = Model(NAME, build, freecad_joint=freecad_joint, suite_size=SUITE_SIZE)
+"""What the kit reads of this model (:class:`armature.models.Model`)."""

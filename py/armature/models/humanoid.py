@@ -58,6 +58,7 @@ from typing import TYPE_CHECKING
 
 from armature.hierarchy import colors, frames
 from armature.hierarchy.tree import Node
+from armature.models import Model
 from armature.solids.shapes import cube, cylinder, ellipsoid, hub, sphere, union
 
 if TYPE_CHECKING:
@@ -395,3 +396,7 @@ def _lower_leg_shape() -> Shape:
         _limb(LOWER_LEG_LENGTH, LOWER_LEG_RADII),
         frames.translate((-FOOT_HEEL, -FOOT_SIZE[1] / 2, -(LOWER_LEG_LENGTH + FOOT_SIZE[2]))) * cube(FOOT_SIZE),
     )
+
+
+MODEL = Model(NAME, build, density=DENSITY)
+"""What the kit reads of this model (:class:`armature.models.Model`)."""

@@ -24,6 +24,7 @@ from functools import cache
 
 from armature.hierarchy import colors, frames
 from armature.hierarchy.tree import Node
+from armature.models import Model
 from armature.solids.shapes import cube, cylinder, hub, slab, union
 
 NAME = "robot_arm"
@@ -135,3 +136,7 @@ def _gripper_shape():
         y = side * (GRIP_OPENING + FINGER_SIZE[1]) / 2 - FINGER_SIZE[1] / 2
         pieces.append(frames.translate((PALM_SIZE[0], y, -FINGER_SIZE[2] / 2)) * cube(FINGER_SIZE))
     return union(pieces)
+
+
+MODEL = Model(NAME, build, density=DENSITY)
+"""What the kit reads of this model (:class:`armature.models.Model`)."""

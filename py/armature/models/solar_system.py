@@ -48,6 +48,7 @@ from typing import TYPE_CHECKING
 
 from armature.hierarchy import colors, frames
 from armature.hierarchy.tree import Node
+from armature.models import Model
 from armature.solids.shapes import geosphere, tube
 
 if TYPE_CHECKING:
@@ -236,3 +237,7 @@ def _saturn_ring_shape() -> Shape:
 @cache
 def _titan_shape() -> Shape:
     return geosphere(TITAN[0], MOON_SUBDIVISIONS)
+
+
+MODEL = Model(NAME, build, density=DENSITY)
+"""What the kit reads of this model (:class:`armature.models.Model`)."""

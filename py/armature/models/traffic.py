@@ -19,6 +19,7 @@ from collections.abc import Mapping
 
 from armature.hierarchy import frames
 from armature.hierarchy.tree import Node, instance_array
+from armature.models import Model
 from armature.models import car as _car
 
 NAME = "traffic"
@@ -68,3 +69,7 @@ def traffic(count: int, spacing: float, distance: float = 0, steer: float = 0, h
         lambda i: frames.translate(tuple(i * spacing * c for c in QUEUE_AXIS)),
         lambda i, prefix: _car.car(distance, steer, heading, prefix=prefix),
     )
+
+
+MODEL = Model(NAME, build)
+"""What the kit reads of this model (:class:`armature.models.Model`)."""

@@ -23,6 +23,7 @@ from functools import cache
 
 from armature.hierarchy import colors, frames
 from armature.hierarchy.tree import Node
+from armature.models import Model
 from armature.models import humanoid as h
 from armature.solids.shapes import cylinder, teapot, tube, union
 
@@ -128,3 +129,7 @@ def _cup_shape():
 @cache
 def _plate_shape():
     return cylinder(PLATE_HEIGHT, PLATE_RADIUS)
+
+
+MODEL = Model(NAME, build, density=DENSITY)
+"""What the kit reads of this model (:class:`armature.models.Model`)."""

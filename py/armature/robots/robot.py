@@ -67,8 +67,6 @@ DEG = math.pi / 180
 ROOT_LINK = "world"
 """The link at the model's origin."""
 
-DEFAULT_DENSITY = 1240.0
-"""kg/m^3, PLA: the density a model without ``DENSITY`` is made of."""
 DEFAULT_EFFORT = {"revolute": 1.0, "continuous": 1.0, "prismatic": 20.0}
 """The effort limit of a joint of each kind, N m (turns) or N (slides): a standard hobby servo's
 stall torque (about 1 N m), and 20 N for a slide. The models' heaviest load is the robot arm's
@@ -247,14 +245,14 @@ def motion(joint: RobotJoint, value: float) -> np.ndarray:
 
 
 def density(model: str) -> float:
-    """The model's ``DENSITY`` (kg/m^3), or :data:`DEFAULT_DENSITY`.
+    """The model's density (kg/m^3, :attr:`armature.models.Model.density`).
 
     Raises:
-        ValueError: not a positive finite number.
+        InvalidValue: not a finite number.
     """
-    value = float(getattr(models.get(model), "DENSITY", DEFAULT_DENSITY))
-    if not (math.isfinite(value) and value > 0):
-        raise InvalidValue(f"{model}: DENSITY {value!r} must be a positive number of kg/m^3")
+    value = float(models.get(model).density)
+    if not math.isfinite(value):
+        raise InvalidValue(f"{model}: density {value!r} must be a positive number of kg/m^3")
     return value
 
 
@@ -291,11 +289,10 @@ def view(model: str, what: str = "robot") -> Robot:
     """
     params = {p.name: p for p in joints.parameters(model)}
     refuse_scene(model, what)
-    module = models.get(model)
-    root = module.build({name: p.default for name, p in params.items()})
+    described = models.get(model)
+    root = described.build({name: p.default for name, p in params.items()})
     rho = density(model)
-    efforts: dict[str, float] = getattr(module, "EFFORT", {})
-    velocities: dict[str, float] = getattr(module, "VELOCITY", {})
+    efforts, velocities = described.efforts, described.velocities
     all_joints = {j.name: j for n in root.walk() for j in n.joints}
     if len(all_joints) != sum(len(n.joints) for n in root.walk()):
         raise InvalidValue(f"{model}: two joints of one name")
