@@ -67,7 +67,7 @@ TAIL_LIGHT_Z = 27;
 
 // Material: the density of every part, kg/m^3 (PLA). It draws nothing: the
 // masses and inertias of the URDF and the MJCF (armature urdf, armature mjcf)
-// are volume x DENSITY. The Python twin's DENSITY must equal it (tests/test_robot.py).
+// are volume x DENSITY. The Python twin's DENSITY must equal it (tests/test_urdf.py).
 DENSITY = 1240;
 
 FRONT_AXLE_X = WHEELBASE / 2;

@@ -53,7 +53,7 @@ GRIPPER_INSET = 1;             // the palm sits 1 mm into the flange
 
 // Material: the density of every part, kg/m^3 (PLA). It draws nothing: the
 // masses and inertias of the URDF and the MJCF (armature urdf, armature mjcf)
-// are volume x DENSITY. The Python twin's DENSITY must equal it (tests/test_robot.py).
+// are volume x DENSITY. The Python twin's DENSITY must equal it (tests/test_urdf.py).
 DENSITY = 1240;
 
 // Colours: each symbol's colour, a CSS colour name (OpenSCAD's color() and

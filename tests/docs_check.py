@@ -19,7 +19,7 @@ resolve, and every `make TARGET` and `armature SUBCOMMAND` they show exists.
   ``$(MAKE)``: ``export``'s, which would run ``armature plan`` and runs a
   nested ``make -n``; ``ARMATURE=true`` stands in for the kit's command there
   (what make knows of its targets is the same). Every ``armature SUBCOMMAND``
-  must be one of ``armature.cli.build_parser()``'s subcommands.
+  must be one of ``armature.cli.app.build_parser()``'s subcommands.
 - Rendering (docs/ only, the site's pages): GitHub reads a page as
   CommonMark (markdown-it-py here, with tables), the site as Python-Markdown
   (mkdocs.yml's extensions), and the two part ways on some layouts (a list
@@ -271,7 +271,7 @@ def make_says(target: str, make_dir: Path) -> str | None:
 
 
 def subcommands() -> set[str]:
-    """The subcommands of ``armature`` (armature.cli.build_parser())."""
+    """The subcommands of ``armature`` (armature.cli.app.build_parser())."""
     from armature.cli.app import build_parser
 
     parser = build_parser()

@@ -14,7 +14,7 @@ property view shows its ``Pose``), opens the ``Pose`` sheet beside the 3D
 view, and for each pose of ``POSES`` sets ``Pose`` as a user picks it in
 the property view, recomputes, and grabs the screen (ImageMagick's
 ``import``). The ellipsoids' polyhedra (about 1700 planar faces) are shown
-"Shaded" with their edges in their own colour, as docs/freecad_screenshot.py
+"Shaded" with their edges in their own colour, as tools/freecad_screenshot.py
 does for the STEP.
 """
 

@@ -1,4 +1,4 @@
-"""The ``armature`` command line: the parser and ``main`` (:mod:`~armature.cli.app`), one short function per subcommand (:mod:`~armature.cli.commands`).
+"""The ``armature`` command line: the parser and ``main`` (:mod:`~armature.cli.app`), and the subcommands, each its arguments beside its work, in a module by concept (:mod:`~armature.cli.command` says what one is).
 
 The top layer: may import every package.
 """

@@ -5,7 +5,7 @@ A node's geometry depends on its symbol, not on the pose: ``node("left_upper_arm
 node's frame. So each symbol is meshed once and cached:
 
 - on the OpenSCAD side, OpenSCAD renders the symbol's shape module alone, at
-  the origin (``use <model.scad>`` then ``_<symbol>_shape();``, with the
+  the origin (``use <<model>.scad>`` then ``_<symbol>_shape();``, with the
   lib's faceting), on the engine that renders meshes;
 - on the build123d side, OCCT meshes the symbol's solid (the shape of a node
   of that symbol, in its own frame).

@@ -63,7 +63,7 @@ def _sheets(doc, job, root):
     ref = f"hiddenref({root.Name}.Pose)"
     sheet.set("A2", f"=hiddenref({root.Name}.Pose.String)")
     # Row 2, B2 to the last column, bound to the same range of the chosen row: tuple(sheet; from; to)
-    # (the range's first and last cell; reference.md's two-column recipe reads as one cell each).
+    # (the range's first and last cell; FreeCAD's own two-column recipe reads as one cell each).
     ends = "; ".join(f"<<{c}>> + str({ref} + 3)" for c in (cols[1], cols[-1]))
     sheet.setExpression(f".cells.Bind.{cols[1]}2.{cols[-1]}2", f"tuple(.cells; {ends})")
     doc.recompute()

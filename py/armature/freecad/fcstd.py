@@ -90,7 +90,7 @@ def _csg_scales(text: str) -> bool:
     for lineno, line in enumerate(text.splitlines(), start=1):
         line = line.strip()
         if line.startswith("multmatrix("):
-            m = csg._matrix(line[len("multmatrix(") : line.rindex(")")], lineno)
+            m = csg.multmatrix(line[len("multmatrix(") : line.rindex(")")], lineno)
             r = m[:3, :3]
             if not np.allclose(r @ r.T, np.eye(3), atol=1e-5):
                 return True
@@ -100,7 +100,7 @@ def _csg_scales(text: str) -> bool:
 def symbol_files(model: str, work: Path, root: Node) -> dict[str, dict]:
     """Each drawn symbol's source for FreeCAD, cached in the kit's cache
     (``<cache>/fcstd/``, keyed as the symbol meshes are: :mod:`armature.exports.symbols`): OpenSCAD's
-    CSG of its shape module (``use <model.scad>`` then ``_<symbol>_shape();``),
+    CSG of its shape module (``use <<model>.scad>`` then ``_<symbol>_shape();``),
     or where that CSG scales (an ellipsoid), the build123d solid as BREP.
 
     Returns:

@@ -89,7 +89,7 @@ class AnimationError(InvalidValue):
         if keyframe is not None:
             where += f": keyframe {keyframe}"
         if key is not None:
-            where += f": {key} = {poses._show(value)}"
+            where += f": {key} = {poses.show_value(value)}"
         super().__init__(f"{where}: {reason}")
 
 
@@ -257,7 +257,7 @@ def _table(path: Path) -> tuple[dict[str, Any], dict[str, Any]]:
     doc = poses.read_document(path)
     table = doc.get(KEY, {})
     if not isinstance(table, dict):
-        raise AnimationError(path, f'"{KEY}" is a JSON {poses._json_type(table)}, not an object of animations')
+        raise AnimationError(path, f'"{KEY}" is a JSON {poses.json_type(table)}, not an object of animations')
     if poses.duplicates(table):
         raise AnimationError(path, f'appears twice in "{KEY}"', poses.duplicates(table)[0][0])
     return doc["parameterSets"], table
@@ -272,7 +272,7 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
     if not poses.SET_NAME.match(name):
         raise AnimationError(path, "an animation name may hold only letters, digits and _ (it names files)", name)
     if not isinstance(body, dict):
-        raise AnimationError(path, f'is a JSON {poses._json_type(body)}, not an object with "keyframes"', name)
+        raise AnimationError(path, f'is a JSON {poses.json_type(body)}, not an object with "keyframes"', name)
     if poses.duplicates(body):
         key, value = poses.duplicates(body)[0]
         raise AnimationError(path, "the key appears twice in the animation", name, key=key, value=value)
@@ -283,7 +283,7 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
     if raw is None:
         raise AnimationError(path, 'has no "keyframes"', name)
     if not isinstance(raw, list):
-        raise AnimationError(path, f'"keyframes" is a JSON {poses._json_type(raw)}, not an array', name)
+        raise AnimationError(path, f'"keyframes" is a JSON {poses.json_type(raw)}, not an array', name)
     if len(raw) < 2:
         raise AnimationError(
             path, f"has {len(raw)} keyframe{'' if len(raw) == 1 else 's'}; an animation needs at least 2", name
@@ -294,7 +294,7 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
     for i, item in enumerate(raw, start=1):
         if not isinstance(item, dict):
             raise AnimationError(
-                path, f"is a JSON {poses._json_type(item)}, not an object with pose, time and easing", name, i
+                path, f"is a JSON {poses.json_type(item)}, not an object with pose, time and easing", name, i
             )
         if poses.duplicates(item):
             key, value = poses.duplicates(item)[0]
@@ -309,7 +309,7 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
                 raise AnimationError(path, f'has no "{key}"', name, i)
         pose, raw_time, easing = item["pose"], item["time"], item["easing"]
         if not isinstance(pose, str):
-            raise AnimationError(path, f"is a JSON {poses._json_type(pose)}, not a pose name", name, i, "pose", pose)
+            raise AnimationError(path, f"is a JSON {poses.json_type(pose)}, not a pose name", name, i, "pose", pose)
         if pose not in sets:
             raise AnimationError(
                 path, f"no such pose for {model} (it has: {', '.join(sets) or 'none'})", name, i, "pose", pose

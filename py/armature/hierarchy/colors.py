@@ -13,7 +13,7 @@ of a symbol (both upper arms, the four wheels, a scene's thousand torsos)
 has its colour, and a scene that includes a model (the traffic, the crowd)
 has its model's colours without a table of its own. A function, not a
 variable: the Customizer lists, and a preset the GUI saves holds, only the
-assignments before the file's first ``{`` (reference.md), and a function is
+assignments before the file's first ``{`` (docs/gui.md), and a function is
 not one, wherever it stands. :func:`table` reads it, as
 :mod:`armature.hierarchy.joints` reads the joints from the same file; the Python twin's
 nodes take their colour from it (:func:`of`), so the 3MF, glTF, STEP and URDF

@@ -16,7 +16,7 @@ Extrinsic.XYZ)``), factor by factor: tests/test_frames.py holds the two
 equal, and tests/test_tree.py holds world matrices composed by build123d
 equal to the numpy traversals.
 
-The classic trap (reference.md): OpenSCAD's ``rotate([x, y, z])`` is extrinsic
+The classic trap: OpenSCAD's ``rotate([x, y, z])`` is extrinsic
 X then Y then Z, the matrix ``Rz(z) Ry(y) Rx(x)``; build123d's ``Rot(x, y, z)``
 defaults to intrinsic XYZ, ``Rx Ry Rz``, a different rotation for the same
 numbers. :func:`rotate` uses ``Extrinsic.XYZ``, which equals OpenSCAD's.

@@ -54,11 +54,12 @@ class PoseError(InvalidValue):
         if set_name is not None:
             where += f": set {set_name!r}"
         if key is not None:
-            where += f": {key} = {_show(value)}"
+            where += f": {key} = {show_value(value)}"
         super().__init__(f"{where}: {reason}")
 
 
-def _show(value: Any) -> str:
+def show_value(value: Any) -> str:
+    """A value as a refusal shows it: JSON (a string quoted), cut to 60 characters."""
     if isinstance(value, _Constant):
         return str(value)
     text = json.dumps(value, ensure_ascii=True) if not isinstance(value, str) else repr(value)
@@ -103,7 +104,8 @@ _JSON_TYPES = {
 }
 
 
-def _json_type(value: Any) -> str:
+def json_type(value: Any) -> str:
+    """The JSON name of a parsed value's type (``object``, ``array``, ``string``, ...)."""
     return _JSON_TYPES.get(type(value), type(value).__name__)
 
 
@@ -152,7 +154,7 @@ def read_document(path: Path | str) -> dict[str, Any]:
     except json.JSONDecodeError as exc:
         raise PoseError(path, f"malformed JSON at line {exc.lineno} column {exc.colno}: {exc.msg}") from None
     if not isinstance(doc, _Object):  # every JSON object is read as one
-        raise PoseError(path, f"top level is a JSON {_json_type(doc)}, not an object with parameterSets")
+        raise PoseError(path, f"top level is a JSON {json_type(doc)}, not an object with parameterSets")
     if doc.duplicates:
         raise PoseError(path, f"the key {doc.duplicates[0][0]!r} appears twice at the top level")
     version = doc.get("fileFormatVersion", "1")
@@ -162,12 +164,12 @@ def read_document(path: Path | str) -> dict[str, Any]:
     if sets is None:
         raise PoseError(path, 'has no "parameterSets"')
     if not isinstance(sets, _Object):
-        raise PoseError(path, f'"parameterSets" is a JSON {_json_type(sets)}, not an object')
+        raise PoseError(path, f'"parameterSets" is a JSON {json_type(sets)}, not an object')
     if sets.duplicates:
         raise PoseError(path, 'appears twice in "parameterSets"', sets.duplicates[0][0])
     for name, body in sets.items():
         if not isinstance(body, _Object):
-            raise PoseError(path, f"is a JSON {_json_type(body)}, not an object of parameters", name)
+            raise PoseError(path, f"is a JSON {json_type(body)}, not an object of parameters", name)
         if body.duplicates:
             key, value = body.duplicates[0]
             raise PoseError(path, "the key appears twice in the set", name, key, value)
@@ -184,7 +186,7 @@ def parse_value(raw: Any) -> float:
     if isinstance(raw, _Constant):
         raise InvalidValue(f"is a bare {raw}, which JSON does not allow and no joint can take")
     if isinstance(raw, bool) or raw is None or isinstance(raw, (list, dict)):
-        raise InvalidValue(f"is a JSON {_json_type(raw)}, not a number")
+        raise InvalidValue(f"is a JSON {json_type(raw)}, not a number")
     if isinstance(raw, str):
         if not _NUMBER.match(raw):
             raise InvalidValue("is not a number" if raw.strip() else "is empty")
@@ -198,7 +200,7 @@ def parse_value(raw: Any) -> float:
     return value
 
 
-def _literal(text: Any) -> Any:
+def _literal_data(text: Any) -> Any:
     """An OpenSCAD literal (or the GUI's string of one) as comparable data."""
     if not isinstance(text, str):
         return text
@@ -212,7 +214,7 @@ def _literal(text: Any) -> Any:
 
 
 def _same_literal(raw: Any, written: str) -> bool:
-    a, b = _literal(raw), _literal(written)
+    a, b = _literal_data(raw), _literal_data(written)
     if isinstance(a, bool) or isinstance(b, bool):
         return a is b
     if isinstance(a, (int, float)) and isinstance(b, (int, float)):

@@ -50,7 +50,7 @@ class Frame:
     color: tuple[float, float, float, float] | None = None
 
 
-def _matrix(text: str, lineno: int) -> np.ndarray:
+def multmatrix(text: str, lineno: int) -> np.ndarray:
     """A multmatrix's ``[[a, b, c, d], ...]`` as (4, 4) float (numbers split
     out, not ``ast``: the stadium's tree has 26,000 of them)."""
     rows = text.strip()
@@ -122,7 +122,7 @@ def parse_frames(text: str) -> list[Frame]:
             continue
         if line.endswith("{"):
             m = _MULTMATRIX.match(line)
-            local = _matrix(m.group(1), lineno) if m else np.eye(4)
+            local = multmatrix(m.group(1), lineno) if m else np.eye(4)
             stack.append(stack[-1] @ local)
             c = _COLOR.match(line) if not m else None
             tints.append(_color(c.group(1), lineno) if c else tints[-1])
@@ -172,8 +172,8 @@ def animated_trees(scad: Path | str, steps: int, params: Mapping[str, float | bo
     this call does not go through :func:`armature.scad.openscad.run`, which writes
     one file; it uses the runner's own checks (its parameter literals, its
     time-out and cancelling, ``--hardwarnings``, and any ``ERROR:`` or
-    ``WARNING:`` a failure) through ``openscad._literal`` and
-    ``openscad._execute``.
+    ``WARNING:`` a failure) through ``openscad.checked_value`` and
+    ``openscad.execute``.
 
     Args:
         scad: the .scad file (an animation file of ``scad/animations/``).
@@ -192,7 +192,7 @@ def animated_trees(scad: Path | str, steps: int, params: Mapping[str, float | bo
     scad = Path(scad).resolve()
     if steps < 1:
         raise InvalidValue(f"--animate {steps}: at least 1 frame")
-    checked = {k: openscad._literal(k, v) for k, v in (params or {}).items()}
+    checked = {k: openscad.checked_value(k, v) for k, v in (params or {}).items()}
     with tempfile.TemporaryDirectory(prefix="armature-csg-") as work:
         set_file = Path(work) / "pose.json"
         set_file.write_text(json.dumps({"fileFormatVersion": "1", "parameterSets": {"armature": checked}}))
@@ -211,7 +211,7 @@ def animated_trees(scad: Path | str, steps: int, params: Mapping[str, float | bo
             openscad.CAMERA,
             str(scad),
         ]
-        openscad._execute(cmd, openscad.DEFAULT_TIMEOUT, scad)
+        openscad.execute(cmd, openscad.DEFAULT_TIMEOUT, scad)
         texts = []
         for i in range(steps):
             frame = Path(work) / f"frame{i:05d}.csg"

@@ -8,7 +8,7 @@ the model and sets each of its parameters from ``$t``::
     theta = armature_animate([[0, 0, "smooth"], [1, 0, "smooth"], ...], $t * 4.6);
 
 ``include`` then assignment overrides the model's own value everywhere,
-silently (reference.md); ``armature_animate`` (``scad/lib/animation.scad``)
+silently (OpenSCAD 2021.01); ``armature_animate`` (``scad/lib/animation.scad``)
 is :meth:`armature.hierarchy.animation.Animation.pose_at` written in OpenSCAD: the same
 easing, the same blend, no sampled table, so OpenSCAD's joints at ``$t``
 equal the kit's at ``$t * duration`` (a test holds their world matrices

@@ -51,7 +51,7 @@ _running: set[subprocess.Popen] = set()
 _running_lock = threading.Lock()
 
 
-def _literal(name: str, value: Value) -> Value:
+def checked_value(name: str, value: Value) -> Value:
     """A parameter value as the kit hands it to OpenSCAD: a checked number,
     a boolean, or a plain identifier-like string (a part name)."""
     if not _NAME.match(name):
@@ -68,7 +68,7 @@ def _literal(name: str, value: Value) -> Value:
 
 
 def _scad_value(value: Value) -> str:
-    """A checked value (:func:`_literal`) as OpenSCAD source, for ``-D``."""
+    """A checked value (:func:`checked_value`) as OpenSCAD source, for ``-D``."""
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):
@@ -114,7 +114,7 @@ def run(
     suffix = out.suffix.lower()
     if suffix not in _FORMATS:
         raise InvalidValue(f"{out}: OpenSCAD cannot export {suffix or 'a file without suffix'}")
-    checked = {k: _literal(k, v) for k, v in (params or {}).items()}
+    checked = {k: checked_value(k, v) for k, v in (params or {}).items()}
     shown = customizer_names(scad.read_text(encoding="utf-8")) if scad.is_file() else set()
     in_set = {k: v for k, v in checked.items() if k in shown}
     defines = [arg for k, v in checked.items() if k not in shown for arg in ("-D", f"{k}={_scad_value(v)}")]
@@ -142,7 +142,7 @@ def run(
                 *extra_args,
                 str(scad),
             ]
-            log = _execute(cmd, timeout if timeout is not None else DEFAULT_TIMEOUT, scad, choice.environment())
+            log = execute(cmd, timeout if timeout is not None else DEFAULT_TIMEOUT, scad, choice.environment())
             if rendered.stat().st_size == 0:
                 raise OpenSCADError(f"{scad}: OpenSCAD wrote nothing to {out.name}")
             if via_stl:
@@ -185,7 +185,19 @@ def cancel_all() -> None:
                 os.killpg(proc.pid, signal.SIGKILL)  # its thread reaps it
 
 
-def _execute(cmd: list[str], timeout: float, scad: Path, env: dict[str, str] | None = None) -> str:
+def execute(cmd: list[str], timeout: float, scad: Path, env: dict[str, str] | None = None) -> str:
+    """Run one OpenSCAD command line strictly and return its log.
+
+    Args:
+        cmd: the command line.
+        timeout: seconds before it is killed.
+        scad: the file it reads, named in the errors.
+        env: its environment (default this process's).
+
+    Raises:
+        OpenSCADError: it failed, warned, or ran out of time.
+        Cancelled: the kit is stopping (a signal).
+    """
     with _running_lock:
         if atomic.is_cancelled():
             raise atomic.Cancelled(f"{scad}: not started, stopping")

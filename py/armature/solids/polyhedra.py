@@ -30,7 +30,7 @@ def ellipsoid(r: tuple[float, float, float]) -> Shape:
     a non-uniformly scaled sphere becomes a B-spline surface that OCCT meshes
     up to 0.17 mm off at the kit's 0.02 mm deflection, and not always closed
     where another solid cuts it. So this is the polyhedron OpenSCAD makes
-    (matched facets, design.md's second method): the sphere of radius
+    (matched facets: docs/comparison.md): the sphere of radius
     ``max(r)`` with ``n = fragments(max(r))`` sides and ``(n + 1) div 2``
     rings (ring i at polar angle ``180 (i + 0.5) / rings``, point j at
     azimuth ``360 j / n``), scaled to the semi-axes, with planar faces that
