@@ -53,7 +53,7 @@ import numpy as np
 from armature import models
 from armature.errors import InvalidValue, Refused, UnknownName
 from armature.hierarchy import joints
-from armature.hierarchy.frames import Joint, compose, matrix
+from armature.hierarchy.frames import Joint, axis_matrix, compose, matrix
 from armature.hierarchy.joints import Parameter
 from armature.robots.inertia import MM, Inertial, gimbal_inertial, inertial
 
@@ -235,13 +235,10 @@ def motion(joint: RobotJoint, value: float) -> np.ndarray:
     m = np.eye(4)
     if joint.kind == "fixed" or value == 0:
         return m
-    k = np.asarray(joint.axis, dtype=float)
     if joint.kind == "prismatic":
-        m[:3, 3] = value * k
+        m[:3, 3] = value * np.asarray(joint.axis, dtype=float)
         return m
-    cross = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-    m[:3, :3] = np.eye(3) + math.sin(value) * cross + (1 - math.cos(value)) * cross @ cross
-    return m
+    return axis_matrix(joint.axis, math.degrees(value))
 
 
 def density(model: str) -> float:
