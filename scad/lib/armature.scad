@@ -13,11 +13,17 @@
 // And $colours, the model's colour table, which the model's top module sets
 // (see symbol_colour()).
 
+// Section: Faceting
+//   One rule for every curved face of every model, the rule the comparison's tolerances come from.
+
 // Faceting. The Python side computes its comparison tolerance from the same
 // rule (py/armature/meshes/faceting.py); a test holds the two equal.
 $fn = 0;
 $fa = 6;
 $fs = 1;
+
+// Section: Nodes and colours
+//   A node marks its part (to render it alone, or read its frame back); each part takes its symbol's colour.
 
 // Module: node()
 // Usage:
@@ -76,6 +82,9 @@ module tinted(colour) {
     else color(colour) children();
 }
 
+// Section: The GUI's view
+//   How a model's file frames it when the GUI opens it: the four lines at its end call these.
+
 // Function: view_rotation()
 // Usage:
 //   $vpr = _framing ? view_rotation() : undef;
@@ -119,6 +128,10 @@ function framing() =
 //   low = [x, y, z], the box's low corner.
 //   high = [x, y, z], its high corner.
 function view_distance(low, high) = norm(high - low) / 2 / sin(10);
+
+// Section: Symbols
+//   The shapes the models are made of, beside OpenSCAD's own cube, cylinder and sphere; each has its
+//   build123d twin of the same name and arguments (py/armature/solids/shapes.py).
 
 // Module: hub()
 // Usage:
