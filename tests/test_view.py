@@ -117,9 +117,15 @@ def test_the_eye_direction_is_openscads():
 @pytest.mark.parametrize("model, pose_name", model_poses())
 def test_the_gui_opens_on_the_whole_model_from_three_quarters(model, pose_name, framed, tmp_path):
     vpr, vpt, vpd, tree = opening_view(framed / f"{model}.scad", poses.resolve(model, pose_name), tmp_path)
-    assert vpr == [62, 0, 50], f"{model}: $vpr {vpr} is not the kit's three-quarter view"
+    assert vpr == [62, 0, 50], (
+        f"{model}: $vpr {vpr} is not the kit's three-quarter view: end scad/{model}.scad with the four framing "
+        "lines (_framing, $vpr, $vpt, $vpd) and a view_box() as docs/new-model.md shows"
+    )
     frames = [f for f in csg.parse_frames(tree) if f.color is not None]
-    assert frames, f"{model}: no tinted node in the tree"
+    assert frames, (
+        f"{model}: no tinted node in the tree: give scad/{model}.scad a colour table, {model}_colours(), and set "
+        "$colours from it in the model's top module (docs/new-model.md)"
+    )
     meshes = symbols.openscad_meshes(model, {f.symbol for f in frames})
     corners = {s: np.c_[box_corners(np.asarray(m.vertices)), np.ones(8)] for s, m in meshes.items()}
     centre = np.asarray(vpt, dtype=float)
@@ -135,5 +141,6 @@ def test_the_gui_opens_on_the_whole_model_from_three_quarters(model, pose_name, 
             worst, where = angle, f.name
     assert worst <= HALF_ANGLE, (
         f"{model} {pose_name}: {where} is {worst:.1f} degrees off the view's axis "
-        f"(at most {HALF_ANGLE}): out of the GUI's opening view ($vpt {vpt}, $vpd {vpd:.0f})"
+        f"(at most {HALF_ANGLE}): out of the GUI's opening view ($vpt {vpt}, $vpd {vpd:.0f}); make "
+        f"scad/{model}.scad's view_box() hold it (docs/new-model.md)"
     )
