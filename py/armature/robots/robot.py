@@ -233,7 +233,7 @@ def unit(kind: str) -> float:
 def motion(joint: RobotJoint, value: float) -> np.ndarray:
     """(4, 4) float: the joint's motion at ``value`` (radians or metres) about or along its axis."""
     m = np.eye(4)
-    if joint.kind == "fixed" or value == 0:
+    if joint.kind == "fixed" or joint.axis is None or value == 0:
         return m
     if joint.kind == "prismatic":
         m[:3, 3] = value * np.asarray(joint.axis, dtype=float)
