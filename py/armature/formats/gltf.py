@@ -33,6 +33,7 @@ from __future__ import annotations
 import json
 import math
 import struct
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -154,9 +155,22 @@ def _trs(local: np.ndarray) -> tuple[list[float], list[float]]:
     return [float(v) for v in local[:3, 3]], [float(v) for v in matrix_quaternion(local[:3, :3])]
 
 
-def _document(root: Node, model: str, buffer: _Buffer) -> tuple[dict[str, Any], list[Node]]:
-    """The glTF JSON of the tree (no animation), its meshes in ``buffer``."""
+MeshOf = Callable[[Node], tuple[np.ndarray, np.ndarray]]
+"""A drawn node -> its symbol's mesh in its own frame: ((n, 3) float vertices, (m, 3) int faces)."""
+
+
+def _tessellated(node: Node) -> tuple[np.ndarray, np.ndarray]:
     from armature.meshes.mesh import tessellate
+
+    mesh = tessellate(node.shape)
+    return np.asarray(mesh.vertices), np.asarray(mesh.faces)
+
+
+def _document(
+    root: Node, model: str, buffer: _Buffer, mesh_of_node: MeshOf | None = None
+) -> tuple[dict[str, Any], list[Node]]:
+    """The glTF JSON of the tree (no animation), its meshes in ``buffer``: each symbol's made by
+    ``mesh_of_node`` (default OCCT's tessellation of the node's solid), once."""
 
     tree = list(root.walk())
     index = {id(n): i + 1 for i, n in enumerate(tree)}
@@ -178,7 +192,7 @@ def _document(root: Node, model: str, buffer: _Buffer) -> tuple[dict[str, Any], 
         if node.children:
             entry["children"] = [index[id(c)] for c in node.children]
         if node.drawn:
-            key = (id(node.shape), node.color)
+            key = (id(node.shape) if mesh_of_node is None else node.symbol, node.color)
             if key not in mesh_of:
                 if node.color not in material_of:
                     material_of[node.color] = len(materials)
@@ -192,9 +206,9 @@ def _document(root: Node, model: str, buffer: _Buffer) -> tuple[dict[str, Any], 
                             },
                         }
                     )
-                mesh = tessellate(node.shape)
-                position = buffer.add(np.asarray(mesh.vertices), "VEC3", _FLOAT, _ARRAY_BUFFER, bounds=True)
-                indices = buffer.add(np.asarray(mesh.faces).reshape(-1), "SCALAR", _UINT32, _ELEMENT_ARRAY_BUFFER)
+                vertices, faces = (mesh_of_node or _tessellated)(node)
+                position = buffer.add(np.asarray(vertices), "VEC3", _FLOAT, _ARRAY_BUFFER, bounds=True)
+                indices = buffer.add(np.asarray(faces).reshape(-1), "SCALAR", _UINT32, _ELEMENT_ARRAY_BUFFER)
                 mesh_of[key] = len(meshes)
                 meshes.append(
                     {
@@ -286,10 +300,19 @@ def animation_bytes(anim: Animation, fps: float = 24.0) -> bytes:
     return _glb(doc, buffer)
 
 
-def pose_bytes(model: str, pose: dict[str, float]) -> bytes:
-    """The ``.glb`` of a still pose: the same hierarchy, no animation."""
+def pose_bytes(model: str, pose: Mapping[str, float], mesh_of_node: MeshOf | None = None) -> bytes:
+    """The ``.glb`` of a still pose: the same hierarchy, no animation.
+
+    Args:
+        model: the model.
+        pose: a complete pose.
+        mesh_of_node: a drawn node -> its symbol's mesh (the kit's cache of
+            symbol meshes, :func:`armature.exports.symbols.build123d_mesh`,
+            gives the same triangles without building a solid); default OCCT's
+            tessellation of the node's solid.
+    """
     buffer = _Buffer()
-    doc, _ = _document(models.get(model).build(pose), model, buffer)
+    doc, _ = _document(models.get(model).build(pose), model, buffer, mesh_of_node)
     return _glb(doc, buffer)
 
 

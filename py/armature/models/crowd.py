@@ -21,6 +21,7 @@ import math
 from collections.abc import Mapping
 
 from armature.hierarchy import frames
+from armature.hierarchy.frames import Joint
 from armature.hierarchy.tree import Node, instance_array
 from armature.models import humanoid as _humanoid
 
@@ -32,6 +33,25 @@ WAVE_STEP = 20.0
 """Phase (degrees) from one column to the next."""
 WAVE_SWING = 170.0
 """The arms' forward swing at the crest, degrees (180: straight up)."""
+
+
+INSTANCES = {
+    "count": "count",
+    "name": ["figure", {"formula": "i"}],
+    "place": [["*", -1, ["floor", ["/", "i", COLUMNS]], "spacing"], ["*", ["mod", "i", COLUMNS], "spacing"], 0],
+}
+"""The layout as formulas for the browser page (:mod:`armature.view.description`): ``count`` figures,
+``figure<i>`` at ``(-row(i) * spacing, column(i) * spacing, 0)``, as :func:`crowd` places them."""
+
+
+def joint_formula(joint: Joint) -> list | float:
+    """A figure's joint as a formula of ``phase`` and the instance's index ``i`` for the browser page
+    (:mod:`armature.view.description`): both shoulders ``-wave_swing(phase, i % COLUMNS)``
+    (:func:`wave_swing`, :func:`figure_pose`), every other joint 0."""
+    if joint.parameter not in ("left_shoulder", "right_shoulder"):
+        return 0.0
+    reached = ["-", "phase", ["*", ["mod", "i", COLUMNS], WAVE_STEP]]
+    return ["*", -WAVE_SWING, ["sin", ["min", ["max", reached, 0.0], 180.0]]]
 
 
 def wave_swing(phase: float, column: int) -> float:

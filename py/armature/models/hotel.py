@@ -114,6 +114,35 @@ def freecad_joint(joint: Joint, node_name: str) -> str | None:
     return f"Pose.door * sin(max(0; min(90; Pose.phase - {r * DOOR_STEP:g})) * 1 deg)"
 
 
+INSTANCES = {
+    "count": ["*", "floors", "rooms_per_floor"],
+    "name": [
+        "room_",
+        {"formula": ["floor", ["/", "i", "rooms_per_floor"]]},
+        "_",
+        {"formula": ["mod", "i", "rooms_per_floor"], "digits": 2},
+    ],
+    "place": [
+        0,
+        ["*", ["mod", "i", "rooms_per_floor"], ROOM_PITCH],
+        ["*", ["floor", ["/", "i", "rooms_per_floor"]], FLOOR_PITCH],
+    ],
+}
+"""The layout as formulas for the browser page (:mod:`armature.view.description`): ``floors x
+rooms_per_floor`` rooms floor by floor, room ``r`` of floor ``f`` (``i = f * rooms_per_floor + r``) named
+:func:`room_name` and placed as :func:`hotel` places it."""
+
+
+def joint_formula(joint: Joint) -> list | None:
+    """A door's turn as a formula of ``door``, ``phase`` and the instance's index ``i`` for the browser
+    page (:mod:`armature.view.description`): :func:`door_swing` of the room's place along its corridor,
+    ``i % rooms_per_floor``; ``None`` for any other joint."""
+    if joint.parameter != "door_swing":
+        return None
+    reached = ["-", "phase", ["*", ["mod", "i", "rooms_per_floor"], DOOR_STEP]]
+    return ["*", "door", ["sin", ["min", ["max", reached, 0.0], 90.0]]]
+
+
 def room_name(f: int, r: int) -> str:
     """``room_name(f, r)`` of the .scad file: ``room_<f>_<rr>`` (``room_3_07``)."""
     return f"room_{f}_{r:02d}"

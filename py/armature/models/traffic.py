@@ -25,6 +25,15 @@ NAME = "traffic"
 
 QUEUE_AXIS = (-1, 0, 0)
 
+INSTANCES = {
+    "count": "count",
+    "name": ["car", {"formula": "i"}],
+    "place": [["*", "i", "spacing", float(c)] for c in QUEUE_AXIS],
+}
+"""The layout as formulas for the browser page (:mod:`armature.view.description`): ``count`` cars,
+``car<i>`` at ``i * spacing * QUEUE_AXIS``, as :func:`traffic` places them (the description is checked
+against the tree)."""
+
 
 def build(pose: Mapping[str, float]) -> Node:
     """The posed queue: ``traffic(count, spacing, distance, steer, heading)``.

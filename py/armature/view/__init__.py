@@ -1,0 +1,4 @@
+"""The browser page: the joint description it computes from, its server (127.0.0.1 only), saving, and its static folder.
+
+Imports the layers below it (exports for the symbols' meshes, formats for the glTF, hierarchy); only ``cli`` imports it.
+"""
