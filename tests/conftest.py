@@ -92,6 +92,27 @@ def pytest_collection_modifyitems(config, items):
             item.add_marker(pytest.mark.xdist_group(item.path.stem))
 
 
+CHROMIUM_ARGS = [
+    "--use-angle=swiftshader",  # WebGL2 in software: no GPU here
+    "--enable-unsafe-swiftshader",
+    # the machine's network is closed: no background fetches, updates, sync or QUIC
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--disable-quic",
+    "--no-first-run",
+]
+"""Debian's chromium as the page's tests run it, headless (docs/view.md); as root also ``--no-sandbox``."""
+
+
+@pytest.fixture(scope="session")
+def browser_type_launch_args(browser_type_launch_args):
+    """pytest-playwright's launch of Debian's chromium (``make system`` installs it; Playwright downloads no
+    browser of its own): one browser a worker, for the session."""
+    args = [*CHROMIUM_ARGS, *(["--no-sandbox"] if os.geteuid() == 0 else [])]
+    return {**browser_type_launch_args, "executable_path": tool("chromium"), "args": args}
+
+
 ARMATURE = [sys.executable, "-m", "armature"]
 REPORTS = Path(os.environ.get("ARMATURE_REPORTS") or ROOT / "reports")
 """Where a failing comparison's report and pictures go (``reports/``, ignored by

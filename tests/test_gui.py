@@ -1,9 +1,11 @@
 """The OpenSCAD GUI round trip, for real: no mocks.
 
 A copy of ``scad/`` and ``poses/`` (the ``scad/robot_arm.json ->
-../poses/robot_arm.json`` link kept) goes to a temporary root; an Xvfb of its
-own runs the OpenSCAD 2021.01 GUI on the copy, and xdotool drives the
-Customizer the way a person would:
+../poses/robot_arm.json`` link kept) goes to a temporary root; the browser
+page (``armature view``, in Debian's chromium) first saves a set,
+``page_pose``, into the copy's pose file; then an Xvfb of its own runs the
+OpenSCAD 2021.01 GUI on that file, and xdotool drives the Customizer the way
+a person would:
 
 1. the mouse wheel over the preset drop-down walks the sets in file order
    (``design default values``, rest, reach, wave, ...) to ``wave``;
@@ -45,6 +47,9 @@ from conftest import ARMATURE, ROOT, run_cli
 MODEL = "robot_arm"
 POSE = "gui_pose"
 WAVE = {"theta": "-35", "phi": "-15", "psi": "-50"}
+PAGE_POSE = "page_pose"
+PAGE_VALUES = {"theta": "20", "phi": "-30", "psi": "45"}
+"""The set the browser page saves before the GUI opens the file."""
 EDITED = {"theta": "12", "phi": "-15", "psi": "-50"}
 
 SCREEN = (1200, 960)
@@ -357,14 +362,36 @@ def joints_of(doc: dict, name: str) -> dict:
     return {k: body.get(k) for k in ("theta", "phi", "psi")}
 
 
+def save_from_the_page(browser, pose_file: Path) -> dict:
+    """The browser page (armature view) saves :data:`PAGE_POSE` into ``pose_file``, as a person would: the
+    sliders moved, a name typed, "save as". The GUI's round trip then starts from the file the page wrote."""
+    from armature.view import server, static
+
+    from browser import open_page, save_as, set_by_sliders
+
+    srv = server.start(server.View(MODEL, static.defaults(MODEL), pose_file))
+    try:
+        page = open_page(browser, srv.url)
+        set_by_sliders(page, {k: float(v) for k, v in PAGE_VALUES.items()})
+        line = save_as(page, PAGE_POSE)
+        page.close()
+    finally:
+        srv.shutdown()
+        srv.server_close()
+    assert line == f"saved {PAGE_POSE} in {pose_file}", line
+    return json.loads(pose_file.read_text())
+
+
 @pytest.fixture(scope="module")
-def round_trip(tmp_path_factory):
-    """Drive the GUI once; hand the tests what the GUI wrote, at each step."""
+def round_trip(tmp_path_factory, browser):
+    """Drive the GUI once, on a pose file the browser page has just saved a set into; hand the tests what
+    the page and the GUI wrote, at each step."""
     check_tools()
     base = tmp_path_factory.mktemp("gui")
     root = copy_tree(base / "root")
     link, pose_file = root / "scad" / f"{MODEL}.json", root / "poses" / f"{MODEL}.json"
-    original = json.loads(pose_file.read_text())
+    shipped = json.loads(pose_file.read_text())
+    original = save_from_the_page(browser, pose_file)
     work = base / "gui"
     work.mkdir()
     gui = Gui(work)
@@ -420,6 +447,7 @@ def round_trip(tmp_path_factory):
         gui.screenshot("saved")
         return {
             "root": root,
+            "shipped": shipped,
             "original": original,
             "added": added,
             "saved": saved,
@@ -431,6 +459,15 @@ def round_trip(tmp_path_factory):
         }
     finally:
         gui.stop()
+
+
+def test_the_page_saved_its_set_and_kept_the_file(round_trip):
+    """The page's save: its set exactly, every shipped set and the animations as they were."""
+    page, shipped = round_trip["original"], round_trip["shipped"]
+    assert page["parameterSets"][PAGE_POSE] == PAGE_VALUES
+    assert list(page["parameterSets"]) == [*shipped["parameterSets"], PAGE_POSE]
+    assert {k: v for k, v in page["parameterSets"].items() if k != PAGE_POSE} == shipped["parameterSets"]
+    assert page["animations"] == shipped["animations"]
 
 
 def test_the_customizer_lists_applies_and_saves_presets(round_trip):

@@ -177,7 +177,7 @@ def _document(
     materials: list[dict[str, Any]] = []
     material_of: dict[str, int] = {}
     meshes: list[dict[str, Any]] = []
-    mesh_of: dict[tuple[int, str], int] = {}
+    mesh_of: dict[tuple[int | str, str], int] = {}
     nodes: list[dict[str, Any]] = [
         {
             "name": root_name(model),

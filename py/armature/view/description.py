@@ -62,7 +62,7 @@ class DescriptionError(Refused):
 # --- the tree as factors -----------------------------------------------------------------------------------
 
 
-def _numbers(v: Sequence[float]) -> list[float]:
+def _numbers(v: Sequence[float] | np.ndarray) -> list[float]:
     return [0.0 if abs(float(c)) == 0 else float(c) for c in v]
 
 
