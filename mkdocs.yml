@@ -45,6 +45,10 @@ markdown_extensions:
           class: mermaid
           format: !!python/name:pymdownx.superfences.fence_code_format
 
+# tools/mkdocs_live.py: every model's page as `armature view --static` writes it, into live/ of the site
+hooks:
+  - tools/mkdocs_live.py
+
 nav:
   - Home: index.md
   - Editing poses in the GUI: gui.md
@@ -57,7 +61,17 @@ nav:
   - URDF and robot tools: urdf.md
   - "Simulation: MuJoCo and Pinocchio": simulation.md
   - Animation: animation.md
+  - "The browser page: pose it live": view.md
   - The comparison and its report: comparison.md
   - Engines and speed: engines.md
   - "make: targets, variables, the CI": make.md
   - Architecture: architecture.md
+  - Live models:
+      - Robot arm: live/robot_arm.md
+      - Car: live/car.md
+      - Humanoid: live/humanoid.md
+      - Tray: live/tray.md
+      - Solar system: live/solar_system.md
+      - Traffic: live/traffic.md
+      - Crowd: live/crowd.md
+      - Hotel: live/hotel.md
