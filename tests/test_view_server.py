@@ -17,8 +17,12 @@ from __future__ import annotations
 import hashlib
 import http.client
 import json
+import os
 import shutil
+import signal
 import socket
+import subprocess
+import urllib.request
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
@@ -27,6 +31,8 @@ import pytest
 from armature import paths
 from armature.hierarchy import animation, joints, poses
 from armature.view import assets, server, static
+
+from conftest import ARMATURE, ROOT, cli_main
 
 MODEL = "robot_arm"
 
@@ -318,3 +324,42 @@ def test_the_page_carries_its_token_and_three_js_is_the_pinned_one(serve):
     status, three = request(srv, "GET", "/three/package.json")
     assert status == 200 and json.loads(three)["version"] == assets.THREE_VERSION
     assert b"https://" not in page and b"http://" not in page  # nothing from elsewhere: the page works offline
+
+
+def test_armature_view_serves_until_stopped_and_writes_a_static_folder(tmp_path):
+    """The subcommand as a person runs it: it prints its URL, serves the page, stops on SIGTERM (exit
+    128 + 15); --static writes the folder; a port past 65535 is refused in one line."""
+    proc = subprocess.Popen(
+        [*ARMATURE, "view", MODEL, "--no-browser", "--poses", str(tmp_path / "poses.json")],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "DISPLAY": ""},
+    )
+    shutil.copyfile(paths.pose_file(MODEL), tmp_path / "poses.json")
+    try:
+        assert proc.stdout is not None
+        line = proc.stdout.readline()
+        assert line.startswith(f"armature view {MODEL}: http://127.0.0.1:"), (
+            line,
+            proc.stderr.read() if proc.stderr else "",
+        )
+        url = line.split(": ", 1)[1].split(" ", 1)[0]
+        with urllib.request.urlopen(url, timeout=30) as page:
+            assert page.status == 200 and b"<title>robot_arm" in page.read()
+        proc.send_signal(signal.SIGTERM)
+        assert proc.wait(timeout=30) == 128 + signal.SIGTERM
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert cli_main("view", MODEL, "--static", str(tmp_path / "site")) == 0
+    assert sorted(p.name for p in (tmp_path / "site").iterdir()) == [
+        "index.html",
+        "model.glb",
+        "model.json",
+        "page",
+        "three",
+    ]
+    assert cli_main("view", MODEL, "--port", "70000") == 2

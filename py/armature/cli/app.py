@@ -71,6 +71,12 @@ def _deflection(text: str) -> float:
     return value
 
 
+def _port(text: str) -> int:
+    if not text.isdigit() or not 0 <= int(text) <= 65535:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a port (0 to 65535; 0 picks a free one)")
+    return int(text)
+
+
 def _engine_arg(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--engine",
@@ -325,6 +331,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("pose", help="the pose (parameter set)")
     _poses_arg(p)
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder (default exports/)")
+
+    p = sub.add_parser(
+        "view",
+        help="pose the model live in a browser: a page on 127.0.0.1 (its joints as sliders, the tree and its "
+        "matrices, the presets saved into the pose file), or the page as a static folder (--static DIR)",
+    )
+    _model_arg(p)
+    p.add_argument("--pose", default=None, help="the preset the page opens in (default: the design default values)")
+    _poses_arg(p)
+    p.add_argument("--port", type=_port, default=0, help="the port on 127.0.0.1 (default: a free one)")
+    p.add_argument("--static", type=Path, default=None, metavar="DIR", help="write the page as a folder instead")
+    p.add_argument("--no-browser", action="store_true", help="print the URL only; open no browser")
 
     p = sub.add_parser(
         "scad-animations",

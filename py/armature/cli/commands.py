@@ -35,6 +35,17 @@ def _cmd_gltf(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_view(args: argparse.Namespace) -> int:
+    from armature.errors import ArmatureError
+    from armature.view import launch
+
+    try:
+        return launch.run(args.model, args.pose, args.poses, args.port, args.static, not args.no_browser)
+    except ArmatureError as exc:  # three.js missing, a model the page cannot describe, a port taken
+        print(f"armature: error: {exc}", file=sys.stderr)
+        return exc.exit_code
+
+
 def _cmd_scad_animations(args: argparse.Namespace) -> int:
     from armature.scad import gui_animations
 
@@ -302,6 +313,7 @@ def _cmd_engines(args: argparse.Namespace) -> int:
 
 
 COMMANDS = {
+    "view": _cmd_view,
     "joints": _cmd_joints,
     "poses": _cmd_poses,
     "plan": _cmd_plan,

@@ -8,7 +8,7 @@ import threading
 import webbrowser
 from pathlib import Path
 
-from armature import paths
+from armature import atomic, paths
 from armature.hierarchy import poses
 from armature.view import server, static
 
@@ -48,7 +48,8 @@ def run(
         port: the port; 0 picks a free one.
         static_dir: write the static folder there instead of serving.
         open_browser: open the page where a browser exists.
-        stop: an event that ends the serving (for tests); default none: until Ctrl-C.
+        stop: an event that ends the serving (for tests); default none: until Ctrl-C or SIGTERM (the
+            command line's handler cancels :mod:`armature.atomic`).
 
     Returns:
         The exit status, 0.
@@ -67,9 +68,11 @@ def run(
     print(f"armature view {model}: {srv.url} (saves write {path}; Ctrl-C stops)", flush=True)
     if open_browser and can_open_browser():
         webbrowser.open(srv.url)
-    try:
-        (stop or threading.Event()).wait()
-    except KeyboardInterrupt:
+    stop = stop or threading.Event()
+    try:  # until stopped: the command line's SIGTERM and SIGINT handler cancels (armature.atomic)
+        while not stop.wait(0.2) and not atomic.is_cancelled():
+            pass
+    except KeyboardInterrupt:  # Ctrl-C where no handler took SIGINT
         pass
     finally:
         srv.shutdown()
