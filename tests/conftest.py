@@ -108,9 +108,10 @@ CHROMIUM_ARGS = [
 @pytest.fixture(scope="session")
 def browser_type_launch_args(browser_type_launch_args):
     """pytest-playwright's launch of Debian's chromium (``make system`` installs it; Playwright downloads no
-    browser of its own): one browser a worker, for the session."""
+    browser of its own), or of ``$ARMATURE_CHROMIUM``: one browser a worker, for the session."""
     args = [*CHROMIUM_ARGS, *(["--no-sandbox"] if os.geteuid() == 0 else [])]
-    return {**browser_type_launch_args, "executable_path": tool("chromium"), "args": args}
+    executable = os.environ.get("ARMATURE_CHROMIUM") or tool("chromium")
+    return {**browser_type_launch_args, "executable_path": executable, "args": args}
 
 
 ARMATURE = [sys.executable, "-m", "armature"]

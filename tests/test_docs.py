@@ -32,6 +32,8 @@ def _copy_docs(tmp_path: Path) -> Path:
     shutil.copy2(ROOT / "README.md", root / "README.md")
     shutil.copytree(ROOT / "docs", root / "docs")
     shutil.copy2(ROOT / "mkdocs.yml", root / "mkdocs.yml")
+    (root / "tools").mkdir()
+    shutil.copy2(ROOT / "tools" / "mkdocs_live.py", root / "tools" / "mkdocs_live.py")  # mkdocs.yml's hook
     return root
 
 
