@@ -8,9 +8,10 @@ set through the sliders (the traffic's count and spacing too, which rebuild
 its layout), at random poses drawn here and at the middle of every
 animation scrubbed on the timeline. Then what a person does: a value past
 a slider typed into its field (refused in one line, nothing moves), a click
-on a part (its node selected in the tree and its matrices shown), a set
-saved from the page into the pose file, and the static folder served by a
-plain file server.
+on a part (its node selected in the tree and its matrices shown), the table
+tab (``armature table``), play and pause, a set saved from the page into the
+pose file after another program wrote one there, and the static folder
+served by a plain file server.
 
 One browser for the session (pytest-playwright's ``browser``), one page per model.
 """
@@ -32,7 +33,7 @@ import pytest
 from playwright.sync_api import Page
 
 from armature import models, paths
-from armature.hierarchy import animation, joints, poses, tree
+from armature.hierarchy import animation, joints, poses, table, tree
 from armature.view import server, static
 
 from browser import open_page, save_as, set_by_sliders, status, worlds
@@ -165,11 +166,15 @@ def test_a_click_on_a_part_selects_its_node_and_shows_its_matrices(pages):
     assert page.evaluate("armature.selected()") == "lower_arm"
     assert page.text_content("#tree .node.selected .node-name") == "lower_arm"
     set_by_sliders(page, {"theta": 30})
-    page.wait_for_timeout(100)  # the tables follow on the next frame
-    cells = [float(td.text_content()) for td in page.query_selector_all("#m-world td")]
-    assert np.allclose(
-        np.array(cells).reshape(4, 4), np.array(page.evaluate("armature.world('lower_arm')")).reshape(4, 4), atol=1e-3
+    # the tables follow on the next animation frame: M_world's cells are the node's matrixWorld (to 3-4 decimals)
+    page.wait_for_function(
+        """() => { const w = armature.world("lower_arm");
+        const cells = [...document.querySelectorAll("#m-world td")].map((td) => Number(td.textContent));
+        return cells.length === 16 && cells.every((v, i) => Math.abs(v - w[i]) < 1e-3); }""",
+        timeout=10_000,
     )
+    local = [float(td.text_content() or "nan") for td in page.query_selector_all("#m-local td")]
+    assert np.allclose(local, page.evaluate("armature.local('lower_arm')"), atol=1e-3)
     page.click('#tree .node[data-node="gripper"]')
     assert page.evaluate("armature.selected()") == "gripper"
 
@@ -179,9 +184,16 @@ def test_a_set_saved_in_the_page_is_in_the_file(pages):
     path = srv.view.poses_file
     original = json.loads(path.read_text())
     set_by_sliders(page, {"theta": -35, "phi": 25, "psi": -70})
+    gui = {"theta": "33", "phi": "-4", "psi": "5"}  # another program (the GUI) saves a set after the page loaded
+    written = json.loads(path.read_text())
+    written["parameterSets"]["from_gui"] = gui
+    path.write_text(json.dumps(written, indent=4) + "\n")
     assert save_as(page, "page_pose") == f"saved page_pose in {path}"
     doc = json.loads(path.read_text())
     assert doc["parameterSets"]["page_pose"] == {"theta": "-35", "phi": "25", "psi": "-70"}
+    assert doc["parameterSets"]["from_gui"] == gui
+    assert list(doc["parameterSets"]) == [*original["parameterSets"], "from_gui", "page_pose"]
+    del doc["parameterSets"]["from_gui"]
     assert {k: v for k, v in doc["parameterSets"].items() if k != "page_pose"} == original["parameterSets"]
     assert doc["animations"] == original["animations"]
     assert page.evaluate("[...document.querySelectorAll('#preset option')].map((o) => o.value)")[-1] == "page_pose"
@@ -193,6 +205,44 @@ def test_a_set_saved_in_the_page_is_in_the_file(pages):
     ):
         assert line in save_as(page, name) and status(page)["refused"], name
         assert path.read_bytes() == before, name
+
+
+def test_the_table_tab_is_armature_table(pages):
+    _, page = pages("robot_arm")
+    pose = poses.resolve("robot_arm", "wave")
+    set_by_sliders(page, pose)
+    page.click('[data-show="table-tab"]')
+    page.wait_for_timeout(200)  # filled on the next frame
+    rows = page.evaluate(
+        "[...document.querySelectorAll('#table tbody tr')].map((tr) => [...tr.cells].map((td) => td.textContent))"
+    )
+    page.click('[data-show="tree-tab"]')
+    kit = table.of_tree(models.get("robot_arm").build(pose))
+    assert [r[0] for r in rows] == [k.node for k in kit]
+    for shown, row in zip(rows, kit):
+        assert shown[1] == row.symbol
+        for text, want in zip(shown[2:], (row.scale, row.rotate, row.translate)):
+            assert np.allclose([float(v) for v in text.split()], want, atol=0.01), (row.node, text, want)
+
+
+def test_play_moves_the_model_and_the_sliders(pages):
+    _, page = pages("car")
+    page.select_option("#animation", page.evaluate("armature.animations()[0]"))
+    page.evaluate("armature.seek(armature.animations()[0], 0)")
+    before = page.evaluate("armature.pose()")
+    page.click("#play")
+    page.wait_for_function("document.getElementById('scrub').valueAsNumber > 0.3", timeout=20_000)
+    page.click("#play")  # pause
+    t = page.evaluate("armature.time()")["t"]
+    now = page.evaluate("armature.pose()")
+    assert now != before
+    anim = animation.resolve_all("car")[page.evaluate("armature.animations()[0]")]
+    want = anim.pose_at(t)
+    assert max(abs(now[k] - want[k]) for k in want) <= 1e-6
+    field = page.input_value('.parameter[data-name="distance"] input.field')
+    assert abs(float(field) - now["distance"]) <= 1e-6
+    page.wait_for_timeout(200)
+    assert page.evaluate("armature.time()") == {"animation": anim.name, "t": t, "playing": False}
 
 
 def test_the_static_folder_works_from_a_plain_file_server(browser, tmp_path):

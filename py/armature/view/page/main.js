@@ -147,6 +147,7 @@ async function start() {
     select: (node) => select(node),
     selected: () => model.selected,
     animations: () => data.animations.map((a) => a.name),
+    time: () => ({ animation: timeline.current ? timeline.current.name : null, t: timeline.time, playing: timeline.playing }),
     seek: (name, t) => {
       timeline.choose(name, false);
       timeline.seek(t);
