@@ -52,7 +52,7 @@ TIMED = """([a, b, moves]) => {
 
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("models", nargs="*", default=[m for m in models.names()])
+    p.add_argument("models", nargs="*", default=list(models.names()))
     p.add_argument("--moves", type=int, default=120)
     a = p.parse_args()
     args = [*CHROMIUM_ARGS, *(["--no-sandbox"] if os.geteuid() == 0 else [])]
