@@ -64,6 +64,7 @@ nav:
   - "The browser page: pose it live": view.md
   - The comparison and its report: comparison.md
   - Engines and speed: engines.md
+  - The commands: commands.md
   - "make: targets, variables, the CI": make.md
   - Architecture: architecture.md
   - Live models:

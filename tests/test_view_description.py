@@ -88,9 +88,11 @@ def test_a_description_off_by_one_factor_is_refused():
 
 def test_a_joint_no_formula_drives_is_refused(monkeypatch):
     """The crowd without its joint_formula: its figures' joints are driven by no parameter of the crowd."""
+    import dataclasses
+
     from armature.models import crowd
 
-    monkeypatch.delattr(crowd, "joint_formula")
+    monkeypatch.setattr(crowd, "MODEL", dataclasses.replace(crowd.MODEL, joint_formula=None))
     with pytest.raises(description.DescriptionError, match="joint figure0_torso_turn is driven by torso_turn"):
         description.describe("crowd", poses.resolve("crowd", "single"))
 

@@ -14,9 +14,10 @@ the page composes it (:mod:`armature.hierarchy.frames`' conventions):
 Every number may be a formula of the parameters (:mod:`armature.view.formula`):
 a joint's value is ``ratio * parameter`` where a parameter of the model
 drives it (``phi``; the car's wheel spin, the solar system's periods), else
-the model module's ``joint_formula(joint)`` (the crowd's wave, the hotel's
-doors). A scene (a model with a ``Scene`` tab) is its root and one instance
-template, ``"instances"``, from its module's ``INSTANCES``: how many (a
+the model's ``joint_formula(joint)`` (:class:`armature.models.Model`: the
+crowd's wave, the hotel's doors). A scene (a model with a ``Scene`` tab) is
+its root and one instance template, ``"instances"``, from its Model's
+``instances``: how many (a
 formula), each one's name (literal parts and ``{"formula", "digits"}``) and
 placement (a translation, formulas of the instance's index ``i``), and the
 body every instance holds (the first instance's subtree, names without the
@@ -70,12 +71,11 @@ def _joint(joint: Joint, parameters: set[str], module: Any) -> dict[str, Any]:
     if joint.parameter in parameters:
         value: fm.Formula = fm.scaled(joint.ratio, joint.parameter)
     else:
-        hook = getattr(module, "joint_formula", None)
-        value = hook(joint) if hook is not None else None
+        value = module.joint_formula(joint) if module.joint_formula is not None else None
         if value is None:
             raise DescriptionError(
-                f"{module.NAME}: joint {joint.name} is driven by {joint.parameter}, which is no parameter of the "
-                f"model, and {module.__name__}.joint_formula gives it no formula"
+                f"{module.name}: joint {joint.name} is driven by {joint.parameter}, which is no parameter of the "
+                f"model, and its Model's joint_formula gives it no formula"
             )
     return {"joint": joint.name, "kind": joint.kind, "axis": _numbers(joint.axis), "value": value}
 
@@ -100,7 +100,7 @@ def _factors(node: Node, parameters: set[str], module: Any) -> list[dict[str, An
 
 def _node(node: Node, parameters: set[str], module: Any, strip: str = "", children: bool = True) -> dict[str, Any]:
     if strip and not node.name.startswith(strip):
-        raise DescriptionError(f"{module.NAME}: node {node.name} of an instance is not named {strip}...")
+        raise DescriptionError(f"{module.name}: node {node.name} of an instance is not named {strip}...")
     return {
         "name": node.name[len(strip) :],
         "symbol": node.symbol,
@@ -125,18 +125,18 @@ def instance_name(parts: Sequence[Any], env: Mapping[str, float]) -> str:
 
 
 def _scene(root: Node, parameters: set[str], module: Any, pose: Mapping[str, float]) -> dict[str, Any]:
-    spec = getattr(module, "INSTANCES", None)
-    if not isinstance(spec, dict):
+    spec = module.instances
+    if spec is None:
         raise DescriptionError(
-            f"{module.NAME} has a Scene tab, so it is an array of instances, and {module.__name__} has no "
-            "INSTANCES (count, name, place) to build them from"
+            f"{module.name} has a Scene tab, so it is an array of instances, and its Model gives no instances "
+            "(count, name, place) to build them from"
         )
     if not root.children:
-        raise DescriptionError(f"{module.NAME}: the scene's root has no instances")
+        raise DescriptionError(f"{module.name}: the scene's root has no instances")
     first = root.children[0]
     name = instance_name(spec["name"], {**pose, "i": 0})
     if first.name != name or len(first.children) != 1:
-        raise DescriptionError(f"{module.NAME}: instance 0 is {first.name}, one body expected under {name}")
+        raise DescriptionError(f"{module.name}: instance 0 is {first.name}, one body expected under {name}")
     described = _node(root, parameters, module, children=False)
     described["instances"] = {
         "symbol": first.symbol,
