@@ -332,5 +332,7 @@ def _chair_shape():
     )
 
 
-MODEL = Model(NAME, build, freecad_joint=freecad_joint, suite_size=SUITE_SIZE, instances=INSTANCES, joint_formula=joint_formula)
+MODEL = Model(
+    NAME, build, freecad_joint=freecad_joint, suite_size=SUITE_SIZE, instances=INSTANCES, joint_formula=joint_formula
+)
 """What the kit reads of this model (:class:`armature.models.Model`)."""
