@@ -76,3 +76,4 @@ nav:
       - Traffic: live/traffic.md
       - Crowd: live/crowd.md
       - Hotel: live/hotel.md
+      - Desk lamp: live/desk_lamp.md

@@ -2,7 +2,7 @@
 
 For each model, the kit's server and a page in Debian's chromium (headless, SwiftShader's software WebGL, as
 the tests run it); in the page, ``MOVES`` poses between the model's first two presets are each applied
-(``armature.setPose``: every M_local computed, three.js's matrixWorld composed, the tree's tables updated)
+(``setPose`` of the page's ``window.armature``: every M_local computed, three.js's matrixWorld composed, the tree's tables updated)
 and drawn (``renderer.render``), timed by ``performance.now()`` inside the page, so no Playwright round trip
 is counted. A slider at 60 frames a second has 16.7 ms a move. Prints a table::
 

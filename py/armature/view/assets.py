@@ -2,7 +2,7 @@
 
 - The page's files are package data, ``py/armature/view/page/`` (:data:`PAGE_DIR`):
   ``index.html`` (a template: the model's name, three.js's folder and the
-  page's config are filled in by :func:`index`), ``armature.css`` and its
+  page's config are filled in by :func:`index`), its stylesheet and its
   ES modules, loaded through the page's import map (no bundler).
 - three.js is npm's ``three``, the version ``web/package-lock.json`` pins,
   which ``make setup`` installs into ``<virtualenv>/web`` (:func:`three_dir`);
