@@ -113,6 +113,25 @@ def ease(easing: str, u: float) -> float:
     raise ValueError(f"unknown easing {easing!r} (easings: {', '.join(EASINGS)})")
 
 
+def ease_rate(easing: str, u: float, order: int = 1) -> float:
+    """A derivative of :func:`ease` with respect to the segment's fraction ``u``, exactly.
+
+    Args:
+        easing: ``"linear"`` or ``"smooth"``.
+        u: the fraction of the segment's time gone, in [0, 1].
+        order: 1 (the rate: ``1``, or ``6u(1 - u)``) or 2 (``0``, or ``6 - 12u``).
+
+    Raises:
+        ValueError: an unknown easing or order.
+    """
+    ease(easing, u)  # an unknown easing refused as ease refuses it
+    if order not in (1, 2):
+        raise ValueError(f"order {order!r}: the derivative of an easing is of order 1 or 2")
+    if easing == "linear":
+        return 1.0 if order == 1 else 0.0
+    return 6.0 * u * (1.0 - u) if order == 1 else 6.0 - 12.0 * u
+
+
 def blend(a: float, b: float, e: float) -> float:
     """``a + (b - a) * e``, held within [min(a, b), max(a, b)].
 
@@ -187,18 +206,57 @@ class Animation:
         Raises:
             ValueError: ``t`` is not a finite number.
         """
-        if not math.isfinite(t):
-            raise ValueError(f"time {t!r} is not a finite number")
         frames = self.keyframes
-        if t <= 0:
-            return dict(self.poses[frames[0].pose])
-        if t >= self.duration:
-            return dict(self.poses[frames[-1].pose])
-        i = bisect.bisect_right([k.time for k in frames], t) - 1
+        i = self._segment(t)
+        if i < 0:
+            return dict(self.poses[frames[0 if t < 0 else -1].pose])
         start, end = frames[i], frames[i + 1]
         e = ease(start.easing, (t - start.time) / (end.time - start.time))
         a, b = self.poses[start.pose], self.poses[end.pose]
         return {name: blend(a[name], b[name], e) for name in a}
+
+    def rate_at(self, t: float, order: int = 1) -> Pose:
+        """The exact time derivative of :meth:`pose_at` at ``t``: each parameter's velocity or acceleration.
+
+        Between two keyframes ``pose_at`` is ``a + (b - a) * ease(u)``, ``u = (t - t0) / T``, so its
+        derivatives are ``(b - a) * ease_rate(u, order) / T**order`` (:func:`ease_rate`; :func:`blend`'s clamp
+        only absorbs rounding there, so it has no rate of its own). At a keyframe's time the derivative is the
+        segment's that starts there (``pose_at`` reads that segment at ``t``: at 0 the first); before 0 and from
+        the end on the pose is still, and every rate is 0.
+
+        Args:
+            t: seconds.
+            order: 1 (units per second: degrees or mm) or 2 (per second squared).
+
+        Returns:
+            Every parameter of the model -> its derivative at ``t``.
+
+        Raises:
+            ValueError: ``t`` is not a finite number, or an order other than 1 or 2.
+        """
+        if order not in (1, 2):
+            raise ValueError(f"order {order!r}: a pose's rate is of order 1 or 2")
+        frames = self.keyframes
+        i = self._segment(t)
+        if i < 0:
+            return dict.fromkeys(self.parameters, 0.0)
+        start, end = frames[i], frames[i + 1]
+        span = end.time - start.time
+        rate = ease_rate(start.easing, (t - start.time) / span, order) / span**order
+        a, b = self.poses[start.pose], self.poses[end.pose]
+        return {name: (b[name] - a[name]) * rate for name in a}
+
+    def _segment(self, t: float) -> int:
+        """The keyframe that starts the segment holding ``t`` (``-1``: before 0, or from the end on).
+
+        Raises:
+            ValueError: ``t`` is not a finite number.
+        """
+        if not math.isfinite(t):
+            raise ValueError(f"time {t!r} is not a finite number")
+        if t < 0 or t >= self.duration:
+            return -1
+        return bisect.bisect_right([k.time for k in self.keyframes], t) - 1
 
     def sample_times(self, fps: float) -> np.ndarray:
         """The times an output samples the animation at: every frame at ``fps``
@@ -379,3 +437,35 @@ def resolve_all(model: str, path: Path | str | None = None) -> dict[str, Animati
     _joints.parameters(model)
     sets, table = _table(path)
     return {name: _check(model, name, body, sets, path) for name, body in table.items()}
+
+
+def still(model: str, pose: str, seconds: float, path: Path | str | None = None) -> Animation:
+    """The pose ``pose`` of ``model`` held still for ``seconds``: an animation of two keyframes, both the pose.
+
+    Args:
+        model: the model.
+        pose: a pose of its pose file.
+        seconds: how long it is held, more than 0 and at most :data:`MAX_DURATION`.
+        path: the pose file; default ``poses/<model>.json``.
+
+    Raises:
+        AnimationError: a pose the file does not have or refuses, or a bad ``seconds``.
+        KeyError: an unknown model.
+    """
+    path = _pose_path(model, path)
+    if not (math.isfinite(seconds) and 0 < seconds <= MAX_DURATION):
+        raise AnimationError(
+            path,
+            f"a pose is held for more than 0 and at most {MAX_DURATION:g} seconds (--settle)",
+            pose,
+            key="seconds",
+            value=seconds,
+        )
+    sets, _ = _table(path)
+    body = {
+        "keyframes": [
+            {"pose": pose, "time": 0, "easing": "linear"},
+            {"pose": pose, "time": seconds, "easing": "linear"},
+        ]
+    }
+    return _check(model, pose, body, sets, path)

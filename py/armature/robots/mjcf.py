@@ -52,7 +52,9 @@ if TYPE_CHECKING:
 
 from armature import models, paths
 from armature.hierarchy import poses
+from armature.robots import documents
 from armature.robots import robot as robot_view
+from armature.robots.documents import number_text
 from armature.robots.robot import Robot, RobotJoint
 
 BANDWIDTH = 25.0
@@ -68,17 +70,8 @@ FLOOR_COLOR = (0.82, 0.84, 0.86, 1.0)
 """The floor's colour: drawn only (nothing collides), for a picture."""
 
 
-def _num(v: float) -> str:
-    """A number as the shortest text that reads back as the same float (no -0, no 1e-17 noise)."""
-    v = float(v)
-    if abs(v) < 1e-15:
-        return "0"
-    text = repr(v)
-    return text[:-2] if text.endswith(".0") else text
-
-
 def _vec(values) -> str:
-    return " ".join(_num(c) for c in values)
+    return " ".join(number_text(c) for c in values)
 
 
 def quaternion(rotation: np.ndarray) -> np.ndarray:
@@ -226,13 +219,13 @@ def document(model: str) -> tuple[ET.Element, dict[str, Shape]]:
     xml.append(
         ET.Comment(
             f" Armature: {model}, from scad/{model}.scad's Customizer and py/armature/models/{model}.py. "
-            f"Metres, radians, kilograms; density {_num(view.density)} kg/m^3; servos of "
-            f"{_num(BANDWIDTH)} Hz (armature.robots.mjcf). "
+            f"Metres, radians, kilograms; density {number_text(view.density)} kg/m^3; servos of "
+            f"{number_text(BANDWIDTH)} Hz (armature.robots.mjcf). "
         )
     )
     ET.SubElement(xml, "compiler", angle="radian", autolimits="true", inertiafromgeom="false")
     option = ET.SubElement(
-        xml, "option", timestep=_num(TIMESTEP), gravity=f"0 0 {_num(-GRAVITY)}", integrator="implicitfast"
+        xml, "option", timestep=number_text(TIMESTEP), gravity=f"0 0 {number_text(-GRAVITY)}", integrator="implicitfast"
     )
     ET.SubElement(option, "flag", contact="disable")
     visual = ET.SubElement(xml, "visual")
@@ -240,7 +233,7 @@ def document(model: str) -> tuple[ET.Element, dict[str, Shape]]:
     ET.SubElement(visual, "quality", shadowsize="2048")
     default = ET.SubElement(xml, "default")
     ET.SubElement(default, "geom", contype="0", conaffinity="0")
-    ET.SubElement(default, "joint", solreflimit=f"{_num(LIMIT_TIMECONST)} 1")
+    ET.SubElement(default, "joint", solreflimit=f"{number_text(LIMIT_TIMECONST)} 1")
     asset = ET.SubElement(xml, "asset")
     ET.SubElement(
         asset,
@@ -281,7 +274,7 @@ def document(model: str) -> tuple[ET.Element, dict[str, Shape]]:
             body,
             "inertial",
             pos=_vec(props.com),
-            mass=_num(props.mass),
+            mass=number_text(props.mass),
             fullinertia=_vec((i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2])),
         )
         for joint, axis, anchor in placed:
@@ -305,10 +298,10 @@ def document(model: str) -> tuple[ET.Element, dict[str, Shape]]:
             "position",
             name=name,
             joint=name,
-            kp=_num(kp),
-            kv=_num(kv),
+            kp=number_text(kp),
+            kv=number_text(kv),
             ctrlrange=_vec(view.slider_range(name)),
-            forcerange=f"{_num(-joint.effort)} {_num(joint.effort)}",
+            forcerange=f"{number_text(-joint.effort)} {number_text(joint.effort)}",
         )
     followers = [j for j in view.joints if j.moves and j.master is not None]
     if followers:
@@ -321,8 +314,8 @@ def document(model: str) -> tuple[ET.Element, dict[str, Shape]]:
                 name=f"{joint.name}_follows_{joint.master}",
                 joint1=joint.name,
                 joint2=joint.master,
-                polycoef=f"0 {_num(joint.multiplier)} 0 0 0",
-                solref=f"{_num(LIMIT_TIMECONST)} 1",
+                polycoef=f"0 {number_text(joint.multiplier)} 0 0 0",
+                solref=f"{number_text(LIMIT_TIMECONST)} 1",
             )
     keyframes = ET.SubElement(xml, "keyframe")
     order = qpos_order(view)
@@ -351,4 +344,4 @@ def write(model: str, out_dir: Path | str | None = None) -> Path:
     models.scad(model)  # KeyError for an unknown model
     xml, shapes = document(model)
     out = Path(out_dir) if out_dir is not None else paths.EXPORTS_DIR / "mjcf"
-    return robot_view.write_document(model, xml, shapes, out, ".xml")
+    return documents.write_document(model, xml, shapes, out, ".xml")

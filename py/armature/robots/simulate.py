@@ -1,32 +1,29 @@
 """Simulation: MuJoCo drives the MJCF's servos through an animation and is held to the kit's tree.
 
-``armature simulate MODEL ANIMATION --out DIR`` writes the model's MJCF
-(:mod:`armature.robots.mjcf`) to ``DIR/<model>/``, starts MuJoCo in the first
-keyframe's pose (at rest) and, every step, sets each position actuator's
-target to the animation's pose at that time (:meth:`armature.hierarchy.animation.Animation.pose_at`,
-the kit's own interpolation, the one the glTF samples); after the last
-keyframe it holds the last pose ``--settle`` seconds. It reports:
+``armature simulate MODEL NAME --out DIR`` writes the model's MJCF (:mod:`armature.robots.mjcf`; with
+``--floor`` the model on a floor, :mod:`armature.robots.floor`) to ``DIR/<model>/``, starts MuJoCo in the
+first keyframe's pose (at rest) and, every step, drives each servo along the animation
+(:mod:`armature.robots.feedforward`: the kit's own interpolation,
+:meth:`armature.hierarchy.animation.Animation.pose_at`, its exact velocity and the inverse-dynamics torque;
+``--no-feedforward``: the position alone); after the last keyframe it holds the last pose ``--settle``
+seconds. ``NAME`` may be a pose instead, held still ``--settle`` seconds. It reports
+(:mod:`armature.robots.tracking`):
 
-- at every keyframe's time, and once settled, each body's tracking error: the
-  largest distance between where MuJoCo and the kit's tree
-  (:func:`armature.hierarchy.tree.world_matrices_recursive` of that pose) put the
-  body's origin and the eight corners of its part's bounding box, so a turn
-  counts as much as a shift;
-- ``DIR/<model>-<animation>.csv``: one row per frame (``--fps``, the glTF's
-  frames, and every keyframe's time, then the settling), the time, the
-  pose's source (the keyframe, ``between`` or ``settling``), each body's
-  error in mm and the largest;
-- ``DIR/<model>-<animation>.png``: the largest error and each body's over
-  time (matplotlib), the keyframes marked;
-- with ``--render``, ``DIR/<model>-<animation>-<i>-<pose>.png``: MuJoCo's own
-  offscreen picture at each keyframe (``MUJOCO_GL=egl`` or ``osmesa``).
+- at every keyframe's time, and once settled, each body's tracking error: the largest distance between
+  where MuJoCo and the kit's tree (:func:`armature.hierarchy.tree.world_matrices_recursive` of that pose)
+  put the body's origin and the eight corners of its part's bounding box, so a turn counts as much as a
+  shift; on the floor, the root's travel, heading and tilt, and the wheels' and feet's slip
+  (:class:`armature.robots.floor.FloorMeter`);
+- ``DIR/<stem>.csv`` and ``DIR/<stem>.png`` (``<stem>``: ``<model>-<name>``, ``-floor`` on the floor): one
+  row per frame (``--fps``, the glTF's frames, and every keyframe's time, then the settling), and the plot;
+- with ``--render``, ``DIR/<model>-<name>-<i>-<pose>.png``: MuJoCo's own offscreen picture at each keyframe;
+- with ``--video``, ``DIR/<stem>.mp4`` (or ``.webp``, ``.gif``: :mod:`armature.robots.video`).
 
 A scene is many robots, not one: it is refused in one line, as by the URDF.
 """
 
 from __future__ import annotations
 
-import csv
 import io
 import math
 import os
@@ -36,13 +33,16 @@ from typing import Any
 
 import numpy as np
 
-from armature import atomic, models, paths
+from armature import models, paths
 from armature.hierarchy import animation as _animation
+from armature.hierarchy import poses
 from armature.hierarchy.tree import world_matrices_recursive
+from armature.robots import floor, video
 from armature.robots import robot as robot_view
+from armature.robots.feedforward import Controller
+from armature.robots.tracking import SETTLED_MM, KeyframeError, Tracking, format_report, plot, write_bytes, write_csv
 
-SETTLED_MM = 2.0
-"""mm: the tracking error a settled body must be within (the docs, the tests)."""
+__all__ = ["SETTLED_MM", "Simulation", "Tracking", "format_report", "resolve_motion", "run_command", "track"]
 
 
 @dataclass
@@ -89,31 +89,59 @@ class Simulation:
         for link in view.links:
             if link.node is None:
                 continue
-            corners = [np.zeros(3)]
+            corners = [np.zeros((1, 3))]
             if link.symbol is not None:
-                bb = view.shapes[link.symbol].bounding_box()
-                lo, hi = np.array(tuple(bb.min)), np.array(tuple(bb.max))
-                corners += [np.where([i & 1, i & 2, i & 4], hi, lo) for i in range(8)]
-            points[link.name] = np.array(corners) * robot_view.MM
+                corners.append(robot_view.box_corners(view.shapes[link.symbol]))
+            points[link.name] = np.concatenate(corners) * robot_view.MM
         return cls(model, mj, mujoco.MjData(mj), view, points)
 
+    @property
+    def joints(self) -> list[str]:
+        """The MJCF's joints, in MuJoCo's order (a free root's among them, on the floor)."""
+        return [self.mj.joint(i).name for i in range(self.mj.njnt)]
+
+    @property
+    def servos(self) -> list[str]:
+        """The sliders that have a servo, in MuJoCo's order (on the floor, not those the free root replaced)."""
+        return [self.mj.actuator(i).name for i in range(self.mj.nu)]
+
+    @property
+    def free_root(self) -> str | None:
+        """The free joint of the root (:mod:`armature.robots.floor`), or ``None`` (the root held in place)."""
+        import mujoco
+
+        free = [i for i in range(self.mj.njnt) if self.mj.jnt_type[i] == mujoco.mjtJoint.mjJNT_FREE]
+        return self.mj.joint(free[0]).name if free else None
+
     def set_pose(self, pose: dict[str, float]) -> None:
-        """Put every joint at ``pose`` (kit units) at rest, and every servo's target there."""
+        """Put every joint at ``pose`` (kit units) at rest, and every servo's target there; a free root where the
+        kit's tree puts the root node."""
         import mujoco
 
         mujoco.mj_resetData(self.mj, self.data)
+        names = set(self.joints)
         for name, value in self.view.configuration(pose).items():
-            self.data.qpos[self.mj.joint(name).qposadr[0]] = value
+            if name in names:
+                self.data.qpos[self.mj.joint(name).qposadr[0]] = value
+        free = self.free_root
+        if free is not None:
+            from armature.robots.mjcf import quaternion
+
+            root = next(link.name for link in self.view.links if link.node is not None)
+            world = world_matrices_recursive(models.get(self.model).build(pose))[root]
+            adr = self.mj.joint(free).qposadr[0]
+            self.data.qpos[adr : adr + 3] = world[:3, 3] * robot_view.MM
+            self.data.qpos[adr + 3 : adr + 7] = quaternion(world[:3, :3])
         self.target(pose)
         mujoco.mj_forward(self.mj, self.data)
 
     def target(self, pose: dict[str, float]) -> None:
         """Set every servo's target to ``pose`` (kit units), within its range."""
         q = self.view.configuration(pose)
-        for p in self.view.sliders:
-            actuator = self.mj.actuator(p.name)
+        for name in self.servos:
+            actuator = self.mj.actuator(name)
             lo, hi = actuator.ctrlrange
-            self.data.ctrl[actuator.id] = min(max(q[p.name], lo), hi)
+            self.data.ctrl[actuator.id] = min(max(q[name], lo), hi)
 
     def step(self, seconds: float) -> None:
         """Advance ``seconds`` (whole steps, at least one)."""
@@ -122,9 +150,15 @@ class Simulation:
         for _ in range(max(1, round(seconds / self.mj.opt.timestep))):
             mujoco.mj_step(self.mj, self.data)
 
-    def errors(self, pose: dict[str, float]) -> dict[str, float]:
-        """Each body's tracking error against the kit's tree of ``pose``, metres (:mod:`armature.robots.simulate`)."""
-        kit = world_matrices_recursive(models.get(self.model).build(pose))
+    def errors(self, pose: dict[str, float], kit: dict[str, np.ndarray] | None = None) -> dict[str, float]:
+        """Each body's tracking error against the kit's tree of ``pose``, metres (:mod:`armature.robots.simulate`).
+
+        Args:
+            pose: the pose (kit units).
+            kit: its tree's world matrices, when the caller has them (default: built here).
+        """
+        if kit is None:
+            kit = world_matrices_recursive(models.get(self.model).build(pose))
         out: dict[str, float] = {}
         for name, pts in self.points.items():
             body = self.data.body(name)
@@ -171,85 +205,46 @@ class Simulation:
                     "(Debian: libegl1, libosmesa6)"
                 ) from None
             self._renderer_size = (width, height)
-        camera = mujoco.MjvCamera()
-        corners = np.concatenate(
-            [pts @ self.data.body(n).xmat.reshape(3, 3).T + self.data.body(n).xpos for n, pts in self.points.items()]
-        )
-        lo, hi = corners.min(axis=0), corners.max(axis=0)
-        camera.lookat[:] = (lo + hi) / 2
-        camera.distance = 1.25 * float(np.linalg.norm(hi - lo))
-        camera.azimuth, camera.elevation = 215.0, -20.0
-        self._renderer.update_scene(self.data, camera=camera)
+        self._renderer.update_scene(self.data, camera=video.camera(video.world_points(self.data, self.points)))
         pixels = self._renderer.render()
         buffer = io.BytesIO()
         Image.fromarray(pixels).save(buffer, format="PNG", optimize=True)
-        _write(Path(path), buffer.getvalue())
+        write_bytes(Path(path), buffer.getvalue())
         return Path(path)
 
 
-@dataclass(frozen=True)
-class KeyframeError:
-    """The tracking error at one keyframe (or once settled).
-
-    Attributes:
-        index: the keyframe, counted from 1 (``0``: once settled after the last).
-        pose: its pose.
-        time: seconds.
-        errors: body name -> mm.
-    """
-
-    index: int
-    pose: str
-    time: float
-    errors: dict[str, float]
-
-    @property
-    def largest(self) -> float:
-        """The largest body's error, mm."""
-        return max(self.errors.values())
+SAMPLE_STEPS = 4
+"""Steps between two samples of the floor's meter (2 ms at :data:`armature.robots.mjcf.TIMESTEP`): the paths it
+adds up are chords that short, of a car moving under 1 mm in that time."""
 
 
-@dataclass(frozen=True)
-class Tracking:
-    """What :func:`track` measured.
-
-    Attributes:
-        model: the model.
-        animation: the animation's name.
-        times: (n,) float seconds of the rows.
-        sources: per row, the keyframe's pose at that time, ``between``, or ``settling`` (the last pose held).
-        bodies: the bodies, in the MJCF's order.
-        errors: (n, bodies) float, mm.
-        keyframes: one per keyframe, then the settled one.
-        renders: the pictures written.
-    """
-
-    model: str
-    animation: str
-    times: np.ndarray
-    sources: list[str]
-    bodies: list[str]
-    errors: np.ndarray
-    keyframes: list[KeyframeError]
-    renders: list[Path]
-
-    @property
-    def settled(self) -> KeyframeError:
-        """The error once the last pose has been held."""
-        return self.keyframes[-1]
+def _rows_on_grid(times: np.ndarray, fps: float) -> np.ndarray:
+    """Which of ``times`` are frames at ``fps`` (not a keyframe's time between two frames)."""
+    return np.abs(times * fps - np.round(times * fps)) < 1e-6
 
 
 def track(
-    sim: Simulation, anim: _animation.Animation, fps: float = 24.0, settle: float = 1.0, render_dir: Path | None = None
+    sim: Simulation,
+    anim: _animation.Animation,
+    fps: float = 24.0,
+    settle: float = 1.0,
+    render_dir: Path | None = None,
+    feedforward: bool = True,
+    recorder: video.Recorder | None = None,
 ) -> Tracking:
     """Drive ``sim``'s servos through ``anim`` and measure every body against the kit's tree.
 
+    Every step each servo is driven by :class:`armature.robots.feedforward.Controller` at the step's end
+    time; on the floor (a free root) :class:`armature.robots.floor.FloorMeter` follows the root and the wheels.
+
     Args:
-        sim: the loaded MJCF of the animation's model.
+        sim: the loaded MJCF of the animation's model (its root fixed, or free on the floor).
         anim: the animation.
         fps: rows per second (the glTF's frames, and every keyframe's time).
         settle: seconds the last pose is held after the end.
         render_dir: where to render each keyframe (``None``: no pictures).
+        feedforward: tell the servos the velocity and the torque (``False``: the position alone).
+        recorder: keeps every frame's state for a video (``None``: none).
 
     Raises:
         ValueError: a bad ``fps`` or ``settle``; the simulation goes to NaN.
@@ -257,109 +252,103 @@ def track(
     if not (math.isfinite(settle) and 0 <= settle <= _animation.MAX_DURATION):
         raise ValueError(f"--settle {settle!r}: seconds must be a number from 0 to {_animation.MAX_DURATION:g}")
     rows = anim.sample_times(fps)
-    keys = {round(k.time, 9): (i, k) for i, k in enumerate(anim.keyframes, start=1)}
-    dt = sim.mj.opt.timestep
-    sim.set_pose(anim.pose_at(0.0))
-    bodies = list(sim.points)
-    errors = np.zeros((len(rows), len(bodies)))
-    sources: list[str] = []
-    keyframes: list[KeyframeError] = []
-    renders: list[Path] = []
-    t = 0.0
-    for r, row in enumerate(rows):
-        while t < row - dt / 2:
-            sim.target(anim.pose_at(t + dt))
-            sim.step(dt)
-            t += dt
-        if not sim.finite():
-            raise ValueError(f"{anim.model} {anim.name}: the simulation went to NaN at {t:g} s")
-        pose = anim.pose_at(float(row))
-        mm = {name: 1000 * e for name, e in sim.errors(pose).items()}
-        errors[r] = [mm[name] for name in bodies]
-        key = keys.get(round(float(row), 9))
-        sources.append(key[1].pose if key else "between")
-        if key:
-            keyframes.append(KeyframeError(key[0], key[1].pose, float(row), mm))
-            if render_dir is not None:
-                renders.append(sim.render(render_dir / f"{anim.model}-{anim.name}-{key[0]}-{key[1].pose}.png"))
-    last = anim.pose_at(anim.duration)
-    sim.target(last)
     extra = [anim.duration + (i + 1) / fps for i in range(math.floor(settle * fps + 1e-9))]
     if settle > 0 and (not extra or anim.duration + settle - extra[-1] > 1e-9):
         extra.append(anim.duration + settle)
-    more = np.zeros((len(extra), len(bodies)))
-    for r, row in enumerate(extra):
-        sim.step(row - t)
-        t = row
-        if not sim.finite():
-            raise ValueError(f"{anim.model} {anim.name}: the simulation went to NaN while settling, at {t:g} s")
-        mm = {name: 1000 * e for name, e in sim.errors(last).items()}
-        more[r] = [mm[name] for name in bodies]
-        sources.append("settling")
-    if not extra:
-        mm = {name: 1000 * e for name, e in sim.errors(last).items()}
-    keyframes.append(KeyframeError(0, anim.keyframes[-1].pose, anim.duration + settle, mm))
-    rows = np.concatenate([rows, np.array(extra)])
-    errors = np.concatenate([errors, more])
-    return Tracking(anim.model, anim.name, rows, sources, bodies, errors, keyframes, renders)
+    times = np.concatenate([rows, np.array(extra)])
+    on_grid = np.append(_rows_on_grid(rows, fps), np.ones(len(extra), dtype=bool))  # the video's frames
+    keys = {round(k.time, 9): (i, k) for i, k in enumerate(anim.keyframes, start=1)}
+    dt = sim.mj.opt.timestep
+    sim.set_pose(anim.pose_at(0.0))
+    build = models.get(sim.model).build
+    meter = None
+    if sim.free_root is not None:
+        meter = floor.FloorMeter(sim.mj, sim.data, sim.view, sim.points, anim.pose_at(0.0))
+    bodies = list(sim.points)
+    errors = np.zeros((len(times), len(bodies)))
+    sources: list[str] = []
+    keyframes: list[KeyframeError] = []
+    readings: list[floor.FloorReading] = []
+    renders: list[Path] = []
+    t, steps = 0.0, 0
+    with feedforward_controller(sim, anim, feedforward) as controller:
+        for r, row in enumerate(times):
+            while t < row - dt / 2:
+                controller.apply(t + dt)
+                mujoco_step(sim)
+                t += dt
+                steps += 1
+                if meter is not None and steps % SAMPLE_STEPS == 0:
+                    meter.sample()
+            if not sim.finite():
+                raise ValueError(f"{anim.model} {anim.name}: the simulation went to NaN at {t:g} s")
+            pose = anim.pose_at(float(row))
+            kit = world_matrices_recursive(build(pose))
+            reading = None
+            if meter is not None:
+                meter.sample()
+                reading = meter.reading(pose, kit[meter.plan.root])
+                readings.append(reading)
+                kit = rerooted(kit, meter.plan.root, sim.data.body(meter.plan.root))
+            mm = {name: 1000 * e for name, e in sim.errors(pose, kit).items()}
+            errors[r] = [mm[name] for name in bodies]
+            if recorder is not None and on_grid[r]:
+                recorder.record()
+            key = keys.get(round(float(row), 9)) if r < len(rows) else None
+            sources.append(key[1].pose if key else ("between" if r < len(rows) else "settling"))
+            if key:
+                keyframes.append(KeyframeError(key[0], key[1].pose, float(row), mm, reading))
+                if render_dir is not None:
+                    renders.append(sim.render(render_dir / f"{anim.model}-{anim.name}-{key[0]}-{key[1].pose}.png"))
+    keyframes.append(KeyframeError(0, anim.keyframes[-1].pose, anim.duration + settle, mm, reading))
+    return Tracking(anim.model, anim.name, times, sources, bodies, errors, keyframes, renders, feedforward, readings)
 
 
-def _write(path: Path, data: bytes) -> Path:
-    """``data`` into ``path``, atomically (:func:`armature.atomic.target`)."""
-    with atomic.target(path) as tmp:
-        tmp.write_bytes(data)
-    return path
+def rerooted(kit: dict[str, np.ndarray], root: str, body: Any) -> dict[str, np.ndarray]:
+    """The kit's world matrices (mm) moved so that ``root`` is where MuJoCo's ``body`` is: on the floor the root
+    is the floor's, and each body is held to the tree from there."""
+    placed = np.eye(4)
+    placed[:3, :3], placed[:3, 3] = body.xmat.reshape(3, 3), body.xpos / robot_view.MM
+    move = placed @ np.linalg.inv(kit[root])
+    return {name: move @ m for name, m in kit.items()}
 
 
-def write_csv(tracking: Tracking, path: Path) -> Path:
-    """The tracking error over time as CSV (atomic): ``time_s, pose, largest_mm, <body>_mm...``."""
-    buffer = io.StringIO()
-    writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["time_s", "pose", "largest_mm", *(f"{b}_mm" for b in tracking.bodies)])
-    for t, source, row in zip(tracking.times, tracking.sources, tracking.errors):
-        writer.writerow([f"{t:.6f}", source, f"{row.max():.6f}", *(f"{e:.6f}" for e in row)])
-    _write(path, buffer.getvalue().encode("utf-8"))
-    return path
+def feedforward_controller(sim: Simulation, anim: _animation.Animation, feedforward: bool) -> Controller:
+    """The servos' controller of ``sim`` through ``anim`` (:mod:`armature.robots.feedforward`)."""
+    return Controller(sim.mj, sim.data, sim.view, anim, feedforward)
 
 
-def plot(tracking: Tracking, path: Path) -> Path:
-    """The tracking error over time as a PNG (matplotlib, atomic): each body, the largest, the keyframes."""
-    import matplotlib
+def mujoco_step(sim: Simulation) -> None:
+    """One MuJoCo step of ``sim``."""
+    import mujoco
 
-    matplotlib.use("Agg")
-    from matplotlib import pyplot as plt
+    mujoco.mj_step(sim.mj, sim.data)
 
-    fig, ax = plt.subplots(figsize=(8, 4.6), dpi=100)
-    try:
-        for j, body in enumerate(tracking.bodies):
-            ax.plot(tracking.times, tracking.errors[:, j], linewidth=1, label=body)
-        ax.plot(tracking.times, tracking.errors.max(axis=1), color="black", linewidth=2, label="largest")
-        for k in tracking.keyframes[:-1]:
-            ax.axvline(k.time, color="gray", linewidth=0.8, linestyle=":")
-            ax.annotate(
-                k.pose,
-                (k.time, 1),
-                xycoords=("data", "axes fraction"),
-                rotation=90,
-                va="top",
-                ha="right",
-                fontsize=8,
-                color="dimgray",
-            )
-        ax.axhline(SETTLED_MM, color="crimson", linewidth=1, linestyle="--", label=f"{SETTLED_MM:g} mm")
-        ax.set_xlabel("time (s)")
-        ax.set_ylabel("distance from the kit's tree (mm)")
-        ax.set_title(f"armature simulate {tracking.model} {tracking.animation}: MuJoCo's bodies against the tree")
-        ax.set_ylim(bottom=0)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, ncol=3, loc="upper center", bbox_to_anchor=(0.5, -0.16), frameon=False)
-        fig.tight_layout()
-        buffer = io.BytesIO()
-        fig.savefig(buffer, format="png")
-    finally:
-        plt.close(fig)
-    _write(path, buffer.getvalue())
-    return path
+
+def resolve_motion(
+    model: str, name: str, seconds: float, poses_file: Path | str | None = None
+) -> tuple[_animation.Animation, bool]:
+    """The animation ``name`` of ``model``, or its pose ``name`` held still for ``seconds``
+    (:func:`armature.hierarchy.animation.still`; an animation of that name first).
+
+    Returns:
+        (the motion, whether it is a pose held still).
+
+    Raises:
+        AnimationError: neither an animation nor a pose of that name (the message lists both); a bad one.
+    """
+    path = Path(poses_file) if poses_file is not None else paths.pose_file(model)
+    animations = _animation.available(model, path)
+    if name in animations:
+        return _animation.resolve(model, name, path), False
+    if name in poses.available(model, path):
+        return _animation.still(model, name, seconds, path), True
+    raise _animation.AnimationError(
+        path,
+        f"no such animation or pose for {model} (animations: {', '.join(animations) or 'none'}; "
+        f"poses: {', '.join(poses.available(model, path))})",
+        name,
+    )
 
 
 def run_command(
@@ -370,44 +359,58 @@ def run_command(
     fps: float = 24.0,
     settle: float = 1.0,
     render: bool = False,
+    feedforward: bool = True,
+    on_floor: bool = False,
+    video_format: str | None = None,
+    video_size: tuple[int, int] = (640, 480),
 ) -> Tracking:
-    """``armature simulate``: write the MJCF, track the animation, write the CSV and the plot (and renders).
+    """``armature simulate``: write the MJCF, track the animation, write the CSV and the plot (and renders, and
+    the video).
+
+    Args:
+        model: the model.
+        name: an animation, or a pose held still ``settle`` seconds.
+        out_dir: the folder (default ``exports/simulation``).
+        poses_file: the pose file (default ``poses/<model>.json``).
+        fps: rows per second, and the video's frame rate.
+        settle: seconds the last pose is held (a still pose: how long it is held).
+        render: a picture per keyframe.
+        feedforward: the velocity and the inverse-dynamics torque on top of the servos.
+        on_floor: the root free on a floor (:mod:`armature.robots.floor`).
+        video_format: ``mp4``, ``webp``, ``gif``, or ``auto`` (:func:`armature.robots.video.best_format`);
+            ``None``: no video.
+        video_size: (width, height) pixels of the video.
 
     Raises:
-        ValueError: a scene, a bad animation, fps or settle time, or MuJoCo refusing the model.
+        ValueError: a scene, a bad animation, fps, settle time or video, or MuJoCo refusing the model.
         KeyError: an unknown model.
     """
     from armature.robots import mjcf
 
-    if render and not os.environ.get("MUJOCO_GL") and not os.environ.get("DISPLAY"):
+    if (render or video_format) and not os.environ.get("MUJOCO_GL") and not os.environ.get("DISPLAY"):
         os.environ["MUJOCO_GL"] = "egl"  # no display: MuJoCo's offscreen EGL (read when mujoco is first imported)
     models.scad(model)
     robot_view.refuse_scene(model, "simulation", "simulate the model it places")
-    anim = _animation.resolve(model, name, poses_file)
-    _animation.sample_times(anim.duration, fps)  # a bad fps refused before any work
     if not (math.isfinite(settle) and 0 <= settle <= _animation.MAX_DURATION):
         raise ValueError(f"--settle {settle!r}: seconds must be a number from 0 to {_animation.MAX_DURATION:g}")
+    anim, still = resolve_motion(model, name, settle, poses_file)
+    _animation.sample_times(anim.duration, fps)  # a bad fps refused before any work
+    fmt = video.best_format() if video_format == "auto" else video_format
+    if fmt is not None and fmt not in video.FORMATS:
+        raise ValueError(f"--video-format {fmt!r}: the formats are auto, {', '.join(video.FORMATS)}")
+    width, height = video_size
+    if not (16 <= width <= 1280 and 16 <= height <= 960 and width % 2 == 0 and height % 2 == 0):
+        raise ValueError(f"--video-size {width}x{height}: even widths 16 to 1280, even heights 16 to 960")
     out = Path(out_dir) if out_dir is not None else paths.EXPORTS_DIR / "simulation"
-    sim = Simulation.load(model, mjcf.write(model, out))
+    sim = Simulation.load(model, floor.write(model, out) if on_floor else mjcf.write(model, out))
+    recorder = video.Recorder(sim.mj, sim.data, sim.points) if fmt else None
     try:
-        tracking = track(sim, anim, fps, settle, out if render else None)
+        tracking = track(sim, anim, fps, 0.0 if still else settle, out if render else None, feedforward, recorder)
     finally:
         sim.close()
-    write_csv(tracking, out / f"{model}-{name}.csv")
-    plot(tracking, out / f"{model}-{name}.png")
+    stem = f"{model}-{name}" + ("-floor" if on_floor else "")
+    write_csv(tracking, out / f"{stem}.csv")
+    plot(tracking, out / f"{stem}.png")
+    if recorder is not None and fmt is not None:
+        tracking.renders.append(recorder.write(out / f"{stem}.{fmt}", fps, width, height, fmt))
     return tracking
-
-
-def format_report(tracking: Tracking) -> str:
-    """The keyframe table: per keyframe its time, pose, the largest error and the body that has it."""
-    lines = [
-        f"{tracking.model} {tracking.animation}: each body's distance from the kit's tree (mm)",
-        f"{'keyframe':>8}  {'time_s':>7}  {'pose':<14}{'largest':>9}  body",
-    ]
-    for k in tracking.keyframes:
-        body = max(k.errors, key=lambda name: k.errors[name])
-        label = str(k.index) if k.index else "settled"
-        lines.append(f"{label:>8}  {k.time:7.3f}  {k.pose:<14}{k.largest:9.3f}  {body}")
-    verdict = "under" if tracking.settled.largest < SETTLED_MM else "NOT under"
-    lines.append(f"settled: {tracking.settled.largest:.3f} mm, {verdict} {SETTLED_MM:g} mm")
-    return "\n".join(lines)

@@ -51,7 +51,9 @@ if TYPE_CHECKING:
     from build123d import Shape
 
 from armature import models, paths
+from armature.robots import documents
 from armature.robots import robot as robot_view
+from armature.robots.documents import number_text
 from armature.robots.robot import DEG, MM, ROOT_LINK, to_si, unit  # noqa: F401  (this module's names before the robot view)
 
 
@@ -92,36 +94,30 @@ def _rotation(roll: float, pitch: float, yaw: float) -> np.ndarray:
     return rz @ ry @ rx
 
 
-def _num(v: float) -> str:
-    """A number as the shortest text that reads back as the same float (no -0, no 1e-17 noise)."""
-    v = float(v)
-    if abs(v) < 1e-15:
-        return "0"
-    text = repr(v)
-    return text[:-2] if text.endswith(".0") else text
-
-
 def _origin(parent: ET.Element, m: np.ndarray) -> None:
     """An ``<origin>`` of a (4, 4) matrix in metres."""
     ET.SubElement(
-        parent, "origin", xyz=" ".join(_num(c) for c in m[:3, 3]), rpy=" ".join(_num(a) for a in rpy(m[:3, :3]))
+        parent,
+        "origin",
+        xyz=" ".join(number_text(c) for c in m[:3, 3]),
+        rpy=" ".join(number_text(a) for a in rpy(m[:3, :3])),
     )
 
 
 def _inertial(parent: ET.Element, inertial: robot_view.Inertial) -> None:
     element = ET.SubElement(parent, "inertial")
-    ET.SubElement(element, "origin", xyz=" ".join(_num(c) for c in inertial.com), rpy="0 0 0")
-    ET.SubElement(element, "mass", value=_num(inertial.mass))
+    ET.SubElement(element, "origin", xyz=" ".join(number_text(c) for c in inertial.com), rpy="0 0 0")
+    ET.SubElement(element, "mass", value=number_text(inertial.mass))
     i = inertial.inertia
     ET.SubElement(
         element,
         "inertia",
-        ixx=_num(i[0, 0]),
-        ixy=_num(i[0, 1]),
-        ixz=_num(i[0, 2]),
-        iyy=_num(i[1, 1]),
-        iyz=_num(i[1, 2]),
-        izz=_num(i[2, 2]),
+        ixx=number_text(i[0, 0]),
+        ixy=number_text(i[0, 1]),
+        ixz=number_text(i[0, 2]),
+        iyy=number_text(i[1, 1]),
+        iyz=number_text(i[1, 2]),
+        izz=number_text(i[2, 2]),
     )
 
 
@@ -144,7 +140,7 @@ def robot(model: str) -> tuple[ET.Element, dict[str, Shape]]:
         ET.Comment(
             f" Armature: {model}, from scad/{model}.scad's Customizer and "
             f"py/armature/models/{model}.py. Metres, radians, kilograms; density "
-            f"{_num(view.density)} kg/m^3. "
+            f"{number_text(view.density)} kg/m^3. "
         )
     )
     # MuJoCo reads this block (other readers skip it): keep the fixed-joint bodies (the gripper) apart, and the
@@ -154,7 +150,7 @@ def robot(model: str) -> tuple[ET.Element, dict[str, Shape]]:
     colors = list(dict.fromkeys(link.color for link in view.links if link.color is not None))
     for name in colors:
         material = ET.SubElement(xml, "material", name=name)
-        ET.SubElement(material, "color", rgba=" ".join(_num(c) for c in rgba(name)))
+        ET.SubElement(material, "color", rgba=" ".join(number_text(c) for c in rgba(name)))
     for link in view.links:
         element = ET.SubElement(xml, "link", name=link.name)
         if link.inertial is not None:
@@ -173,13 +169,13 @@ def robot(model: str) -> tuple[ET.Element, dict[str, Shape]]:
         _origin(element, joint.origin)
         if joint.axis is None or joint.effort is None or joint.velocity is None:  # fixed
             continue
-        ET.SubElement(element, "axis", xyz=" ".join(_num(c) for c in joint.axis))
-        limit = {"effort": _num(joint.effort), "velocity": _num(joint.velocity)}
+        ET.SubElement(element, "axis", xyz=" ".join(number_text(c) for c in joint.axis))
+        limit = {"effort": number_text(joint.effort), "velocity": number_text(joint.velocity)}
         if joint.limits is not None:
-            limit = {"lower": _num(joint.limits[0]), "upper": _num(joint.limits[1]), **limit}
+            limit = {"lower": number_text(joint.limits[0]), "upper": number_text(joint.limits[1]), **limit}
         ET.SubElement(element, "limit", limit)
         if joint.master is not None:
-            ET.SubElement(element, "mimic", joint=joint.master, multiplier=_num(joint.multiplier), offset="0")
+            ET.SubElement(element, "mimic", joint=joint.master, multiplier=number_text(joint.multiplier), offset="0")
     return xml, view.shapes
 
 
@@ -203,4 +199,4 @@ def write(model: str, out_dir: Path | str | None = None) -> Path:
     models.scad(model)  # KeyError for an unknown model
     xml, shapes = robot(model)
     out = Path(out_dir) if out_dir is not None else paths.EXPORTS_DIR / "urdf"
-    return robot_view.write_document(model, xml, shapes, out, ".urdf")
+    return documents.write_document(model, xml, shapes, out, ".urdf")
