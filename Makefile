@@ -214,7 +214,7 @@ $(UV): | $(VENV)/pyvenv.cfg
 UV_INSTALL = $(UV) pip install --quiet --link-mode=hardlink --python
 
 $(STAMP): pyproject.toml | $(UV)
-	$(UV_INSTALL) $(VENV)/bin/python -e '.[test]'
+	$(UV_INSTALL) $(VENV)/bin/python -e '.[test,sim]'
 	touch $@
 
 # The fast engine: OpenSCAD 2025.01.19 built to WebAssembly (npm, the version

@@ -151,3 +151,20 @@ def test_the_cli_lists_animations_as_json():
     assert all(set(k) == {"pose", "time", "easing"} for k in data[0]["keyframes"])
     text = run_cli("animations", "robot_arm").stdout
     assert text.startswith("pick_and_place") and "pick@1s smooth" in text
+
+
+@pytest.mark.parametrize("model", [m for m in models.names() if animation.available(m)])
+def test_the_rate_is_the_exact_derivative_of_the_pose(model):
+    """``rate_at`` (velocity, acceleration) against central differences of ``pose_at`` and of itself, inside
+    every segment of every animation, easing included; still before 0 and from the end on."""
+    h = 1e-6
+    for anim in animation.resolve_all(model).values():
+        times = [k.time for k in anim.keyframes]
+        for start, end in itertools.pairwise(times):
+            for t in np.linspace(start, end, 7)[1:-1]:
+                for order, f in ((1, anim.pose_at), (2, anim.rate_at)):
+                    rate = anim.rate_at(float(t), order)
+                    for name in anim.parameters:
+                        diff = (f(t + h)[name] - f(t - h)[name]) / (2 * h)
+                        assert rate[name] == pytest.approx(diff, rel=1e-5, abs=1e-4), (anim.name, t, order, name)
+        assert set(anim.rate_at(-1.0).values()) == set(anim.rate_at(anim.duration, 2).values()) == {0.0}

@@ -183,9 +183,11 @@ def test_simulate_tracks_pick_and_place(tmp_path, capsys):
     assert list(table[0]) == ["time_s", "pose", "largest_mm", "base_mm", "lower_arm_mm", "upper_arm_mm", "gripper_mm"]
     times = [float(r["time_s"]) for r in table]
     assert times == sorted(times) and times[-1] == pytest.approx(anim.duration + 1.0)
-    assert len(table) == len(anim.sample_times(24.0)) + 24
+    settling = [t for t in times if t > anim.duration + 1e-9]
+    assert len(table) == len(anim.sample_times(24.0)) + len(settling)
+    np.testing.assert_allclose(np.array(settling[:-1]) * 24, np.round(np.array(settling[:-1]) * 24), atol=1e-6)
     assert [r["pose"] for r in table if r["pose"] not in ("between", "settling")] == [k.pose for k in anim.keyframes]
-    assert max(float(r["largest_mm"]) for r in table) > SETTLE_MM  # between keyframes the servos lag: it measures
+    assert 0 < max(float(r["largest_mm"]) for r in table) < 0.5  # feed-forward: within 0.5 mm at every frame
     from PIL import Image
 
     for png in [out / "robot_arm-pick_and_place.png"] + [
@@ -217,7 +219,11 @@ def test_a_scene_is_not_one_robot(tmp_path, capsys, command, scene):
 @pytest.mark.parametrize(
     "args, message",
     [
-        (["robot_arm", "nope"], "animation 'nope': no such animation for robot_arm (it has: pick_and_place)"),
+        (
+            ["robot_arm", "nope"],
+            "animation 'nope': no such animation or pose for robot_arm (animations: pick_and_place; "
+            "poses: rest, reach, wave, fold, pick, lift, place)",
+        ),
         (["robot_arm", "pick_and_place", "--settle", "-1"], "--settle -1.0: seconds must be a number from 0 to 600"),
         (["robot_arm", "pick_and_place", "--fps", "0"], "--fps 0.0: frames per second must be a positive number"),
         (["dragon", "wave"], f"unknown model 'dragon' (models: {', '.join(models.names())})"),

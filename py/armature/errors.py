@@ -3,8 +3,9 @@
 Every error the user can act on is an :class:`ArmatureError`; anything else that escapes a command is a bug
 in the kit, and the command line shows it as one (a traceback, a line asking to report it, exit 1).
 
-- :class:`Refused` (exit 2): the input is wrong (a pose, a value, a model's name, a file's content) or a tool
-  the command needs is missing. The message names the file, the pose and the value.
+- :class:`Refused` (exit 2): the input is wrong (a pose, a value, a model's name, a file's content:
+  :class:`InvalidValue`, :class:`UnknownName`) or a tool the command needs is missing (:class:`MissingTool`).
+  The message names the file, the pose and the value.
 - :class:`Failed` (exit 1): the input was right and the machine failed the kit: no space left on a device,
   a read-only folder, a program the kit ran that crashed. The message names the file and the cause.
 """
@@ -29,6 +30,17 @@ class Refused(ArmatureError):
     missing tool (exit 2)."""
 
     exit_code = 2
+
+
+class InvalidValue(Refused, ValueError):
+    """A value the kit cannot take: a joint value, a pose file's entry, an option, a ``.scad`` declaration.
+
+    A :class:`ValueError` too, as build123d and numpy raise for out-of-range input.
+    """
+
+
+class MissingTool(Refused):
+    """A program or library the command needs is not installed; the message says how to install it."""
 
 
 class Failed(ArmatureError):

@@ -9,7 +9,8 @@
     armature export MODEL POSE [--poses F] [--out DIR] [--only openscad|build123d] [--format stl,3mf,step,glb]
     armature urdf MODEL [--out DIR]             DIR/<model>/<model>.urdf and meshes/<symbol>.stl
     armature mjcf MODEL [--out DIR]             DIR/<model>/<model>.xml (MuJoCo) and meshes/<symbol>.stl
-    armature simulate MODEL ANIM [--out DIR] [--fps N] [--settle S] [--render]   MuJoCo tracks the animation
+    armature simulate MODEL ANIM [--out DIR] [--fps N] [--settle S] [--render] [--no-feedforward] [--floor]
+                      [--video [FORMAT]] [--video-size WxH]   MuJoCo tracks the animation (pip install 'armature[sim]')
     armature tree MODEL --pose P [--json]       the tree, each node's local and world matrix
     armature table MODEL --pose P [--json] [--source python|openscad]   the linear model table
     armature render MODEL POSE --out F.png [--view front|side|iso]
@@ -41,7 +42,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import NoReturn
 
-from armature import models
+from armature import errors, models
 from armature.hierarchy import poses
 
 
@@ -181,7 +182,7 @@ def build_parser() -> argparse.ArgumentParser:
         "each body is from the kit's tree at every keyframe",
     )
     _model_arg(p)
-    p.add_argument("animation", help="the animation (armature animations MODEL)")
+    p.add_argument("animation", help="the animation (armature animations MODEL), or a pose held still --settle seconds")
     p.add_argument(
         "--out",
         type=Path,
@@ -200,6 +201,26 @@ def build_parser() -> argparse.ArgumentParser:
         "--render",
         action="store_true",
         help="also render each keyframe offscreen, DIR/<model>-<anim>-<i>-<pose>.png (MUJOCO_GL=egl/osmesa)",
+    )
+    p.add_argument(
+        "--no-feedforward",
+        dest="feedforward",
+        action="store_false",
+        help="the servos' position targets alone, without the velocity and the inverse-dynamics torque",
+    )
+    p.add_argument(
+        "--floor", action="store_true", help="the root free on a floor: the car rolls on its wheels, a figure stands"
+    )
+    p.add_argument(
+        "--video",
+        nargs="?",
+        const="auto",
+        default=None,
+        choices=("auto", "mp4", "webp", "gif"),
+        help="also write DIR/<model>-<anim>.mp4 (auto: mp4 where ffmpeg is on PATH, else an animated WebP)",
+    )
+    p.add_argument(
+        "--video-size", default="640x480", metavar="WxH", help="the video's width and height in pixels (640x480)"
     )
 
     p = _posed_parser(sub, "tree", "the model's tree: each node with its local and world matrix")
@@ -367,7 +388,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         signum = stopped[0] if stopped else signal.SIGTERM
         print(f"armature: stopped by signal {signum}; exports left as they were", file=sys.stderr)
         return 128 + signum
-    except (poses.PoseError, OpenSCADError, KeyError, ValueError, OSError) as exc:
+    except (poses.PoseError, OpenSCADError, KeyError, ValueError, OSError, errors.Refused) as exc:
         message = exc.args[0] if isinstance(exc, KeyError) and exc.args else str(exc)
         print(f"armature: error: {message}", file=sys.stderr)
         return 2

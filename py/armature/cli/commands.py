@@ -176,6 +176,8 @@ def _cmd_mjcf(args: argparse.Namespace) -> int:
 def _cmd_simulate(args: argparse.Namespace) -> int:
     from armature.robots import simulate
 
+    simulate.require_sim()
+
     print(
         simulate.format_report(
             simulate.run_command(
@@ -186,6 +188,10 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
                 fps=args.fps,
                 settle=args.settle,
                 render=args.render,
+                feedforward=args.feedforward,
+                on_floor=args.floor,
+                video_format=args.video,
+                video_size=simulate.video_size(args.video_size),
             )
         )
     )

@@ -34,6 +34,7 @@ from typing import Any
 import numpy as np
 
 from armature import models, paths
+from armature.errors import Failed, InvalidValue, MissingTool
 from armature.hierarchy import animation as _animation
 from armature.hierarchy import poses
 from armature.hierarchy.tree import world_matrices_recursive
@@ -83,7 +84,7 @@ class Simulation:
         try:
             mj = mujoco.MjModel.from_xml_path(str(xml))
         except Exception as exc:  # mujoco raises ValueError; say which file
-            raise ValueError(f"{xml}: MuJoCo refuses it: {exc}") from None
+            raise InvalidValue(f"{xml}: MuJoCo refuses it: {exc}") from None
         view = robot_view.view(model, "MJCF")
         points: dict[str, np.ndarray] = {}
         for link in view.links:
@@ -200,7 +201,7 @@ class Simulation:
             try:
                 self._renderer = mujoco.Renderer(self.mj, height, width)
             except Exception as exc:
-                raise ValueError(
+                raise MissingTool(
                     f"MuJoCo cannot render offscreen ({exc}); set MUJOCO_GL=egl or MUJOCO_GL=osmesa "
                     "(Debian: libegl1, libosmesa6)"
                 ) from None
@@ -250,13 +251,15 @@ def track(
         ValueError: a bad ``fps`` or ``settle``; the simulation goes to NaN.
     """
     if not (math.isfinite(settle) and 0 <= settle <= _animation.MAX_DURATION):
-        raise ValueError(f"--settle {settle!r}: seconds must be a number from 0 to {_animation.MAX_DURATION:g}")
+        raise InvalidValue(f"--settle {settle!r}: seconds must be a number from 0 to {_animation.MAX_DURATION:g}")
     rows = anim.sample_times(fps)
-    extra = [anim.duration + (i + 1) / fps for i in range(math.floor(settle * fps + 1e-9))]
-    if settle > 0 and (not extra or anim.duration + settle - extra[-1] > 1e-9):
-        extra.append(anim.duration + settle)
+    end = anim.duration + settle
+    first, last = math.floor(anim.duration * fps + 1e-9) + 1, math.floor(end * fps + 1e-9)
+    extra = [k / fps for k in range(first, last + 1)]  # the settling's frames, on the run's one grid from 0
+    if settle > 0 and (not extra or end - extra[-1] > 1e-9):
+        extra.append(end)
     times = np.concatenate([rows, np.array(extra)])
-    on_grid = np.append(_rows_on_grid(rows, fps), np.ones(len(extra), dtype=bool))  # the video's frames
+    on_grid = _rows_on_grid(times, fps)  # the video's frames: every 1/fps from 0, not a keyframe's between two
     keys = {round(k.time, 9): (i, k) for i, k in enumerate(anim.keyframes, start=1)}
     dt = sim.mj.opt.timestep
     sim.set_pose(anim.pose_at(0.0))
@@ -281,7 +284,7 @@ def track(
                 if meter is not None and steps % SAMPLE_STEPS == 0:
                     meter.sample()
             if not sim.finite():
-                raise ValueError(f"{anim.model} {anim.name}: the simulation went to NaN at {t:g} s")
+                raise Failed(f"{anim.model} {anim.name}: the simulation went to NaN at {t:g} s")
             pose = anim.pose_at(float(row))
             kit = world_matrices_recursive(build(pose))
             reading = None
@@ -351,6 +354,38 @@ def resolve_motion(
     )
 
 
+SIM_EXTRA = "armature[sim]"
+"""The package extra that installs MuJoCo and matplotlib (``make setup`` installs it)."""
+
+
+def require_sim() -> None:
+    """Refuse, in one line, to simulate without MuJoCo and matplotlib.
+
+    Raises:
+        MissingTool: either is not installed (the message says what to install).
+    """
+    try:
+        import matplotlib  # noqa: F401
+        import mujoco  # noqa: F401
+    except ImportError as exc:
+        raise MissingTool(
+            f"armature simulate needs MuJoCo and matplotlib ({exc.name or 'one'} is not installed): "
+            f"pip install '{SIM_EXTRA}' (make setup installs it)"
+        ) from None
+
+
+def video_size(text: str) -> tuple[int, int]:
+    """``WxH`` (``--video-size``) as (width, height) pixels.
+
+    Raises:
+        InvalidValue: not two whole numbers joined by ``x``.
+    """
+    parts = text.lower().split("x")
+    if len(parts) != 2 or not all(p.isdigit() for p in parts):
+        raise InvalidValue(f"--video-size {text!r}: give the width and height in pixels, like 640x480")
+    return int(parts[0]), int(parts[1])
+
+
 def run_command(
     model: str,
     name: str,
@@ -392,15 +427,15 @@ def run_command(
     models.scad(model)
     robot_view.refuse_scene(model, "simulation", "simulate the model it places")
     if not (math.isfinite(settle) and 0 <= settle <= _animation.MAX_DURATION):
-        raise ValueError(f"--settle {settle!r}: seconds must be a number from 0 to {_animation.MAX_DURATION:g}")
+        raise InvalidValue(f"--settle {settle!r}: seconds must be a number from 0 to {_animation.MAX_DURATION:g}")
     anim, still = resolve_motion(model, name, settle, poses_file)
     _animation.sample_times(anim.duration, fps)  # a bad fps refused before any work
     fmt = video.best_format() if video_format == "auto" else video_format
     if fmt is not None and fmt not in video.FORMATS:
-        raise ValueError(f"--video-format {fmt!r}: the formats are auto, {', '.join(video.FORMATS)}")
+        raise InvalidValue(f"--video-format {fmt!r}: the formats are auto, {', '.join(video.FORMATS)}")
     width, height = video_size
     if not (16 <= width <= 1280 and 16 <= height <= 960 and width % 2 == 0 and height % 2 == 0):
-        raise ValueError(f"--video-size {width}x{height}: even widths 16 to 1280, even heights 16 to 960")
+        raise InvalidValue(f"--video-size {width}x{height}: even widths 16 to 1280, even heights 16 to 960")
     out = Path(out_dir) if out_dir is not None else paths.EXPORTS_DIR / "simulation"
     sim = Simulation.load(model, floor.write(model, out) if on_floor else mjcf.write(model, out))
     recorder = video.Recorder(sim.mj, sim.data, sim.points) if fmt else None

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from armature import atomic
+from armature.errors import Failed, InvalidValue, MissingTool
 
 FORMATS = ("mp4", "webp", "gif")
 """The video formats, in the order :func:`best_format` prefers them."""
@@ -97,14 +98,14 @@ class Recorder:
             (height, width, 3) uint8 RGB pictures, one per frame.
 
         Raises:
-            ValueError: no OpenGL for offscreen rendering (set ``MUJOCO_GL=egl`` or ``osmesa``).
+            MissingTool: no OpenGL for offscreen rendering (set ``MUJOCO_GL=egl`` or ``osmesa``).
         """
         import mujoco
 
         try:
             renderer = mujoco.Renderer(self.mj, height, width)
         except Exception as exc:
-            raise ValueError(
+            raise MissingTool(
                 f"MuJoCo cannot render offscreen ({exc}); set MUJOCO_GL=egl or MUJOCO_GL=osmesa "
                 "(Debian: libegl1, libosmesa6)"
             ) from None
@@ -135,13 +136,15 @@ class Recorder:
             The file written.
 
         Raises:
-            ValueError: an unknown format, no frames, no offscreen OpenGL, or ``mp4`` without an ffmpeg.
+            InvalidValue: an unknown format, or no frames.
+            MissingTool: no offscreen OpenGL, or ``mp4`` without an ffmpeg.
+            Failed: ffmpeg failed.
         """
         fmt = fmt or best_format()
         if fmt not in FORMATS:
-            raise ValueError(f"video format {fmt!r}: the formats are {', '.join(FORMATS)}")
+            raise InvalidValue(f"video format {fmt!r}: the formats are {', '.join(FORMATS)}")
         if not self.states:
-            raise ValueError("no frames were recorded")
+            raise InvalidValue("no frames were recorded")
         return encode(self.frames(width, height), path.with_suffix(f".{fmt}"), fps, fmt)
 
 
@@ -149,7 +152,8 @@ def encode(frames: list[np.ndarray], path: Path, fps: float, fmt: str) -> Path:
     """Encode RGB pictures ((h, w, 3) uint8, one size) into ``path`` (atomic) as ``fmt`` at ``fps``.
 
     Raises:
-        ValueError: ``mp4`` without an ffmpeg on ``PATH``, or ffmpeg failing (its last line).
+        MissingTool: ``mp4`` without an ffmpeg on ``PATH``.
+        Failed: ffmpeg failing (its last line).
     """
     if fmt == "mp4":
         data = _mp4(frames, fps)
@@ -173,7 +177,7 @@ def encode(frames: list[np.ndarray], path: Path, fps: float, fmt: str) -> Path:
 def _mp4(frames: list[np.ndarray], fps: float) -> bytes:
     ffmpeg = shutil.which("ffmpeg")
     if ffmpeg is None:
-        raise ValueError("an mp4 needs ffmpeg on PATH (Debian: apt-get install ffmpeg); --video-format webp or gif")
+        raise MissingTool("an mp4 needs ffmpeg on PATH (Debian: apt-get install ffmpeg); --video webp or gif")
     height, width = frames[0].shape[:2]
     encoders = subprocess.run([ffmpeg, "-hide_banner", "-encoders"], capture_output=True, text=True).stdout
     codec = ["-c:v", "libx264", "-preset", "medium", "-crf", "23"] if " libx264 " in encoders else ["-c:v", "mpeg4"]
@@ -188,5 +192,5 @@ def _mp4(frames: list[np.ndarray], fps: float) -> bytes:
         )
         if proc.returncode != 0:
             last = (proc.stderr.decode(errors="replace").strip().splitlines() or ["no message"])[-1]
-            raise ValueError(f"ffmpeg could not encode the video: {last}")
+            raise Failed(f"ffmpeg could not encode the video: {last}")
         return out.read_bytes()
