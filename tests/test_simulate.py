@@ -57,6 +57,7 @@ def floor_faults(tracking) -> list[str]:
     faults = []
     for k in tracking.keyframes:
         f = k.floor
+        assert f is not None, "a run on the floor reads the floor at every keyframe"
         if abs(f.travel_error) > TRAVEL_PCT:
             faults.append(f"keyframe {k.index} {k.pose}: travel {f.travel:.1f} mm for {f.driven:.1f} mm")
         if abs(f.heading) > HEADING_DEG:
@@ -77,14 +78,14 @@ def test_the_car_rolls_on_the_floor_as_its_pose_says(out):
     tracking = simulate.track(sim, anim, 24.0, 0.5)
     assert [k.pose for k in tracking.keyframes] == ["parked", "cruise", "drive_away", "drive_away"]
     last = tracking.keyframes[-2].floor
-    assert last.driven == pytest.approx(800.0) and len(last.wheel_slip) == 4 and not last.foot_slip
+    assert last is not None and last.driven == pytest.approx(800.0) and len(last.wheel_slip) == 4 and not last.foot_slip
     assert floor_faults(tracking) == []
     assert max(abs(f.tilt) for f in tracking.floor) < 1.0  # on its four wheels all the way
 
     broken = xml.with_name("car_broken.xml")
     doc = ET.parse(xml)
     sphere = doc.getroot().find(".//geom[@name='rear_left_wheel_contact']")
-    assert sphere is not None and float(sphere.get("size")) == pytest.approx(0.02)  # the wheel's own radius
+    assert sphere is not None and float(sphere.get("size", "")) == pytest.approx(0.02)  # the wheel's own radius
     sphere.set("size", "0.021")  # 5 % larger, in the MJCF alone
     doc.write(broken)
     faults = floor_faults(simulate.track(simulate.Simulation.load("car", broken), anim, 24.0, 0.5))
@@ -92,13 +93,14 @@ def test_the_car_rolls_on_the_floor_as_its_pose_says(out):
 
 
 def test_the_humanoid_stands_five_seconds_on_the_floor(out):
-    """``stand`` held 5 s with the torso free: within 2 degrees of vertical and each foot within 1 mm, every
-    frame."""
+    """``stand`` held 5 s with the torso free: within 2 degrees of vertical, at the tree's height and each foot
+    within 1 mm, every frame."""
     sim = simulate.Simulation.load("humanoid", floor.write("humanoid", out))
     tracking = simulate.track(sim, animation.still("humanoid", "stand", 5.0), 24.0, 0.0)
     assert tracking.times[-1] == pytest.approx(5.0)
     assert sorted(tracking.floor[0].foot_slip) == ["left_lower_leg", "right_lower_leg"]
     assert max(f.tilt for f in tracking.floor) < TILT_DEG
+    assert max(abs(f.height) for f in tracking.floor) < FOOT_SLIP_MM  # on the floor, not sinking through it
     assert max(max(f.foot_slip.values()) for f in tracking.floor) < FOOT_SLIP_MM
 
 

@@ -53,7 +53,7 @@ IMPRATIO = 10.0
 little (with elliptic cones, as MuJoCo's documentation advises)."""
 FLOOR_BIT = 1
 """The contact bit: the floor's ``contype`` and every part's ``conaffinity``, so parts touch the floor only."""
-FLOOR_SIZE = 3.0
+FLOOR_SIZE = 1.5
 """Metres: the floor's half side (drawn; contacts see an infinite plane)."""
 WHEEL_GROUP = 3
 """MuJoCo's geom group of a wheel's contact sphere (not drawn by default: the mesh is)."""
@@ -324,6 +324,7 @@ class FloorReading:
             ``0`` for a model with none.
         heading: degrees, the root's heading less the kit's tree's root's (wrapped to [-180, 180)).
         tilt: degrees between the root's Z axis and the kit's tree's root's.
+        height: mm, the root's height above the kit's tree's root's (a figure sinking or falling: negative).
         wheel_slip: wheel joint -> percent: ``(turn * radius - travel) / |travel|`` since the start, the
             wheel's turn times the kit's rolling radius against how far its centre went along its rolling
             direction (``0`` until it went 1 mm).
@@ -335,6 +336,7 @@ class FloorReading:
     driven: float
     heading: float
     tilt: float
+    height: float
     wheel_slip: dict[str, float]
     foot_slip: dict[str, float]
 
@@ -396,8 +398,9 @@ class FloorMeter:
             self._centre[wheel.joint] = centre
 
     def reading(self, pose: dict, kit_root: np.ndarray) -> FloorReading:
-        """The reading now, against ``pose`` (kit units) and its tree's root world matrix (4, 4)."""
+        """The reading now, against ``pose`` (kit units) and its tree's root world matrix (4, 4, mm)."""
         root = self.data.body(self.plan.root).xmat.reshape(3, 3)
+        height = 1000 * float(self.data.body(self.plan.root).xpos[2]) - float(kit_root[2, 3])
         heading = (yaw(root) - yaw(kit_root[:3, :3]) + 180.0) % 360.0 - 180.0
         slips: dict[str, float] = {}
         for wheel in self.plan.wheels:
@@ -409,4 +412,4 @@ class FloorMeter:
             body = self.data.body(name)
             feet[name] = 1000 * float(np.linalg.norm((body.xmat.reshape(3, 3) @ low + body.xpos - first)[:2]))
         driven = pose[self.drive] - self.start[self.drive] if self.drive else 0.0
-        return FloorReading(1000 * self.travel, driven, heading, tilt(root, kit_root[:3, :3]), slips, feet)
+        return FloorReading(1000 * self.travel, driven, heading, tilt(root, kit_root[:3, :3]), height, slips, feet)

@@ -285,7 +285,7 @@ def track(
                     meter.sample()
             if not sim.finite():
                 raise Failed(f"{anim.model} {anim.name}: the simulation went to NaN at {t:g} s")
-            pose = anim.pose_at(float(row))
+            pose = anim.pose_at(t)  # the plan at the simulation's own time (the row's, within half a step)
             kit = world_matrices_recursive(build(pose))
             reading = None
             if meter is not None:

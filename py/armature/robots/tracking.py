@@ -7,7 +7,7 @@ at every row (each frame at the run's frame rate, each keyframe's time, then the
 
 - :func:`format_report`: the keyframe table the command prints (and, on the floor, the floor's table);
 - :func:`write_csv`: ``time_s, pose, largest_mm, <body>_mm...`` per row, and on the floor
-  ``travel_mm, driven_mm, heading_deg, tilt_deg, wheel_slip_pct, foot_slip_mm`` (each the worst wheel's or
+  ``travel_mm, driven_mm, heading_deg, tilt_deg, height_mm, wheel_slip_pct, foot_slip_mm`` (each the worst wheel's or
   foot's);
 - :func:`plot`: the largest error and each body's over time (matplotlib), the keyframes marked.
 """
@@ -97,6 +97,7 @@ def _floor_values(reading: FloorReading) -> list[float]:
         reading.driven,
         reading.heading,
         reading.tilt,
+        reading.height,
         _worst(reading.wheel_slip),
         _worst(reading.foot_slip),
     ]
@@ -114,9 +115,15 @@ def write_csv(tracking: Tracking, path: Path) -> Path:
     columns, :mod:`armature.robots.tracking`)."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    floor = ["travel_mm", "driven_mm", "heading_deg", "tilt_deg", "wheel_slip_pct", "foot_slip_mm"]
+    floor = ["travel_mm", "driven_mm", "heading_deg", "tilt_deg", "height_mm", "wheel_slip_pct", "foot_slip_mm"]
     writer.writerow(
-        ["time_s", "pose", "largest_mm", *(f"{b}_mm" for b in tracking.bodies), *floor[: 6 * bool(tracking.floor)]]
+        [
+            "time_s",
+            "pose",
+            "largest_mm",
+            *(f"{b}_mm" for b in tracking.bodies),
+            *floor[: len(floor) * bool(tracking.floor)],
+        ]
     )
     for r, (t, source, row) in enumerate(zip(tracking.times, tracking.sources, tracking.errors)):
         extra = [f"{v:.6f}" for v in _floor_values(tracking.floor[r])] if tracking.floor else []
@@ -153,9 +160,7 @@ def plot(tracking: Tracking, path: Path) -> Path:
         ax.set_xlabel("time (s)")
         ax.set_ylabel("distance from the kit's tree (mm)")
         mode = "feed-forward" if tracking.feedforward else "servos alone"
-        ax.set_title(
-            f"armature simulate {tracking.model} {tracking.animation} ({mode}): MuJoCo's bodies against the tree"
-        )
+        ax.set_title(f"{tracking.model} {tracking.animation} ({mode}): MuJoCo's bodies against the kit's tree")
         ax.set_ylim(bottom=0)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, ncol=3, loc="upper center", bbox_to_anchor=(0.5, -0.16), frameon=False)
@@ -189,11 +194,11 @@ def format_report(tracking: Tracking) -> str:
 
 def format_floor(tracking: Tracking) -> list[str]:
     """The floor's table: per keyframe (and settled) the root's travel against the driving slider's change,
-    its heading and tilt against the kit's tree, the worst wheel's slip and the worst foot's."""
+    its heading, tilt and height against the kit's tree, the worst wheel's slip and the worst foot's."""
     lines = [
         f"{tracking.model} {tracking.animation} on the floor: the root against the kit's tree",
         f"{'keyframe':>8}  {'time_s':>7}  {'pose':<14}{'travel_mm':>10}{'driven_mm':>10}{'travel_%':>9}"
-        f"{'heading':>9}{'tilt':>7}{'wheel_slip_%':>13}{'foot_slip_mm':>13}",
+        f"{'heading':>9}{'tilt':>7}{'height':>8}{'wheel_slip_%':>13}{'foot_slip_mm':>13}",
     ]
     for k in tracking.keyframes:
         f = k.floor
@@ -201,6 +206,6 @@ def format_floor(tracking: Tracking) -> list[str]:
         label = str(k.index) if k.index else "settled"
         lines.append(
             f"{label:>8}  {k.time:7.3f}  {k.pose:<14}{f.travel:10.2f}{f.driven:10.2f}{f.travel_error:9.3f}"
-            f"{f.heading:9.3f}{f.tilt:7.3f}{_worst(f.wheel_slip):13.3f}{_worst(f.foot_slip):13.4f}"
+            f"{f.heading:9.3f}{f.tilt:7.3f}{f.height:8.3f}{_worst(f.wheel_slip):13.3f}{_worst(f.foot_slip):13.4f}"
         )
     return lines
