@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from armature import models
+from armature.errors import InvalidValue
 from armature.hierarchy import joints, poses
 from armature.hierarchy.frames import Joint, Place
 from armature.hierarchy.tree import Node
@@ -65,7 +66,7 @@ def layouts(model: str, poses_file: Path | str | None = None) -> dict[int | None
         count, nodes = len(root.children), [n.name for n in root.walk()]
         first = trees.setdefault(count, (name, nodes))
         if first[1] != nodes:
-            raise ValueError(
+            raise InvalidValue(
                 f"{model}: the poses {first[0]} and {name} have {count} instances each, but other nodes: "
                 "one document of a count holds one tree"
             )
@@ -184,22 +185,6 @@ def frames_of(
 # --- the model's expressions -------------------------------------------------------------------------------
 
 
-def _crowd_driver(model_pose: Mapping[str, float]) -> Callable[[Joint, str], str | float | None]:
-    """The crowd's figures' joints: both shoulders swing with ``phase`` as
-    :func:`armature.models.crowd.wave_swing` says, every other joint is 0."""
-    from armature.models import crowd
-
-    def driver(joint: Joint, node_name: str) -> str | float | None:
-        index = int(node_name.split("_", 1)[0].removeprefix("figure"))
-        col = index % crowd.COLUMNS
-        if joint.parameter in ("left_shoulder", "right_shoulder"):
-            clamp = f"max(0; min(180; Pose.phase - {_number(col * crowd.WAVE_STEP)}))"
-            return f"-{_number(crowd.WAVE_SWING)} * sin({clamp} * 1 deg)"
-        return 0.0
-
-    return driver
-
-
 def outer_label(model: str, nodes: list[dict]) -> str:
     """The outermost App::Part's label: the model's name; ``<model>_model``
     where a node other than a root merged into that part (a scene's root named
@@ -253,7 +238,7 @@ def _layout_expressions(model: str, root: Node, pose: Mapping[str, float]) -> di
             if not np.allclose(a.matrix[:3, :3], b.matrix[:3, :3], atol=1e-12) or not np.allclose(
                 a.matrix[:3, :3], np.eye(3), atol=1e-12
             ):
-                raise ValueError(f"{model}: node {node.name}: spacing changes a factor that is no translation")
+                raise InvalidValue(f"{model}: node {node.name}: spacing changes a factor that is no translation")
             per = (b.matrix[:3, 3] - a.matrix[:3, 3]) / step
             base = a.matrix[:3, 3] - per * pose["spacing"]
             parts = []
@@ -293,9 +278,9 @@ def plan(
     nodes_of_first = [n.name for n in root.walk()]
     for name in pose_names[1:]:
         if [n.name for n in models.get(model).build(table[name]).walk()] != nodes_of_first:
-            raise ValueError(f"{model}: the poses {', '.join(pose_names)} do not share one count")
+            raise InvalidValue(f"{model}: the poses {', '.join(pose_names)} do not share one count")
     layout = _layout_expressions(model, root, first)
-    driver = DRIVERS[model](first) if model in DRIVERS else getattr(models.get(model), "freecad_joint", None)
+    driver = models.get(model).freecad_joint
     nodes: list[dict] = []
 
     def joint_expr_for(node: Node) -> Callable[[Joint], str | None]:
@@ -303,14 +288,14 @@ def plan(
             if joint.parameter in names:
                 value = first[joint.parameter] * joint.ratio
                 if not math.isclose(value, joint.value, rel_tol=1e-9, abs_tol=1e-9):
-                    raise ValueError(
+                    raise InvalidValue(
                         f"{model}: joint {joint.name} = {joint.value:g} is not {joint.ratio:g} * {joint.parameter}"
                     )
                 cell = f"Pose.{joint.parameter}"
                 return cell if joint.ratio == 1 else f"{_number(joint.ratio)} * {cell}"
             made = driver(joint, node.name) if driver is not None else None
             if made is None:
-                raise ValueError(f"{model}: joint {joint.name} is driven by {joint.parameter}, not on the sheet")
+                raise InvalidValue(f"{model}: joint {joint.name} is driven by {joint.parameter}, not on the sheet")
             return None if isinstance(made, float) else made
 
         return expr
@@ -348,17 +333,6 @@ def plan(
     joint_rows: list[list] = [["parameter", "minimum", "maximum", "step", "default", "description", "tab"]]
     joint_rows += [[p.name, p.minimum, p.maximum, p.step, p.default, p.description, p.tab] for p in params]
     return Plan(model, header, rows, joint_rows, symbols, nodes)
-
-
-DRIVERS: dict[str, Callable] = {"crowd": _crowd_driver}
-"""Model -> a maker of its joints' expressions where a joint is driven by
-no parameter of the sheet (the crowd's figures, driven by ``phase``). A
-model of its own three files gives them itself: a function
-``freecad_joint(joint, node_name) -> str | float | None`` in its module
-(the hotel's doors, ``door`` times a function of ``phase``): the joint's
-expression in the sheet's cells (``Pose.<parameter>``, degrees or mm), a
-float to hold it fixed at its value, or ``None`` for a joint it does not
-drive (refused)."""
 
 
 def _rgba(name: str) -> tuple[float, float, float, float]:

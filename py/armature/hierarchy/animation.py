@@ -47,6 +47,7 @@ from typing import Any
 import numpy as np
 
 from armature import paths
+from armature.errors import InvalidValue
 from armature.hierarchy import joints as _joints
 from armature.hierarchy import poses
 from armature.hierarchy.poses import Pose
@@ -63,7 +64,7 @@ MAX_DURATION = 600.0
 _KEYFRAME_KEYS = ("pose", "time", "easing")
 
 
-class AnimationError(ValueError):
+class AnimationError(InvalidValue):
     """An animation the kit refuses.
 
     Attributes:
@@ -88,7 +89,7 @@ class AnimationError(ValueError):
         if keyframe is not None:
             where += f": keyframe {keyframe}"
         if key is not None:
-            where += f": {key} = {poses._show(value)}"
+            where += f": {key} = {poses.show_value(value)}"
         super().__init__(f"{where}: {reason}")
 
 
@@ -110,7 +111,7 @@ def ease(easing: str, u: float) -> float:
         return u
     if easing == "smooth":
         return u * u * (3.0 - 2.0 * u)
-    raise ValueError(f"unknown easing {easing!r} (easings: {', '.join(EASINGS)})")
+    raise InvalidValue(f"unknown easing {easing!r} (easings: {', '.join(EASINGS)})")
 
 
 def ease_rate(easing: str, u: float, order: int = 1) -> float:
@@ -126,7 +127,7 @@ def ease_rate(easing: str, u: float, order: int = 1) -> float:
     """
     ease(easing, u)  # an unknown easing refused as ease refuses it
     if order not in (1, 2):
-        raise ValueError(f"order {order!r}: the derivative of an easing is of order 1 or 2")
+        raise InvalidValue(f"order {order!r}: the derivative of an easing is of order 1 or 2")
     if easing == "linear":
         return 1.0 if order == 1 else 0.0
     return 6.0 * u * (1.0 - u) if order == 1 else 6.0 - 12.0 * u
@@ -235,7 +236,7 @@ class Animation:
             ValueError: ``t`` is not a finite number, or an order other than 1 or 2.
         """
         if order not in (1, 2):
-            raise ValueError(f"order {order!r}: a pose's rate is of order 1 or 2")
+            raise InvalidValue(f"order {order!r}: a pose's rate is of order 1 or 2")
         frames = self.keyframes
         i = self._segment(t)
         if i < 0:
@@ -253,7 +254,7 @@ class Animation:
             ValueError: ``t`` is not a finite number.
         """
         if not math.isfinite(t):
-            raise ValueError(f"time {t!r} is not a finite number")
+            raise InvalidValue(f"time {t!r} is not a finite number")
         if t < 0 or t >= self.duration:
             return -1
         return bisect.bisect_right([k.time for k in self.keyframes], t) - 1
@@ -293,10 +294,10 @@ def sample_times(duration: float, fps: float) -> np.ndarray:
             100000 frames.
     """
     if not (math.isfinite(fps) and fps > 0):
-        raise ValueError(f"--fps {fps!r}: frames per second must be a positive number")
+        raise InvalidValue(f"--fps {fps!r}: frames per second must be a positive number")
     count = math.floor(duration * fps + 1e-9)
     if count > 100000:
-        raise ValueError(f"{duration:g} s at {fps:g} fps is {count} frames; at most 100000")
+        raise InvalidValue(f"{duration:g} s at {fps:g} fps is {count} frames; at most 100000")
     times = np.arange(count + 1) / fps
     if duration - times[-1] > 1e-9:
         times = np.append(times, duration)
@@ -314,7 +315,7 @@ def _table(path: Path) -> tuple[dict[str, Any], dict[str, Any]]:
     doc = poses.read_document(path)
     table = doc.get(KEY, {})
     if not isinstance(table, dict):
-        raise AnimationError(path, f'"{KEY}" is a JSON {poses._json_type(table)}, not an object of animations')
+        raise AnimationError(path, f'"{KEY}" is a JSON {poses.json_type(table)}, not an object of animations')
     if poses.duplicates(table):
         raise AnimationError(path, f'appears twice in "{KEY}"', poses.duplicates(table)[0][0])
     return doc["parameterSets"], table
@@ -329,7 +330,7 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
     if not poses.SET_NAME.match(name):
         raise AnimationError(path, "an animation name may hold only letters, digits and _ (it names files)", name)
     if not isinstance(body, dict):
-        raise AnimationError(path, f'is a JSON {poses._json_type(body)}, not an object with "keyframes"', name)
+        raise AnimationError(path, f'is a JSON {poses.json_type(body)}, not an object with "keyframes"', name)
     if poses.duplicates(body):
         key, value = poses.duplicates(body)[0]
         raise AnimationError(path, "the key appears twice in the animation", name, key=key, value=value)
@@ -340,7 +341,7 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
     if raw is None:
         raise AnimationError(path, 'has no "keyframes"', name)
     if not isinstance(raw, list):
-        raise AnimationError(path, f'"keyframes" is a JSON {poses._json_type(raw)}, not an array', name)
+        raise AnimationError(path, f'"keyframes" is a JSON {poses.json_type(raw)}, not an array', name)
     if len(raw) < 2:
         raise AnimationError(
             path, f"has {len(raw)} keyframe{'' if len(raw) == 1 else 's'}; an animation needs at least 2", name
@@ -351,7 +352,7 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
     for i, item in enumerate(raw, start=1):
         if not isinstance(item, dict):
             raise AnimationError(
-                path, f"is a JSON {poses._json_type(item)}, not an object with pose, time and easing", name, i
+                path, f"is a JSON {poses.json_type(item)}, not an object with pose, time and easing", name, i
             )
         if poses.duplicates(item):
             key, value = poses.duplicates(item)[0]
@@ -366,7 +367,7 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
                 raise AnimationError(path, f'has no "{key}"', name, i)
         pose, raw_time, easing = item["pose"], item["time"], item["easing"]
         if not isinstance(pose, str):
-            raise AnimationError(path, f"is a JSON {poses._json_type(pose)}, not a pose name", name, i, "pose", pose)
+            raise AnimationError(path, f"is a JSON {poses.json_type(pose)}, not a pose name", name, i, "pose", pose)
         if pose not in sets:
             raise AnimationError(
                 path, f"no such pose for {model} (it has: {', '.join(sets) or 'none'})", name, i, "pose", pose

@@ -29,9 +29,11 @@ from collections.abc import Callable, Iterable, Mapping
 from functools import cache
 from typing import TYPE_CHECKING
 
+from armature.errors import InvalidValue
 from armature.hierarchy import colors, frames
 from armature.hierarchy.frames import Joint
 from armature.hierarchy.tree import Node, instance_array
+from armature.models import Model
 from armature.solids.shapes import cube, cylinder, union
 
 if TYPE_CHECKING:
@@ -148,7 +150,7 @@ def hotel(floors: int, rooms_per_floor: int, door: float, phase: float) -> Node:
         ValueError: ``floors`` or ``rooms_per_floor`` below 1.
     """
     if floors < 1 or rooms_per_floor < 1:
-        raise ValueError(f"hotel: {floors} floors of {rooms_per_floor} rooms: at least one of each")
+        raise InvalidValue(f"hotel: {floors} floors of {rooms_per_floor} rooms: at least one of each")
     n = rooms_per_floor
     return instance_array(
         "hotel",
@@ -299,3 +301,7 @@ def _chair_shape():
         t((-CHAIR_SEAT[0] / 2, -CHAIR_SEAT[1] / 2, SEAT_HEIGHT)) * cube(CHAIR_SEAT),
         t((-CHAIR_SEAT[0] / 2, -CHAIR_BACK[1] / 2, SEAT_HEIGHT + CHAIR_SEAT[2] - SINK)) * cube(CHAIR_BACK),
     )
+
+
+MODEL = Model(NAME, build, freecad_joint=freecad_joint, suite_size=SUITE_SIZE)
+"""What the kit reads of this model (:class:`armature.models.Model`)."""

@@ -15,6 +15,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from armature.errors import Refused
 from armature.robots.inertia import MM
 
 if TYPE_CHECKING:
@@ -50,7 +51,7 @@ def write_folder(model: str, out: Path, files: Callable[[Path], None], shapes: d
         ``<out>/<model>``.
 
     Raises:
-        OSError: ``out`` cannot be written (the message names it).
+        Refused: ``out`` cannot be written (the message names it).
     """
     from armature.exports import symbols
     from armature.meshes import canonical
@@ -59,7 +60,7 @@ def write_folder(model: str, out: Path, files: Callable[[Path], None], shapes: d
         out.mkdir(parents=True, exist_ok=True)
         work = Path(tempfile.mkdtemp(prefix=f".{model}-", dir=out))
     except OSError as exc:
-        raise OSError(f"cannot write to {out}: {exc.strerror or exc}; choose another folder (--out DIR)") from None
+        raise Refused(f"cannot write to {out}: {exc.strerror or exc}; choose another folder (--out DIR)") from None
     final = out / model
     try:
         (work / "meshes").mkdir()
