@@ -114,10 +114,11 @@ def _frames(path):
 
 @pytest.mark.parametrize("fmt", ["auto", "gif"])
 def test_the_video_shows_the_motion(tmp_path, capsys, fmt):
-    """``--video``: one frame per frame of the run at its rate, the arm moving in them, the kit's colours."""
+    """``--video``: one frame per frame of the run at its rate, the arm moving in them, the kit's colours (the
+    servos alone: half the steps' cost, and the video is what is tested)."""
     code = cli_main(
         "simulate", "robot_arm", "pick_and_place", "--out", str(tmp_path), "--fps", "4", "--settle", "0.5",
-        "--video", fmt, "--video-size", "160x120",
+        "--video", fmt, "--video-size", "160x120", "--no-feedforward",
     )  # fmt: skip
     assert code == 0, capsys.readouterr().err
     want = video.best_format() if fmt == "auto" else fmt

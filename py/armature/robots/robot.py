@@ -239,6 +239,7 @@ def motion(joint: RobotJoint, value: float) -> np.ndarray:
     if joint.kind == "prismatic":
         m[:3, 3] = value * np.asarray(joint.axis, dtype=float)
         return m
+    assert joint.axis is not None, f"{joint.name}: a joint that moves has an axis"
     return axis_matrix(joint.axis, math.degrees(value))
 
 
