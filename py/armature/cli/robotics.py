@@ -107,6 +107,10 @@ def _simulate(args: argparse.Namespace) -> int:
         video_size=simulate.video_size(args.video_size),
     )
     print(simulate.format_report(report))
+    if args.video:
+        from armature.robots import video
+
+        print(f"video: {report.renders[-1]} ({video.describe(report.renders[-1].suffix[1:])})")
     return 0
 
 

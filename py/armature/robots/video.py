@@ -50,6 +50,15 @@ def best_format() -> str:
     return "webp" if features.check("webp") else "gif"
 
 
+def describe(fmt: str) -> str:
+    """What a video of ``fmt`` is, in a few words (the command says which it wrote)."""
+    return {
+        "mp4": "H.264 by ffmpeg",
+        "webp": "an animated WebP by Pillow (an mp4 needs ffmpeg on PATH)",
+        "gif": "an animated GIF by Pillow",
+    }[fmt]
+
+
 def camera(points: np.ndarray, margin: float = MARGIN) -> Any:
     """A ``mujoco.MjvCamera`` that frames ``points`` ((n, 3) float, metres, world) from the front left, at
     ``margin`` times their bounding box's diagonal."""
