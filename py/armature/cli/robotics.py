@@ -92,7 +92,7 @@ def _simulate_arguments(p: argparse.ArgumentParser) -> None:
 def _simulate(args: argparse.Namespace) -> int:
     from armature.robots import simulate
 
-    simulate.require_sim()
+    simulate.require_sim(offscreen=args.render or bool(args.video))
     report = simulate.run_command(
         args.model,
         args.animation,

@@ -358,12 +358,18 @@ SIM_EXTRA = "armature[sim]"
 """The package extra that installs MuJoCo and matplotlib (``make setup`` installs it)."""
 
 
-def require_sim() -> None:
-    """Refuse, in one line, to simulate without MuJoCo and matplotlib.
+def require_sim(offscreen: bool = False) -> None:
+    """Refuse, in one line, to simulate without MuJoCo and matplotlib; choose MuJoCo's OpenGL first.
+
+    Args:
+        offscreen: pictures or a video will be rendered: with no display and no ``MUJOCO_GL``, MuJoCo's
+            offscreen EGL, which MuJoCo reads when it is first imported (here).
 
     Raises:
         MissingTool: either is not installed (the message says what to install).
     """
+    if offscreen and not os.environ.get("MUJOCO_GL") and not os.environ.get("DISPLAY"):
+        os.environ["MUJOCO_GL"] = "egl"
     try:
         import matplotlib  # noqa: F401
         import mujoco  # noqa: F401
@@ -422,8 +428,7 @@ def run_command(
     """
     from armature.robots import mjcf
 
-    if (render or video_format) and not os.environ.get("MUJOCO_GL") and not os.environ.get("DISPLAY"):
-        os.environ["MUJOCO_GL"] = "egl"  # no display: MuJoCo's offscreen EGL (read when mujoco is first imported)
+    require_sim(offscreen=render or bool(video_format))
     models.scad(model)
     robot_view.refuse_scene(model, "simulation", "simulate the model it places")
     if not (math.isfinite(settle) and 0 <= settle <= _animation.MAX_DURATION):
