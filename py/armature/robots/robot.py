@@ -6,9 +6,10 @@ Python tree (:mod:`armature.hierarchy.tree`) of the model at its default pose:
 
 - one :class:`Link` per node, named as the node, its frame the node's frame,
   its mesh the node's symbol; a link ``world`` is the model's origin. A node
-  moved by two joints with nothing fixed between them (the humanoid's
-  shoulders and hips, the head's turn then nod) gets a link ``<joint>_link``
-  between the two turns (a URDF joint has one axis).
+  whose chain goes on past one of its joints gets a link ``<joint>_link``
+  after that joint (a URDF joint has one axis): between two turns (the
+  humanoid's shoulders and hips, the head's turn then nod), or before the
+  fixed step that follows a turn (the solar system's orbits).
 - one :class:`RobotJoint` per joint of a node's chain
   (:class:`armature.hierarchy.frames.Joint`), its origin the product of the fixed
   factors before it; a node with no joint, or fixed factors after its last
