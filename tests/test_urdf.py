@@ -239,7 +239,9 @@ def test_a_link_between_two_turns_has_a_milligram_and_every_inertia_is_physical(
     assert between == [n for n in between if n.endswith("_link")], between
     # a link after a turn exactly where a node's chain goes on past one of its joints: a second turn (the
     # humanoid's shoulders) or a fixed step after it (the solar system's orbits turn, then reach out)
-    assert bool(between) == any(n.joints and n.chain[-1] is not n.joints[-1] or len(n.joints) > 1 for n in root.walk()), between
+    assert bool(between) == any(
+        (n.joints and n.chain[-1] is not n.joints[-1]) or len(n.joints) > 1 for n in root.walk()
+    ), between
     for name, link in loaded[model].link_map.items():
         if name == "world":
             assert link.inertial is None
