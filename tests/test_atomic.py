@@ -94,7 +94,7 @@ def _start_export(out):
     work = out.parent / "export-work"
     (work / "cache").mkdir(parents=True, exist_ok=True)
     engine_choice.choose("mesh", note=False)  # probed, into this session's cache
-    shutil.copy(engines.cache_dir() / "engines.json", work / "cache" / "engines.json")
+    shutil.copytree(engines.cache_dir() / "engines", work / "cache" / "engines", dirs_exist_ok=True)
     env = {**os.environ, "TMPDIR": str(work), "ARMATURE_CACHE": str(work / "cache")}
     return subprocess.Popen(
         [sys.executable, "-m", "armature", "export", "robot_arm", "wave", "--out", str(out)],

@@ -63,7 +63,32 @@ def cause(error: OSError) -> str:
     return _CAUSES.get(error.errno or 0) or (error.strerror or str(error)).lower()
 
 
-def write_failed(path: object, error: OSError) -> Failed:
+WRITE_ERRNOS = frozenset(_CAUSES)
+"""The errors of a write the system refused (a full disk, a quota, a read-only or forbidden folder, a size
+limit): each is a :class:`Failed` of the file written (:func:`write_failed`), never a traceback."""
+
+
+def refused_write(error: BaseException) -> bool:
+    """Whether ``error`` is an :class:`OSError` of :data:`WRITE_ERRNOS` (a write the system refused)."""
+    return isinstance(error, OSError) and error.errno in WRITE_ERRNOS
+
+
+class WriteFailed(Failed):
+    """A write the system refused, of one file (exit 1).
+
+    Attributes:
+        path: the file (as the user knows it: its place, not the temporary written first).
+        error: the system's error.
+    """
+
+    def __init__(self, path: object, error: OSError, hint: str = "") -> None:
+        super().__init__(f"cannot write {path}: {cause(error)}{hint}")
+        self.path = path
+        self.error = error
+        self.hint = hint
+
+
+def write_failed(path: object, error: OSError, hint: str = "") -> WriteFailed:
     """The :class:`Failed` of a write to ``path`` that the system refused: ``cannot write PATH: no space left
-    on the device``."""
-    return Failed(f"cannot write {path}: {cause(error)}")
+    on the device`` (then ``hint``, when given: ``; choose another folder ...``)."""
+    return WriteFailed(path, error, hint)

@@ -338,6 +338,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
     from armature import atomic
     from armature.cli import commands
+    from armature.errors import ArmatureError
     from armature.scad import engine_choice, openscad
     from armature.scad.openscad import OpenSCADError
 
@@ -367,6 +368,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         signum = stopped[0] if stopped else signal.SIGTERM
         print(f"armature: stopped by signal {signum}; exports left as they were", file=sys.stderr)
         return 128 + signum
+    except ArmatureError as exc:  # the kit's own: its line, its exit code (a refused write: 1)
+        print(f"armature: error: {exc}", file=sys.stderr)
+        return exc.exit_code
     except (poses.PoseError, OpenSCADError, KeyError, ValueError, OSError) as exc:
         message = exc.args[0] if isinstance(exc, KeyError) and exc.args else str(exc)
         print(f"armature: error: {message}", file=sys.stderr)

@@ -14,6 +14,7 @@
 
 from __future__ import annotations
 
+import errno
 import json
 import math
 import os
@@ -22,7 +23,7 @@ from collections.abc import Sequence
 from importlib import metadata
 from pathlib import Path
 
-from armature import atomic
+from armature import atomic, errors
 from armature.comparison.figures import Figure, PartReport, Report
 from armature.comparison.mismatch import Where, caption, locate, picture, picture_name
 from armature.scad import openscad
@@ -163,17 +164,21 @@ def check_folder(folder: Path | str) -> Path:
     """Make sure ``folder`` can take a report (made if missing), before any work.
 
     Raises:
-        OSError: it is a file, or cannot be made or written; one line naming it.
+        OSError: it is a file, or cannot be made; one line naming it.
+        WriteFailed: the system refuses to write there (read-only, forbidden).
     """
     folder = Path(folder)
     if folder.exists() and not folder.is_dir():
         raise OSError(f"report folder {folder}: is a file, not a folder; give another")
+    hint = "; give another or make it writable"
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
+        if errors.refused_write(exc):
+            raise errors.write_failed(folder, exc, hint) from None
         raise OSError(f"report folder {folder}: cannot be made: {exc.strerror or exc}") from None
     if not os.access(folder, os.W_OK | os.X_OK):
-        raise OSError(f"report folder {folder}: not writable; give another or make it writable")
+        raise errors.write_failed(folder, PermissionError(errno.EACCES, "not writable"), hint)
     return folder
 
 
@@ -215,7 +220,7 @@ def write(reports: Report | Sequence[Report], folder: Path | str) -> list[Path]:
                     name, where = picture_name(r, p.name), locate(r, p.name)
                     picture(r, p.name, work / name, where)
                     pictures[(r.model, r.pose, p.name)] = (name, where)
-        (work / "report.md").write_text(markdown(reports, pictures, versions), encoding="utf-8")
+        atomic.write(work / "report.md", markdown(reports, pictures, versions).encode("utf-8"))
         data = {
             "ok": all(r.ok for r in reports),
             "engine": versions,
@@ -231,7 +236,7 @@ def write(reports: Report | Sequence[Report], folder: Path | str) -> list[Path]:
                 for r in reports
             ],
         }
-        (work / "report.json").write_text(json.dumps(_clean(data), indent=2, allow_nan=False) + "\n", encoding="utf-8")
+        atomic.write(work / "report.json", (json.dumps(_clean(data), indent=2, allow_nan=False) + "\n").encode("utf-8"))
     made = {name for name, _ in pictures.values()}
     for r in reports:
         for stale in folder.glob(f"{r.model}-{r.pose}-*.png"):

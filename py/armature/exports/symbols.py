@@ -16,8 +16,9 @@ A posed model is then each node's symbol mesh times the node's world matrix
 library OpenSCAD's Manifold backend is built on: a pose edit costs one CSG
 evaluation and one mesh union.
 
-Cached symbol meshes live in ``<cache>/symbols/`` (:func:`armature.scad.engines.cache_dir`,
-outside ``exports/``), keyed by the content of every file the symbol comes
+Cached symbol meshes are entries of the kit's cache (:mod:`armature.cache`,
+``<cache>/symbols/``, outside ``exports/``: sealed by their digest, a damaged one
+made again), keyed by the content of every file the symbol comes
 from (the model's .scad and what it includes and uses, recursively; the
 Python package's model and shape modules on the build123d side), the
 engine, and the faceting and tessellation settings: an edit of any of them
@@ -26,26 +27,22 @@ is a new key, so a cached mesh is never stale.
 
 from __future__ import annotations
 
-import contextlib
-import fcntl
 import functools
 import hashlib
 import io
-import os
-import pickle
 import re
 import tempfile
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Mapping
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import TYPE_CHECKING, TypeVar
 
 import numpy as np
 
-from armature import models
+from armature import cache, models
 from armature.meshes import faceting
 from armature.meshes.posed import Mesh
-from armature.scad import engine_choice, engines, openscad
+from armature.scad import engine_choice, openscad
 from armature.scad.csg import Frame
 
 if TYPE_CHECKING:  # trimesh takes 0.7 s to import: an export whose symbols are cached needs none
@@ -128,44 +125,53 @@ def openscad_key(
     )
 
 
-def _cache(key: str) -> Path:
-    return engines.cache_dir() / "symbols" / f"{key}.npz"
+def _encode_mesh(mesh: Mesh) -> bytes:
+    out = io.BytesIO()
+    np.savez(out, vertices=np.asarray(mesh.vertices, dtype=np.float64), faces=np.asarray(mesh.faces, dtype=np.int64))
+    return out.getvalue()
 
 
-@contextlib.contextmanager
-def _making(path: Path) -> Iterator[None]:
-    """Hold the lock of the cached mesh ``path`` while it is made: another
-    process or thread making the same mesh waits, then reads the first one's
-    (the suite's two workers asked for the same symbols at the same moment
-    and rendered each twice)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path.with_suffix(".lock"), "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        yield
+def _decode_mesh(data: bytes) -> Mesh:
+    """A mesh of its npz bytes, checked: (n, 3) float64 vertices, (m, 3) int64 faces indexing them.
+
+    Raises:
+        ValueError: bytes of anything else.
+    """
+    with np.load(io.BytesIO(data), allow_pickle=False) as arrays:
+        vertices, faces = arrays["vertices"], arrays["faces"]
+    if vertices.ndim != 2 or vertices.shape[1] != 3 or faces.ndim != 2 or faces.shape[1] != 3:
+        raise ValueError("not a mesh")
+    if (
+        vertices.dtype != np.float64
+        or faces.dtype != np.int64
+        or (faces.size and not 0 <= faces.min() <= faces.max() < len(vertices))
+    ):
+        raise ValueError("not a mesh")
+    return Mesh(vertices, faces)
 
 
-def _load_arrays(path: Path) -> Mesh | None:
-    try:
-        with np.load(path) as data:
-            return Mesh(data["vertices"], data["faces"])
-    except (OSError, ValueError, KeyError):
-        return None
+MESHES: cache.Codec[Mesh] = cache.Codec("npz", _encode_mesh, _decode_mesh)
+"""A symbol mesh in the kit's cache: numpy's npz of its vertices and faces."""
 
 
-def _load(path: Path) -> trimesh.Trimesh | None:
-    arrays = _load_arrays(path)
-    if arrays is None:
-        return None
+def _cached(key: str, label: str, make: Callable[[], Mesh]) -> Mesh:
+    """The symbol mesh of ``key`` from the kit's cache, else ``make()``'s, kept (:func:`armature.cache.entry`)."""
+
+    def made() -> Mesh:
+        m = make()
+        return Mesh(np.asarray(m.vertices, dtype=np.float64), np.asarray(m.faces, dtype=np.int64))
+
+    return cache.entry("symbols", key, label, made, MESHES)
+
+
+def _label(model: str, symbol: str, side: str) -> str:
+    return f"symbol {symbol!r} of {model} ({side}'s mesh)"
+
+
+def _trimesh(mesh: Mesh) -> trimesh.Trimesh:
     import trimesh
 
-    return trimesh.Trimesh(arrays.vertices, arrays.faces, process=False)
-
-
-def _store(path: Path, mesh: trimesh.Trimesh) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.{os.getpid()}.{id(mesh)}.tmp.npz")
-    np.savez(tmp, vertices=np.asarray(mesh.vertices, dtype=np.float64), faces=np.asarray(mesh.faces, dtype=np.int64))
-    tmp.replace(path)
+    return trimesh.Trimesh(mesh.vertices, mesh.faces, process=False)
 
 
 NO_PART = "__symbol__"
@@ -194,16 +200,18 @@ def openscad_symbol(
         KeyError: the model has no shape module for the symbol.
         OpenSCADError: the render failed.
     """
-    path = _cache(key or openscad_key(model, symbol, overrides=overrides))
-    cached = _load(path)
-    if cached is not None:
-        return cached
-    with _making(path):
-        cached = _load(path)
-        return cached if cached is not None else _render_symbol(model, symbol, overrides, path)
+    return _trimesh(_openscad_arrays(model, symbol, overrides, key))
 
 
-def _render_symbol(model: str, symbol: str, overrides: Mapping[str, float] | None, path: Path) -> trimesh.Trimesh:
+def _openscad_arrays(model: str, symbol: str, overrides: Mapping[str, float] | None, key: str | None) -> Mesh:
+    return _cached(
+        key or openscad_key(model, symbol, overrides=overrides),
+        _label(model, symbol, "OpenSCAD"),
+        lambda: _render_symbol(model, symbol, overrides),
+    )
+
+
+def _render_symbol(model: str, symbol: str, overrides: Mapping[str, float] | None) -> trimesh.Trimesh:
     from armature.meshes.mesh import read
 
     module = shape_module(model, symbol)
@@ -214,9 +222,7 @@ def _render_symbol(model: str, symbol: str, overrides: Mapping[str, float] | Non
         )
         out = Path(work) / f"{symbol}.stl"
         openscad.run(scad, out, dict(overrides or {}))
-        mesh = read(out)
-    _store(path, mesh)
-    return mesh
+        return read(out)
 
 
 def openscad_instances(model: str, pose: Mapping[str, float]) -> list[Instance]:
@@ -251,19 +257,9 @@ def place(mesh: trimesh.Trimesh, matrix: np.ndarray) -> trimesh.Trimesh:
     return trimesh.Trimesh(moved.vertices, moved.faces, process=False)
 
 
-def _arrays(key: str, make) -> Mesh:
-    """The cached mesh of ``key`` as arrays (no trimesh), else ``make(key)``'s
-    (which renders or meshes it, caches it and returns a trimesh)."""
-    cached = _load_arrays(_cache(key))
-    if cached is not None:
-        return cached
-    m = make(key)
-    return Mesh(np.asarray(m.vertices), np.asarray(m.faces))
-
-
 def openscad_mesh(model: str, symbol: str) -> Mesh:
     """:func:`openscad_symbol` as arrays (a cached one read without trimesh)."""
-    return _arrays(openscad_key(model, symbol), lambda key: openscad_symbol(model, symbol, key=key))
+    return _openscad_arrays(model, symbol, None, None)
 
 
 def openscad_meshes(model: str, names) -> dict[str, Mesh]:
@@ -276,8 +272,14 @@ def openscad_meshes(model: str, names) -> dict[str, Mesh]:
 
 def build123d_mesh(model: str, symbol: str, root=None, deflection: tuple[float, float] | None = None) -> Mesh:
     """:func:`build123d_symbol` as arrays (a cached one read without trimesh nor build123d)."""
-    return _arrays(
-        build123d_key(model, symbol, deflection), lambda key: build123d_symbol(model, symbol, root, deflection, key)
+    return _build123d_arrays(model, symbol, root, deflection, None)
+
+
+def _build123d_arrays(model: str, symbol: str, root, deflection: tuple[float, float] | None, key: str | None) -> Mesh:
+    return _cached(
+        key or build123d_key(model, symbol, deflection),
+        _label(model, symbol, "build123d"),
+        lambda: _mesh_symbol(model, symbol, root, deflection),
     )
 
 
@@ -345,16 +347,10 @@ def build123d_symbol(
     Raises:
         KeyError: no node of the tree draws the symbol.
     """
-    path = _cache(key or build123d_key(model, symbol, deflection))
-    cached = _load(path)
-    if cached is not None:
-        return cached
-    with _making(path):
-        cached = _load(path)
-        return cached if cached is not None else _mesh_symbol(model, symbol, root, deflection, path)
+    return _trimesh(_build123d_arrays(model, symbol, root, deflection, key))
 
 
-def _mesh_symbol(model: str, symbol: str, root, deflection: tuple[float, float] | None, path: Path) -> trimesh.Trimesh:
+def _mesh_symbol(model: str, symbol: str, root, deflection: tuple[float, float] | None) -> trimesh.Trimesh:
     from armature.hierarchy import joints
     from armature.meshes.mesh import tessellate
 
@@ -371,15 +367,12 @@ def _mesh_symbol(model: str, symbol: str, root, deflection: tuple[float, float] 
 
         bare = Shape.cast(BRepBuilderAPI_Copy(node.shape.wrapped, True, False).Shape())  # geometry, no mesh
         mesh = tessellate(bare, *deflection)
-    _store(path, mesh)
     return mesh
 
 
-def clear(cache: Path | None = None) -> None:
-    """Remove the cached symbol meshes and their locks (of ``cache``, default the kit's cache)."""
-    folder = (cache or engines.cache_dir()) / "symbols"
-    for f in [*folder.glob("*.npz"), *folder.glob("*.lock")] if folder.is_dir() else []:
-        f.unlink()
+def clear(root: Path | None = None) -> None:
+    """Remove the cached symbol meshes and their locks (of the cache folder ``root``, default the kit's)."""
+    cache.clear("symbols", root)
 
 
 T = TypeVar("T")
@@ -415,12 +408,12 @@ def shape_digest(shape) -> str:
     return hashlib.sha256(out.getvalue()).hexdigest()[:32]
 
 
-def kept(what: tuple[str, ...], make: Callable[[], T]) -> T:
+def kept(what: tuple[str, ...], make: Callable[[], T], label: str | None = None) -> T:
     """``make()``'s result for ``what``, made once and kept in the kit's cache
-    (``<cache>/kept/``, pickled, under its lock) for every process that asks
-    the same: the build123d side of a symbol (its faced mesh and tolerance, its
-    comparison against OpenSCAD's mesh), which each of the suite's workers
-    and each command in a copy had made again.
+    (``<cache>/kept/``, pickled, sealed by its digest: :func:`armature.cache.entry`)
+    for every process that asks the same: the build123d side of a symbol (its
+    faced mesh and tolerance, its comparison against OpenSCAD's mesh), which
+    each of the suite's workers and each command in a copy had made again.
 
     Args:
         what: the key's parts (what is made, of which symbol, from which
@@ -428,23 +421,6 @@ def kept(what: tuple[str, ...], make: Callable[[], T]) -> T:
             package's code and the versions of its numeric libraries are
             added, so an edit of either is a new key.
         make: makes it.
+        label: what it is, for the line about a damaged entry (default ``what[0]``).
     """
-    path = engines.cache_dir() / "kept" / f"{_digest([], _kit_digest(), *what)}.pkl"
-    hit = _load_kept(path)
-    if hit is not None:
-        return hit
-    with _making(path):
-        hit = _load_kept(path)
-        if hit is None:
-            hit = make()
-            tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp")
-            tmp.write_bytes(pickle.dumps(hit, protocol=pickle.HIGHEST_PROTOCOL))
-            tmp.replace(path)
-    return hit
-
-
-def _load_kept(path: Path):
-    try:
-        return pickle.loads(path.read_bytes())
-    except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ImportError):
-        return None
+    return cache.entry("kept", _digest([], _kit_digest(), *what), label or what[0], make, cache.PICKLE)

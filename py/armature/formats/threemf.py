@@ -72,6 +72,7 @@ def write(path, objects: Iterable[tuple[str, str | None, MeshLike]], kinds: Sequ
 
     Raises:
         ValueError: a mesh that lib3mf finds invalid.
+        OSError: the file cannot be written (a full disk: the error, never an abort).
     """
     wrapper, model = _model()
     materials: dict = {}
@@ -81,7 +82,36 @@ def write(path, objects: Iterable[tuple[str, str | None, MeshLike]], kinds: Sequ
         obj = _mesh_object(wrapper, model, path, name, color, mesh, materials, kind not in checked)
         checked.add(kind)
         model.AddBuildItem(obj, wrapper.GetIdentityTransform())
-    model.QueryWriter("3mf").WriteToFile(str(path))
+    data = _bytes(model.QueryWriter("3mf"))
+    with open(path, "wb") as f:
+        f.write(data)
+
+
+def _bytes(writer) -> bytes:
+    """The 3MF a lib3mf writer makes, in memory.
+
+    lib3mf's own ``WriteToFile`` aborts the process (SIGABRT, ``what(): Could
+    not deflate data``) when the disk fills under it; its callback writer
+    hands each chunk (and each seek of the zip's headers) to Python, which
+    keeps them in memory; the file is then written by Python, whose write
+    error is an ``OSError`` (one line, exit 1). The chunks are the bytes
+    ``WriteToFile`` writes.
+    """
+    import io
+
+    import lib3mf
+
+    out = io.BytesIO()
+
+    def chunk(data, size, _user) -> None:
+        out.write(ctypes.string_at(data, size))
+
+    def seek(position, _user) -> None:
+        out.seek(position)
+
+    writing, seeking = lib3mf.WriteCallback(chunk), lib3mf.SeekCallback(seek)  # alive until the writer returns
+    writer.WriteToCallback(writing, seeking, None)
+    return out.getvalue()
 
 
 CORE = "http://schemas.microsoft.com/3dmanufacturing/core/2015/02"

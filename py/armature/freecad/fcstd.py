@@ -37,17 +37,19 @@ its own (:func:`_crowd_driver`).
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 import shutil
 import subprocess
 import tempfile
 from collections.abc import Callable, Mapping
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 
-from armature import atomic, models, paths
+from armature import atomic, errors, models, paths
 from armature.freecad.plan import document_name, layouts, plan
 from armature.hierarchy import poses
 from armature.hierarchy.tree import Node
@@ -97,42 +99,65 @@ def _csg_scales(text: str) -> bool:
 
 
 def symbol_files(model: str, work: Path, root: Node) -> dict[str, dict]:
-    """Each drawn symbol's source for FreeCAD, cached in the kit's cache
-    (``<cache>/fcstd/``, keyed as the symbol meshes are: :mod:`armature.exports.symbols`): OpenSCAD's
-    CSG of its shape module (``use <model.scad>`` then ``_<symbol>_shape();``),
-    or where that CSG scales (an ellipsoid), the build123d solid as BREP.
+    """Each drawn symbol's source for FreeCAD, in ``work``: OpenSCAD's CSG of its
+    shape module (``use <model.scad>`` then ``_<symbol>_shape();``), or where
+    that CSG scales (an ellipsoid), the build123d solid as BREP. Both are
+    entries of the kit's cache (:mod:`armature.cache`, ``<cache>/fcstd/``, keyed
+    as the symbol meshes are: :mod:`armature.exports.symbols`; a damaged one
+    is made again).
 
     Returns:
         symbol -> ``{"kind": "csg"|"brep", "path": str, "why": str}``.
 
     Raises:
         OpenSCADError: OpenSCAD failed.
+        WriteFailed: ``work`` cannot be written (a full disk).
     """
+    from armature import cache
     from armature.exports import symbols
-    from armature.scad import engines, openscad
 
     out: dict[str, dict] = {}
     drawn = {n.symbol: n for n in root.walk() if n.drawn}
-    cache = engines.cache_dir() / "fcstd"
-    cache.mkdir(parents=True, exist_ok=True)
     for symbol, node in sorted(drawn.items()):
-        csg_path = cache / f"{symbols.openscad_key(model, symbol)}.csg"
-        if not csg_path.is_file():
-            module = symbols.shape_module(model, symbol)
-            scad = work / f"{symbol}.scad"
-            scad.write_text(f"use <{models.scad(model).resolve()}>\n{module}();\n", encoding="utf-8")
-            openscad.run(scad, csg_path)  # atomic: a cached CSG is whole
-        if _csg_scales(csg_path.read_text(encoding="utf-8")):
-            brep = cache / f"{symbols.build123d_key(model, symbol)}.brep"
-            if not brep.is_file():
-                from OCP.BRepTools import BRepTools
-
-                with atomic.target(brep) as tmp:
-                    BRepTools.Write_s(node.solid.wrapped, str(tmp))
-            out[symbol] = {"kind": "brep", "path": str(brep), "why": BREP_WHY}
+        about = f"symbol {symbol!r} of {model}"
+        key = symbols.openscad_key(model, symbol)
+        csg = cache.entry("fcstd", key, f"{about} (FreeCAD's CSG)", partial(_csg, model, symbol, work), cache.BYTES)
+        if _csg_scales(csg.decode("utf-8")):
+            key = symbols.build123d_key(model, symbol)
+            brep = cache.entry("fcstd", key, f"{about} (FreeCAD's BREP)", partial(_brep, node, work), cache.BYTES)
+            out[symbol] = {"kind": "brep", "path": str(atomic.write(work / f"{symbol}.brep", brep)), "why": BREP_WHY}
         else:
-            out[symbol] = {"kind": "csg", "path": str(csg_path), "why": CSG_WHY}
+            out[symbol] = {"kind": "csg", "path": str(atomic.write(work / f"{symbol}.csg", csg)), "why": CSG_WHY}
     return out
+
+
+def _csg(model: str, symbol: str, work: Path) -> bytes:
+    """OpenSCAD's CSG of the symbol's shape module."""
+    from armature.exports import symbols
+    from armature.scad import openscad
+
+    scad = work / f"{symbol}-shape.scad"
+    atomic.write(scad, f"use <{models.scad(model).resolve()}>\n{symbols.shape_module(model, symbol)}();\n".encode())
+    made = work / f"{symbol}-made.csg"
+    openscad.run(scad, made)
+    return made.read_bytes()
+
+
+def _brep(node: Node, work: Path) -> bytes:
+    """The BREP of a node's exact solid (OCCT's writer).
+
+    Raises:
+        WriteFailed: OCCT could not write it (a full disk).
+    """
+    from OCP.BRepTools import BRepTools
+
+    made = work / f"{node.symbol}-made.brep"
+    written = BRepTools.Write_s(node.solid.wrapped, str(made))
+    if atomic.full(made):
+        raise errors.write_failed(made, OSError(errno.ENOSPC, "no space"))
+    if not written:
+        raise errors.Failed(f"cannot write {made}: OCCT's BREP writer failed")
+    return made.read_bytes()
 
 
 CSG_WHY = "importCSG of OpenSCAD's CSG of the shape module: native FreeCAD features"
@@ -200,6 +225,8 @@ def run_freecad(script: str, job: dict, work: Path, timeout: float | None = None
         raise FreeCADError(f"freecadcmd {script} ran longer than {timeout or TIMEOUT:g} s and was stopped") from None
     log = proc.stdout + proc.stderr
     if proc.returncode != 0 or not result_file.exists():
+        if atomic.full(work):  # FreeCAD saves its documents into work: a full disk is the cause
+            raise errors.write_failed(work, OSError(errno.ENOSPC, "no space"))
         last = (error_lines(log) or log.strip().splitlines()[-1:] or [f"exit {proc.returncode}"])[-1]
         raise FreeCADError(f"freecadcmd {script} failed (exit {proc.returncode}): {last.strip()}")
     return json.loads(result_file.read_text()), log
@@ -228,6 +255,7 @@ def write(
 
     Raises:
         FreeCADError: freecadcmd is missing or failed (nothing is replaced).
+        WriteFailed: the system refused a write (a full disk; nothing is replaced).
         PoseError: a pose is refused.
         OpenSCADError: OpenSCAD failed on a symbol.
     """
@@ -274,10 +302,10 @@ def write_many(
         for job in jobs:
             made = built[job["out"]]
             add_view(Path(job["out"]), {made["symbols"][s["name"]]: s["color"] for s in job["symbols"]}, made["shown"])
-        for made in targets.values():
-            for target in made:
-                with atomic.target(target) as doc_tmp:
-                    shutil.copyfile(work / target.name, doc_tmp)
+        with atomic.batch(folder) as put:  # every document or none
+            for made in targets.values():
+                for target in made:
+                    shutil.copyfile(work / target.name, put / target.name)
     return targets
 
 

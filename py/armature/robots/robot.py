@@ -39,9 +39,6 @@ has no robot view: :func:`view` refuses it with one line.
 from __future__ import annotations
 
 import math
-import os
-import shutil
-import tempfile
 import xml.etree.ElementTree as ET
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -50,7 +47,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from armature import models
+from armature import atomic, models
 from armature.hierarchy import joints
 from armature.hierarchy.frames import Joint, compose, matrix
 from armature.hierarchy.joints import Parameter
@@ -377,8 +374,8 @@ def write_folder(model: str, out: Path, files: Callable[[Path], None], shapes: d
     The meshes are the kit's build123d meshes of the symbols (:func:`armature.exports.symbols.build123d_symbol`:
     OCCT's tessellation of the exact solid at the comparison's tolerance, cached).
 
-    The folder is made beside its place and renamed into it when complete;
-    an earlier one is replaced whole.
+    The folder is made in a work folder beside its place and put in place
+    when complete (:func:`armature.atomic.batch`); an earlier one is replaced whole.
 
     Args:
         model: the model (the folder's name).
@@ -390,43 +387,21 @@ def write_folder(model: str, out: Path, files: Callable[[Path], None], shapes: d
         ``<out>/<model>``.
 
     Raises:
-        OSError: ``out`` cannot be written (the message names it).
+        OSError: ``out`` cannot be made (the message names it).
+        WriteFailed: the system refused a write (a full disk: the file named by
+            its place below ``<out>/<model>``); nothing is replaced.
     """
     from armature.exports import symbols
     from armature.meshes import canonical
 
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        work = Path(tempfile.mkdtemp(prefix=f".{model}-", dir=out))
-    except OSError as exc:
-        raise OSError(f"cannot write to {out}: {exc.strerror or exc}; choose another folder (--out DIR)") from None
-    final = out / model
-    try:
-        (work / "meshes").mkdir()
+    with atomic.batch(out) as work:
+        (work / model / "meshes").mkdir(parents=True)
         for symbol in shapes:
             mesh = symbols.build123d_symbol(model, symbol).copy()  # OCCT's mesh of the solid, cached for the run
             mesh.apply_scale(MM)
-            stl = work / "meshes" / f"{symbol}.stl"
-            mesh.export(stl, file_type="stl")
-            canonical.rewrite(stl)
-        files(work)
-        os.chmod(work, 0o777 & ~_umask())
-        old = None
-        if final.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{model}-old-", dir=out))
-            os.replace(final, old / model)
-        os.replace(work, final)
-        if old is not None:
-            shutil.rmtree(old, ignore_errors=True)
-    finally:
-        shutil.rmtree(work, ignore_errors=True)
-    return final
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
+            atomic.write(work / model / "meshes" / f"{symbol}.stl", canonical.stl_bytes(mesh.export(file_type="stl")))
+        files(work / model)
+    return out / model
 
 
 def write_document(model: str, xml: ET.Element, shapes: dict[str, Shape], out: Path, suffix: str) -> Path:
@@ -439,6 +414,6 @@ def write_document(model: str, xml: ET.Element, shapes: dict[str, Shape], out: P
 
     def files(work: Path) -> None:
         ET.indent(xml)
-        (work / f"{model}{suffix}").write_bytes(ET.tostring(xml, encoding="utf-8", xml_declaration=True) + b"\n")
+        atomic.write(work / f"{model}{suffix}", ET.tostring(xml, encoding="utf-8", xml_declaration=True) + b"\n")
 
     return write_folder(model, out, files, shapes) / f"{model}{suffix}"

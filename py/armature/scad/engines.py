@@ -13,16 +13,16 @@ Two kinds of OpenSCAD can render for the kit:
   Manifold backend and no OpenGL (no PNG).
 
 Each is asked what it can do (``--info``: its version, whether it has a
-Manifold version, whether it has OpenCSG); the answer is cached on disk,
-keyed by the size and time of every file of the engine, so a process does not
-start Node just to ask. Which one renders is :mod:`armature.scad.engine_choice`.
+Manifold version, whether it has OpenCSG); the answer is an entry of the
+kit's cache (:mod:`armature.cache`, ``<cache>/engines/``), keyed by the size
+and time of every file of the engine, so a process does not start Node just
+to ask. Which one renders is :mod:`armature.scad.engine_choice`.
 """
 
 from __future__ import annotations
 
-import contextlib
+import functools
 import hashlib
-import json
 import os
 import re
 import shutil
@@ -30,8 +30,9 @@ import subprocess
 import sys
 import tempfile
 from dataclasses import dataclass
-from functools import cache
 from pathlib import Path
+
+from armature import cache
 
 MIN_VERSION = (2021, 1)
 BACKENDS = ("manifold", "cgal")
@@ -132,7 +133,7 @@ def check_version(text: str, path: str = "openscad") -> tuple[int, ...]:
     return version
 
 
-@cache
+@functools.cache
 def find(binary: str | None = None) -> OpenSCAD:
     """Locate the native OpenSCAD and check its version.
 
@@ -158,13 +159,9 @@ def find(binary: str | None = None) -> OpenSCAD:
 
 
 def cache_dir() -> Path:
-    """The kit's cache folder: ``$ARMATURE_CACHE``, else ``cache/`` in the
+    """The kit's cache folder (:func:`armature.cache.folder`): ``$ARMATURE_CACHE``, else ``cache/`` in the
     virtualenv the kit runs from, else ``$XDG_CACHE_HOME/armature``."""
-    if os.environ.get("ARMATURE_CACHE"):
-        return Path(os.environ["ARMATURE_CACHE"])
-    if sys.prefix != sys.base_prefix:
-        return Path(sys.prefix) / "cache"
-    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "armature"
+    return cache.folder()
 
 
 def wasm_package() -> Path:
@@ -188,23 +185,41 @@ def _fingerprint(files: list[Path]) -> str:
     return hashlib.sha256("\n".join(parts).encode()).hexdigest()
 
 
+_FIELDS = {"command": list, "version": list, "manifold": bool, "gl": bool, "three_mf": bool}
+
+
+def _answer(value: object) -> dict:
+    """An engine's kept answer, checked (a JSON object of :data:`_FIELDS`' types).
+
+    Raises:
+        ValueError: anything else: the entry is damaged.
+    """
+    if not isinstance(value, dict) or any(not isinstance(value.get(k), t) for k, t in _FIELDS.items()):
+        raise ValueError("not an engine's answer")
+    return value
+
+
+_ANSWERS: cache.Codec[dict] = cache.Codec("json", cache.JSON.encode, lambda data: _answer(cache.JSON.decode(data)))
+
+
 def _probe(kind: str, command: tuple[str, ...], files: list[Path], env: tuple[tuple[str, str], ...]) -> Engine:
-    """Ask an engine what it can do (``--info``), through the on-disk cache.
+    """Ask an engine what it can do (``--info``), through the kit's cache.
 
     Raises:
         OpenSCADError: it does not run, or is too old.
     """
-    key = _fingerprint(files)
-    cache = cache_dir() / "engines.json"
-    try:
-        known = json.loads(cache.read_text())
-    except (OSError, ValueError):
-        known = {}
-    hit = known.get(key) if isinstance(known, dict) else None
-    if isinstance(hit, dict) and list(hit.get("command", [])) == list(command) and "three_mf" in hit:
-        return Engine(
-            kind, command, tuple(hit["version"]), bool(hit["manifold"]), bool(hit["gl"]), bool(hit["three_mf"]), env
-        )
+    key = hashlib.sha256("\0".join([_fingerprint(files), *command]).encode()).hexdigest()[:32]
+    label = f"the OpenSCAD engine {' '.join(command)}"
+    known = cache.entry("engines", key, label, lambda: _ask(command, env), _ANSWERS)
+    return Engine(kind, command, tuple(known["version"]), known["manifold"], known["gl"], known["three_mf"], env)
+
+
+def _ask(command: tuple[str, ...], env: tuple[tuple[str, str], ...]) -> dict:
+    """An engine's answer to ``--info`` and to a cube's 3MF.
+
+    Raises:
+        OpenSCADError: it does not run, or is too old.
+    """
     try:
         proc = subprocess.run(
             [*command, "--info"],
@@ -218,24 +233,13 @@ def _probe(kind: str, command: tuple[str, ...], files: list[Path], env: tuple[tu
         raise OpenSCADError(f"{' '.join(command)} --info failed: {exc}") from None
     info = proc.stdout + proc.stderr
     version = check_version(info, " ".join(command))
-    manifold = re.search(r"^Manifold version: \d", info, re.MULTILINE) is not None
-    gl = re.search(r"^OpenCSG version: OpenCSG", info, re.MULTILINE) is not None
-    three_mf = _writes_3mf(command, env)
-    engine = Engine(kind, command, version, manifold, gl, three_mf, env)
-    known = known if isinstance(known, dict) else {}
-    known[key] = {
+    return {
         "command": list(command),
         "version": list(version),
-        "manifold": manifold,
-        "gl": gl,
-        "three_mf": three_mf,
+        "manifold": re.search(r"^Manifold version: \d", info, re.MULTILINE) is not None,
+        "gl": re.search(r"^OpenCSG version: OpenCSG", info, re.MULTILINE) is not None,
+        "three_mf": _writes_3mf(command, env),
     }
-    with contextlib.suppress(OSError):  # a read-only cache only costs the probe next time
-        cache.parent.mkdir(parents=True, exist_ok=True)
-        tmp = cache.with_name(f".{cache.name}.{os.getpid()}.tmp")
-        tmp.write_text(json.dumps(known, indent=1))
-        tmp.replace(cache)
-    return engine
 
 
 def _writes_3mf(command: tuple[str, ...], env: tuple[tuple[str, str], ...]) -> bool:
@@ -257,7 +261,7 @@ def _writes_3mf(command: tuple[str, ...], env: tuple[tuple[str, str], ...]) -> b
         return proc.returncode == 0 and out.is_file() and out.stat().st_size > 0
 
 
-@cache
+@functools.cache
 def _survey(
     native: str | None, node: str | None, package: str
 ) -> tuple[tuple[Engine, ...], tuple[Missing, ...], str | None]:

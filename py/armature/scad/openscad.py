@@ -15,6 +15,7 @@ untouched and no temporary behind.
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import math
 import os
@@ -27,7 +28,7 @@ import threading
 from collections.abc import Mapping
 from pathlib import Path
 
-from armature import atomic
+from armature import atomic, errors
 from armature.hierarchy.joints import customizer_names
 from armature.scad import engine_choice
 from armature.scad.engines import MIN_VERSION, OpenSCAD, OpenSCADError, check_version, find  # noqa: F401
@@ -107,6 +108,9 @@ def run(
     Raises:
         OpenSCADError: non-zero exit, ``ERROR:`` or ``WARNING:`` in the log,
             no output, or time-out. ``out`` is then left as it was.
+        WriteFailed: ``out`` (or OpenSCAD's file in the kit's temporary folder)
+            could not be written: its file system is full, though OpenSCAD
+            may say nothing of it (2021.01 leaves half a PNG and exits 0).
         ValueError: a parameter that is not a plain value.
     """
     scad, out = Path(scad), Path(out)
@@ -141,12 +145,38 @@ def run(
                 *extra_args,
                 str(scad),
             ]
-            log = _execute(cmd, timeout if timeout is not None else DEFAULT_TIMEOUT, scad, choice.environment())
+            named = out if rendered == tmp else rendered
+            try:
+                log = _execute(cmd, timeout if timeout is not None else DEFAULT_TIMEOUT, scad, choice.environment())
+            except OpenSCADError as exc:
+                _written(rendered, named, str(exc))
+                raise
+            _written(rendered, named, log)
             if rendered.stat().st_size == 0:
                 raise OpenSCADError(f"{scad}: OpenSCAD wrote nothing to {out.name}")
             if via_stl:
                 stl_to_3mf(rendered, tmp)
     return log
+
+
+_UNWRITTEN = ("write error", "Error writing", "cannot write")
+"""What OpenSCAD's log says when it could not write its output: 2021.01's STL and CSG
+(``ERROR: "x.stl" write error. (Disk full?)``), its PNG (``Error writing to ostream``,
+and exit 0 with half a picture), the wasm launcher's copy out (``cannot write x: ENOSPC``)."""
+
+
+def _written(rendered: Path, shown: Path, log: str) -> None:
+    """Raise when OpenSCAD could not write ``rendered`` (shown to the user as ``shown``).
+
+    Raises:
+        WriteFailed: its file system is full (OpenSCAD may exit 0 on it).
+        Failed: its log says it could not write, for another cause.
+    """
+    if atomic.full(rendered):
+        raise errors.write_failed(shown, OSError(errno.ENOSPC, "no space"))
+    said = [line for line in log.splitlines() if any(w in line for w in _UNWRITTEN)]
+    if said:
+        raise errors.Failed(f"cannot write {shown}: OpenSCAD could not write it ({said[0].strip()[:120]})")
 
 
 def stl_to_3mf(stl: Path | str, out: Path | str) -> None:

@@ -179,7 +179,11 @@ async function main() {
       } catch (e) {
         fail(`OpenSCAD wrote no ${t}`);
       }
-      fs.writeFileSync(t, data);
+      try {
+        fs.writeFileSync(t, data);
+      } catch (e) {
+        fail(`cannot write ${t}: ${e && e.code ? e.code : e}`); // ENOSPC: one line, exit 1, not Node's trace
+      }
     }
   }
   process.exitCode = status;
