@@ -59,5 +59,6 @@ nav:
   - Animation: animation.md
   - The comparison and its report: comparison.md
   - Engines and speed: engines.md
+  - "Faults: a damaged cache, a full disk, a kill": faults.md
   - "make: targets, variables, the CI": make.md
   - Architecture: architecture.md

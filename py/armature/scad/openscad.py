@@ -124,7 +124,7 @@ def run(
     choice = engine_choice.choose(_OUTPUTS.get(suffix, "mesh"))
     with tempfile.TemporaryDirectory(prefix="armature-") as work:
         set_file = Path(work) / "pose.json"
-        set_file.write_text(json.dumps({"fileFormatVersion": "1", "parameterSets": {"armature": in_set}}))
+        atomic.write(set_file, json.dumps({"fileFormatVersion": "1", "parameterSets": {"armature": in_set}}).encode())
         via_stl = suffix == ".3mf" and not choice.engine.three_mf
         with atomic.target(out) as tmp:
             rendered = Path(work) / "model.stl" if via_stl else tmp
