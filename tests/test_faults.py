@@ -290,13 +290,15 @@ def disk(tmp_path):
 
 @pytest.fixture(scope="module")
 def references(tmp_path_factory):
-    """robot_arm's export in every format, its FreeCAD document: their sizes set the room a test leaves."""
+    """robot_arm's export in every format, its FreeCAD document, a picture: their sizes set the room a test
+    leaves."""
     folder = tmp_path_factory.mktemp("references")
     assert (
         cli_main("export", "robot_arm", export_pose("robot_arm"), "--out", str(folder), "--format", "stl,3mf,step,glb")
         == 0
     )
     assert cli_main("freecad", "robot_arm", "--out", str(folder)) == 0
+    assert cli_main("render", "robot_arm", export_pose("robot_arm"), "--out", str(folder / "robot_arm.png")) == 0
     return folder
 
 
@@ -337,6 +339,14 @@ def test_a_full_disk_fails_an_export_in_one_line(fmt, disk, out, references, cap
 def test_a_full_disk_fails_a_freecad_document_in_one_line(disk, out, references, capsys):
     room = (references / "robot_arm.FCStd").stat().st_size // 2
     _full_disk_refuses(disk, room, ["freecad", "robot_arm", "--out", str(out)], r"robot_arm\.FCStd", capsys, out)
+
+
+def test_a_full_disk_fails_an_openscad_picture_in_one_line(disk, out, references, capsys):
+    """OpenSCAD writes the PNG itself (2021.01 leaves half a picture on a full disk and exits 0): the kit
+    finds the file system full after its run."""
+    room = (references / "robot_arm.png").stat().st_size // 2
+    argv = ["render", "robot_arm", export_pose("robot_arm"), "--out", str(out / "robot_arm.png")]
+    _full_disk_refuses(disk, room, argv, r"robot_arm\.png", capsys, out)
 
 
 def test_a_full_disk_fails_a_urdf_in_one_line(disk, out, capsys):
