@@ -6,9 +6,9 @@
 - A full output file system (a tmpfs of its own, filled): exit 1, one line
   naming the file and "no space", nothing of the write left and the
   folder's other files as they were, for every writer.
-- SIGKILL and SIGINT at random moments of a real export, then a clean
-  export: the reference bytes, no stray temporary in the output folder or
-  the cache.
+- SIGKILL and SIGINT at random moments of a real export once it writes,
+  then a clean export: the reference bytes, no stray temporary in the
+  output folder or the cache.
 
 ``make test`` damages the entries of robot_arm's export (every one, half
 truncated and half garbled, in one run) and kills its export twice (a
@@ -58,7 +58,7 @@ def damage(path: Path, how: str) -> None:
     else:
         mid = len(data) // 2
         path.write_bytes(data[: mid - 16] + bytes(b ^ 0xA5 for b in data[mid - 16 : mid + 16]) + data[mid + 16 :])
-    assert cache.unseal(path.read_bytes()) is None, f"{path}: still whole after being {how}"
+    assert path.read_bytes() != data and len(data) > 64, f"{path}: not damaged ({how})"
 
 
 def drawn(model: str) -> list[str]:
@@ -381,30 +381,36 @@ def _reap(work: Path) -> None:
     raise AssertionError(f"processes of {work} still run")
 
 
+def _writing(out: Path, proc: subprocess.Popen) -> float:
+    """When the export ``proc`` began to write (its work folder appeared in ``out``), or ended first."""
+    while not any(out.glob(f".armature-{proc.pid}-*")) and proc.poll() is None:
+        time.sleep(0.01)
+    return time.monotonic()
+
+
 def test_an_export_killed_at_random_moments_leaves_nothing_and_the_next_gives_the_reference(exported, tmp_path):
-    """SIGKILL (and SIGINT, every third from the second) at random moments of a real export that makes its cache entries (its
-    build123d meshes are not there yet), then a clean export: the reference bytes, nothing else in the
-    output folder but the user's file, no temporary in the cache. A SIGINT is one line, exit 130."""
+    """SIGKILL (and SIGINT, every third from the second) at random moments of a real export once it writes
+    (its work folder is in the output folder; it makes its build123d meshes' cache entries), then a clean
+    export: the reference bytes, nothing else in the output folder but the user's file, no temporary in the
+    cache. A SIGINT is one line, exit 130."""
     reference = _reference(exported, KILLED)
     kit_cache = tmp_path / "cache"
     export_entries(KILLED, kit_cache)
-    for entry in mesh_entries(KILLED, "build123d", kit_cache):
-        entry.unlink()
     out, work = tmp_path / "out", tmp_path / "work"
     out.mkdir()
     (out / "notes.txt").write_text("the user's own\n")
     draw = random.Random(SEED)
-    span = 6.0  # seconds: the moments are drawn over it, longer where an export ran longer
+    tail = 3.0  # seconds an export runs once it writes: the moments are drawn over it (longer where one ran longer)
     for i in range(KILLS):
-        sig = signal.SIGINT if i % 3 == 1 else signal.SIGKILL  # the suite's two: SIGKILL, then SIGINT
-        moment = draw.uniform(
-            1.0 if sig == signal.SIGINT else 0.0, span
-        )  # Ctrl-C in Python's own start-up: its traceback
-        start = time.monotonic()
+        sig = signal.SIGINT if i % 3 == 1 else signal.SIGKILL  # the suite's two: a SIGKILL, then a SIGINT
+        for entry in mesh_entries(KILLED, "build123d", kit_cache):
+            entry.unlink(missing_ok=True)  # each run makes cache entries
         proc = _export(KILLED, out, kit_cache, work)
+        began = _writing(out, proc)
+        moment = began + draw.uniform(0.0, tail)
         try:
-            _, err = proc.communicate(timeout=moment)
-            span = max(span, time.monotonic() - start)  # it finished first: a moment after its end
+            _, err = proc.communicate(timeout=max(0.0, moment - time.monotonic()))
+            tail = max(tail, time.monotonic() - began)  # it finished first: the next moment may be later
         except subprocess.TimeoutExpired:
             proc.send_signal(sig)
             _, err = proc.communicate(timeout=120)

@@ -12,7 +12,7 @@ can do, the CSG and BREP of FreeCAD's documents) goes through :func:`entry`:
 - on read, the digest is checked and the payload decoded; an entry that is
   cut short, garbled, unreadable or not of its format is removed, made
   again and said once on stderr: ``armature: the cache entry for symbol
-  'head' (OpenSCAD's mesh) was damaged; made again``;
+  'head' of humanoid (OpenSCAD's mesh) was damaged; made again``;
 - a cache folder that cannot be written (read-only, a file in its place,
   a full disk) is said once, ``armature: the cache folder F cannot be
   written (...); working without a cache``, and the process goes on making

@@ -241,7 +241,7 @@ def symbol_mesh(shape) -> tuple[FacedMesh, SurfaceTolerance]:
             return faced, surface_tolerance(shape, faced)
 
         digest = symbols.shape_digest(shape)  # before OCCT meshes it
-        hit = (shape, *symbols.kept(("faced mesh", digest), make), digest)
+        hit = (shape, *symbols.kept(("faced mesh", digest), make, f"the faced mesh of solid {digest[:12]}"), digest)
         _SYMBOL_MESHES[id(shape)] = hit
     return hit[1], hit[2]
 
@@ -257,7 +257,8 @@ def _symbol_report(scad_key: str, symbol: str, shape, scad_mesh: trimesh.Trimesh
         from armature.exports import symbols
 
         what = ("symbol report", symbol, scad_key, _SYMBOL_MESHES[id(shape)][3])
-        hit = (shape, symbols.kept(what, lambda: compare_faced(symbol, scad_mesh, faced, tolerance)))
+        label = f"the comparison of symbol {symbol!r}"
+        hit = (shape, symbols.kept(what, lambda: compare_faced(symbol, scad_mesh, faced, tolerance), label))
         _SYMBOLS[key] = hit
     return hit[1], faced
 

@@ -375,6 +375,11 @@ def export(
 
     Returns:
         The files written, as :func:`export_paths` names them.
+
+    Raises:
+        WriteFailed: the system refused a write (a full disk, a read-only
+            folder): the file named where it would have gone; nothing of the
+            export is left (docs/faults.md).
     """
     out = Path(out_dir) if out_dir is not None else paths.EXPORTS_DIR
     root = models.get(job.model).build(job.pose)  # built once (frames only), before the threads start
