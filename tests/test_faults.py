@@ -421,8 +421,8 @@ def test_an_export_killed_at_random_moments_leaves_nothing_and_the_next_gives_th
     proc = _export(KILLED, out, kit_cache, work)
     _, err = proc.communicate(timeout=1200)
     assert proc.returncode == 0, err
-    assert {p.name: p.read_bytes() for p in out.iterdir() if p.name != "notes.txt"} == reference
     assert sorted(p.name for p in out.iterdir()) == sorted([*reference, "notes.txt"])
+    assert {name: (out / name).read_bytes() for name in reference} == reference
     assert stray(kit_cache) == []
 
 
