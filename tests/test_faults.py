@@ -22,6 +22,7 @@ export 20 times (docs/make.md). The kill moments come from the run's seed
 from __future__ import annotations
 
 import contextlib
+import fcntl
 import os
 import random
 import re
@@ -197,7 +198,8 @@ def test_a_cache_folder_that_cannot_be_written_is_one_line_and_the_kit_works_wit
 def test_a_damaged_entry_of_each_kind_is_a_miss_said_once(tmp_path, monkeypatch, capsys):
     """The cache's own rule, on each codec the kit keeps (a mesh, JSON, a pickle, bytes): an entry truncated,
     garbled, of another format (its digest whole, its payload refused), or a folder in its place, is removed,
-    made again and said once; a whole one is read and not made; a temporary of a killed writer is removed."""
+    made again and said once; a whole one is read and not made; the first use of a kind's folder removes a
+    killed writer's temporary, not that of a writer at work."""
     import numpy as np
 
     from armature.meshes.posed import Mesh
@@ -211,12 +213,12 @@ def test_a_damaged_entry_of_each_kind_is_a_miss_said_once(tmp_path, monkeypatch,
     }
     made: list[str] = []
 
-    def get(codec, key):
+    def get(codec, key, kind="test"):
         def make():
             made.append(key)
             return values[codec]
 
-        return cache.entry("test", key, f"the test's {key}", make, codec)
+        return cache.entry(kind, key, f"the test's {key}", make, codec)
 
     for n, codec in enumerate(values):
         refusable = codec is not cache.BYTES  # bytes are any bytes: only the digest can refuse them
@@ -241,11 +243,17 @@ def test_a_damaged_entry_of_each_kind_is_a_miss_said_once(tmp_path, monkeypatch,
             made.clear()
             get(codec, key)
             assert made == [] and capsys.readouterr().err == "", "a whole entry was made again, or said"
-    left = cache.path_of("test", "truncated0", symbols.MESHES)
-    killed = left.with_name(f".{left.stem}.abc123.tmp{cache.SUFFIX}")
+    # a kind's folder this process has not used: temporaries of two other entries, one's writer at work
+    left, busy = (cache.path_of("swept", key, symbols.MESHES) for key in ("left", "busy"))
+    left.parent.mkdir(parents=True)
+    killed, working = (p.with_name(f".{p.stem}.abc123.tmp{cache.SUFFIX}") for p in (left, busy))
     killed.write_bytes(b"half an entry")
-    cache.sweep(left.parent)
-    assert not killed.exists() and stray(tmp_path / "cache") == []
+    working.write_bytes(b"an entry being written")
+    with open(busy.with_suffix(".lock"), "a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        get(symbols.MESHES, "first", "swept")
+        assert not killed.exists(), "a killed writer's temporary was left"
+        assert working.exists(), "the temporary of a writer at work was removed"
 
 
 # --- a full disk ----------------------------------------------------------------------------------------------
