@@ -130,7 +130,7 @@ def write(path: Path | str, data: bytes) -> Path:
 
 
 @contextlib.contextmanager
-def placed(work: Path, final: Path) -> Iterator[None]:
+def _placed(work: Path, final: Path) -> Iterator[None]:
     """Name the refused writes of the block below ``work`` by their place below ``final``.
 
     A writer in a work folder (:func:`batch`) names its file in the work folder;
@@ -244,7 +244,7 @@ def batch(folder: Path | str) -> Iterator[Path]:
             raise errors.write_failed(folder, exc, hint) from None
         raise OSError(f"cannot write to {folder}: {exc.strerror or exc}{hint}") from None
     try:
-        with placed(work, folder):
+        with _placed(work, folder):
             yield work
             if _cancelled.is_set():
                 raise Cancelled(f"stopped before anything in {folder} was replaced")
