@@ -92,6 +92,28 @@ def pytest_collection_modifyitems(config, items):
             item.add_marker(pytest.mark.xdist_group(item.path.stem))
 
 
+CHROMIUM_ARGS = [
+    "--use-angle=swiftshader",  # WebGL2 in software: no GPU here
+    "--enable-unsafe-swiftshader",
+    # the machine's network is closed: no background fetches, updates, sync or QUIC
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--disable-quic",
+    "--no-first-run",
+]
+"""Debian's chromium as the page's tests run it, headless (docs/view.md); as root also ``--no-sandbox``."""
+
+
+@pytest.fixture(scope="session")
+def browser_type_launch_args(browser_type_launch_args):
+    """pytest-playwright's launch of Debian's chromium (``make system`` installs it; Playwright downloads no
+    browser of its own), or of ``$ARMATURE_CHROMIUM``: one browser a worker, for the session."""
+    args = [*CHROMIUM_ARGS, *(["--no-sandbox"] if os.geteuid() == 0 else [])]
+    executable = os.environ.get("ARMATURE_CHROMIUM") or tool("chromium")
+    return {**browser_type_launch_args, "executable_path": executable, "args": args}
+
+
 ARMATURE = [sys.executable, "-m", "armature"]
 REPORTS = Path(os.environ.get("ARMATURE_REPORTS") or ROOT / "reports")
 """Where a failing comparison's report and pictures go (``reports/``, ignored by
@@ -230,16 +252,18 @@ def export_pose(model: str) -> str:
 
 def suite_size(model: str) -> dict[str, float]:
     """The scene parameters ``model``'s module asks the suite's whole-file checks to take
-    (``SUITE_SIZE``, docs/new-model.md), or nothing.
+    (its Model's ``suite_size``, docs/new-model.md), or nothing.
 
     Raises:
         AssertionError: a name that is not a parameter of the model's Scene tab.
     """
     from armature.hierarchy import joints
 
-    size = dict(getattr(models.get(model), "SUITE_SIZE", {}))
+    size = dict(models.get(model).suite_size)
     scene = {p.name for p in joints.parameters(model) if p.tab == joints.SCENE_TAB}
-    assert set(size) <= scene, f"{model}.SUITE_SIZE: {sorted(set(size) - scene)} are not Scene parameters of {model}"
+    assert set(size) <= scene, (
+        f"{model}: Model(suite_size=...): {sorted(set(size) - scene)} are not Scene parameters of {model}"
+    )
     return size
 
 
@@ -285,7 +309,7 @@ def suite_size_line(model: str) -> str:
     size = ", ".join(f"{k} = {v:g}" for k, v in suite_size(model).items())
     return (
         f"{model}: the whole-file checks (exports, admesh, PrusaSlicer, colours, OpenSCAD's own render, glTF and "
-        f"Blender, the animation's frames and $t file) take {size} (SUITE_SIZE, py/armature/models/{model}.py); "
+        f"Blender, the animation's frames and $t file) take {size} (Model(suite_size=...), py/armature/models/{model}.py); "
         "every shipped pose and the random ones are compared at their own size"
     )
 

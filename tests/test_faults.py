@@ -371,6 +371,28 @@ def test_a_full_disk_fails_poses_write_in_one_line(disk, out, references, capsys
     _full_disk_refuses(disk, 0, argv, r"robot_arm\.json", capsys, out)
 
 
+def test_a_full_disk_fails_the_browser_pages_save_in_one_line(disk, out):
+    """The page's save (``armature view``'s server, POST /api/save) into a pose file on a full disk: 507 and
+    the one line, in the page; the pose file as it was."""
+    from armature import paths
+    from armature.view import server, static
+    from test_view_server import new_set, save
+
+    pose_file = out / "robot_arm.json"
+    shutil.copyfile(paths.pose_file("robot_arm"), pose_file)
+    srv = server.start(server.View("robot_arm", static.defaults("robot_arm"), pose_file))
+    try:
+        before = snapshot(out)
+        disk.fill(0)
+        status, answer = save(srv, {"name": "from_page", "values": new_set(theta=10), "replace": False})
+    finally:
+        srv.shutdown()
+        srv.server_close()
+    assert status == 507, answer
+    assert answer["error"] == f"cannot write {pose_file}: no space left on the device"
+    assert snapshot(out) == before
+
+
 # --- killed -----------------------------------------------------------------------------------------------------
 
 

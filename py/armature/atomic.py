@@ -242,7 +242,7 @@ def batch(folder: Path | str) -> Iterator[Path]:
     except OSError as exc:
         if errors.refused_write(exc):
             raise errors.write_failed(folder, exc, hint) from None
-        raise OSError(f"cannot write to {folder}: {exc.strerror or exc}{hint}") from None
+        raise errors.Refused(f"cannot write to {folder}: {exc.strerror or exc}{hint}") from None
     try:
         with _placed(work, folder):
             yield work

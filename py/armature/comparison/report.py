@@ -26,6 +26,7 @@ from pathlib import Path
 from armature import atomic, errors
 from armature.comparison.figures import Figure, PartReport, Report
 from armature.comparison.mismatch import Where, caption, locate, picture, picture_name
+from armature.errors import Refused
 from armature.scad import openscad
 
 
@@ -164,19 +165,19 @@ def check_folder(folder: Path | str) -> Path:
     """Make sure ``folder`` can take a report (made if missing), before any work.
 
     Raises:
-        OSError: it is a file, or cannot be made; one line naming it.
+        Refused: it is a file, or cannot be made; one line naming it.
         WriteFailed: the system refuses to write there (read-only, forbidden).
     """
     folder = Path(folder)
     if folder.exists() and not folder.is_dir():
-        raise OSError(f"report folder {folder}: is a file, not a folder; give another")
+        raise Refused(f"report folder {folder}: is a file, not a folder; give another")
     hint = "; give another or make it writable"
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         if errors.refused_write(exc):
             raise errors.write_failed(folder, exc, hint) from None
-        raise OSError(f"report folder {folder}: cannot be made: {exc.strerror or exc}") from None
+        raise Refused(f"report folder {folder}: cannot be made: {exc.strerror or exc}") from None
     if not os.access(folder, os.W_OK | os.X_OK):
         raise errors.write_failed(folder, PermissionError(errno.EACCES, "not writable"), hint)
     return folder

@@ -5,7 +5,7 @@ A node's geometry depends on its symbol, not on the pose: ``node("left_upper_arm
 node's frame. So each symbol is meshed once and cached:
 
 - on the OpenSCAD side, OpenSCAD renders the symbol's shape module alone, at
-  the origin (``use <model.scad>`` then ``_<symbol>_shape();``, with the
+  the origin (``use <<model>.scad>`` then ``_<symbol>_shape();``, with the
   lib's faceting), on the engine that renders meshes;
 - on the build123d side, OCCT meshes the symbol's solid (the shape of a node
   of that symbol, in its own frame).
@@ -40,6 +40,7 @@ from typing import TYPE_CHECKING, TypeVar
 import numpy as np
 
 from armature import cache, models
+from armature.errors import UnknownName
 from armature.meshes import faceting
 from armature.meshes.posed import Mesh
 from armature.scad import engine_choice, openscad
@@ -103,7 +104,7 @@ def shape_module(model: str, symbol: str) -> str:
     for name in (f"_{symbol}_shape", f"{symbol}_shape"):
         if re.search(rf"^\s*module\s+{name}\s*\(", text, re.M):
             return name
-    raise KeyError(f"{model}: no module _{symbol}_shape() draws the symbol {symbol!r}")
+    raise UnknownName(f"{model}: no module _{symbol}_shape() draws the symbol {symbol!r}")
 
 
 def openscad_key(
@@ -358,7 +359,7 @@ def _mesh_symbol(model: str, symbol: str, root, deflection: tuple[float, float] 
         root = models.get(model).build({p.name: p.default for p in joints.parameters(model)})
     node = next((n for n in root.walk() if n.symbol == symbol and n.drawn), None)
     if node is None:
-        raise KeyError(f"{model}: no node draws the symbol {symbol!r}")
+        raise UnknownName(f"{model}: no node draws the symbol {symbol!r}")
     if deflection is None or deflection == (faceting.TESSELLATION_TOLERANCE, faceting.ANGULAR_TOLERANCE):
         mesh = tessellate(node.shape)  # the comparison's mesh, which lives on the solid
     else:

@@ -48,8 +48,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from armature import atomic, models
+from armature.errors import InvalidValue, UnknownName
 from armature.hierarchy import joints
-from armature.hierarchy.frames import Joint, compose, matrix
+from armature.hierarchy.frames import Joint, axis_matrix, compose, matrix
 from armature.hierarchy.joints import Parameter
 from armature.robots.inertia import MM, Inertial, gimbal_inertial, inertial
 
@@ -63,8 +64,6 @@ DEG = math.pi / 180
 ROOT_LINK = "world"
 """The link at the model's origin."""
 
-DEFAULT_DENSITY = 1240.0
-"""kg/m^3, PLA: the density a model without ``DENSITY`` is made of."""
 DEFAULT_EFFORT = {"revolute": 1.0, "continuous": 1.0, "prismatic": 20.0}
 """The effort limit of a joint of each kind, N m (turns) or N (slides): a standard hobby servo's
 stall torque (about 1 N m), and 20 N for a slide. The models' heaviest load is the robot arm's
@@ -172,7 +171,7 @@ class Robot:
         for link in self.links:
             if link.name == name:
                 return link
-        raise KeyError(f"{self.model}: no link {name!r}")
+        raise UnknownName(f"{self.model}: no link {name!r}")
 
     def joint(self, name: str) -> RobotJoint:
         """The joint called ``name``.
@@ -183,7 +182,7 @@ class Robot:
         for joint in self.joints:
             if joint.name == name:
                 return joint
-        raise KeyError(f"{self.model}: no joint {name!r}")
+        raise UnknownName(f"{self.model}: no joint {name!r}")
 
     def slider_range(self, name: str) -> tuple[float, float]:
         """The Customizer slider ``name``'s range in SI units (radians or metres), low end first."""
@@ -231,26 +230,23 @@ def unit(kind: str) -> float:
 def motion(joint: RobotJoint, value: float) -> np.ndarray:
     """(4, 4) float: the joint's motion at ``value`` (radians or metres) about or along its axis."""
     m = np.eye(4)
-    if joint.kind == "fixed" or value == 0:
+    if joint.kind == "fixed" or joint.axis is None or value == 0:
         return m
-    k = np.asarray(joint.axis, dtype=float)
     if joint.kind == "prismatic":
-        m[:3, 3] = value * k
+        m[:3, 3] = value * np.asarray(joint.axis, dtype=float)
         return m
-    cross = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-    m[:3, :3] = np.eye(3) + math.sin(value) * cross + (1 - math.cos(value)) * cross @ cross
-    return m
+    return axis_matrix(joint.axis, math.degrees(value))
 
 
 def density(model: str) -> float:
-    """The model's ``DENSITY`` (kg/m^3), or :data:`DEFAULT_DENSITY`.
+    """The model's density (kg/m^3, :attr:`armature.models.Model.density`).
 
     Raises:
-        ValueError: not a positive finite number.
+        InvalidValue: not a finite number.
     """
-    value = float(getattr(models.get(model), "DENSITY", DEFAULT_DENSITY))
-    if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"{model}: DENSITY {value!r} must be a positive number of kg/m^3")
+    value = float(models.get(model).density)
+    if not math.isfinite(value):
+        raise InvalidValue(f"{model}: density {value!r} must be a positive number of kg/m^3")
     return value
 
 
@@ -267,7 +263,7 @@ def refuse_scene(model: str, what: str, advice: str = "") -> None:
         KeyError: an unknown model.
     """
     if joints.is_scene(model):
-        raise ValueError(
+        raise InvalidValue(
             f"{model} is a scene (its Customizer has a {joints.SCENE_TAB} tab), many models in one: "
             f"it has no {what} meaning; {advice or f'write the {what} of the model it places'}"
         )
@@ -287,14 +283,13 @@ def view(model: str, what: str = "robot") -> Robot:
     """
     params = {p.name: p for p in joints.parameters(model)}
     refuse_scene(model, what)
-    module = models.get(model)
-    root = module.build({name: p.default for name, p in params.items()})
+    described = models.get(model)
+    root = described.build({name: p.default for name, p in params.items()})
     rho = density(model)
-    efforts: dict[str, float] = getattr(module, "EFFORT", {})
-    velocities: dict[str, float] = getattr(module, "VELOCITY", {})
+    efforts, velocities = described.efforts, described.velocities
     all_joints = {j.name: j for n in root.walk() for j in n.joints}
     if len(all_joints) != sum(len(n.joints) for n in root.walk()):
-        raise ValueError(f"{model}: two joints of one name")
+        raise InvalidValue(f"{model}: two joints of one name")
     shapes: dict[str, Shape] = {}
     links: list[Link] = [Link(ROOT_LINK, None, None, None, None)]
     out_joints: list[RobotJoint] = []
@@ -314,7 +309,7 @@ def view(model: str, what: str = "robot") -> Robot:
         if joint.name != joint.parameter:
             leader = all_joints.get(joint.parameter)
             if leader is None:
-                raise ValueError(
+                raise InvalidValue(
                     f"{model}: joint {joint.name!r} follows {joint.parameter!r}, but no joint has that name"
                 )
             master, multiplier = leader.name, joint.ratio * unit(joint.kind) / unit(leader.kind)
@@ -353,7 +348,7 @@ def view(model: str, what: str = "robot") -> Robot:
         if node.drawn:
             known = shapes.setdefault(node.symbol, node.solid)
             if known is not node.solid:
-                raise ValueError(f"{model}: nodes of symbol {node.symbol!r} have different geometry")
+                raise InvalidValue(f"{model}: nodes of symbol {node.symbol!r} have different geometry")
             links.append(Link(node.name, node.name, node.symbol, node.color, inertial(node.solid, rho)))
         else:
             links.append(Link(node.name, node.name, None, None, gimbal_inertial()))
@@ -364,7 +359,7 @@ def view(model: str, what: str = "robot") -> Robot:
     sliders = tuple(p for p in joints.joints(model))
     for p in sliders:
         if p.name not in all_joints:
-            raise ValueError(f"{model}: the Customizer joint {p.name!r} moves no joint of the tree")
+            raise InvalidValue(f"{model}: the Customizer joint {p.name!r} moves no joint of the tree")
     return Robot(model, rho, tuple(links), tuple(out_joints), shapes, sliders)
 
 
@@ -387,7 +382,7 @@ def write_folder(model: str, out: Path, files: Callable[[Path], None], shapes: d
         ``<out>/<model>``.
 
     Raises:
-        OSError: ``out`` cannot be made (the message names it).
+        Refused: ``out`` cannot be made (a file in its way; the message names it).
         WriteFailed: the system refused a write (a full disk: the file named by
             its place below ``<out>/<model>``); nothing is replaced.
     """
