@@ -100,7 +100,7 @@ def _csg_scales(text: str) -> bool:
 
 
 def symbol_files(model: str, work: Path, root: Node) -> dict[str, dict]:
-    """Each drawn symbol's source for FreeCAD, in ``work``: OpenSCAD's CSG of its
+    """Each drawn symbol's source for FreeCAD, in ``work/symbols/<model>/``: OpenSCAD's CSG of its
     shape module (``use <<model>.scad>`` then ``_<symbol>_shape();``), or where
     that CSG scales (an ellipsoid), the build123d solid as BREP. Both are
     entries of the kit's cache (:mod:`armature.cache`, ``<cache>/fcstd/``, keyed
@@ -118,17 +118,18 @@ def symbol_files(model: str, work: Path, root: Node) -> dict[str, dict]:
     from armature.exports import symbols
 
     out: dict[str, dict] = {}
+    here = work / "symbols" / model  # a folder a model: one FreeCAD run builds the documents of several
     drawn = {n.symbol: n for n in root.walk() if n.drawn}
     for symbol, node in sorted(drawn.items()):
         about = f"symbol {symbol!r} of {model}"
         key = symbols.openscad_key(model, symbol)
-        csg = cache.entry("fcstd", key, f"{about} (FreeCAD's CSG)", partial(_csg, model, symbol, work), cache.BYTES)
+        csg = cache.entry("fcstd", key, f"{about} (FreeCAD's CSG)", partial(_csg, model, symbol, here), cache.BYTES)
         if _csg_scales(csg.decode("utf-8")):
             key = symbols.build123d_key(model, symbol)
-            brep = cache.entry("fcstd", key, f"{about} (FreeCAD's BREP)", partial(_brep, node, work), cache.BYTES)
-            out[symbol] = {"kind": "brep", "path": str(atomic.write(work / f"{symbol}.brep", brep)), "why": BREP_WHY}
+            brep = cache.entry("fcstd", key, f"{about} (FreeCAD's BREP)", partial(_brep, node, here), cache.BYTES)
+            out[symbol] = {"kind": "brep", "path": str(atomic.write(here / f"{symbol}.brep", brep)), "why": BREP_WHY}
         else:
-            out[symbol] = {"kind": "csg", "path": str(atomic.write(work / f"{symbol}.csg", csg)), "why": CSG_WHY}
+            out[symbol] = {"kind": "csg", "path": str(atomic.write(here / f"{symbol}.csg", csg)), "why": CSG_WHY}
     return out
 
 
