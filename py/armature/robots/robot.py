@@ -39,15 +39,12 @@ has no robot view: :func:`view` refuses it with one line.
 from __future__ import annotations
 
 import math
-import xml.etree.ElementTree as ET
-from collections.abc import Callable
 from dataclasses import dataclass
-from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from armature import atomic, models
+from armature import models
 from armature.errors import InvalidValue, UnknownName
 from armature.hierarchy import joints
 from armature.hierarchy.frames import Joint, axis_matrix, compose, matrix
@@ -217,6 +214,13 @@ class Robot:
         return out
 
 
+def box_corners(shape: Shape) -> np.ndarray:
+    """(8, 3) float: the corners of ``shape``'s bounding box, in its own frame and units (mm)."""
+    bb = shape.bounding_box()
+    lo, hi = np.array(tuple(bb.min)), np.array(tuple(bb.max))
+    return np.array([np.where([i & 1, i & 2, i & 4], hi, lo) for i in range(8)])
+
+
 def to_si(value: float, kind: str) -> float:
     """A joint value in the kit's units (degrees, or mm for a slide) in SI (radians, metres)."""
     return value * MM if kind == "prismatic" else math.radians(value)
@@ -235,6 +239,7 @@ def motion(joint: RobotJoint, value: float) -> np.ndarray:
     if joint.kind == "prismatic":
         m[:3, 3] = value * np.asarray(joint.axis, dtype=float)
         return m
+    assert joint.axis is not None, f"{joint.name}: a joint that moves has an axis"
     return axis_matrix(joint.axis, math.degrees(value))
 
 
@@ -361,54 +366,3 @@ def view(model: str, what: str = "robot") -> Robot:
         if p.name not in all_joints:
             raise InvalidValue(f"{model}: the Customizer joint {p.name!r} moves no joint of the tree")
     return Robot(model, rho, tuple(links), tuple(out_joints), shapes, sliders)
-
-
-def write_folder(model: str, out: Path, files: Callable[[Path], None], shapes: dict[str, Shape]) -> Path:
-    """Write ``<out>/<model>/`` all at once: ``meshes/<symbol>.stl`` (metres) and what ``files`` writes.
-
-    The meshes are the kit's build123d meshes of the symbols (:func:`armature.exports.symbols.build123d_symbol`:
-    OCCT's tessellation of the exact solid at the comparison's tolerance, cached).
-
-    The folder is made in a work folder beside its place and put in place
-    when complete (:func:`armature.atomic.batch`); an earlier one is replaced whole.
-
-    Args:
-        model: the model (the folder's name).
-        out: the folder to write into.
-        files: writes the format's own files into the (temporary) folder it is given.
-        shapes: symbol -> the build123d shape of its mesh (the symbols whose meshes are written).
-
-    Returns:
-        ``<out>/<model>``.
-
-    Raises:
-        Refused: ``out`` cannot be made (a file in its way; the message names it).
-        WriteFailed: the system refused a write (a full disk: the file named by
-            its place below ``<out>/<model>``); nothing is replaced.
-    """
-    from armature.exports import symbols
-    from armature.meshes import canonical
-
-    with atomic.batch(out) as work:
-        (work / model / "meshes").mkdir(parents=True)
-        for symbol in shapes:
-            mesh = symbols.build123d_symbol(model, symbol).copy()  # OCCT's mesh of the solid, cached for the run
-            mesh.apply_scale(MM)
-            atomic.write(work / model / "meshes" / f"{symbol}.stl", canonical.stl_bytes(mesh.export(file_type="stl")))
-        files(work / model)
-    return out / model
-
-
-def write_document(model: str, xml: ET.Element, shapes: dict[str, Shape], out: Path, suffix: str) -> Path:
-    """Write ``<out>/<model>/<model><suffix>`` (the URDF's or the MJCF's XML) and its meshes, all at once
-    (:func:`write_folder`).
-
-    Returns:
-        The XML file.
-    """
-
-    def files(work: Path) -> None:
-        ET.indent(xml)
-        atomic.write(work / f"{model}{suffix}", ET.tostring(xml, encoding="utf-8", xml_declaration=True) + b"\n")
-
-    return write_folder(model, out, files, shapes) / f"{model}{suffix}"
