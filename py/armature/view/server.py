@@ -22,7 +22,9 @@ checked in this order, and each check has a test that fails without it
 5. **One file written**: a save writes the model's pose file (fixed when
    the server starts: ``poses/<model>.json`` or ``--poses FILE``) and
    nothing else, atomically; a refused one answers 400 or 409 with
-   ``{"error": one line}`` and leaves the file as it was.
+   ``{"error": one line}`` and leaves the file as it was, and so does a
+   write the system refuses (a full disk: 507, ``cannot write F: no space
+   left on the device``).
 """
 
 from __future__ import annotations
@@ -37,7 +39,7 @@ from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path, PurePosixPath
 from typing import Any
 
-from armature.errors import Failed, Refused
+from armature.errors import Failed, Refused, WriteFailed
 from armature.hierarchy import poses
 from armature.view import assets, description, saving
 
@@ -212,6 +214,11 @@ class Handler(BaseHTTPRequestHandler):
             return self.refuse(HTTPStatus.CONFLICT, str(exc))
         except (poses.PoseError, Refused, ValueError) as exc:
             return self.refuse(HTTPStatus.BAD_REQUEST, str(exc))
+        except Failed as exc:  # the machine refused the write (a full disk): its one line, the file as it was
+            status = (
+                HTTPStatus.INSUFFICIENT_STORAGE if isinstance(exc, WriteFailed) else HTTPStatus.INTERNAL_SERVER_ERROR
+            )
+            return self.refuse(status, str(exc))
         done["file"] = assets.shown_path(view.poses_file)
         self.answer(200, json.dumps(done).encode("utf-8"), assets.MEDIA[".json"])
 
