@@ -72,23 +72,26 @@ def test_freecad_opens_every_document_without_an_error_line(documents):
     assert fcstd.error_lines(documents["log"]) == []
 
 
-def _labels(reported, kind):
-    return [o["label"] for o in reported["objects"] if o["type"] == kind]
+FRAMES = ("App::Part", "App::LinkGroup")
+"""The frames of a document: the model's App::Part, an App::LinkGroup per node and extra frame."""
 
 
 @pytest.mark.parametrize("model", MODELS)
-def test_every_node_is_an_app_part_labelled_with_its_name_nested_as_the_tree(documents, model):
+def test_every_node_is_a_frame_of_its_own_labelled_with_its_name_nested_as_the_tree(documents, model):
     for path, reported in documents["docs"][model]:
         pose_name = reported["enum"][0]
         root = models.get(model).build(poses.resolve(model, pose_name))
-        parts = {o["label"]: o for o in reported["objects"] if o["type"] == "App::Part"}
-        assert len(parts) == len(_labels(reported, "App::Part")), f"{path.name}: two parts share a label"
+        labels = [o["label"] for o in reported["objects"] if o["type"] in FRAMES]
+        parts = {o["label"]: o for o in reported["objects"] if o["type"] in FRAMES}
+        assert len(parts) == len(labels), f"{path.name}: two frames share a label"
         outer = [o for o in parts.values() if o["parent"] is None]
         names = {n.name for n in root.walk()}
         label = fcstd_plan.plan(model, reported["enum"]).as_dict()["label"]  # the plan's (below): FreeCAD's is it
         assert [o["label"] for o in outer] == [label], f"{path.name}: the outermost part is not {label}"
+        apps = [o["label"] for o in reported["objects"] if o["type"] == "App::Part"]
+        assert apps == [label], f"{path.name}: App::Parts {apps}: each brings an App::Origin of six"
         for node in root.walk():
-            assert node.name in parts, f"{path.name}: no App::Part labelled {node.name}"
+            assert node.name in parts, f"{path.name}: no frame labelled {node.name}"
             up = parts[node.name]["parent"]  # through the node's extra frames (<node>__<joint>) to its parent node
             while up is not None and up not in names:
                 up = parts[up]["parent"]

@@ -133,7 +133,7 @@ def _cache(key: str) -> Path:
 
 
 @contextlib.contextmanager
-def _making(path: Path) -> Iterator[None]:
+def making(path: Path) -> Iterator[None]:
     """Hold the lock of the cached mesh ``path`` while it is made: another
     process or thread making the same mesh waits, then reads the first one's
     (the suite's two workers asked for the same symbols at the same moment
@@ -198,7 +198,7 @@ def openscad_symbol(
     cached = _load(path)
     if cached is not None:
         return cached
-    with _making(path):
+    with making(path):
         cached = _load(path)
         return cached if cached is not None else _render_symbol(model, symbol, overrides, path)
 
@@ -349,7 +349,7 @@ def build123d_symbol(
     cached = _load(path)
     if cached is not None:
         return cached
-    with _making(path):
+    with making(path):
         cached = _load(path)
         return cached if cached is not None else _mesh_symbol(model, symbol, root, deflection, path)
 
@@ -433,7 +433,7 @@ def kept(what: tuple[str, ...], make: Callable[[], T]) -> T:
     hit = _load_kept(path)
     if hit is not None:
         return hit
-    with _making(path):
+    with making(path):
         hit = _load_kept(path)
         if hit is None:
             hit = make()

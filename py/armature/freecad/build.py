@@ -126,6 +126,11 @@ def _symbol(doc, sym, group):
     return obj
 
 
+CONTAINER = "App::LinkGroup"
+"""What holds a node's frame: a placement composed with its elements' (``M_world = M_parent * M_local``), and
+no ``App::Origin`` (an ``App::Part`` brings one of six features, each named by FreeCAD's search for a unique
+name: a build quadratic in the parts). A node's symbol is an element of its frame, as its children are."""
+
 ROOT = "Model"
 """The Name of the outermost App::Part (its Label is the model's): not the
 model's name, which is also the document's, and ``robot_arm.Pose`` in an
@@ -147,8 +152,14 @@ def main():
 
 
 def build(job):
-    """Build and save one document; returns what it made (counts, seconds)."""
-    started = time.time()
+    """Build and save one document; returns what it made (counts, seconds a phase)."""
+    clock = [time.time()]
+    seconds = {}
+
+    def phase(name):
+        clock.append(time.time())
+        seconds[name] = clock[-1] - clock[-2]
+
     model = job["model"]
     doc = App.newDocument(job["document"])
     nodes = job["nodes"]
@@ -157,48 +168,54 @@ def build(job):
     root = doc.addObject("App::Part", ROOT)
     root.Label = job["label"]  # plan.outer_label
     aliases = _sheets(doc, job, root)
+    phase("sheets")
+    # The symbols first, while the document is small: importCSG names its features by FreeCAD's search for
+    # a unique name, which reads every object's.
+    group = doc.addObject("App::DocumentObjectGroup", "Symbols")
+    group.Label = "Symbols"
+    symbols = {s["name"]: _symbol(doc, s, group) for s in job["symbols"]}
+    phase("symbols")
     renamed = {name: alias for name, alias in aliases.items() if alias != name}
     pattern = re.compile(r"\bPose\.(" + "|".join(map(re.escape, renamed)) + r")\b") if renamed else None
-    parts = {None: root}
-    for i, node in enumerate(nodes):  # the parts first, so that they get their labels before any symbol's
-        parent = parts[node["parent"]]
+    frames = {None: root}
+    held = {ROOT: []}  # a container's Name -> what it holds, set once at the end (each set walks the list)
+    for i, node in enumerate(nodes):
+        parent = frames[node["parent"]]
         for frame in node["frames"]:
             if i == 0 and merged:
                 part = root
             else:
-                part = doc.addObject("App::Part", frame["label"])
+                part = doc.addObject(CONTAINER, frame["label"])  # the kit's name: unique, FreeCAD searches none
                 part.Label = frame["label"]
-                parent.addObject(part)
+                held[parent.Name].append(part)
+                held[part.Name] = []
             part.Placement = _placement(frame)
             for path, expr in frame["expressions"].items():
                 if pattern is not None:
                     expr = pattern.sub(lambda m: "Pose." + renamed[m.group(1)], expr)
                 part.setExpression(path, expr)
             parent = part
-        parts[node["name"]] = parent
-    group = doc.addObject("App::DocumentObjectGroup", "Symbols")
-    group.Label = "Symbols"
-    symbols = {s["name"]: _symbol(doc, s, group) for s in job["symbols"]}
-    links = 0
-    for node in nodes:
-        if node["symbol"] is not None:
-            link = doc.addObject("App::Link", f"{node['name']}_link")
-            link.Label = f"{node['name']}_link"
-            link.LinkedObject = symbols[node["symbol"]]
-            parts[node["name"]].addObject(link)
-            links += 1
-    built = time.time()
+        frames[node["name"]] = parent
+        if node["symbol"] is not None:  # the node shows its symbol: one more element of its own frame
+            held[parent.Name].append(symbols[node["symbol"]])
+    phase("nodes")
+    root.addObjects(held.pop(ROOT))
+    for name, elements in held.items():
+        if elements:
+            doc.getObject(name).ElementList = elements
+    phase("elements")
     doc.recompute()
+    phase("recompute")
     doc.saveAs(job["out"])
-    shown = [o.Name for o in doc.Objects if o.TypeId in ("App::Part", "App::Link")]
+    phase("save")
+    shown = [o.Name for o in doc.Objects if o.TypeId in ("App::Part", CONTAINER)]
     result = {
         "aliases": aliases,
         "shown": shown,
         "symbols": {name: obj.Name for name, obj in symbols.items()},
         "objects": len(doc.Objects),
-        "links": links,
-        "build_s": built - started,
-        "save_s": time.time() - built,
+        "drawn": sum(1 for node in nodes if node["symbol"] is not None),
+        "seconds": seconds,
     }
     App.closeDocument(doc.Name)
     return result

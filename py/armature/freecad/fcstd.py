@@ -117,18 +117,20 @@ def symbol_files(model: str, work: Path, root: Node) -> dict[str, dict]:
     cache.mkdir(parents=True, exist_ok=True)
     for symbol, node in sorted(drawn.items()):
         csg_path = cache / f"{symbols.openscad_key(model, symbol)}.csg"
-        if not csg_path.is_file():
-            module = symbols.shape_module(model, symbol)
-            scad = work / f"{symbol}.scad"
-            scad.write_text(f"use <{models.scad(model).resolve()}>\n{module}();\n", encoding="utf-8")
-            openscad.run(scad, csg_path)  # atomic: a cached CSG is whole
+        with symbols.making(csg_path):  # another process making it waits, then reads it
+            if not csg_path.is_file():
+                module = symbols.shape_module(model, symbol)
+                scad = work / f"{symbol}.scad"
+                scad.write_text(f"use <{models.scad(model).resolve()}>\n{module}();\n", encoding="utf-8")
+                openscad.run(scad, csg_path)  # atomic: a cached CSG is whole
         if _csg_scales(csg_path.read_text(encoding="utf-8")):
             brep = cache / f"{symbols.build123d_key(model, symbol)}.brep"
-            if not brep.is_file():
-                from OCP.BRepTools import BRepTools
+            with symbols.making(brep):
+                if not brep.is_file():
+                    from OCP.BRepTools import BRepTools
 
-                with atomic.target(brep) as tmp:
-                    BRepTools.Write_s(node.solid.wrapped, str(tmp))
+                    with atomic.target(brep) as tmp:
+                        BRepTools.Write_s(node.solid.wrapped, str(tmp))
             out[symbol] = {"kind": "brep", "path": str(brep), "why": BREP_WHY}
         else:
             out[symbol] = {"kind": "csg", "path": str(csg_path), "why": CSG_WHY}
@@ -366,8 +368,8 @@ def probe(documents: list[dict], timeout: float | None = None) -> tuple[dict, st
         result, log = run_freecad("probe.py", {"documents": documents}, Path(tmp), timeout)
     for doc in result.values():
         for pose in doc["poses"].values():
-            for kind in ("world", "links"):
-                pose[kind] = {k: np.asarray(v, dtype=float) for k, v in pose[kind].items()}
+            pose["world"] = {k: np.asarray(v, dtype=float) for k, v in pose["world"].items()}
+            pose["shown"] = [np.asarray(v, dtype=float) for v in pose["shown"]]
     return result, log
 
 

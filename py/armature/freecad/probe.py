@@ -1,12 +1,14 @@
 """Run by FreeCAD's own Python (``freecadcmd probe.py``), not by the kit's.
 
 Opens FCStd documents as a FreeCAD user would and reports what FreeCAD
-computes: for each document its objects (type, label), the model part's
-``Pose`` enumeration, and for each pose asked for, after ``root.Pose = pose``
-and a recompute, the global placement of every ``App::Part`` (a (4, 4)
-matrix, FreeCAD's own nesting and expressions) and of every ``App::Link``
-(its part's times its own: where it shows its symbol);
-with ``breps``, each symbol's shape written once as BREP (its own frame).
+computes: for each document its objects (type, label, the frame that holds
+it), the model part's ``Pose`` enumeration, which frame shows which symbol
+(``shows``: [frame label, symbol label]), and for each pose asked for, after
+``root.Pose = pose`` and a recompute, the global placement of every frame
+(the model's ``App::Part`` and every ``App::LinkGroup``: a (4, 4) matrix,
+FreeCAD's own nesting and expressions, ``getSubObject``) and where each
+shown symbol stands (``shown``, in the order of ``shows``); with ``breps``,
+each symbol's shape written once as BREP (its own frame).
 
 Environment: ``ARMATURE_FCSTD_JOB`` a JSON job ``{"documents": [{"path": ...,
 "model": ..., "poses": [...] or null (every pose), "breps": folder or null,
@@ -28,10 +30,42 @@ def _matrix(placement):
     return [list(m.A[4 * i : 4 * i + 4]) for i in range(4)]
 
 
-def _link_placement(link):
-    """Where a link shows its object: its part's global placement times its own."""
-    parent = link.getParentGeoFeatureGroup()
-    return parent.getGlobalPlacement().multiply(link.Placement) if parent is not None else link.Placement
+CONTAINERS = ("App::Part", "App::LinkGroup")
+"""The objects that hold a node's frame: the model's App::Part, the nodes' App::LinkGroups (build.CONTAINER)."""
+
+
+def _elements(obj):
+    if obj.TypeId == "App::Part":
+        return list(obj.Group)
+    if obj.TypeId == "App::LinkGroup":
+        return list(obj.ElementList)
+    return []
+
+
+def _tree(root, symbols):
+    """The frames below the root, depth first: (container, its sub-name below the root, its parent's Label),
+    and the symbols they show: (container, the symbol, the symbol's sub-name)."""
+    frames, shows = [], []
+    stack = [(root, "", None)]
+    while stack:
+        obj, sub, parent = stack.pop()
+        if obj is not root:
+            frames.append((obj, sub, parent))
+        for element in reversed(_elements(obj)):
+            path = sub + element.Name + "."
+            if element.Name in symbols:
+                shows.append((obj, element, path))
+            elif element.TypeId in CONTAINERS:
+                stack.append((element, path, obj.Label))
+    return frames, shows
+
+
+def _world(root, sub):
+    """Where FreeCAD puts what ``sub`` names below the root: its placement composed with every container's
+    above it, the root's own included (``getSubObject``: FreeCAD's composition, no kit code)."""
+    if not sub:
+        return root.getGlobalPlacement()
+    return root.getSubObject(sub, 3)
 
 
 def _document(spec):
@@ -39,30 +73,25 @@ def _document(spec):
     doc = App.openDocument(spec["path"])
     opened = time.time() - started
     root = doc.getObject("Model")  # the outermost part (build.ROOT), labelled with the model
+    group = doc.getObject("Symbols")
+    symbols = {o.Name for o in group.Group} if group is not None else set()
+    frames, shows = _tree(root, symbols) if root is not None else ([], [])
+    parent_of = {obj.Name: parent for obj, _, parent in frames}
     objects = [
-        {
-            "name": o.Name,
-            "type": o.TypeId,
-            "label": o.Label,
-            "parent": (o.getParentGeoFeatureGroup().Label if o.getParentGeoFeatureGroup() else None),
-        }
-        for o in doc.Objects
+        {"name": o.Name, "type": o.TypeId, "label": o.Label, "parent": parent_of.get(o.Name)} for o in doc.Objects
     ]
     out: dict[str, Any] = {"objects": objects, "open_s": opened, "poses": {}}
     if root is None or not hasattr(root, "Pose"):
         return out
     out["enum"] = list(root.getEnumerationsOfProperty("Pose"))
+    out["shows"] = [[o.Label, symbol.Label] for o, symbol, _ in shows]
     if spec.get("set"):
         sheet = doc.getObject("Pose")
         for cell, content in spec["set"].items():
             sheet.set(cell, content)
         doc.recompute()
         doc.save()
-    parts = [o for o in doc.Objects if o.TypeId == "App::Part"]
-    links = [o for o in doc.Objects if o.TypeId == "App::Link"]
-    for o in objects:
-        linked = doc.getObject(o["name"]).LinkedObject if o["type"] == "App::Link" else None
-        o["linked"] = linked.Label if linked is not None else None
+    placed = [(root, "")] + [(o, sub) for o, sub, _ in frames]
     wanted = spec.get("poses")
     started = time.time()
     for pose in out["enum"] if wanted is None else wanted:
@@ -70,12 +99,11 @@ def _document(spec):
         doc.recompute()
         out["poses"][pose] = {
             "chosen": root.Pose,
-            "world": {o.Label: _matrix(o.getGlobalPlacement()) for o in parts},
-            "links": {o.Label: _matrix(_link_placement(o)) for o in links},
+            "world": {o.Label: _matrix(_world(root, sub)) for o, sub in placed},
+            "shown": [_matrix(_world(root, sub)) for _, _, sub in shows],
         }
     out["poses_s"] = time.time() - started
     if spec.get("breps"):
-        group = doc.getObject("Symbols")
         out["breps"] = {}
         for sym in group.Group if group is not None else []:
             path = os.path.join(spec["breps"], f"{sym.Label}.brep")

@@ -113,7 +113,6 @@ def pose_report(model: str, pose_name: str, reported: dict, pose: Mapping[str, f
 
     seen = reported["poses"][pose_name]
     frames = csg.node_frames(model, pose)
-    linked = {o["label"]: o["linked"] for o in reported["objects"] if o["type"] == "App::Link"}
     breps = reported["breps"]
     parts = []
     by_symbol: dict[str, tuple[PartReport, np.ndarray]] = {}  # a symbol's figures and vertices, once a pose
@@ -124,9 +123,8 @@ def pose_report(model: str, pose_name: str, reported: dict, pose: Mapping[str, f
             by_symbol[symbol] = (symbol_report(model, symbol, brep), vertices)
         return by_symbol[symbol]
 
-    for link, target in linked.items():
-        node = link.removesuffix("_link")
-        symbol = (target or "").removesuffix("_shape")
+    for (node, target), world in zip(reported["shows"], seen["shown"]):
+        symbol = target.removesuffix("_shape")
         figures: list = []
         frame = frames.get(node)
         if target not in breps or frame is None or frame.symbol != symbol:
@@ -138,7 +136,6 @@ def pose_report(model: str, pose_name: str, reported: dict, pose: Mapping[str, f
             parts.append(_failed(node, why))
             continue
         sym, vertices = of_symbol(symbol, breps[target]["path"])
-        world = seen["links"][link]
         for f in sym.figures:
             where = None if f.where is None else point(world[:3, :3] @ f.where + world[:3, 3])
             figures.append(Figure(f.name, f.value, f.tolerance, where, f.kind))
