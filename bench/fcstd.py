@@ -1,24 +1,34 @@
-"""FreeCAD's two ways in: the parametric FCStd beside the STEP. Prints a table, never asserts.
+"""FreeCAD's two ways in, at every size: the parametric FCStd beside the STEP. Prints a table, never asserts.
 
-    python bench/fcstd.py [--models robot_arm car ...] [--stadium] [--step-stadium]
+    python bench/fcstd.py [--big] [--models robot_arm car ...] [--repeat 3] [--no-step] [--step-big]
 
-Per model (every document of a scene: one per count, the crowd's stadium
-its own row):
+Rows, each a document of one count (the bench's own pose file, ``count`` and
+``floors`` x ``rooms_per_floor`` set, the other values as the shipped poses'):
 
-- ``FCStd write``: ``armature freecad`` (the plan, the symbols' CSG/BREP from
-  the kit's cache as after any first run, and one freecadcmd building and
-  saving the document);
-- ``FCStd open``: ``App.openDocument`` in freecadcmd, then ``recompute`` (FreeCAD's own clock);
-- ``pose``: choosing one pose of its Pose list and recomputing, on average;
-- ``STEP write``: ``write_step`` of the document's first pose (build123d, OCCT);
-- ``STEP open``: FreeCAD's STEP importer (``Import.insert``, "Enable STEP
-  Compound merge" off, as docs/freecad-document.md and test_step ask), then ``recompute``.
+- the crowd at 10 and 100 figures, with ``--big`` 1000 too (the ``stadium``
+  pose: count 1000, phase 480);
+- the hotel at 200 rooms (its shipped 10 x 20), with ``--big`` 600 (20 x 30:
+  the largest its Customizer sliders allow; 800 would need 40 rooms a floor);
+- with ``--models``, those models' shipped documents (one per count of a scene).
 
-The stadium's STEP (1000 figures) took 6 min 16 s and 9.4 GB to write and
-was still being imported after 20 minutes (2026-12-16, tests/test_step.py):
-it is run only with ``--step-stadium``; its FCStd only with ``--stadium``
-(28 minutes to build, 12.8 s to open, 2026-12-17: App::Origin's unique
-names are quadratic in the parts, docs/freecad-document.md).
+Columns:
+
+- ``write``: ``armature freecad`` (the plan, the symbols' CSG and BREP from the
+  kit's cache as after any first run, one freecadcmd building and saving the
+  document, the view data), the best of ``--repeat`` runs (one for a big row);
+- ``open``: ``App.openDocument`` in freecadcmd; ``pose``: choosing one row of
+  ``Pose`` and recomputing (FreeCAD's own clock, the mean over the document's poses);
+- ``objects``, ``MB`` (the FCStd), ``XML`` (its ``Document.xml`` inflated, MB);
+- ``s/inst``: the time per instance (figure, room), ``(write - write of the
+  one-instance document) / (instances - 1)``: flat from 10 to 1000 is a linear build;
+- ``off``: the farthest any node's global placement in FreeCAD (every node
+  of every instance, every pose of the document) lies from the tree's world
+  matrix (mm, or a rotation entry);
+- ``STEP write``: ``write_step`` of the document's first pose; ``open``:
+  FreeCAD's STEP importer (``Import.insert``, "Enable STEP Compound merge"
+  off), stopped after ``--step-timeout`` seconds (``>N``); ``MB``. The big
+  rows' STEP only with ``--step-big`` (the stadium's took 6 min 16 s and
+  9.4 GB to write, docs/freecad.md).
 """
 
 from __future__ import annotations
@@ -29,119 +39,168 @@ import subprocess
 import sys
 import tempfile
 import time
+import zipfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "py"))
 
-_OPEN = r"""
+SIZES = {
+    "crowd": {1: {"count": 1}, 10: {"count": 10}, 100: {"count": 100}, 1000: {"count": 1000}},
+    "hotel": {
+        1: {"floors": 1, "rooms_per_floor": 1},
+        200: {"floors": 10, "rooms_per_floor": 20},
+        600: {"floors": 20, "rooms_per_floor": 30},
+    },
+}
+"""Model -> instances -> the pose values that make them (the rest: the shipped pose's)."""
+SHIPPED = {"crowd": "stadium", "hotel": "opening"}
+BIG = {"crowd": 1000, "hotel": 600}
+UNIT = {"crowd": "figures", "hotel": "rooms"}
+
+_STEP_OPEN = r"""
 import json, os, sys, time
 import FreeCAD as App
-job = json.load(open(os.environ["BENCH_JOB"]))
-out = {}
-for path in job:
-    t = time.time()
-    if path.endswith(".FCStd"):
-        doc = App.openDocument(path)
-    else:
-        import Import
-        App.ParamGet("User parameter:BaseApp/Preferences/Mod/Import/hSTEP").SetBool("ReadShapeCompoundMode", False)
-        doc = App.newDocument("step")
-        Import.insert(path, doc.Name)
-    doc.recompute()
-    opened = time.time() - t
-    root = doc.getObject("Model")
-    poses = list(root.getEnumerationsOfProperty("Pose")) if root is not None and hasattr(root, "Pose") else []
-    t = time.time()
-    for p in poses:
-        root.Pose = p
-        doc.recompute()
-    out[path] = {"open": opened, "pose": (time.time() - t) / len(poses) if poses else None,
-                 "objects": len(doc.Objects)}
-    App.closeDocument(doc.Name)
-json.dump(out, open(os.environ["BENCH_OUT"], "w"))
+import Import
+App.ParamGet("User parameter:BaseApp/Preferences/Mod/Import/hSTEP").SetBool("ReadShapeCompoundMode", False)
+t = time.time()
+doc = App.newDocument("step")
+Import.insert(os.environ["BENCH_STEP"], doc.Name)
+doc.recompute()
+json.dump({"open": time.time() - t, "objects": len(doc.Objects)}, open(os.environ["BENCH_OUT"], "w"))
 sys.stdout.flush()
 os._exit(0)
 """
 
 
-def _open(paths: list[Path], work: Path) -> dict:
+def _step_open(step: Path, work: Path, timeout: float) -> float | str:
     from armature.freecad import fcstd
 
-    script, job, out = work / "open.py", work / "open.json", work / "opened.json"
-    script.write_text(_OPEN)
-    job.write_text(json.dumps([str(p) for p in paths]))
-    env = {**fcstd.freecad_env(work / "home"), "BENCH_JOB": str(job), "BENCH_OUT": str(out)}
-    subprocess.run(
-        [fcstd.freecadcmd(), str(script)], env=env, cwd=work, capture_output=True, check=True, stdin=subprocess.DEVNULL
-    )
-    return json.loads(out.read_text())
+    script, out = work / "step_open.py", work / "step_open.json"
+    script.write_text(_STEP_OPEN)
+    env = {**fcstd.freecad_env(work / "home"), "BENCH_STEP": str(step), "BENCH_OUT": str(out)}
+    try:
+        subprocess.run(
+            [fcstd.freecadcmd(), str(script)],
+            env=env,
+            cwd=work,
+            capture_output=True,
+            check=True,
+            stdin=subprocess.DEVNULL,
+            timeout=timeout,
+        )
+    except subprocess.TimeoutExpired:
+        return f">{timeout:g}"
+    return float(json.loads(out.read_text())["open"])
+
+
+def _pose_file(work: Path, model: str) -> Path:
+    from armature.hierarchy import poses
+
+    base = poses.resolve(model, SHIPPED[model])
+    sets = {f"n{n}": {k: str(v) for k, v in {**base, **values}.items()} for n, values in SIZES[model].items()}
+    path = work / f"{model}.json"
+    path.write_text(json.dumps({"fileFormatVersion": "1", "parameterSets": sets}, indent=1))
+    return path
+
+
+def _write(model: str, work: Path, poses_file: Path | None, count: int | None, repeat: int) -> tuple[Path, float]:
+    from armature.freecad import fcstd
+
+    best = float("inf")
+    for _ in range(repeat):
+        t = time.perf_counter()
+        (doc,) = fcstd.write(model, work, poses_file, counts=None if count is None else [count])
+        best = min(best, time.perf_counter() - t)
+    return doc, best
+
+
+def _row(label, model, count, names, work, poses_file, args, big) -> dict:
+    from armature import models
+    from armature.formats.step import write_step
+    from armature.freecad import fcstd
+    from armature.hierarchy import poses
+
+    doc, wrote = _write(model, work, poses_file, count, 1 if big else args.repeat)
+    reported, _ = fcstd.probe([{"path": str(doc), "model": model, "poses": None}])
+    seen = reported[str(doc)]
+    offsets = fcstd.placement_offsets(model, seen, poses_file)
+    with zipfile.ZipFile(doc) as z:
+        xml = z.getinfo("Document.xml").file_size
+    row = {
+        "label": label,
+        "write": wrote,
+        "open": seen["open_s"],
+        "pose": sum(p["recompute_s"] for p in seen["poses"].values()) / len(seen["poses"]),
+        "objects": len(seen["objects"]),
+        "mb": doc.stat().st_size / 1e6,
+        "xml": xml / 1e6,
+        "off": max(offsets.values()),
+        "nodes": len(offsets),
+    }
+    if args.step and (not big or args.step_big):
+        step = work / f"{doc.stem}.step"
+        t = time.perf_counter()
+        write_step(models.get(model).build(poses.resolve(model, names[0], poses_file)), step)
+        row["step_write"] = time.perf_counter() - t
+        row["step_mb"] = step.stat().st_size / 1e6
+        row["step_open"] = _step_open(step, work, args.step_timeout)
+    return row
 
 
 def main() -> None:
-    from armature import models
-    from armature.formats.step import write_step
     from armature.freecad import fcstd, plan
-    from armature.hierarchy import joints, poses
+    from armature.hierarchy import joints
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--models", nargs="*", default=list(models.names()))
-    parser.add_argument(
-        "--stadium",
-        action="store_true",
-        help="the crowd's 1000-figure document too (28 minutes to build: docs/freecad-document.md)",
-    )
-    parser.add_argument("--step-stadium", action="store_true", help="write and open the stadium's STEP too (hours)")
+    parser.add_argument("--big", action="store_true", help="the crowd's 1000 figures and the hotel's 600 rooms too")
+    parser.add_argument("--models", nargs="*", default=[], help="these models' shipped documents too")
+    parser.add_argument("--repeat", type=int, default=3, help="writes of a small row; its best is shown")
+    parser.add_argument("--no-step", dest="step", action="store_false", help="no STEP columns")
+    parser.add_argument("--step-big", action="store_true", help="the big rows' STEP too (minutes, gigabytes)")
+    parser.add_argument("--step-timeout", type=float, default=600.0, help="seconds FreeCAD may read a STEP")
     args = parser.parse_args()
-    import build123d  # noqa: F401  (its 2 to 4 s of import are no STEP's)
+    import build123d  # noqa: F401  (its 2 to 4 s of import are no document's)
 
-    rows = []
+    rows: list[dict] = []
+    per: dict[str, dict[int, float]] = {}
     with tempfile.TemporaryDirectory(prefix="bench-fcstd-") as tmp:
         work = Path(tmp)
-        for model in args.models:
-            first = next(iter(plan.layouts(model).values()))[0]  # warm: the symbols' CSG, BREP and solids made
-            fcstd.write(model, work / "warm", counts=[min(plan.layouts(model))] if joints.is_scene(model) else None)
-            write_step(models.get(model).build(poses.resolve(model, first)), work / "warm" / "warm.step")
-            for count, names in plan.layouts(model).items():
-                if count == 1000 and not args.stadium:
+        for model, sizes in SIZES.items():
+            poses_file = _pose_file(work, model)
+            fcstd.write(model, work / "warm", poses_file, counts=[1])  # the symbols' CSG, BREP and solids made
+            for n in sizes:
+                if n == BIG[model] and not args.big:
                     continue
+                big = n == BIG[model]
+                if n == 1:
+                    per.setdefault(model, {})[1] = _write(model, work, poses_file, 1, args.repeat)[1]
+                    continue
+                row = _row(f"{model}, {n} {UNIT[model]}", model, n, [f"n{n}"], work, poses_file, args, big)
+                row["per"] = (row["write"] - per[model][1]) / (n - 1)
+                rows.append(row)
+                print(f"... {row['label']} done", file=sys.stderr, flush=True)
+        for model in args.models:
+            fcstd.write(model, work / "warm", counts=[min(plan.layouts(model))] if joints.is_scene(model) else None)
+            for count, names in plan.layouts(model).items():
                 label = model if count is None else f"{model} count {count} ({', '.join(names)})"
-                t = time.perf_counter()
-                (doc,) = fcstd.write(model, work, counts=None if count is None else [count])
-                fc_write = time.perf_counter() - t
-                step = work / f"{doc.stem}.step"
-                big = count == 1000 and not args.step_stadium
-                st_write = None
-                if not big:
-                    t = time.perf_counter()
-                    write_step(models.get(model).build(poses.resolve(model, names[0])), step)
-                    st_write = time.perf_counter() - t
-                opened = _open([doc] + ([] if big else [step]), work)
-                rows.append(
-                    (
-                        label,
-                        fc_write,
-                        opened[str(doc)],
-                        doc.stat().st_size,
-                        st_write,
-                        None if big else opened[str(step)],
-                        None if big else step.stat().st_size,
-                    )
-                )
+                rows.append(_row(label, model, count, names, work, None, args, count is not None and count >= 600))
                 print(f"... {label} done", file=sys.stderr, flush=True)
+
+    def s(v: float | str | None, fmt: str = ".2f") -> str:
+        return "-" if v is None else v if isinstance(v, str) else f"{v:{fmt}}"
+
     print(
-        f"{'document':<52}{'FCStd write':>12}{'open':>8}{'pose':>8}{'MB':>7}{'objects':>9}"
-        f"{'STEP write':>12}{'open':>8}{'MB':>7}"
+        f"{'document':<44}{'write':>8}{'open':>7}{'pose':>7}{'objects':>9}{'MB':>7}{'XML':>7}{'s/inst':>8}"
+        f"{'off':>9}{'STEP write':>12}{'open':>8}{'MB':>7}"
     )
-    for label, fw, fo, fsize, sw, so, ssize in rows:
-
-        def s(v: float | None) -> str:
-            return "-" if v is None else f"{v:.2f}"
-
+    for r in rows:
         print(
-            f"{label:<52}{fw:>12.2f}{fo['open']:>8.2f}{s(fo['pose']):>8}{fsize / 1e6:>7.2f}{fo['objects']:>9}"
-            f"{s(sw):>12}{s(so['open'] if so else None):>8}{'-' if ssize is None else f'{ssize / 1e6:.2f}':>7}"
+            f"{r['label']:<44}{r['write']:>8.2f}{r['open']:>7.2f}{r['pose']:>7.2f}{r['objects']:>9}{r['mb']:>7.2f}"
+            f"{r['xml']:>7.1f}{s(r.get('per'), '.4f'):>8}{r['off']:>9.1e}{s(r.get('step_write')):>12}"
+            f"{s(r.get('step_open')):>8}{s(r.get('step_mb')):>7}"
         )
+    print("(off: over every node of every instance in every pose of the document; s/inst: beyond the first)")
 
 
 if __name__ == "__main__":

@@ -38,6 +38,7 @@ its own (:func:`_crowd_driver`).
 from __future__ import annotations
 
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -373,41 +374,56 @@ def probe(documents: list[dict], timeout: float | None = None) -> tuple[dict, st
     return result, log
 
 
+def placement_offsets(
+    model: str,
+    reported: dict,
+    poses_file: Path | str | None = None,
+    table: Mapping[str, Mapping[str, float]] | None = None,
+) -> dict[tuple[str, str], float]:
+    """How far FreeCAD's global placement of every node lies from the tree's world matrix.
+
+    Args:
+        model: the model.
+        reported: one document of :func:`probe` (its poses recomputed).
+        poses_file: the poses' file; default ``poses/<model>.json``.
+        table: pose name -> its values, instead of the file's (a sheet edited in FreeCAD).
+
+    Returns:
+        (pose, node) -> the largest difference of the two (4, 4) matrices' entries (translation mm, or
+        rotation entries); ``inf`` for a node no frame of the document is labelled with.
+    """
+    from armature.hierarchy.tree import world_matrices_recursive
+
+    out: dict[tuple[str, str], float] = {}
+    for pose_name, seen in reported["poses"].items():
+        pose = table[pose_name] if table is not None else poses.resolve(model, pose_name, poses_file)
+        for name, m in world_matrices_recursive(models.get(model).build(pose)).items():
+            got = seen["world"].get(name)
+            out[pose_name, name] = math.inf if got is None else float(np.abs(got - m).max())
+    return out
+
+
 def placement_errors(
     model: str,
     reported: dict,
     poses_file: Path | str | None = None,
     table: Mapping[str, Mapping[str, float]] | None = None,
 ) -> list[str]:
-    """Where FreeCAD's global placements differ from the tree's world matrices.
-
-    Args:
-        model: the model.
-        reported: one document of :func:`probe` (every pose recomputed).
-        poses_file: the poses' file; default ``poses/<model>.json``.
-        table: pose name -> its values, instead of the file's (a sheet edited in FreeCAD).
+    """Where FreeCAD's global placements differ from the tree's world matrices (:func:`placement_offsets`).
 
     Returns:
-        One line per part and pose off by more than :data:`PLACEMENT_MM`
+        One line per node and pose off by more than :data:`PLACEMENT_MM`
         (translation mm, or rotation entries), naming both; empty when all agree.
     """
-    from armature.hierarchy.tree import world_matrices_recursive
-
     out = []
-    for pose_name, seen in reported["poses"].items():
-        pose = table[pose_name] if table is not None else poses.resolve(model, pose_name, poses_file)
-        worlds = world_matrices_recursive(models.get(model).build(pose))
-        for name, m in worlds.items():
-            got = seen["world"].get(name)
-            if got is None:
-                out.append(f"{model} {pose_name}: no App::Part labelled {name}")
-                continue
-            off = float(np.abs(got - m).max())
-            if off > PLACEMENT_MM:
-                out.append(
-                    f"{model} {pose_name}: part {name} is off by {off:.3g} (FreeCAD's global placement "
-                    f"against the tree's world matrix)"
-                )
+    for (pose_name, name), off in placement_offsets(model, reported, poses_file, table).items():
+        if math.isinf(off):
+            out.append(f"{model} {pose_name}: no frame labelled {name}")
+        elif off > PLACEMENT_MM:
+            out.append(
+                f"{model} {pose_name}: part {name} is off by {off:.3g} (FreeCAD's global placement "
+                f"against the tree's world matrix)"
+            )
     return out
 
 

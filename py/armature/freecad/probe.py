@@ -4,7 +4,7 @@ Opens FCStd documents as a FreeCAD user would and reports what FreeCAD
 computes: for each document its objects (type, label, the frame that holds
 it), the model part's ``Pose`` enumeration, which frame shows which symbol
 (``shows``: [frame label, symbol label]), and for each pose asked for, after
-``root.Pose = pose`` and a recompute, the global placement of every frame
+``root.Pose = pose`` and a recompute (its seconds), the global placement of every frame
 (the model's ``App::Part`` and every ``App::LinkGroup``: a (4, 4) matrix,
 FreeCAD's own nesting and expressions, ``getSubObject``) and where each
 shown symbol stands (``shown``, in the order of ``shows``); with ``breps``,
@@ -95,9 +95,11 @@ def _document(spec):
     wanted = spec.get("poses")
     started = time.time()
     for pose in out["enum"] if wanted is None else wanted:
+        chosen = time.time()
         root.Pose = pose
         doc.recompute()
         out["poses"][pose] = {
+            "recompute_s": time.time() - chosen,
             "chosen": root.Pose,
             "world": {o.Label: _matrix(_world(root, sub)) for o, sub in placed},
             "shown": [_matrix(_world(root, sub)) for _, _, sub in shows],
