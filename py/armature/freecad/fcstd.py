@@ -48,7 +48,7 @@ from pathlib import Path
 
 import numpy as np
 
-from armature import atomic, models, paths
+from armature import archives, atomic, models, paths
 from armature.freecad.plan import document_name, layouts, plan
 from armature.hierarchy import poses
 from armature.hierarchy.tree import Node
@@ -342,8 +342,9 @@ def add_view(document: Path, colours: Mapping[str, tuple[float, float, float, fl
         f'    <ViewProviderData Count="{len(colours) + len(shown)}">\n{providers}    </ViewProviderData>\n'
         f"    <Camera settings={quoteattr(CAMERA)}/>\n</Document>\n"
     )
+    names = [info.filename for info in archives.check(document)]  # FreeCAD's own output, read as any zip is
     with zipfile.ZipFile(document, "a", compression=zipfile.ZIP_DEFLATED) as z:
-        if "GuiDocument.xml" not in z.namelist():
+        if "GuiDocument.xml" not in names:
             z.writestr("GuiDocument.xml", xml)
 
 

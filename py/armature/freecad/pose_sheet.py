@@ -17,12 +17,10 @@ from __future__ import annotations
 
 import json
 import re
-import zipfile
 from pathlib import Path
 from typing import Any
-from xml.etree import ElementTree
 
-from armature import atomic, paths
+from armature import archives, atomic, paths
 from armature.freecad.plan import SHEET, column
 from armature.hierarchy import joints, poses
 
@@ -37,30 +35,104 @@ def _column_index(letters: str) -> int:
     return i - 1
 
 
+CELL_LIMIT = 100_000
+"""Cells one spreadsheet of a document may hold for :func:`cells` to read it (a Pose sheet holds a row of
+a few dozen cells a pose)."""
+TOKEN_LIMIT = 4 * 2**20
+"""Bytes of ``Document.xml`` without a ``>``: the longest tag (or text) :func:`cells` lets the XML parser
+hold (FreeCAD writes none longer than a property's value)."""
+
+
+class _Found(Exception):
+    """The sheet's cells, read: the parse stops there."""
+
+
+class _SheetReader:
+    """The cells of the object labelled ``sheet`` in a ``Document.xml`` read as a stream of events
+    (``Document > ObjectData > Object > Properties > Property > Cells > Cell``), one object kept at a time."""
+
+    def __init__(self, path: Path, sheet: str) -> None:
+        self.path, self.sheet = path, sheet
+        self.depth, self.in_data = 0, False
+        self.object: int | None = None  # the depth of the object being read
+        self.prop: str | None = None
+        self.label: str | None = None
+        self.cells: dict[str, str] | None = None
+
+    def start(self, tag: str, attrs: dict[str, str]) -> None:
+        self.depth += 1
+        if tag == "ObjectData":
+            self.in_data = True
+        elif tag == "Object" and self.in_data and self.object is None:
+            self.object, self.label, self.cells = self.depth, None, None
+        elif self.object is not None:
+            below = self.depth - self.object
+            if below == 2 and tag == "Property":
+                self.prop = attrs.get("name")
+            elif below == 3 and tag == "String" and self.prop == "Label":
+                self.label = attrs.get("value")
+            elif below == 3 and tag == "Cells" and self.prop == "cells":
+                self.cells = {}
+            elif below == 4 and tag == "Cell" and self.prop == "cells" and self.cells is not None:
+                if len(self.cells) >= CELL_LIMIT:
+                    raise poses.PoseError(
+                        self.path, f"a spreadsheet of it holds more than {CELL_LIMIT} cells, the most the kit reads"
+                    )
+                self.cells[attrs.get("address", "")] = attrs.get("content", "")
+
+    def end(self, tag: str) -> None:
+        if self.object is not None:
+            below = self.depth - self.object
+            if below == 2 and tag == "Property":
+                self.prop = None
+            elif below == 0:
+                if self.label == self.sheet and self.cells is not None:
+                    raise _Found(self.cells)
+                self.object, self.cells = None, None
+        if tag == "ObjectData":
+            self.in_data = False
+        self.depth -= 1
+
+    def doctype(self, *_: object) -> None:
+        raise poses.PoseError(self.path, "its Document.xml declares a DOCTYPE, which FreeCAD never writes")
+
+
 def cells(path: Path | str, sheet: str = SHEET) -> dict[str, str]:
     """The cells of the spreadsheet labelled ``sheet`` in an FCStd: address -> content.
 
+    ``Document.xml`` is inflated and parsed as a stream (:func:`armature.archives.member`): memory holds a
+    chunk of it and the one object being read, whatever its size.
+
     Raises:
-        PoseError: not a zip, no Document.xml, malformed XML, or no such sheet.
+        ArchiveRefused: not a zip, no Document.xml, or past the kit's bounds for a zip.
+        PoseError: malformed XML, a DOCTYPE, a tag past :data:`TOKEN_LIMIT`, a sheet past
+            :data:`CELL_LIMIT`, or no such sheet.
     """
+    from xml.parsers import expat
+
     path = Path(path)
+    reader = _SheetReader(path, sheet)
+    parser = expat.ParserCreate()
+    parser.StartElementHandler = reader.start
+    parser.EndElementHandler = reader.end
+    parser.StartDoctypeDeclHandler = reader.doctype
+    since = 0  # bytes since the last ">"
     try:
-        with zipfile.ZipFile(path) as z:
-            xml = z.read("Document.xml")
-    except (OSError, zipfile.BadZipFile, KeyError) as exc:
-        raise poses.PoseError(path, f"is not a FreeCAD document (FCStd) with a Document.xml: {exc}") from None
-    try:
-        doc = ElementTree.fromstring(xml)
-    except ElementTree.ParseError as exc:
+        with archives.member(path, "Document.xml") as stream:
+            while chunk := stream.read(1 << 16):
+                first = chunk.find(b">")
+                run = since + (len(chunk) if first < 0 else first)  # the bytes up to this chunk's first ">"
+                if run > TOKEN_LIMIT:
+                    raise poses.PoseError(
+                        path, f"its Document.xml runs {run} bytes without closing a tag, past the kit's bound"
+                    )
+                since = run if first < 0 else len(chunk) - chunk.rfind(b">") - 1
+                parser.Parse(chunk, False)
+            parser.Parse(b"", True)
+    except _Found as found:
+        return found.args[0]
+    except expat.ExpatError as exc:
         raise poses.PoseError(path, f"its Document.xml is malformed: {exc}") from None
-    for obj in doc.iter("Object"):
-        props = obj.find("Properties")
-        if props is None:
-            continue
-        label = props.find("./Property[@name='Label']/String")
-        sheet_cells = props.find("./Property[@name='cells']/Cells")
-        if label is not None and label.get("value") == sheet and sheet_cells is not None:
-            return {c.get("address", ""): c.get("content", "") for c in sheet_cells.iter("Cell")}
     raise poses.PoseError(path, f"has no spreadsheet labelled {sheet!r} (write one with armature freecad)")
 
 

@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from armature import atomic
+from armature import archives, atomic
 
 STL_HEADER = b"Armature canonical binary STL".ljust(80, b" ")
 _NAMESPACE = uuid.UUID("6f1c7f0e-8d1a-4d8e-9d1e-41524d415455")
@@ -171,8 +171,7 @@ def rewrite(path: Path | str, meshes: bool = True) -> Path:
         return path
     if path.suffix != ".3mf":
         raise ValueError(f"{path}: only .stl, .3mf and .step are made canonical")
-    with zipfile.ZipFile(path) as z:
-        entries = {info.filename: z.read(info) for info in z.infolist()}
+    entries = archives.read_all(path)
     with atomic.target(path) as tmp, zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as z:
         for name in sorted(entries):
             body = entries[name]

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
+from armature import archives
 from armature.meshes.faceting import ANGULAR_TOLERANCE, TESSELLATION_TOLERANCE
 
 
@@ -238,7 +239,14 @@ def clean(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
 
 
 def read(path: Path | str) -> trimesh.Trimesh:
-    """One mesh from an STL or 3MF file, all objects concatenated, vertices merged."""
+    """One mesh from an STL or 3MF file, all objects concatenated, vertices merged.
+
+    Raises:
+        ArchiveRefused: a 3MF past the kit's bounds for a zip (:func:`armature.archives.check`).
+        ValueError: no triangles.
+    """
+    if Path(path).suffix.lower() == ".3mf":
+        archives.check(path)  # trimesh inflates no more than the declared sizes checked here
     loaded = trimesh.load(str(path), force="mesh", process=True)
     if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
         raise ValueError(f"{path}: no triangles")
