@@ -24,11 +24,10 @@ from armature.hierarchy.tree import describe
 
 from conftest import model_poses, run_cli, tool
 
-SUITE_COUNTS = {"crowd": [1, 10]}
-"""The scenes' documents in the suite: the crowd's stadium (1000 figures) is
-bench/fcstd.py's."""
-
 LARGE = os.environ.get("ARMATURE_LARGE") == "1"
+SUITE_COUNTS = {} if LARGE else {"crowd": [1, 10]}
+"""The scenes' documents in the suite: the crowd's stadium (1000 figures) only with ``ARMATURE_LARGE=1``
+(and in bench/fcstd.py's table)."""
 MODELS = sorted({m for m, _ in model_poses()}) if LARGE else ["car", "crowd", "humanoid", "robot_arm", "traffic"]
 """The models whose documents the suite writes, opens, poses and compares in
 every shipped pose: the robot arm, the car, the humanoid, the traffic and
@@ -142,6 +141,30 @@ def test_freecad_passes_the_comparison_against_openscad_in_every_pose(documents,
             assert report.ok, report.table()
             drawn = {n.name for n in models.get(model).build(poses.resolve(model, pose_name)).walk() if n.drawn}
             assert {p.name for p in report.parts} == drawn
+
+
+def test_a_scene_past_the_sample_shows_its_sample_in_full_and_names_any_other_part_out_of_place(documents, monkeypatch):
+    """The crowd's 10 figures as a scene of more instances than the sample. The sample: the first instance
+    of each instance pose (the small wave's four: columns 0, 1, 2 and the still rest), then others spread
+    evenly. Held to the calm pose instead, with a sample of one: figure0 in full, every other part's
+    placement checked, and the swinging arms of figures 1 and 2, outside the sample, named all the same."""
+    monkeypatch.setattr(third_side, "SAMPLE", 3)
+    small = third_side.sampled_nodes("crowd", poses.resolve("crowd", "small"))
+    assert small is not None and {n.split("_", 1)[0] for n in small} == {"figure0", "figure1", "figure2"}
+    monkeypatch.setattr(third_side, "SAMPLE", 5)
+    assert {n.split("_", 1)[0] for n in third_side.sampled_nodes("crowd", poses.resolve("crowd", "small"))} == {
+        "figure0", "figure1", "figure2", "figure3", "figure4"  # the four poses' first, then the rest spread (one: its first)
+    }  # fmt: skip
+    ((_, doc),) = [(p, r) for p, r in documents["docs"]["crowd"] if "small" in r["enum"]]
+    monkeypatch.setattr(third_side, "SAMPLE", 1)
+    report = third_side.pose_report("crowd", "small", doc, poses.resolve("crowd", "small_calm"))
+    arms = {
+        f"figure{i}_{side}_{seg}_arm" for i in (0, 1, 2) for side in ("left", "right") for seg in ("upper", "lower")
+    }
+    assert set(report.failed) == arms, report.failed
+    figure0 = {p.name for p in report.parts if p.name.startswith("figure0_")}
+    assert len(figure0) == 10 and {p.name for p in report.parts} == arms | figure0
+    assert "1 instance in full; the placements of 82 more parts within tolerance" in report.pose, report.pose
 
 
 def _frame(job, label):

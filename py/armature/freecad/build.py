@@ -178,7 +178,9 @@ def build(job):
     renamed = {name: alias for name, alias in aliases.items() if alias != name}
     pattern = re.compile(r"\bPose\.(" + "|".join(map(re.escape, renamed)) + r")\b") if renamed else None
     frames = {None: root}
-    held: dict[str, list] = {ROOT: []}  # a container's Name -> what it holds, set once at the end (each set walks the list)
+    held: dict[str, list] = {
+        ROOT: []
+    }  # a container's Name -> what it holds, set once at the end (each set walks the list)
     for i, node in enumerate(nodes):
         parent = frames[node["parent"]]
         for frame in node["frames"]:

@@ -123,9 +123,11 @@ def pose_report(model: str, pose_name: str, reported: dict, pose: Mapping[str, f
             by_symbol[symbol] = (symbol_report(model, symbol, brep), vertices)
         return by_symbol[symbol]
 
+    sampled = sampled_nodes(model, pose)
+    checked, passed, worst = set(), 0, None
     for (node, target), world in zip(reported["shows"], seen["shown"]):
+        checked.add(node)
         symbol = target.removesuffix("_shape")
-        figures: list = []
         frame = frames.get(node)
         if target not in breps or frame is None or frame.symbol != symbol:
             why = (
@@ -136,15 +138,58 @@ def pose_report(model: str, pose_name: str, reported: dict, pose: Mapping[str, f
             parts.append(_failed(node, why))
             continue
         sym, vertices = of_symbol(symbol, breps[target]["path"])
+        placed = _placement_figure(vertices, frame.matrix, world)
+        if sampled is not None and node not in sampled and placed.ok:  # checked; in the report only if it fails
+            passed += 1
+            worst = placed if worst is None or placed.value > worst.value else worst
+            continue
+        figures: list = []
         for f in sym.figures:
             where = None if f.where is None else point(world[:3, :3] @ f.where + world[:3, 3])
             figures.append(Figure(f.name, f.value, f.tolerance, where, f.kind))
-        figures.append(_placement_figure(vertices, frame.matrix, world))
+        figures.append(placed)
         parts.append(PartReport(node, figures, sym.vertices, sym.samples, sym.kinds))
     drawn = {f.name for f in frames.values() if f"{f.symbol}_shape" in breps}
-    for missing in sorted(drawn - {p.name for p in parts}):
+    for missing in sorted(drawn - checked):
         parts.append(_failed(missing, "FreeCAD shows nothing for this node"))
-    return Report(model, f"{pose_name} (freecad)", parts, None)
+    label = f"{pose_name} (freecad)"
+    if sampled is not None:
+        label = (
+            f"{pose_name} (freecad: {SAMPLE} instance{'s' * (SAMPLE != 1)} in full; the placements of {passed} more parts within "
+            f"tolerance, the farthest {worst.value if worst else 0.0:.2g} mm)"
+        )
+    return Report(model, label, parts, None)
+
+
+SAMPLE = 50
+"""Instances of a scene compared in full when it has more: every figure of each of their parts in the
+report; every other part's placement is checked, and the report lists it only where it fails."""
+
+
+def sampled_nodes(model: str, pose: Mapping[str, float]) -> set[str] | None:
+    """The nodes of the instances a scene's comparison reports in full, or ``None`` for every node (no scene,
+    or at most :data:`SAMPLE` instances).
+
+    The first instance of each instance pose (:func:`armature.hierarchy.layout.instance_poses`: instances
+    posed alike), then instances spread evenly through the rest, :data:`SAMPLE` in all.
+    """
+    from armature import models
+    from armature.hierarchy import layout
+    from armature.hierarchy.tree import world_matrices_recursive
+
+    root = models.get(model).build(pose)
+    instances = root.children
+    if len(instances) <= SAMPLE:
+        return None
+    groups = layout.instance_poses(root, world_matrices_recursive(root))
+    if groups is None:
+        return None
+    chosen = list(dict.fromkeys(g.instances[0] for g in groups))[:SAMPLE]
+    rest = [i.name for i in instances if i.name not in chosen]
+    need = SAMPLE - len(chosen)
+    chosen += [rest[round(k * (len(rest) - 1) / max(need - 1, 1))] for k in range(need)]
+    keep = set(chosen)
+    return {n.name for inst in instances if inst.name in keep for n in inst.walk()}
 
 
 def compare_freecad(model: str, pose_names: list[str], poses_file: Path | str | None = None) -> list:
