@@ -25,7 +25,7 @@ from conftest import ARMATURE, ROOT
 
 GIB = 2**30
 PEAK_MB = 200
-"""The most resident memory ``armature poses --from`` may take on a zip bomb (its own imports take about 40)."""
+"""The most resident memory ``armature poses --from`` may take on a zip bomb (82 MB measured: its imports)."""
 
 
 def deflated_zeros(size: int) -> bytes:

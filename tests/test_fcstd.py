@@ -1,12 +1,13 @@
 """armature.freecad.fcstd: the parametric FreeCAD document, checked by the real freecadcmd.
 
-The documents of the robot arm, the car and the traffic (every model's with
-``ARMATURE_LARGE=1``, the crowd's 1000-figure stadium aside: bench/fcstd.py)
-are written once and opened by ONE freecadcmd run, which chooses every
-pose of each document's ``Pose`` list, recomputes, and reports every
-``App::Part``'s global placement: FreeCAD's own nesting and expressions,
-held to the tree's world matrices (``armature tree MODEL --pose P --json``)
-to 1e-6 mm.
+The documents of the robot arm, the car, the humanoid, the traffic and the
+crowd (of 1 and 10 figures; every model's and every count's, the stadium's
+too, with ``ARMATURE_LARGE=1``) are written once and opened by ONE
+freecadcmd run, which chooses every pose of each document's ``Pose`` list,
+recomputes, and reports every frame's global placement (the model's
+``App::Part``, a node's ``App::LinkGroup``): FreeCAD's own nesting and
+expressions, held to the tree's world matrices (``armature tree MODEL
+--pose P --json``) to 1e-6 mm.
 """
 
 import json

@@ -3,9 +3,10 @@
 Builds the posed document that :func:`armature.freecad.plan.plan` describes and
 saves it: the ``Pose`` configuration table and the ``Joints`` sheet, the
 model's outermost ``App::Part`` with the enumeration ``Pose``, one
-``App::Part`` per node (and per extra frame of its chain) nested as the
-tree with the joint expressions, the symbols once (importCSG, or a
-``Part::Feature`` of a BREP) and an ``App::Link`` per drawn node.
+``App::LinkGroup`` per node (and per extra frame of its chain) nested as the
+tree with the joint expressions, the kit's names, and the symbols once
+(importCSG, or a ``Part::Feature`` of a BREP), each an element of the
+LinkGroup of every node that draws it.
 
 Environment: ``ARMATURE_FCSTD_JOB`` the JSON job (``documents``: the plans,
 each with ``out`` the FCStd to write; ``openscad_mod`` where importCSG lives);
@@ -103,7 +104,7 @@ def _symbol(doc, sym, group):
         shape.read(sym["path"])
         obj = doc.addObject("Part::Feature", f"{sym['name']}_symbol")
         obj.Shape = shape
-        obj.Visibility = False  # shown by its links, where the nodes put it
+        obj.Visibility = False  # shown by the nodes' LinkGroups, where the nodes put it
     else:
         import importCSG
 

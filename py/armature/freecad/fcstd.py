@@ -12,13 +12,15 @@ FreeCAD 0.20's own terms, made by ``freecadcmd`` running
   enumeration ``Pose`` that picks the row;
 - a spreadsheet ``Joints``: each parameter's minimum, maximum, step, default,
   description and Customizer tab;
-- one ``App::Part`` per node, labelled with the node's name, nested as the
-  tree, its placement the node's ``M_local`` with the joint angles bound by
-  expressions to the row-2 aliases. One FreeCAD placement is a translation
-  then a rotation (``T * R``) whose angle alone may be bound, so a chain of
-  factors is cut into frames (:func:`frames_of`): a frame takes fixed
-  factors (multiplied into one placement) or a translation then one joint;
-  the frames before the last are ``App::Part`` s labelled
+- one ``App::LinkGroup`` per node, labelled with the node's name, nested as
+  the tree, its placement the node's ``M_local`` with the joint angles bound
+  by expressions to the row-2 aliases (a LinkGroup composes its placement
+  with its elements', ``M_world = M_parent * M_local``, and brings no
+  ``App::Origin``: the build is linear in the nodes). One FreeCAD placement
+  is a translation then a rotation (``T * R``) whose angle alone may be
+  bound, so a chain of factors is cut into frames (:func:`frames_of`): a
+  frame takes fixed factors (multiplied into one placement) or a translation
+  then one joint; the frames before the last are LinkGroups labelled
   ``<node>__<joint>`` around the node's own;
 - each symbol once, under a group ``Symbols``: FreeCAD's own OpenSCAD
   importer (``importCSG``) on OpenSCAD's CSG of the symbol's shape module
@@ -26,7 +28,8 @@ FreeCAD 0.20's own terms, made by ``freecadcmd`` running
   where the CSG holds a non-uniform ``scale()`` (the humanoid's ellipsoids,
   which importCSG can only freeze into a non-parametric shape), the kit's
   exact build123d solid as a ``Part::Feature``; a node shows its symbol
-  through an ``App::Link``.
+  as an element of its own LinkGroup (the symbol itself, hidden at the origin, shared by every node
+  that draws it).
 
 A scene (the traffic, the crowd) changes its layout with ``count``: one
 document holds one count (``<model>-count<N>.FCStd``), listing the poses of
@@ -301,14 +304,14 @@ CAMERA = (
 def add_view(document: Path, colours: Mapping[str, tuple[float, float, float, float]], shown: list[str]) -> None:
     """Give a document the view data freecadcmd cannot write (it has no GUI):
     a ``GuiDocument.xml`` in the zip with each symbol's colour (its
-    ``ShapeColor``; a link shows its object's) from the kit's colour table,
-    the symbols hidden (their links show them where the nodes put them) and
-    the parts and links shown (without it the GUI opened the nodes' parts hidden).
+    ``ShapeColor``; a LinkGroup shows its elements in theirs) from the kit's colour table,
+    the symbols hidden (the nodes' LinkGroups show them where the nodes put them) and
+    the model's part and the LinkGroups shown (without it the GUI opened the nodes' parts hidden).
 
     Args:
         document: the FCStd, rewritten in place (before it is put in place).
         colours: symbol object Name -> (red, green, blue, alpha), 0..1.
-        shown: the Names of the parts and links.
+        shown: the Names of the model's part and of the LinkGroups.
     """
     import zipfile
     from xml.sax.saxutils import quoteattr
@@ -371,7 +374,6 @@ def probe(documents: list[dict], timeout: float | None = None) -> tuple[dict, st
     for doc in result.values():
         for pose in doc["poses"].values():
             pose["world"] = {k: np.asarray(v, dtype=float) for k, v in pose["world"].items()}
-            pose["shown"] = [np.asarray(v, dtype=float) for v in pose["shown"]]
     return result, log
 
 

@@ -81,7 +81,7 @@ class Frame:
     """One FreeCAD placement of a node's chain.
 
     Attributes:
-        label: the App::Part's label (the node's name for its last frame).
+        label: the frame's label (an App::LinkGroup's; the node's name for its last frame).
         matrix: (4, 4) float, the placement at the plan's pose.
         expressions: FreeCAD property path -> expression
             (``{".Placement.Rotation.Angle": "Pose.phi * 1 deg"}``).

@@ -6,9 +6,10 @@ it), the model part's ``Pose`` enumeration, which frame shows which symbol
 (``shows``: [frame label, symbol label]), and for each pose asked for, after
 ``root.Pose = pose`` and a recompute (its seconds), the global placement of every frame
 (the model's ``App::Part`` and every ``App::LinkGroup``: a (4, 4) matrix,
-FreeCAD's own nesting and expressions, ``getSubObject``) and where each
-shown symbol stands (``shown``, in the order of ``shows``); with ``breps``,
-each symbol's shape written once as BREP (its own frame).
+FreeCAD's own nesting and expressions, ``getSubObject``: a frame shows its
+symbol's shape, in the document's coordinates as ``breps`` writes it, at
+the frame's placement); with ``breps``, each symbol's shape written once as
+BREP (its own placement in it, as the document holds it).
 
 Environment: ``ARMATURE_FCSTD_JOB`` a JSON job ``{"documents": [{"path": ...,
 "model": ..., "poses": [...] or null (every pose), "breps": folder or null,
@@ -44,7 +45,9 @@ def _elements(obj):
 
 def _tree(root, symbols):
     """The frames below the root, depth first: (container, its sub-name below the root, its parent's Label),
-    and the symbols they show: (container, the symbol, the symbol's sub-name)."""
+    and the symbols they show: (container, the symbol, the symbol's sub-name). A LinkGroup shows an element
+    at its own placement times the element's: the symbol's shape as the document holds it, moved by the
+    frame."""
     frames, shows = [], []
     stack = [(root, "", None)]
     while stack:
@@ -102,7 +105,6 @@ def _document(spec):
             "recompute_s": time.time() - chosen,
             "chosen": root.Pose,
             "world": {o.Label: _matrix(_world(root, sub)) for o, sub in placed},
-            "shown": [_matrix(_world(root, sub)) for _, _, sub in shows],
         }
     out["poses_s"] = time.time() - started
     if spec.get("breps"):

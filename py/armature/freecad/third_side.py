@@ -1,10 +1,11 @@
 """FreeCAD as a third side of the comparison: ``armature compare MODEL POSE --with freecad``.
 
 The model's FCStd (:mod:`armature.freecad.fcstd`) is opened by ``freecadcmd``, which
-chooses each pose, recomputes, and reports where every ``App::Link`` shows
-its symbol (its part's global placement: FreeCAD's nesting and
-expressions, no kit code) and writes each symbol's solid once as BREP
-(importCSG's native features, or the Part::Feature). Each part then passes
+chooses each pose, recomputes, and reports which frame (a node's ``App::LinkGroup``) shows
+which symbol and every frame's global placement (FreeCAD's nesting and expressions,
+``getSubObject``, no kit code), and writes each symbol's solid once as BREP, its own
+placement in it as the document holds it (importCSG's native features, or the
+Part::Feature): a frame shows that shape moved by the frame's placement. Each part then passes
 the comparison's own figures against OpenSCAD's, as
 :func:`armature.comparison.compare.compare_pose` holds build123d's (the figures keep
 their names; "build123d" in them is the exact side, FreeCAD's solid here):
@@ -125,7 +126,8 @@ def pose_report(model: str, pose_name: str, reported: dict, pose: Mapping[str, f
 
     sampled = sampled_nodes(model, pose)
     checked, passed, worst = set(), 0, None
-    for (node, target), world in zip(reported["shows"], seen["shown"]):
+    for node, target in reported["shows"]:
+        world = seen["world"][node]  # the frame shows the symbol's shape (its BREP, as the document holds it)
         checked.add(node)
         symbol = target.removesuffix("_shape")
         frame = frames.get(node)
