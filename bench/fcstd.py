@@ -2,8 +2,8 @@
 
     python bench/fcstd.py [--big] [--models robot_arm car ...] [--repeat 3] [--no-step] [--step-big]
 
-Rows, each a document of one count (the bench's own pose file, ``count`` and
-``floors`` x ``rooms_per_floor`` set, the other values as the shipped poses'):
+Rows, each a document of one count (a pose file of its own, ``count`` and
+``floors`` x ``rooms_per_floor`` set, the other values as the shipped pose's):
 
 - the crowd at 10 and 100 figures, with ``--big`` 1000 too (the ``stadium``
   pose: count 1000, phase 480);
@@ -15,12 +15,17 @@ Columns:
 
 - ``write``: ``armature freecad`` (the plan, the symbols' CSG and BREP from the
   kit's cache as after any first run, one freecadcmd building and saving the
-  document, the view data), the best of ``--repeat`` runs (one for a big row);
+  document, the view data), the least of ``--repeat`` runs (one for a big row);
 - ``open``: ``App.openDocument`` in freecadcmd; ``pose``: choosing one row of
   ``Pose`` and recomputing (FreeCAD's own clock, the mean over the document's poses);
 - ``objects``, ``MB`` (the FCStd), ``XML`` (its ``Document.xml`` inflated, MB);
-- ``s/inst``: the time per instance (figure, room), ``(write - write of the
-  one-instance document) / (instances - 1)``: flat from 10 to 1000 is a linear build;
+- ``s/inst``: the time per instance (figure, room) beyond the first:
+  ``(P(n) - P(1)) / (n - 1)``, where ``P`` is the part of the write that
+  depends on the document, the kit's plan and view data and FreeCAD's own
+  clocks of its nodes, their elements, the recompute and the save (the
+  freecadcmd start and the symbols' import, the same for every size and the
+  noisiest on a shared machine, left out; ``write`` holds them): flat from
+  10 to 1000 is a linear build;
 - ``off``: the farthest any node's global placement in FreeCAD (every node
   of every instance, every pose of the document) lies from the tree's world
   matrix (mm, or a rotation entry);
@@ -94,25 +99,37 @@ def _step_open(step: Path, work: Path, timeout: float) -> float | str:
     return float(json.loads(out.read_text())["open"])
 
 
-def _pose_file(work: Path, model: str) -> Path:
+def _pose_file(work: Path, model: str, n: int) -> Path:
+    """A pose file of one pose, ``n<instances>``: the document's layout alone is built."""
     from armature.hierarchy import poses
 
-    base = poses.resolve(model, SHIPPED[model])
-    sets = {f"n{n}": {k: str(v) for k, v in {**base, **values}.items()} for n, values in SIZES[model].items()}
-    path = work / f"{model}.json"
+    values = {**poses.resolve(model, SHIPPED[model]), **SIZES[model][n]}
+    path = work / f"{model}-{n}.json"
+    sets = {f"n{n}": {k: str(v) for k, v in values.items()}}
     path.write_text(json.dumps({"fileFormatVersion": "1", "parameterSets": sets}, indent=1))
     return path
 
 
-def _write(model: str, work: Path, poses_file: Path | None, count: int | None, repeat: int) -> tuple[Path, float]:
+GROWING = ("plan", "nodes", "elements", "recompute", "save", "view")
+"""The clocks of a write that depend on the document (``fcstd.write_many``'s ``seconds``)."""
+
+
+def _write(
+    model: str, work: Path, poses_file: Path | None, count: int | None, repeat: int
+) -> tuple[Path, float, float]:
+    """(the document, the least wall time of ``repeat`` writes, the least growing part of them)."""
     from armature.freecad import fcstd
 
-    best = float("inf")
+    best, growing = float("inf"), float("inf")
     for _ in range(repeat):
+        clocks: dict[Path, dict[str, float]] = {}
         t = time.perf_counter()
-        (doc,) = fcstd.write(model, work, poses_file, counts=None if count is None else [count])
+        (doc,) = fcstd.write_many([(model, None if count is None else [count])], work, poses_file, seconds=clocks)[
+            model
+        ]
         best = min(best, time.perf_counter() - t)
-    return doc, best
+        growing = min(growing, sum(clocks[doc][k] for k in GROWING))  # each the least of its own runs
+    return doc, best, growing
 
 
 def _row(label, model, count, names, work, poses_file, args, big) -> dict:
@@ -121,7 +138,7 @@ def _row(label, model, count, names, work, poses_file, args, big) -> dict:
     from armature.freecad import fcstd
     from armature.hierarchy import poses
 
-    doc, wrote = _write(model, work, poses_file, count, 1 if big else args.repeat)
+    doc, wrote, growing = _write(model, work, poses_file, count, 1 if big else args.repeat)
     reported, _ = fcstd.probe([{"path": str(doc), "model": model, "poses": None}])
     seen = reported[str(doc)]
     offsets = fcstd.placement_offsets(model, seen, poses_file)
@@ -130,6 +147,7 @@ def _row(label, model, count, names, work, poses_file, args, big) -> dict:
     row = {
         "label": label,
         "write": wrote,
+        "growing": growing,
         "open": seen["open_s"],
         "pose": sum(p["recompute_s"] for p in seen["poses"].values()) / len(seen["poses"]),
         "objects": len(seen["objects"]),
@@ -167,17 +185,15 @@ def main() -> None:
     with tempfile.TemporaryDirectory(prefix="bench-fcstd-") as tmp:
         work = Path(tmp)
         for model, sizes in SIZES.items():
-            poses_file = _pose_file(work, model)
-            fcstd.write(model, work / "warm", poses_file, counts=[1])  # the symbols' CSG, BREP and solids made
+            one = _pose_file(work, model, 1)
+            fcstd.write(model, work / "warm", one)  # the symbols' CSG, BREP and solids made, as after a first run
+            per[model] = {1: _write(model, work, one, 1, args.repeat)[2]}
             for n in sizes:
-                if n == BIG[model] and not args.big:
+                if n == 1 or (n == BIG[model] and not args.big):
                     continue
-                big = n == BIG[model]
-                if n == 1:
-                    per.setdefault(model, {})[1] = _write(model, work, poses_file, 1, args.repeat)[1]
-                    continue
-                row = _row(f"{model}, {n} {UNIT[model]}", model, n, [f"n{n}"], work, poses_file, args, big)
-                row["per"] = (row["write"] - per[model][1]) / (n - 1)
+                poses_file = _pose_file(work, model, n)
+                row = _row(f"{model}, {n} {UNIT[model]}", model, n, [f"n{n}"], work, poses_file, args, n == BIG[model])
+                row["per"] = (row["growing"] - per[model][1]) / (n - 1)
                 rows.append(row)
                 print(f"... {row['label']} done", file=sys.stderr, flush=True)
         for model in args.models:

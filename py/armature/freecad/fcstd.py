@@ -46,6 +46,7 @@ import os
 import shutil
 import subprocess
 import tempfile
+import time
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
@@ -245,11 +246,14 @@ def write_many(
     out: Path | str | None = None,
     poses_file: Path | str | None = None,
     edit: Callable[[dict], None] | None = None,
+    seconds: dict[Path, dict[str, float]] | None = None,
 ) -> dict[str, list[Path]]:
     """:func:`write` for several models, every document built by ONE freecadcmd run.
 
     Args:
         requests: (model, counts or ``None``) each.
+        seconds: filled, if given, with each document's clocks: ``plan`` (the kit's), FreeCAD's phases
+            (``sheets``, ``symbols``, ``nodes``, ``elements``, ``recompute``, ``save``) and ``view``.
 
     Returns:
         model -> the documents written.
@@ -260,6 +264,7 @@ def write_many(
         work = Path(tmp)
         jobs: list[dict] = []
         targets: dict[str, list[Path]] = {}
+        clocks: dict[Path, dict[str, float]] = {}  # in the order of the jobs
         for model, counts in requests:
             chosen = {c: n for c, n in layouts(model, poses_file).items() if counts is None or c in counts}
             files: dict[str, dict] | None = None
@@ -269,7 +274,9 @@ def write_many(
                 if files is None:  # a symbol is the same in every layout: made once
                     first = poses.resolve(model, names[0], poses_file)
                     files = symbol_files(model, work, models.get(model).build(first))
+                started = time.perf_counter()
                 job = plan(model, names, poses_file, files).as_dict()
+                clocks[target] = {"plan": time.perf_counter() - started}
                 job["document"] = target.stem.replace("-", "_")
                 if edit is not None:
                     edit(job)
@@ -277,13 +284,17 @@ def write_many(
                 jobs.append(job)
                 targets[model].append(target)
         built, _ = run_freecad("build.py", {"documents": jobs}, work / "freecad")
-        for job in jobs:
+        for job, target in zip(jobs, clocks):
             made = built[job["out"]]
+            started = time.perf_counter()
             add_view(Path(job["out"]), {made["symbols"][s["name"]]: s["color"] for s in job["symbols"]}, made["shown"])
+            clocks[target].update(made["seconds"], view=time.perf_counter() - started)
         for made in targets.values():
             for target in made:
                 with atomic.target(target) as doc_tmp:
                     shutil.copyfile(work / target.name, doc_tmp)
+    if seconds is not None:
+        seconds.update(clocks)
     return targets
 
 
