@@ -352,16 +352,22 @@ def test_a_bad_cell_is_refused_in_one_line_naming_file_pose_and_cell(edited, tmp
     assert [p.name for p in tmp_path.iterdir()] == ["robot_arm.json"]
 
 
-@pytest.mark.parametrize("model, label", [("robot_arm", "robot_arm"), ("traffic", "traffic"), ("tray", "tray_model")])
-def test_the_outermost_part_is_the_model_unless_a_node_has_its_name(model, label):
+@pytest.mark.parametrize(
+    "model, label, merged",
+    [("robot_arm", "robot_arm", False), ("traffic", "traffic", True), ("tray", "tray_model", False)],
+)
+def test_the_outermost_part_is_the_model_unless_a_node_has_its_name(model, label, merged):
     """The traffic's root is named as the model and is the outermost part itself;
-    the tray has a node ``tray``, so the outermost part is ``tray_model``."""
+    the tray has a node ``tray``, so the outermost part is ``tray_model``; a root that draws would keep a
+    frame of its own (a symbol is an element of LinkGroups)."""
     names = poses.available(model)
     if joints.is_scene(model):
         names = next(iter(fcstd_plan.layouts(model).values()))
     plan = fcstd_plan.plan(model, names).as_dict()
     assert plan["label"] == label
     first = plan["nodes"][0]
-    merged = first["name"] == model and len(first["frames"]) == 1  # the root is the outermost part
+    assert plan["merged"] == merged  # the root is the outermost part
+    drawing = {**first, "symbol": "a_symbol"}
+    assert not fcstd_plan.root_merged(model, [drawing, *plan["nodes"][1:]])
     labels = [f["label"] for n in plan["nodes"] for f in n["frames"] if not (merged and n is first)]
     assert plan["label"] not in labels and len(set(labels)) == len(labels)  # every part's label its own

@@ -161,11 +161,9 @@ def build(job):
         clock.append(time.time())
         seconds[name] = clock[-1] - clock[-2]
 
-    model = job["model"]
     doc = App.newDocument(job["document"])
     nodes = job["nodes"]
-    merged = nodes[0]["name"] == model and len(nodes[0]["frames"]) == 1
-    # A scene's root node is named as the model (traffic): it is the outermost part itself.
+    merged = job["merged"]  # plan.root_merged: the root node is the outermost part itself (the traffic's)
     root = doc.addObject("App::Part", ROOT)
     root.Label = job["label"]  # plan.outer_label
     aliases = _sheets(doc, job, root)
@@ -179,9 +177,8 @@ def build(job):
     renamed = {name: alias for name, alias in aliases.items() if alias != name}
     pattern = re.compile(r"\bPose\.(" + "|".join(map(re.escape, renamed)) + r")\b") if renamed else None
     frames = {None: root}
-    held: dict[str, list] = {
-        ROOT: []
-    }  # a container's Name -> what it holds, set once at the end (each set walks the list)
+    # A container's Name -> what it holds, set once at the end (each set walks the list).
+    held: dict[str, list] = {ROOT: []}
     for i, node in enumerate(nodes):
         parent = frames[node["parent"]]
         for frame in node["frames"]:

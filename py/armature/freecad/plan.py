@@ -200,12 +200,19 @@ def _crowd_driver(model_pose: Mapping[str, float]) -> Callable[[Joint, str], str
     return driver
 
 
+def root_merged(model: str, nodes: list[dict]) -> bool:
+    """Whether the root node is the outermost App::Part itself: a scene's root named as the model, with one
+    frame and no symbol of its own (the traffic's). A root that draws keeps a LinkGroup of its own: a symbol
+    is an element of LinkGroups, which share it, and an App::Part would take it out of the Symbols group."""
+    first = nodes[0]
+    return first["name"] == model and len(first["frames"]) == 1 and first["symbol"] is None
+
+
 def outer_label(model: str, nodes: list[dict]) -> str:
     """The outermost App::Part's label: the model's name; ``<model>_model``
-    where a node other than a root merged into that part (a scene's root named
-    as the model, with one frame: the traffic's) has the name, as the tray's
-    ``tray`` does: labels are unique, the node keeps its name."""
-    merged = nodes[0]["name"] == model and len(nodes[0]["frames"]) == 1
+    where a node other than a root merged into that part (:func:`root_merged`)
+    has the name, as the tray's ``tray`` does: labels are unique, the node keeps its name."""
+    merged = root_merged(model, nodes)
     clash = model in [n["name"] for n in (nodes[1:] if merged else nodes)]
     return f"{model}_model" if clash else model
 
@@ -225,6 +232,7 @@ class Plan:
         return {
             "model": self.model,
             "label": outer_label(self.model, self.nodes),
+            "merged": root_merged(self.model, self.nodes),
             "sheet": SHEET,
             "header": self.header,
             "rows": self.rows,
