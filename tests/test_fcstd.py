@@ -90,12 +90,13 @@ def test_every_node_is_a_frame_of_its_own_labelled_with_its_name_nested_as_the_t
         assert [o["label"] for o in outer] == [label], f"{path.name}: the outermost part is not {label}"
         apps = [o["label"] for o in reported["objects"] if o["type"] == "App::Part"]
         assert apps == [label], f"{path.name}: App::Parts {apps}: each brings an App::Origin of six"
+        parent_of = {c.name: n.name for n in root.walk() for c in n.children}
         for node in root.walk():
             assert node.name in parts, f"{path.name}: no frame labelled {node.name}"
             up = parts[node.name]["parent"]  # through the node's extra frames (<node>__<joint>) to its parent node
             while up is not None and up not in names:
                 up = parts[up]["parent"]
-            parent = next((p.name for p in root.walk() if node in p.children), None)
+            parent = parent_of.get(node.name)
             if node is not root:
                 assert up == parent, f"{path.name}: {node.name} hangs from {up}, not {parent}"
             else:
@@ -138,10 +139,12 @@ def test_freecad_passes_the_comparison_against_openscad_in_every_pose(documents,
     expressions put it against OpenSCAD's own world matrix."""
     for _path, reported in documents["docs"][model]:
         for pose_name in reported["enum"]:
-            report = third_side.pose_report(model, pose_name, reported, poses.resolve(model, pose_name))
+            pose = poses.resolve(model, pose_name)
+            report = third_side.pose_report(model, pose_name, reported, pose)
             assert report.ok, report.table()
-            drawn = {n.name for n in models.get(model).build(poses.resolve(model, pose_name)).walk() if n.drawn}
-            assert {p.name for p in report.parts} == drawn
+            drawn = {n.name for n in models.get(model).build(pose).walk() if n.drawn}
+            sampled = third_side.sampled_nodes(model, pose)  # a scene past 50 instances: its sample in full
+            assert {p.name for p in report.parts} == (drawn if sampled is None else drawn & sampled)
 
 
 def test_a_scene_past_the_sample_shows_its_sample_in_full_and_names_any_other_part_out_of_place(documents, monkeypatch):
