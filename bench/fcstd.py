@@ -15,7 +15,7 @@ Columns:
 
 - ``write``: ``armature freecad`` (the plan, the symbols' CSG and BREP from the
   kit's cache as after any first run, one freecadcmd building and saving the
-  document, the view data), the least of ``--repeat`` runs (one for a big row);
+  document, the view data), the least of ``--repeat`` runs (one for the stadium's 1000 figures);
 - ``open``: ``App.openDocument`` in freecadcmd; ``pose``: choosing one row of
   ``Pose`` and recomputing (FreeCAD's own clock, the mean over the document's poses);
 - ``objects``, ``MB`` (the FCStd), ``XML`` (its ``Document.xml`` inflated, MB);
@@ -138,7 +138,7 @@ def _row(label, model, count, names, work, poses_file, args, big) -> dict:
     from armature.freecad import fcstd
     from armature.hierarchy import poses
 
-    doc, wrote, growing = _write(model, work, poses_file, count, 1 if big else args.repeat)
+    doc, wrote, growing = _write(model, work, poses_file, count, 1 if (count or 0) >= 1000 else args.repeat)
     reported, _ = fcstd.probe([{"path": str(doc), "model": model, "poses": None}])
     seen = reported[str(doc)]
     offsets = fcstd.placement_offsets(model, seen, poses_file)
@@ -173,7 +173,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--big", action="store_true", help="the crowd's 1000 figures and the hotel's 600 rooms too")
     parser.add_argument("--models", nargs="*", default=[], help="these models' shipped documents too")
-    parser.add_argument("--repeat", type=int, default=3, help="writes of a small row; its best is shown")
+    parser.add_argument("--repeat", type=int, default=3, help="writes of a row (the stadium's: one); the least shown")
     parser.add_argument("--no-step", dest="step", action="store_false", help="no STEP columns")
     parser.add_argument("--step-big", action="store_true", help="the big rows' STEP too (minutes, gigabytes)")
     parser.add_argument("--step-timeout", type=float, default=600.0, help="seconds FreeCAD may read a STEP")
