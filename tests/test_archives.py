@@ -77,6 +77,7 @@ def run_limited(args, limit=GIB):
         [*ARMATURE, *args], cwd=ROOT, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
         preexec_fn=cap,
     )  # fmt: skip
+    assert proc.stdout is not None and proc.stderr is not None
     proc.stdout.read()
     err = proc.stderr.read()
     _, status, usage = os.wait4(proc.pid, 0)  # this child's own peak, not the largest of the suite's children

@@ -53,6 +53,7 @@ from pathlib import Path
 import numpy as np
 
 from armature import atomic, models, paths
+from armature.errors import Refused
 from armature.freecad import gui_document
 from armature.freecad.plan import document_name, layouts, plan
 from armature.hierarchy import poses
@@ -68,8 +69,8 @@ TIMEOUT = float(os.environ.get("ARMATURE_FREECAD_TIMEOUT", "1800"))
 """Seconds a freecadcmd run may take (the stadium's document takes minutes)."""
 
 
-class FreeCADError(OSError):
-    """freecadcmd is missing, or its run failed (the message is one line)."""
+class FreeCADError(Refused, OSError):
+    """freecadcmd is missing, or its run failed (the message is one line; a refusal: exit 2)."""
 
 
 def freecadcmd() -> str:
@@ -95,7 +96,7 @@ def _csg_scales(text: str) -> bool:
     for lineno, line in enumerate(text.splitlines(), start=1):
         line = line.strip()
         if line.startswith("multmatrix("):
-            m = csg._matrix(line[len("multmatrix(") : line.rindex(")")], lineno)
+            m = csg.multmatrix(line[len("multmatrix(") : line.rindex(")")], lineno)
             r = m[:3, :3]
             if not np.allclose(r @ r.T, np.eye(3), atol=1e-5):
                 return True
@@ -105,7 +106,7 @@ def _csg_scales(text: str) -> bool:
 def symbol_files(model: str, work: Path, root: Node) -> dict[str, dict]:
     """Each drawn symbol's source for FreeCAD, cached in the kit's cache
     (``<cache>/fcstd/``, keyed as the symbol meshes are: :mod:`armature.exports.symbols`): OpenSCAD's
-    CSG of its shape module (``use <model.scad>`` then ``_<symbol>_shape();``),
+    CSG of its shape module (``use <<model>.scad>`` then ``_<symbol>_shape();``),
     or where that CSG scales (an ellipsoid), the build123d solid as BREP.
 
     Returns:

@@ -21,7 +21,9 @@ import math
 from collections.abc import Mapping
 
 from armature.hierarchy import frames
+from armature.hierarchy.frames import Joint
 from armature.hierarchy.tree import Node, instance_array
+from armature.models import Model
 from armature.models import humanoid as _humanoid
 
 NAME = "crowd"
@@ -32,6 +34,25 @@ WAVE_STEP = 20.0
 """Phase (degrees) from one column to the next."""
 WAVE_SWING = 170.0
 """The arms' forward swing at the crest, degrees (180: straight up)."""
+
+
+INSTANCES = {
+    "count": "count",
+    "name": ["figure", {"formula": "i"}],
+    "place": [["*", -1, ["floor", ["/", "i", COLUMNS]], "spacing"], ["*", ["mod", "i", COLUMNS], "spacing"], 0],
+}
+"""The layout as formulas for the browser page (:mod:`armature.view.description`): ``count`` figures,
+``figure<i>`` at ``(-row(i) * spacing, column(i) * spacing, 0)``, as :func:`crowd` places them."""
+
+
+def joint_formula(joint: Joint) -> list | float:
+    """A figure's joint as a formula of ``phase`` and the instance's index ``i`` for the browser page
+    (:mod:`armature.view.description`): both shoulders ``-wave_swing(phase, i % COLUMNS)``
+    (:func:`wave_swing`, :func:`figure_pose`), every other joint 0."""
+    if joint.parameter not in ("left_shoulder", "right_shoulder"):
+        return 0.0
+    reached = ["-", "phase", ["*", ["mod", "i", COLUMNS], WAVE_STEP]]
+    return ["*", -WAVE_SWING, ["sin", ["min", ["max", reached, 0.0], 180.0]]]
 
 
 def wave_swing(phase: float, column: int) -> float:
@@ -73,6 +94,16 @@ _HUMANOID_JOINTS = (
 )
 
 
+def freecad_joint(joint: Joint, node_name: str) -> str | float:
+    """A figure's joint in the FreeCAD document (:mod:`armature.freecad.plan`): both shoulders swing with the
+    ``Pose`` sheet's ``phase`` as :func:`wave_swing` says for the figure's column; every other joint is 0."""
+    index = int(node_name.split("_", 1)[0].removeprefix("figure"))
+    if joint.parameter in ("left_shoulder", "right_shoulder"):
+        clamp = f"max(0; min(180; Pose.phase - {index % COLUMNS * WAVE_STEP!r}))"
+        return f"-{WAVE_SWING!r} * sin({clamp} * 1 deg)"
+    return 0.0
+
+
 def build(pose: Mapping[str, float]) -> Node:
     """The posed crowd: ``crowd(count, spacing, phase)``.
 
@@ -111,3 +142,7 @@ def crowd(count: int, spacing: float, phase: float) -> Node:
         lambda i: frames.translate((-(i // COLUMNS) * spacing, (i % COLUMNS) * spacing, 0)),
         lambda i, prefix: _humanoid.humanoid(figure_pose(phase, i % COLUMNS), prefix=prefix),
     )
+
+
+MODEL = Model(NAME, build, freecad_joint=freecad_joint, instances=INSTANCES, joint_formula=joint_formula)
+"""What the kit reads of this model (:class:`armature.models.Model`)."""

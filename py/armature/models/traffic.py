@@ -19,11 +19,21 @@ from collections.abc import Mapping
 
 from armature.hierarchy import frames
 from armature.hierarchy.tree import Node, instance_array
+from armature.models import Model
 from armature.models import car as _car
 
 NAME = "traffic"
 
 QUEUE_AXIS = (-1, 0, 0)
+
+INSTANCES = {
+    "count": "count",
+    "name": ["car", {"formula": "i"}],
+    "place": [["*", "i", "spacing", float(c)] for c in QUEUE_AXIS],
+}
+"""The layout as formulas for the browser page (:mod:`armature.view.description`): ``count`` cars,
+``car<i>`` at ``i * spacing * QUEUE_AXIS``, as :func:`traffic` places them (the description is checked
+against the tree)."""
 
 
 def build(pose: Mapping[str, float]) -> Node:
@@ -68,3 +78,7 @@ def traffic(count: int, spacing: float, distance: float = 0, steer: float = 0, h
         lambda i: frames.translate(tuple(i * spacing * c for c in QUEUE_AXIS)),
         lambda i, prefix: _car.car(distance, steer, heading, prefix=prefix),
     )
+
+
+MODEL = Model(NAME, build, instances=INSTANCES)
+"""What the kit reads of this model (:class:`armature.models.Model`)."""
