@@ -1,12 +1,13 @@
 """armature.freecad.fcstd: the parametric FreeCAD document, checked by the real freecadcmd.
 
-The documents of the robot arm, the car and the traffic (every model's with
-``ARMATURE_LARGE=1``, the crowd's 1000-figure stadium aside: bench/fcstd.py)
-are written once and opened by ONE freecadcmd run, which chooses every
-pose of each document's ``Pose`` list, recomputes, and reports every
-``App::Part``'s global placement: FreeCAD's own nesting and expressions,
-held to the tree's world matrices (``armature tree MODEL --pose P --json``)
-to 1e-6 mm.
+The documents of the robot arm, the car, the humanoid, the traffic and the
+crowd (of 1 and 10 figures; every model's and every count's, the stadium's
+too, with ``ARMATURE_LARGE=1``) are written once and opened by ONE
+freecadcmd run, which chooses every pose of each document's ``Pose`` list,
+recomputes, and reports every frame's global placement (the model's
+``App::Part``, a node's ``App::LinkGroup``): FreeCAD's own nesting and
+expressions, held to the tree's world matrices (``armature tree MODEL
+--pose P --json``) to 1e-6 mm.
 """
 
 import json
@@ -24,11 +25,10 @@ from armature.hierarchy.tree import describe
 
 from conftest import model_poses, run_cli, tool
 
-SUITE_COUNTS = {"crowd": [1, 10]}
-"""The scenes' documents in the suite: the crowd's stadium (1000 figures) is
-bench/fcstd.py's."""
-
 LARGE = os.environ.get("ARMATURE_LARGE") == "1"
+SUITE_COUNTS = {} if LARGE else {"crowd": [1, 10]}
+"""The scenes' documents in the suite: the crowd's stadium (1000 figures) only with ``ARMATURE_LARGE=1``
+(and in bench/fcstd.py's table)."""
 MODELS = sorted({m for m, _ in model_poses()}) if LARGE else ["car", "crowd", "humanoid", "robot_arm", "traffic"]
 """The models whose documents the suite writes, opens, poses and compares in
 every shipped pose: the robot arm, the car, the humanoid, the traffic and
@@ -72,27 +72,31 @@ def test_freecad_opens_every_document_without_an_error_line(documents):
     assert fcstd.error_lines(documents["log"]) == []
 
 
-def _labels(reported, kind):
-    return [o["label"] for o in reported["objects"] if o["type"] == kind]
+FRAMES = ("App::Part", "App::LinkGroup")
+"""The frames of a document: the model's App::Part, an App::LinkGroup per node and extra frame."""
 
 
 @pytest.mark.parametrize("model", MODELS)
-def test_every_node_is_an_app_part_labelled_with_its_name_nested_as_the_tree(documents, model):
+def test_every_node_is_a_frame_of_its_own_labelled_with_its_name_nested_as_the_tree(documents, model):
     for path, reported in documents["docs"][model]:
         pose_name = reported["enum"][0]
         root = models.get(model).build(poses.resolve(model, pose_name))
-        parts = {o["label"]: o for o in reported["objects"] if o["type"] == "App::Part"}
-        assert len(parts) == len(_labels(reported, "App::Part")), f"{path.name}: two parts share a label"
+        labels = [o["label"] for o in reported["objects"] if o["type"] in FRAMES]
+        parts = {o["label"]: o for o in reported["objects"] if o["type"] in FRAMES}
+        assert len(parts) == len(labels), f"{path.name}: two frames share a label"
         outer = [o for o in parts.values() if o["parent"] is None]
         names = {n.name for n in root.walk()}
         label = fcstd_plan.plan(model, reported["enum"]).as_dict()["label"]  # the plan's (below): FreeCAD's is it
         assert [o["label"] for o in outer] == [label], f"{path.name}: the outermost part is not {label}"
+        apps = [o["label"] for o in reported["objects"] if o["type"] == "App::Part"]
+        assert apps == [label], f"{path.name}: App::Parts {apps}: each brings an App::Origin of six"
+        parent_of = {c.name: n.name for n in root.walk() for c in n.children}
         for node in root.walk():
-            assert node.name in parts, f"{path.name}: no App::Part labelled {node.name}"
+            assert node.name in parts, f"{path.name}: no frame labelled {node.name}"
             up = parts[node.name]["parent"]  # through the node's extra frames (<node>__<joint>) to its parent node
             while up is not None and up not in names:
                 up = parts[up]["parent"]
-            parent = next((p.name for p in root.walk() if node in p.children), None)
+            parent = parent_of.get(node.name)
             if node is not root:
                 assert up == parent, f"{path.name}: {node.name} hangs from {up}, not {parent}"
             else:
@@ -135,10 +139,37 @@ def test_freecad_passes_the_comparison_against_openscad_in_every_pose(documents,
     expressions put it against OpenSCAD's own world matrix."""
     for _path, reported in documents["docs"][model]:
         for pose_name in reported["enum"]:
-            report = third_side.pose_report(model, pose_name, reported, poses.resolve(model, pose_name))
+            pose = poses.resolve(model, pose_name)
+            report = third_side.pose_report(model, pose_name, reported, pose)
             assert report.ok, report.table()
-            drawn = {n.name for n in models.get(model).build(poses.resolve(model, pose_name)).walk() if n.drawn}
-            assert {p.name for p in report.parts} == drawn
+            drawn = {n.name for n in models.get(model).build(pose).walk() if n.drawn}
+            sampled = third_side.sampled_nodes(model, pose)  # a scene past 50 instances: its sample in full
+            assert {p.name for p in report.parts} == (drawn if sampled is None else drawn & sampled)
+
+
+def test_a_scene_past_the_sample_shows_its_sample_in_full_and_names_any_other_part_out_of_place(documents, monkeypatch):
+    """The crowd's 10 figures as a scene of more instances than the sample. The sample: the first instance
+    of each instance pose (the small wave's four: columns 0, 1, 2 and the still rest), then others spread
+    evenly. Held to the calm pose instead, with a sample of one: figure0 in full, every other part's
+    placement checked, and the swinging arms of figures 1 and 2, outside the sample, named all the same."""
+    monkeypatch.setattr(third_side, "SAMPLE", 3)
+    small = third_side.sampled_nodes("crowd", poses.resolve("crowd", "small"))
+    assert small is not None and {n.split("_", 1)[0] for n in small} == {"figure0", "figure1", "figure2"}
+    monkeypatch.setattr(third_side, "SAMPLE", 5)
+    five = third_side.sampled_nodes("crowd", poses.resolve("crowd", "small"))
+    assert five is not None and {n.split("_", 1)[0] for n in five} == {
+        "figure0", "figure1", "figure2", "figure3", "figure4"  # the four poses' first, then the rest spread (one: its first)
+    }  # fmt: skip
+    ((_, doc),) = [(p, r) for p, r in documents["docs"]["crowd"] if "small" in r["enum"]]
+    monkeypatch.setattr(third_side, "SAMPLE", 1)
+    report = third_side.pose_report("crowd", "small", doc, poses.resolve("crowd", "small_calm"))
+    arms = {
+        f"figure{i}_{side}_{seg}_arm" for i in (0, 1, 2) for side in ("left", "right") for seg in ("upper", "lower")
+    }
+    assert set(report.failed) == arms, report.failed
+    figure0 = {p.name for p in report.parts if p.name.startswith("figure0_")}
+    assert len(figure0) == 10 and {p.name for p in report.parts} == arms | figure0
+    assert "1 instance in full; the placements of 82 more parts within tolerance" in report.pose, report.pose
 
 
 def _frame(job, label):
@@ -327,16 +358,22 @@ def test_a_bad_cell_is_refused_in_one_line_naming_file_pose_and_cell(edited, tmp
     assert [p.name for p in tmp_path.iterdir()] == ["robot_arm.json"]
 
 
-@pytest.mark.parametrize("model, label", [("robot_arm", "robot_arm"), ("traffic", "traffic"), ("tray", "tray_model")])
-def test_the_outermost_part_is_the_model_unless_a_node_has_its_name(model, label):
+@pytest.mark.parametrize(
+    "model, label, merged",
+    [("robot_arm", "robot_arm", False), ("traffic", "traffic", True), ("tray", "tray_model", False)],
+)
+def test_the_outermost_part_is_the_model_unless_a_node_has_its_name(model, label, merged):
     """The traffic's root is named as the model and is the outermost part itself;
-    the tray has a node ``tray``, so the outermost part is ``tray_model``."""
+    the tray has a node ``tray``, so the outermost part is ``tray_model``; a root that draws would keep a
+    frame of its own (a symbol is an element of LinkGroups)."""
     names = poses.available(model)
     if joints.is_scene(model):
         names = next(iter(fcstd_plan.layouts(model).values()))
     plan = fcstd_plan.plan(model, names).as_dict()
     assert plan["label"] == label
     first = plan["nodes"][0]
-    merged = first["name"] == model and len(first["frames"]) == 1  # the root is the outermost part
+    assert plan["merged"] == merged  # the root is the outermost part
+    drawing = {**first, "symbol": "a_symbol"}
+    assert not fcstd_plan.root_merged(model, [drawing, *plan["nodes"][1:]])
     labels = [f["label"] for n in plan["nodes"] for f in n["frames"] if not (merged and n is first)]
     assert plan["label"] not in labels and len(set(labels)) == len(labels)  # every part's label its own

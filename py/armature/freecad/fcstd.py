@@ -12,13 +12,15 @@ FreeCAD 0.20's own terms, made by ``freecadcmd`` running
   enumeration ``Pose`` that picks the row;
 - a spreadsheet ``Joints``: each parameter's minimum, maximum, step, default,
   description and Customizer tab;
-- one ``App::Part`` per node, labelled with the node's name, nested as the
-  tree, its placement the node's ``M_local`` with the joint angles bound by
-  expressions to the row-2 aliases. One FreeCAD placement is a translation
-  then a rotation (``T * R``) whose angle alone may be bound, so a chain of
-  factors is cut into frames (:func:`frames_of`): a frame takes fixed
-  factors (multiplied into one placement) or a translation then one joint;
-  the frames before the last are ``App::Part`` s labelled
+- one ``App::LinkGroup`` per node, labelled with the node's name, nested as
+  the tree, its placement the node's ``M_local`` with the joint angles bound
+  by expressions to the row-2 aliases (a LinkGroup composes its placement
+  with its elements', ``M_world = M_parent * M_local``, and brings no
+  ``App::Origin``: the build is linear in the nodes). One FreeCAD placement
+  is a translation then a rotation (``T * R``) whose angle alone may be
+  bound, so a chain of factors is cut into frames (:func:`frames_of`): a
+  frame takes fixed factors (multiplied into one placement) or a translation
+  then one joint; the frames before the last are LinkGroups labelled
   ``<node>__<joint>`` around the node's own;
 - each symbol once, under a group ``Symbols``: FreeCAD's own OpenSCAD
   importer (``importCSG``) on OpenSCAD's CSG of the symbol's shape module
@@ -26,7 +28,8 @@ FreeCAD 0.20's own terms, made by ``freecadcmd`` running
   where the CSG holds a non-uniform ``scale()`` (the humanoid's ellipsoids,
   which importCSG can only freeze into a non-parametric shape), the kit's
   exact build123d solid as a ``Part::Feature``; a node shows its symbol
-  through an ``App::Link``.
+  as an element of its own LinkGroup (the symbol itself, hidden at the origin, shared by every node
+  that draws it).
 
 A scene (the traffic, the crowd) changes its layout with ``count``: one
 document holds one count (``<model>-count<N>.FCStd``), listing the poses of
@@ -39,10 +42,12 @@ from __future__ import annotations
 
 import errno
 import json
+import math
 import os
 import shutil
 import subprocess
 import tempfile
+import time
 from collections.abc import Callable, Mapping
 from functools import partial
 from pathlib import Path
@@ -51,6 +56,7 @@ import numpy as np
 
 from armature import atomic, errors, models, paths
 from armature.errors import Refused
+from armature.freecad import gui_document
 from armature.freecad.plan import document_name, layouts, plan
 from armature.hierarchy import poses
 from armature.hierarchy.tree import Node
@@ -269,11 +275,14 @@ def write_many(
     out: Path | str | None = None,
     poses_file: Path | str | None = None,
     edit: Callable[[dict], None] | None = None,
+    seconds: dict[Path, dict[str, float]] | None = None,
 ) -> dict[str, list[Path]]:
     """:func:`write` for several models, every document built by ONE freecadcmd run.
 
     Args:
         requests: (model, counts or ``None``) each.
+        seconds: filled, if given, with each document's clocks: ``plan`` (the kit's), FreeCAD's phases
+            (``sheets``, ``symbols``, ``nodes``, ``elements``, ``recompute``, ``save``) and ``view``.
 
     Returns:
         model -> the documents written.
@@ -284,6 +293,7 @@ def write_many(
         work = Path(tmp)
         jobs: list[dict] = []
         targets: dict[str, list[Path]] = {}
+        clocks: dict[Path, dict[str, float]] = {}  # in the order of the jobs
         for model, counts in requests:
             chosen = {c: n for c, n in layouts(model, poses_file).items() if counts is None or c in counts}
             files: dict[str, dict] | None = None
@@ -293,7 +303,9 @@ def write_many(
                 if files is None:  # a symbol is the same in every layout: made once
                     first = poses.resolve(model, names[0], poses_file)
                     files = symbol_files(model, work, models.get(model).build(first))
+                started = time.perf_counter()
                 job = plan(model, names, poses_file, files).as_dict()
+                clocks[target] = {"plan": time.perf_counter() - started}
                 job["document"] = target.stem.replace("-", "_")
                 if edit is not None:
                     edit(job)
@@ -301,77 +313,20 @@ def write_many(
                 jobs.append(job)
                 targets[model].append(target)
         built, _ = run_freecad("build.py", {"documents": jobs}, work / "freecad")
-        for job in jobs:
+        for job, target in zip(jobs, clocks):
             made = built[job["out"]]
-            add_view(Path(job["out"]), {made["symbols"][s["name"]]: s["color"] for s in job["symbols"]}, made["shown"])
+            started = time.perf_counter()
+            gui_document.add(
+                Path(job["out"]), {made["symbols"][s["name"]]: s["color"] for s in job["symbols"]}, made["shown"]
+            )
+            clocks[target].update(made["seconds"], view=time.perf_counter() - started)
         with atomic.batch(folder) as put:  # every document or none
             for made in targets.values():
                 for target in made:
                     shutil.copyfile(work / target.name, put / target.name)
+    if seconds is not None:
+        seconds.update(clocks)
     return targets
-
-
-def packed_colour(rgba: tuple[float, float, float, float] | list[float]) -> int:
-    """FreeCAD's packed colour (``App::PropertyColor``): red, green, blue and
-    transparency bytes, red first (0 transparency is opaque)."""
-    r, g, b, a = (max(0, min(255, round(c * 255))) for c in rgba)
-    return (r << 24) | (g << 16) | (b << 8) | (255 - a)
-
-
-CAMERA = (
-    "OrthographicCamera {\n  viewportMapping ADJUST_CAMERA\n  position 0 0 1\n  orientation 0 0 1  0\n"
-    "  aspectRatio 1\n  focalDistance 5\n  height 4.1421356\n\n}\n"
-)
-"""The camera FreeCAD 0.20's GUI writes for a new document (its reader wants one)."""
-
-
-def add_view(document: Path, colours: Mapping[str, tuple[float, float, float, float]], shown: list[str]) -> None:
-    """Give a document the view data freecadcmd cannot write (it has no GUI):
-    a ``GuiDocument.xml`` in the zip with each symbol's colour (its
-    ``ShapeColor``; a link shows its object's) from the kit's colour table,
-    the symbols hidden (their links show them where the nodes put them) and
-    the parts and links shown (without it the GUI opened the nodes' parts hidden).
-
-    Args:
-        document: the FCStd, rewritten in place (before it is put in place).
-        colours: symbol object Name -> (red, green, blue, alpha), 0..1.
-        shown: the Names of the parts and links.
-    """
-    import zipfile
-    from xml.sax.saxutils import quoteattr
-
-    def visible(on: bool) -> str:
-        return (
-            f'                <Property name="Visibility" type="App::PropertyBool" status="1">\n'
-            f'                    <Bool value="{"true" if on else "false"}"/>\n'
-            f"                </Property>\n"
-        )
-
-    providers = "".join(
-        f'        <ViewProvider name={quoteattr(name)} expanded="0">\n'
-        f'            <Properties Count="2" TransientCount="0">\n'
-        f'                <Property name="ShapeColor" type="App::PropertyColor" status="1">\n'
-        f'                    <PropertyColor value="{packed_colour(rgba)}"/>\n'
-        f"                </Property>\n{visible(False)}"
-        f"            </Properties>\n"
-        f"        </ViewProvider>\n"
-        for name, rgba in colours.items()
-    )
-    providers += "".join(
-        f'        <ViewProvider name={quoteattr(name)} expanded="0">\n'
-        f'            <Properties Count="1" TransientCount="0">\n{visible(True)}'
-        f"            </Properties>\n"
-        f"        </ViewProvider>\n"
-        for name in shown
-    )
-    xml = (
-        "<?xml version='1.0' encoding='utf-8'?>\n<Document SchemaVersion=\"1\" HasExpansion=\"1\">\n    <Expand />\n"
-        f'    <ViewProviderData Count="{len(colours) + len(shown)}">\n{providers}    </ViewProviderData>\n'
-        f"    <Camera settings={quoteattr(CAMERA)}/>\n</Document>\n"
-    )
-    with zipfile.ZipFile(document, "a", compression=zipfile.ZIP_DEFLATED) as z:
-        if "GuiDocument.xml" not in z.namelist():
-            z.writestr("GuiDocument.xml", xml)
 
 
 def probe(documents: list[dict], timeout: float | None = None) -> tuple[dict, str]:
@@ -396,9 +351,37 @@ def probe(documents: list[dict], timeout: float | None = None) -> tuple[dict, st
         result, log = run_freecad("probe.py", {"documents": documents}, Path(tmp), timeout)
     for doc in result.values():
         for pose in doc["poses"].values():
-            for kind in ("world", "links"):
-                pose[kind] = {k: np.asarray(v, dtype=float) for k, v in pose[kind].items()}
+            pose["world"] = {k: np.asarray(v, dtype=float) for k, v in pose["world"].items()}
     return result, log
+
+
+def placement_offsets(
+    model: str,
+    reported: dict,
+    poses_file: Path | str | None = None,
+    table: Mapping[str, Mapping[str, float]] | None = None,
+) -> dict[tuple[str, str], float]:
+    """How far FreeCAD's global placement of every node lies from the tree's world matrix.
+
+    Args:
+        model: the model.
+        reported: one document of :func:`probe` (its poses recomputed).
+        poses_file: the poses' file; default ``poses/<model>.json``.
+        table: pose name -> its values, instead of the file's (a sheet edited in FreeCAD).
+
+    Returns:
+        (pose, node) -> the largest difference of the two (4, 4) matrices' entries (translation mm, or
+        rotation entries); ``inf`` for a node no frame of the document is labelled with.
+    """
+    from armature.hierarchy.tree import world_matrices_recursive
+
+    out: dict[tuple[str, str], float] = {}
+    for pose_name, seen in reported["poses"].items():
+        pose = table[pose_name] if table is not None else poses.resolve(model, pose_name, poses_file)
+        for name, m in world_matrices_recursive(models.get(model).build(pose)).items():
+            got = seen["world"].get(name)
+            out[pose_name, name] = math.inf if got is None else float(np.abs(got - m).max())
+    return out
 
 
 def placement_errors(
@@ -407,35 +390,21 @@ def placement_errors(
     poses_file: Path | str | None = None,
     table: Mapping[str, Mapping[str, float]] | None = None,
 ) -> list[str]:
-    """Where FreeCAD's global placements differ from the tree's world matrices.
-
-    Args:
-        model: the model.
-        reported: one document of :func:`probe` (every pose recomputed).
-        poses_file: the poses' file; default ``poses/<model>.json``.
-        table: pose name -> its values, instead of the file's (a sheet edited in FreeCAD).
+    """Where FreeCAD's global placements differ from the tree's world matrices (:func:`placement_offsets`).
 
     Returns:
-        One line per part and pose off by more than :data:`PLACEMENT_MM`
+        One line per node and pose off by more than :data:`PLACEMENT_MM`
         (translation mm, or rotation entries), naming both; empty when all agree.
     """
-    from armature.hierarchy.tree import world_matrices_recursive
-
     out = []
-    for pose_name, seen in reported["poses"].items():
-        pose = table[pose_name] if table is not None else poses.resolve(model, pose_name, poses_file)
-        worlds = world_matrices_recursive(models.get(model).build(pose))
-        for name, m in worlds.items():
-            got = seen["world"].get(name)
-            if got is None:
-                out.append(f"{model} {pose_name}: no App::Part labelled {name}")
-                continue
-            off = float(np.abs(got - m).max())
-            if off > PLACEMENT_MM:
-                out.append(
-                    f"{model} {pose_name}: part {name} is off by {off:.3g} (FreeCAD's global placement "
-                    f"against the tree's world matrix)"
-                )
+    for (pose_name, name), off in placement_offsets(model, reported, poses_file, table).items():
+        if math.isinf(off):
+            out.append(f"{model} {pose_name}: no frame labelled {name}")
+        elif off > PLACEMENT_MM:
+            out.append(
+                f"{model} {pose_name}: part {name} is off by {off:.3g} (FreeCAD's global placement "
+                f"against the tree's world matrix)"
+            )
     return out
 
 
