@@ -67,15 +67,16 @@ def vertex_distances(points: np.ndarray, mesh: trimesh.Trimesh) -> np.ndarray:
 
 def union_meshes(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
     """The union of closed meshes as one solid (manifold3d,
-    :func:`armature.meshes.posed.union`), as a trimesh with its vertices merged.
+    :func:`armature.meshes.posed.union`, in float64: its vertices as manifold3d
+    made them, so the union stays closed), as a trimesh.
 
     Raises:
         ValueError: a mesh that is not a closed manifold.
     """
     from armature.meshes import posed
 
-    out = posed.union([posed.Mesh(np.asarray(m.vertices), np.asarray(m.faces)) for m in meshes])
-    return trimesh.Trimesh(out.vertices, out.faces, process=True)
+    out = posed.union([posed.Mesh(np.asarray(m.vertices), np.asarray(m.faces)) for m in meshes], double=True)
+    return trimesh.Trimesh(out.vertices, out.faces, process=False)
 
 
 def symmetric_difference(a: trimesh.Trimesh, b: trimesh.Trimesh) -> float:
@@ -93,14 +94,30 @@ def symmetric_difference(a: trimesh.Trimesh, b: trimesh.Trimesh) -> float:
     return float(max(va + vb - 2 * (sa ^ sb).volume(), 0.0))
 
 
-def _worst(name: str, distance: np.ndarray, tolerance: np.ndarray, points: np.ndarray, kinds: np.ndarray) -> Figure:
+def worst_figure(
+    name: str, distance: np.ndarray, tolerance: np.ndarray, points: np.ndarray, kinds: np.ndarray
+) -> Figure:
+    """The figure of a set of samples: the one farthest past its tolerance (or nearest it).
+
+    Args:
+        name: the figure's name.
+        distance: (n,) float mm, each sample's distance.
+        tolerance: (n,) float mm, each one's tolerance (every one at least the precision).
+        points: (n, 3) float, the samples.
+        kinds: (n,) object, the face kind that set each tolerance.
+
+    Returns:
+        The :class:`~armature.comparison.figures.Figure` (NaN when there is no sample).
+    """
     if len(distance) == 0:
         return Figure(name, math.nan, 0.0)
     w = int(np.argmax(distance / tolerance))  # every tolerance is at least the precision
     return Figure(name, float(distance[w]), float(tolerance[w]), point(points[w]), str(kinds[w]))
 
 
-def _kind_rows(direction: str, distance: np.ndarray, tolerance: np.ndarray, kinds: np.ndarray) -> list[KindRow]:
+def kind_rows(direction: str, distance: np.ndarray, tolerance: np.ndarray, kinds: np.ndarray) -> list[KindRow]:
+    """The samples of one direction by face kind (:class:`~armature.comparison.figures.KindRow`),
+    kinds sorted; arrays as :func:`worst_figure`'s."""
     rows = []
     for kind in sorted(set(kinds.tolist())):
         sel = kinds == kind
@@ -144,11 +161,11 @@ def compare_faced(
     b_dist, _ = point_distances(b_points, scad_mesh)
     b_tol, b_kind = tolerance.at(b_points, faced.face_index[b_tri])
     figures = [
-        _worst(SURFACE_FIGURES[0], a_dist, a_tol, a_points, a_kind),
-        _worst(SURFACE_FIGURES[1], b_dist, b_tol, b_points, b_kind),
+        worst_figure(SURFACE_FIGURES[0], a_dist, a_tol, a_points, a_kind),
+        worst_figure(SURFACE_FIGURES[1], b_dist, b_tol, b_points, b_kind),
         Figure(VOLUME_FIGURE, symmetric_difference(scad_mesh, b123d), tolerance.gap_volume),
     ]
-    kinds = _kind_rows("openscad->build123d", a_dist, a_tol, a_kind) + _kind_rows(
+    kinds = kind_rows("openscad->build123d", a_dist, a_tol, a_kind) + kind_rows(
         "build123d->openscad", b_dist, b_tol, b_kind
     )
     return PartReport(

@@ -121,9 +121,35 @@ def solid(mesh) -> tuple[Any, object]:
     return (m if status == manifold3d.Error.NoError else None), status
 
 
-def union(meshes: Sequence[Mesh], names: Sequence[str] | None = None) -> Mesh:
+def solid64(mesh) -> tuple[Any, object]:
+    """:func:`solid` with the vertices kept in float64 (manifold3d's ``Mesh64``)."""
+    import manifold3d
+
+    try:
+        m = manifold3d.Manifold(
+            manifold3d.Mesh64(
+                np.ascontiguousarray(mesh.vertices, dtype=np.float64), np.ascontiguousarray(mesh.faces, dtype=np.uint64)
+            )
+        )
+        status = m.status()
+    except Exception as error:
+        return None, error
+    return (m if status == manifold3d.Error.NoError else None), status
+
+
+def union(meshes: Sequence[Mesh], names: Sequence[str] | None = None, *, double: bool = False) -> Mesh:
     """The union of closed meshes as one solid (manifold3d, the library
     OpenSCAD's Manifold backend is built on).
+
+    Args:
+        meshes: closed, outward-facing meshes.
+        names: each mesh's name, for the error.
+        double: carry the vertices through the boolean in float64 (the
+            comparison's unions); by default in float32, as the exports'
+            files hold them. A float32 union can round two of its vertices
+            to one point, so that a mesh merged by position is no longer
+            closed (three faces on an edge): a whole compared as a surface
+            needs the float64 one.
 
     Raises:
         ValueError: a mesh that is not a closed manifold (named by ``names``).
@@ -132,11 +158,12 @@ def union(meshes: Sequence[Mesh], names: Sequence[str] | None = None) -> Mesh:
 
     solids = []
     for i, m in enumerate(meshes):
-        made, status = solid(m)
+        made, status = solid64(m) if double else solid(m)
         if made is None:
             raise ValueError(f"{names[i] if names else f'mesh {i}'}: not a closed manifold: {status}")
         solids.append(made)
-    out = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add).to_mesh()
+    result = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add)
+    out = result.to_mesh64() if double else result.to_mesh()
     return Mesh(np.asarray(out.vert_properties, dtype=float)[:, :3], np.asarray(out.tri_verts, dtype=np.int64))
 
 
