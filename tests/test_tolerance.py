@@ -98,3 +98,20 @@ def test_a_geosphere_is_all_planes_held_to_the_precision():
     _faced, tol = _tolerance(geosphere(10, 2))
     assert len(tol.faces) == 320 and {f.kind for f in tol.faces} == {"plane"}
     assert len(tol.zones.points) == 0 and tol.largest == FILE_PRECISION
+
+
+def test_a_zone_point_within_its_reach_counts_however_many_are_nearer():
+    """Every zone point within its own reach raises the tolerance, not only the
+    nearest few: twenty points of a narrow edge's zone lie nearer than one of
+    a wide edge's, whose reach holds the point."""
+    from armature.comparison.tolerance import NEAREST_ZONES, EdgeZone, FaceTolerance, SurfaceTolerance
+
+    narrow = np.column_stack([np.linspace(-0.01, 0.01, 2 * NEAREST_ZONES + 4), np.zeros((2 * NEAREST_ZONES + 4, 2))])
+    zones = EdgeZone(
+        np.vstack([narrow + (0.05, 0, 0), [(1.0, 0, 0)]]),
+        np.r_[np.full(len(narrow), 0.01), 0.3],
+        np.r_[np.full(len(narrow), 0.1), 1.5],
+    )
+    field = SurfaceTolerance((FaceTolerance(0, "plane", 0.0, 1.0),), zones)
+    tol, kind = field.at(np.zeros((1, 3)), np.zeros(1, dtype=int))
+    assert tol[0] == pytest.approx(0.3) and kind[0] == "plane near curved edge"

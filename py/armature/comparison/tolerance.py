@@ -46,6 +46,10 @@ bound near their edge (``1 / sin(angle)``, at most this)."""
 ZONE_FACTOR = 2.0
 """The zone of a curved edge reaches this many times the edge's bound from it."""
 
+NEAREST_ZONES = 8
+"""Zone points looked up first for each point of a surface; where all of them
+lie within the largest reach, every zone point within it is."""
+
 EDGE_SAMPLES = 16
 """Points per edge at which the angle between its two faces is measured."""
 
@@ -134,13 +138,25 @@ class SurfaceTolerance:
 
         tree = cKDTree(self.zones.points)
         reach = float(self.zones.reach.max())
-        edge_tol = np.zeros(len(points))
-        # Any zone point within its reach raises the tolerance; the nearest few suffice.
-        dist, idx = tree.query(points, k=8, distance_upper_bound=reach, workers=-1)
+        # Any zone point within its reach raises the tolerance: the nearest few first,
+        dist, idx = tree.query(points, k=NEAREST_ZONES, distance_upper_bound=reach, workers=-1)
+        dist, idx = dist.reshape(len(points), -1), idx.reshape(len(points), -1)
         valid = idx < len(self.zones.points)
         safe = np.where(valid, idx, 0)
         inside = valid & (dist <= self.zones.reach[safe])
         edge_tol = np.where(inside, self.zones.tolerance[safe], 0.0).max(axis=1)
+        # then, where all of those lie within the largest reach, every zone point within it.
+        more = np.flatnonzero(valid[:, -1])
+        if len(more):
+            near = tree.query_ball_point(points[more], r=reach, workers=-1)
+            counts = np.array([len(n) for n in near])
+            flat = np.concatenate([np.asarray(n, dtype=np.int64) for n in near])
+            owner = np.repeat(np.arange(len(more)), counts)
+            d = np.linalg.norm(self.zones.points[flat] - points[more][owner], axis=1)
+            ok = d <= self.zones.reach[flat]
+            best = np.zeros(len(more))
+            np.maximum.at(best, owner[ok], self.zones.tolerance[flat[ok]])
+            edge_tol[more] = np.maximum(edge_tol[more], best)
         raised = edge_tol > face_tol
         kinds = kinds.copy()
         kinds[raised] = np.array([f"{k} near curved edge" for k in kinds[raised]], dtype=object)
