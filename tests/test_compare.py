@@ -309,6 +309,50 @@ def test_whole_symmetric_difference_alone_fails(tmp_path):
     assert report.failed_figures == [VOLUME_FIGURE], report.figures
 
 
+GRIPPER = '        node("gripper") _gripper_shape();\n'
+WHOLE_ONLY = {
+    "a part left out": (GRIPPER, '        if (part != "all" || show_frames) node("gripper") _gripper_shape();\n'),
+    "a part moved": (
+        GRIPPER,
+        '        node("gripper") translate(part == "all" ? [0, 0, 0.05] : [0, 0, 0]) _gripper_shape();\n',
+    ),
+    "a hole": (
+        "robot_arm(theta, phi, psi);\n",
+        'difference() { robot_arm(theta, phi, psi); if (part == "all") translate([35, 0, -1]) cylinder(h = 14, r = 1); }\n',
+    ),
+    "a void": (
+        "robot_arm(theta, phi, psi);\n",
+        'difference() { robot_arm(theta, phi, psi); if (part == "all") translate([0, 0, 6]) sphere(r = 3); }\n',
+    ),
+}
+"""Faults in OpenSCAD's whole model only (``part == "all"``), its parts as they
+were: the gripper left out of the union or moved 0.05 mm in it, a 2 mm hole
+through the base plate, a 6 mm void inside it."""
+
+
+@pytest.mark.parametrize("fault", list(WHOLE_ONLY))
+def test_a_fault_in_openscads_whole_alone_fails_the_whole(fault, tmp_path, monkeypatch):
+    """Where the whole is held by the parts that meet (armature.comparison.seams)
+    it still sees what only the whole has: every part agrees, the whole fails."""
+    _scad_copy(tmp_path, monkeypatch, *WHOLE_ONLY[fault])
+    report = compare.compare("robot_arm", "wave", whole="openscad")
+    assert report.failed == ["whole"], report.table()
+    assert report.whole is not None and report.whole.failed_figures, report.table()
+
+
+def test_a_part_left_out_of_build123ds_union_alone_fails_the_whole(monkeypatch):
+    """build123d's whole without the gripper (its part compared as ever):
+    the whole fails, both surface figures, and nothing else."""
+    from armature.comparison import whole
+
+    real = whole.union_faced
+    monkeypatch.setattr(whole, "union_faced", lambda placed: real([p for p in placed if p.name != "gripper"]))
+    report = compare.compare("robot_arm", "wave", whole="parts")
+    assert report.failed == ["whole"], report.table()
+    assert report.whole is not None
+    assert set(SURFACE_FIGURES) <= set(report.whole.failed_figures), report.table()
+
+
 def test_report_table_and_json_carry_every_figure():
     report = compare.compare("robot_arm", "rest", whole=None, parts=["gripper"])
     data = report.as_dict()

@@ -9,7 +9,7 @@ import pytest
 import trimesh
 
 from armature import models
-from armature.comparison import figures, surfaces
+from armature.comparison import figures, seams, surfaces
 from armature.exports import export
 from armature.hierarchy import poses
 
@@ -102,17 +102,20 @@ every model's OpenSCAD 3MF, the crowd's too, is compared below."""
 
 @functools.cache
 def _build123d_whole(model: str):
-    """build123d's whole of the model's export pose: its placed symbols' union
-    (made once a worker: two tests below read it, neither changes it)."""
+    """build123d's whole of the model's export pose: (its placed symbols, their
+    union, OpenSCAD's parts), made once a worker: the tests below read it,
+    none changes it."""
     from armature.comparison import compare
     from armature.comparison.whole import PlacedSymbol, union_faced
     from armature.hierarchy.tree import world_matrices_recursive
 
-    root = models.get(model).build(suite_pose(model, export_pose(model)))
+    pose = suite_pose(model, export_pose(model))
+    root = models.get(model).build(pose)
     world = world_matrices_recursive(root)
-    return union_faced(
-        [PlacedSymbol(n.name, *compare.symbol_mesh(n.shape), world[n.name]) for n in root.walk() if n.shape is not None]
-    )
+    placed = [
+        PlacedSymbol(n.name, *compare.symbol_mesh(n.shape), world[n.name]) for n in root.walk() if n.shape is not None
+    ]
+    return placed, union_faced(placed), compare.openscad_parts(model, pose, [p.name for p in placed])
 
 
 @pytest.mark.parametrize("model", models.names())
@@ -129,13 +132,9 @@ def test_the_union_of_the_openscad_3mfs_parts_agrees_with_build123d(model, expor
     for mesh in scene.geometry.values():
         mesh.merge_vertices()
         meshes.append(mesh)
-    whole = _build123d_whole(model)
-    report = surfaces.compare_faced(
-        "whole (openscad 3mf)",
-        surfaces.union_meshes(meshes),
-        whole.faced,
-        whole.tolerance,
-        compare.WHOLE_SAMPLE_SPACING,
+    placed, whole, scad_parts = _build123d_whole(model)
+    report = seams.compare_whole(
+        "whole (openscad 3mf)", surfaces.union_meshes(meshes), whole, placed, scad_parts, compare.WHOLE_SAMPLE_SPACING
     )
     assert report.ok, [(f.name, f.value, f.tolerance, f.kind) for f in report.figures]
 
@@ -173,9 +172,9 @@ def test_exported_whole_meshes_agree(model, exported, record):
     from armature.solids.shapes import union
 
     files = exported(model)
-    whole = _build123d_whole(model)
-    report = surfaces.compare_faced(
-        "whole (openscad)", read(files["openscad.stl"]), whole.faced, whole.tolerance, compare.WHOLE_SAMPLE_SPACING
+    placed, whole, scad_parts = _build123d_whole(model)
+    report = seams.compare_whole(
+        "whole (openscad)", read(files["openscad.stl"]), whole, placed, scad_parts, compare.WHOLE_SAMPLE_SPACING
     )
     record(figures.Report(model, export_pose(model) + " (export)", [], report))
     print(model, "\n".join(f"  {f.name}: {f.value:.5f} <= {f.tolerance:.5f}" for f in report.figures))

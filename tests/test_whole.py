@@ -6,9 +6,9 @@ import pytest
 import trimesh
 
 from armature import models
-from armature.comparison import compare, figures, surfaces
-from armature.comparison.tolerance import FILE_PRECISION, EdgeZone, SurfaceTolerance
-from armature.comparison.whole import PlacedSymbol, seam_zones, union_faced
+from armature.comparison import compare, figures, seams, surfaces
+from armature.comparison.tolerance import FILE_PRECISION
+from armature.comparison.whole import PlacedSymbol, union_faced
 from armature.exports import symbols
 from armature.hierarchy import poses
 from armature.hierarchy.tree import posed_parts, world_matrices_recursive
@@ -24,16 +24,6 @@ def _whole(model: str, pose_name: str):
         PlacedSymbol(n.name, *compare.symbol_mesh(n.shape), world[n.name]) for n in root.walk() if n.shape is not None
     ]
     return root, placed, union_faced(placed)
-
-
-def _without_seams(whole) -> SurfaceTolerance:
-    """The union's tolerance field with its seam zones taken out."""
-    f = whole.faced
-    seams = seam_zones(f.mesh, f.face_index, whole.part, np.array([t.bound for t in whole.tolerance.faces]))
-    z = whole.tolerance.zones
-    keep = len(z.points) - len(seams.points)
-    assert keep >= 0 and np.array_equal(z.points[keep:], seams.points)
-    return SurfaceTolerance(whole.tolerance.faces, EdgeZone(z.points[:keep], z.tolerance[:keep], z.reach[:keep]))
 
 
 @pytest.mark.parametrize("model, pose_name", [("robot_arm", "wave"), ("humanoid", "wave")])
@@ -72,17 +62,21 @@ def test_every_triangle_keeps_its_part_and_its_face():
         assert whole.tolerance.faces[offset[k]].kind == p.tolerance.faces[0].kind
 
 
-def test_a_seam_between_two_parts_is_zoned_and_needed():
-    """Where parts cut each other (the robot arm's links in their joints) the
-    union adds zones; OpenSCAD's whole passes with them and fails, on a
-    plane near a seam, without them: the zones are what hold it, not a loose
-    tolerance elsewhere."""
+def test_a_seam_between_two_parts_is_held_by_the_parts_and_needs_it():
+    """Where parts cut each other (the robot arm's links in their joints)
+    OpenSCAD's whole passes held by the parts that meet there
+    (armature.comparison.seams), and fails, on a plane beside a seam, held by
+    its faces' own bounds alone: the parts' rule is what holds it, not a
+    loose tolerance elsewhere."""
     model, pose_name = "robot_arm", "wave"
-    _, _, whole = _whole(model, pose_name)
-    scad = symbols.instanced_openscad(model, poses.resolve(model, pose_name))
-    zoned = surfaces.compare_faced("whole", scad, whole.faced, whole.tolerance, compare.WHOLE_SAMPLE_SPACING)
-    assert zoned.ok, zoned.figures
-    bare = surfaces.compare_faced("whole", scad, whole.faced, _without_seams(whole), compare.WHOLE_SAMPLE_SPACING)
+    _, placed, whole = _whole(model, pose_name)
+    pose = poses.resolve(model, pose_name)
+    scad = symbols.instanced_openscad(model, pose)
+    scad_parts = compare.openscad_parts(model, pose, [p.name for p in placed])
+    held = seams.compare_whole("whole", scad, whole, placed, scad_parts, compare.WHOLE_SAMPLE_SPACING)
+    assert held.ok, held.figures
+    assert any(row.kind.endswith(seams.SEAM) for row in held.kinds), held.kinds
+    bare = surfaces.compare_faced("whole", scad, whole.faced, whole.tolerance, compare.WHOLE_SAMPLE_SPACING)
     assert not bare.ok
     worst = bare.figure(figures.SURFACE_FIGURES[0])
     assert worst.kind == "plane" and worst.tolerance == FILE_PRECISION, worst
@@ -110,3 +104,16 @@ def test_a_mesh_that_is_not_closed_is_refused_by_name():
         union_faced([PlacedSymbol("lid", broken, tol, np.eye(4))])
     with pytest.raises(ValueError, match="of nothing"):
         union_faced([])
+
+
+@pytest.mark.parametrize("pose_name", ["wave", "wave_out"])
+def test_the_union_of_openscads_parts_is_closed(pose_name):
+    """manifold3d's union of OpenSCAD's placed symbols, as the comparison makes
+    it, is one closed surface (in float32 two of its vertices fell on one point
+    in these poses, and trimesh's merge left it open)."""
+    root = models.get("humanoid").build(poses.resolve("humanoid", pose_name))
+    parts = compare.openscad_parts(
+        "humanoid", poses.resolve("humanoid", pose_name), [n.name for n in root.walk() if n.drawn]
+    )
+    union = surfaces.union_meshes([symbols.place(mesh, matrix) for mesh, matrix in parts.values()])
+    assert union.is_watertight and union.is_winding_consistent

@@ -16,11 +16,12 @@ node's world matrix, so a pose is compared as the lecture builds it:
   union of its placed symbols, by the same three figures; build123d's whole
   is the union of its placed symbol meshes, each triangle keeping its part
   and face (:mod:`armature.comparison.whole`), so each point keeps its face's
-  tolerance and the seams where parts cut each other are zoned as OCCT's
-  fuse zoned them.
+  tolerance, and where parts meet a point is held by the parts that meet
+  there (:mod:`armature.comparison.seams`).
 
-The three figures of a shape are :mod:`armature.comparison.surfaces`'; the figures and
-reports themselves :mod:`armature.comparison.figures`.
+The three figures of a shape are :mod:`armature.comparison.surfaces`', of the whole
+:mod:`armature.comparison.seams`'; the figures and reports themselves
+:mod:`armature.comparison.figures`.
 
 Each figure can fail alone, which the tests prove: a small body in one mesh
 only fails one surface figure, an inside-out mesh only the volume one, a
@@ -120,7 +121,7 @@ def compare_pose(
         OpenSCADError: an OpenSCAD run failed.
     """
     from armature import progress
-    from armature.comparison import scene
+    from armature.comparison import scene, seams
     from armature.comparison.whole import PlacedSymbol, union_faced
     from armature.exports import symbols
     from armature.hierarchy import layout
@@ -185,18 +186,45 @@ def compare_pose(
                 WHOLE_SAMPLE_SPACING,
             )
         if whole is not None and whole_report is None:
-            py_whole = union_faced([PlacedSymbol(n, *symbol_mesh(nodes[n].shape), py_world[n]) for n in nodes])
+            placed = [PlacedSymbol(n, *symbol_mesh(nodes[n].shape), py_world[n]) for n in nodes]
+            py_whole = union_faced(placed)
             scad_whole = (
                 whole_future.result()
                 if whole_future is not None
                 else union_meshes([placed_scad(n) for n in names if n in frames])
             )
-            whole_report = compare_faced(
-                f"whole ({whole})", scad_whole, py_whole.faced, py_whole.tolerance, WHOLE_SAMPLE_SPACING
+            scad_parts = {n: (scad_symbols[nodes[n].symbol], frames[n].matrix) for n in nodes if n in frames}
+            whole_report = seams.compare_whole(
+                f"whole ({whole})", scad_whole, py_whole, placed, scad_parts, WHOLE_SAMPLE_SPACING
             )
             if keep_meshes:
                 meshes["whole"] = (scad_whole, py_whole.faced.mesh)
     return Report(model, label, reports, whole_report, meshes)
+
+
+def openscad_parts(
+    model: str, pose: Mapping[str, float], names: list[str]
+) -> dict[str, tuple[trimesh.Trimesh, np.ndarray]]:
+    """OpenSCAD's parts of a posed model, as the whole's comparison holds its seams by them.
+
+    Args:
+        model: the model.
+        pose: its checked pose.
+        names: the drawn nodes wanted.
+
+    Returns:
+        Node -> (OpenSCAD's mesh of its symbol, own frame, cached; (4, 4)
+        float, OpenSCAD's world matrix of the node, from its CSG tree), for
+        each of ``names`` that OpenSCAD's tree has.
+
+    Raises:
+        OpenSCADError: an OpenSCAD run failed.
+    """
+    from armature.exports import symbols
+    from armature.scad import csg
+
+    frames = csg.node_frames(model, pose)
+    return {n: (symbols.openscad_symbol(model, frames[n].symbol), frames[n].matrix) for n in names if n in frames}
 
 
 PLACEMENT_TOLERANCE = 2e-3

@@ -15,7 +15,7 @@ many are posed alike. So (:func:`compare_instances`):
   same symbols at the same matrices, on the Python side, to 1e-6 mm) have
   one whole: each such **instance pose** is compared once, in the instance's
   frame (OpenSCAD's symbols placed by OpenSCAD's matrices, against
-  build123d's union of its placed symbols: :func:`armature.comparison.surfaces.compare_faced`),
+  build123d's union of its placed symbols: :func:`armature.comparison.seams.compare_whole`),
   and its symmetric difference counted as often as the pose occurs;
 - that every instance of a pose is placed as the Python tree places it,
   node by node, is each node's placement figure (:mod:`armature.comparison.compare`),
@@ -34,7 +34,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from armature.comparison.figures import SURFACE_FIGURES, VOLUME_FIGURE, Figure, PartReport, point
-from armature.comparison.surfaces import compare_faced, union_meshes
+from armature.comparison.surfaces import union_meshes
 from armature.hierarchy.layout import InstancePose, boxes_apart, instance_boxes
 
 if TYPE_CHECKING:
@@ -71,6 +71,7 @@ def compare_instances(
         pose)"``, or ``None`` when two instances' boxes meet (compare the
         scene as one union then).
     """
+    from armature.comparison.seams import compare_whole
     from armature.comparison.whole import PlacedSymbol, union_faced
     from armature.exports.symbols import place
 
@@ -86,9 +87,11 @@ def compare_instances(
     for group in poses_:
         inst = group.instances[0]
         py_local, scad_local = np.linalg.inv(py_world[inst]), np.linalg.inv(scad_world[inst])
-        faced = union_faced([PlacedSymbol(n, *py_mesh(n), py_local @ py_world[n]) for n in group.nodes])
-        scad = union_meshes([place(scad_mesh(n), scad_local @ scad_world[n]) for n in group.nodes])
-        reports.append((group, compare_faced(f"{inst} pose", scad, faced.faced, faced.tolerance, spacing)))
+        placed = [PlacedSymbol(n, *py_mesh(n), py_local @ py_world[n]) for n in group.nodes]
+        scad_parts = {n: (scad_mesh(n), scad_local @ scad_world[n]) for n in group.nodes}
+        scad = union_meshes([place(m, matrix) for m, matrix in scad_parts.values()])
+        faced = union_faced(placed)
+        reports.append((group, compare_whole(f"{inst} pose", scad, faced, placed, scad_parts, spacing)))
 
     figures = []
     for name in SURFACE_FIGURES:

@@ -11,19 +11,18 @@ symbols' fields:
 
 - each face keeps its own bound (a plane the precision, a curved face its
   faceting bound), its area now what is left of it in the union;
-- each symbol's curved-edge zones move with it;
-- and a **seam** is added wherever the union puts two parts' faces side by
-  side (the curve where a forearm enters a hand, a link sits on a plate):
-  OCCT's fuse made these curves edges of the fused solid and zoned them;
-  here they are the union's mesh edges between triangles of two parts, and
-  each is zoned by the same rule (:func:`armature.comparison.tolerance.edge_tolerance`:
-  the two faces' bounds, widened by the angle between them). Two planes
-  meeting need no zone.
+- each symbol's curved-edge zones move with it.
+
+The seams, where the union puts two parts' faces side by side, get no
+zone of their own: a sample there is held by the parts that meet
+(:mod:`armature.comparison.seams`), not by a bound widened by their angle.
 
 The triangles are OCCT's own (every vertex on the exact surface, every facet
 within the kit's deflection of it); the union cuts them along the exact
 meshes' intersections, so the mesh is the fused solid's to within that
-deflection, which tests/test_whole.py measures against OCCT's fuse.
+deflection away from the seams (where two meshes of one crevice differ as
+two implementations' do), which tests/test_whole.py measures against OCCT's
+fuse.
 """
 
 from __future__ import annotations
@@ -33,15 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 import trimesh
 
-from armature.comparison.tolerance import (
-    EdgeZone,
-    FaceTolerance,
-    SurfaceTolerance,
-    edge_factor,
-    edge_reach,
-    edge_spacing,
-    edge_tolerance,
-)
+from armature.comparison.tolerance import EdgeZone, FaceTolerance, SurfaceTolerance
 from armature.meshes.mesh import FacedMesh
 
 
@@ -142,7 +133,6 @@ def union_faced(placed: list[PlacedSymbol]) -> FacedWhole:
         )
         for p in placed
     ]
-    zones.append(seam_zones(mesh, face_index, part, np.array([f.bound for f in kept])))
     field = SurfaceTolerance(
         kept,
         EdgeZone(
@@ -152,35 +142,3 @@ def union_faced(placed: list[PlacedSymbol]) -> FacedWhole:
         ),
     )
     return FacedWhole(FacedMesh(mesh, face_index), field, part, tuple(p.name for p in placed))
-
-
-def seam_zones(mesh: trimesh.Trimesh, face_index: np.ndarray, part: np.ndarray, bound: np.ndarray) -> EdgeZone:
-    """The zones along the seams of a union: its mesh edges between two parts' faces.
-
-    Args:
-        mesh: the union (vertices shared between triangles).
-        face_index: (m,) int, each triangle's face.
-        part: (m,) int, each triangle's part.
-        bound: (f,) float, each face's bound (mm; 0 for a plane).
-
-    Returns:
-        The :class:`~armature.comparison.tolerance.EdgeZone` of every seam edge with a
-        curved face on at least one side: points along the edge at the edge
-        rule's spacing, each with the edge's tolerance and reach.
-    """
-    pairs = mesh.face_adjacency  # (e, 2) triangles sharing an edge
-    seam = part[pairs[:, 0]] != part[pairs[:, 1]]
-    b = bound[face_index[pairs[seam, 0]]] + bound[face_index[pairs[seam, 1]]]
-    curved = b > 0
-    if not np.any(curved):
-        return EdgeZone(np.zeros((0, 3)), np.zeros(0), np.zeros(0))
-    b = b[curved]
-    ends = mesh.vertices[mesh.face_adjacency_edges[seam][curved]]  # (k, 2, 3)
-    factor = edge_factor(np.sin(mesh.face_adjacency_angles[seam][curved]))
-    spacing = edge_spacing(b)
-    count = np.ceil(np.linalg.norm(ends[:, 1] - ends[:, 0], axis=1) / spacing).astype(np.int64) + 1
-    edge = np.repeat(np.arange(len(b)), count)
-    step = np.arange(len(edge)) - np.repeat(np.cumsum(count) - count, count)
-    t = (step / np.repeat(count - 1, count))[:, None]
-    points = ends[edge, 0] + t * (ends[edge, 1] - ends[edge, 0])
-    return EdgeZone(points, edge_tolerance(b, factor)[edge], edge_reach(b, factor, spacing)[edge])
