@@ -22,26 +22,13 @@ import pytest
 from armature import models
 from armature.comparison import compare
 from armature.hierarchy import joints, poses
+from armature.hierarchy.joints import random_pose
 from armature.hierarchy.tree import world_matrices_recursive
 from armature.scad import csg
 
 from conftest import SEED, WIDE
 
 EXAMPLES = int(os.environ.get("ARMATURE_RANDOM_POSES", "3" if WIDE else "1"))
-
-
-def random_pose(model: str, rng: np.random.Generator) -> dict[str, float]:
-    """A complete pose of ``model``: every parameter uniform over its slider
-    (whole numbers where the slider's step is whole and the parameter is a
-    scene's, like ``count``), joints rounded to 1/1000 degree or mm."""
-    pose = {}
-    for p in joints.parameters(model):
-        lo, hi, step = p.slider
-        if not p.is_joint and float(step).is_integer():
-            pose[p.name] = float(rng.integers(int(lo), int(hi), endpoint=True))
-        else:
-            pose[p.name] = round(float(rng.uniform(lo, hi)), 3)
-    return pose
 
 
 def test_random_poses_explore_every_slider():
@@ -68,10 +55,7 @@ def test_random_poses_agree(model, example, record):
     label = f"random {example}"
     where = f"ARMATURE_SEED={SEED} example {example}: {raw}"
     if not joints.is_scene(model):
-        # A model may keep its whole out of random poses (its module's RANDOM_WHOLE = False, with why): its
-        # parts and placements are compared here, its whole in every shipped pose.
-        whole = "parts" if getattr(models.get(model), "RANDOM_WHOLE", True) else None
-        report = record(compare.compare_pose(model, pose, label, whole=whole))
+        report = record(compare.compare_pose(model, pose, label, whole="parts"))
         assert report.ok, f"{where}\n{report.table()}"
         return
     root = models.get(model).build(pose)
@@ -90,3 +74,23 @@ def test_random_poses_agree(model, example, record):
         compare.compare_pose(model, pose, f"{label} ({count} instances: {chosen})", whole=None, parts=parts)
     )
     assert report.ok, f"{where}\n{report.table()}"
+
+
+SEAM_DRAW = (3252773483, "tray", 0)
+"""The draw (seed, model, example) whose whole failed where two parts meet: the
+left lower leg across the right upper leg, 0.41 mm from build123d's whole
+against a seam's bound of 0.21 (docs/comparison.md)."""
+
+
+def test_the_tray_pose_that_failed_at_a_seam_passes(record):
+    """``armature compare tray`` on that draw, the whole against OpenSCAD's
+    own render: every part and the whole pass, and the whole's worst sample
+    is held where parts meet."""
+    seed, model, example = SEAM_DRAW
+    raw = random_pose(model, np.random.default_rng([seed, zlib.crc32(model.encode()), example]))
+    assert (raw["torso_turn"], raw["left_knee"], raw["wrist"]) == (-69.062, 146.445, -36.269), "not the same draw"
+    pose = poses.validate(model, "random", raw, "<random>")
+    report = record(compare.compare_pose(model, pose, f"seed {seed} example {example}", whole="openscad"))
+    assert report.ok, report.table()
+    assert report.whole is not None
+    assert any(row.kind.endswith(" at a seam") for row in report.whole.kinds), report.whole.kinds

@@ -235,3 +235,27 @@ def is_scene(model: str) -> bool:
     """True for a model whose Customizer has a ``Scene`` tab (the traffic, the
     crowd): an array of instances of one compound symbol, many models in one."""
     return any(p.tab == SCENE_TAB for p in parameters(model))
+
+
+def random_pose(model: str, rng) -> dict[str, float]:
+    """A complete pose of ``model`` drawn inside its sliders: every parameter
+    uniform over its slider, whole numbers where the slider's step is whole
+    and the parameter is a scene's (a traffic scene's ``count``), joints
+    rounded to 1/1000 degree or mm. The suite's random poses and
+    bench/soundness.py draw with it.
+
+    Args:
+        model: the model.
+        rng: a ``numpy.random.Generator``: the same one gives the same pose.
+
+    Returns:
+        Parameter name -> value, every visible parameter.
+    """
+    pose = {}
+    for p in parameters(model):
+        lo, hi, step = p.slider
+        if not p.is_joint and float(step).is_integer():
+            pose[p.name] = float(rng.integers(int(lo), int(hi), endpoint=True))
+        else:
+            pose[p.name] = round(float(rng.uniform(lo, hi)), 3)
+    return pose

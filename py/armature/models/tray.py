@@ -28,13 +28,6 @@ from armature.solids.shapes import cylinder, teapot, tube, union
 
 NAME = "tray"
 
-RANDOM_WHOLE = False
-"""The suite's random poses compare the tray's parts and placements, not its whole: a random pose swings the
-tray and its objects through the figure at any angle, and where a cone or a tube cuts another part at a
-grazing angle the two unions' seams differ by more than the seam's bound (0.41 mm against 0.002 at the
-worst, ARMATURE_SEED=3252773483, 2026-12-17), a limit of the whole comparison's seam zones that the humanoid
-alone also meets at a turned torso. The whole is compared in every shipped pose, where the tray is level."""
-
 DENSITY = 1240
 """kg/m^3 (PLA): the figure's and the tray's, as scad/tray.scad's DENSITY (the URDF's and the MJCF's masses)."""
 TRAY_RADIUS = 24
