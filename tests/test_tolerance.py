@@ -108,7 +108,7 @@ def test_a_zone_point_within_its_reach_counts_however_many_are_nearer():
 
     narrow = np.column_stack([np.linspace(-0.01, 0.01, 2 * NEAREST_ZONES + 4), np.zeros((2 * NEAREST_ZONES + 4, 2))])
     zones = EdgeZone(
-        np.vstack([narrow + (0.05, 0, 0), [(1.0, 0, 0)]]),
+        np.vstack([narrow + np.array([0.05, 0, 0]), [(1.0, 0, 0)]]),
         np.r_[np.full(len(narrow), 0.01), 0.3],
         np.r_[np.full(len(narrow), 0.1), 1.5],
     )
