@@ -8,7 +8,7 @@ the model and sets each of its parameters from ``$t``::
     theta = armature_animate([[0, 0, "smooth"], [1, 0, "smooth"], ...], $t * 4.6);
 
 ``include`` then assignment overrides the model's own value everywhere,
-silently (reference.md); ``armature_animate`` (``scad/lib/animation.scad``)
+silently (OpenSCAD 2021.01); ``armature_animate`` (``scad/lib/animation.scad``)
 is :meth:`armature.hierarchy.animation.Animation.pose_at` written in OpenSCAD: the same
 easing, the same blend, no sampled table, so OpenSCAD's joints at ``$t``
 equal the kit's at ``$t * duration`` (a test holds their world matrices
@@ -29,6 +29,7 @@ import os
 from pathlib import Path
 
 from armature import atomic, paths
+from armature.errors import InvalidValue
 from armature.hierarchy.animation import Animation
 
 ANIMATIONS_DIR: Path = paths.SCAD_DIR / "animations"
@@ -46,7 +47,7 @@ def file_name(model: str, name: str) -> str:
 def _number(value: float) -> str:
     """A number as OpenSCAD reads it back exactly (Python's shortest repr)."""
     if not math.isfinite(value):
-        raise ValueError(f"{value!r} is not a finite number")
+        raise InvalidValue(f"{value!r} is not a finite number")
     text = repr(float(value))
     return text[:-2] if text.endswith(".0") else text
 
