@@ -9,9 +9,8 @@ sine of half the crevice's opening, more where the surfaces nearly touch
 (about the square root of the faceting times the radius), and more again
 where a facet tilts the crossing. So a point of one union near a seam can
 lie far from the other union's surface though it lies on both parts' surfaces
-to within their bounds: in the tray's pose of ``ARMATURE_SEED=3252773483``,
-0.41 mm from the other whole, 0.019 and 0.035 mm inside its two legs
-(docs/comparison.md). No bound read off the angle covers every crossing.
+to within their bounds (docs/comparison.md, "Where parts meet", measures
+one). No bound read off the angle covers every crossing.
 
 What a union's surface must satisfy is what the parts say: a point ``p`` of
 one union lies on one part ``i`` of it and outside (or on) every other. Let
@@ -29,11 +28,12 @@ parts agree, so ``|sd_i(p)| <= tau_i(p)`` and, for every other part,
 and both are held to the largest ``tau_j(p)`` among the parts whose surface
 lies within their own tolerance of ``p`` and the part it is nearest to or
 deepest in: the tolerances of the parts that meet there, never an angle's
-widening of them. A sample that meets its own face's bound at its distance
-to the other union keeps that (every sample far from a seam: the rule
-applies only where the distance fails it, and there, with one part alone
-near, gives that part's own bound); so the figures are the unions' surface
-distances except at seams. The whole's power stays: a hole or a void in one
+widening of them. A sample is held so where its distance to the other union
+is past its own face's bound, and near a seam (:data:`SEAM_REACH`) where the
+parts hold it more loosely; with one part alone near, the rule gives that
+part's own bound, so a sample far from every seam keeps its face's. The
+figures are the unions' surface distances but where parts meet. The whole's
+power stays: a hole or a void in one
 union only puts samples deep inside the other's parts, a part missing from
 one union only leaves the other's samples on it far outside, or the parts it
 covered exposed deep inside it, a part moved in one union only puts its
