@@ -1,5 +1,5 @@
 """The subcommands that read a model's joints, poses, tree and animations: ``joints``, ``poses``, ``tree``,
-``table``, ``animations``."""
+``table``, ``animations``, and pose it in the browser page: ``view``."""
 
 from __future__ import annotations
 
@@ -137,6 +137,27 @@ def _animations(args: argparse.Namespace) -> int:
     return 0
 
 
+def _port(text: str) -> int:
+    if not text.isdigit() or not 0 <= int(text) <= 65535:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a port (0 to 65535; 0 picks a free one)")
+    return int(text)
+
+
+def _view_arguments(p: argparse.ArgumentParser) -> None:
+    command.model(p)
+    p.add_argument("--pose", default=None, help="the preset the page opens in (default: the design default values)")
+    command.poses_file(p)
+    p.add_argument("--port", type=_port, default=0, help="the port on 127.0.0.1 (default: a free one)")
+    p.add_argument("--static", type=Path, default=None, metavar="DIR", help="write the page as a folder instead")
+    p.add_argument("--no-browser", action="store_true", help="print the URL only; open no browser")
+
+
+def _view(args: argparse.Namespace) -> int:
+    from armature.view import launch
+
+    return launch.run(args.model, args.pose, args.poses, args.port, args.static, not args.no_browser)
+
+
 COMMANDS = (
     Command("joints", "name, range and default of each joint of a model", _joints_arguments, _joints),
     Command("poses", "the poses of a model, checked, with their values", _poses_arguments, _poses),
@@ -144,5 +165,12 @@ COMMANDS = (
     Command("table", "the linear model table: symbol, scale, rotate, translate per instance", _table_arguments, _table),
     Command(
         "animations", "the animations of a model, checked, with their keyframes", _animations_arguments, _animations
+    ),
+    Command(
+        "view",
+        "pose the model live in a browser: a page on 127.0.0.1 (its joints as sliders, the tree and its matrices, "
+        "the presets saved into the pose file), or the page as a static folder (--static DIR)",
+        _view_arguments,
+        _view,
     ),
 )

@@ -11,7 +11,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from armature import paths
 from armature.errors import InvalidValue, UnknownName
@@ -43,6 +43,12 @@ class Model:
             it does not drive (:mod:`armature.freecad.plan`).
         suite_size: a scene's Scene values for the test suite's whole-file checks, where its shipped size makes
             them slow (the hotel's rooms): ``{}`` for none.
+        instances: a scene's layout as formulas for the browser page (:mod:`armature.view.description`):
+            ``{"count", "name", "place"}``, each a formula of the parameters and the instance's index ``i``;
+            ``None`` for a model that is no scene.
+        joint_formula: for a joint driven by a formula of the parameters: ``joint -> its value as a formula``
+            for the browser page (of the parameters and, in a scene, ``i``), or ``None`` for a joint it does
+            not drive.
     """
 
     name: str
@@ -52,6 +58,8 @@ class Model:
     velocities: Mapping[str, float] = field(default_factory=dict)
     freecad_joint: Callable[[Joint, str], str | float | None] | None = None
     suite_size: Mapping[str, float] = field(default_factory=dict)
+    instances: Mapping[str, Any] | None = None
+    joint_formula: Callable[[Joint], Any] | None = None
 
     def __post_init__(self) -> None:
         if not self.density > 0:
