@@ -118,7 +118,7 @@ def _cmd_poses(args: argparse.Namespace) -> int:
 
         table = pose_sheet.read(args.model, args.from_fcstd)
         if args.write:
-            print(f"wrote {pose_sheet.merge(args.model, table, args.poses)}", file=sys.stderr)
+            print(f"wrote {poses.merge(args.model, table, args.poses)}", file=sys.stderr)
     else:
         table = poses.resolve_all(args.model, args.poses)
     if args.json:

@@ -8,21 +8,18 @@ checks every value as a pose file's are (:mod:`armature.hierarchy.poses`): a col
 that is no parameter of the model, a cell that is not a number or lies
 outside its slider, an empty cell, a pose name twice: each refused with a
 :class:`armature.hierarchy.poses.PoseError` naming the file, the pose and the cell
-(``Pose.C5``). :func:`merge` writes them into the model's pose file,
+(``Pose.C5``). :func:`armature.hierarchy.poses.merge` writes them into the model's pose file,
 atomically, keeping its animations, its other sets and the strings the
 OpenSCAD GUI writes.
 """
 
 from __future__ import annotations
 
-import json
 import re
 import zipfile
 from pathlib import Path
-from typing import Any
 from xml.etree import ElementTree
 
-from armature import atomic, paths
 from armature.freecad.plan import SHEET, column
 from armature.hierarchy import joints, poses
 
@@ -134,48 +131,3 @@ def read(model: str, path: Path | str) -> dict[str, poses.Pose]:
     if not out:
         raise poses.PoseError(path, f"its {SHEET} sheet holds no pose (rows 3 and below)")
     return out
-
-
-def _text(value: float) -> str:
-    """A value as the OpenSCAD GUI writes it: ``"45"``, ``"-12.5"``."""
-    return str(int(value)) if float(value).is_integer() else repr(float(value))
-
-
-def merge(model: str, read_poses: dict[str, poses.Pose], target: Path | str | None = None) -> Path:
-    """Write ``read_poses`` into the model's pose file, atomically.
-
-    A pose already in the file keeps its keys and their order, the GUI's
-    strings for the values that did not change and the fixed keys the GUI
-    writes (``part``, ``show_frames``); a new pose goes at the end. Other
-    sets and the animations stay as they are. The merged file is checked as
-    a whole (every pose, :func:`armature.hierarchy.poses.resolve_all`) before it
-    replaces the old one.
-
-    Returns:
-        The pose file.
-
-    Raises:
-        PoseError: the merged file is refused (the old one is left as it was).
-    """
-    target = Path(target) if target is not None else paths.pose_file(model)
-    doc: dict[str, Any] = (
-        json.loads(target.read_text(encoding="utf-8"))
-        if target.exists()
-        else {"fileFormatVersion": "1", "parameterSets": {}}
-    )
-    sets = doc.setdefault("parameterSets", {})
-    for name, pose in read_poses.items():
-        old = sets.get(name, {})
-        new = dict(old)
-        for param, value in pose.items():
-            try:
-                same = param in old and float(poses.parse_value(old[param])) == value
-            except ValueError:
-                same = False
-            if not same:
-                new[param] = _text(value)
-        sets[name] = new
-    with atomic.target(target) as tmp:
-        tmp.write_text(json.dumps(doc, indent=4) + "\n", encoding="utf-8")
-        poses.resolve_all(model, tmp)
-    return target

@@ -25,7 +25,7 @@ import re
 from pathlib import Path
 from typing import Any
 
-from armature import paths
+from armature import atomic, paths
 from armature.hierarchy import joints as _joints
 
 Pose = dict[str, float]
@@ -53,11 +53,12 @@ class PoseError(ValueError):
         if set_name is not None:
             where += f": set {set_name!r}"
         if key is not None:
-            where += f": {key} = {_show(value)}"
+            where += f": {key} = {show(value)}"
         super().__init__(f"{where}: {reason}")
 
 
-def _show(value: Any) -> str:
+def show(value: Any) -> str:
+    """A value as a refusal names it: JSON text (a string quoted), cut to 60 characters."""
     if isinstance(value, _Constant):
         return str(value)
     text = json.dumps(value, ensure_ascii=True) if not isinstance(value, str) else repr(value)
@@ -102,7 +103,8 @@ _JSON_TYPES = {
 }
 
 
-def _json_type(value: Any) -> str:
+def json_type(value: Any) -> str:
+    """JSON's name for the type of a value read from JSON: ``number``, ``string``, ``array``, ``object``..."""
     return _JSON_TYPES.get(type(value), type(value).__name__)
 
 
@@ -151,7 +153,7 @@ def read_document(path: Path | str) -> dict[str, Any]:
     except json.JSONDecodeError as exc:
         raise PoseError(path, f"malformed JSON at line {exc.lineno} column {exc.colno}: {exc.msg}") from None
     if not isinstance(doc, _Object):  # every JSON object is read as one
-        raise PoseError(path, f"top level is a JSON {_json_type(doc)}, not an object with parameterSets")
+        raise PoseError(path, f"top level is a JSON {json_type(doc)}, not an object with parameterSets")
     if doc.duplicates:
         raise PoseError(path, f"the key {doc.duplicates[0][0]!r} appears twice at the top level")
     version = doc.get("fileFormatVersion", "1")
@@ -161,12 +163,12 @@ def read_document(path: Path | str) -> dict[str, Any]:
     if sets is None:
         raise PoseError(path, 'has no "parameterSets"')
     if not isinstance(sets, _Object):
-        raise PoseError(path, f'"parameterSets" is a JSON {_json_type(sets)}, not an object')
+        raise PoseError(path, f'"parameterSets" is a JSON {json_type(sets)}, not an object')
     if sets.duplicates:
         raise PoseError(path, 'appears twice in "parameterSets"', sets.duplicates[0][0])
     for name, body in sets.items():
         if not isinstance(body, _Object):
-            raise PoseError(path, f"is a JSON {_json_type(body)}, not an object of parameters", name)
+            raise PoseError(path, f"is a JSON {json_type(body)}, not an object of parameters", name)
         if body.duplicates:
             key, value = body.duplicates[0]
             raise PoseError(path, "the key appears twice in the set", name, key, value)
@@ -183,7 +185,7 @@ def parse_value(raw: Any) -> float:
     if isinstance(raw, _Constant):
         raise ValueError(f"is a bare {raw}, which JSON does not allow and no joint can take")
     if isinstance(raw, bool) or raw is None or isinstance(raw, (list, dict)):
-        raise ValueError(f"is a JSON {_json_type(raw)}, not a number")
+        raise ValueError(f"is a JSON {json_type(raw)}, not a number")
     if isinstance(raw, str):
         if not _NUMBER.match(raw):
             raise ValueError("is not a number" if raw.strip() else "is empty")
@@ -290,3 +292,48 @@ def resolve_all(model: str, path: Path | str | None = None) -> dict[str, Pose]:
     """Every pose of ``model``'s pose file, each checked; the first refusal raises."""
     path = Path(path) if path is not None else paths.pose_file(model)
     return {name: resolve(model, name, path) for name in read_sets(path)}
+
+
+def text_of(value: float) -> str:
+    """A value as the OpenSCAD GUI writes it: ``"45"``, ``"-12.5"``."""
+    return str(int(value)) if float(value).is_integer() else repr(float(value))
+
+
+def merge(model: str, read_poses: dict[str, Pose], target: Path | str | None = None) -> Path:
+    """Write ``read_poses`` into the model's pose file, atomically.
+
+    A pose already in the file keeps its keys and their order, the GUI's
+    strings for the values that did not change and the fixed keys the GUI
+    writes (``part``, ``show_frames``); a new pose goes at the end. Other
+    sets and the animations stay as they are. The merged file is checked as
+    a whole (every pose, :func:`resolve_all`) before it
+    replaces the old one.
+
+    Returns:
+        The pose file.
+
+    Raises:
+        PoseError: the merged file is refused (the old one is left as it was).
+    """
+    target = Path(target) if target is not None else paths.pose_file(model)
+    doc: dict[str, Any] = (
+        json.loads(target.read_text(encoding="utf-8"))
+        if target.exists()
+        else {"fileFormatVersion": "1", "parameterSets": {}}
+    )
+    sets = doc.setdefault("parameterSets", {})
+    for name, pose in read_poses.items():
+        old = sets.get(name, {})
+        new = dict(old)
+        for param, value in pose.items():
+            try:
+                same = param in old and float(parse_value(old[param])) == value
+            except ValueError:
+                same = False
+            if not same:
+                new[param] = text_of(value)
+        sets[name] = new
+    with atomic.target(target) as tmp:
+        tmp.write_text(json.dumps(doc, indent=4) + "\n", encoding="utf-8")
+        resolve_all(model, tmp)
+    return target
