@@ -274,10 +274,11 @@ def suite_pose(model: str, pose_name: str) -> poses.Pose:
 
 
 def suite_animation(model: str, name: str):
-    """The animation ``name`` of ``model`` as the suite's whole-file checks take it (:func:`suite_poses`)."""
-    from armature.hierarchy import animation
+    """The animation ``name`` of ``model`` as the suite's whole-file checks take it (:func:`suite_poses`),
+    its targets solved (armature.kinematics.animations, as every reader takes it)."""
+    from armature.kinematics import animations
 
-    return animation.resolve(model, name, suite_poses(model))
+    return animations.resolve(model, name, suite_poses(model))
 
 
 def suite_size_line(model: str) -> str:

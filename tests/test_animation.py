@@ -23,9 +23,21 @@ def test_every_model_ships_an_animation():
 
 @pytest.mark.parametrize("model", models.names())
 def test_at_each_keyframe_the_pose_is_the_keyframes(model):
-    for anim in animation.resolve_all(model).values():
-        for k in anim.keyframes:
-            assert anim.pose_at(k.time) == poses.resolve(model, k.pose), (anim.name, k)
+    """A pose keyframe's pose is its named pose; a target keyframe's puts its node's point on the target
+    (the animation as every reader takes it, solved: armature.kinematics.animations)."""
+    from armature.hierarchy.tree import world_matrices_recursive
+    from armature.kinematics import animations, chain
+
+    for anim in animations.resolve_all(model).values():
+        for i, k in enumerate(anim.keyframes):
+            assert anim.pose_at(k.time) == anim.keyframe_pose(i), (anim.name, k)
+            if k.reach is None:
+                assert anim.keyframe_pose(i) == poses.resolve(model, k.pose), (anim.name, k)
+                continue
+            world = world_matrices_recursive(models.get(model).build(anim.keyframe_pose(i)))[k.reach.node]
+            point = k.reach.point or chain.tip(model, k.reach.node) or (0, 0, 0)
+            reached = world[:3, :3] @ np.array(point) + world[:3, 3]
+            assert np.linalg.norm(reached - np.array(k.reach.to)) < 0.01, (anim.name, k)
 
 
 def test_easings():
@@ -146,8 +158,13 @@ def test_the_cli_lists_animations_as_json():
     proc = run_cli("animations", "robot_arm", "--json")
     assert proc.returncode == 0, proc.stderr
     data = json.loads(proc.stdout)
-    assert [a["name"] for a in data] == ["pick_and_place"]
+    assert [a["name"] for a in data] == ["pick_and_place", "draw_square"]
     assert data[0]["keyframes"][0] == {"pose": "rest", "time": 0.0, "easing": "smooth"}
     assert all(set(k) == {"pose", "time", "easing"} for k in data[0]["keyframes"])
+    square = data[1]["keyframes"]
+    assert square[1]["reach"] == {"node": "gripper", "to": [150.0, -30.0, 60.0]}
+    assert set(square[1]) == {"time", "easing", "reach", "values"}  # a target, and the values solved for it
+    assert set(square[1]["values"]) == {"theta", "phi", "psi"}
     text = run_cli("animations", "robot_arm").stdout
     assert text.startswith("pick_and_place") and "pick@1s smooth" in text
+    assert "gripper@(150, -30, 60)@1s smooth" in text and "keyframe 2: theta=" in text

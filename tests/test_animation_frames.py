@@ -75,8 +75,10 @@ def test_every_animations_middle_frame_meshes_agree(model, record):
 def test_the_first_and_last_frames_are_keyframe_poses(model):
     """Every shipped animation starts and ends on a keyframe's pose, a pose of
     the model's file that test_compare's per-pose comparison holds."""
+    from armature.kinematics import animations
+
     for name in animation.available(model):
-        anim = animation.resolve(model, name)
+        anim = animations.resolve(model, name)
         every = animation_frames.frames(anim, 24)
         for frame, key in ((every[0], anim.keyframes[0]), (every[-1], anim.keyframes[-1])):
             assert key.pose in poses.available(model)

@@ -13,6 +13,7 @@ import pytest
 from armature import models
 from armature.hierarchy import animation
 from armature.hierarchy.tree import world_matrices_recursive
+from armature.kinematics import animations
 from armature.scad import csg, gui_animations
 
 from conftest import ROOT, run_cli, suite_animation, suite_poses
@@ -47,7 +48,7 @@ def test_the_generated_files_are_every_animations_and_not_in_git(generated):
     assert tracked.stdout.strip() in ("", "scad/animations/.gitignore"), tracked.stdout
     for path in gui_animations.ANIMATIONS_DIR.glob("*.scad"):
         assert path.name in generated, f"scad/animations/{path.name}: no such animation; run `make animations`"
-        fresh = gui_animations.source(animation.resolve(*path.stem.split("-", 1)), gui_animations.ANIMATIONS_DIR)
+        fresh = gui_animations.source(animations.resolve(*path.stem.split("-", 1)), gui_animations.ANIMATIONS_DIR)
         assert path.read_text() == fresh, f"scad/animations/{path.name} is stale: run `make animations`"
 
 
@@ -64,12 +65,14 @@ def test_make_animations_removes_the_files_of_gone_animations(tmp_path):
 def test_openscads_matrices_at_each_t_equal_the_kits(generated, model, name, tmp_path):
     """Played at the suite's size (conftest.suite_poses): a model that sets
     one is played from a file written for it, as make animations writes the
-    shipped one."""
+    shipped one. An animation with a solved segment (a target on a line) is
+    played from a file written for the test's Steps: its table holds the
+    solved pose at each of them (the shipped file, at each of its own)."""
     anim = suite_animation(model, name)
     scad = (
         generated[gui_animations.file_name(model, name)]
-        if suite_poses(model) is None
-        else gui_animations.write(anim, tmp_path / gui_animations.file_name(model, name))
+        if suite_poses(model) is None and not anim.between
+        else gui_animations.write(anim, tmp_path / gui_animations.file_name(model, name), STEPS)
     )
     frames = csg.animated_frames(scad, STEPS)
     build = models.get(model).build

@@ -12,6 +12,7 @@ from armature import models
 from armature.comparison import animation_frames, compare
 from armature.hierarchy import animation, poses
 from armature.hierarchy.tree import world_matrices_recursive
+from armature.kinematics import animations
 
 from conftest import edit_once, scad_copy
 
@@ -24,7 +25,7 @@ def _worlds():
     build = models.get("tray").build
     out = [(p, world_matrices_recursive(build(poses.resolve("tray", p)))) for p in poses.available("tray")]
     for name in animation.available("tray"):
-        for frame in animation_frames.frames(animation.resolve("tray", name), 4):
+        for frame in animation_frames.frames(animations.resolve("tray", name), 4):
             out.append((frame.name, world_matrices_recursive(build(frame.pose))))
     return out
 

@@ -45,17 +45,18 @@ def test_the_command_renders_then_prunes(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.splitlines()[-1] == f"removed {tmp_path / 'robot_arm-ghost.png'} (no such pose)"
     from armature.hierarchy import animation, poses
+    from armature.kinematics import animations
 
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
         ["car-ghost.png", "notes.png"]
         + [f"robot_arm-{p}.png" for p in poses.available("robot_arm")]
-        + [f"robot_arm-{a}.gif" for a in animation.resolve_all("robot_arm")]
+        + [f"robot_arm-{a}.gif" for a in animation.available("robot_arm")]
     )
     from PIL import Image
 
     from armature.scad.preview import frame_times
 
-    for anim in animation.resolve_all("robot_arm").values():
+    for anim in animations.resolve_all("robot_arm").values():
         with Image.open(tmp_path / f"robot_arm-{anim.name}.gif") as gif:
             assert gif.n_frames == len(frame_times(anim, 1.0)), anim.name
 

@@ -17,10 +17,10 @@ from armature.hierarchy import joints, poses
 
 
 def _cmd_preview(args: argparse.Namespace) -> int:
-    from armature.hierarchy import animation
+    from armature.kinematics import animations
     from armature.scad import preview
 
-    anim = animation.resolve(args.model, args.animation, args.poses)
+    anim = animations.resolve(args.model, args.animation, args.poses)
     print(preview.write_gif(anim, args.out, args.fps, _size(args.size)))
     return 0
 
@@ -44,22 +44,27 @@ def _cmd_scad_animations(args: argparse.Namespace) -> int:
 
 
 def _cmd_animations(args: argparse.Namespace) -> int:
-    from armature.hierarchy import animation
+    from armature.kinematics import animations
 
-    table = animation.resolve_all(args.model, args.poses)
+    table = animations.resolve_all(args.model, args.poses)
     if args.json:
         print(json.dumps([a.as_dict() for a in table.values()], indent=2))
         return 0
     for name, anim in table.items():
-        keys = ", ".join(f"{k.pose}@{k.time:g}s {k.easing}" for k in anim.keyframes)
+        keys = ", ".join(f"{k.label}@{k.time:g}s {k.easing}" for k in anim.keyframes)
         print(f"{name:<16}{anim.duration:>6g} s  {keys}")
+        for i, k in enumerate(anim.keyframes):
+            if k.reach is not None:  # the solved values of a target
+                values = "  ".join(f"{n}={v:g}" for n, v in anim.solved[i].items())
+                print(f"{'':<16}  keyframe {i + 1}: {values}")
     return 0
 
 
 def _cmd_animate(args: argparse.Namespace) -> int:
     from armature.hierarchy import animation
+    from armature.kinematics import animations
 
-    anim = animation.resolve(args.model, args.animation, args.poses)
+    anim = animations.resolve(args.model, args.animation, args.poses)
     animation.sample_times(anim.duration, args.fps)  # a bad --fps is refused before build123d loads
     if args.scad is not None:
         from armature.scad import gui_animations
@@ -235,6 +240,7 @@ def _cmd_render(args: argparse.Namespace) -> int:
 
 def _cmd_pictures(args: argparse.Namespace) -> int:
     from armature.hierarchy import animation
+    from armature.kinematics import animations
     from armature.scad import pictures, preview
 
     animation.sample_times(1.0, args.fps)  # a bad --fps is refused before any picture
@@ -243,7 +249,7 @@ def _cmd_pictures(args: argparse.Namespace) -> int:
         for pose in poses.available(model):
             out = args.out / pictures.picture_name(model, pose)
             print(pictures.render(model, pose, out, args.view, _size(args.size)))
-        for anim in animation.resolve_all(model).values():
+        for anim in animations.resolve_all(model).values():
             print(preview.write_gif(anim, args.out / f"{model}-{anim.name}.gif", args.fps))
     if not args.model:
         print(pictures.symbols(args.out / "symbols.png"))

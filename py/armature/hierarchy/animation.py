@@ -31,6 +31,12 @@ in-range values stays in range at every time (in floating point too).
 :mod:`armature.scad.gui_animations` writes the same formula in OpenSCAD, and
 :mod:`armature.formats.gltf` samples this module: one interpolation for every output.
 
+A keyframe may name a target instead of a pose (``"reach"``,
+:mod:`armature.hierarchy.targets`). This module checks it but cannot solve
+it (that needs the model's tree): every reader takes the animation of
+:func:`armature.kinematics.animations.resolve`, its targets solved, and the
+:meth:`Animation.pose_at` of one not solved refuses.
+
 Everything is checked before anything is written; each refusal is an
 :class:`AnimationError` whose one line names the file, the animation, the
 keyframe (counted from 1) and the value.
@@ -40,7 +46,8 @@ from __future__ import annotations
 
 import bisect
 import math
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -48,8 +55,9 @@ import numpy as np
 
 from armature import paths
 from armature.hierarchy import joints as _joints
-from armature.hierarchy import poses
+from armature.hierarchy import poses, targets
 from armature.hierarchy.poses import Pose
+from armature.hierarchy.targets import Reach, Segment
 
 EASINGS = ("linear", "smooth")
 """The easings a keyframe may name."""
@@ -60,7 +68,7 @@ KEY = "animations"
 MAX_DURATION = 600.0
 """The longest animation the kit accepts, seconds."""
 
-_KEYFRAME_KEYS = ("pose", "time", "easing")
+_KEYFRAME_KEYS = ("pose", "time", "easing", "reach")
 
 
 class AnimationError(ValueError):
@@ -88,7 +96,7 @@ class AnimationError(ValueError):
         if keyframe is not None:
             where += f": keyframe {keyframe}"
         if key is not None:
-            where += f": {key} = {poses._show(value)}"
+            where += f": {key} = {poses.show(value)}"
         super().__init__(f"{where}: {reason}")
 
 
@@ -130,21 +138,32 @@ def blend(a: float, b: float, e: float) -> float:
 
 @dataclass(frozen=True)
 class Keyframe:
-    """One keyframe: a pose of the model's pose file at a time.
+    """One keyframe: a pose of the model's pose file, or a target, at a time.
 
     Attributes:
-        pose: the pose (parameter set) name.
+        pose: the pose (parameter set) name; for a keyframe with a target,
+            the pose its solve starts from and whose other joints it keeps,
+            or ``""`` for the keyframe before's.
         time: seconds from the start.
-        easing: how the joints move from this keyframe to the next.
+        easing: how the joints (or the target) move from this keyframe to the next.
+        reach: the target, or ``None`` for a keyframe of joint values.
     """
 
     pose: str
     time: float
     easing: str
+    reach: Reach | None = None
+
+    @property
+    def label(self) -> str:
+        """The pose's name, or the target's (``gripper@(130, -30, 60)``)."""
+        return self.pose if self.reach is None else self.reach.label
 
     def as_dict(self) -> dict[str, Any]:
-        """``{"pose", "time", "easing"}``."""
-        return {"pose": self.pose, "time": self.time, "easing": self.easing}
+        """``{"pose", "time", "easing"}``, and ``"reach"`` for a target (without ``"pose"`` where it has none)."""
+        out: dict[str, Any] = {"pose": self.pose} if self.pose else {}
+        out.update(time=self.time, easing=self.easing)
+        return out if self.reach is None else {**out, "reach": self.reach.as_dict()}
 
 
 @dataclass(frozen=True)
@@ -155,8 +174,13 @@ class Animation:
         model: the model.
         name: the animation's name.
         keyframes: at least two, times increasing from 0.
-        poses: every keyframe's pose, checked and complete (name -> pose).
+        poses: every pose a keyframe names, checked and complete (name -> pose).
         path: the pose file it was read from.
+        solved: each keyframe's pose, in order, once its targets are solved
+            (:func:`armature.kinematics.animations.resolve`); empty before.
+        between: segment index i (keyframe i to i + 1, from 0) -> the
+            :class:`Segment` that poses it, where it is not a blend of its
+            keyframes' joint values (a target on a straight line).
     """
 
     model: str
@@ -164,6 +188,32 @@ class Animation:
     keyframes: tuple[Keyframe, ...]
     poses: dict[str, poses.Pose]
     path: Path
+    solved: tuple[Pose, ...] = ()
+    between: Mapping[int, Segment] = field(default_factory=dict)
+
+    @property
+    def names_targets(self) -> bool:
+        """Whether a keyframe names a target."""
+        return any(k.reach is not None for k in self.keyframes)
+
+    def keyframe_pose(self, i: int) -> Pose:
+        """The pose at keyframe ``i`` (from 0): its named pose, or its solved target.
+
+        Raises:
+            AnimationError: the keyframe names a target and the animation is
+                not solved (:func:`armature.kinematics.animations.resolve` solves it).
+        """
+        if self.solved:
+            return self.solved[i]
+        key = self.keyframes[i]
+        if key.reach is not None:
+            raise AnimationError(
+                self.path,
+                "names a target, which only a solved animation can pose (armature.kinematics.animations.resolve)",
+                self.name,
+                i + 1,
+            )
+        return self.poses[key.pose]
 
     @property
     def duration(self) -> float:
@@ -173,7 +223,7 @@ class Animation:
     @property
     def parameters(self) -> tuple[str, ...]:
         """The model's parameters, in the .scad file's order."""
-        return tuple(self.poses[self.keyframes[0].pose])
+        return tuple(p.name for p in _joints.parameters(self.model))
 
     def pose_at(self, t: float) -> Pose:
         """The pose at time ``t``, each parameter eased between its keyframes.
@@ -191,13 +241,16 @@ class Animation:
             raise ValueError(f"time {t!r} is not a finite number")
         frames = self.keyframes
         if t <= 0:
-            return dict(self.poses[frames[0].pose])
+            return dict(self.keyframe_pose(0))
         if t >= self.duration:
-            return dict(self.poses[frames[-1].pose])
+            return dict(self.keyframe_pose(len(frames) - 1))
         i = bisect.bisect_right([k.time for k in frames], t) - 1
         start, end = frames[i], frames[i + 1]
         e = ease(start.easing, (t - start.time) / (end.time - start.time))
-        a, b = self.poses[start.pose], self.poses[end.pose]
+        a, b = self.keyframe_pose(i), self.keyframe_pose(i + 1)
+        segment = self.between.get(i)
+        if segment is not None and 0 < e < 1:
+            return segment.pose(e)
         return {name: blend(a[name], b[name], e) for name in a}
 
     def sample_times(self, fps: float) -> np.ndarray:
@@ -214,13 +267,19 @@ class Animation:
         return np.sort(np.concatenate([frames, extra]))
 
     def moving(self) -> tuple[str, ...]:
-        """The parameters whose value differs between some two keyframes."""
-        values = [self.poses[k.pose] for k in self.keyframes]
-        return tuple(n for n in self.parameters if len({v[n] for v in values}) > 1)
+        """The parameters whose value differs between some two keyframes or along a segment."""
+        values = [self.keyframe_pose(i) for i in range(len(self.keyframes))]
+        along = {n for segment in self.between.values() for n in segment.moving}
+        return tuple(n for n in self.parameters if n in along or len({v[n] for v in values}) > 1)
 
     def as_dict(self) -> dict[str, Any]:
-        """``{"name", "keyframes": [{"pose", "time", "easing"}]}``."""
-        return {"name": self.name, "keyframes": [k.as_dict() for k in self.keyframes]}
+        """``{"name", "keyframes": [{"pose", "time", "easing"}]}``; a keyframe with a target has its
+        ``"reach"``, and once solved its ``"values"`` (the solved pose)."""
+        keys = [k.as_dict() for k in self.keyframes]
+        for i, (k, out) in enumerate(zip(self.keyframes, keys)):
+            if k.reach is not None and self.solved:
+                out["values"] = dict(self.solved[i])
+        return {"name": self.name, "keyframes": keys}
 
 
 def sample_times(duration: float, fps: float) -> np.ndarray:
@@ -256,7 +315,7 @@ def _table(path: Path) -> tuple[dict[str, Any], dict[str, Any]]:
     doc = poses.read_document(path)
     table = doc.get(KEY, {})
     if not isinstance(table, dict):
-        raise AnimationError(path, f'"{KEY}" is a JSON {poses._json_type(table)}, not an object of animations')
+        raise AnimationError(path, f'"{KEY}" is a JSON {poses.json_type(table)}, not an object of animations')
     if poses.duplicates(table):
         raise AnimationError(path, f'appears twice in "{KEY}"', poses.duplicates(table)[0][0])
     return doc["parameterSets"], table
@@ -271,7 +330,7 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
     if not poses.SET_NAME.match(name):
         raise AnimationError(path, "an animation name may hold only letters, digits and _ (it names files)", name)
     if not isinstance(body, dict):
-        raise AnimationError(path, f'is a JSON {poses._json_type(body)}, not an object with "keyframes"', name)
+        raise AnimationError(path, f'is a JSON {poses.json_type(body)}, not an object with "keyframes"', name)
     if poses.duplicates(body):
         key, value = poses.duplicates(body)[0]
         raise AnimationError(path, "the key appears twice in the animation", name, key=key, value=value)
@@ -282,7 +341,7 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
     if raw is None:
         raise AnimationError(path, 'has no "keyframes"', name)
     if not isinstance(raw, list):
-        raise AnimationError(path, f'"keyframes" is a JSON {poses._json_type(raw)}, not an array', name)
+        raise AnimationError(path, f'"keyframes" is a JSON {poses.json_type(raw)}, not an array', name)
     if len(raw) < 2:
         raise AnimationError(
             path, f"has {len(raw)} keyframe{'' if len(raw) == 1 else 's'}; an animation needs at least 2", name
@@ -293,7 +352,7 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
     for i, item in enumerate(raw, start=1):
         if not isinstance(item, dict):
             raise AnimationError(
-                path, f"is a JSON {poses._json_type(item)}, not an object with pose, time and easing", name, i
+                path, f"is a JSON {poses.json_type(item)}, not an object with pose, time and easing", name, i
             )
         if poses.duplicates(item):
             key, value = poses.duplicates(item)[0]
@@ -303,17 +362,25 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
                 raise AnimationError(
                     path, f"unknown key in a keyframe (it has: {', '.join(_KEYFRAME_KEYS)})", name, i, key, value
                 )
-        for key in _KEYFRAME_KEYS:
+        for key in ("time", "easing"):
             if key not in item:
                 raise AnimationError(path, f'has no "{key}"', name, i)
-        pose, raw_time, easing = item["pose"], item["time"], item["easing"]
-        if not isinstance(pose, str):
-            raise AnimationError(path, f"is a JSON {poses._json_type(pose)}, not a pose name", name, i, "pose", pose)
-        if pose not in sets:
+        if "pose" not in item and "reach" not in item:
+            raise AnimationError(path, 'has no "pose" (or "reach", a target)', name, i)
+        pose, raw_time, easing = item.get("pose", ""), item["time"], item["easing"]
+        reach = None
+        if "reach" in item:
+            try:
+                reach = targets.parse(item["reach"])
+            except targets.TargetError as exc:
+                raise AnimationError(path, exc.reason, name, i, exc.key, exc.value) from None
+        if not isinstance(pose, str) or (reach is None and not pose):
+            raise AnimationError(path, f"is a JSON {poses.json_type(pose)}, not a pose name", name, i, "pose", pose)
+        if pose and pose not in sets:
             raise AnimationError(
                 path, f"no such pose for {model} (it has: {', '.join(sets) or 'none'})", name, i, "pose", pose
             )
-        if pose not in resolved:
+        if pose and pose not in resolved:
             try:
                 resolved[pose] = poses.resolve(model, pose, path)
             except poses.PoseError as exc:
@@ -335,8 +402,9 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
             )
         if not isinstance(easing, str) or easing not in EASINGS:
             raise AnimationError(path, f"is not an easing (easings: {', '.join(EASINGS)})", name, i, "easing", easing)
-        first = resolved[frames[0].pose] if frames else resolved[pose]
-        for key in layout:
+        named = [k.pose for k in frames if k.pose] + ([pose] if pose else [])
+        first = resolved[named[0]] if named else {}
+        for key in layout if pose else ():
             if resolved[pose][key] != first[key]:
                 raise AnimationError(
                     path,
@@ -346,7 +414,7 @@ def _check(model: str, name: str, body: Any, sets: dict[str, Any], path: Path) -
                     name,
                     i,
                 )
-        frames.append(Keyframe(pose, time, easing))
+        frames.append(Keyframe(pose, time, easing, reach))
     return Animation(model, name, tuple(frames), resolved, path)
 
 

@@ -100,6 +100,13 @@ DENSITY = 1240
 """kg/m^3 (PLA): the density of every part, as ``DENSITY`` in the .scad file; the URDF's and the MJCF's
 masses and inertias are volume x DENSITY (:mod:`armature.robots.robot`)."""
 
+_PALM = (0.0, 0.0, -(LOWER_ARM_LENGTH + HAND_CENTER))
+_SOLE = (FOOT_SIZE[0] / 2 - FOOT_HEEL, 0.0, -(LOWER_LEG_LENGTH + FOOT_SIZE[2]))
+TIPS = {"left_lower_arm": _PALM, "right_lower_arm": _PALM, "left_lower_leg": _SOLE, "right_lower_leg": _SOLE}
+"""The points ``armature reach`` puts on a target (:mod:`armature.kinematics`), in the node's frame: each
+hand's palm (the centre of its ball) on the forearm, each foot's sole (the middle of its underside) on the
+lower leg."""
+
 X = (1, 0, 0)
 MINUS_X = (-1, 0, 0)
 Y = (0, 1, 0)

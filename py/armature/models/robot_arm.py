@@ -55,6 +55,10 @@ DENSITY = 1240
 """kg/m^3 (PLA): the density of every part, as ``DENSITY`` in the .scad file; the URDF's and the MJCF's
 masses and inertias are volume x DENSITY (:mod:`armature.robots.robot`)."""
 
+TIPS = {"gripper": (PALM_SIZE[0] + FINGER_SIZE[0], 0.0, 0.0)}
+"""The points ``armature reach`` puts on a target (:mod:`armature.kinematics`), in the node's frame: the
+gripper's fingertips, midway between the two fingers' ends."""
+
 Y = (0, 1, 0)
 Z = (0, 0, 1)
 

@@ -54,6 +54,10 @@ PLATE_RADIUS = 6
 PLATE_HEIGHT = 0.8
 PLATE_AT = (-10, -7)
 
+TIPS = h.TIPS
+"""The figure's hands and feet (:data:`armature.models.humanoid.TIPS`); the tray reaches with its origin,
+the middle of its underside."""
+
 Y = (0, 1, 0)
 
 

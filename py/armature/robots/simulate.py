@@ -39,6 +39,7 @@ import numpy as np
 from armature import atomic, models, paths
 from armature.hierarchy import animation as _animation
 from armature.hierarchy.tree import world_matrices_recursive
+from armature.kinematics import animations
 from armature.robots import robot as robot_view
 
 SETTLED_MM = 2.0
@@ -193,7 +194,7 @@ class KeyframeError:
 
     Attributes:
         index: the keyframe, counted from 1 (``0``: once settled after the last).
-        pose: its pose.
+        pose: its pose's name (a target's label, ``gripper@(150, -30, 60)``).
         time: seconds.
         errors: body name -> mm.
     """
@@ -277,11 +278,12 @@ def track(
         mm = {name: 1000 * e for name, e in sim.errors(pose).items()}
         errors[r] = [mm[name] for name in bodies]
         key = keys.get(round(float(row), 9))
-        sources.append(key[1].pose if key else "between")
+        sources.append(key[1].label if key else "between")
         if key:
-            keyframes.append(KeyframeError(key[0], key[1].pose, float(row), mm))
+            keyframes.append(KeyframeError(key[0], key[1].label, float(row), mm))
             if render_dir is not None:
-                renders.append(sim.render(render_dir / f"{anim.model}-{anim.name}-{key[0]}-{key[1].pose}.png"))
+                named = key[1].pose if key[1].reach is None else key[1].reach.node  # a target's label is no file name
+                renders.append(sim.render(render_dir / f"{anim.model}-{anim.name}-{key[0]}-{named}.png"))
     last = anim.pose_at(anim.duration)
     sim.target(last)
     extra = [anim.duration + (i + 1) / fps for i in range(math.floor(settle * fps + 1e-9))]
@@ -383,7 +385,7 @@ def run_command(
         os.environ["MUJOCO_GL"] = "egl"  # no display: MuJoCo's offscreen EGL (read when mujoco is first imported)
     models.scad(model)
     robot_view.refuse_scene(model, "simulation", "simulate the model it places")
-    anim = _animation.resolve(model, name, poses_file)
+    anim = animations.resolve(model, name, poses_file)
     _animation.sample_times(anim.duration, fps)  # a bad fps refused before any work
     if not (math.isfinite(settle) and 0 <= settle <= _animation.MAX_DURATION):
         raise ValueError(f"--settle {settle!r}: seconds must be a number from 0 to {_animation.MAX_DURATION:g}")

@@ -1,0 +1,389 @@
+"""The solver: the joint values that put a point of a node on a target, within the Customizer's ranges.
+
+:func:`solve` is the one entry (the command line's ``armature reach``, an
+animation's target keyframes and a server's drag all call it): a model, a
+node, a target, the pose to start from and :class:`Options` in; a
+:class:`Solution` (the whole pose, the point reached, how far it is from the
+target) out, or one of the :class:`armature.errors.Refused` below.
+
+The method is Levenberg-Marquardt, damped least squares whose damping adapts
+each step, on the node's chain (:mod:`armature.kinematics.chain`: the tree's
+own factors, its analytic Jacobian ``w x (p - o)``):
+
+- the step ``d`` solves ``(J'J + lambda diag(J'J)) d = J'e``, ``e`` the error
+  (target minus point, and ``ORIENTATION_WEIGHT`` times the error of a held
+  axis). A step that lowers the error is taken and ``lambda`` shrinks
+  (Gauss-Newton: a few steps near the answer); one that does not is
+  retried with a larger ``lambda`` (gradient descent: safe far from it and
+  where the chain is stretched straight, where ``J`` loses rank). The
+  ``diag(J'J)`` scaling makes the steps independent of the units (degrees,
+  millimetres).
+- the sliders' ranges are hard bounds: every step is projected into the box
+  (clipped), and a joint at a bound that the error pushes further out is
+  held for that step (an active set), so the others still move.
+- a start that ends on a bound or in a local minimum short of the target is
+  followed by others (the middle of the ranges, then quasi-random points of
+  them, always the same): the first to reach wins, so a reachable target is
+  found from the start pose's side where it can be.
+- the answer is rounded to :data:`DECIMALS` decimals (what a pose file
+  holds) and measured again there: the residual is the written pose's.
+
+Refusals, one line each: :class:`Unreachable` (no start reaches the target:
+the nearest point found and its distance), :class:`CannotHold` (the point
+is reached but not with the node level or facing as asked), the chain's
+:class:`armature.kinematics.chain.NoJoint`, ``UnknownNode``, ``UnknownJoint``, and
+:class:`armature.hierarchy.targets.TargetError` for a value that is not a number.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from armature.errors import Refused
+from armature.hierarchy import targets
+from armature.hierarchy.poses import Pose
+from armature.hierarchy.targets import Vector
+from armature.kinematics import chain as chains
+from armature.kinematics.chain import Chain
+
+TOLERANCE = 1e-3
+"""mm: a target is reached when the point is this close to it."""
+
+ANGLE_TOLERANCE = 1e-3
+"""degrees: an axis is held (level, facing) when it is this close to its goal."""
+
+ORIENTATION_WEIGHT = 100.0
+"""mm per unit of a held axis's error: a degree off weighs as 1.7 mm."""
+
+DECIMALS = 6
+"""The decimals of a solved joint value (1e-6 degree moves a point 250 mm out by 4e-6 mm)."""
+
+_STOP = 1e-7  # mm (and ORIENTATION_WEIGHT * radians): a start stops improving below this
+_STALL = 1e-6  # a step that lowers the squared error by less than this share of it: a local minimum
+_DAMPING = 1e-2  # lambda at a start
+
+
+class Unreachable(Refused):
+    """A target no start reaches.
+
+    Attributes:
+        nearest: the nearest point found, (x, y, z) mm.
+        distance: its distance from the target, mm.
+        pose: the pose that reaches it.
+    """
+
+    def __init__(self, message: str, nearest: Vector, distance: float, pose: Pose) -> None:
+        super().__init__(message)
+        self.nearest, self.distance, self.pose = nearest, distance, pose
+
+
+class CannotHold(Refused):
+    """A target the point reaches, but not with the node's axis where it was asked.
+
+    Attributes:
+        tilt: degrees between the axis and its goal at the best pose found.
+        pose: that pose.
+    """
+
+    def __init__(self, message: str, tilt: float, pose: Pose) -> None:
+        super().__init__(message)
+        self.tilt, self.pose = tilt, pose
+
+
+@dataclass(frozen=True)
+class Options:
+    """What a solve holds besides the target.
+
+    Attributes:
+        point: the node's point that should reach the target, in its frame;
+            ``None`` for its named tip (the model's ``TIPS``), else its origin.
+        level: keep the node's Z axis pointing up.
+        facing: the direction the node's X axis should point to (any length).
+        keep: joints that stay as they are in the start pose.
+        restarts: starts tried after the start pose, when it does not reach
+            (0: follow the start pose alone, as an animation's line does).
+        iterations: the most steps from one start.
+    """
+
+    point: Sequence[float] | None = None
+    level: bool = False
+    facing: Sequence[float] | None = None
+    keep: Sequence[str] = ()
+    restarts: int = 16
+    iterations: int = 100
+
+
+@dataclass(frozen=True)
+class Solution:
+    """A solved pose.
+
+    Attributes:
+        pose: the whole pose: the start pose with the chain's joints solved.
+        node: the node.
+        point: where the node's point is at ``pose``, (x, y, z) mm.
+        target: the target.
+        residual: the distance from ``point`` to ``target``, mm.
+        tilt: degrees between a held axis and its goal (the larger of two), ``None`` when none is held.
+        changed: the joints whose value differs from the start pose's.
+        iterations: the steps taken, over every start.
+        starts: the starts tried.
+    """
+
+    pose: Pose
+    node: str
+    point: Vector
+    target: Vector
+    residual: float
+    tilt: float | None
+    changed: tuple[str, ...]
+    iterations: int
+    starts: int
+
+    def as_dict(self) -> dict[str, Any]:
+        """The solution as JSON-ready data."""
+        return {
+            "node": self.node,
+            "target": list(self.target),
+            "point": list(self.point),
+            "residual": self.residual,
+            "tilt": self.tilt,
+            "pose": dict(self.pose),
+            "changed": list(self.changed),
+            "iterations": self.iterations,
+            "starts": self.starts,
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class _Problem:
+    chain: Chain
+    point: np.ndarray  # (3,) in the node's frame
+    target: np.ndarray  # (3,) world
+    goals: tuple[tuple[int, np.ndarray], ...]  # (axis column: 0 X, 2 Z; its unit goal in the world)
+
+    def error(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(e, J, the world point): the weighted error and its Jacobian at ``q``."""
+        world, origins, axes = self.chain.forward(q)
+        p = world[:3, :3] @ self.point + world[:3, 3]
+        directions = [world[:3, column] for column, _ in self.goals]
+        e = np.concatenate(
+            [self.target - p, *(ORIENTATION_WEIGHT * (g - d) for (_, g), d in zip(self.goals, directions))]
+        )
+        jac = self.chain.jacobian(p, origins, axes, directions)
+        jac[3:] *= ORIENTATION_WEIGHT
+        return e, jac, p
+
+    def tilt(self, q: np.ndarray) -> float | None:
+        """Degrees between each held axis and its goal, the larger; ``None`` with none held."""
+        if not self.goals:
+            return None
+        world = self.chain.forward(q)[0]
+        return max(math.degrees(math.acos(min(1.0, max(-1.0, float(world[:3, c] @ g))))) for c, g in self.goals)
+
+
+def _descend(problem: _Problem, q: np.ndarray, iterations: int) -> tuple[np.ndarray, float, int]:
+    """Levenberg-Marquardt from ``q``, projected into the sliders' box: (q, |e|, steps).
+
+    Stops at the target (|e| below ``_STOP``), at a local minimum (a step
+    that lowers the squared error by less than ``_STALL`` of it, or no step
+    that lowers it at all) or after ``iterations`` steps.
+    """
+    lo, hi = problem.chain.lower, problem.chain.upper
+    q = np.clip(q, lo, hi)
+    e, jac, _ = problem.error(q)
+    cost = float(e @ e)
+    damping = _DAMPING
+    steps = 0
+    while steps < iterations and cost > _STOP * _STOP:
+        g = jac.T @ e  # the way down: the error's gradient is -2 J'e
+        free = ~(((q <= lo) & (g < 0)) | ((q >= hi) & (g > 0)))  # a joint at a bound the error pushes out is held
+        if not free.any():
+            break
+        jf = jac[:, free]
+        a = jf.T @ jf
+        scale = np.diag(a) + 1e-12 * (1.0 + float(np.trace(a)))
+        steps += 1
+        while True:
+            d = np.linalg.solve(a + damping * np.diag(scale), g[free])
+            trial = q.copy()
+            trial[free] += d
+            trial = np.clip(trial, lo, hi)
+            e2, jac2, _ = problem.error(trial)
+            cost2 = float(e2 @ e2)
+            if cost2 < cost:
+                break
+            damping *= 4.0
+            if damping > 1e6:
+                return q, math.sqrt(cost), steps
+        stalled = cost - cost2 < _STALL * cost
+        q, e, jac, cost = trial, e2, jac2, cost2
+        damping = max(damping / 3.0, 1e-9)
+        if stalled and cost > _STOP * _STOP:
+            break
+    return q, math.sqrt(cost), steps
+
+
+def _starts(chain: Chain, q0: np.ndarray, restarts: int) -> list[np.ndarray]:
+    """The start pose, then the middle of the box and quasi-random points in it (a Halton sequence)."""
+    out = [np.clip(q0, chain.lower, chain.upper)]
+    span = chain.upper - chain.lower
+    primes = (2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53)
+    for i in range(restarts):
+        if i == 0:
+            u = np.full(len(q0), 0.5)
+        else:
+            u = np.array([_halton(i, primes[k % len(primes)]) for k in range(len(q0))])
+        out.append(chain.lower + u * span)
+    return out
+
+
+def _halton(i: int, base: int) -> float:
+    f, r = 1.0, 0.0
+    while i > 0:
+        f /= base
+        r += f * (i % base)
+        i //= base
+    return r
+
+
+def _search(problem: _Problem, q0: np.ndarray, options: Options) -> tuple[np.ndarray, int, int]:
+    """The best of the starts (the first that reaches): (q, steps, starts tried)."""
+    best, best_cost, total = q0, math.inf, 0
+    starts = _starts(problem.chain, q0, options.restarts)
+    for n, start in enumerate(starts, start=1):
+        q, cost, steps = _descend(problem, start, options.iterations)
+        total += steps
+        if cost < best_cost:
+            best, best_cost = q, cost
+        if _reached(problem, q):
+            return q, total, n
+    return best, total, len(starts)
+
+
+def _rounded(chain: Chain, q: np.ndarray) -> np.ndarray:
+    return np.clip(np.round(q, DECIMALS), chain.lower, chain.upper)
+
+
+def _reached(problem: _Problem, q: np.ndarray) -> bool:
+    q = _rounded(problem.chain, q)
+    _, _, p = problem.error(q)
+    tilt = problem.tilt(q)
+    return float(np.linalg.norm(problem.target - p)) <= TOLERANCE and (tilt is None or tilt <= ANGLE_TOLERANCE)
+
+
+def xyz(v: np.ndarray | Sequence[float]) -> str:
+    """A point as a refusal names it: ``(223.464, 0, 57.788)``, to the micron."""
+
+    def one(c: float) -> str:
+        text = f"{float(c):.3f}".rstrip("0").rstrip(".")
+        return "0" if text in ("-0", "") else text
+
+    return "(" + ", ".join(one(c) for c in v) + ")"
+
+
+def solve(
+    model: str,
+    node: str,
+    target: Sequence[float] | np.ndarray,
+    start: Mapping[str, float],
+    options: Options | None = None,
+) -> Solution:
+    """The pose that puts ``node``'s point on ``target``, moving only the joints above the node.
+
+    Args:
+        model: the model.
+        node: the node (``gripper``, ``left_lower_arm``).
+        target: (x, y, z) mm, in the world frame.
+        start: the pose to start from, every parameter of the model (a
+            checked one: :func:`armature.hierarchy.poses.resolve`); the joints
+            the solve does not move keep its values.
+        options: the point, the axis held, the kept joints (:class:`Options`).
+
+    Returns:
+        The solution, its residual at most :data:`TOLERANCE` mm (and its
+        tilt at most :data:`ANGLE_TOLERANCE` degrees where an axis is held).
+
+    Raises:
+        Unreachable: no start reaches the target (the message gives the
+            nearest point found and its distance).
+        CannotHold: the target is reached, but not level or facing as asked.
+        armature.kinematics.chain.NoJoint: no joint moves the node.
+        armature.kinematics.chain.UnknownNode: no such node.
+        armature.kinematics.chain.UnknownJoint: a kept joint that is no joint.
+        armature.hierarchy.targets.TargetError: a target, point or direction that is not three numbers.
+    """
+    options = options or Options()
+    goal = np.array(_finite(target, "target"))
+    ch = chains.of(model, node, start, tuple(options.keep))
+    point = options.point if options.point is not None else chains.tip(model, node)
+    local = np.array(_finite(point, "--point") if point is not None else (0.0, 0.0, 0.0))
+    goals: list[tuple[int, np.ndarray]] = []
+    if options.level:
+        goals.append((2, np.array([0.0, 0.0, 1.0])))
+    if options.facing is not None:
+        goals.append((0, np.array(targets.direction(_finite(options.facing, "--facing")))))
+    problem = _Problem(ch, local, goal, tuple(goals))
+    q0 = ch.values(start)
+    q, steps, tried = _search(problem, q0, options)
+    if not _reached(problem, q):
+        _refuse(problem, q, start, options)
+    q = _rounded(ch, q)
+    _, _, p = problem.error(q)
+    pose = ch.pose(start, q)
+    changed = tuple(n for n, a, b in zip(ch.names, q0, q) if abs(a - b) > 10.0**-DECIMALS / 2)
+    return Solution(
+        pose,
+        node,
+        (float(p[0]), float(p[1]), float(p[2])),
+        (float(goal[0]), float(goal[1]), float(goal[2])),
+        float(np.linalg.norm(goal - p)),
+        problem.tilt(q),
+        changed,
+        steps,
+        tried,
+    )
+
+
+def _finite(v: Sequence[float] | np.ndarray, key: str) -> Vector:
+    try:
+        x, y, z = (float(c) for c in v)
+    except (TypeError, ValueError):
+        raise targets.TargetError(
+            "is not three numbers x, y, z", key, list(v) if not isinstance(v, str) else v
+        ) from None
+    if not all(math.isfinite(c) for c in (x, y, z)):
+        raise targets.TargetError("is not three finite numbers", key, [x, y, z])
+    return (x, y, z)
+
+
+def _refuse(problem: _Problem, q: np.ndarray, start: Mapping[str, float], options: Options) -> None:
+    """Raise the refusal of a search that did not reach: :class:`CannotHold` where the point alone reaches."""
+    ch = problem.chain
+    where = f"{ch.model}: {ch.node} to {xyz(problem.target)}"
+    if problem.goals:
+        alone = _Problem(ch, problem.point, problem.target, ())
+        q_point, _, _ = _search(alone, q, options)
+        if _reached(alone, q_point):
+            held = " and ".join(("level" if c == 2 else f"facing {xyz(g)}") for c, g in problem.goals)
+            tilt = problem.tilt(_rounded(ch, q)) or 0.0
+            raise CannotHold(
+                f"{where}: the chain cannot hold it {held} there (the nearest pose found is {tilt:.3g} degrees off)",
+                tilt,
+                ch.pose(start, _rounded(ch, q)),
+            )
+        q = q_point
+        problem = alone
+    q = _rounded(ch, q)
+    _, _, p = problem.error(q)
+    distance = float(np.linalg.norm(problem.target - p))
+    raise Unreachable(
+        f"{where}: out of reach; the nearest reachable point is {xyz(p)}, {distance:.3f} mm away",
+        (float(p[0]), float(p[1]), float(p[2])),
+        distance,
+        ch.pose(start, q),
+    )
