@@ -54,6 +54,7 @@ def main() -> int:
     from armature import models
     from armature.formats import gltf
     from armature.hierarchy import animation
+    from armature.kinematics import animations
     from armature.scad import csg, gui_animations
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -74,7 +75,7 @@ def main() -> int:
         for model in args.models:
             name = animation.available(model)[0]
             pose_file = retimed(model, name, args.seconds, work)
-            anim = animation.resolve(model, name, pose_file)
+            anim = animations.resolve(model, name, pose_file)
             start = time.perf_counter()
             subprocess.run(
                 [

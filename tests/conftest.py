@@ -85,11 +85,38 @@ SINGLE_WORKER = {"test_compare.py", "test_random_poses.py"}
 file keeps to one worker (`--dist loadgroup`), so its module fixtures (a GUI,
 FreeCAD, an export) run once."""
 
+SHARED_WORKER = {"test_kinematics.py": "test_urdf"}
+"""Files that run in another file's worker, for a session fixture they share:
+test_kinematics checks its solutions with Pinocchio on the URDFs test_urdf
+writes (:func:`urdfs`; the humanoid's inertials alone take 10-40 s)."""
+
 
 def pytest_collection_modifyitems(config, items):
     for item in items:
         if item.path.name not in SINGLE_WORKER:
-            item.add_marker(pytest.mark.xdist_group(item.path.stem))
+            item.add_marker(pytest.mark.xdist_group(SHARED_WORKER.get(item.path.name, item.path.stem)))
+
+
+class URDFs:
+    """The kit's URDF of a model (``armature urdf``), written on first use, once a worker: ``urdfs(model)``
+    is its ``.urdf``, all below :attr:`folder`."""
+
+    def __init__(self, folder: Path) -> None:
+        self.folder = folder
+        self._made: dict[str, Path] = {}
+
+    def __call__(self, model: str) -> Path:
+        if model not in self._made:
+            from armature.robots import urdf
+
+            self._made[model] = urdf.write(model, self.folder)
+        return self._made[model]
+
+
+@pytest.fixture(scope="session")
+def urdfs(tmp_path_factory) -> URDFs:
+    """:class:`URDFs` below the session's temporary folder."""
+    return URDFs(tmp_path_factory.mktemp("urdf"))
 
 
 ARMATURE = [sys.executable, "-m", "armature"]

@@ -25,13 +25,12 @@ FK_ATOL = 1e-6  # metres, and for the rotation's entries
 
 
 @pytest.fixture(scope="session")
-def urdf_dir(tmp_path_factory):
+def urdf_dir(urdfs):
     """The URDF of every model that is not a scene (in this process: the command
     line's own path is tested below, by the robot arm)."""
-    out = tmp_path_factory.mktemp("urdf")
     for model in ROBOTS:
-        assert urdf.write(model, out) == out / model / f"{model}.urdf"
-    return out
+        assert urdfs(model) == urdfs.folder / model / f"{model}.urdf"
+    return urdfs.folder
 
 
 @pytest.fixture(scope="session")

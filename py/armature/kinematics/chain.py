@@ -1,16 +1,20 @@
-"""The chain of a node: the joints from the root of a model's tree to it, as plain arrays.
+"""The chain of a node: the joints from the root of a model's tree to it, as plain numbers.
 
 A node's world matrix is the product of the chains of the nodes from the root
 down to it (:class:`armature.hierarchy.tree.Node`: fixed Places and Joints,
 parent side first). :func:`of` takes that product apart once: the fixed
-factors between two moving joints multiplied into one matrix, each moving
-joint kept as its axis and the Customizer parameter that drives it (``value =
-ratio * parameter``). :meth:`Chain.forward` then multiplies the same factors
-at any values of the parameters, on numpy arrays, without building a tree;
-:meth:`Chain.jacobian` differentiates it analytically: a revolute joint at
-origin ``o`` about the world axis ``w`` moves a point ``p`` by ``w x (p - o)``
-per radian and turns a direction ``u`` by ``w x u``; a prismatic one moves a
-point by ``w`` per millimetre.
+factors between two moving joints multiplied into one, each moving joint kept
+as its axis and the Customizer parameter that drives it (``value = ratio *
+parameter``). :meth:`Chain.measure` then multiplies the same factors at any
+values of the parameters without building a tree, and differentiates them
+analytically: a revolute joint at origin ``o`` about the world axis ``w``
+moves a point ``p`` by ``w x (p - o)`` per radian and turns a direction ``u``
+by ``w x u``; a prismatic one moves a point by ``w`` per millimetre.
+
+The numbers are Python floats, not numpy arrays: a chain is 1 to 6 joints,
+and at that size numpy's cost per call (about a microsecond) outweighs its
+arithmetic, so a solve's step costs half as much in plain Python (measured
+by bench/reach.py).
 
 The moving joints are those driven by a slider of the Customizer's Joints
 tab (:func:`armature.hierarchy.joints.joints`) that is not kept; every other
@@ -24,7 +28,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
@@ -37,6 +41,10 @@ from armature.hierarchy.poses import Pose
 from armature.hierarchy.tree import Node, world_matrices_recursive
 
 DEG = math.pi / 180.0
+
+Vec = tuple[float, float, float]
+Mat = tuple[float, float, float, float, float, float, float, float, float]
+"""A 3 x 3 rotation, row by row."""
 
 
 class NoJoint(Refused):
@@ -51,7 +59,29 @@ class UnknownJoint(UnknownName):
     """A joint to keep that is not one of the model's."""
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True)
+class Link:
+    """One moving joint of a chain, and the fixed factors after it.
+
+    Attributes:
+        axis: the joint's unit axis, in the frame it acts in.
+        parameter: the index of the parameter that drives it (:attr:`Chain.names`).
+        scale: the joint's motion per unit of the parameter: its ratio, in
+            radians per degree for a turn, millimetres for a slide.
+        prismatic: a slide rather than a turn.
+        rotation: the rotation of the fixed factors after the joint, up to the next joint or the node.
+        offset: their translation, mm.
+    """
+
+    axis: Vec
+    parameter: int
+    scale: float
+    prismatic: bool
+    rotation: Mat
+    offset: Vec
+
+
+@dataclass(frozen=True)
 class Chain:
     """The moving joints from the root to a node, and the fixed factors between them.
 
@@ -59,113 +89,123 @@ class Chain:
         model: the model.
         node: the node the chain ends at.
         names: the parameters the chain moves (the solve's unknowns), in the model's order.
-        lower: (n,) float, each parameter's slider minimum.
-        upper: (n,) float, each parameter's slider maximum.
-        fixed: m + 1 (4, 4) float matrices: before the first joint, between two, after the last.
-        axes: (m, 3) float, each joint's unit axis in the frame it acts in.
-        prismatic: (m,) bool, a slide rather than a turn.
-        drive: (m, n) float, how far joint j moves per unit of parameter k
-            (its ratio, in radians for a turn), 0 where k does not drive j.
+        lower: each parameter's slider minimum.
+        upper: each parameter's slider maximum.
+        rotation: the rotation of the fixed factors before the first joint.
+        offset: their translation: the first joint's origin, mm.
+        links: the moving joints, root side first.
     """
 
     model: str
     node: str
     names: tuple[str, ...]
-    lower: np.ndarray
-    upper: np.ndarray
-    fixed: tuple[np.ndarray, ...]
-    axes: np.ndarray
-    prismatic: np.ndarray
-    drive: np.ndarray
-    _k: np.ndarray = field(init=False, repr=False)
-    _k2: np.ndarray = field(init=False, repr=False)
+    lower: tuple[float, ...]
+    upper: tuple[float, ...]
+    rotation: Mat
+    offset: Vec
+    links: tuple[Link, ...]
 
-    def __post_init__(self) -> None:
-        k = _cross_matrices(self.axes)  # Rodrigues' K and K^2 of each axis, made once
-        object.__setattr__(self, "_k", k)
-        object.__setattr__(self, "_k2", k @ k)
+    def values(self, pose: Mapping[str, float]) -> list[float]:
+        """The chain's parameters in ``pose``."""
+        return [float(pose[n]) for n in self.names]
 
-    def values(self, pose: Mapping[str, float]) -> np.ndarray:
-        """(n,) float: the chain's parameters in ``pose``."""
-        return np.array([float(pose[n]) for n in self.names])
-
-    def pose(self, start: Mapping[str, float], q: np.ndarray) -> Pose:
+    def pose(self, start: Mapping[str, float], q: Sequence[float]) -> Pose:
         """``start`` with the chain's parameters set to ``q``."""
         out = dict(start)
         out.update(zip(self.names, (float(v) for v in q)))
         return out
 
-    def forward(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The node's world matrix at the parameters ``q``, and each joint's place.
-
-        Args:
-            q: (n,) float, the parameters (degrees, millimetres).
-
-        Returns:
-            (the node's (4, 4) world matrix, (m, 3) each joint's origin in the
-            world, (m, 3) each joint's axis in the world).
-        """
-        motion = self.drive @ q  # each joint's value: radians or mm
-        m = len(self.axes)
-        origins, axes = np.empty((m, 3)), np.empty((m, 3))
-        rotation, offset = self.fixed[0][:3, :3], self.fixed[0][:3, 3]
-        for j in range(m):
-            origins[j] = offset
-            axes[j] = rotation @ self.axes[j]
-            if self.prismatic[j]:
-                offset = offset + motion[j] * axes[j]
-            else:  # Rodrigues: I + sin(a) K + (1 - cos(a)) K^2
-                rotation = rotation @ (
-                    _EYE3 + math.sin(motion[j]) * self._k[j] + (1.0 - math.cos(motion[j])) * self._k2[j]
+    def _walk(self, q: Sequence[float]) -> tuple[Mat, Vec, list[Vec], list[Vec]]:
+        """(the node's rotation, its origin, each joint's origin, each joint's axis), in the world."""
+        rotation, offset = self.rotation, self.offset
+        origins: list[Vec] = []
+        axes: list[Vec] = []
+        for link in self.links:
+            x, y, z = link.axis
+            origins.append(offset)
+            axes.append(_apply(rotation, link.axis))
+            a = link.scale * q[link.parameter]
+            if link.prismatic:
+                w = axes[-1]
+                offset = (offset[0] + a * w[0], offset[1] + a * w[1], offset[2] + a * w[2])
+            else:  # Rodrigues: cos a I + sin a K + (1 - cos a) k k'
+                s, c = math.sin(a), math.cos(a)
+                t = 1.0 - c
+                turn = (
+                    *(c + x * x * t, x * y * t - z * s, x * z * t + y * s),
+                    *(y * x * t + z * s, c + y * y * t, y * z * t - x * s),
+                    *(z * x * t - y * s, z * y * t + x * s, c + z * z * t),
                 )
-            after = self.fixed[j + 1]
-            offset = rotation @ after[:3, 3] + offset
-            rotation = rotation @ after[:3, :3]
-        world = np.eye(4)
-        world[:3, :3], world[:3, 3] = rotation, offset
-        return world, origins, axes
+                rotation = _product(rotation, turn)
+            moved = _apply(rotation, link.offset)
+            offset = (offset[0] + moved[0], offset[1] + moved[1], offset[2] + moved[2])
+            rotation = _product(rotation, link.rotation)
+        return rotation, offset, origins, axes
 
-    def jacobian(
-        self, point: np.ndarray, origins: np.ndarray, axes: np.ndarray, directions: Sequence[np.ndarray] = ()
-    ) -> np.ndarray:
-        """How a world point and world directions of the node move with the parameters.
+    def forward(self, q: Sequence[float]) -> np.ndarray:
+        """(4, 4) float: the node's world matrix at the parameters ``q`` (degrees, mm)."""
+        rotation, offset, _, _ = self._walk(q)
+        out = np.eye(4)
+        out[:3, :3] = np.array(rotation).reshape(3, 3)
+        out[:3, 3] = offset
+        return out
+
+    def measure(
+        self, q: Sequence[float], point: Vec, columns: Sequence[int] = ()
+    ) -> tuple[Vec, list[Vec], list[list[float]]]:
+        """Where a point and axes of the node are at ``q``, and how they move with the parameters.
 
         Args:
-            point: (3,) float, the point in the world at the chain's pose.
-            origins: (m, 3) float, the joints' origins (:meth:`forward`).
-            axes: (m, 3) float, the joints' axes (:meth:`forward`).
-            directions: (3,) float unit vectors fixed in the node (its Z or X axis, in the world).
+            q: the parameters (degrees, millimetres).
+            point: a point in the node's frame, mm.
+            columns: axes of the node's frame to follow (0 its X, 2 its Z).
 
         Returns:
-            (3 + 3 * len(directions), n) float: d(point)/dq, then d(direction)/dq for each direction.
+            (the point in the world, each axis in the world, the Jacobian: 3
+            rows for the point, then 3 for each axis, a column per parameter).
         """
-        turns = ~self.prismatic[:, None]
-        rows = [np.where(turns, _cross(axes, point - origins), axes)]
-        rows += [np.where(turns, _cross(axes, u[None, :]), 0.0) for u in directions]
-        return np.vstack([r.T @ self.drive for r in rows])
+        rotation, offset, origins, axes = self._walk(q)
+        moved = _apply(rotation, point)
+        p = (offset[0] + moved[0], offset[1] + moved[1], offset[2] + moved[2])
+        directions = [(rotation[c], rotation[3 + c], rotation[6 + c]) for c in columns]
+        jac = [[0.0] * len(self.names) for _ in range(3 + 3 * len(columns))]
+        for link, o, w in zip(self.links, origins, axes):
+            k, r = link.parameter, link.scale
+            if link.prismatic:
+                for i in range(3):
+                    jac[i][k] += r * w[i]
+                continue
+            for i, v in enumerate(_cross(w, (p[0] - o[0], p[1] - o[1], p[2] - o[2]))):
+                jac[i][k] += r * v
+            for d, u in enumerate(directions):
+                for i, v in enumerate(_cross(w, u)):
+                    jac[3 + 3 * d + i][k] += r * v
+        return p, directions, jac
 
 
-_EYE3 = np.eye(3)
+def _apply(m: Sequence[float], v: Sequence[float]) -> Vec:
+    x, y, z = v
+    return (m[0] * x + m[1] * y + m[2] * z, m[3] * x + m[4] * y + m[5] * z, m[6] * x + m[7] * y + m[8] * z)
 
 
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row by row ``a x b`` of (m, 3) arrays (``b`` may be (1, 3)); numpy's ``cross`` costs ten times more."""
-    return np.stack(
-        (
-            a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
-            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
-            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
-        ),
-        axis=1,
+def _product(a: Sequence[float], b: Sequence[float]) -> Mat:
+    a0, a1, a2, a3, a4, a5, a6, a7, a8 = a
+    b0, b1, b2, b3, b4, b5, b6, b7, b8 = b
+    return (
+        *(a0 * b0 + a1 * b3 + a2 * b6, a0 * b1 + a1 * b4 + a2 * b7, a0 * b2 + a1 * b5 + a2 * b8),
+        *(a3 * b0 + a4 * b3 + a5 * b6, a3 * b1 + a4 * b4 + a5 * b7, a3 * b2 + a4 * b5 + a5 * b8),
+        *(a6 * b0 + a7 * b3 + a8 * b6, a6 * b1 + a7 * b4 + a8 * b7, a6 * b2 + a7 * b5 + a8 * b8),
     )
 
 
-def _cross_matrices(axes: np.ndarray) -> np.ndarray:
-    """(m, 3, 3): each axis's cross-product matrix ``K`` (``K v = axis x v``)."""
-    out = np.zeros((len(axes), 3, 3))
-    out[:, 0, 1], out[:, 0, 2], out[:, 1, 2] = -axes[:, 2], axes[:, 1], -axes[:, 0]
-    out[:, 1, 0], out[:, 2, 0], out[:, 2, 1] = axes[:, 2], -axes[:, 1], axes[:, 0]
-    return out
+def _cross(a: Vec, b: Vec) -> Vec:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _split(m: np.ndarray) -> tuple[Mat, Vec]:
+    r = tuple(float(v) for v in m[:3, :3].ravel())
+    t = m[:3, 3]
+    return r, (float(t[0]), float(t[1]), float(t[2]))  # type: ignore[return-value]
 
 
 def path_to(root: Node, node: str) -> list[Node]:
@@ -245,31 +285,36 @@ def _made(model: str, node: str, free: tuple[str, ...], frozen: tuple[tuple[str,
     pose = dict(frozen)
     pose.update({p: sliders[p].default for p in free})
     build = models.get(model).build
-    fixed, axes, prismatic, rows = [], [], [], []
+    moving: list[Joint] = []
+    fixed: list[np.ndarray] = []
     current = np.eye(4)
     for n in path_to(build(pose), node):
         for factor in n.chain:
             if isinstance(factor, Joint) and factor.parameter in index:
                 fixed.append(current)
-                axes.append(factor.axis)
-                prismatic.append(factor.kind == "prismatic")
-                row = np.zeros(len(free))
-                row[index[factor.parameter]] = factor.ratio * (1.0 if factor.kind == "prismatic" else DEG)
-                rows.append(row)
+                moving.append(factor)
                 current = np.eye(4)
             else:
                 current = current @ (factor.place.matrix if isinstance(factor, Joint) else factor.matrix)
     fixed.append(current)
+    links = []
+    for joint, after in zip(moving, fixed[1:]):
+        rotation, offset = _split(after)
+        slide = joint.kind == "prismatic"
+        x, y, z = (float(c) for c in joint.axis)
+        links.append(
+            Link((x, y, z), index[joint.parameter], joint.ratio * (1.0 if slide else DEG), slide, rotation, offset)
+        )
+    rotation, offset = _split(fixed[0])
     chain = Chain(
         model,
         node,
         free,
-        np.array([sliders[p].minimum for p in free], dtype=float),
-        np.array([sliders[p].maximum for p in free], dtype=float),
-        tuple(fixed),
-        np.array(axes, dtype=float),
-        np.array(prismatic, dtype=bool),
-        np.array(rows, dtype=float),
+        tuple(float(sliders[p].minimum) for p in free),  # type: ignore[arg-type]
+        tuple(float(sliders[p].maximum) for p in free),  # type: ignore[arg-type]
+        rotation,
+        offset,
+        tuple(links),
     )
     _check(chain, pose, build)
     return chain
@@ -278,8 +323,9 @@ def _made(model: str, node: str, free: tuple[str, ...], frozen: tuple[tuple[str,
 def _check(chain: Chain, pose: Pose, build) -> None:
     """Refuse a chain that does not give the tree's world matrix of its node at two poses."""
     rng = np.random.default_rng(0)
-    for q in (chain.values(pose), chain.lower + rng.random(len(chain.names)) * (chain.upper - chain.lower)):
-        ours = chain.forward(q)[0]
+    lower, upper = np.array(chain.lower), np.array(chain.upper)
+    for q in (chain.values(pose), list(lower + rng.random(len(chain.names)) * (upper - lower))):
+        ours = chain.forward(q)
         theirs = world_matrices_recursive(build(chain.pose(pose, q)))[chain.node]
         if not np.allclose(ours, theirs, atol=1e-9 * max(1.0, float(np.abs(theirs[:3, 3]).max()))):
             raise Refused(

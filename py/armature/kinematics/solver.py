@@ -159,34 +159,61 @@ class Solution:
         }
 
 
+Q = list[float]
+"""The chain's parameters, in :attr:`armature.kinematics.chain.Chain.names` order."""
+
+
 @dataclass(frozen=True, eq=False)
 class _Problem:
     chain: Chain
-    point: np.ndarray  # (3,) in the node's frame
-    target: np.ndarray  # (3,) world
-    goals: tuple[tuple[int, np.ndarray], ...]  # (axis column: 0 X, 2 Z; its unit goal in the world)
+    point: Vector  # in the node's frame
+    target: Vector  # world
+    goals: tuple[tuple[int, Vector], ...]  # (axis column: 0 X, 2 Z; its unit goal in the world)
 
-    def error(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def error(self, q: Q) -> tuple[list[float], list[list[float]], Vector]:
         """(e, J, the world point): the weighted error and its Jacobian at ``q``."""
-        world, origins, axes = self.chain.forward(q)
-        p = world[:3, :3] @ self.point + world[:3, 3]
-        directions = [world[:3, column] for column, _ in self.goals]
-        e = np.concatenate(
-            [self.target - p, *(ORIENTATION_WEIGHT * (g - d) for (_, g), d in zip(self.goals, directions))]
-        )
-        jac = self.chain.jacobian(p, origins, axes, directions)
-        jac[3:] *= ORIENTATION_WEIGHT
+        p, directions, jac = self.chain.measure(q, self.point, [c for c, _ in self.goals])
+        e = [self.target[i] - p[i] for i in range(3)]
+        for (_, goal), d in zip(self.goals, directions):
+            e += [ORIENTATION_WEIGHT * (goal[i] - d[i]) for i in range(3)]
+        for row in jac[3:]:
+            row[:] = [ORIENTATION_WEIGHT * v for v in row]
         return e, jac, p
 
-    def tilt(self, q: np.ndarray) -> float | None:
-        """Degrees between each held axis and its goal, the larger; ``None`` with none held."""
+    def miss(self, q: Q) -> tuple[float, float | None]:
+        """(the point's distance from the target, mm; the larger angle between a held axis and its goal,
+        degrees, ``None`` with none held)."""
+        p, directions, _ = self.chain.measure(q, self.point, [c for c, _ in self.goals])
+        distance = math.dist(p, self.target)
         if not self.goals:
-            return None
-        world = self.chain.forward(q)[0]
-        return max(math.degrees(math.acos(min(1.0, max(-1.0, float(world[:3, c] @ g))))) for c, g in self.goals)
+            return distance, None
+        cosines = (sum(a * b for a, b in zip(d, g)) for d, (_, g) in zip(directions, self.goals))
+        return distance, max(math.degrees(math.acos(min(1.0, max(-1.0, c)))) for c in cosines)
 
 
-def _descend(problem: _Problem, q: np.ndarray, iterations: int) -> tuple[np.ndarray, float, int]:
+def _clip(q: Sequence[float], lo: Sequence[float], hi: Sequence[float]) -> Q:
+    return [min(max(v, a), b) for v, a, b in zip(q, lo, hi)]
+
+
+def _solve_linear(a: list[list[float]], b: list[float]) -> list[float]:
+    """``x`` with ``a x = b`` for a small symmetric positive definite ``a`` (Cholesky, in place of numpy's
+    solve: a 6 x 6 system costs less than numpy's call)."""
+    n = len(b)
+    low = [[0.0] * n for _ in range(n)]
+    for i in range(n):
+        for j in range(i + 1):
+            s = a[i][j] - sum(low[i][k] * low[j][k] for k in range(j))
+            low[i][j] = math.sqrt(max(s, 1e-300)) if i == j else s / low[j][j]
+    y = [0.0] * n
+    for i in range(n):
+        y[i] = (b[i] - sum(low[i][k] * y[k] for k in range(i))) / low[i][i]
+    x = [0.0] * n
+    for i in reversed(range(n)):
+        x[i] = (y[i] - sum(low[k][i] * x[k] for k in range(i + 1, n))) / low[i][i]
+    return x
+
+
+def _descend(problem: _Problem, q: Q, iterations: int) -> tuple[Q, float, int]:
     """Levenberg-Marquardt from ``q``, projected into the sliders' box: (q, |e|, steps).
 
     Stops at the target (|e| below ``_STOP``), at a local minimum (a step
@@ -194,27 +221,31 @@ def _descend(problem: _Problem, q: np.ndarray, iterations: int) -> tuple[np.ndar
     that lowers it at all) or after ``iterations`` steps.
     """
     lo, hi = problem.chain.lower, problem.chain.upper
-    q = np.clip(q, lo, hi)
+    n = len(lo)
+    q = _clip(q, lo, hi)
     e, jac, _ = problem.error(q)
-    cost = float(e @ e)
+    cost = sum(v * v for v in e)
     damping = _DAMPING
     steps = 0
     while steps < iterations and cost > _STOP * _STOP:
-        g = jac.T @ e  # the way down: the error's gradient is -2 J'e
-        free = ~(((q <= lo) & (g < 0)) | ((q >= hi) & (g > 0)))  # a joint at a bound the error pushes out is held
-        if not free.any():
+        g = [sum(row[k] * v for row, v in zip(jac, e)) for k in range(n)]  # the way down: -1/2 the gradient
+        free = [k for k in range(n) if not ((q[k] <= lo[k] and g[k] < 0) or (q[k] >= hi[k] and g[k] > 0))]
+        if not free:  # every joint at a bound the error pushes it past
             break
-        jf = jac[:, free]
-        a = jf.T @ jf
-        scale = np.diag(a) + 1e-12 * (1.0 + float(np.trace(a)))
+        a = [[sum(row[i] * row[j] for row in jac) for j in free] for i in free]
+        floor = 1e-12 * (1.0 + sum(a[i][i] for i in range(len(free))))
         steps += 1
         while True:
-            d = np.linalg.solve(a + damping * np.diag(scale), g[free])
-            trial = q.copy()
-            trial[free] += d
-            trial = np.clip(trial, lo, hi)
+            damped = [
+                [v + (damping * (a[i][i] + floor) if i == j else 0.0) for j, v in enumerate(r)] for i, r in enumerate(a)
+            ]
+            d = _solve_linear(damped, [g[k] for k in free])
+            trial = list(q)
+            for k, v in zip(free, d):
+                trial[k] += v
+            trial = _clip(trial, lo, hi)
             e2, jac2, _ = problem.error(trial)
-            cost2 = float(e2 @ e2)
+            cost2 = sum(v * v for v in e2)
             if cost2 < cost:
                 break
             damping *= 4.0
@@ -228,17 +259,13 @@ def _descend(problem: _Problem, q: np.ndarray, iterations: int) -> tuple[np.ndar
     return q, math.sqrt(cost), steps
 
 
-def _starts(chain: Chain, q0: np.ndarray, restarts: int) -> list[np.ndarray]:
+def _starts(chain: Chain, q0: Q, restarts: int) -> list[Q]:
     """The start pose, then the middle of the box and quasi-random points in it (a Halton sequence)."""
-    out = [np.clip(q0, chain.lower, chain.upper)]
-    span = chain.upper - chain.lower
+    out = [_clip(q0, chain.lower, chain.upper)]
     primes = (2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53)
     for i in range(restarts):
-        if i == 0:
-            u = np.full(len(q0), 0.5)
-        else:
-            u = np.array([_halton(i, primes[k % len(primes)]) for k in range(len(q0))])
-        out.append(chain.lower + u * span)
+        u = [0.5 if i == 0 else _halton(i, primes[k % len(primes)]) for k in range(len(q0))]
+        out.append([a + f * (b - a) for f, a, b in zip(u, chain.lower, chain.upper)])
     return out
 
 
@@ -251,7 +278,7 @@ def _halton(i: int, base: int) -> float:
     return r
 
 
-def _search(problem: _Problem, q0: np.ndarray, options: Options) -> tuple[np.ndarray, int, int]:
+def _search(problem: _Problem, q0: Q, options: Options) -> tuple[Q, int, int]:
     """The best of the starts (the first that reaches): (q, steps, starts tried)."""
     best, best_cost, total = q0, math.inf, 0
     starts = _starts(problem.chain, q0, options.restarts)
@@ -265,15 +292,13 @@ def _search(problem: _Problem, q0: np.ndarray, options: Options) -> tuple[np.nda
     return best, total, len(starts)
 
 
-def _rounded(chain: Chain, q: np.ndarray) -> np.ndarray:
-    return np.clip(np.round(q, DECIMALS), chain.lower, chain.upper)
+def _rounded(chain: Chain, q: Q) -> Q:
+    return _clip([round(v, DECIMALS) for v in q], chain.lower, chain.upper)
 
 
-def _reached(problem: _Problem, q: np.ndarray) -> bool:
-    q = _rounded(problem.chain, q)
-    _, _, p = problem.error(q)
-    tilt = problem.tilt(q)
-    return float(np.linalg.norm(problem.target - p)) <= TOLERANCE and (tilt is None or tilt <= ANGLE_TOLERANCE)
+def _reached(problem: _Problem, q: Q) -> bool:
+    distance, tilt = problem.miss(_rounded(problem.chain, q))
+    return distance <= TOLERANCE and (tilt is None or tilt <= ANGLE_TOLERANCE)
 
 
 def xyz(v: np.ndarray | Sequence[float]) -> str:
@@ -318,15 +343,15 @@ def solve(
         armature.hierarchy.targets.TargetError: a target, point or direction that is not three numbers.
     """
     options = options or Options()
-    goal = np.array(_finite(target, "target"))
+    goal = _finite(target, "target")
     ch = chains.of(model, node, start, tuple(options.keep))
     point = options.point if options.point is not None else chains.tip(model, node)
-    local = np.array(_finite(point, "--point") if point is not None else (0.0, 0.0, 0.0))
-    goals: list[tuple[int, np.ndarray]] = []
+    local = _finite(point, "--point") if point is not None else (0.0, 0.0, 0.0)
+    goals: list[tuple[int, Vector]] = []
     if options.level:
-        goals.append((2, np.array([0.0, 0.0, 1.0])))
+        goals.append((2, (0.0, 0.0, 1.0)))
     if options.facing is not None:
-        goals.append((0, np.array(targets.direction(_finite(options.facing, "--facing")))))
+        goals.append((0, targets.direction(_finite(options.facing, "--facing"))))
     problem = _Problem(ch, local, goal, tuple(goals))
     q0 = ch.values(start)
     q, steps, tried = _search(problem, q0, options)
@@ -334,19 +359,9 @@ def solve(
         _refuse(problem, q, start, options)
     q = _rounded(ch, q)
     _, _, p = problem.error(q)
-    pose = ch.pose(start, q)
+    distance, tilt = problem.miss(q)
     changed = tuple(n for n, a, b in zip(ch.names, q0, q) if abs(a - b) > 10.0**-DECIMALS / 2)
-    return Solution(
-        pose,
-        node,
-        (float(p[0]), float(p[1]), float(p[2])),
-        (float(goal[0]), float(goal[1]), float(goal[2])),
-        float(np.linalg.norm(goal - p)),
-        problem.tilt(q),
-        changed,
-        steps,
-        tried,
-    )
+    return Solution(ch.pose(start, q), node, p, goal, distance, tilt, changed, steps, tried)
 
 
 def _finite(v: Sequence[float] | np.ndarray, key: str) -> Vector:
@@ -361,7 +376,7 @@ def _finite(v: Sequence[float] | np.ndarray, key: str) -> Vector:
     return (x, y, z)
 
 
-def _refuse(problem: _Problem, q: np.ndarray, start: Mapping[str, float], options: Options) -> None:
+def _refuse(problem: _Problem, q: Q, start: Mapping[str, float], options: Options) -> None:
     """Raise the refusal of a search that did not reach: :class:`CannotHold` where the point alone reaches."""
     ch = problem.chain
     where = f"{ch.model}: {ch.node} to {xyz(problem.target)}"
@@ -370,7 +385,7 @@ def _refuse(problem: _Problem, q: np.ndarray, start: Mapping[str, float], option
         q_point, _, _ = _search(alone, q, options)
         if _reached(alone, q_point):
             held = " and ".join(("level" if c == 2 else f"facing {xyz(g)}") for c, g in problem.goals)
-            tilt = problem.tilt(_rounded(ch, q)) or 0.0
+            tilt = problem.miss(_rounded(ch, q))[1] or 0.0
             raise CannotHold(
                 f"{where}: the chain cannot hold it {held} there (the nearest pose found is {tilt:.3g} degrees off)",
                 tilt,
@@ -380,10 +395,10 @@ def _refuse(problem: _Problem, q: np.ndarray, start: Mapping[str, float], option
         problem = alone
     q = _rounded(ch, q)
     _, _, p = problem.error(q)
-    distance = float(np.linalg.norm(problem.target - p))
+    distance = math.dist(p, problem.target)
     raise Unreachable(
         f"{where}: out of reach; the nearest reachable point is {xyz(p)}, {distance:.3f} mm away",
-        (float(p[0]), float(p[1]), float(p[2])),
+        p,
         distance,
         ch.pose(start, q),
     )
