@@ -57,6 +57,7 @@ nav:
   - URDF and robot tools: urdf.md
   - "Simulation: MuJoCo and Pinocchio": simulation.md
   - Animation: animation.md
+  - Poses by target: reach.md
   - The comparison and its report: comparison.md
   - Engines and speed: engines.md
   - "make: targets, variables, the CI": make.md

@@ -165,7 +165,8 @@ def main() -> int:
         )
         print(f"\n{'':<26}{'the kit (ms)':^29}   {'Pinocchio, to 1e-3 mm (ms)':^37}   {'to its eps':^19}")
         print(head)
-        every: dict[str, list[float]] = {"kit": [], "pin": [], "pin_eps": []}
+        every: dict[str, list[float]] = {"kit": [], "pin": [], "pin_eps": [], "kit_steps": [], "pin_steps": []}
+        counts = {"kit_ok": 0, "pin_ok": 0, "outside": 0, "pin_eps_ok": 0}
         for model, node in CHAINS:
             rng = random.Random(f"{args.seed}-{model}-{node}")
             goals = targets(model, node, args.targets, rng)
@@ -191,6 +192,15 @@ def main() -> int:
             every["kit"] += kit
             every["pin"] += pin
             every["pin_eps"] += pin_eps
+            every["kit_steps"] += kit_steps
+            every["pin_steps"] += pin_steps
+            for key, value in (
+                ("kit_ok", kit_ok),
+                ("pin_ok", pin_ok),
+                ("outside", outside),
+                ("pin_eps_ok", pin_eps_ok),
+            ):
+                counts[key] += value
             print(
                 f"{model + ' ' + node:<26}{summary(kit)[0]:>9.2f}{summary(kit)[1]:>8.2f}{statistics.median(kit_steps):>7g}"
                 f"{kit_ok:>5}   {summary(pin)[0]:>9.2f}{summary(pin)[1]:>8.2f}{statistics.median(pin_steps):>7g}"
@@ -198,8 +208,10 @@ def main() -> int:
             )
         n = len(every["kit"])
         print(
-            f"{f'all {n}':<26}{summary(every['kit'])[0]:>9.2f}{summary(every['kit'])[1]:>8.2f}{'':>12}   "
-            f"{summary(every['pin'])[0]:>9.2f}{summary(every['pin'])[1]:>8.2f}{'':>20}   {summary(every['pin_eps'])[0]:>14.2f}"
+            f"{f'all {n}':<26}{summary(every['kit'])[0]:>9.2f}{summary(every['kit'])[1]:>8.2f}"
+            f"{statistics.median(every['kit_steps']):>7g}{counts['kit_ok']:>5}   "
+            f"{summary(every['pin'])[0]:>9.2f}{summary(every['pin'])[1]:>8.2f}{statistics.median(every['pin_steps']):>7g}"
+            f"{counts['pin_ok']:>5}{counts['outside']:>8}   {summary(every['pin_eps'])[0]:>14.2f}{counts['pin_eps_ok']:>5}"
         )
     print(f"\nCPU loop after: {cpu_loop():.2f} s")
     return 0
