@@ -217,7 +217,7 @@ def test_a_scene_is_not_one_robot(tmp_path, capsys, command, scene):
 @pytest.mark.parametrize(
     "args, message",
     [
-        (["robot_arm", "nope"], "animation 'nope': no such animation for robot_arm (it has: pick_and_place)"),
+        (["robot_arm", "nope"], "animation 'nope': no such animation for robot_arm (it has: pick_and_place, draw_square)"),
         (["robot_arm", "pick_and_place", "--settle", "-1"], "--settle -1.0: seconds must be a number from 0 to 600"),
         (["robot_arm", "pick_and_place", "--fps", "0"], "--fps 0.0: frames per second must be a positive number"),
         (["dragon", "wave"], f"unknown model 'dragon' (models: {', '.join(models.names())})"),
