@@ -60,5 +60,6 @@ nav:
   - Poses by target: reach.md
   - The comparison and its report: comparison.md
   - Engines and speed: engines.md
+  - The commands: commands.md
   - "make: targets, variables, the CI": make.md
   - Architecture: architecture.md

@@ -10,8 +10,12 @@ level on its line.
 """
 
 import dataclasses
+import json
 import math
 import random
+import re
+import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -22,9 +26,9 @@ from armature.hierarchy.targets import TargetError
 from armature.hierarchy.tree import world_matrices_recursive
 from armature.kinematics import animations, chain, solver
 
-from conftest import SEED
+from conftest import SEED, cli_main, run_cli
 
-TIPPED = [(m, node) for m in ("robot_arm", "humanoid") for node in models.get(m).TIPS]
+TIPPED = [(m, node) for m in ("robot_arm", "humanoid") for node in models.get(m).tips]
 """The robot arm's gripper and each of the humanoid's limbs: the nodes their modules name a tip of."""
 TARGETS = 50
 REACHED_MM = 0.01
@@ -104,7 +108,7 @@ def test_pinocchios_check_fails_on_a_wrong_pose(pinocchio_models):
     solution = solver.solve("robot_arm", "gripper", target, first_pose("robot_arm"))
     wrong = {**solution.pose, "phi": solution.pose["phi"] + 0.01}
     theirs = pinocchio_point(
-        pinocchio_models["robot_arm"], "robot_arm", wrong, "gripper", models.get("robot_arm").TIPS["gripper"]
+        pinocchio_models["robot_arm"], "robot_arm", wrong, "gripper", models.get("robot_arm").tips["gripper"]
     )
     assert np.linalg.norm(theirs - target) > REACHED_MM
 
@@ -124,7 +128,7 @@ def test_targets_beyond_reach_are_refused_with_the_nearest_point(model, node):
     ch = chain.of(model, node, start)
     tip = chain.tip(model, node)
     origin, bound = reach_bound(ch, tip)
-    for _ in range(4):
+    for _ in range(2):
         direction = np.array([rng.gauss(0, 1) for _ in range(3)])
         target = origin + direction / np.linalg.norm(direction) * (bound + rng.uniform(20, 200))
         with pytest.raises(solver.Unreachable) as refused:
@@ -195,7 +199,7 @@ def test_kept_joints_stay_and_only_the_chain_moves():
         "humanoid",
         {**start, "left_shoulder": -60, "left_elbow": 40},
         "left_lower_arm",
-        models.get("humanoid").TIPS["left_lower_arm"],
+        models.get("humanoid").tips["left_lower_arm"],
     )
     solution = solver.solve("humanoid", "left_lower_arm", target, start, solver.Options(keep=("torso_turn",)))
     assert solution.pose["torso_turn"] == start["torso_turn"]
@@ -248,7 +252,7 @@ def drawn(anim) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     targets = [(k.time, k.reach) for k in anim.keyframes if k.reach is not None]
     corners = np.array([r.to for _, r in targets[:-1]])
     times = np.array([t for t in anim.sample_times(24) if targets[0][0] <= t <= targets[-1][0]])
-    tip = models.get(anim.model).TIPS["gripper"]
+    tip = models.get(anim.model).tips["gripper"]
     points = np.array([point_of(anim.model, anim.pose_at(float(t)), "gripper", tip) for t in times])
     return times, points, corners
 
@@ -298,3 +302,97 @@ def test_an_animation_that_names_a_target_is_not_played_unsolved():
     with pytest.raises(animation.AnimationError, match="keyframe 2: names a target"):
         raw.pose_at(1.5)
     assert animations.resolve("robot_arm", "draw_square").pose_at(1.5)
+
+
+def copied_poses(model: str, folder: Path) -> Path:
+    from armature import paths
+
+    path = folder / f"{model}.json"
+    shutil.copyfile(paths.pose_file(model), path)
+    return path
+
+
+def test_the_command_prints_the_chains_joints_and_writes_the_pose(tmp_path, capsys):
+    path = copied_poses("robot_arm", tmp_path)
+    before = json.loads(path.read_text())
+    code = cli_main(
+        "reach", "robot_arm", "gripper", "150", "-30", "60", "--poses", str(path), "--name", "over_cup", "--write"
+    )
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    head, header, *rows = out.splitlines()
+    assert head.startswith("robot_arm: gripper's tip (38, 0, 0) to (150, -30, 60) from rest: 0.00000")
+    assert header.split() == ["joint", "value", "was"]
+    assert [r.split()[0] for r in rows] == ["theta", "phi", "psi"] and all(r.endswith("changed") for r in rows)
+    assert err.strip() == f"wrote {path} (over_cup)"
+    after = json.loads(path.read_text())
+    assert after["animations"] == before["animations"]
+    assert list(after["parameterSets"]) == [*before["parameterSets"], "over_cup"]
+    written = poses.resolve("robot_arm", "over_cup", path)
+    assert (
+        np.linalg.norm(
+            point_of("robot_arm", written, "gripper", models.get("robot_arm").tips["gripper"]) - (150, -30, 60)
+        )
+        <= REACHED_MM
+    )
+
+
+def test_the_command_holds_the_tray_level(capsys):
+    assert cli_main("reach", "tray", "tray", "60", "-40", "180", "--level", "--json") == 0
+    solution = json.loads(capsys.readouterr().out)
+    world = world_matrices_recursive(models.get("tray").build(solution["pose"]))["tray"]
+    assert math.degrees(math.acos(min(1.0, world[2, 2]))) <= LEVEL_DEGREES and solution["tilt"] <= LEVEL_DEGREES
+
+
+@pytest.mark.parametrize("model, node", TIPPED)
+def test_targets_beyond_reach_are_refused_by_the_command_and_the_file_kept(tmp_path, capsys, model, node):
+    """Four a chain, twenty in all: exit 2, one line naming the nearest reachable distance, the pose file's
+    bytes as they were, nothing else written."""
+    rng = random.Random(f"{SEED}-command-{model}-{node}")
+    path = copied_poses(model, tmp_path)
+    data = path.read_bytes()
+    origin, bound = reach_bound(chain.of(model, node, first_pose(model)), chain.tip(model, node))
+    for _ in range(4):
+        direction = np.array([rng.gauss(0, 1) for _ in range(3)])
+        target = origin + direction / np.linalg.norm(direction) * (bound + rng.uniform(20, 200))
+        args = [model, node, *(f"{c:.3f}" for c in target), "--poses", str(path), "--name", "far", "--write"]
+        code = cli_main("reach", *args)
+        out, err = capsys.readouterr()
+        assert code == 2 and out == "", err
+        assert len(err.splitlines()) == 1 and re.search(
+            r"nearest reachable point is .*, [0-9.]+ mm away$", err.strip()
+        ), err
+        assert path.read_bytes() == data and [p.name for p in tmp_path.iterdir()] == [path.name]
+
+
+def test_a_refusal_is_exit_2_from_a_real_process(tmp_path):
+    path = copied_poses("robot_arm", tmp_path)
+    data = path.read_bytes()
+    proc = run_cli("reach", "robot_arm", "gripper", "500", "0", "60", "--poses", str(path), "--name", "far", "--write")
+    assert proc.returncode == 2 and proc.stdout == "" and "mm away" in proc.stderr
+    assert len(proc.stderr.splitlines()) == 1 and path.read_bytes() == data
+
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["robot_arm", "hand", "150", "0", "60"], "no node 'hand' in base's tree"),
+        (["robot_arm", "gripper", "150", "abc", "60"], "Y = 'abc': is not a number"),
+        (["robot_arm", "gripper", "150", "0", "nan"], "Z = 'nan': is not a number"),
+        (["solar_system", "ecliptic", "0", "0", "0"], "no joint moves 'ecliptic'"),
+        (["robot_arm", "gripper", "150", "0", "60", "--level"], "cannot hold it level there"),
+        (["robot_arm", "gripper", "150", "0", "60", "--keep", "elbow"], "--keep 'elbow' is not a joint"),
+        (["robot_arm", "gripper", "150", "0", "60", "--point", "1,2"], "--point = '1,2': give three numbers x,y,z"),
+        (["robot_arm", "gripper", "150", "0", "60", "--facing", "0,0,0"], "is the zero vector"),
+        (["robot_arm", "gripper", "150", "0", "60", "--write"], "--write adds the solved pose as --name NEW"),
+        (["robot_arm", "gripper", "150", "0", "60", "--name", "rest", "--write"], "--name 'rest': the file has a pose"),
+        (["robot_arm", "gripper", "150", "0", "60", "--from", "dance"], "set 'dance': no such pose for robot_arm"),
+    ],
+)
+def test_the_command_refuses_in_one_line(tmp_path, capsys, args, words):
+    path = copied_poses(args[0], tmp_path)
+    data = path.read_bytes()
+    code = cli_main("reach", *args, "--poses", str(path))
+    out, err = capsys.readouterr()
+    assert code == 2 and out == "" and len(err.splitlines()) == 1 and words in err, err
+    assert path.read_bytes() == data

@@ -36,7 +36,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, Protocol
 
-from armature.errors import Refused
+from armature.errors import InvalidValue
 from armature.hierarchy import poses
 from armature.hierarchy.poses import Pose
 
@@ -46,7 +46,7 @@ KEYS = ("node", "to", "point", "level", "facing", "keep")
 Vector = tuple[float, float, float]
 
 
-class TargetError(Refused):
+class TargetError(InvalidValue):
     """A target refused: its one line names the key and the value.
 
     Attributes:

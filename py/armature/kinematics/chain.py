@@ -336,9 +336,9 @@ def _check(chain: Chain, pose: Pose, build) -> None:
 
 @lru_cache(maxsize=256)
 def tip(model: str, node: str) -> tuple[float, float, float] | None:
-    """The named tip of ``node`` (its module's ``TIPS``: the point a hand or a gripper reaches with, in the
-    node's frame), or ``None`` where the model names none."""
-    tips: Mapping[str, Sequence[float]] = getattr(models.get(model), "TIPS", {})
+    """The named tip of ``node`` (its model's ``tips``, :class:`armature.models.Model`: the point a hand or a
+    gripper reaches with, in the node's frame), or ``None`` where the model names none."""
+    tips = models.get(model).tips
     if node not in tips:
         return None
     x, y, z = (float(c) for c in tips[node])

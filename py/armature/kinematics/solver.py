@@ -101,7 +101,7 @@ class Options:
 
     Attributes:
         point: the node's point that should reach the target, in its frame;
-            ``None`` for its named tip (the model's ``TIPS``), else its origin.
+            ``None`` for its named tip (the model's ``tips``), else its origin.
         level: keep the node's Z axis pointing up.
         facing: the direction the node's X axis should point to (any length).
         keep: joints that stay as they are in the start pose.

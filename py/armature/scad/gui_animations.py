@@ -35,6 +35,7 @@ import os
 from pathlib import Path
 
 from armature import atomic, paths
+from armature.errors import InvalidValue
 from armature.hierarchy.animation import Animation
 from armature.hierarchy.poses import Pose
 
@@ -53,7 +54,7 @@ def file_name(model: str, name: str) -> str:
 def _number(value: float) -> str:
     """A number as OpenSCAD reads it back exactly (Python's shortest repr)."""
     if not math.isfinite(value):
-        raise ValueError(f"{value!r} is not a finite number")
+        raise InvalidValue(f"{value!r} is not a finite number")
     text = repr(float(value))
     return text[:-2] if text.endswith(".0") else text
 
