@@ -67,6 +67,37 @@ EXPECTED = {
         "nod",
         NOD + "keyframe 1: set 'parked': distance = '0': unknown parameter for robot_arm",
     ),
+    "keyframe_without_pose.json": ("robot_arm", "nod", K2 + 'has no "pose" (or "reach", a target)'),
+    "reach_unknown_key.json": ("robot_arm", "nod", K2 + "reach.speed = '2': unknown key in a target"),
+    "reach_to_two_numbers.json": ("robot_arm", "nod", K2 + "reach.to = [150, 0]: is not an array of three numbers"),
+    "reach_to_text.json": ("robot_arm", "nod", K2 + 'reach.to = [150, "abc", 60]: a coordinate is not a number'),
+    "reach_no_node.json": ("robot_arm", "nod", K2 + 'reach = {"to": [150, 0, 60]}: has no "node"'),
+    "reach_level_yes.json": ("robot_arm", "nod", K2 + "reach.level = 'yes': is not true or false"),
+    "reach_facing_zero.json": ("robot_arm", "nod", K2 + "reach.facing = [0.0, 0.0, 0.0]: is the zero vector"),
+    "reach_unknown_node.json": ("robot_arm", "nod", K2 + "no node 'hand' in base's tree"),
+    "reach_out_of_reach.json": (
+        "robot_arm",
+        "nod",
+        K2 + "robot_arm: gripper to (500, 0, 60): out of reach; the nearest reachable point is (223.464, 0, 57.818), "
+        "276.545 mm away",
+    ),
+    "reach_cannot_hold.json": (
+        "robot_arm",
+        "nod",
+        K2 + "robot_arm: gripper to (150, 0, 60): the chain cannot hold it level there",
+    ),
+    "reach_line_leaves.json": (
+        "robot_arm",
+        "nod",
+        NOD + "keyframe 3: the line from gripper@(150, 14.5, 60) to gripper@(-150, 14.5, 60) leaves the reach at",
+    ),
+    "reach_line_holds_another.json": ("robot_arm", "nod", NOD + "keyframe 3: continues the line of gripper"),
+    "reach_line_with_pose.json": (
+        "robot_arm",
+        "nod",
+        NOD
+        + 'keyframe 3: continues the line of gripper from keyframe 2: its pose is where the line ends, so it takes no "pose"',
+    ),
     "traffic_count_changes.json": (
         "traffic",
         "nod",
@@ -120,7 +151,16 @@ def test_the_command_refuses(name, exports_dir):
     assert snapshot(exports_dir) == before
 
 
-@pytest.mark.parametrize("name", ["unknown_pose.json", "times_not_increasing.json", "bad_easing.json"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "unknown_pose.json",
+        "times_not_increasing.json",
+        "bad_easing.json",
+        "reach_out_of_reach.json",
+        "reach_line_leaves.json",
+    ],
+)
 def test_animations_refuses(name, capsys):
     model, _, message = EXPECTED[name]
     code = cli_main("animations", model, "--poses", str(CORPUS / name), "--json")
