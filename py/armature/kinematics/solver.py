@@ -180,15 +180,15 @@ class _Problem:
             row[:] = [ORIENTATION_WEIGHT * v for v in row]
         return e, jac, p
 
-    def miss(self, q: Q) -> tuple[float, float | None]:
-        """(the point's distance from the target, mm; the larger angle between a held axis and its goal,
-        degrees, ``None`` with none held)."""
+    def miss(self, q: Q) -> tuple[Vector, float, float | None]:
+        """(the world point; its distance from the target, mm; the larger angle between a held axis and its
+        goal, degrees, ``None`` with none held)."""
         p, directions, _ = self.chain.measure(q, self.point, [c for c, _ in self.goals])
         distance = math.dist(p, self.target)
         if not self.goals:
-            return distance, None
+            return p, distance, None
         cosines = (sum(a * b for a, b in zip(d, g)) for d, (_, g) in zip(directions, self.goals))
-        return distance, max(math.degrees(math.acos(min(1.0, max(-1.0, c)))) for c in cosines)
+        return p, distance, max(math.degrees(math.acos(min(1.0, max(-1.0, c)))) for c in cosines)
 
 
 def _clip(q: Sequence[float], lo: Sequence[float], hi: Sequence[float]) -> Q:
@@ -297,7 +297,7 @@ def _rounded(chain: Chain, q: Q) -> Q:
 
 
 def _reached(problem: _Problem, q: Q) -> bool:
-    distance, tilt = problem.miss(_rounded(problem.chain, q))
+    _, distance, tilt = problem.miss(_rounded(problem.chain, q))
     return distance <= TOLERANCE and (tilt is None or tilt <= ANGLE_TOLERANCE)
 
 
@@ -358,8 +358,7 @@ def solve(
     if not _reached(problem, q):
         _refuse(problem, q, start, options)
     q = _rounded(ch, q)
-    _, _, p = problem.error(q)
-    distance, tilt = problem.miss(q)
+    p, distance, tilt = problem.miss(q)
     changed = tuple(n for n, a, b in zip(ch.names, q0, q) if abs(a - b) > 10.0**-DECIMALS / 2)
     return Solution(ch.pose(start, q), node, p, goal, distance, tilt, changed, steps, tried)
 
@@ -385,7 +384,7 @@ def _refuse(problem: _Problem, q: Q, start: Mapping[str, float], options: Option
         q_point, _, _ = _search(alone, q, options)
         if _reached(alone, q_point):
             held = " and ".join(("level" if c == 2 else f"facing {xyz(g)}") for c, g in problem.goals)
-            tilt = problem.miss(_rounded(ch, q))[1] or 0.0
+            tilt = problem.miss(_rounded(ch, q))[2] or 0.0
             raise CannotHold(
                 f"{where}: the chain cannot hold it {held} there (the nearest pose found is {tilt:.3g} degrees off)",
                 tilt,
@@ -394,8 +393,7 @@ def _refuse(problem: _Problem, q: Q, start: Mapping[str, float], options: Option
         q = q_point
         problem = alone
     q = _rounded(ch, q)
-    _, _, p = problem.error(q)
-    distance = math.dist(p, problem.target)
+    p, distance, _ = problem.miss(q)
     raise Unreachable(
         f"{where}: out of reach; the nearest reachable point is {xyz(p)}, {distance:.3f} mm away",
         p,
