@@ -70,7 +70,7 @@ def targets(model: str, node: str, count: int, rng: random.Random) -> list[np.nd
     tip = np.array(chain.tip(model, node))
     out = []
     for _ in range(count):
-        pose = {**start, **{n: rng.uniform(sliders[n].minimum, sliders[n].maximum) for n in names}}
+        pose = {**start, **{n: rng.uniform(*sliders[n].slider[:2]) for n in names}}
         world = world_matrices_recursive(models.get(model).build(pose))[node]
         out.append(world[:3, :3] @ tip + world[:3, 3])
     return out
@@ -107,7 +107,11 @@ class PinocchioLoop:
             for j in n.joints:
                 self.q0[self.model.joints[self.model.getJointId(j.name)].idx_q] = math.radians(j.value)
         self.limits = [
-            (self.model.joints[self.model.getJointId(p.name)].idx_q, math.radians(p.minimum), math.radians(p.maximum))
+            (
+                self.model.joints[self.model.getJointId(p.name)].idx_q,
+                math.radians(p.slider[0]),
+                math.radians(p.slider[1]),
+            )
             for p in joints.joints(model)
         ]
 

@@ -54,7 +54,7 @@ def random_targets(model: str, node: str, count: int, rng: random.Random) -> lis
     out = []
     for _ in range(count):
         pose = dict(start)
-        pose.update({n: rng.uniform(sliders[n].minimum, sliders[n].maximum) for n in ch.names})
+        pose.update({n: rng.uniform(*sliders[n].slider[:2]) for n in ch.names})
         out.append(point_of(model, pose, node, chain.tip(model, node)))
     return out
 
@@ -95,7 +95,8 @@ def test_random_reachable_targets_are_reached_inside_the_sliders_as_pinocchio_se
         where = f"{model} {node} target {i} {target.round(3).tolist()} (ARMATURE_SEED={SEED})"
         solution = solver.solve(model, node, target, start)
         for name, p in sliders.items():
-            assert p.minimum <= solution.pose[name] <= p.maximum, f"{where}: {name} = {solution.pose[name]}"
+            lo, hi, _ = p.slider
+            assert lo <= solution.pose[name] <= hi, f"{where}: {name} = {solution.pose[name]}"
         assert set(solution.changed) <= set(chain.of(model, node, start).names), where
         theirs = pinocchio_point(pinocchio_models[model], model, solution.pose, node, tip)
         assert np.linalg.norm(theirs - target) <= REACHED_MM, f"{where}: Pinocchio puts it at {theirs}"
@@ -173,7 +174,7 @@ def test_the_refusals_are_one_line():
     with pytest.raises(TargetError, match="is not three finite numbers"):
         solver.solve("robot_arm", "gripper", (0, float("nan"), 100), start)
     with pytest.raises(TargetError, match="is not three numbers"):
-        solver.solve("robot_arm", "gripper", ("x", 0, 100), start)
+        solver.solve("robot_arm", "gripper", ("x", 0, 100), start)  # type: ignore[arg-type]  # not numbers, on purpose
     with pytest.raises(chain.NoJoint, match="no joint moves 'gripper'"):
         solver.solve("robot_arm", "gripper", (0, 0, 100), start, solver.Options(keep=("theta", "phi", "psi")))
     unmoved = [
@@ -284,6 +285,7 @@ def test_the_tray_is_carried_level_on_its_line():
     lines = [(i, seg) for i, seg in anim.between.items()]
     assert lines, "carry_level has no line"
     for i, line in lines:
+        assert isinstance(line, animations.Line)
         start, end = anim.keyframes[i].time, anim.keyframes[i + 1].time
         a, b = np.array(line.start), np.array(line.end)
         for t in anim.sample_times(24):
