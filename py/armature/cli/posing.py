@@ -135,9 +135,10 @@ def _animations(args: argparse.Namespace) -> int:
         keys = ", ".join(f"{k.label}@{k.time:g}s {k.easing}" for k in anim.keyframes)
         print(f"{name:<16}{anim.duration:>6g} s  {keys}")
         for i, k in enumerate(anim.keyframes):
-            if k.reach is not None:  # the solved values of a target
-                values = "  ".join(f"{n}={v:g}" for n, v in anim.solved[i].items())
-                print(f"{'':<16}  keyframe {i + 1}: {values}")
+            if k.reach is not None:  # the values solved for a target that differ from the keyframe before's
+                before = anim.solved[i - 1] if i else {}
+                values = "  ".join(f"{n}={v:g}" for n, v in anim.solved[i].items() if before.get(n) != v)
+                print(f"{'':<16}  keyframe {i + 1}: {values or 'as keyframe ' + str(i)}")
     return 0
 
 
