@@ -47,7 +47,7 @@ def _mjcf(args: argparse.Namespace) -> int:
 
 def _simulate_arguments(p: argparse.ArgumentParser) -> None:
     command.model(p)
-    p.add_argument("animation", help="the animation (armature animations MODEL)")
+    p.add_argument("animation", help="the animation (armature animations MODEL), or a pose held still --settle seconds")
     p.add_argument(
         "--out",
         type=Path,
@@ -67,11 +67,32 @@ def _simulate_arguments(p: argparse.ArgumentParser) -> None:
         action="store_true",
         help="also render each keyframe offscreen, DIR/<model>-<anim>-<i>-<pose>.png (MUJOCO_GL=egl/osmesa)",
     )
+    p.add_argument(
+        "--no-feedforward",
+        dest="feedforward",
+        action="store_false",
+        help="the servos' position targets alone, without the velocity and the inverse-dynamics torque",
+    )
+    p.add_argument(
+        "--floor", action="store_true", help="the root free on a floor: the car rolls on its wheels, a figure stands"
+    )
+    p.add_argument(
+        "--video",
+        nargs="?",
+        const="auto",
+        default=None,
+        choices=("auto", "mp4", "webp", "gif"),
+        help="also write DIR/<model>-<anim>.mp4 (auto: mp4 where ffmpeg is on PATH, else an animated WebP)",
+    )
+    p.add_argument(
+        "--video-size", default="640x480", metavar="WxH", help="the video's width and height in pixels (640x480)"
+    )
 
 
 def _simulate(args: argparse.Namespace) -> int:
     from armature.robots import simulate
 
+    simulate.require_sim(offscreen=args.render or bool(args.video))
     report = simulate.run_command(
         args.model,
         args.animation,
@@ -80,8 +101,16 @@ def _simulate(args: argparse.Namespace) -> int:
         fps=args.fps,
         settle=args.settle,
         render=args.render,
+        feedforward=args.feedforward,
+        on_floor=args.floor,
+        video_format=args.video,
+        video_size=simulate.video_size(args.video_size),
     )
     print(simulate.format_report(report))
+    if args.video:
+        from armature.robots import video
+
+        print(f"video: {report.renders[-1]} ({video.describe(report.renders[-1].suffix[1:])})")
     return 0
 
 
@@ -94,8 +123,8 @@ COMMANDS = (
     ),
     Command(
         "simulate",
-        "drive the MJCF's servos through an animation in MuJoCo; report how far each body is from the kit's tree "
-        "at every keyframe",
+        "drive the MJCF's servos through an animation in MuJoCo (with feed-forward; on a floor; as a video); "
+        "report how far each body is from the kit's tree at every keyframe",
         _simulate_arguments,
         _simulate,
     ),

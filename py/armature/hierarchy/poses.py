@@ -54,12 +54,12 @@ class PoseError(InvalidValue):
         if set_name is not None:
             where += f": set {set_name!r}"
         if key is not None:
-            where += f": {key} = {show(value)}"
+            where += f": {key} = {show_value(value)}"
         super().__init__(f"{where}: {reason}")
 
 
-def show(value: Any) -> str:
-    """A value as a refusal names it: JSON text (a string quoted), cut to 60 characters."""
+def show_value(value: Any) -> str:
+    """A value as a refusal shows it: JSON (a string quoted), cut to 60 characters."""
     if isinstance(value, _Constant):
         return str(value)
     text = json.dumps(value, ensure_ascii=True) if not isinstance(value, str) else repr(value)
@@ -105,7 +105,7 @@ _JSON_TYPES = {
 
 
 def json_type(value: Any) -> str:
-    """JSON's name for the type of a value read from JSON: ``number``, ``string``, ``array``, ``object``..."""
+    """The JSON name of a parsed value's type (``object``, ``array``, ``string``, ...)."""
     return _JSON_TYPES.get(type(value), type(value).__name__)
 
 
@@ -200,7 +200,7 @@ def parse_value(raw: Any) -> float:
     return value
 
 
-def _literal(text: Any) -> Any:
+def _literal_data(text: Any) -> Any:
     """An OpenSCAD literal (or the GUI's string of one) as comparable data."""
     if not isinstance(text, str):
         return text
@@ -214,7 +214,7 @@ def _literal(text: Any) -> Any:
 
 
 def _same_literal(raw: Any, written: str) -> bool:
-    a, b = _literal(raw), _literal(written)
+    a, b = _literal_data(raw), _literal_data(written)
     if isinstance(a, bool) or isinstance(b, bool):
         return a is b
     if isinstance(a, (int, float)) and isinstance(b, (int, float)):

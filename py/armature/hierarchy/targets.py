@@ -57,7 +57,7 @@ class TargetError(InvalidValue):
 
     def __init__(self, reason: str, key: str | None = None, value: Any = None) -> None:
         self.key, self.value, self.reason = key, value, reason
-        where = f"{key} = {poses.show(value)}: " if key is not None else ""
+        where = f"{key} = {poses.show_value(value)}: " if key is not None else ""
         super().__init__(f"{where}{reason}")
 
 
@@ -212,4 +212,8 @@ class Segment(Protocol):
 
     def pose(self, e: float) -> Pose:
         """The pose at the eased fraction ``e`` of the segment, 0 < e < 1."""
+        ...
+
+    def rate(self, e: float, order: int) -> Pose:
+        """The derivative of :meth:`pose` in ``e`` at ``e``, of order 1 or 2 (per unit of ``e``)."""
         ...

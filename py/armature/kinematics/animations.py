@@ -31,7 +31,7 @@ the keyframe.
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -46,6 +46,9 @@ from armature.kinematics import solver
 
 SAMPLES = 32
 """Points a line is followed through, from its start (each solved from the one before)."""
+
+RATE_STEP = 1e-2
+"""The step in the line's fraction of :meth:`Line.rate`'s central differences."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -69,6 +72,7 @@ class Line:
     options: solver.Options
     samples: tuple[Pose, ...]
     moving: tuple[str, ...]
+    _solved: dict[float, Pose] = field(default_factory=dict, repr=False)
 
     def target(self, e: float) -> np.ndarray:
         """(3,) float: the target at the fraction ``e`` of the way."""
@@ -82,8 +86,24 @@ class Line:
             armature.kinematics.solver.Unreachable: the line leaves the reach
                 between two samples (:func:`solved` checked every sample).
         """
+        if e in self._solved:
+            return dict(self._solved[e])
         j = min(max(int(e * SAMPLES), 0), SAMPLES - 1)
-        return solver.solve(self.model, self.node, self.target(e), self.samples[j], self.options).pose
+        pose = solver.solve(self.model, self.node, self.target(e), self.samples[j], self.options).pose
+        if len(self._solved) > 4096:
+            self._solved.clear()
+        self._solved[e] = pose
+        return dict(pose)
+
+    def rate(self, e: float, order: int) -> Pose:
+        """The derivative of :meth:`pose` in ``e``, by central differences :data:`RATE_STEP` apart (the solved
+        values are rounded to 1e-6: a closer step would differentiate the rounding)."""
+        h = RATE_STEP
+        before, after = self.pose(e - h), self.pose(e + h)
+        if order == 1:
+            return {n: (after[n] - before[n]) / (2 * h) for n in after}
+        here = self.pose(e)
+        return {n: (after[n] - 2 * here[n] + before[n]) / (h * h) for n in after}
 
 
 def _options(reach: Reach, restarts: int) -> solver.Options:
@@ -107,7 +127,7 @@ def _line(anim: Animation, i: int, start_pose: Pose) -> Line:
     a, b = anim.keyframes[i].reach, anim.keyframes[i + 1].reach
     assert a is not None and b is not None
     options = _options(a, restarts=0)
-    line = Line(anim.model, a.node, a.to, b.to, options, (start_pose,), ())
+    line = Line(anim.model, a.node, a.to, b.to, options, (start_pose,), ())  # samples and moving follow
     samples = [start_pose]
     for j in range(1, SAMPLES + 1):
         target = line.target(j / SAMPLES)
@@ -130,7 +150,7 @@ def _line(anim: Animation, i: int, start_pose: Pose) -> Line:
                 i + 2,
             ) from None
     moving = tuple(n for n in samples[0] if len({s[n] for s in samples}) > 1)
-    return dataclasses.replace(line, samples=tuple(samples), moving=moving)
+    return Line(anim.model, a.node, a.to, b.to, options, tuple(samples), moving)
 
 
 def _same_line(a: Reach, b: Reach) -> bool:
