@@ -17,9 +17,21 @@ from conftest import SEED, run_cli
 
 @pytest.mark.parametrize("model", models.names())
 def test_at_each_keyframe_the_pose_is_the_keyframes(model):
-    for anim in animation.resolve_all(model).values():
-        for k in anim.keyframes:
-            assert anim.pose_at(k.time) == poses.resolve(model, k.pose), (anim.name, k)
+    """A pose keyframe's pose is its named pose; a target keyframe's puts its node's point on the target
+    (the animation as every reader takes it, solved: armature.kinematics.animations)."""
+    from armature.hierarchy.tree import world_matrices_recursive
+    from armature.kinematics import animations, chain
+
+    for anim in animations.resolve_all(model).values():
+        for i, k in enumerate(anim.keyframes):
+            assert anim.pose_at(k.time) == anim.keyframe_pose(i), (anim.name, k)
+            if k.reach is None:
+                assert anim.keyframe_pose(i) == poses.resolve(model, k.pose), (anim.name, k)
+                continue
+            world = world_matrices_recursive(models.get(model).build(anim.keyframe_pose(i)))[k.reach.node]
+            point = k.reach.point or chain.tip(model, k.reach.node) or (0, 0, 0)
+            reached = world[:3, :3] @ np.array(point) + world[:3, 3]
+            assert np.linalg.norm(reached - np.array(k.reach.to)) < 0.01, (anim.name, k)
 
 
 def test_easings():
@@ -140,25 +152,34 @@ def test_the_cli_lists_animations_as_json():
     proc = run_cli("animations", "robot_arm", "--json")
     assert proc.returncode == 0, proc.stderr
     data = json.loads(proc.stdout)
-    assert [a["name"] for a in data] == ["pick_and_place"]
+    assert [a["name"] for a in data] == ["pick_and_place", "draw_square"]
     assert data[0]["keyframes"][0] == {"pose": "rest", "time": 0.0, "easing": "smooth"}
     assert all(set(k) == {"pose", "time", "easing"} for k in data[0]["keyframes"])
+    square = data[1]["keyframes"]
+    assert square[1]["reach"] == {"node": "gripper", "to": [150.0, -30.0, 60.0]}
+    assert set(square[1]) == {"time", "easing", "reach", "values"}  # a target, and the values solved for it
+    assert set(square[1]["values"]) == {"theta", "phi", "psi"}
     text = run_cli("animations", "robot_arm").stdout
     assert text.startswith("pick_and_place") and "pick@1s smooth" in text
+    assert "gripper@(150, -30, 60)@1s smooth" in text and "keyframe 2: theta=" in text
 
 
 @pytest.mark.parametrize("model", [m for m in models.names() if animation.available(m)])
 def test_the_rate_is_the_exact_derivative_of_the_pose(model):
     """``rate_at`` (velocity, acceleration) against central differences of ``pose_at`` and of itself, inside
-    every segment of every animation, easing included; still before 0 and from the end on."""
-    h = 1e-6
-    for anim in animation.resolve_all(model).values():
+    every segment of every animation (solved, as every reader takes it), easing included; still before 0 and
+    from the end on. A segment the solver poses is held to 1e-3 of its rate: its poses are solved and rounded
+    to 1e-6, so its differences are taken 1e-3 s apart."""
+    from armature.kinematics import animations
+
+    for anim in animations.resolve_all(model).values():
         times = [k.time for k in anim.keyframes]
-        for start, end in itertools.pairwise(times):
+        for i, (start, end) in enumerate(itertools.pairwise(times)):
+            h, rel, tol = (1e-3, 1e-3, 1e-2) if i in anim.between else (1e-6, 1e-5, 1e-4)
             for t in np.linspace(start, end, 7)[1:-1]:
                 for order, f in ((1, anim.pose_at), (2, anim.rate_at)):
                     rate = anim.rate_at(float(t), order)
                     for name in anim.parameters:
                         diff = (f(t + h)[name] - f(t - h)[name]) / (2 * h)
-                        assert rate[name] == pytest.approx(diff, rel=1e-5, abs=1e-4), (anim.name, t, order, name)
+                        assert rate[name] == pytest.approx(diff, rel=rel, abs=tol), (anim.name, t, order, name)
         assert set(anim.rate_at(-1.0).values()) == set(anim.rate_at(anim.duration, 2).values()) == {0.0}

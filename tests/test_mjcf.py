@@ -221,7 +221,7 @@ def test_a_scene_is_not_one_robot(tmp_path, capsys, command, scene):
     [
         (
             ["robot_arm", "nope"],
-            "animation 'nope': no such animation or pose for robot_arm (animations: pick_and_place; "
+            "animation 'nope': no such animation or pose for robot_arm (animations: pick_and_place, draw_square; "
             "poses: rest, reach, wave, fold, pick, lift, place)",
         ),
         (["robot_arm", "pick_and_place", "--settle", "-1"], "--settle -1.0: seconds must be a number from 0 to 600"),

@@ -106,8 +106,9 @@ def _animate_arguments(p: argparse.ArgumentParser) -> None:
 
 def _animate(args: argparse.Namespace) -> int:
     from armature.hierarchy import animation
+    from armature.kinematics import animations
 
-    anim = animation.resolve(args.model, args.animation, args.poses)
+    anim = animations.resolve(args.model, args.animation, args.poses)
     animation.sample_times(anim.duration, args.fps)  # a bad --fps is refused before build123d loads
     if args.scad is not None:
         from armature.scad import gui_animations

@@ -1,5 +1,5 @@
 """The subcommands that read a model's joints, poses, tree and animations: ``joints``, ``poses``, ``tree``,
-``table``, ``animations``, and pose it in the browser page: ``view``."""
+``table``, ``animations``; pose it in the browser page: ``view``; and pose it by target: ``reach``."""
 
 from __future__ import annotations
 
@@ -59,7 +59,7 @@ def _poses(args: argparse.Namespace) -> int:
 
         table = pose_sheet.read(args.model, args.from_fcstd)
         if args.write:
-            print(f"wrote {pose_sheet.merge(args.model, table, args.poses)}", file=sys.stderr)
+            print(f"wrote {poses.merge(args.model, table, args.poses)}", file=sys.stderr)
     else:
         table = poses.resolve_all(args.model, args.poses)
     if args.json:
@@ -125,15 +125,102 @@ def _animations_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _animations(args: argparse.Namespace) -> int:
-    from armature.hierarchy import animation
+    from armature.kinematics import animations
 
-    table = animation.resolve_all(args.model, args.poses)
+    table = animations.resolve_all(args.model, args.poses)
     if args.json:
         print(json.dumps([a.as_dict() for a in table.values()], indent=2))
         return 0
     for name, anim in table.items():
-        keys = ", ".join(f"{k.pose}@{k.time:g}s {k.easing}" for k in anim.keyframes)
+        keys = ", ".join(f"{k.label}@{k.time:g}s {k.easing}" for k in anim.keyframes)
         print(f"{name:<16}{anim.duration:>6g} s  {keys}")
+        for i, k in enumerate(anim.keyframes):
+            if k.reach is not None:  # the values solved for a target that differ from the keyframe before's
+                before = anim.solved[i - 1] if i else {}
+                values = "  ".join(f"{n}={v:g}" for n, v in anim.solved[i].items() if before.get(n) != v)
+                print(f"{'':<16}  keyframe {i + 1}: {values or 'as keyframe ' + str(i)}")
+    return 0
+
+
+def _reach_arguments(p: argparse.ArgumentParser) -> None:
+    command.model(p)
+    p.add_argument("node", help="the node whose point should reach the target (armature tree MODEL lists them)")
+    for axis in ("x", "y", "z"):
+        p.add_argument(axis, help=f"the target's {axis.upper()}, mm, in the world frame")
+    p.add_argument("--from", dest="start", metavar="POSE", help="the pose to start from (default the model's first)")
+    command.poses_file(p)
+    p.add_argument(
+        "--point",
+        metavar="x,y,z",
+        help="the point of NODE that should reach the target, in NODE's frame "
+        "(default its named tip where the model gives one, else its origin)",
+    )
+    p.add_argument("--level", action="store_true", help="keep NODE's Z axis vertical, pointing up")
+    p.add_argument("--facing", metavar="x,y,z", help="point NODE's X axis this way")
+    p.add_argument("--keep", metavar="JOINT,...", default="", help="joints that stay as they are")
+    p.add_argument("--name", metavar="NEW", help="the parameter set --write adds")
+    p.add_argument(
+        "--write",
+        action="store_true",
+        help="add the solved pose to the pose file (poses/<model>.json, or --poses) as --name NEW, atomically",
+    )
+    command.json_output(p)
+
+
+def _coordinate(text: str, axis: str) -> float:
+    from armature.hierarchy import targets
+
+    try:
+        return poses.parse_value(text)
+    except ValueError as exc:
+        raise targets.TargetError(str(exc), axis, text) from None
+
+
+def _reach(args: argparse.Namespace) -> int:
+    from armature import paths
+    from armature.hierarchy import targets
+    from armature.kinematics import chain, solver
+
+    if args.write != (args.name is not None):
+        raise InvalidValue("--write adds the solved pose as --name NEW: give both, or neither")
+    path = args.poses if args.poses is not None else paths.pose_file(args.model)
+    names = poses.available(args.model, path)
+    if args.name is not None:
+        if not poses.SET_NAME.match(args.name):
+            raise InvalidValue(f"--name {args.name!r}: a pose name may hold only letters, digits and _")
+        if args.name in names:
+            raise InvalidValue(f"{path}: --name {args.name!r}: the file has a pose of that name; choose another")
+    start_name = args.start if args.start is not None else (names[0] if names else None)
+    if start_name is None:
+        raise InvalidValue(f"{path}: has no pose to start from")
+    start = poses.resolve(args.model, start_name, path)
+    target = [_coordinate(getattr(args, axis), axis.upper()) for axis in ("x", "y", "z")]
+    options = solver.Options(
+        point=None if args.point is None else targets.parse_vector(args.point, "--point"),
+        level=args.level,
+        facing=None if args.facing is None else targets.parse_vector(args.facing, "--facing"),
+        keep=tuple(j.strip() for j in args.keep.split(",") if j.strip()),
+    )
+    solution = solver.solve(args.model, args.node, target, start, options)
+    if args.write:
+        print(f"wrote {poses.merge(args.model, {args.name: solution.pose}, path)} ({args.name})", file=sys.stderr)
+    if args.json:
+        print(json.dumps({"model": args.model, "from": start_name, "name": args.name, **solution.as_dict()}, indent=2))
+        return 0
+    tip = chain.tip(args.model, args.node)
+    if options.point is not None:
+        what = f"{args.node}'s point {solver.xyz(options.point)}"
+    else:
+        what = f"{args.node}'s tip {solver.xyz(tip)}" if tip is not None else f"{args.node}'s origin"
+    held = "" if solution.tilt is None else f", {solution.tilt:.6f} degrees off {'level' if args.level else 'facing'}"
+    print(
+        f"{args.model}: {what} to {solver.xyz(solution.target)} from {start_name}: "
+        f"{solution.residual:.6f} mm away{held}"
+    )
+    print(f"{'joint':<22}{'value':>14}{'was':>14}")
+    for name in chain.of(args.model, args.node, start).names:  # every joint above the node, the kept ones too
+        mark = "  changed" if name in solution.changed else ("  kept" if name in options.keep else "")
+        print(f"{name:<22}{poses.text_of(solution.pose[name]):>14}{poses.text_of(start[name]):>14}{mark}")
     return 0
 
 
@@ -172,5 +259,11 @@ COMMANDS = (
         "the presets saved into the pose file), or the page as a static folder (--static DIR)",
         _view_arguments,
         _view,
+    ),
+    Command(
+        "reach",
+        "the pose that puts a point of a node on a target (inverse kinematics within the sliders)",
+        _reach_arguments,
+        _reach,
     ),
 )

@@ -41,6 +41,7 @@ def _pictures_arguments(p: argparse.ArgumentParser) -> None:
 
 def _pictures(args: argparse.Namespace) -> int:
     from armature.hierarchy import animation
+    from armature.kinematics import animations
     from armature.scad import pictures, preview
 
     animation.sample_times(1.0, args.fps)  # a bad --fps is refused before any picture
@@ -49,7 +50,7 @@ def _pictures(args: argparse.Namespace) -> int:
         for pose in poses.available(model):
             out = args.out / pictures.picture_name(model, pose)
             print(pictures.render(model, pose, out, args.view, command.size(args.size)))
-        for anim in animation.resolve_all(model).values():
+        for anim in animations.resolve_all(model).values():
             print(preview.write_gif(anim, args.out / f"{model}-{anim.name}.gif", args.fps))
     if not args.model:
         print(pictures.symbols(args.out / "symbols.png"))
@@ -68,10 +69,10 @@ def _preview_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _preview(args: argparse.Namespace) -> int:
-    from armature.hierarchy import animation
+    from armature.kinematics import animations
     from armature.scad import preview
 
-    anim = animation.resolve(args.model, args.animation, args.poses)
+    anim = animations.resolve(args.model, args.animation, args.poses)
     print(preview.write_gif(anim, args.out, args.fps, command.size(args.size)))
     return 0
 

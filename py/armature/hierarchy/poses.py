@@ -25,7 +25,7 @@ import re
 from pathlib import Path
 from typing import Any
 
-from armature import paths
+from armature import atomic, paths
 from armature.errors import InvalidValue
 from armature.hierarchy import joints as _joints
 
@@ -293,3 +293,48 @@ def resolve_all(model: str, path: Path | str | None = None) -> dict[str, Pose]:
     """Every pose of ``model``'s pose file, each checked; the first refusal raises."""
     path = Path(path) if path is not None else paths.pose_file(model)
     return {name: resolve(model, name, path) for name in read_sets(path)}
+
+
+def text_of(value: float) -> str:
+    """A value as the OpenSCAD GUI writes it: ``"45"``, ``"-12.5"``."""
+    return str(int(value)) if float(value).is_integer() else repr(float(value))
+
+
+def merge(model: str, read_poses: dict[str, Pose], target: Path | str | None = None) -> Path:
+    """Write ``read_poses`` into the model's pose file, atomically.
+
+    A pose already in the file keeps its keys and their order, the GUI's
+    strings for the values that did not change and the fixed keys the GUI
+    writes (``part``, ``show_frames``); a new pose goes at the end. Other
+    sets and the animations stay as they are. The merged file is checked as
+    a whole (every pose, :func:`resolve_all`) before it
+    replaces the old one.
+
+    Returns:
+        The pose file.
+
+    Raises:
+        PoseError: the merged file is refused (the old one is left as it was).
+    """
+    target = Path(target) if target is not None else paths.pose_file(model)
+    doc: dict[str, Any] = (
+        json.loads(target.read_text(encoding="utf-8"))
+        if target.exists()
+        else {"fileFormatVersion": "1", "parameterSets": {}}
+    )
+    sets = doc.setdefault("parameterSets", {})
+    for name, pose in read_poses.items():
+        old = sets.get(name, {})
+        new = dict(old)
+        for param, value in pose.items():
+            try:
+                same = param in old and float(parse_value(old[param])) == value
+            except ValueError:
+                same = False
+            if not same:
+                new[param] = text_of(value)
+        sets[name] = new
+    with atomic.target(target) as tmp:
+        tmp.write_text(json.dumps(doc, indent=4) + "\n", encoding="utf-8")
+        resolve_all(model, tmp)
+    return target

@@ -49,6 +49,9 @@ class Model:
         joint_formula: for a joint driven by a formula of the parameters: ``joint -> its value as a formula``
             for the browser page (of the parameters and, in a scene, ``i``), or ``None`` for a joint it does
             not drive.
+        tips: node -> the point of it that ``armature reach`` puts on a target by default, (x, y, z) mm in the
+            node's frame (a gripper's fingertips, a hand's palm, a foot's sole); a node not named reaches
+            with its origin (:mod:`armature.kinematics`).
     """
 
     name: str
@@ -60,6 +63,7 @@ class Model:
     suite_size: Mapping[str, float] = field(default_factory=dict)
     instances: Mapping[str, Any] | None = None
     joint_formula: Callable[[Joint], Any] | None = None
+    tips: Mapping[str, tuple[float, float, float]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if not self.density > 0:

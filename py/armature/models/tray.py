@@ -48,6 +48,10 @@ PLATE_RADIUS = 6
 PLATE_HEIGHT = 0.8
 PLATE_AT = (-10, -7)
 
+TIPS = h.TIPS
+"""The figure's hands and feet (:data:`armature.models.humanoid.TIPS`); the tray reaches with its origin,
+the middle of its underside."""
+
 Y = (0, 1, 0)
 
 
@@ -124,5 +128,5 @@ def _plate_shape():
     return cylinder(PLATE_HEIGHT, PLATE_RADIUS)
 
 
-MODEL = Model(NAME, build, density=DENSITY)
+MODEL = Model(NAME, build, density=DENSITY, tips=TIPS)
 """What the kit reads of this model (:class:`armature.models.Model`)."""

@@ -38,6 +38,7 @@ from armature.errors import Failed, InvalidValue, MissingTool
 from armature.hierarchy import animation as _animation
 from armature.hierarchy import poses
 from armature.hierarchy.tree import world_matrices_recursive
+from armature.kinematics import animations
 from armature.robots import floor, video
 from armature.robots import robot as robot_view
 from armature.robots.feedforward import Controller
@@ -298,12 +299,15 @@ def track(
             if recorder is not None and on_grid[r]:
                 recorder.record()
             key = keys.get(round(float(row), 9)) if r < len(rows) else None
-            sources.append(key[1].pose if key else ("between" if r < len(rows) else "settling"))
+            sources.append(key[1].label if key else ("between" if r < len(rows) else "settling"))
             if key:
-                keyframes.append(KeyframeError(key[0], key[1].pose, float(row), mm, reading))
+                keyframes.append(KeyframeError(key[0], key[1].label, float(row), mm, reading))
                 if render_dir is not None:
-                    renders.append(sim.render(render_dir / f"{anim.model}-{anim.name}-{key[0]}-{key[1].pose}.png"))
-    keyframes.append(KeyframeError(0, anim.keyframes[-1].pose, anim.duration + settle, mm, reading))
+                    named = (
+                        key[1].pose if key[1].reach is None else key[1].reach.node
+                    )  # a target's label is no file name
+                    renders.append(sim.render(render_dir / f"{anim.model}-{anim.name}-{key[0]}-{named}.png"))
+    keyframes.append(KeyframeError(0, anim.keyframes[-1].label, anim.duration + settle, mm, reading))
     return Tracking(anim.model, anim.name, times, sources, bodies, errors, keyframes, renders, feedforward, readings)
 
 
@@ -341,14 +345,14 @@ def resolve_motion(
         AnimationError: neither an animation nor a pose of that name (the message lists both); a bad one.
     """
     path = Path(poses_file) if poses_file is not None else paths.pose_file(model)
-    animations = _animation.available(model, path)
-    if name in animations:
-        return _animation.resolve(model, name, path), False
+    named = _animation.available(model, path)
+    if name in named:
+        return animations.resolve(model, name, path), False  # its targets solved
     if name in poses.available(model, path):
         return _animation.still(model, name, seconds, path), True
     raise _animation.AnimationError(
         path,
-        f"no such animation or pose for {model} (animations: {', '.join(animations) or 'none'}; "
+        f"no such animation or pose for {model} (animations: {', '.join(named) or 'none'}; "
         f"poses: {', '.join(poses.available(model, path))})",
         name,
     )

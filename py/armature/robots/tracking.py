@@ -34,7 +34,7 @@ class KeyframeError:
 
     Attributes:
         index: the keyframe, counted from 1 (``0``: once settled after the last).
-        pose: its pose.
+        pose: its pose's name (a target's label, ``gripper@(150, -30, 60)``).
         time: seconds.
         errors: body name -> mm.
         floor: on the floor, what the floor's meter read then (``None``: the root held in place).
