@@ -1,35 +1,16 @@
 """The kit's colours: each model's table, read from its .scad file, and the CSS colour names.
 
-Where a colour is written: once per model, in ``scad/<model>.scad``, as a
-function the lib's ``node()`` reads through ``$colours``::
+A model's colours are written once, in ``scad/<model>.scad``, as the function
+``<model>_colours()``: one ``["symbol", "colour"]`` pair a line, keyed by symbol,
+so every instance of a symbol has its colour and a scene has its model's. A
+function, not a variable: a preset the GUI saves holds every assignment before
+the file's first ``{`` (docs/gui.md), and a function is none. :func:`table`
+reads it and the Python twin's nodes take their colour from it (:func:`of`), so
+every export carries what OpenSCAD's preview shows (docs/colours.md).
 
-    function robot_arm_colours() = [
-        ["base", "slategray"],
-        ...
-    ];
-
-one ``["symbol", "colour"]`` pair a line, keyed by SYMBOL, so every instance
-of a symbol (both upper arms, the four wheels, a scene's thousand torsos)
-has its colour, and a scene that includes a model (the traffic, the crowd)
-has its model's colours without a table of its own. A function, not a
-variable: the Customizer lists, and a preset the GUI saves holds, only the
-assignments before the file's first ``{`` (docs/gui.md), and a function is
-not one, wherever it stands. :func:`table` reads it, as
-:mod:`armature.hierarchy.joints` reads the joints from the same file; the Python twin's
-nodes take their colour from it (:func:`of`), so the 3MF, glTF, STEP and URDF
-carry what OpenSCAD's preview shows; tests/test_colors.py holds, for every
-model, OpenSCAD's ``color()`` of each drawn node in its CSG tree equal to the
-colour of the same part in the 3MF and in the glTF the kit writes.
-
-Which names: the 147 CSS colour names (:data:`CSS`, bytes 0..255), the ones
-OpenSCAD's ``color("name")`` and build123d's ``Color("name")`` both know
-(build123d asks the ``webcolors`` CSS3 table first). The whole table is here,
-so a new model may use any of them without editing this file, and the
-3MF of an export whose symbol meshes are cached is still written without
-build123d (``import build123d`` alone takes 2 to 4 s). tests/test_colors.py
-holds every entry equal to build123d's ``Color`` and to OpenSCAD's own
-``color()`` (one CSG of 147 cubes). A name outside it (OCCT's ``gray50``,
-which OpenSCAD does not know) is refused, in the table and by :func:`rgba`.
+The names are the 147 CSS colour names (:data:`CSS`), which OpenSCAD's
+``color()`` and build123d's ``Color()`` both know, listed here so that a 3MF is
+written without build123d; any other name (OCCT's ``gray50``) is refused.
 """
 
 from __future__ import annotations
@@ -200,7 +181,7 @@ def rgba(name: str) -> tuple[float, float, float, float]:
     """(red, green, blue, alpha), each 0..1, of a CSS colour name.
 
     Raises:
-        ValueError: a name that is not one of :data:`CSS`.
+        InvalidValue: a name that is not one of :data:`CSS`.
     """
     rgb = CSS.get(name)
     if rgb is None:
@@ -224,7 +205,7 @@ def parse_table(text: str, model: str, source: str = "<scad>") -> dict[str, str]
         table (a scene: its parts are its model's, with their colours).
 
     Raises:
-        ValueError: a line of the table that is not one ``["symbol",
+        InvalidValue: a line of the table that is not one ``["symbol",
             "colour"]`` pair, a symbol listed twice, or a colour that is not
             a CSS name; the message names the file and line.
     """
@@ -265,8 +246,8 @@ def table(model: str) -> dict[str, str]:
     """The colour table of ``model``, read from ``scad/<model>.scad`` (symbol -> CSS name).
 
     Raises:
-        KeyError: no such model.
-        ValueError: a malformed table (:func:`parse_table`).
+        UnknownName: no such model.
+        InvalidValue: a malformed table (:func:`parse_table`).
     """
     path = paths.scad_file(model)
     if not path.is_file():
@@ -278,14 +259,14 @@ def of(model: str, symbol: str) -> str:
     """The colour name of ``symbol`` in ``model``'s table.
 
     Raises:
-        KeyError: the table has no such symbol (the message names the file).
+        UnknownName: no such model, or its table has no such symbol (the message names the file).
     """
     path = paths.scad_file(model)
     try:
         mtime = path.stat().st_mtime
     except FileNotFoundError:
         raise UnknownName(f"unknown model {model!r}: no {path}") from None
-    found = _table_of_file(path, mtime, model).get(symbol)  # no copy: a scene asks 10,000 times
+    found = _table_of_file(path, mtime, model).get(symbol)  # no copy: a scene asks once a node
     if found is None:
         raise UnknownName(f"{paths.scad_file(model)}: {model}_colours() has no colour for symbol {symbol!r}")
     return found

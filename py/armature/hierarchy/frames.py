@@ -1,25 +1,18 @@
 """Frames: OpenSCAD's translate() and rotate() as placements, numpy first.
 
-A model's chain is written with these two, so that each line of a Python
-model reads like the line of its .scad file::
+A Python model's chain reads like its .scad file's::
 
     translate([0, 0, SHOULDER_HEIGHT]) rotate([0, phi, 0])       // OpenSCAD
     translate((0, 0, SHOULDER_HEIGHT)) * rotate((0, phi, 0))     # Python
 
-Each is a :class:`Place`: its (4, 4) matrix computed with numpy, so that a
-tree's frames (names, symbols, world matrices) need no build123d import
-(``import build123d`` alone takes 2 to 4 s; an export whose symbol meshes
-are cached never imports it). Where a solid is moved (``place * shape``) or
-an assembly built, :meth:`Place.to_location` makes the build123d Location
-the way build123d itself does (``Location(v)``, ``Location(..., angles,
-Extrinsic.XYZ)``), factor by factor: tests/test_frames.py holds the two
-equal, and tests/test_tree.py holds world matrices composed by build123d
-equal to the numpy traversals.
+Each is a :class:`Place` whose (4, 4) matrix is numpy's, so a tree's frames
+need no build123d (a slow import); :meth:`Place.to_location` makes the
+build123d Location, factor by factor, where a solid is moved or an assembly
+built.
 
-The classic trap: OpenSCAD's ``rotate([x, y, z])`` is extrinsic
-X then Y then Z, the matrix ``Rz(z) Ry(y) Rx(x)``; build123d's ``Rot(x, y, z)``
-defaults to intrinsic XYZ, ``Rx Ry Rz``, a different rotation for the same
-numbers. :func:`rotate` uses ``Extrinsic.XYZ``, which equals OpenSCAD's.
+OpenSCAD's ``rotate([x, y, z])`` is extrinsic X, Y, Z (``Rz(z) Ry(y) Rx(x)``);
+build123d's ``Rot(x, y, z)`` is intrinsic XYZ, another rotation for the same
+numbers, so :func:`rotate` uses ``Extrinsic.XYZ``.
 """
 
 from __future__ import annotations
@@ -130,11 +123,7 @@ def rotate(a: Sequence[float] | float) -> Place:
 
 
 def matrix(location: Place | Location) -> np.ndarray:
-    """The 4x4 homogeneous matrix of a :class:`Place` or a build123d Location.
-
-    Returns:
-        (4, 4) float array; the last row is (0, 0, 0, 1).
-    """
+    """The (4, 4) float homogeneous matrix (a copy) of a :class:`Place` or a build123d Location."""
     if isinstance(location, Place):
         return location.matrix.copy()
     t = location.wrapped.Transformation()
@@ -150,14 +139,8 @@ JOINT_KINDS = ("revolute", "continuous", "prismatic")
 
 @dataclass(frozen=True)
 class Joint:
-    """A joint's motion, one factor of a node's placement: a turn about a unit
-    axis (``revolute``, ``continuous``) or a slide along it (``prismatic``).
-
-    A model writes a node's placement as a chain of Locations and Joints
-    (``(translate((0, 0, 56)), Joint("phi", "revolute", (0, 1, 0), phi))``);
-    the node's local matrix is their product (:class:`armature.hierarchy.tree.Node`),
-    and the URDF (:mod:`armature.robots.urdf`) takes its joints, origins and axes
-    from the same chain.
+    """A joint's motion, one factor of a node's placement (:class:`armature.hierarchy.tree.Node`'s
+    chain): a turn about a unit axis (``revolute``, ``continuous``) or a slide along it (``prismatic``).
 
     Attributes:
         name: the joint's name; the Customizer parameter's where it drives
@@ -171,6 +154,9 @@ class Joint:
         ratio: ``value = ratio * parameter's value`` (the car's wheel spin:
             degrees per millimetre driven); 1 for a joint the parameter
             drives directly.
+
+    Raises:
+        ValueError: a kind not in :data:`JOINT_KINDS`, or an axis that is not a unit vector.
     """
 
     name: str

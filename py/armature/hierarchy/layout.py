@@ -1,21 +1,17 @@
 """A scene's layout: its instances, which of them are posed alike, and whether they stand apart.
 
-A scene (a model whose Customizer has a ``Scene`` tab: the traffic, the
-crowd) is an array of instances of one compound symbol, a car or a figure:
-each instance node (``car3``, ``figure537``; no geometry of its own) is a
-transform, and the whole symbol hangs from it in its own pose. Both the
-export (:mod:`armature.meshes.posed`) and the comparison (:mod:`armature.comparison.scene`)
-work a scene the way the lecture draws it, which this module says once:
+A scene (the traffic, the crowd) is an array of instance nodes (``car3``,
+``figure537``: a transform, no geometry), each holding the whole compound
+symbol in its own pose. The export (:mod:`armature.meshes.posed`) and the
+comparison (:mod:`armature.comparison.scene`) both work it so:
 
-- the instances are grouped by **instance pose** (:func:`instance_poses`):
-  instances whose drawn nodes sit alike in the instance's own frame (the
-  same symbols at the same matrices, to :data:`DIGITS` decimals) are one
-  pose, unioned or compared once;
-- every instance's **box** (:func:`instance_boxes`) is checked apart from
-  every other's (:func:`boxes_apart`): only then is the scene's union the
-  instances' unions side by side;
-- :func:`layout` puts the two together: the groups to union and where each
-  instance places its group's union, or the whole model as one group.
+- :func:`instance_poses`: instances whose drawn nodes sit alike in the
+  instance's own frame (the same symbols at the same matrices, to
+  :data:`DIGITS` decimals) are one pose, unioned or compared once;
+- :func:`instance_boxes`, :func:`boxes_apart`: only when no two instances'
+  boxes overlap is the scene's union the instances' unions side by side;
+- :func:`layout`: the groups to union and where each instance places its
+  group's union, or the whole model as one group.
 
 Frames and names only: nothing here builds a solid or reads a mesh.
 """
@@ -49,13 +45,16 @@ class InstancePose:
 
 
 def instance_poses(root: Node, world: Mapping[str, np.ndarray]) -> list[InstancePose] | None:
-    """The root's instances grouped by pose, or ``None`` for a model that is
-    not an array of instances (a root child with geometry of its own, or none
-    with any below it).
+    """The root's instances grouped by pose.
 
     Args:
         root: the scene's tree (:class:`armature.hierarchy.tree.Node`).
         world: node name -> (4, 4) float, the Python tree's world matrices.
+
+    Returns:
+        One :class:`InstancePose` per pose, in tree order; ``None`` for a model
+        that is not an array of instances (a root child with geometry of its
+        own, or none with any below it).
     """
     groups: dict[tuple, list[tuple[str, tuple[str, ...]]]] = {}
     for inst in root.children:
@@ -141,8 +140,7 @@ def layout(root: Node, world: Mapping[str, np.ndarray], bounds: Callable[[str], 
     a scene of instances whose boxes are apart, else one group, the whole model.
 
     Args:
-        root: the model's tree (:class:`armature.hierarchy.tree.Node`; names, symbols
-            and structure only: no solid is built).
+        root: the model's tree (:class:`armature.hierarchy.tree.Node`; no solid is built).
         world: node name -> (4, 4) float, this implementation's world matrices.
         bounds: symbol -> (2, 3) float, its mesh's box in its own frame.
     """

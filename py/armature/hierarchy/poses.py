@@ -7,14 +7,12 @@ A pose file is what the OpenSCAD GUI writes next to a model when you press
      "parameterSets": {"wave": {"theta": "45", "phi": "-15", "psi": "40"}}}
 
 The GUI writes every value as a JSON string; JSON numbers are read too. A
-pose is the mapping joint name -> degrees (or millimetres, for a car's
-``distance``), every parameter of the model present, in the .scad file's
-order; a parameter missing from the set takes its default.
+pose maps every parameter of the model, in the .scad file's order, to degrees
+(or millimetres, for a slide); a parameter missing from the set takes its default.
 
-Everything is checked before OpenSCAD or build123d sees it, because OpenSCAD
-2021.01 renders its defaults for an unknown set name and does not clamp a
-value to its slider. Each refusal is a :class:`PoseError` whose one-line
-message names the file, the set, the key and the value.
+Everything is checked before OpenSCAD sees it: OpenSCAD renders its defaults
+for an unknown set name and does not clamp a value to its slider. Each refusal
+is a :class:`PoseError` naming the file, the set, the key and the value.
 """
 
 from __future__ import annotations
@@ -88,8 +86,8 @@ def _object(pairs: list[tuple[str, Any]]) -> _Object:
 
 
 class _Constant(str):
-    """``NaN``, ``Infinity`` or ``-Infinity``: JSON does not allow them; Python's
-    reader does. Kept as a marker so the refusal can name its set and key."""
+    """A bare ``NaN``, ``Infinity`` or ``-Infinity``, which Python's JSON reader takes and JSON does
+    not: a marker, so the refusal names its set and key."""
 
 
 _JSON_TYPES = {
@@ -110,10 +108,7 @@ def json_type(value: Any) -> str:
 
 
 def read_sets(path: Path | str) -> dict[str, dict[str, Any]]:
-    """Read a parameter-set file, checking its shape but not its values.
-
-    Args:
-        path: the JSON file.
+    """Read a parameter-set file (JSON), checking its shape but not its values.
 
     Returns:
         Set name -> {key: raw value}, in file order.
@@ -180,7 +175,7 @@ def parse_value(raw: Any) -> float:
     """One pose value as a float: a JSON number, or a string holding only a number.
 
     Raises:
-        ValueError: booleans, lists, objects, null, empty or non-numeric
+        InvalidValue: booleans, lists, objects, null, empty or non-numeric
             strings (``"30deg"``), and non-finite values (``"nan"``, ``1e999``).
     """
     if isinstance(raw, _Constant):

@@ -1,19 +1,10 @@
 """The model tree: nodes, their matrices, and the lecture's two traversals.
 
-A model is a tree of :class:`Node`: a part's name, its local matrix (its
-placement relative to its parent, ``M_local``, a numpy
-:class:`armature.hierarchy.frames.Place`), its geometry in its own frame, and its
-children. The world matrix of a node is
-``M_world = M_parent_world * M_local``; this module computes it twice, by a
-recursive depth-first traversal and by an explicit matrix stack (push on the
-way down, pop on the way back), as the lecture does with
-``glPushMatrix``/``glPopMatrix``.
-
-:func:`to_assembly` turns the tree into a labelled build123d assembly: one
-Compound per part, named as the part, whose ``location`` is the node's local
-placement as a build123d Location, holding the part's geometry (labelled
-``<symbol>_shape``, the name of the geometry module in the .scad file,
-``_upper_arm_shape()`` for both upper arms) and the child parts.
+A model is a tree of :class:`Node`. A node's world matrix is
+``M_world = M_parent_world * M_local``, computed twice: by a recursive
+depth-first traversal and by an explicit matrix stack, as the lecture does with
+``glPushMatrix``/``glPopMatrix``. :func:`to_assembly` makes the labelled
+build123d assembly.
 """
 
 from __future__ import annotations
@@ -36,23 +27,18 @@ class Node:
     """One part of an articulated model.
 
     Attributes:
-        name: the part's name, the same as in the .scad file's ``node(name)``.
-        location: the node's placement relative to its parent (``M_local``),
-            a :class:`armature.hierarchy.frames.Place`. The constructor also takes it as
-            a chain of Places and :class:`armature.hierarchy.frames.Joint` s, parent
-            side first; ``location`` is then their product and ``chain``
-            keeps them.
-        geometry: the part's geometry in the node's own frame: a build123d
-            Shape, or a function that makes it (``_torso_shape``, called the
-            first time :attr:`shape` is asked for, so that a tree whose
-            meshes are cached never builds a solid nor imports build123d), or
+        name: the part's name, as the .scad file's ``node(name)``.
+        location: ``M_local``, the placement relative to the parent; given as a
+            :class:`armature.hierarchy.frames.Place` or a chain of Places and
+            :class:`armature.hierarchy.frames.Joint` s (parent side first),
+            stored as their product.
+        geometry: the part's geometry in its own frame: a build123d Shape, a
+            function that makes it (called on first use of :attr:`shape`), or
             ``None`` for a frame without geometry.
         children: the nodes that hang from this one.
-        color: a display colour name for the 3MF (build123d ``Color``).
-        symbol: the symbol (prototype) the node instances, as the .scad
-            file's ``node(name, symbol)``; default the node's name.
-        chain: the factors of ``location``: fixed Places and the joints
-            that move the node (a one-Place chain for a fixed node).
+        color: a CSS colour name.
+        symbol: the symbol the node instances (``node(name, symbol)``); default the name.
+        chain: the factors of ``location``, parent side first.
     """
 
     name: str
@@ -95,7 +81,7 @@ class Node:
         """:attr:`shape` of a drawn node.
 
         Raises:
-            ValueError: the node is a frame without geometry.
+            ValueError: a frame without geometry.
         """
         shape = self.shape
         if shape is None:
@@ -117,7 +103,7 @@ class Node:
         """The node called ``name`` in this subtree.
 
         Raises:
-            KeyError: there is none.
+            UnknownName: there is none.
         """
         for node in self.walk():
             if node.name == name:
@@ -140,8 +126,7 @@ def instance_array(
     """A scene: node ``name`` (its frame, no geometry) and ``count`` instance
     nodes (symbol ``symbol``, no geometry), the i-th placed by ``place(i)``,
     the compound symbol ``body(i, "<instance name>_")`` hanging from it (its
-    nodes named with that prefix). The traffic and the crowd are built so,
-    as their .scad files place ``car(...)`` and ``humanoid(...)`` in a loop.
+    nodes named with that prefix).
 
     Args:
         name: the scene's root node.
@@ -151,13 +136,10 @@ def instance_array(
         body: (instance index, prefix) -> the compound symbol's root node,
             every node of it named with the prefix.
         instance_name: instance index -> the instance node's name; default
-            ``<symbol><i>`` (``car3``, ``figure537``). The hotel's rooms are
-            ``room_<floor>_<room>`` (``room_3_07``), their parts then
-            ``room_3_07_chair_1``.
+            ``<symbol><i>`` (``car3``, ``figure537``).
 
     Raises:
-        ValueError: ``count`` below 1 (the message names the scene), or two
-            instances of one name.
+        InvalidValue: ``count`` below 1, or two instances of one name.
     """
     from armature.hierarchy.frames import translate
 
@@ -171,11 +153,7 @@ def instance_array(
 
 
 def world_matrices_recursive(root: Node, parent: np.ndarray | None = None) -> dict[str, np.ndarray]:
-    """World matrices by recursive depth-first traversal.
-
-    Returns:
-        Node name -> (4, 4) float world matrix, in traversal order.
-    """
+    """Node name -> (4, 4) float world matrix, by recursive depth-first traversal, in tree order."""
     world = (np.eye(4) if parent is None else parent) @ root.local_matrix()
     out = {root.name: world}
     for child in root.children:
@@ -184,15 +162,8 @@ def world_matrices_recursive(root: Node, parent: np.ndarray | None = None) -> di
 
 
 def world_matrices_stack(root: Node) -> dict[str, np.ndarray]:
-    """World matrices by an explicit matrix stack, without recursion.
-
-    The traversal is the lecture's ``traverse(treenode*)``: push the current
-    matrix, multiply by the node's, visit the child, pop, go on to the
-    sibling.
-
-    Returns:
-        Node name -> (4, 4) float world matrix, in traversal order.
-    """
+    """Node name -> (4, 4) float world matrix, by an explicit matrix stack, in tree order: the
+    lecture's ``traverse(treenode*)`` (push, multiply, visit the child, pop, the sibling)."""
     out: dict[str, np.ndarray] = {}
     current = np.eye(4)
     stack: list[np.ndarray] = []
@@ -213,8 +184,7 @@ def world_matrices_stack(root: Node) -> dict[str, np.ndarray]:
 
 
 def world_locations(root: Node) -> dict[str, Location]:
-    """World Locations composed by build123d itself (``Location * Location``,
-    each node's made by build123d from its chain's factors)."""
+    """Node name -> world Location, composed by build123d itself (``Location * Location``)."""
     from build123d import Location
 
     out: dict[str, Location] = {}
@@ -238,19 +208,13 @@ def posed_parts(root: Node) -> dict[str, Shape]:
 def instance(shape: Shape) -> Shape:
     """A new build123d shape of the same OCCT TShape at the same Location.
 
-    What ``copy.copy`` promises (build123d's ``__copy__`` shares the TShape
-    too), without its ``BRepBuilderAPI_Copy`` of the whole solid first, which
-    it then throws away: for the humanoid's polyhedral ellipsoids 0.1 s an
-    instance, 2 s of a 10-figure crowd's STEP. The label and colour are the
-    new shape's own; the geometry is shared, so OCCT writes it once.
-
-    Args:
-        shape: a build123d Shape (Solid, Compound, ...).
+    What ``copy.copy`` promises, without the ``BRepBuilderAPI_Copy`` of the whole
+    solid it makes and throws away (bench/shortcuts.py). The label and colour
+    are the new shape's own; the geometry is shared, so OCCT writes it once.
 
     Returns:
         A shape of the same class; a build123d Part for a primitive object
-        (a bare ``Cylinder``, ``Torus``...: its class takes dimensions, not a
-        TopoDS shape).
+        (``Cylinder``...), whose class takes dimensions, not a TopoDS shape.
     """
     from build123d import Part
     from build123d.objects_part import BasePartObject
@@ -266,22 +230,19 @@ def to_assembly(root: Node, label: str | None = None, shared: Mapping[str, str] 
         root: the tree.
         label: the label of the top Compound; default the root's name.
         shared: node name -> the name of an earlier node (in tree order)
-            whose children this node holds instead of its own: a reference
-            to each of that node's child parts, the same OCCT shape at the
-            same location, labelled as it, which a STEP writes as one more
-            use of the same product (a scene's instances posed alike: every
-            room of the hotel whose door stands as room_0_00's holds
-            room_0_00's room group). The node keeps its own name, location
-            and geometry.
+            whose children this node holds instead of its own: a reference to
+            each of that node's child parts (the same OCCT shape, location and
+            label), which a STEP writes as one more use of the same product.
+            The node keeps its own name, location and geometry.
 
     Returns:
-        A Compound whose single child is the root part. Each part is a
-        Compound labelled with its name, ``location`` = its local Location;
-        its children are its geometry (``<symbol>_shape``, sharing the node's
-        shape, an instance) and its child parts.
+        A Compound whose one child is the root part. Each part is a Compound
+        labelled with its name, at its local Location, holding its geometry
+        (``<symbol>_shape``, an :func:`instance` of the node's shape) and its
+        child parts.
 
     Raises:
-        ValueError: a ``shared`` node whose source is not an earlier node
+        InvalidValue: a ``shared`` node whose source is not an earlier node
             of the tree, or holds another number of children.
     """
 
@@ -325,16 +286,15 @@ TRAVERSALS = {"recursive": world_matrices_recursive, "stack": world_matrices_sta
 
 
 def describe(root: Node, traversal: str = "recursive") -> list[dict]:
-    """The tree as data, as the lecture's ``treenode``: per node its parent,
-    first child, next sibling, children, symbol, and local and world matrix.
+    """The tree as data, as the lecture's ``treenode``.
 
     Args:
         root: the tree.
-        traversal: ``"recursive"`` or ``"stack"``: which traversal computes
-            the world matrices (they agree; a test holds it).
+        traversal: the one of :data:`TRAVERSALS` that computes the world matrices.
 
     Returns:
-        One dict per node, depth first; matrices as (4, 4) nested lists.
+        One dict per node, depth first: name, symbol, parent, first child, next
+        sibling, children, and local and world matrix as (4, 4) nested lists.
     """
     worlds = TRAVERSALS[traversal](root)
     out: list[dict] = []
