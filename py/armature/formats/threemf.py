@@ -2,15 +2,11 @@
 
 Two layouts, both named and coloured part by part:
 
-- :func:`write`: one mesh object per part, each holding the part's mesh
-  placed in the world (what every model's export is, and PrusaSlicer lists
-  the parts by name);
-- :func:`write_components`: each symbol's mesh once, as a mesh object, and
-  each part a components object named as the part that places it by the
-  part's world matrix (the 3MF's own instancing): the export of a scene of
-  more parts than :data:`armature.exports.export.MESH_PARTS` (the stadium's 10,000
-  parts are 11 meshes and 10,000 small components, not 13.7 million
-  triangles of XML).
+- :func:`write`: one mesh object per part, its mesh placed in the world;
+- :func:`write_components`: each symbol's mesh once, and each part a
+  components object that places it by the part's world matrix (the 3MF's own
+  instancing), for a scene of more parts than
+  :data:`armature.exports.export.MESH_PARTS`.
 
 A mesh is anything with ``vertices`` ((n, 3) float) and ``faces`` ((m, 3)
 int): closed, no zero-area facets (:func:`armature.meshes.posed.clean`). Colours
@@ -67,8 +63,8 @@ def write(path, objects: Iterable[tuple[str, str | None, MeshLike]], kinds: Sequ
         objects: (name, colour name, mesh) per object; the name becomes the
             object's name, the colour its base material (``None``: no material).
         kinds: per object, the symbol its mesh is a rigid copy of: lib3mf's
-            validity check (``IsValid``, 12 ms a part) runs once per symbol,
-            as a rigid motion keeps a mesh valid. Default: every object.
+            slow validity check runs once per symbol, as a rigid motion keeps
+            a mesh valid. Default: every object its own.
 
     Raises:
         ValueError: a mesh that lib3mf finds invalid.
@@ -111,12 +107,10 @@ def write_components(
 ) -> None:
     """Write a 3MF of each symbol's mesh once and each part a component of it.
 
-    The XML is written here, not by lib3mf: lib3mf's ``AddComponentsObject``
-    takes time that grows with the resources already added (20 s for the
-    stadium's 10,000 parts); this writes them in 1 s. It is the 3MF core
-    specification's model (one ``basematerials`` group, mesh objects,
-    components objects, build items); tests/test_posed.py reads it back with
-    lib3mf's reader and trimesh.
+    The 3MF core specification's model (one ``basematerials`` group, mesh
+    objects, components objects, build items) is written here, not by lib3mf,
+    whose ``AddComponentsObject`` slows with every resource already added
+    (bench/shortcuts.py).
 
     Args:
         path: the .3mf file to write.
@@ -181,10 +175,9 @@ def write_components(
 def _set_geometry(wrapper, obj, mesh: MeshLike) -> None:
     """``obj.SetGeometry`` with the arrays handed over whole.
 
-    lib3mf's Python ``SetGeometry`` builds one ctypes object per vertex and
-    per triangle (2.5 s for a figure's 80,000 triangles); its C call takes
-    two packed arrays (``Position``: 3 float32, ``Triangle``: 3 uint32), which
-    numpy's bytes fill at once.
+    lib3mf's Python ``SetGeometry`` builds one ctypes object per vertex and per
+    triangle (bench/shortcuts.py); its C call takes two packed arrays
+    (``Position``: 3 float32, ``Triangle``: 3 uint32) that numpy's bytes fill.
     """
     import lib3mf
 

@@ -1,23 +1,20 @@
 """Canonical mesh files: the same mesh always gives the same bytes.
 
-OpenSCAD 2021.01's CGAL output lists the same facets in a different order
-from run to run, and 3MF writers stamp random UUIDs. The kit rewrites each
-export into a canonical form without changing its geometry:
+CGAL lists the same facets in another order from run to run, and 3MF writers
+stamp random UUIDs, so each export is rewritten in a canonical form, its
+geometry unchanged:
 
-- binary STL: zero-area facets dropped (OCCT's sphere poles), facets sorted
-  by their bytes, ``-0`` written as ``0``, a fixed header naming the kit;
+- binary STL: zero-area facets dropped, facets sorted by their bytes, ``-0``
+  written as ``0``, a fixed header naming the kit;
 - 3MF: in every mesh, vertices at one point made one, zero-area triangles
   dropped, triangles turned to start at their smallest vertex (winding kept)
-  and sorted, vertices numbered in order of first use (the kit's own
-  exports are written so, each part a canonical symbol mesh placed:
-  :func:`armature.meshes.posed.clean`); every
-  ``UUID`` attribute replaced by one derived from the file's name and the
-  element's place; zip entries in a fixed order with a fixed date;
-- STEP: the identifiers OCCT's writer gives assembly occurrences
-  (``NEXT_ASSEMBLY_USAGE_OCCURRENCE('8', ...)``, from a counter that runs on
-  through a process) numbered 1, 2, ... in file order, each such entity on
-  one line (the time stamp is
-  fixed by the writer, :data:`armature.formats.step.STEP_TIMESTAMP`).
+  and sorted, vertices numbered in order of first use; every ``UUID``
+  derived from the file's name and the element's place; zip entries in a
+  fixed order with a fixed date;
+- STEP: the assembly occurrences' identifiers (``NEXT_ASSEMBLY_USAGE_OCCURRENCE('8',
+  ...)``, from a counter that runs on through a process) numbered 1, 2, ... in
+  file order, each such entity on one line (the writer fixes the time stamp,
+  :data:`armature.formats.step.STEP_TIMESTAMP`).
 """
 
 from __future__ import annotations
@@ -80,8 +77,7 @@ def _no_negative_zero(v: bytes) -> bytes:
 
 
 def _canonical_mesh(match: re.Match) -> bytes:
-    """One ``<mesh>``'s vertices and triangles in canonical order (numpy, so a
-    figure's 80,000 triangles take a fraction of a second).
+    """One ``<mesh>``'s vertices and triangles in canonical order.
 
     Equal points become one vertex; zero-area triangles go; each triangle is
     rotated to start at its least corner (by x, then y, then z), the
@@ -157,6 +153,12 @@ def rewrite(path: Path | str, meshes: bool = True) -> Path:
             for the kit's own exports, whose meshes are written canonical
             (:func:`armature.meshes.posed.clean`): only the UUIDs and the zip's
             entries are then fixed.
+
+    Returns:
+        ``path``.
+
+    Raises:
+        ValueError: another suffix, or an STL that is not binary.
     """
     path = Path(path)
     if path.suffix == ".step":

@@ -1,11 +1,10 @@
 """OpenSCAD's faceting rule, and the error it allows against exact surfaces.
 
 OpenSCAD turns a circle of radius ``r`` into ``fragments(r)`` straight sides
-with their corners ON the circle; build123d keeps the exact circle. The
-comparison holds the two meshes equal within the largest gap that faceting
-can open between them, :func:`sagitta`. The settings are those of
-``scad/lib/armature.scad`` (``$fn = 0; $fa = 6; $fs = 1;``); a test reads
-them back from OpenSCAD's evaluated tree.
+with their corners on the circle; build123d keeps the exact circle. The
+comparison allows the largest gap faceting opens between them (:func:`sagitta`).
+:data:`FN`, :data:`FA`, :data:`FS` are ``scad/lib/armature.scad``'s ``$fn``,
+``$fa``, ``$fs``.
 """
 
 from __future__ import annotations
@@ -61,12 +60,11 @@ def torus_bound(r_maj: float, r_min: float, fn: float = FN, fa: float = FA, fs: 
     """Largest distance between a torus and OpenSCAD's mesh of
     ``rotate_extrude() translate([r_maj, 0]) circle(r_min)``.
 
-    OpenSCAD facets the tube's circle by ``r_min`` and steps the sweep round
-    the axis in ``fragments(r_maj + r_min)`` (the outline's largest X;
-    checked against 2021.01 and 2025), every corner on the torus, each face a
-    planar trapezoid. A point of the torus is within the circle's sagitta of
-    the swept polygon, and that within the sweep's chord gap at its radius
-    (at most ``r_maj + r_min``) of the faces: the bound is their sum.
+    OpenSCAD facets the tube's circle by ``r_min`` and steps the sweep in
+    ``fragments(r_maj + r_min)`` (the outline's largest X), every corner on
+    the torus. A point of the torus is within the circle's sagitta of the
+    swept polygon, and that within the sweep's chord gap at radius
+    ``r_maj + r_min`` of the faces: the bound is their sum.
     """
     outer = r_maj + r_min
     return sagitta(r_min, fn, fa, fs) + outer * (1.0 - math.cos(math.pi / fragments(outer, fn, fa, fs)))

@@ -25,8 +25,6 @@ def face_triangulation(face) -> tuple[float, float]:
 
     Raises:
         ValueError: the face is not meshed (:func:`triangulate` first).
-            build123d's ``bounding_box()`` drops a shape's triangulation, so
-            the size is read from the nodes instead.
     """
     from OCP.BRep import BRep_Tool
     from OCP.TopLoc import TopLoc_Location
@@ -34,19 +32,18 @@ def face_triangulation(face) -> tuple[float, float]:
     poly = BRep_Tool.Triangulation_s(face.wrapped, TopLoc_Location())
     if poly is None:
         raise ValueError("the face has no triangulation: triangulate() the shape first")
+    # The size from the nodes: build123d's bounding_box() would drop the triangulation.
     nodes = np.array([(p.X(), p.Y(), p.Z()) for p in (poly.Node(i) for i in range(1, poly.NbNodes() + 1))])
     return float(poly.Deflection()), float((nodes.max(axis=0) - nodes.min(axis=0)).max())
 
 
 def triangulate(shape, tolerance: float = TESSELLATION_TOLERANCE, angular_tolerance: float = ANGULAR_TOLERANCE) -> None:
-    """Mesh ``shape`` in place with an ABSOLUTE deflection of ``tolerance`` mm.
+    """Mesh ``shape`` in place with an absolute deflection of ``tolerance`` mm.
 
     build123d's ``tessellate``, ``export_stl`` and ``Mesher`` ask OCCT for a
-    deflection relative to each shape's size (0.01 becomes 1 mm on a 100 mm
-    part) and keep a finer triangulation that is already there; meshing first
-    with an absolute deflection makes every one of them use it. The
-    triangulation lives on the shared geometry, so instances of one symbol
-    are meshed once.
+    deflection relative to the shape's size but keep a finer triangulation
+    already there, so meshing first makes them use this one. Instances of one
+    symbol share the triangulation.
     """
     from OCP.BRepMesh import BRepMesh_IncrementalMesh
 
@@ -66,8 +63,7 @@ def tessellate(
     from OCP.StlAPI import StlAPI_Writer
 
     triangulate(shape, tolerance, angular_tolerance)
-    # OCCT writes its triangulation as binary STL in C++; numpy reads it back:
-    # far faster than walking the nodes from Python.
+    # OCCT writes its triangulation as binary STL in C++: faster than walking the nodes from Python.
     with tempfile.TemporaryDirectory(prefix="armature-mesh-") as work:
         path = f"{work}/shape.stl"
         writer = StlAPI_Writer()
@@ -154,24 +150,19 @@ def tessellate_faces(
 
 
 SAMPLE_SPACING = 0.55
-"""Spacing (mm) of the points :func:`surface_samples` spreads over a surface.
-No point of a surface lies farther than about this from a sample (0.545 mm
-measured over every part of the models, tests/test_mesh.py), so any disc of
-1 mm2 (radius 0.564 mm) on any face holds at least one sample."""
+"""Spacing (mm) of the points :func:`surface_samples` spreads over a surface. No
+point of a surface lies farther than about this from a sample (tests/test_mesh.py),
+and it is below 0.564 mm, the radius of a 1 mm2 disc: every such disc holds one."""
 
 
 def surface_samples(mesh: trimesh.Trimesh, spacing: float = SAMPLE_SPACING) -> tuple[np.ndarray, np.ndarray]:
     """Points spread over every triangle of ``mesh``, at most ``spacing`` apart.
 
-    Deterministic, and even on long thin facets: each triangle is covered
-    by rows parallel to its longest edge, at most ``spacing`` apart, each
-    row holding points at most ``spacing`` apart from end to end; every
-    vertex of the mesh is a sample (once, not once per triangle around it),
-    and so is every triangle's longest edge (through the inside of a wall).
-    So no point of the surface is farther than about ``spacing`` from a
-    sample: at the default, a feature of 1 mm2 (a hole, a
-    slot, a pocket) cannot fall between them, and the faces of a feature
-    (the walls of the smallest hole) are always sampled.
+    Deterministic, and even on long thin facets: rows parallel to each
+    triangle's longest edge (that edge included), at most ``spacing`` apart,
+    each of points at most ``spacing`` apart, and every vertex of the mesh
+    once. No point of the surface is farther than about ``spacing`` from a
+    sample.
 
     Args:
         mesh: the surface.
@@ -238,7 +229,11 @@ def clean(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
 
 
 def read(path: Path | str) -> trimesh.Trimesh:
-    """One mesh from an STL or 3MF file, all objects concatenated, vertices merged."""
+    """One mesh from an STL or 3MF file, all objects concatenated, vertices merged.
+
+    Raises:
+        ValueError: the file holds no triangles.
+    """
     loaded = trimesh.load(str(path), force="mesh", process=True)
     if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
         raise ValueError(f"{path}: no triangles")

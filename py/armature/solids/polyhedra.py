@@ -26,15 +26,12 @@ if TYPE_CHECKING:  # build123d is imported where a solid is made
 def ellipsoid(r: tuple[float, float, float]) -> Shape:
     """``ellipsoid([rx, ry, rz])`` of the OpenSCAD lib, faceted as OpenSCAD facets it.
 
-    The one primitive here that is not exact, and why: OCCT has no ellipsoid;
-    a non-uniformly scaled sphere becomes a B-spline surface that OCCT meshes
-    up to 0.17 mm off at the kit's 0.02 mm deflection, and not always closed
-    where another solid cuts it. So this is the polyhedron OpenSCAD makes
-    (matched facets: docs/comparison.md): the sphere of radius
-    ``max(r)`` with ``n = fragments(max(r))`` sides and ``(n + 1) div 2``
-    rings (ring i at polar angle ``180 (i + 0.5) / rings``, point j at
-    azimuth ``360 j / n``), scaled to the semi-axes, with planar faces that
-    share their edges. A sphere (``rx == ry == rz``) stays exact.
+    OCCT has no ellipsoid, and meshes a scaled sphere's B-spline surface badly
+    (docs/comparison.md), so this is the polyhedron OpenSCAD makes: the sphere
+    of radius ``max(r)`` with ``n = fragments(max(r))`` sides and
+    ``(n + 1) div 2`` rings (ring i at polar angle ``180 (i + 0.5) / rings``,
+    point j at azimuth ``360 j / n``), scaled to the semi-axes. A sphere
+    (``rx == ry == rz``) stays exact.
 
     Args:
         r: the semi-axes (rx, ry, rz), mm, all positive (a tuple: it is cached).
@@ -78,13 +75,10 @@ def polyhedron(polygons: Sequence[Sequence[tuple[float, float, float]]]) -> Shap
     """A closed solid from planar polygons (OpenSCAD's ``polyhedron``) whose
     neighbours share their edges.
 
-    Built as OCCT's topology directly, not sewn: one vertex per distinct
-    point, one edge per pair of neighbouring points, used by both its faces
-    (reversed in one), each face on the plane of its polygon's (Newell)
-    normal, so that a polygon counter-clockwise seen from outside faces out.
-    BRepBuilderAPI_Sewing found the same shared edges by distance, ten times
-    slower (a 1742-facet ellipsoid of the humanoid: 6.1 s against 0.64 s,
-    2026-12-19; the same faces, edges, vertices and volume).
+    OCCT's topology is built directly: one vertex per distinct point, one edge
+    per pair of neighbouring points, used by both its faces (reversed in one),
+    each face on the plane of its polygon's (Newell) normal. Not sewn: OCCT's
+    sewing finds the same shared edges by distance, and slower (bench/shortcuts.py).
 
     Args:
         polygons: each face's corners, ``(k, 3) float`` with k >= 3, in order,
@@ -232,9 +226,8 @@ def geosphere_triangles(r: float, subdivisions: int) -> list[tuple[tuple[float, 
 def geosphere(r: float, subdivisions: int = 2) -> Shape:
     """``geosphere(r, subdivisions)`` of the OpenSCAD lib: an icosphere, centred.
 
-    The same polyhedron on both sides (:func:`geosphere_triangles`), plane
-    for plane: OpenSCAD's faceting rule does not touch it, and each of its
-    ``20 * 4 ** subdivisions`` faces is held to the files' precision.
+    The same polyhedron on both sides (:func:`geosphere_triangles`): OpenSCAD's
+    faceting rule does not touch it.
 
     Args:
         r: radius of the sphere through every corner, mm (> 0).

@@ -1,19 +1,11 @@
 """Symbols: the primitives the models are built from, on the build123d side.
 
 Each function is the build123d twin of an OpenSCAD primitive or of a module
-of ``scad/lib/armature.scad``, with OpenSCAD's conventions, so that a part
-reads the same in both languages (``cylinder`` spans z = 0..h unless
-``center``; ``cube`` sits in the first octant unless ``center``). The solids
-are exact: build123d keeps true cylinders and spheres where OpenSCAD facets
-them (see :mod:`armature.meshes.faceting`); the ellipsoid is the one exception, and
-the geosphere a polyhedron on both sides by definition: both are made of
-planar faces in :mod:`armature.solids.polyhedra` (and named here too). The teapot
-is built from the others.
-
-The symbol set of the lecture: :func:`cylinder` (a cone with ``r1``,
-``r2``), :func:`sphere`, :func:`geosphere`, :func:`teapot`, :func:`cube`,
-:func:`tube`, :func:`torus`; the lib's helpers :func:`hub`, :func:`slab`,
-:func:`ellipsoid`, :func:`polyhedron`, the arrays, :func:`union` and :func:`intersection`.
+of ``scad/lib/armature.scad``, with OpenSCAD's conventions (``cylinder`` spans
+z = 0..h and ``cube`` sits in the first octant unless ``center``). The solids
+are exact where OpenSCAD facets them (:mod:`armature.meshes.faceting`), but for
+the ellipsoid and the geosphere, made of planar faces in
+:mod:`armature.solids.polyhedra` and named here too. Millimetres throughout.
 """
 
 from __future__ import annotations
@@ -25,7 +17,7 @@ from typing import TYPE_CHECKING
 from armature.hierarchy.frames import rotate, translate
 from armature.solids.polyhedra import ellipsoid, geosphere, polyhedron
 
-__all__ = [  # the polyhedra are symbols of the set too, made in armature.solids.polyhedra
+__all__ = [
     "cube",
     "cylinder",
     "ellipsoid",
@@ -48,8 +40,7 @@ if TYPE_CHECKING:  # build123d is imported where a solid is made: a tree's frame
 
 
 def _align(center: bool, z_min: bool = True):
-    """build123d's alignment: centred, or centred in X and Y on z = 0 (``z_min``),
-    or in the first octant (neither)."""
+    """build123d's alignment: centred, centred in X and Y on z = 0 (``z_min``), or the first octant."""
     from build123d import Align
 
     if center:
@@ -121,10 +112,7 @@ def slab(size: Sequence[float]) -> Shape:
 
 
 def tube(h: float, r: float, ir: float, center: bool = False) -> Shape:
-    """``tube(h, r, ir, center)`` of the OpenSCAD lib: a cylinder with a bore.
-
-    The cylinder of radius ``r`` along Z, from z = 0 to ``h`` (or centred),
-    with a coaxial hole of radius ``ir`` right through it.
+    """``tube(h, r, ir, center)`` of the OpenSCAD lib: :func:`cylinder` with a coaxial bore right through.
 
     Args:
         h: height, mm (> 0).
@@ -143,12 +131,8 @@ def tube(h: float, r: float, ir: float, center: bool = False) -> Shape:
 
 
 def torus(r_maj: float, r_min: float) -> Shape:
-    """``torus(r_maj, r_min)`` of the OpenSCAD lib: a ring about Z, centred on the origin.
-
-    OpenSCAD sweeps the circle of radius ``r_min`` at ``x = r_maj`` round
-    the axis (``rotate_extrude``), faceting the circle by ``r_min`` and the
-    sweep by ``r_maj + r_min`` (:func:`armature.meshes.faceting.torus_bound`);
-    build123d keeps the exact torus.
+    """``torus(r_maj, r_min)`` of the OpenSCAD lib: a ring about Z, centred on the origin, exact
+    (OpenSCAD's facets: :func:`armature.meshes.faceting.torus_bound`).
 
     Args:
         r_maj: distance of the tube's centre from the axis, mm.
@@ -170,10 +154,9 @@ def teapot(size: float) -> Shape:
 
     Standing on z = 0, its spout toward +X and its handle toward -X; ``size``
     is the body's radius ``s``: a foot cylinder, the body
-    ``ellipsoid((s, s, 0.75 s))``, a cone for the spout, a torus segment
-    for the handle (the torus cut by a box, its cut ends inside the body),
-    a disc and a cone for the lid and a sphere for the knob. The lib's doc
-    block gives every dimension; these are the same.
+    ``ellipsoid((s, s, 0.75 s))``, a cone for the spout, a torus segment for
+    the handle, a disc and a cone for the lid and a sphere for the knob, with
+    the lib's dimensions.
 
     Raises:
         ValueError: a size that is not positive.
@@ -197,11 +180,8 @@ def teapot(size: float) -> Shape:
 
 
 def linear_array(symbol: Shape, count: int, spacing: float, axis: Sequence[float] = (1, 0, 0)) -> list[Shape]:
-    """The lecture's linear array: ``count`` instances of ``symbol``, the i-th
-    moved by ``i * spacing`` along ``axis``.
-
-    The instances share ``symbol``'s geometry (build123d ``moved`` keeps the
-    same underlying shape). Twin of ``linear_array()`` in the OpenSCAD lib.
+    """The lecture's linear array (the lib's ``linear_array()``): ``count`` instances of ``symbol``
+    sharing its geometry, the i-th moved by ``i * spacing`` mm along ``axis``.
 
     Raises:
         ValueError: ``count`` below 1.
@@ -213,9 +193,8 @@ def linear_array(symbol: Shape, count: int, spacing: float, axis: Sequence[float
 
 
 def radial_array(symbol: Shape, count: int, radius: float) -> list[Shape]:
-    """The lecture's radial array: ``count`` instances of ``symbol`` about the
-    local Z axis, each moved out by ``radius`` along +X, then turned by
-    ``360 i / count`` degrees. Twin of ``radial_array()`` in the OpenSCAD lib.
+    """The lecture's radial array (the lib's ``radial_array()``): ``count`` instances of ``symbol``,
+    the i-th moved ``radius`` mm along +X, then turned ``360 i / count`` degrees about Z.
 
     Raises:
         ValueError: ``count`` below 1.
@@ -226,7 +205,11 @@ def radial_array(symbol: Shape, count: int, radius: float) -> list[Shape]:
 
 
 def union(*shapes: Shape | Sequence[Shape]) -> Shape:
-    """Fuse shapes (or lists of shapes) into one solid, like OpenSCAD's union()."""
+    """Fuse shapes (or lists of shapes) into one solid, like OpenSCAD's union().
+
+    Raises:
+        ValueError: no shape.
+    """
     flat: list[Shape] = []
     for s in shapes:
         flat.extend(s if isinstance(s, Sequence) else [s])
