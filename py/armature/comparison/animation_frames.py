@@ -1,17 +1,11 @@
 """An animation's frames from both implementations, compared like poses.
 
-Frame i is the pose at ``i / fps`` seconds (and the last at the end), by
-:meth:`armature.hierarchy.animation.Animation.pose_at`: the same motion the glTF and
-the ``scad/animations/`` files carry. Each frame is a pose named
-``<animation>_f<iiii>``, exported like any pose (:func:`armature.exports.export.export`:
-OpenSCAD's and build123d's STL and 3MF) and compared like any pose: every
-frame's world matrices (OpenSCAD's evaluated tree against the kit's tree),
-and the meshes of the first, the middle and the last frame
-(:func:`armature.comparison.compare.compare_pose`).
-
-For fault injection, the OpenSCAD side may play another animation than the
-build123d side (``openscad_animation``): one keyframe's time shifted on one
-side only must fail the comparison.
+Frame i is the pose ``<animation>_f<iiii>`` at ``i / fps`` seconds (the last at
+the end), by :meth:`armature.hierarchy.animation.Animation.pose_at`. Every
+frame's world matrices are compared, and the meshes of the first, the middle
+and the last frame (:func:`armature.comparison.compare.compare_pose`). The
+OpenSCAD side may play another animation (``openscad_animation``), to show a
+fault fails.
 """
 
 from __future__ import annotations

@@ -3,9 +3,8 @@
 A :class:`Figure` is one measured quantity held to its bound (a surface
 distance, a symmetric difference, a placement); a :class:`PartReport` holds
 one part's figures (or the whole model's), a :class:`Report` one model in one
-pose. The figures are made by :mod:`armature.comparison.surfaces` (a shape against a
-shape) and :mod:`armature.comparison.compare` (a posed model, part by part); the
-Markdown and JSON reports by :mod:`armature.comparison.report`.
+pose. :mod:`armature.comparison.surfaces` and :mod:`armature.comparison.compare`
+make them; :mod:`armature.comparison.report` writes them.
 """
 
 from __future__ import annotations
@@ -161,14 +160,6 @@ class PartReport:
         return [f.name for f in self.figures if not f.ok]
 
 
-# The lines under a failing part's row in Report.table: one per failing
-# figure with its value and its tolerance (failure_lines): a placement's
-# distance and where the vertex lies on each side; a surface figure's distance,
-# the kind of face whose tolerance held its worst sample, and every face kind
-# whose samples are out of tolerance (failing_kinds) with its largest distance
-# and the tolerances it was held to. A cone's radius off shows as the cone (and
-# the cap planes it spills over), a joint off as the millimetres it moves a vertex.
-
 INDENT = "    "
 
 
@@ -204,7 +195,9 @@ def _span(lo: float, hi: float) -> str:
 
 
 def figure_line(f: Figure, part: PartReport | None = None) -> str:
-    """One failing figure: its name, value and tolerance, and what it was held to."""
+    """One failing figure's line: its name, value and tolerance, then for a placement where
+    the vertex lies on each side, for a surface figure the face kind that held its worst
+    sample and every face kind out of tolerance (:func:`failing_kinds`)."""
     head = f"{INDENT}{f.name:<30}{_mm(f.value):>11} > {_mm(f.tolerance):<9}"
     if f.name == PLACEMENT_FIGURE:
         if math.isnan(f.value):

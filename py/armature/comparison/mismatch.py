@@ -1,30 +1,11 @@
 """Pictures of a mismatch: a part from both implementations overlaid, at its worst point.
 
-A part out of tolerance gets ``<model>-<pose>-<part>.png`` (:func:`picture`):
-the part from both implementations overlaid, OpenSCAD's in :data:`COLOURS` ``["openscad"]`` (orange), build123d's in ``["build123d"]``
-(blue, translucent), the rest of the model faint grey. Left, the whole
-part; right, a zoom on its worst point. A black dot marks the worst vertex
-and a black rod runs from it to the nearest point of the other mesh; the
-caption on the picture names the part and writes the distance, its
-tolerance, the offset vector (build123d's surface relative to OpenSCAD's
-there) and, for a part that is turned, the angle and axis of the turn.
-
-The pictures are rendered by OpenSCAD's own preview (OpenCSG, under
-``xvfb-run`` where there is no display) of a generated ``.scad`` file that
-``import()``\\ s the two meshes as STL with ``color()``; Pillow only lays out
-the two views and writes the caption. The camera looks perpendicular to the
-offset at the worst point, so that offset lies in the image plane; of those
-directions, along the axis about which one part is turned against the other
-(iterative closest points find the rigid motion between the two meshes: a
-joint 1 degree off is a turn of 1 degree about the joint's axis), so the
-whole turn shows; for a part moved, not turned, along the cross product of
-the offset and the part's longest axis (its extent and the offset both
-show). The eye is on the side where the worst point stands out of the part.
-
-A comparison must be made with ``keep_meshes=True``
-(:func:`armature.comparison.compare.compare_pose`) for its pictures.
-
-:mod:`armature.comparison.report` writes them beside its Markdown and JSON.
+:func:`picture` draws a part out of tolerance (``<model>-<pose>-<part>.png``,
+docs/comparison.md shows one): both meshes in :data:`COLOURS`, the whole part
+and a zoom on its worst point, a caption. OpenSCAD's preview renders a generated
+``.scad`` file that imports both meshes, seen across the offset
+(:func:`view_direction`); Pillow lays out the views. The report must hold its
+meshes (:func:`armature.comparison.compare.compare_pose`, ``keep_meshes=True``).
 """
 
 from __future__ import annotations
@@ -123,8 +104,8 @@ def rotation_axis(
     """How build123d's part is turned against OpenSCAD's: the axis and angle of the rigid motion.
 
     Iterative closest points: OpenSCAD's vertices (at most ``limit``, evenly
-    taken) are moved by the rigid motion that best carries them onto their
-    nearest points of build123d's mesh (Kabsch), ``iterations`` times.
+    taken) moved ``iterations`` times by the rigid motion (Kabsch) that best
+    carries them onto their nearest points of build123d's mesh.
 
     Args:
         meshes: (OpenSCAD's mesh, build123d's mesh).
@@ -216,14 +197,11 @@ def view_direction(
 ) -> np.ndarray:
     """The camera's direction (from the scene towards the eye) that shows ``vector``.
 
-    Perpendicular to ``vector``, so that it lies in the image plane. Of those
-    directions: along ``turn``, the axis about which one part is turned
-    against the other (:func:`rotation_axis`), made perpendicular to
-    ``vector``, so that the whole turn lies in the image; for a part that is
-    not turned (``turn`` None, or nearly along ``vector``), along ``vector``
-    x the points' longest principal axis (the part's extent shows too; the
-    second axis where the longest is parallel to ``vector``). Seen from the
-    side of ``outward``, the tie broken towards :data:`ISO`.
+    Perpendicular to ``vector``, so that it lies in the image: along ``turn``
+    (made perpendicular to ``vector``), so the whole turn shows; for a part
+    not turned (``turn`` None, or nearly along ``vector``), along ``vector`` x
+    the points' longest principal axis not parallel to it. Seen from the side
+    of ``outward``, the tie broken towards :data:`ISO`.
 
     Args:
         points: (n, 3) float, the part's vertices.
@@ -276,10 +254,8 @@ def _scene(
     """Write the STLs and the ``.scad`` file that draws them; returns the .scad.
 
     Its parameters: ``marker``, the radius (mm) of the worst-point dot;
-    ``nudge``, how far (mm) build123d's mesh is drawn towards the eye, so
-    that where the two surfaces coincide it is drawn in front (blue) and not
-    in stripes of both, and orange shows where OpenSCAD's part stands out;
-    ``show_rest``, draw the rest of the model.
+    ``nudge``, how far (mm) build123d's mesh is drawn towards the eye (so
+    coinciding surfaces are not striped); ``show_rest``, draw the rest of the model.
     """
     meshes[0].export(folder / "openscad.stl")
     meshes[1].export(folder / "build123d.stl")

@@ -1,29 +1,13 @@
 """A tolerance per face: how far OpenSCAD's mesh may lie from build123d's, where.
 
-OpenSCAD facets every curved surface with its corners ON the exact surface;
-build123d keeps the exact surface and OCCT meshes it within a deflection. So
-the two meshes of one shape may lie apart by what faceting and tessellation
-account for, and no more, and that differs from face to face. For each face
-of a build123d shape (:func:`surface_tolerance`, once the shape is meshed):
-
-- a **plane** is held to :data:`FILE_PRECISION` (float32 files, OpenSCAD's
-  rounding): both implementations put a flat face in the same place;
-- a **curved face** to its own faceting bound (:mod:`armature.meshes.faceting`:
-  the sagitta of a cylinder's or cone's largest radius with OpenSCAD's own
-  fragment count, twice a sphere's, a torus's tube and sweep sagittas
-  (:func:`armature.meshes.faceting.torus_bound`); other surfaces by their size) plus the
-  deflection OCCT reports for its triangulation, plus the precision;
-- **near a curved edge**: an edge with a curved face on at least one side
-  (a cylinder's rim on its cap, the line where a plane cuts a cylinder, the
-  curve where two parts cut each other). There OpenSCAD's faceted faces
-  meet a little off the exact edge: by the faceting bounds of the two faces,
-  divided by the sine of the angle between them (capped at
-  :data:`SHALLOW_ANGLE_CAP`), so within :data:`ZONE_FACTOR` times that
-  distance of the edge a point is held to it. A plane bounded by a curved
-  edge is held to the edge's bound near it and to the precision elsewhere.
-
-Every bound is written down (:class:`FaceTolerance`, :class:`EdgeZone`) so a
-report can say which kind of face, and which bound, a distance was held to.
+For each face of a meshed build123d shape (:func:`surface_tolerance`; the table
+is in docs/comparison.md): a plane is held to :data:`FILE_PRECISION`; a curved
+face to its faceting bound (:mod:`armature.meshes.faceting`) plus OCCT's
+deflection for it, plus the precision; near a curved edge, where OpenSCAD's
+facets meet a little off the exact edge, to its two faces' bounds over the sine
+of the angle between them (at most :data:`SHALLOW_ANGLE_CAP` times), out to
+:data:`ZONE_FACTOR` times that from the edge. Every bound is kept
+(:class:`FaceTolerance`, :class:`EdgeZone`), so a report says which held a distance.
 """
 
 from __future__ import annotations
@@ -254,9 +238,8 @@ def surface_tolerance(shape, faced) -> SurfaceTolerance:
     Args:
         shape: a solid (or compound); faces are indexed in
             :func:`armature.meshes.mesh.faces_of` order.
-        faced: its :func:`armature.meshes.mesh.tessellate_faces` (the faces' areas
-            are read from it: far faster than OCCT's exact areas for the
-            ellipsoids' thousand facets, and as good for a volume bound).
+        faced: its :func:`armature.meshes.mesh.tessellate_faces`, whose triangles
+            give the faces' areas (faster than OCCT's, as good for a volume bound).
 
     Raises:
         ValueError: the shape is not meshed.
@@ -290,7 +273,7 @@ def surface_tolerance(shape, faced) -> SurfaceTolerance:
         ancestors = edge_faces.FindFromIndex(e)
         if ancestors.Size() != 2:
             continue  # a free or non-manifold edge: no two faces meet on it
-        # First()/Last(): iterating an OCCT list from Python costs ~0.5 ms an edge.
+        # First()/Last(): iterating an OCCT list from Python is slow.
         around = sorted({face_map.FindIndex(ancestors.First()) - 1, face_map.FindIndex(ancestors.Last()) - 1})
         if len(around) < 2 or around[0] < 0:
             continue  # a seam: the face meets itself

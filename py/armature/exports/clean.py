@@ -1,33 +1,23 @@
 """Cleaning an exports folder: remove what the kit wrote there, and nothing else.
 
-An exports folder may be any folder (``--out DIR``, ``make export OUT=DIR``):
-``~/prints`` beside the user's notes, or ``..``. So :func:`clean` never
-removes by a wildcard or by walking the tree; it removes an entry of the
-folder itself (never below it) only when its name is one the kit makes:
+An exports folder may be any folder (``--out DIR``, ``make export OUT=DIR``),
+so :func:`clean` removes no wildcard and walks no tree: only entries of the
+folder itself whose name is one the kit makes:
 
-- an export, ``<model>-<pose>-<implementation>.<ext>``: ``model`` one of the
-  kit's models (``scad/<model>.scad``), ``pose`` a pose name (letters,
-  digits, ``_``: :data:`armature.hierarchy.poses.SET_NAME`), ``implementation`` one of
-  :data:`IMPLEMENTATIONS`, ``ext`` one of :data:`EXTENSIONS`; a regular file
-  (a link or a folder of that name is not the kit's);
-- a glTF, ``<model>-<name>.glb``: a pose's (``export --format glb``,
-  ``armature gltf``) or an animation's (``armature animate``);
-- a FreeCAD document of ``armature freecad``, ``<model>.FCStd`` or a
-  scene's ``<model>-count<N>.FCStd`` (:mod:`armature.freecad.fcstd`);
+- an export, ``<model>-<pose>-<implementation>.<ext>`` (``model`` one of the
+  kit's, ``pose`` as :data:`armature.hierarchy.poses.SET_NAME`, ``implementation``
+  one of :data:`IMPLEMENTATIONS`, ``ext`` one of :data:`EXTENSIONS`), a regular
+  file (not a link);
+- a glTF of a pose or an animation, ``<model>-<name>.glb``;
+- a FreeCAD document, ``<model>.FCStd`` or a scene's ``<model>-count<N>.FCStd``;
 - a temporary of :func:`armature.atomic.target` left by a killed run,
-  ``.<export stem>.<random>.tmp.<ext>``;
-- a work folder of :func:`armature.atomic.batch`, ``.armature-<pid>-<random>``,
-  whose process is gone (a running export's is kept).
+  ``.<stem>.<random>.tmp.<ext>``;
+- a work folder of :func:`armature.atomic.batch` whose process is gone.
 
-Everything else stays: ``notes.txt``, ``sub/`` and all below it,
-``spaceship-wave-openscad.stl`` (no such model), ``robot_arm-wave-openscad.stl.bak``,
-the ``.gitignore`` and ``README.md`` of ``exports/``.
-
-The names are listed here, not imported from :mod:`armature.exports.export` (which
-loads numpy), so that ``make clean`` runs on the system's Python without the
-virtualenv; ``tests/test_clean.py`` holds the two lists together. The glTF
-(``<model>-<pose>.glb`` of ``export --format glb`` and ``armature gltf``,
-``<model>-<animation>.glb`` of ``armature animate``) has a pattern of its own.
+Everything else stays (``notes.txt``, ``sub/``, ``spaceship-wave-openscad.stl``,
+``robot_arm-wave-openscad.stl.bak``). The names are listed here, not imported
+from :mod:`armature.exports.export` (which loads numpy), so that ``make clean``
+runs on the system's Python; tests/test_clean.py holds them to export's.
 """
 
 from __future__ import annotations
@@ -44,8 +34,7 @@ IMPLEMENTATIONS: tuple[str, ...] = ("openscad", "build123d")
 """The implementations an export name may end in (``export.IMPLEMENTATIONS``)."""
 
 EXTENSIONS: tuple[str, ...] = ("stl", "3mf", "step", "glb")
-"""The extensions of the kit's exports: every one of ``export.FORMATS``, and
-the STEP and binary glTF the kit's planned exporters write."""
+"""The extensions of the kit's exports (``export.FORMATS``)."""
 
 _NAME = r"[A-Za-z0-9_]+"  # armature.hierarchy.poses.SET_NAME, without the anchors
 _RANDOM = r"[A-Za-z0-9_]+"  # tempfile's random part (8 characters of [a-z0-9_])
@@ -97,7 +86,7 @@ def find(folder: Path | str) -> list[Found]:
     """The entries of ``folder`` (not below it) that :func:`clean` removes, sorted by name.
 
     Raises:
-        NotADirectoryError: ``folder`` exists and is not a folder.
+        Refused: ``folder`` exists and is not a folder.
     """
     folder = Path(folder)
     if not folder.exists():
@@ -124,7 +113,7 @@ def clean(folder: Path | str, dry_run: bool = False) -> list[Found]:
         What was removed (or would be), as :func:`find` lists it.
 
     Raises:
-        NotADirectoryError: ``folder`` is a file.
+        Refused: ``folder`` exists and is not a folder.
         OSError: an entry cannot be removed (the ones before it are gone).
     """
     found = find(folder)

@@ -7,25 +7,15 @@
     M_rear_wheel  = M_chassis * T(pos) * R_y(spin)
     spin          = distance / WHEEL_RADIUS radians
 
-Each node's placement is a chain of fixed Locations and named joints
-(:class:`armature.hierarchy.frames.Joint`), from which the URDF takes its joints:
-``heading`` (a turn about Z) and ``distance`` (a slide along the turned X)
-place the chassis; ``steer`` turns the front left wheel and
-``front_right_wheel_steer`` (driven by ``steer`` too) the front right one;
-``<wheel>_spin`` turns each wheel about its axle, ``SPIN_PER_MM`` degrees per
-millimetre of ``distance``.
+The joints (:class:`armature.hierarchy.frames.Joint`): ``heading`` (a turn
+about Z) and ``distance`` (a slide along the turned X) place the chassis;
+``steer`` turns the front left wheel and ``front_right_wheel_steer`` (driven by
+``steer`` too) the front right one; ``<wheel>_spin`` turns each wheel about its
+axle, :data:`SPIN_PER_MM` degrees per millimetre of ``distance``.
 
-A chassis and ONE wheel symbol placed four times: :func:`car` builds the
-wheel's shape once and hands the same object to all four wheel nodes (an
-instance, not a copy), the lecture's DAG. Each node function mirrors the
-OpenSCAD module of the same name: it takes the joint values and the nodes
-that hang from it (OpenSCAD's ``children()``) and returns the node. Joints,
-ranges and defaults come from the .scad file's Customizer parameters
-(``armature joints car``); the dimensions below must equal the .scad file's,
-which the comparison holds. ``prefix`` is put before every node name, so that
-a scene of several cars (:mod:`armature.models.traffic`) has unique names.
-The colours are the .scad file's table, ``car_colours()``
-(:func:`armature.hierarchy.colors.of`).
+One wheel symbol is placed four times (the lecture's DAG). Each node function
+mirrors the OpenSCAD module of its name: the joint values and the child nodes
+(``children()``) in, the node out. The dimensions equal the .scad file's.
 """
 
 from __future__ import annotations
@@ -72,29 +62,19 @@ TAIL_LIGHT_SIZE = (3, 14, 7)
 TAIL_LIGHT_Y = 24
 TAIL_LIGHT_Z = 27
 DENSITY = 1240
-"""kg/m^3 (PLA): the density of every part, as ``DENSITY`` in the .scad file; the URDF's and the MJCF's
-masses and inertias are volume x DENSITY (:mod:`armature.robots.robot`)."""
+"""kg/m^3 (PLA) of every part, as ``DENSITY`` in the .scad file (the URDF's and the MJCF's masses)."""
 
 FRONT_AXLE_X = WHEELBASE / 2
 REAR_AXLE_X = -WHEELBASE / 2
 
 EFFORT = {"distance": 100.0, "heading": 100.0}
-"""N and N m: the drive and the turn about the origin move the whole car (0.7 kg, up to 1 m out), no hobby
-servo's work: at the MJCF's servo gains, stopping the heading of ``drive_away`` takes 50 N m
-(:mod:`armature.robots.robot`; every other joint has the robot view's default)."""
+"""N and N m of the drive and the turn about the origin, which move the whole car: more than the robot
+view's hobby-servo default (docs/simulation.md)."""
 
 
 def build(pose: Mapping[str, float]) -> Node:
-    """The posed car: ``chassis(distance, heading) { four wheels }``.
-
-    Args:
-        pose: joint -> value, with ``distance`` (mm), ``steer`` and
-            ``heading`` (degrees) (:func:`armature.hierarchy.poses.resolve` gives a
-            checked one).
-
-    Returns:
-        The root node, ``chassis``.
-    """
+    """The posed car, root node ``chassis``: ``distance`` (mm), ``steer`` and ``heading`` (degrees)
+    of ``pose`` (:func:`armature.hierarchy.poses.resolve` gives a checked one)."""
     return car(pose["distance"], pose["steer"], pose["heading"])
 
 
@@ -112,15 +92,8 @@ def _spin(wheel: str, spin: float) -> frames.Joint:
 
 
 def wheel_spin(distance: float) -> float:
-    """The turn of a wheel that has rolled ``distance`` mm without slipping.
-
-    Args:
-        distance: distance driven, mm.
-
-    Returns:
-        ``distance / WHEEL_RADIUS`` radians, in degrees; positive about +Y,
-        so driving forward (+X) moves the top of the wheel forward.
-    """
+    """Degrees a wheel turns about +Y when it has rolled ``distance`` mm without slipping
+    (``distance / WHEEL_RADIUS`` radians: forward, +X, moves its top forward)."""
     return SPIN_PER_MM * distance
 
 
@@ -131,9 +104,7 @@ def car(distance: float = 0, steer: float = 0, heading: float = 0, prefix: str =
         distance: distance driven along the heading, mm.
         steer: front wheel steering, degrees; positive turns left (+Y).
         heading: turn of the whole car about Z at the origin, degrees.
-        prefix: put before every node name (``"car0_"``). Every car's chassis
-            and wheels instance the same symbols (:func:`_chassis_shape`,
-            :func:`_wheel_shape`: built once a process, when first asked for).
+        prefix: put before every node name (``"car0_"``).
 
     Returns:
         The root node, ``<prefix>chassis``.
@@ -152,17 +123,8 @@ def car(distance: float = 0, steer: float = 0, heading: float = 0, prefix: str =
 
 
 def chassis(distance: float, heading: float, *children: Node, prefix: str = "") -> Node:
-    """Node ``chassis``: turned by ``heading`` about Z, then moved ``distance`` along its +X.
-
-    Args:
-        distance: distance driven along the heading, mm.
-        heading: turn about Z at the origin, degrees.
-        *children: the nodes that hang from the chassis (the wheels).
-        prefix: node name prefix.
-
-    Returns:
-        The node, symbol ``chassis``.
-    """
+    """Node ``chassis``, symbol ``chassis``: turned by ``heading`` degrees about Z, then moved
+    ``distance`` mm along its +X; ``children`` hang from it (the wheels), every name after ``prefix``."""
     chain = (
         frames.turn(f"{prefix}heading", heading, Z, parameter="heading"),
         frames.slide(f"{prefix}distance", distance, X, parameter="distance"),
@@ -173,7 +135,7 @@ def chassis(distance: float, heading: float, *children: Node, prefix: str = "") 
 def front_left_wheel(
     steer: float, spin: float, wheel: Shape | Callable[[], Shape], *children: Node, prefix: str = ""
 ) -> Node:
-    """Node ``front_left_wheel``: front axle, left (+Y), steered about Z, then spun about Y.
+    """Node ``front_left_wheel``, symbol ``wheel``: front axle, left (+Y), steered about Z, then spun about Y.
 
     Args:
         steer: steering angle, degrees; positive turns left.
@@ -181,9 +143,6 @@ def front_left_wheel(
         wheel: the wheel symbol's geometry (shared, not copied).
         *children: nodes that hang from the wheel.
         prefix: node name prefix.
-
-    Returns:
-        The node, symbol ``wheel``.
     """
     chain = (
         frames.translate((FRONT_AXLE_X, TRACK / 2, WHEEL_RADIUS)),
@@ -196,7 +155,7 @@ def front_left_wheel(
 def front_right_wheel(
     steer: float, spin: float, wheel: Shape | Callable[[], Shape], *children: Node, prefix: str = ""
 ) -> Node:
-    """Node ``front_right_wheel``: front axle, right (-Y), steered about Z, then spun about Y.
+    """Node ``front_right_wheel``, symbol ``wheel``: front axle, right (-Y), steered about Z, then spun about Y.
 
     Args:
         steer: steering angle, degrees; positive turns left.
@@ -204,9 +163,6 @@ def front_right_wheel(
         wheel: the wheel symbol's geometry (shared, not copied).
         *children: nodes that hang from the wheel.
         prefix: node name prefix.
-
-    Returns:
-        The node, symbol ``wheel``.
     """
     chain = (
         frames.translate((FRONT_AXLE_X, -TRACK / 2, WHEEL_RADIUS)),
@@ -217,44 +173,23 @@ def front_right_wheel(
 
 
 def rear_left_wheel(spin: float, wheel: Shape | Callable[[], Shape], *children: Node, prefix: str = "") -> Node:
-    """Node ``rear_left_wheel``: rear axle, left (+Y), spun about Y.
-
-    Args:
-        spin: wheel turn about its axle, degrees (:func:`wheel_spin`).
-        wheel: the wheel symbol's geometry (shared, not copied).
-        *children: nodes that hang from the wheel.
-        prefix: node name prefix.
-
-    Returns:
-        The node, symbol ``wheel``.
-    """
+    """Node ``rear_left_wheel``, symbol ``wheel``: rear axle, left (+Y), spun about Y (arguments as
+    :func:`front_left_wheel`'s)."""
     chain = (frames.translate((REAR_AXLE_X, TRACK / 2, WHEEL_RADIUS)), _spin(f"{prefix}rear_left_wheel", spin))
     return Node(f"{prefix}rear_left_wheel", chain, wheel, list(children), colors.of(NAME, "wheel"), "wheel")
 
 
 def rear_right_wheel(spin: float, wheel: Shape | Callable[[], Shape], *children: Node, prefix: str = "") -> Node:
-    """Node ``rear_right_wheel``: rear axle, right (-Y), spun about Y.
-
-    Args:
-        spin: wheel turn about its axle, degrees (:func:`wheel_spin`).
-        wheel: the wheel symbol's geometry (shared, not copied).
-        *children: nodes that hang from the wheel.
-        prefix: node name prefix.
-
-    Returns:
-        The node, symbol ``wheel``.
-    """
+    """Node ``rear_right_wheel``, symbol ``wheel``: rear axle, right (-Y), spun about Y (arguments as
+    :func:`front_left_wheel`'s)."""
     chain = (frames.translate((REAR_AXLE_X, -TRACK / 2, WHEEL_RADIUS)), _spin(f"{prefix}rear_right_wheel", spin))
     return Node(f"{prefix}rear_right_wheel", chain, wheel, list(children), colors.of(NAME, "wheel"), "wheel")
 
 
 @cache
 def _wheel_shape() -> Shape:
-    """The wheel symbol (``wheel_shape()`` of the .scad): centred, axle along Y.
-
-    A tyre, a rim, a hub and ``SPOKE_COUNT`` spokes (a radial array about Z,
-    turned onto Y), symmetric about the mid-plane y = 0.
-    """
+    """The wheel symbol (``wheel_shape()`` of the .scad), centred, axle along Y: a tyre, a rim,
+    a hub and ``SPOKE_COUNT`` spokes, symmetric about y = 0."""
     tyre = hub(WHEEL_RADIUS, TYRE_WIDTH).cut(hub(TYRE_INNER_RADIUS, TYRE_WIDTH + 2))
     rim = hub(RIM_RADIUS, RIM_WIDTH).cut(hub(RIM_INNER_RADIUS, RIM_WIDTH + 2))
     spokes = union(radial_array(cube(SPOKE_SIZE, center=True), SPOKE_COUNT, SPOKE_CENTRE))

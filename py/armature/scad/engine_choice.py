@@ -3,10 +3,9 @@
 The engines themselves are found by :mod:`armature.scad.engines`. Which one
 renders (:func:`choose`):
 
-- meshes (STL, 3MF, OFF): an engine with the Manifold backend
-  (``--backend=manifold``, 20-50x faster than CGAL on the kit's models) when
-  there is one, a native one before wasm; otherwise CGAL, and the process
-  says once on stderr that it does and how to get the fast one;
+- meshes (STL, 3MF, OFF): an engine with the Manifold backend (far faster than
+  CGAL: docs/engines.md), a native one before wasm; otherwise CGAL, and the
+  process says so once on stderr, with how to get the fast one;
 - the CSG tree (``-o x.csg``: no geometry is computed): the quickest to start,
   a native binary before Node;
 - PNG: a native binary (OpenGL).
@@ -37,11 +36,8 @@ class Choice:
     backend: str
 
     def argv(self) -> list[str]:
-        """The command up to the options: ``[node, launcher, "--hardwarnings", "--backend=manifold"]``.
-
-        ``--hardwarnings`` comes right after the program on every engine (a
-        process list shows ``openscad... --hardwarnings`` for both).
-        """
+        """The command up to the options: ``[node, launcher, "--hardwarnings", "--backend=manifold"]``,
+        ``--hardwarnings`` right after the program on every engine (tests find the runs by it)."""
         backend = ["--backend=manifold"] if self.backend == "manifold" else []
         return [*self.engine.command, "--hardwarnings", *backend]
 

@@ -1,19 +1,12 @@
 """A preview people can look at: an animation as an animated GIF, rendered by OpenSCAD.
 
-Each frame is the model rendered to PNG by OpenSCAD (under Xvfb where there
-is no display) in the kit's interpolated pose at the frame's time
-(:meth:`armature.hierarchy.animation.Animation.pose_at`, the same motion the
-``scad/animations/`` files play from ``$t``). OpenSCAD 2021.01 cannot render
-``--animate`` frames to PNG headless: after a few frames its off-screen
-context dies with an X error (seen here), so each frame is its own run.
-Pillow assembles the GIF (``/usr/bin/convert`` on this machine is not
-ImageMagick).
-
-The camera is fixed for the whole animation, aimed at the middle of every
-node's path and far enough back to hold all of it, so a car that drives off
-is seen to drive off (``--viewall`` would follow it). Each frame is OpenSCAD's
-coloured preview (``--preview``: the parts in their table's colours, as
-:mod:`armature.scad.pictures`' stills).
+Each frame is OpenSCAD's coloured preview (``--preview``, under Xvfb where there
+is no display) in the pose at the frame's time
+(:meth:`armature.hierarchy.animation.Animation.pose_at`), one OpenSCAD run a
+frame: headless ``--animate`` loses its off-screen context after a few frames.
+Pillow assembles the GIF. The camera is fixed for the whole animation and holds
+every node's path, so a car that drives off is seen to (``--viewall`` would
+follow it).
 """
 
 from __future__ import annotations
@@ -61,6 +54,9 @@ def render_frames(
 
     Returns:
         The PNGs, in order.
+
+    Raises:
+        OpenSCADError: a frame failed to render.
     """
     times = frame_times(anim, fps)
     view = camera(anim, times)
