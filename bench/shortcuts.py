@@ -215,7 +215,7 @@ def main() -> int:
     print(f"{'what':<48}{'kit s':>9}{'other s':>10}{'other / kit':>13}  the other way")
     for what, kit, other, how in rows:
         ratio = f"{other / kit:.1f}" if kit > 0 else "-"
-        print(f"{what:<48}{kit:>9.3f}{other:>10.3f}{ratio:>13}  {how}")
+        print(f"{what:<48}{kit:>9.3g}{other:>10.3g}{ratio:>13}  {how}")
     return 0
 
 
