@@ -367,13 +367,16 @@ $(ANIMATIONS_STAMP): $(wildcard poses/*.json scad/*.scad) $(SCAD_LIB) py/armatur
 animate: setup ## Write OUT/<model>-<animation>.glb, an animated glTF: MODEL=... ANIM=... [FPS=24] [POSES=file.json]
 	$(ARMATURE) animate "$$MODEL" "$$ANIM" --out="$$OUT" $(if $(FPS),--fps="$$FPS") $(if $(POSES),--poses="$$POSES")
 
-bench: setup-test ## Time exports and comparisons (each OpenSCAD engine, the crowd at 1 to 1000 figures, the hotel's 200 rooms, FreeCAD's documents beside the STEP, the reach solver beside Pinocchio's); prints tables
+bench: setup-test ## Time exports and comparisons (each OpenSCAD engine, the crowd at 1 to 1000 figures, the hotel's 200 rooms, FreeCAD's documents beside the STEP, the reach solver beside Pinocchio's, the kit's shortcuts, the browser page's slider, the comparison's soundness on random poses); prints tables
 	$(VENV)/bin/python bench/bench.py
 	$(VENV)/bin/python bench/engines.py
 	$(VENV)/bin/python bench/crowd.py
 	$(VENV)/bin/python bench/hotel.py
 	$(VENV)/bin/python bench/fcstd.py
 	$(VENV)/bin/python bench/reach.py
+	$(VENV)/bin/python bench/shortcuts.py
+	$(VENV)/bin/python bench/view.py
+	$(VENV)/bin/python bench/soundness.py
 
 view: _kit $(WEB_STAMP) ## Pose MODEL (default robot_arm) live in a browser: a page on 127.0.0.1 (sliders, presets saved into the pose file, the tree and its matrices); [POSE=...] [POSES=file.json]
 	$(ARMATURE) view "$${MODEL:-robot_arm}" $(if $(POSE),--pose="$$POSE") $(if $(POSES),--poses="$$POSES")

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
-from typing import Any
 
 from armature import archives
 from armature.freecad.plan import SHEET, column
