@@ -102,6 +102,45 @@ def test_the_key_follows_the_content_of_every_file_a_symbol_comes_from(tmp_path)
     assert symbols.openscad_key("traffic", "chassis", scad) != symbols.openscad_key("traffic", "wheel", scad)
 
 
+def test_a_source_edit_in_any_package_changes_the_keys_that_come_from_it(tmp_path, monkeypatch):
+    """The package's modules copied, one module of each package (and a top-level one) edited in turn: the kept
+    results' key follows every edit; a build123d mesh's key follows an edit in the twin's packages and the
+    top-level modules, and no other (an edit of the command line keeps every mesh)."""
+    copy = tmp_path / "armature"
+    shutil.copytree(symbols.PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.setattr(symbols, "PACKAGE", copy)
+    digest = symbols.kit_digest.__wrapped__  # the run's own is computed once (functools.cache)
+    mesh, kept = symbols.build123d_key("robot_arm", "base"), digest()
+    folders = [copy, *sorted(p for p in copy.iterdir() if (p / "__init__.py").is_file())]
+    assert {f.name for f in folders} >= {"armature", *symbols.TWIN_PACKAGES, "cli", "comparison", "scad"}
+    for folder in folders:
+        module = sorted(folder.glob("*.py"))[-1]
+        original = module.read_bytes()
+        module.write_bytes(original + b"\n# an edit\n")
+        edited_mesh, edited_kept = symbols.build123d_key("robot_arm", "base"), digest()
+        module.write_bytes(original)
+        assert edited_kept != kept, module
+        assert (edited_mesh != mesh) == (folder == copy or folder.name in symbols.TWIN_PACKAGES), module
+
+
+def test_the_twin_imports_only_the_packages_its_key_covers():
+    """Every module of the twin's packages imports only from them and the kit's top-level modules, so
+    :func:`armature.exports.symbols.twin_sources` covers every file a build123d mesh comes from."""
+    import grimp
+
+    graph = grimp.build_graph("armature")
+    top = {p.stem for p in symbols.PACKAGE.glob("*.py")} - {"__init__", "__main__"}
+    allowed = {*symbols.TWIN_PACKAGES, *top}
+    outside = sorted(
+        (module, imported)
+        for module in graph.modules
+        if module.split(".")[1:2] and module.split(".")[1] in symbols.TWIN_PACKAGES
+        for imported in graph.find_modules_directly_imported_by(module)
+        if imported.startswith("armature.") and imported.split(".")[1] not in allowed
+    )
+    assert not outside, outside
+
+
 def test_frame_only_nodes_have_no_symbol_mesh():
     instances = symbols.openscad_instances("traffic", poses.resolve("traffic", "single"))
     assert {i.symbol for i in instances} == {"chassis", "wheel"}

@@ -84,6 +84,24 @@ def scad_sources(scad: Path | str) -> list[Path]:
     return sorted(found)
 
 
+PACKAGE = Path(__file__).parents[1]
+"""The kit's package folder (``py/armature``), whose modules the cache keys cover."""
+
+TWIN_PACKAGES = ("models", "solids", "meshes", "hierarchy")
+"""The packages a symbol's build123d mesh comes from: the build123d twin, which imports only these and the
+kit's top-level modules (the import contract holds it, and tests/test_symbols.py checks the list)."""
+
+
+def twin_sources() -> list[Path]:
+    """The files a symbol's build123d mesh comes from: the kit's top-level modules and :data:`TWIN_PACKAGES`'."""
+    return sorted([*PACKAGE.glob("*.py"), *(f for name in TWIN_PACKAGES for f in (PACKAGE / name).rglob("*.py"))])
+
+
+def kit_sources() -> list[Path]:
+    """Every module of the kit (what a kept comparison's result comes from)."""
+    return sorted(PACKAGE.rglob("*.py"))
+
+
 def _digest(files: list[Path], *extra: str) -> str:
     h = hashlib.sha256()
     for f in files:
@@ -309,22 +327,15 @@ def instanced_openscad(model: str, pose: Mapping[str, float]) -> trimesh.Trimesh
     return trimesh.Trimesh(out.vertices, out.faces, process=True)
 
 
-_PYTHON_SOURCES = ("models", "solids", "meshes", "hierarchy")
-"""The packages a symbol's build123d mesh comes from: the build123d twin (its import contract keeps it to these
-and the kit's top-level modules, which the key covers too)."""
-
-
 def build123d_key(model: str, symbol: str, deflection: tuple[float, float] | None = None) -> str:
     """The cache key of the build123d mesh of ``symbol``: the content of the
-    twin's packages (:data:`_PYTHON_SOURCES`) and the kit's top-level modules, build123d's version,
+    kit's top-level modules and the twin's packages (:func:`twin_sources`), build123d's version,
     the tessellation's (linear, angular) deflection (default the
     comparison's; no build123d import)."""
     from importlib.metadata import version
 
-    package = Path(__file__).parents[1]
-    files = sorted([*package.glob("*.py"), *(f for name in _PYTHON_SOURCES for f in (package / name).rglob("*.py"))])
     linear, angular = deflection or (faceting.TESSELLATION_TOLERANCE, faceting.ANGULAR_TOLERANCE)
-    return _digest(files, "build123d", model, symbol, version("build123d"), f"{linear}/{angular}")
+    return _digest(twin_sources(), "build123d", model, symbol, version("build123d"), f"{linear}/{angular}")
 
 
 def build123d_symbol(
@@ -383,8 +394,8 @@ _KEPT_VERSIONS = ("build123d", "cadquery-ocp", "trimesh", "libigl", "manifold3d"
 
 
 @functools.cache
-def _kit_digest() -> str:
-    """The digest of every module of this package and of :data:`_KEPT_VERSIONS`' versions."""
+def kit_digest() -> str:
+    """The digest of every module of the kit (:func:`kit_sources`) and of :data:`_KEPT_VERSIONS`' versions."""
     from importlib.metadata import PackageNotFoundError, version
 
     def installed(name: str) -> str:
@@ -393,7 +404,7 @@ def _kit_digest() -> str:
         except PackageNotFoundError:
             return f"{name}=-"
 
-    return _digest(sorted(Path(__file__).parents[1].rglob("*.py")), *map(installed, _KEPT_VERSIONS))
+    return _digest(kit_sources(), *map(installed, _KEPT_VERSIONS))
 
 
 def shape_digest(shape) -> str:
@@ -424,4 +435,4 @@ def kept(what: tuple[str, ...], make: Callable[[], T], label: str | None = None)
         make: makes it.
         label: what it is, for the line about a damaged entry (default ``what[0]``).
     """
-    return cache.entry("kept", _digest([], _kit_digest(), *what), label or what[0], make, cache.PICKLE)
+    return cache.entry("kept", _digest([], kit_digest(), *what), label or what[0], make, cache.PICKLE)
