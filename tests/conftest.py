@@ -152,9 +152,8 @@ writes outside pytest's temporary folder, and only when a comparison fails."""
 def kit_cache(tmp_path_factory):
     """The kit's cache (engine probes, symbol meshes) for the whole run, for
     this process and the ones it starts: the run's one folder, which every
-    xdist worker shares (each writes a symbol's mesh to a temporary and
-    renames it, so two at once are safe; 2026-12-16 the five models' symbols
-    cost a cold comparison 1.3-6 s a model, once, not once a worker), else
+    xdist worker shares (an entry is made under its lock, so two at once make
+    it once: a symbol's meshes are made once a run, not once a worker), else
     one below pytest's temporary folder."""
     shared = os.environ.get("ARMATURE_TEST_CACHE")
     folder = Path(shared) if shared else tmp_path_factory.mktemp("kit-cache")

@@ -33,10 +33,7 @@ MODELS = sorted({m for m, _ in model_poses()}) if LARGE else ["car", "crowd", "h
 """The models whose documents the suite writes, opens, poses and compares in
 every shipped pose: the robot arm, the car, the humanoid, the traffic and
 the crowd (its documents of 1 and 10 figures); with ``ARMATURE_LARGE=1``
-every model's (the tray's, the solar system's, the hotel's too). The
-humanoid's and the crowd's cost the file 12 s more on one core (25 s -> 37 s,
-2026-12-19: their polyhedral torso and head take 0.6 s each to build since
-shapes.polyhedron stopped sewing; 10 to 25 s before)."""
+every model's (the tray's, the solar system's, the hotel's too)."""
 
 
 @pytest.fixture(scope="session")

@@ -29,7 +29,7 @@ SHARED_POSE = ("traffic", "jam")
 BEYOND_FREECAD = {("crowd", "stadium")}
 """Poses whose STEP FreeCAD 0.20 does not read in any time a suite has: the
 1000-figure stadium (11,000 parts; 42 MB, 6 minutes and 9.4 GB to write) was
-still being imported after 20 minutes (2026-12-16, docs/freecad.md). Left out even
+still being imported after 20 minutes (docs/freecad.md). Left out even
 with ``ARMATURE_LARGE=1``, where the test could only time out."""
 STEP_POSES = [
     (model, pose)
@@ -37,8 +37,7 @@ STEP_POSES = [
     if (model, pose) not in BEYOND_FREECAD and (WIDE or pose == poses.available(model)[0])
 ]
 """Each model's first shipped pose; with ``ARMATURE_WIDE=1`` every other
-shipped pose too (the fixture took 69 s so, of a suite over five minutes;
-2026-12-17)."""
+shipped pose too (docs/make.md: why it is opt-in)."""
 
 
 def _tree(model, pose_name):

@@ -20,7 +20,7 @@ from conftest import ROOT, suite_pose
 # The run's one kit cache (conftest.kit_cache), not one of this module's own:
 # every symbol's key is the content of the files it comes from, so a mesh
 # another test cached is the one this module would render (and rendering every
-# model's symbols again cost the run 20 s, 2026-12-19).
+# model's symbols again would cost the run seconds a model).
 
 
 TURNED = {"robot_arm": "fold", "car": "turn_left", "humanoid": "cheer", "traffic": "turning", "crowd": "single"}

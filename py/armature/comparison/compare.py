@@ -229,8 +229,7 @@ def openscad_parts(
 
 PLACEMENT_TOLERANCE = 2e-3
 """How far (mm) a part's OpenSCAD placement may move its symbol's vertices from
-the Python one's, near the origin (measured: at most 0.00013 mm in the shipped
-poses), plus :data:`PLACEMENT_RELATIVE` of the distance from the origin:
+the Python one's, near the origin, plus :data:`PLACEMENT_RELATIVE` of the distance from the origin:
 OpenSCAD's CSG tree prints its matrices to 6 significant digits, so a car
 1000 mm out is placed only to about 0.005 mm."""
 

@@ -13,8 +13,7 @@ by ``w x u``; a prismatic one moves a point by ``w`` per millimetre.
 
 The numbers are Python floats, not numpy arrays: a chain is 1 to 6 joints,
 and at that size numpy's cost per call (about a microsecond) outweighs its
-arithmetic, so a solve's step costs half as much in plain Python (measured
-by bench/reach.py).
+arithmetic (bench/reach.py measures a solve).
 
 The moving joints are those driven by a slider of the Customizer's Joints
 tab (:func:`armature.hierarchy.joints.joints`) that is not kept; every other

@@ -83,13 +83,10 @@ SUITE_SIZE = {"floors": 1, "rooms_per_floor": 2}
 """The hotel's size in the suite's whole-file checks (conftest.suite_poses,
 docs/new-model.md): two rooms, two instances of the room group. Each of
 those checks is of a file format or of another program, the same at any
-count of rooms, and at 200 rooms each costs what 1400 parts cost: PrusaSlicer
-ran past its 300 s, the build123d STL against OCCT's fuse of the 1400
-solids took 175 s, OpenSCAD's own render of the whole 24 s, the animated
-glTF and its checks 80 s (2026-12-19). Every shipped pose (200 rooms) is
-compared part by part and whole in test_compare, as are random poses of 1
-to 600 rooms, the linear model table, both traversals and the STEP (its
-room groups shared, read by FreeCAD in seconds)."""
+count of rooms, and at 200 rooms each costs what 1400 parts cost (minutes:
+docs/engines.md). Every shipped pose (200 rooms) is compared part by part
+and whole in test_compare, as are random poses of 1 to 600 rooms, the
+linear model table, both traversals and the STEP."""
 
 
 def door_swing(door: float, phase: float, r: int) -> float:
