@@ -9,7 +9,10 @@ body read): there it must fail, so no check's test can pass by accident.
 
 The saves are the page's (POST /api/save, as api.js sends it), checked
 value by value against the pose file; every refusal leaves the file's bytes
-as they were. tests/test_view_page.py drives the same through a browser.
+as they were. The reaches (POST /api/reach, a dragged part's chain solved)
+are held to the kit's tree at the pose answered, out of reach too, and
+refused in one line where the request is wrong. tests/test_view_page.py
+drives the same through a browser.
 """
 
 from __future__ import annotations
@@ -26,11 +29,13 @@ import urllib.request
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
+import numpy as np
 import pytest
 
-from armature import paths
-from armature.hierarchy import animation, joints, poses
-from armature.view import assets, server, static
+from armature import models, paths
+from armature.hierarchy import animation, joints, poses, tree
+from armature.kinematics import chain
+from armature.view import assets, reaching, server, static
 
 from conftest import ARMATURE, ROOT, cli_main
 
@@ -193,6 +198,34 @@ def check_body_bound(srv: server.Server) -> None:
     assert srv.view.poses_file.read_bytes() == before
 
 
+def reach(srv: server.Server, payload: dict | bytes, token: str | None = None) -> tuple[int, dict]:
+    """POST /api/reach as the page's api.js sends it; (status, the JSON answer)."""
+    body = payload if isinstance(payload, bytes) else json.dumps(payload).encode()
+    token = srv.view.token if token is None else token
+    status, answer = request(srv, "POST", "/api/reach", body, {"X-Armature-Token": token})
+    return status, json.loads(answer)
+
+
+REST = {"theta": 0, "phi": 0, "psi": 0}
+GOOD_REACH = {"node": "gripper", "to": [150, -30, 60], "pose": REST}
+
+
+def check_reach_token(srv: server.Server) -> None:
+    """A reach without the page's token, or with another, gets 403 (it solves nothing for another site)."""
+    for token in ("", srv.view.token[:-1] + ("A" if srv.view.token[-1] != "A" else "B")):
+        status, answer = reach(srv, GOOD_REACH, token=token)
+        assert status == 403, f"reach with token {token!r}: {status} {answer}"
+
+
+def check_reach_body_bound(srv: server.Server) -> None:
+    """A reach's body over its 4 KiB bound gets 413 unread, though a save's 64 KiB would take it."""
+    padded = {**GOOD_REACH, "pad": "x" * (reaching.MAX_BODY + 1024)}
+    assert len(json.dumps(padded)) < server.MAX_BODY
+    status, answer = reach(srv, padded)
+    assert status == 413, f"a {len(json.dumps(padded))}-byte reach: {status} {answer}"
+    assert f"at most {reaching.MAX_BODY}" in answer["error"]
+
+
 def _joined(root: Path, rel: str) -> Path | None:
     """A server's file lookup without the check: the path joined to the folder as it comes."""
     return root / rel if (root / rel).is_file() else None
@@ -203,7 +236,9 @@ CHECKS = {
     "host": (check_host, lambda mp: mp.setattr(server.Handler, "host_ok", lambda self: True)),
     "files": (check_own_files, lambda mp: mp.setattr(server, "own_file", _joined)),
     "token": (check_token, lambda mp: mp.setattr(server.Handler, "token_ok", lambda self: True)),
-    "body": (check_body_bound, lambda mp: mp.setattr(server, "body_ok", lambda length: True)),
+    "body": (check_body_bound, lambda mp: mp.setattr(server, "body_ok", lambda length, limit=0: True)),
+    "reach token": (check_reach_token, lambda mp: mp.setattr(server.Handler, "token_ok", lambda self: True)),
+    "reach body": (check_reach_body_bound, lambda mp: mp.setattr(server, "body_ok", lambda length, limit=0: True)),
 }
 """Each check, and how to take it out of the server."""
 
@@ -363,3 +398,67 @@ def test_armature_view_serves_until_stopped_and_writes_a_static_folder(tmp_path)
         "three",
     ]
     assert cli_main("view", MODEL, "--port", "70000") == 2
+
+
+# --- reaching ------------------------------------------------------------------------------------------------
+
+
+def kit_tip(model: str, node: str, pose: dict[str, float]) -> np.ndarray:
+    """Where the kit's tree puts ``node``'s named tip at ``pose`` (mm, world frame)."""
+    world = {d["name"]: np.array(d["world"]) for d in tree.describe(models.get(model).build(pose))}[node]
+    return (world @ np.array([*chain.tip(model, node), 1.0]))[:3]
+
+
+def test_a_reach_answers_the_pose_that_puts_the_tip_there_and_writes_nothing(serve):
+    srv = serve()
+    before = srv.view.poses_file.read_bytes()
+    status, answer = reach(srv, {**GOOD_REACH, "pose": {"theta": "10", "phi": -20, "psi": 30}})
+    assert status == 200, answer
+    assert answer["reached"] is True and answer["residual"] <= 1e-3 and answer["target"] == [150, -30, 60]
+    for p in joints.parameters(MODEL):
+        assert p.minimum <= answer["pose"][p.name] <= p.maximum, (p.name, answer["pose"])
+    assert np.allclose(kit_tip(MODEL, "gripper", answer["pose"]), answer["point"], atol=1e-6)
+    assert np.linalg.norm(np.array(answer["point"]) - [150, -30, 60]) == pytest.approx(answer["residual"], abs=1e-9)
+    assert srv.view.poses_file.read_bytes() == before
+
+
+def test_an_unreachable_target_is_answered_with_the_nearest_point(serve):
+    srv = serve()
+    status, answer = reach(srv, {**GOOD_REACH, "to": [500, 0, 60]})
+    assert status == 200, answer
+    assert answer["reached"] is False
+    assert answer["residual"] > 250  # the arm's links add up to under 250 mm from the shoulder
+    assert f"{answer['residual']:.3f} mm away" in answer["message"] and "out of reach" in answer["message"]
+    assert "\n" not in answer["message"]
+    assert np.allclose(kit_tip(MODEL, "gripper", answer["pose"]), answer["point"], atol=1e-6)
+    for p in joints.parameters(MODEL):
+        assert p.minimum <= answer["pose"][p.name] <= p.maximum, (p.name, answer["pose"])
+
+
+REACH_REFUSED = {
+    "unknown node": ({**GOOD_REACH, "node": "elbow"}, "no node 'elbow'"),
+    "a node not a name": ({**GOOD_REACH, "node": 3}, "node = 3: is not the name of a node"),
+    "a target not a number": ({**GOOD_REACH, "to": [150, "far", 60]}, 'to = [150, "far", 60]: a coordinate is not a'),
+    "a target of two": ({**GOOD_REACH, "to": [150, 60]}, "to = [150, 60]: is not an array of three numbers"),
+    "a boolean": ({**GOOD_REACH, "to": [150, True, 60]}, "a coordinate is a JSON boolean, not a number"),
+    "a pose value not a number": ({**GOOD_REACH, "pose": {"theta": "NaN"}}, "theta = 'NaN': is not a number"),
+    "a pose past a slider": ({**GOOD_REACH, "pose": {"psi": 151}}, "psi = 151: is outside the range of psi"),
+    "an unknown joint": ({**GOOD_REACH, "pose": {"elbow": 3}}, "elbow = 3: unknown parameter for robot_arm"),
+    "no target": ({"node": "gripper", "pose": REST}, "'to' is missing"),
+    "an unknown key": ({**GOOD_REACH, "level": True}, "level = true: is not a key of a reach"),
+}
+
+
+@pytest.mark.parametrize("case", list(REACH_REFUSED))
+def test_a_wrong_reach_is_refused_in_one_line(case, serve):
+    srv = serve()
+    payload, line = REACH_REFUSED[case]
+    status, answer = reach(srv, payload)
+    assert status == 400, answer
+    assert line in answer["error"] and "\n" not in answer["error"], answer
+
+
+def test_a_node_no_joint_moves_is_refused():
+    """The solar system's ecliptic has no joint above it (the robot arm's every node turns with theta)."""
+    with pytest.raises(chain.NoJoint, match="no joint moves 'ecliptic'"):
+        reaching.reach("solar_system", {"node": "ecliptic", "to": [1, 2, 3], "pose": {}})

@@ -1,9 +1,10 @@
 """The page's server (``armature view MODEL``): thin, local, and strict about who it answers.
 
-It serves the page, three.js, ``model.json`` and ``model.glb``, and takes one
-write, ``POST /api/save`` (:func:`armature.view.saving.save`). Each request is
-checked in this order, and each check has a test that fails without it
-(tests/test_view_server.py):
+It serves the page, three.js, ``model.json`` and ``model.glb``, and takes two
+calls: one write, ``POST /api/save`` (:func:`armature.view.saving.save`), and
+``POST /api/reach``, a dragged part's chain solved (:func:`armature.view.reaching.reach`),
+which writes nothing. Each request is checked in this order, and each check
+has a test that fails without it (tests/test_view_server.py):
 
 1. **Host**: the server listens on 127.0.0.1 only, and answers only a
    ``Host`` of ``127.0.0.1:<port>`` or ``localhost:<port>``; any other (a
@@ -14,17 +15,21 @@ checked in this order, and each check has a test that fails without it
    ``/model.glb``; a ``..`` or an absolute path (``/page//etc/passwd``),
    plain or percent-encoded, gets 404, and so does a page file that resolves
    outside the page's folder.
-3. **A token for writes**: ``POST`` needs the ``X-Armature-Token`` of the
+3. **A token for calls**: ``POST`` needs the ``X-Armature-Token`` of the
    page this server served (a fresh random one a run, in the page's config);
    without it, 403.
-4. **A bounded body**: a ``Content-Length`` over :data:`MAX_BODY` (64 KiB)
-   gets 413 before any of it is read; none gets 411.
+4. **A bounded body**: a ``Content-Length`` over the call's bound
+   (:data:`CALLS`: 64 KiB a save, 4 KiB a reach) gets 413 before any of it is
+   read; none gets 411.
 5. **One file written**: a save writes the model's pose file (fixed when
    the server starts: ``poses/<model>.json`` or ``--poses FILE``) and
    nothing else, atomically; a refused one answers 400 or 409 with
    ``{"error": one line}`` and leaves the file as it was, and so does a
    write the system refuses (a full disk: 507, ``cannot write F: no space
-   left on the device``).
+   left on the device``). A reach refused (an unknown node, a node no joint
+   moves, a value that is not a number or past its slider) answers 400 with
+   its one line; a target out of reach is answered, 200 with ``reached:
+   false`` and the nearest point (:mod:`armature.view.reaching`).
 """
 
 from __future__ import annotations
@@ -41,13 +46,16 @@ from typing import Any
 
 from armature.errors import Failed, Refused, WriteFailed
 from armature.hierarchy import poses
-from armature.view import assets, description, saving
+from armature.view import assets, description, reaching, saving
 
 HOST = "127.0.0.1"
 """The only address the server listens on."""
 
 MAX_BODY = 64 * 1024
-"""Bytes: the largest request body the server reads."""
+"""Bytes: the largest request body the server reads (a save's)."""
+
+CALLS = {"/api/save": MAX_BODY, "/api/reach": reaching.MAX_BODY}
+"""The calls ``POST`` takes, each with the largest body it reads (bytes)."""
 
 DRAIN = 4 * 1024 * 1024
 """Bytes: how much of a refused body the server lets the client send (and drops) before it closes."""
@@ -93,9 +101,10 @@ def own_file(root: Path, relative: str) -> Path | None:
     return target
 
 
-def body_ok(length: int) -> bool:
-    """A request body of ``length`` bytes is one the server reads (at most :data:`MAX_BODY`)."""
-    return length <= MAX_BODY
+def body_ok(length: int, limit: int = MAX_BODY) -> bool:
+    """A request body of ``length`` bytes is one the server reads for a call whose bound is ``limit``
+    (:data:`CALLS`)."""
+    return length <= limit
 
 
 class Handler(BaseHTTPRequestHandler):
@@ -182,16 +191,17 @@ class Handler(BaseHTTPRequestHandler):
     def do_POST(self) -> None:
         if not self.host_ok():
             return self.refuse(HTTPStatus.FORBIDDEN, "this server answers only 127.0.0.1 and localhost on its port")
-        if urllib.parse.urlsplit(self.path).path != "/api/save":
+        call = urllib.parse.urlsplit(self.path).path
+        if call not in CALLS:
             return self.refuse(HTTPStatus.NOT_FOUND, f"no such call: {self.path}")
         view = self.server.view
         if not self.token_ok():
-            return self.refuse(HTTPStatus.FORBIDDEN, "a write needs the token of the page this server served")
+            return self.refuse(HTTPStatus.FORBIDDEN, "a call needs the token of the page this server served")
         length = self.headers.get("Content-Length")
         if length is None or not length.isdigit():
-            return self.refuse(HTTPStatus.LENGTH_REQUIRED, "a write needs a Content-Length")
-        if not body_ok(int(length)):
-            self.refuse(HTTPStatus.REQUEST_ENTITY_TOO_LARGE, f"the body is {length} bytes; at most {MAX_BODY}")
+            return self.refuse(HTTPStatus.LENGTH_REQUIRED, "a call needs a Content-Length")
+        if not body_ok(int(length), CALLS[call]):
+            self.refuse(HTTPStatus.REQUEST_ENTITY_TOO_LARGE, f"the body is {length} bytes; at most {CALLS[call]}")
             return self.discard(int(length))
         raw = self.rfile.read(int(length))
         try:
@@ -200,6 +210,8 @@ class Handler(BaseHTTPRequestHandler):
                 raise ValueError("not a JSON object")
         except (UnicodeDecodeError, ValueError) as exc:
             return self.refuse(HTTPStatus.BAD_REQUEST, f"the body is not a JSON object: {exc}")
+        if call == "/api/reach":
+            return self.reach(request)
         try:
             with view.lock:
                 done = saving.save(
@@ -222,8 +234,18 @@ class Handler(BaseHTTPRequestHandler):
         done["file"] = assets.shown_path(view.poses_file)
         self.answer(200, json.dumps(done).encode("utf-8"), assets.MEDIA[".json"])
 
+    def reach(self, request: dict[str, Any]) -> None:
+        """``POST /api/reach``: the solved pose, or a refusal's one line (400). Writes nothing."""
+        try:
+            answer = reaching.reach(self.server.view.model, request)
+        except Refused as exc:
+            return self.refuse(HTTPStatus.BAD_REQUEST, str(exc))
+        self.answer(200, json.dumps(answer).encode("utf-8"), assets.MEDIA[".json"])
+
     def do_PUT(self) -> None:
-        self.refuse(HTTPStatus.METHOD_NOT_ALLOWED, "the page's server takes GET and POST /api/save only")
+        self.refuse(
+            HTTPStatus.METHOD_NOT_ALLOWED, "the page's server takes GET, and POST /api/save and /api/reach only"
+        )
 
     do_DELETE = do_PATCH = do_PUT
 
