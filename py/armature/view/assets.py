@@ -9,7 +9,8 @@
   the page uses the files of :data:`THREE_FILES` only, served from there or
   copied into a static folder: never from a CDN, so the page works offline.
 - ``model.json`` (:func:`model_data`): the joint description
-  (:mod:`armature.view.description`), the pose file's sets and animations.
+  (:mod:`armature.view.description`), the pose file's sets and animations,
+  and the model's named tips (the point a drag moves).
 - ``model.glb`` (:func:`model_glb`): the kit's glTF (:mod:`armature.formats.gltf`),
   each symbol's mesh once, taken from the kit's cache of symbol meshes.
 """
@@ -26,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from armature import paths
+from armature import models, paths
 from armature.errors import Refused
 from armature.exports import symbols
 from armature.formats import gltf
@@ -112,9 +113,10 @@ def model_data(
     with_raw: bool,
     described: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """``model.json``: ``{"description", "pose", "sets", "animations", "file"}``, and ``"raw"`` (the
-    sets as written, which a save sends back as its base) with ``with_raw``; the sets and animations
-    as the pose file holds them now.
+    """``model.json``: ``{"description", "pose", "sets", "animations", "file", "tips"}``, and ``"raw"``
+    (the sets as written, which a save sends back as its base) with ``with_raw``; the sets and
+    animations as the pose file holds them now; ``tips`` the model's named tips, node -> (x, y, z) in
+    its frame (:attr:`armature.models.Model.tips`: the point a reach moves, where a drag's target starts).
 
     Args:
         model: the model.
@@ -134,6 +136,7 @@ def model_data(
         "sets": listed["sets"],
         "animations": [a.as_dict() for a in animation.resolve_all(model, poses_file).values()],
         "file": shown_path(poses_file),
+        "tips": {node: [float(c) for c in tip] for node, tip in models.get(model).tips.items()},
     }
     if with_raw:
         out["raw"] = listed["raw"]

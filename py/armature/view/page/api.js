@@ -2,8 +2,7 @@
 // the token of the page the server served (the X-Armature-Token header); a refusal comes back as a 4xx
 // with {"error": one line}, thrown here as an Error with that line.
 //
-// Every call goes through post(), so a new one (a pose solved by the server for a dragged part, say)
-// is one more method here.
+// Every call goes through post(): save() writes a preset, reach() asks for a dragged part's chain solved.
 
 export class Api {
   constructor(token) {
@@ -32,5 +31,11 @@ export class Api {
   // (null for a new one)}. Answers {sets, raw}: the file's sets as they are now.
   save(request) {
     return this.post("api/save", request);
+  }
+
+  // Solve a node's chain for a target: {node, to: [x, y, z] mm, pose: the page's pose}. Answers {reached,
+  // node, target, point, residual (mm), pose, changed} (and message, out of reach); a bad request throws.
+  reach(request) {
+    return this.post("api/reach", request);
   }
 }

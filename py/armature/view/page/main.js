@@ -1,13 +1,15 @@
 // Armature's browser page: a model of the kit posed live. It reads the kit's joint description
 // (model.json) and glTF (model.glb), builds the tree in three.js (model.js), computes every M_local
 // itself (kinematics.js), and wires the Customizer's sliders and presets (controls.js), the tree and its
-// matrices (tree.js), the animations (timeline.js) and, from the kit's server, saving (api.js).
+// matrices (tree.js), the animations (timeline.js) and, from the kit's server, saving (api.js) and the
+// shift-drag that poses a part's chain (reach.js).
 // window.armature is the scripting handle (docs/view.md).
 
 import { GLTFLoader } from "three/addons/loaders/GLTFLoader.js";
 import { Api } from "./api.js";
 import { checkValue, Controls, Presets, text } from "./controls.js";
 import { Model } from "./model.js";
+import { Reach } from "./reach.js";
 import { Timeline } from "./timeline.js";
 import { TreePanel } from "./tree.js";
 import { Viewer } from "./viewer.js";
@@ -64,8 +66,11 @@ async function start() {
     return model.selected;
   }
 
+  let reach = null; // the shift-drag (a server's page only)
+
   // Check every value first (as a slider would: a number within its range), then apply them all.
-  function setPose(values, { reframe = false } = {}) {
+  // reaching: the pose is a dragged chain's answer (its target stays shown); any other change clears it.
+  function setPose(values, { reframe = false, reaching = false } = {}) {
     if (values === null || typeof values !== "object") throw new Error("setPose takes {parameter: value}");
     const checked = {};
     for (const [name, v] of Object.entries(values)) {
@@ -81,6 +86,7 @@ async function start() {
     if (rebuilt || reframe) viewer.frame(model.root);
     viewer.requestRender();
     status("");
+    if (reach && !reaching) reach.clear();
     return { ...pose };
   }
 
@@ -92,6 +98,15 @@ async function start() {
     api ? (name, asNew) => save(name, asNew) : null,
   );
   presets.list(sets);
+
+  if (api) {
+    reach = new Reach(viewer, model, api, data.tips, $("reach"), {
+      pose: () => ({ ...pose }),
+      apply: (p) => setPose(p, { reaching: true }),
+      select: (name) => select(name),
+      refuse: (message) => status(message, true),
+    });
+  }
 
   async function save(name, asNew) {
     const values = {};
@@ -154,6 +169,8 @@ async function start() {
       return { ...pose };
     },
     save: api ? (name, asNew = true) => save(name, asNew) : undefined,
+    reach: api ? (node, to) => reach.send(node, to) : undefined,
+    reaching: () => (reach ? reach.state() : null),
     frames: () => viewer.frames,
     viewer,
     api,

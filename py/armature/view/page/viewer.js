@@ -1,6 +1,6 @@
 // The 3D view: three.js's renderer, a camera framed as the OpenSCAD GUI frames a model, lights, orbit,
-// pan and zoom, and the pointer: a click picks a part; other handlers (a drag that poses a part by
-// inverse kinematics, say) are added with addPointerHandler and see the part under the pointer first.
+// pan and zoom, and the pointer: a click picks a part; other handlers (reach.js's shift-drag that poses
+// a part by inverse kinematics) are added with addPointerHandler and see the part under the pointer first.
 //
 // The scene is the kit's frame: Z up, millimetres (camera.up is +Z), so a node's matrixWorld is its
 // M_world as the kit writes it, with no conversion in between.
@@ -85,14 +85,20 @@ export class Viewer {
     this.requestRender();
   }
 
-  // The drawn part under a pointer event: {object, point} or null.
-  hit(event, objects) {
+  // The ray from the camera through a pointer event's point (a THREE.Ray, world frame, mm).
+  ray(event) {
     const rect = this.renderer.domElement.getBoundingClientRect();
     const ndc = new THREE.Vector2(
       ((event.clientX - rect.left) / rect.width) * 2 - 1,
       -((event.clientY - rect.top) / rect.height) * 2 + 1,
     );
     this.raycaster.setFromCamera(ndc, this.camera);
+    return this.raycaster.ray;
+  }
+
+  // The drawn part under a pointer event: {object, point} or null.
+  hit(event, objects) {
+    this.ray(event);
     const found = this.raycaster.intersectObjects(objects(), false)[0];
     return found ? { object: found.object, point: found.point } : null;
   }
