@@ -7,6 +7,7 @@ a file the page saved).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 from playwright.sync_api import Browser, Page, ViewportSize
@@ -43,7 +44,7 @@ SET_BY_SLIDERS = """(values) => {
 """Move each slider to its value as a person's drag does (the range input's value, then its input event)."""
 
 
-def set_by_sliders(page: Page, values: dict[str, float]) -> dict[str, float]:
+def set_by_sliders(page: Page, values: Mapping[str, float]) -> dict[str, float]:
     """Move the sliders to ``values``; the page's pose after."""
     return page.evaluate(SET_BY_SLIDERS, values)
 
@@ -68,3 +69,53 @@ def status(page: Page) -> dict[str, Any]:
         "(() => { const s = document.getElementById('status');"
         " return {text: s.textContent, refused: s.classList.contains('refused')}; })()"
     )
+
+
+PART_POINT = """(node) => {
+  const v = armature.viewer, rect = v.renderer.domElement.getBoundingClientRect();
+  const mesh = v.scene.getObjectByName(node);
+  mesh.updateMatrixWorld(true);
+  const position = mesh.geometry.attributes.position, index = mesh.geometry.index;
+  const triangles = (index ? index.count : position.count) / 3;
+  for (let t = 0; t < triangles; t++) {
+    const centre = mesh.position.clone().set(0, 0, 0);
+    for (let k = 0; k < 3; k++) {
+      const i = index ? index.getX(3 * t + k) : 3 * t + k;
+      centre.x += position.getX(i) / 3; centre.y += position.getY(i) / 3; centre.z += position.getZ(i) / 3;
+    }
+    const p = mesh.localToWorld(centre).project(v.camera);
+    const x = rect.left + ((p.x + 1) / 2) * rect.width, y = rect.top + ((1 - p.y) / 2) * rect.height;
+    const hit = v.hit({ clientX: x, clientY: y }, v.pickable);
+    if (hit && hit.object === mesh) return [x, y];
+  }
+  throw new Error(`no point of ${node} is in sight`);
+}"""
+"""A point of the screen where the pointer lands on ``node``'s part first (the centre of one of its
+triangles, projected, that the page's own pick finds)."""
+
+
+def part_point(page: Page, node: str) -> tuple[float, float]:
+    """A point of the page (CSS pixels) where a press lands on ``node``'s part."""
+    x, y = page.evaluate(PART_POINT, node)
+    return x, y
+
+
+def drag(
+    page: Page, start: tuple[float, float], by: tuple[float, float], shift: bool, moves: int = 4, release: bool = True
+) -> None:
+    """A real mouse drag with the left button from ``start`` by ``by`` pixels in ``moves`` moves, shift held
+    or not; the button left down with ``release=False`` (a drag in progress)."""
+    if shift:
+        page.keyboard.down("Shift")
+    page.mouse.move(*start)
+    page.mouse.down()
+    page.mouse.move(start[0] + by[0], start[1] + by[1], steps=moves)
+    if release:
+        page.mouse.up()
+        if shift:
+            page.keyboard.up("Shift")
+
+
+def camera(page: Page) -> list[float]:
+    """The page's camera: its position and the point it orbits about (6 numbers, mm)."""
+    return page.evaluate("[...armature.viewer.camera.position.toArray(), ...armature.viewer.controls.target.toArray()]")

@@ -10,7 +10,9 @@ animation scrubbed on the timeline. Then what a person does: a value past
 a slider typed into its field (refused in one line, nothing moves), a click
 on a part (its node selected in the tree and its matrices shown), the table
 tab (``armature table``), play and pause, a set saved from the page into the
-pose file after another program wrote one there, and the static folder
+pose file after another program wrote one there, a shift-drag on the
+gripper that poses its chain through the server (the sliders follow; the
+page's matrices are the kit's at the pose answered), and the static folder
 served by a plain file server.
 
 One browser for the session (pytest-playwright's ``browser``), one page per model.
@@ -34,9 +36,10 @@ from playwright.sync_api import Page
 
 from armature import models, paths
 from armature.hierarchy import animation, joints, poses, table, tree
+from armature.kinematics import chain
 from armature.view import server, static
 
-from browser import open_page, save_as, set_by_sliders, status, worlds
+from browser import camera, drag, open_page, part_point, save_as, set_by_sliders, status, worlds
 from conftest import SEED, cli_main
 
 MODELS = ("robot_arm", "car", "humanoid", "tray", "solar_system", "traffic")
@@ -245,6 +248,97 @@ def test_play_moves_the_model_and_the_sliders(pages):
     assert page.evaluate("armature.time()") == {"animation": anim.name, "t": t, "playing": False}
 
 
+def page_tip(page: Page, node: str) -> np.ndarray:
+    """Where the page's matrixWorld puts ``node``'s named tip (mm, world frame)."""
+    world = np.array(page.evaluate("(n) => armature.world(n)", node)).reshape(4, 4)
+    tip = chain.tip("robot_arm", node)
+    assert tip is not None, f"robot_arm names no tip of {node}"
+    return (world @ np.array([*tip, 1.0]))[:3]
+
+
+def assert_answer_applied(page: Page, answer: dict) -> None:
+    """The page holds the pose the server answered: its pose, its numeric fields, every matrixWorld the kit's."""
+    pose = page.evaluate("armature.pose()")
+    assert pose == answer["pose"], (pose, answer)
+    for name, value in pose.items():
+        shown = page.input_value(f'.parameter[data-name="{name}"] input.field')
+        assert abs(float(shown) - value) <= 1e-9, (name, shown, value)
+    assert_equal(worlds(page), tree_worlds("robot_arm", pose), f"robot_arm at the answered {pose}")
+    assert np.allclose(page_tip(page, answer["node"]), answer["point"], atol=1e-6)
+
+
+def test_a_shift_drag_on_the_gripper_poses_its_chain(pages):
+    """A real mouse: shift-drag the gripper; the server's answer moves the sliders, the page's matrices are
+    the kit's at the pose answered, the target moved in the plane facing the camera, the camera did not
+    move. Then a plain drag from the same point orbits and poses nothing."""
+    _, page = pages("robot_arm")
+    start = {"theta": 20, "phi": 10, "psi": 60}
+    set_by_sliders(page, start)
+    tip = page_tip(page, "gripper")
+    grab = part_point(page, "gripper")
+    view = camera(page)
+    sent = page.evaluate("armature.reaching().requests")
+    drag(page, grab, (-45, -35), shift=True)
+    page.wait_for_function("!armature.reaching().busy", timeout=30_000)
+    assert camera(page) == view, "the camera moved during a shift-drag: orbiting was not off"
+    state = page.evaluate("armature.reaching()")
+    assert 1 <= state["requests"] - sent <= 4, state  # 4 moves: at most one request each
+    answer = state["last"]["answer"]
+    assert answer is not None and answer["reached"] and answer["residual"] <= 1e-3, state
+    assert answer["pose"] != start
+    assert_answer_applied(page, answer)
+    facing = np.array(
+        page.evaluate("armature.viewer.camera.getWorldDirection(armature.viewer.camera.up.clone()).toArray()")
+    )
+    moved = np.array(answer["target"]) - tip
+    assert np.linalg.norm(moved) > 10 and abs(moved @ facing) <= 1e-6 * np.linalg.norm(moved), (moved, facing)
+    assert page.evaluate("armature.viewer.scene.getObjectByName('reach-target').position.toArray()") == pytest.approx(
+        answer["target"], abs=1e-9
+    )
+    assert page.text_content("#reach") == f"gripper's tip to ({', '.join(f'{c:.1f}' for c in answer['target'])}): " + (
+        f"{answer['residual']:.6f} mm"
+    )
+    assert page.evaluate("armature.selected()") == "gripper"
+    drag(page, grab, (60, 0), shift=False, moves=2)
+    assert camera(page) != view, "a plain drag no longer orbits"
+    assert page.evaluate("armature.pose()") == answer["pose"]
+    assert page.evaluate("armature.reaching().requests") == state["requests"]
+
+
+def test_targets_sent_meanwhile_are_one_request_the_latest(pages):
+    """One request in flight: four targets sent at once are two requests, the first and the last."""
+    _, page = pages("robot_arm")
+    set_by_sliders(page, {"theta": 0, "phi": 0, "psi": 0})
+    out = page.evaluate(
+        """async () => {
+        const before = armature.reaching().requests;
+        const sent = [[150, -30, 60], [140, -20, 70], [130, -10, 80], [120, 0, 90]].map((t) => armature.reach("gripper", t));
+        const all = await Promise.all(sent);
+        return {requests: armature.reaching().requests - before, last: all[3], same: all.every((a) => a === all[3])};
+        }"""
+    )
+    assert out["requests"] == 2 and out["same"], out
+    answer = out["last"]["answer"]
+    assert answer["target"] == [120, 0, 90] and answer["reached"], answer
+    assert_answer_applied(page, answer)
+    set_by_sliders(page, {"theta": 5})  # a slider moved: the target is gone
+    assert page.is_hidden("#reach")
+    assert not page.evaluate("armature.viewer.scene.getObjectByName('reach-target').visible")
+
+
+def test_a_target_out_of_reach_takes_the_nearest_pose_and_says_how_far(pages):
+    _, page = pages("robot_arm")
+    set_by_sliders(page, {"theta": 0, "phi": 0, "psi": 0})
+    answer = page.evaluate("armature.reach('gripper', [500, 0, 60])")["answer"]
+    assert answer["reached"] is False and answer["residual"] > 250, answer
+    assert_answer_applied(page, answer)
+    assert page.text_content("#reach").endswith(f"out of reach, the nearest point {answer['residual']:.3f} mm away")
+    refused = page.evaluate("armature.reach('nowhere', [0, 0, 0])")
+    assert refused["answer"] is None and "no node 'nowhere'" in refused["error"], refused
+    assert status(page) == {"text": refused["error"], "refused": True}
+    assert page.evaluate("armature.pose()") == answer["pose"]
+
+
 def test_the_static_folder_works_from_a_plain_file_server(browser, tmp_path):
     folder = static.write(tmp_path / "site", "traffic", static.defaults("traffic"))
     handler = functools.partial(_Quiet, directory=str(folder))
@@ -257,7 +351,7 @@ def test_the_static_folder_works_from_a_plain_file_server(browser, tmp_path):
         page.select_option("#preset", "jam")
         assert page.evaluate("armature.pose()") == pose
         assert_equal(worlds(page), kit_worlds("traffic", "jam"), "the static traffic, jam")
-        assert page.evaluate("armature.save") is None
+        assert page.evaluate("armature.save") is None and page.evaluate("armature.reach") is None
         page.close()
     finally:
         files.shutdown()

@@ -406,7 +406,9 @@ def test_armature_view_serves_until_stopped_and_writes_a_static_folder(tmp_path)
 def kit_tip(model: str, node: str, pose: dict[str, float]) -> np.ndarray:
     """Where the kit's tree puts ``node``'s named tip at ``pose`` (mm, world frame)."""
     world = {d["name"]: np.array(d["world"]) for d in tree.describe(models.get(model).build(pose))}[node]
-    return (world @ np.array([*chain.tip(model, node), 1.0]))[:3]
+    tip = chain.tip(model, node)
+    assert tip is not None, f"{model} names no tip of {node}"
+    return (world @ np.array([*tip, 1.0]))[:3]
 
 
 def test_a_reach_answers_the_pose_that_puts_the_tip_there_and_writes_nothing(serve):
@@ -435,7 +437,7 @@ def test_an_unreachable_target_is_answered_with_the_nearest_point(serve):
         assert p.minimum <= answer["pose"][p.name] <= p.maximum, (p.name, answer["pose"])
 
 
-REACH_REFUSED = {
+REACH_REFUSED: dict[str, tuple[dict, str]] = {
     "unknown node": ({**GOOD_REACH, "node": "elbow"}, "no node 'elbow'"),
     "a node not a name": ({**GOOD_REACH, "node": 3}, "node = 3: is not the name of a node"),
     "a target not a number": ({**GOOD_REACH, "to": [150, "far", 60]}, 'to = [150, "far", 60]: a coordinate is not a'),

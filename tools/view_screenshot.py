@@ -10,7 +10,10 @@ drives it), then written small with ImageMagick (``convert ... +dither
 - ``view-humanoid.png``: the humanoid in its ``wave`` preset, the tree open on
   ``right_lower_arm`` (its M_local and M_world shown);
 - ``view-robot_arm.png``: the robot arm in the middle of ``pick_and_place``
-  on the timeline (framed again with "frame"), ``gripper`` selected.
+  on the timeline (framed again with "frame"), ``gripper`` selected;
+- ``view-robot_arm-reach.png``: a shift-drag on the robot arm's gripper in
+  progress (a real mouse, the button still down): the chain solved by the
+  server, the target's marker and the residual.
 """
 
 from __future__ import annotations
@@ -30,13 +33,13 @@ sys.path.insert(0, str(ROOT / "tests"))
 from armature.hierarchy import animation, poses  # noqa: E402
 from armature.view import server, static  # noqa: E402
 
-from browser import open_page  # noqa: E402
+from browser import drag, open_page, part_point, set_by_sliders  # noqa: E402
 from conftest import CHROMIUM_ARGS  # noqa: E402
 
 SIZE = {"width": 1280, "height": 720}
 
 
-def shoot(browser, model: str, out: Path, setup) -> Path:
+def shoot(browser, model: str, out: Path, setup, name: str = "") -> Path:
     with tempfile.TemporaryDirectory() as work:
         copy = Path(work) / f"{model}.json"
         copy.write_bytes((ROOT / "poses" / f"{model}.json").read_bytes())  # the page never writes the real one
@@ -47,7 +50,7 @@ def shoot(browser, model: str, out: Path, setup) -> Path:
             page.wait_for_timeout(400)
             raw = Path(work) / "shot.png"
             page.screenshot(path=str(raw))
-            target = out / f"view-{model}.png"
+            target = out / f"view-{model}{name}.png"
             subprocess.run(["convert", str(raw), "+dither", "-colors", "96", f"PNG8:{target}"], check=True)
         finally:
             srv.shutdown()
@@ -68,6 +71,12 @@ def robot_arm(page) -> None:
     page.click('#tree .node[data-node="gripper"]')
 
 
+def robot_arm_reach(page) -> None:
+    set_by_sliders(page, {"theta": 20, "phi": 10, "psi": 60})
+    drag(page, part_point(page, "gripper"), (-70, -40), shift=True, moves=6, release=False)
+    page.wait_for_function("!armature.reaching().busy && armature.reaching().last.answer.reached")
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--out", type=Path, default=ROOT / "docs" / "pictures")
@@ -75,8 +84,12 @@ def main() -> int:
     args = [*CHROMIUM_ARGS, *(["--no-sandbox"] if os.geteuid() == 0 else [])]
     with sync_playwright() as pw:
         browser = pw.chromium.launch(executable_path="/usr/bin/chromium", args=args)
-        for model, setup in (("humanoid", humanoid), ("robot_arm", robot_arm)):
-            print(shoot(browser, model, a.out, setup))
+        for model, setup, name in (
+            ("humanoid", humanoid, ""),
+            ("robot_arm", robot_arm, ""),
+            ("robot_arm", robot_arm_reach, "-reach"),
+        ):
+            print(shoot(browser, model, a.out, setup, name))
         browser.close()
     return 0
 
