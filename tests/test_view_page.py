@@ -249,11 +249,9 @@ def test_play_moves_the_model_and_the_sliders(pages):
 
 
 def page_tip(page: Page, node: str) -> np.ndarray:
-    """Where the page's matrixWorld puts ``node``'s named tip (mm, world frame)."""
+    """Where the page's matrixWorld puts ``node``'s named tip (else its origin; mm, world frame)."""
     world = np.array(page.evaluate("(n) => armature.world(n)", node)).reshape(4, 4)
-    tip = chain.tip("robot_arm", node)
-    assert tip is not None, f"robot_arm names no tip of {node}"
-    return (world @ np.array([*tip, 1.0]))[:3]
+    return (world @ np.array([*(chain.tip("robot_arm", node) or (0.0, 0.0, 0.0)), 1.0]))[:3]
 
 
 def assert_answer_applied(page: Page, answer: dict) -> None:

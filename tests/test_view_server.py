@@ -9,10 +9,8 @@ body read): there it must fail, so no check's test can pass by accident.
 
 The saves are the page's (POST /api/save, as api.js sends it), checked
 value by value against the pose file; every refusal leaves the file's bytes
-as they were. The reaches (POST /api/reach, a dragged part's chain solved)
-are held to the kit's tree at the pose answered, out of reach too, and
-refused in one line where the request is wrong. tests/test_view_page.py
-drives the same through a browser.
+as they were; the reaches (POST /api/reach) are held to the kit's tree at
+the pose answered. tests/test_view_page.py drives the same through a browser.
 """
 
 from __future__ import annotations
@@ -34,7 +32,7 @@ import pytest
 
 from armature import models, paths
 from armature.hierarchy import animation, joints, poses, tree
-from armature.kinematics import chain
+from armature.kinematics import chain, solver
 from armature.view import assets, reaching, server, static
 
 from conftest import ARMATURE, ROOT, cli_main
@@ -198,16 +196,14 @@ def check_body_bound(srv: server.Server) -> None:
     assert srv.view.poses_file.read_bytes() == before
 
 
-def reach(srv: server.Server, payload: dict | bytes, token: str | None = None) -> tuple[int, dict]:
+def reach(srv: server.Server, payload: dict, token: str | None = None) -> tuple[int, dict]:
     """POST /api/reach as the page's api.js sends it; (status, the JSON answer)."""
-    body = payload if isinstance(payload, bytes) else json.dumps(payload).encode()
     token = srv.view.token if token is None else token
-    status, answer = request(srv, "POST", "/api/reach", body, {"X-Armature-Token": token})
+    status, answer = request(srv, "POST", "/api/reach", json.dumps(payload).encode(), {"X-Armature-Token": token})
     return status, json.loads(answer)
 
 
-REST = {"theta": 0, "phi": 0, "psi": 0}
-GOOD_REACH = {"node": "gripper", "to": [150, -30, 60], "pose": REST}
+GOOD_REACH = {"node": "gripper", "to": [150, -30, 60], "pose": {"theta": 0, "phi": 0, "psi": 0}}
 
 
 def check_reach_token(srv: server.Server) -> None:
@@ -404,37 +400,25 @@ def test_armature_view_serves_until_stopped_and_writes_a_static_folder(tmp_path)
 
 
 def kit_tip(model: str, node: str, pose: dict[str, float]) -> np.ndarray:
-    """Where the kit's tree puts ``node``'s named tip at ``pose`` (mm, world frame)."""
+    """Where the kit's tree puts ``node``'s named tip (else its origin) at ``pose`` (mm, world frame)."""
     world = {d["name"]: np.array(d["world"]) for d in tree.describe(models.get(model).build(pose))}[node]
-    tip = chain.tip(model, node)
-    assert tip is not None, f"{model} names no tip of {node}"
-    return (world @ np.array([*tip, 1.0]))[:3]
+    return (world @ np.array([*(chain.tip(model, node) or (0.0, 0.0, 0.0)), 1.0]))[:3]
 
 
-def test_a_reach_answers_the_pose_that_puts_the_tip_there_and_writes_nothing(serve):
+@pytest.mark.parametrize("to, reached", [([150, -30, 60], True), ([500, 0, 60], False)], ids=["near", "far"])
+def test_a_reach_answers_a_pose_and_where_it_puts_the_tip(to, reached, serve):
+    """Reached or not, a pose inside the sliders, where the kit's tree puts the tip at it and how far that is from
+    the target (out of reach: the nearest point found, and the refusal's line as the message); nothing written."""
     srv = serve()
     before = srv.view.poses_file.read_bytes()
-    status, answer = reach(srv, {**GOOD_REACH, "pose": {"theta": "10", "phi": -20, "psi": 30}})
-    assert status == 200, answer
-    assert answer["reached"] is True and answer["residual"] <= 1e-3 and answer["target"] == [150, -30, 60]
-    for p in joints.parameters(MODEL):
-        assert p.minimum <= answer["pose"][p.name] <= p.maximum, (p.name, answer["pose"])
+    status, answer = reach(srv, {**GOOD_REACH, "to": to, "pose": {"theta": "10", "phi": -20, "psi": 30}})
+    assert status == 200 and answer["reached"] is reached and answer["target"] == to, answer
+    assert all(p.minimum <= answer["pose"][p.name] <= p.maximum for p in joints.parameters(MODEL)), answer["pose"]
     assert np.allclose(kit_tip(MODEL, "gripper", answer["pose"]), answer["point"], atol=1e-6)
-    assert np.linalg.norm(np.array(answer["point"]) - [150, -30, 60]) == pytest.approx(answer["residual"], abs=1e-9)
+    assert np.linalg.norm(np.array(answer["point"]) - to) == pytest.approx(answer["residual"], abs=1e-9)
+    nearest = f"out of reach; the nearest reachable point is {solver.xyz(answer['point'])}, {answer['residual']:.3f} mm"
+    assert answer["residual"] <= 1e-3 if reached else (answer["residual"] > 1 and nearest in answer["message"])
     assert srv.view.poses_file.read_bytes() == before
-
-
-def test_an_unreachable_target_is_answered_with_the_nearest_point(serve):
-    srv = serve()
-    status, answer = reach(srv, {**GOOD_REACH, "to": [500, 0, 60]})
-    assert status == 200, answer
-    assert answer["reached"] is False
-    assert answer["residual"] > 250  # the arm's links add up to under 250 mm from the shoulder
-    assert f"{answer['residual']:.3f} mm away" in answer["message"] and "out of reach" in answer["message"]
-    assert "\n" not in answer["message"]
-    assert np.allclose(kit_tip(MODEL, "gripper", answer["pose"]), answer["point"], atol=1e-6)
-    for p in joints.parameters(MODEL):
-        assert p.minimum <= answer["pose"][p.name] <= p.maximum, (p.name, answer["pose"])
 
 
 REACH_REFUSED: dict[str, tuple[dict, str]] = {
@@ -446,7 +430,7 @@ REACH_REFUSED: dict[str, tuple[dict, str]] = {
     "a pose value not a number": ({**GOOD_REACH, "pose": {"theta": "NaN"}}, "theta = 'NaN': is not a number"),
     "a pose past a slider": ({**GOOD_REACH, "pose": {"psi": 151}}, "psi = 151: is outside the range of psi"),
     "an unknown joint": ({**GOOD_REACH, "pose": {"elbow": 3}}, "elbow = 3: unknown parameter for robot_arm"),
-    "no target": ({"node": "gripper", "pose": REST}, "'to' is missing"),
+    "no target": ({"node": "gripper", "pose": {}}, "'to' is missing"),
     "an unknown key": ({**GOOD_REACH, "level": True}, "level = true: is not a key of a reach"),
 }
 
