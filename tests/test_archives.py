@@ -6,11 +6,11 @@ Document.xml of 1 GiB that a megabyte of deflate inflates to, or one that
 declares a kilobyte and inflates to the same gigabyte.
 """
 
-import os
+import json
 import re
-import resource
 import struct
 import subprocess
+import sys
 import zipfile
 import zlib
 
@@ -67,24 +67,28 @@ def deflated(plain: bytes) -> bytes:
     return zlib.compress(plain)[2:-4]  # the raw deflate stream, without zlib's header and checksum
 
 
+_LIMITED = """
+import json, os, resource, subprocess, sys
+limit = int(sys.argv[1])
+proc = subprocess.Popen(sys.argv[2:], preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_AS, (limit, limit)))
+_, status, usage = os.wait4(proc.pid, 0)
+print(json.dumps([os.waitstatus_to_exitcode(status), usage.ru_maxrss]), file=sys.stderr)
+"""
+"""Runs a command under an address-space limit and prints its exit code and its peak resident KB last on
+stderr. A process of its own, small: a child forked from the suite's worker starts with the worker's
+resident peak (Linux carries an exec'ing process's old peak into ``ru_maxrss``), so the worker itself cannot
+fork the child it measures."""
+
+
 def run_limited(args, limit=GIB):
     """Run ``armature ARGS`` under an address-space limit; returns (exit code, stderr, peak resident MB)."""
-
-    def cap():
-        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
-
-    proc = subprocess.Popen(
-        [*ARMATURE, *args], cwd=ROOT, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-        preexec_fn=cap,
+    proc = subprocess.run(
+        [sys.executable, "-c", _LIMITED, str(limit), *ARMATURE, *args],
+        cwd=ROOT, stdin=subprocess.DEVNULL, capture_output=True, text=True, check=False,
     )  # fmt: skip
-    assert proc.stdout is not None and proc.stderr is not None
-    proc.stdout.read()
-    err = proc.stderr.read()
-    _, status, usage = os.wait4(proc.pid, 0)  # this child's own peak, not the largest of the suite's children
-    proc.returncode = os.waitstatus_to_exitcode(status)
-    proc.stdout.close()
-    proc.stderr.close()
-    return proc.returncode, err.decode(), usage.ru_maxrss / 1024
+    err, _, last = proc.stderr.rstrip("\n").rpartition("\n")
+    code, peak_kb = json.loads(last)
+    return code, err, peak_kb / 1024
 
 
 BOMBS = {
