@@ -254,11 +254,15 @@ def test_each_check_fails_with_its_check_taken_out(name, serve, monkeypatch):
         check(srv)
 
 
-def test_a_session_writes_nothing_but_the_pose_file(serve, made, view_root, kit_cache):
+def test_a_session_writes_nothing_but_the_pose_file(serve, made, view_root, kit_cache, tmp_path, monkeypatch):
     """GETs, good and refused saves: afterwards only poses/robot_arm.json differs, in the server's folder,
-    the checkout's scad/ and poses/ and the kit's cache alike."""
+    the checkout's scad/ and poses/ and the kit's cache alike. The cache is this test's own copy (hard links:
+    an entry is replaced, never written in place), so the other worker's entries are not counted."""
+    own_cache = tmp_path / "cache"
+    shutil.copytree(kit_cache, own_cache, copy_function=os.link)
+    monkeypatch.setenv("ARMATURE_CACHE", str(own_cache))
     srv = serve()
-    folders = (view_root, paths.SCAD_DIR, paths.POSES_DIR, kit_cache)
+    folders = (view_root, paths.SCAD_DIR, paths.POSES_DIR, own_cache)
     before = tree_digest(*folders)
     for path in ("/", "/model.json", "/model.glb", "/page/main.js", "/three/build/three.core.js", *ESCAPES):
         request(srv, "GET", path)
