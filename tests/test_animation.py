@@ -168,17 +168,22 @@ def test_the_cli_lists_animations_as_json():
 def test_the_rate_is_the_exact_derivative_of_the_pose(model):
     """``rate_at`` (velocity, acceleration) against central differences of ``pose_at`` and of itself, inside
     every segment of every animation (solved, as every reader takes it), easing included; still before 0 and
-    from the end on. A segment the solver poses is held to 1e-3 of its rate: its poses are solved and rounded
-    to 1e-6, so its differences are taken 1e-3 s apart."""
+    from the end on. A segment the solver poses is held to 1e-3 of its rate, and to 0.01 (velocity) or 0.1
+    (acceleration) per second: its poses are solved and rounded to 1e-6, so its differences are taken
+    1e-3 s apart."""
     from armature.kinematics import animations
 
     for anim in animations.resolve_all(model).values():
         times = [k.time for k in anim.keyframes]
         for i, (start, end) in enumerate(itertools.pairwise(times)):
-            h, rel, tol = (1e-3, 1e-3, 1e-2) if i in anim.between else (1e-6, 1e-5, 1e-4)
+            solved = i in anim.between
+            h, rel = (1e-3, 1e-3) if solved else (1e-6, 1e-5)
             for t in np.linspace(start, end, 7)[1:-1]:
                 for order, f in ((1, anim.pose_at), (2, anim.rate_at)):
                     rate = anim.rate_at(float(t), order)
+                    # a solved segment's acceleration is a second difference of poses rounded to 1e-6, RATE_STEP
+                    # apart in the line's fraction: 4e-6 / RATE_STEP**2 = 0.04 per unit fraction squared
+                    tol = (1e-2 if order == 1 else 0.1) if solved else 1e-4
                     for name in anim.parameters:
                         diff = (f(t + h)[name] - f(t - h)[name]) / (2 * h)
                         assert rate[name] == pytest.approx(diff, rel=rel, abs=tol), (anim.name, t, order, name)

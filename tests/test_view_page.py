@@ -36,8 +36,9 @@ from playwright.sync_api import Page
 
 from armature import models, paths
 from armature.hierarchy import animation, joints, poses, table, tree
+from armature.kinematics import animations as solving
 from armature.kinematics import chain
-from armature.view import server, static
+from armature.view import assets, server, static
 
 from browser import camera, drag, open_page, part_point, save_as, set_by_sliders, status, worlds
 from conftest import SEED, cli_main
@@ -118,7 +119,7 @@ def test_random_poses_are_the_kits(model, pages):
 @pytest.mark.parametrize("model", MODELS)
 def test_the_middle_of_every_animation_is_the_kits(model, pages):
     _, page = pages(model)
-    table = animation.resolve_all(model)
+    table = solving.resolve_all(model)  # target keyframes solved, as every reader takes them
     assert page.evaluate("armature.animations()") == list(table)
     for name, anim in table.items():
         page.select_option("#animation", name)
@@ -133,6 +134,13 @@ def test_the_middle_of_every_animation_is_the_kits(model, pages):
         assert max(abs(got[k] - want[k]) for k in want) <= 1e-9, (name, got, want)
         assert page.input_value(f'.parameter[data-name="{next(iter(anim.moving()))}"] input.field') != ""
         assert_equal(worlds(page), tree_worlds(model, want), f"{model} {name} at {mid:g} s")
+        for i in anim.between:  # a segment the solver poses: the kit's pose at a sample of its middle
+            start, end = anim.keyframes[i].time, anim.keyframes[i + 1].time
+            t = round((start + end) / 2 * assets.PAGE_RATE) / assets.PAGE_RATE
+            got = page.evaluate("([name, t]) => armature.seek(name, t)", [name, t])
+            want = anim.pose_at(t)
+            assert max(abs(got[k] - want[k]) for k in want) <= 1e-9, (name, t, got, want)
+            assert_equal(worlds(page), tree_worlds(model, want), f"{model} {name} at {t:g} s (solved)")
 
 
 def test_a_value_past_the_slider_cannot_be_entered(pages):

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import html
 import json
+import math
 import os
 import sys
 from collections.abc import Mapping
@@ -31,8 +32,9 @@ from armature import models, paths
 from armature.errors import Refused
 from armature.exports import symbols
 from armature.formats import gltf
-from armature.hierarchy import animation
+from armature.hierarchy.keyframes import Animation
 from armature.hierarchy.tree import Node
+from armature.kinematics import animations as solving
 from armature.view import description, saving
 
 PAGE_DIR = Path(__file__).resolve().parent / "page"
@@ -106,6 +108,33 @@ def index(model: str, scene: bool, config: Mapping[str, Any], three: str) -> str
     return text
 
 
+PAGE_RATE = 30
+"""Samples a second of a segment the solver poses, baked into ``model.json``: the page plays such a segment
+by blending linearly between two samples (it has no solver of its own)."""
+
+
+def page_animation(anim: Animation) -> dict[str, Any]:
+    """An animation as the page plays it: :meth:`~armature.hierarchy.keyframes.Animation.as_dict` (a target
+    keyframe with its solved ``"values"``) and, where the solver poses a segment, ``"baked"``: the segment's
+    index (a string) -> ``[{"time", "values"}]``, the kit's pose at each time ``k / PAGE_RATE`` inside it
+    and at its two ends, so the page's pose at those times is the kit's.
+
+    Args:
+        anim: a solved animation (:func:`armature.kinematics.animations.resolve`).
+    """
+    out = anim.as_dict()
+    baked: dict[str, list[dict[str, Any]]] = {}
+    for i in sorted(anim.between):
+        start, end = anim.keyframes[i].time, anim.keyframes[i + 1].time
+        grid = range(math.ceil(start * PAGE_RATE), math.floor(end * PAGE_RATE) + 1)
+        times = sorted({start, end, *(k / PAGE_RATE for k in grid)})
+        ends = {start: anim.keyframe_pose(i), end: anim.keyframe_pose(i + 1)}
+        baked[str(i)] = [{"time": t, "values": dict(ends[t]) if t in ends else anim.pose_at(t)} for t in times]
+    if baked:
+        out["baked"] = baked
+    return out
+
+
 def model_data(
     model: str,
     pose: Mapping[str, float],
@@ -115,7 +144,7 @@ def model_data(
 ) -> dict[str, Any]:
     """``model.json``: ``{"description", "pose", "sets", "animations", "file", "tips"}``, and ``"raw"``
     (the sets as written, which a save sends back as its base) with ``with_raw``; the sets and
-    animations as the pose file holds them now; ``tips`` the model's named tips, node -> (x, y, z) in
+    animations as the pose file holds them now, solved (:func:`page_animation`); ``tips`` the model's named tips, node -> (x, y, z) in
     its frame (:attr:`armature.models.Model.tips`: the point a reach moves, where a drag's target starts).
 
     Args:
@@ -134,7 +163,7 @@ def model_data(
         "description": dict(described) if described is not None else description.describe(model, pose),
         "pose": dict(pose),
         "sets": listed["sets"],
-        "animations": [a.as_dict() for a in animation.resolve_all(model, poses_file).values()],
+        "animations": [page_animation(a) for a in solving.resolve_all(model, poses_file).values()],
         "file": shown_path(poses_file),
         "tips": {node: [float(c) for c in tip] for node, tip in models.get(model).tips.items()},
     }

@@ -13,17 +13,36 @@ export function blend(a, b, e) {
   return Math.min(Math.max(a + (b - a) * e, Math.min(a, b)), Math.max(a, b));
 }
 
-// animation: {name, keyframes: [{pose, time, easing}]}; sets: pose name -> {parameter: value}.
+// animation: {name, keyframes: [{pose, time, easing, values?}], baked?}; sets: pose name -> {parameter: value}.
+// A target keyframe carries its solved values; a segment the kit's solver poses (the target on a line) is
+// baked: its poses sampled by the kit (assets.page_animation), blended linearly between two samples.
+function keyValues(key, sets) {
+  return key.values || sets[key.pose];
+}
+
+function bakedAt(samples, t) {
+  let j = 0;
+  while (j + 2 < samples.length && samples[j + 1].time <= t) j++;
+  const s = samples[j], n = samples[j + 1];
+  if (t <= s.time) return { ...s.values };
+  const e = Math.min((t - s.time) / (n.time - s.time), 1);
+  const out = {};
+  for (const name of Object.keys(s.values)) out[name] = s.values[name] + (n.values[name] - s.values[name]) * e;
+  return out;
+}
+
 export function poseAt(animation, sets, t) {
   const keys = animation.keyframes;
   const last = keys[keys.length - 1];
-  if (t <= 0) return { ...sets[keys[0].pose] };
-  if (t >= last.time) return { ...sets[last.pose] };
+  if (t <= 0) return { ...keyValues(keys[0], sets) };
+  if (t >= last.time) return { ...keyValues(last, sets) };
   let i = 0;
   while (i + 2 < keys.length && keys[i + 1].time <= t) i++;
+  const baked = animation.baked && animation.baked[String(i)];
+  if (baked) return bakedAt(baked, t);
   const start = keys[i], end = keys[i + 1];
   const e = ease(start.easing, (t - start.time) / (end.time - start.time));
-  const a = sets[start.pose], b = sets[end.pose];
+  const a = keyValues(start, sets), b = keyValues(end, sets);
   const out = {};
   for (const name of Object.keys(a)) out[name] = blend(a[name], b[name], e);
   return out;
