@@ -168,11 +168,26 @@ def kit_cache(tmp_path_factory):
 
 WIDE = os.environ.get("ARMATURE_WIDE") == "1"
 """``ARMATURE_WIDE=1``: the slowest consumers on every case, not one a model
-(FreeCAD reads every shipped pose's STEP, not each model's first; PrusaSlicer
+(:func:`format_models`: every model's, not :data:`FORMAT_MODELS`'; FreeCAD reads every shipped pose's STEP,
+not each model's first; PrusaSlicer
 slices both implementations' 3MFs, not one a model) and three random poses a
 model, not one (docs/make.md, "make test"). ``make test`` runs one of each so
 that it keeps under five minutes; a change to a format or a slicer setting
 is worth a wide run."""
+
+FORMAT_MODELS = ("robot_arm", "car", "humanoid", "tray", "traffic")
+"""The models a per-model check of a file format, a reader or another engine runs on in ``make test``
+(:func:`format_models`): the lecture's robot arm, car and humanoid, the tray (a model of another's parts,
+meeting at seams) and the traffic (a scene of instances)."""
+
+
+def format_models(names: list[str] | None = None) -> list[str]:
+    """The models (of ``names``, default every model) a per-model check of a writer, a reader or an engine
+    runs on: :data:`FORMAT_MODELS` in ``make test``, every one with ``ARMATURE_WIDE=1``. A writer is the same
+    code for every model; each model's geometry is compared in every pose always (test_compare)."""
+    every = list(names) if names is not None else models.names()
+    return every if WIDE else [m for m in every if m in FORMAT_MODELS]
+
 
 LARGE_POSES = {("crowd", "stadium")}
 """Poses too big for every per-pose test of the suite: the 1000-figure

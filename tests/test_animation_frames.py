@@ -11,7 +11,7 @@ from armature import models
 from armature.comparison import animation_frames
 from armature.hierarchy import animation, poses
 
-from conftest import animated_models, first_animation, run_cli, suite_animation
+from conftest import animated_models, first_animation, format_models, run_cli, suite_animation
 
 MATRIX_TOLERANCE = 2e-3  # the .csg's 6 significant digits
 MESH_MODELS = ("robot_arm",) if os.environ.get("ARMATURE_ANIMATION_FRAMES") != "all" else animated_models()
@@ -60,7 +60,7 @@ def test_the_first_middle_and_last_frames_meshes_agree(model, record):
         assert r.ok, r.table()
 
 
-@pytest.mark.parametrize("model", [m for m in animated_models() if m not in MESH_MODELS])
+@pytest.mark.parametrize("model", format_models([m for m in animated_models() if m not in MESH_MODELS]))
 def test_every_animations_middle_frame_meshes_agree(model, record):
     """The middle frame of every model's animation: a pose between keyframes,
     in no pose file, compared as poses are."""

@@ -26,7 +26,7 @@ from armature.exports import export
 from armature.hierarchy import colors, poses
 from armature.scad import csg
 
-from conftest import LARGE_POSES, suite_poses, tool
+from conftest import LARGE_POSES, format_models, suite_poses, tool
 
 CORE = "{http://schemas.microsoft.com/3dmanufacturing/core/2015/02}"
 
@@ -82,7 +82,7 @@ def gltf_colours(path: Path) -> dict[str, tuple[int, ...]]:
     return out
 
 
-@pytest.mark.parametrize("model", models.names())
+@pytest.mark.parametrize("model", format_models())
 def test_openscad_3mf_and_gltf_give_every_drawn_node_the_same_colour(model, tmp_path):
     pose_name = first_pose(model)
     job = export.plan(pose_name, model, suite_poses(model))[0]

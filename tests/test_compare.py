@@ -25,7 +25,16 @@ from armature.models import humanoid, robot_arm
 from armature.scad import engine_choice, openscad
 from armature.solids.shapes import cube, union
 
-from conftest import REPORTS, checkout_copy, edit_once, export_pose, model_poses, run_in_copy, scad_copy
+from conftest import (
+    REPORTS,
+    checkout_copy,
+    edit_once,
+    export_pose,
+    format_models,
+    model_poses,
+    run_in_copy,
+    scad_copy,
+)
 
 A_TO_B, B_TO_A = SURFACE_FIGURES
 PLANE_LIMIT = 0.005
@@ -76,7 +85,7 @@ def test_every_model_in_every_pose_agrees(model, pose_name, record):
                 assert row.tolerance[1] <= PLANE_LIMIT, (part.name, row)
 
 
-GUI_MODELS = [m for m in models.names() if m != "crowd"]
+GUI_MODELS = format_models([m for m in models.names() if m != "crowd"])
 """Every model but the crowd, whose shape modules are the humanoid's (held
 here) and whose frames come from 2021.01's CSG tree in every comparison."""
 

@@ -13,7 +13,7 @@ from armature.comparison import figures, seams, surfaces
 from armature.exports import export
 from armature.hierarchy import poses
 
-from conftest import cli_main, export_pose, snapshot, suite_pose
+from conftest import cli_main, export_pose, format_models, snapshot, suite_pose
 
 PARTS = {"base", "lower_arm", "upper_arm", "gripper"}
 POSE = export_pose("robot_arm")
@@ -74,7 +74,7 @@ def _named_colours(path):
     return {o.get("name"): colours[(o.get("pid"), o.get("pindex"))] for o in built}
 
 
-@pytest.mark.parametrize("model", models.names())
+@pytest.mark.parametrize("model", format_models())
 def test_openscad_3mf_has_the_parts_named_and_coloured_as_build123d(model, exported):
     """One object per part, OpenSCAD's own mesh of it, with the build123d 3MF's names and colours."""
     files = exported(model)
@@ -92,7 +92,7 @@ def test_openscad_3mf_has_the_parts_named_and_coloured_as_build123d(model, expor
         assert mesh.is_watertight and mesh.is_winding_consistent and mesh.volume > 0, name
 
 
-AGREED = [m for m in models.names() if m != "crowd"]
+AGREED = format_models([m for m in models.names() if m != "crowd"])
 """The models whose exported STLs are compared against OCCT's fused solid
 here: not the crowd, whose one-figure export pose is the humanoid's parts
 under prefixed names (15 s for what the humanoid's already shows; the
@@ -118,7 +118,7 @@ def _build123d_whole(model: str):
     return placed, union_faced(placed), compare.openscad_parts(model, pose, [p.name for p in placed])
 
 
-@pytest.mark.parametrize("model", models.names())
+@pytest.mark.parametrize("model", format_models())
 def test_the_union_of_the_openscad_3mfs_parts_agrees_with_build123d(model, exported):
     """manifold3d's union of the OpenSCAD 3MF's objects against build123d's
     whole (the union of its placed symbols, :mod:`armature.comparison.whole`, OCCT's
@@ -237,7 +237,7 @@ def test_the_default_deflection_is_the_exports_own_and_a_finer_one_the_compariso
     assert export.deflection(0.02) == (faceting.TESSELLATION_TOLERANCE, faceting.ANGULAR_TOLERANCE)
 
 
-@pytest.mark.parametrize("model", models.names())
+@pytest.mark.parametrize("model", format_models())
 def test_the_build123d_export_has_at_most_twice_openscads_triangles(model, exported):
     """The exports' own tessellation (export.EXPORT_DEFLECTION) is within twice
     OpenSCAD's triangle count for the same model and pose (the comparison's

@@ -27,10 +27,10 @@ from armature.hierarchy import animation, poses, tree
 from armature.hierarchy.tree import world_matrices_recursive
 from armature.meshes.mesh import tessellate
 
-from conftest import ROOT, animated_models, cli_main, first_animation, run_cli, snapshot, suite_animation
+from conftest import ROOT, animated_models, cli_main, first_animation, format_models, run_cli, snapshot, suite_animation
 
 FPS = 24
-ANIMATIONS = {m: first_animation(m) for m in animated_models()}
+ANIMATIONS = {m: first_animation(m) for m in format_models(animated_models())}
 NODE_MODULES = Path(sys.prefix) / "node" / "node_modules"  # make setup: npm install --prefix .venv/node
 BLENDER_PYTHON = Path(sys.prefix) / "blender" / "bin" / "python"  # make setup: bpy in .venv/blender
 TRANSLATION_ATOL = 1e-3  # mm, the issue's bound
@@ -139,7 +139,7 @@ def check_times(anim: animation.Animation) -> list[float]:
 # -- the tests --------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("model", animated_models())
+@pytest.mark.parametrize("model", format_models(animated_models()))
 def test_nodes_and_hierarchy_are_the_trees(model, glbs):
     doc = pygltflib.GLTF2().load_binary(str(glbs[model]))
     anim = suite_animation(model, ANIMATIONS[model])
@@ -165,7 +165,7 @@ def test_the_humanoids_hierarchy_is_armature_tree_json(glbs):
     assert {d["name"]: d["parent"] or "humanoid (Y up, m)" for d in listed} == parent
 
 
-@pytest.mark.parametrize("model", animated_models())
+@pytest.mark.parametrize("model", format_models(animated_models()))
 def test_world_matrices_from_the_samplers_are_the_kits(model, glbs):
     """At five sampled times and every keyframe's time, every node's world
     matrix, computed from the file's own animation samplers, is the kit's tree
@@ -187,7 +187,7 @@ def test_world_matrices_from_the_samplers_are_the_kits(model, glbs):
             )
 
 
-@pytest.mark.parametrize("model", animated_models())
+@pytest.mark.parametrize("model", format_models(animated_models()))
 def test_channels_move_the_nodes_that_move_at_the_frame_rate(model, glbs):
     doc = pygltflib.GLTF2().load_binary(str(glbs[model]))
     anim = suite_animation(model, ANIMATIONS[model])
@@ -208,7 +208,7 @@ def test_channels_move_the_nodes_that_move_at_the_frame_rate(model, glbs):
         assert s.interpolation == "LINEAR"
 
 
-@pytest.mark.parametrize("model", animated_models())
+@pytest.mark.parametrize("model", format_models(animated_models()))
 def test_one_mesh_per_symbol_with_its_colour_in_its_own_frame(model, glbs):
     doc = pygltflib.GLTF2().load_binary(str(glbs[model]))
     root = models.get(model).build(suite_animation(model, ANIMATIONS[model]).pose_at(0))
@@ -258,7 +258,7 @@ def validate(path) -> dict:
     return json.loads(proc.stdout)
 
 
-@pytest.mark.parametrize("model", animated_models())
+@pytest.mark.parametrize("model", format_models(animated_models()))
 def test_the_khronos_validator_finds_no_error(model, glbs):
     report = validate(glbs[model])
     assert report["errors"] == 0 and report["warnings"] == 0, report["first"]

@@ -15,9 +15,9 @@ import trimesh
 
 from armature import models
 
-from conftest import WIDE, export_pose, suite_pose, tool
+from conftest import WIDE, export_pose, format_models, suite_pose, tool
 
-PRINTED = [m for m in models.names() if m != "crowd"]
+PRINTED = format_models([m for m in models.names() if m != "crowd"])
 """The models whose every export is checked here: not the crowd, whose
 one-figure export pose is the humanoid's ten parts under prefixed names (the
 humanoid is printed, and the traffic scene shows a scene's objects named),

@@ -16,7 +16,7 @@ from armature.hierarchy import poses
 from armature.hierarchy.frames import translate
 from armature.hierarchy.tree import world_matrices_recursive
 
-from conftest import ROOT, WIDE, model_poses, run_cli, tool
+from conftest import ROOT, WIDE, format_models, model_poses, run_cli, tool
 
 VOLUME_RTOL = 1e-3
 MERGE_OFF = {"hSTEP/ReadShapeCompoundMode": False, "ReduceObjects": True}
@@ -34,7 +34,8 @@ with ``ARMATURE_LARGE=1``, where the test could only time out."""
 STEP_POSES = [
     (model, pose)
     for model, pose in model_poses()
-    if (model, pose) not in BEYOND_FREECAD and (WIDE or pose == poses.available(model)[0])
+    if (model, pose) not in BEYOND_FREECAD
+    and (WIDE or (pose == poses.available(model)[0] and model in format_models()))
 ]
 """Each model's first shipped pose; with ``ARMATURE_WIDE=1`` every other
 shipped pose too (docs/make.md: why it is opt-in)."""

@@ -15,7 +15,7 @@ from armature.meshes import posed
 from armature.meshes.mesh import read
 from armature.scad import openscad
 
-from conftest import ROOT, suite_pose
+from conftest import ROOT, format_models, suite_pose
 
 # The run's one kit cache (conftest.kit_cache), not one of this module's own:
 # every symbol's key is the content of the files it comes from, so a mesh
@@ -33,7 +33,7 @@ def _last_pose(model: str) -> str:
     return TURNED.get(model) or poses.available(model)[-1]
 
 
-@pytest.mark.parametrize("model", models.names())
+@pytest.mark.parametrize("model", format_models())
 def test_the_instanced_mesh_is_openscads_own_render(model, tmp_path):
     """Each node's symbol mesh times OpenSCAD's world matrix of the node,
     unioned with manifold3d, against OpenSCAD's render of the whole posed
