@@ -185,7 +185,7 @@ def format_models(names: list[str] | None = None) -> list[str]:
     """The models (of ``names``, default every model) a per-model check of a writer, a reader or an engine
     runs on: :data:`FORMAT_MODELS` in ``make test``, every one with ``ARMATURE_WIDE=1``. A writer is the same
     code for every model; each model's geometry is compared in every pose always (test_compare)."""
-    every = list(names) if names is not None else models.names()
+    every = list(names) if names is not None else list(models.names())
     return every if WIDE else [m for m in every if m in FORMAT_MODELS]
 
 
