@@ -337,7 +337,7 @@ _test_ready: _setup_test lint docs $(ANIMATIONS_STAMP)
 test: system ## Run make lint and make docs, then the test suite (after writing scad/animations/ where stale); JUnit XML and the reports of failing comparisons go to REPORTS (reports/)
 	@$(MAKE) --no-print-directory $(if $(filter -j%,$(MAKEFLAGS)),,-j3) --output-sync=target _test_ready
 	@mkdir -p "$$REPORTS"; rc=0; ARMATURE_REPORTS="$$(cd "$$REPORTS" && pwd)" $(VENV)/bin/python -c \
-	  'import os, shlex, sys, pytest; sys.exit(pytest.main(["--junitxml=" + os.path.join(os.environ["ARMATURE_REPORTS"], "junit.xml"), "-n", os.environ.get("ARMATURE_TEST_WORKERS", "3"), "--dist", "loadgroup", *shlex.split(os.environ["PYTEST_ARGS"])]))' \
+	  'import os, shlex, sys, pytest; sys.exit(pytest.main(["--junitxml=" + os.path.join(os.environ["ARMATURE_REPORTS"], "junit.xml"), "-n", os.environ.get("ARMATURE_TEST_WORKERS", "2"), "--dist", "loadgroup", *shlex.split(os.environ["PYTEST_ARGS"])]))' \
 	  || rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests; that is a failure" >&2; exit 1; fi; \
 	exit $$rc
