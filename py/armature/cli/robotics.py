@@ -90,10 +90,9 @@ def _simulate_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _simulate(args: argparse.Namespace) -> int:
-    from armature.robots import simulate
+    from armature.robots import runs, simulate
 
-    simulate.require_sim(offscreen=args.render or bool(args.video))
-    report = simulate.run_command(
+    report = runs.run_command(
         args.model,
         args.animation,
         args.out,
@@ -104,7 +103,7 @@ def _simulate(args: argparse.Namespace) -> int:
         feedforward=args.feedforward,
         on_floor=args.floor,
         video_format=args.video,
-        video_size=simulate.video_size(args.video_size),
+        video_size=runs.video_size(args.video_size),
     )
     print(simulate.format_report(report))
     if args.video:

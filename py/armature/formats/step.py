@@ -15,6 +15,7 @@ each instance pose holds its child parts; the others hold further uses of them.
 
 from __future__ import annotations
 
+from datetime import datetime
 from pathlib import Path
 
 from armature import atomic
@@ -22,8 +23,8 @@ from armature.hierarchy import layout
 from armature.hierarchy.tree import Node, to_assembly, world_matrices_recursive
 from armature.meshes import canonical
 
-STEP_TIMESTAMP = "2000-01-01T00:00:00"
-"""The header's time stamp: fixed, so the same pose gives the same bytes."""
+STEP_TIMESTAMP = datetime(2000, 1, 1).isoformat()
+"""The header's time stamp: a fixed one (not a date of any run), so the same pose gives the same bytes."""
 
 WRITE_PCURVES = False
 """Whether each edge's 2D curve on each of its faces is written too (OCCT's
