@@ -3,46 +3,33 @@
 from __future__ import annotations
 
 import argparse
+import importlib
 from pathlib import Path
 
 from armature.cli import command
 from armature.cli.command import Command
 
 
-def _urdf_arguments(p: argparse.ArgumentParser) -> None:
-    command.model(p)
-    p.add_argument(
-        "--out",
-        type=Path,
-        default=None,
-        metavar="DIR",
-        help="write DIR/<model>/<model>.urdf and DIR/<model>/meshes/ (default exports/urdf)",
-    )
+def _robot_file(name: str, suffix: str, help: str) -> Command:
+    """The subcommand ``name`` writing a robot's file of ``suffix`` and its meshes with ``armature.robots.<name>``
+    (``urdf`` and ``mjcf``: one shape, two formats)."""
 
+    def arguments(p: argparse.ArgumentParser) -> None:
+        command.model(p)
+        p.add_argument(
+            "--out",
+            type=Path,
+            default=None,
+            metavar="DIR",
+            help=f"write DIR/<model>/<model>{suffix} and DIR/<model>/meshes/ (default exports/{name})",
+        )
 
-def _urdf(args: argparse.Namespace) -> int:
-    from armature.robots import urdf
+    def run(args: argparse.Namespace) -> int:
+        writer = importlib.import_module(f"armature.robots.{name}")
+        print(writer.write(args.model, args.out))
+        return 0
 
-    print(urdf.write(args.model, args.out))
-    return 0
-
-
-def _mjcf_arguments(p: argparse.ArgumentParser) -> None:
-    command.model(p)
-    p.add_argument(
-        "--out",
-        type=Path,
-        default=None,
-        metavar="DIR",
-        help="write DIR/<model>/<model>.xml and DIR/<model>/meshes/ (default exports/mjcf)",
-    )
-
-
-def _mjcf(args: argparse.Namespace) -> int:
-    from armature.robots import mjcf
-
-    print(mjcf.write(args.model, args.out))
-    return 0
+    return Command(name, help, arguments, run)
 
 
 def _simulate_arguments(p: argparse.ArgumentParser) -> None:
@@ -114,12 +101,8 @@ def _simulate(args: argparse.Namespace) -> int:
 
 
 COMMANDS = (
-    Command(
-        "urdf", "write the model's URDF: links, joints, limits and inertials, meshes in metres", _urdf_arguments, _urdf
-    ),
-    Command(
-        "mjcf", "write the model's MuJoCo model: bodies, joints, servos, inertials, meshes", _mjcf_arguments, _mjcf
-    ),
+    _robot_file("urdf", ".urdf", "write the model's URDF: links, joints, limits and inertials, meshes in metres"),
+    _robot_file("mjcf", ".xml", "write the model's MuJoCo model: bodies, joints, servos, inertials, meshes"),
     Command(
         "simulate",
         "drive the MJCF's servos through an animation in MuJoCo (with feed-forward; on a floor; as a video); "
