@@ -1,6 +1,7 @@
 """armature.cli: the command line as a user runs it."""
 
 import json
+import signal
 
 import pytest
 
@@ -148,3 +149,20 @@ def test_a_failure_of_the_machine_exits_1_in_one_line(tmp_path, capsys):
     err = capsys.readouterr().err
     assert code in (errors.Refused.exit_code, errors.Failed.exit_code) and err.count("\n") == 1, err
     assert str(blocker) in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("pose, code", [("wave", 0), ("moonwalk", 2)])
+def test_a_run_in_this_process_gives_back_its_engine_and_signal_handlers(pose, code, monkeypatch, capsys):
+    """``main()`` run by a caller in its own process (the suite, a script):
+    ``--engine`` holds for that run only, passed or refused (a worker of the
+    suite that had once run ``--engine cgal`` here rendered every later mesh
+    on CGAL, a tray's whole in a minute, not 3 s), and SIGINT and SIGTERM are
+    the caller's handlers again."""
+    from armature.scad import engine_choice
+
+    monkeypatch.delenv("ARMATURE_ENGINE", raising=False)
+    handlers = signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)
+    assert app.main(["table", "robot_arm", "--pose", pose, "--engine", "cgal"]) == code
+    assert engine_choice.forced() is None
+    assert engine_choice.choose("mesh", note=False).backend == "manifold"
+    assert (signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)) == handlers

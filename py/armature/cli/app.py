@@ -83,7 +83,12 @@ def usage_markdown() -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; returns the exit code."""
+    """Run the command line; returns the exit code.
+
+    The run's signal handlers (SIGTERM, SIGINT: stop OpenSCAD, write nothing
+    more) and its ``--engine`` hold while it runs; a caller that runs it in
+    its own process gets both back as they were.
+    """
     from armature import atomic, errors
     from armature.scad import engine_choice, openscad
 
@@ -100,12 +105,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         stopped.append(signum)
         openscad.cancel_all()
 
-    for sig in (signal.SIGTERM, signal.SIGINT):
-        signal.signal(sig, stop)
+    # The handlers and the engine hold for this run only: a caller that runs
+    # main() in its own process (the suite, a script) gets both back as they were.
+    handlers = {sig: signal.signal(sig, stop) for sig in (signal.SIGTERM, signal.SIGINT)}
     try:
-        engine_choice.select(getattr(args, "engine", None))
-        engine_choice.forced()  # a bad ARMATURE_ENGINE: one line, exit 2, before any work
-        code = int(args.run(args))
+        with engine_choice.using(getattr(args, "engine", None)):
+            engine_choice.forced()  # a bad ARMATURE_ENGINE: one line, exit 2, before any work
+            code = int(args.run(args))
         if stopped:
             raise atomic.Cancelled("stopped")
         return code
@@ -124,6 +130,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         traceback.print_exc()
         print(BUG, file=sys.stderr)
         return 1
+    finally:
+        for sig, handler in handlers.items():
+            if handler is not None:  # None: a handler not set from Python, which cannot be put back
+                signal.signal(sig, handler)
 
 
 if __name__ == "__main__":  # pragma: no cover
