@@ -175,10 +175,12 @@ model, not one (docs/make.md, "make test"). ``make test`` runs one of each so
 that it keeps under five minutes; a change to a format or a slicer setting
 is worth a wide run."""
 
-FORMAT_MODELS = ("robot_arm", "car", "humanoid", "tray", "traffic")
+FORMAT_MODELS = ("robot_arm", "car", "humanoid", "traffic")
 """The models a per-model check of a file format, a reader or another engine runs on in ``make test``
-(:func:`format_models`): the lecture's robot arm, car and humanoid, the tray (a model of another's parts,
-meeting at seams) and the traffic (a scene of instances)."""
+(:func:`format_models`): the lecture's robot arm, car (formula joints: the wheels' spin) and humanoid
+(curved parts meeting at seams, the deepest tree) and the traffic (a scene of instances). The tray, the
+dearest model of all (15 parts of the humanoid's and the teapot's, every pose with seams), is compared in
+every pose always and written by every format with ``ARMATURE_WIDE=1``."""
 
 
 def format_models(names: list[str] | None = None) -> list[str]:
@@ -201,6 +203,23 @@ def model_poses() -> list[tuple[str, str]]:
     :data:`LARGE_POSES` unless ``ARMATURE_LARGE=1``)."""
     large = os.environ.get("ARMATURE_LARGE") == "1"
     return [(m, p) for m in models.names() for p in poses.available(m) if large or (m, p) not in LARGE_POSES]
+
+
+def sampled_model_poses() -> list[tuple[str, str]]:
+    """(model, pose) for a check that runs an outside program once a pose (the GUI's opening view): every
+    one of :func:`model_poses` with ``ARMATURE_WIDE=1``; in ``make test`` one a model, drawn by the run's
+    :data:`SEED` (each run another; ``ARMATURE_SEED`` draws the same again)."""
+    import random
+
+    every = model_poses()
+    if WIDE:
+        return every
+    drawn = []
+    for model in models.names():
+        shipped = [p for m, p in every if m == model]
+        if shipped:
+            drawn.append((model, random.Random(f"{SEED} {model}").choice(shipped)))
+    return drawn
 
 
 def snapshot(folder: Path) -> dict[str, str]:

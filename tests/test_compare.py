@@ -20,9 +20,8 @@ from armature.comparison import report as reports
 from armature.comparison.figures import PLACEMENT_FIGURE, SURFACE_FIGURES, VOLUME_FIGURE
 from armature.comparison.tolerance import FILE_PRECISION
 from armature.hierarchy import frames, joints, poses
-from armature.meshes.mesh import read
 from armature.models import humanoid, robot_arm
-from armature.scad import engine_choice, openscad
+from armature.scad import engine_choice
 from armature.solids.shapes import cube, union
 
 from conftest import (
@@ -263,9 +262,12 @@ def test_part_surface_build123d_to_openscad_alone_fails(monkeypatch):
 
 
 def _rendered(model, pose_name, part, tmp_path):
-    out = tmp_path / f"{part}.stl"
-    openscad.run(models.scad(model), out, {**poses.resolve(model, pose_name), "part": part})
-    return read(out)
+    """OpenSCAD's posed part: its symbol's mesh (the run's, cached: the instanced mesh is OpenSCAD's own
+    render of the part, test_symbols) placed by OpenSCAD's world matrix of the node."""
+    from armature.exports import symbols
+
+    ((mesh, matrix),) = compare.openscad_parts(model, poses.resolve(model, pose_name), [part]).values()
+    return symbols.place(mesh, matrix)
 
 
 def _inside_out(mesh):

@@ -1,4 +1,5 @@
-"""The GUI's opening view: every model framed whole, in every shipped pose.
+"""The GUI's opening view: every model framed whole, in every shipped pose (``make test``: one a model,
+drawn by the run's seed; ``ARMATURE_WIDE=1``: every one).
 
 Each model's .scad file assigns ``$vpr``, ``$vpt`` and ``$vpd`` while the
 GUI's view is its default one (the lib's ``framing()``) and undef otherwise,
@@ -28,7 +29,7 @@ from armature.exports import symbols
 from armature.hierarchy import joints, poses
 from armature.scad import csg
 
-from conftest import ROOT, model_poses, tool
+from conftest import ROOT, sampled_model_poses, tool
 
 HALF_ANGLE = 10.0
 """Degrees: how far from the view's axis a part may be (the lib's view_distance())."""
@@ -114,7 +115,7 @@ def test_the_eye_direction_is_openscads():
     assert eye_direction([0, 0, 0]) == pytest.approx([0, 0, 1], abs=1e-9)
 
 
-@pytest.mark.parametrize("model, pose_name", model_poses())
+@pytest.mark.parametrize("model, pose_name", sampled_model_poses())
 def test_the_gui_opens_on_the_whole_model_from_three_quarters(model, pose_name, framed, tmp_path):
     vpr, vpt, vpd, tree = opening_view(framed / f"{model}.scad", poses.resolve(model, pose_name), tmp_path)
     assert vpr == [62, 0, 50], (
