@@ -93,7 +93,10 @@ def test_random_reachable_targets_are_reached_inside_the_sliders_as_pinocchio_se
     tip = chain.tip(model, node)
     for i, target in enumerate(random_targets(model, node, TARGETS, rng)):
         where = f"{model} {node} target {i} {target.round(3).tolist()} (ARMATURE_SEED={SEED})"
-        solution = solver.solve(model, node, target, start)
+        try:
+            solution = solver.solve(model, node, target, start)
+        except solver.Unreachable as exc:
+            pytest.fail(f"{where}: {exc}")
         for name, p in sliders.items():
             lo, hi, _ = p.slider
             assert lo <= solution.pose[name] <= hi, f"{where}: {name} = {solution.pose[name]}"
@@ -101,6 +104,26 @@ def test_random_reachable_targets_are_reached_inside_the_sliders_as_pinocchio_se
         theirs = pinocchio_point(pinocchio_models[model], model, solution.pose, node, tip)
         assert np.linalg.norm(theirs - target) <= REACHED_MM, f"{where}: Pinocchio puts it at {theirs}"
         assert solution.residual <= REACHED_MM, where
+
+
+NEAR_THE_HIPS_LIMITS = [
+    ("left_lower_leg", (-71.597, -56.78, 108.977)),
+    ("left_lower_leg", (-67.911, -61.955, 129.775)),
+    ("left_lower_leg", (-26.428, 2.595, 110.666)),
+    ("left_lower_leg", (-75.014, -54.41, 110.344)),
+    ("left_lower_leg", (-65.953, -63.759, 120.806)),
+    ("right_lower_leg", (-4.296, 36.479, 105.652)),
+    ("right_lower_leg", (-4.086, 32.452, 103.216)),
+    ("right_lower_leg", (3.724, 28.359, 109.781)),
+]
+"""Reachable targets (the foot's tip in random poses inside the sliders) that 16 starts did not reach: one of
+them failed make test's random targets once; 20,000 such targets drawn afterwards gave these eight."""
+
+
+def test_the_targets_near_the_hips_limits_that_16_starts_missed_are_reached():
+    for node, target in NEAR_THE_HIPS_LIMITS:
+        solution = solver.solve("humanoid", node, target, first_pose("humanoid"))
+        assert solution.residual <= REACHED_MM, (node, target)
 
 
 def test_pinocchios_check_fails_on_a_wrong_pose(pinocchio_models):

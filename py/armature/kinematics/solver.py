@@ -114,7 +114,7 @@ class Options:
     level: bool = False
     facing: Sequence[float] | None = None
     keep: Sequence[str] = ()
-    restarts: int = 16
+    restarts: int = 64
     iterations: int = 100
 
 
