@@ -161,7 +161,7 @@ SCAD_LIB := $(wildcard scad/lib/*.scad)
 ANIMATIONS_STAMP := scad/animations/.generated
 PY_SOURCES := $(shell find py/armature -name '*.py' 2>/dev/null)
 
-.PHONY: help setup setup-test _kit _setup _setup_test _test_ready system _system_kit engine export _export lint docs test pictures bench gui view clean animations animate
+.PHONY: help setup setup-test _kit _setup _setup_test _test_ready system _system_kit engine export _export lint docs test test-wide pictures bench gui view clean animations animate
 
 help: ## List the targets
 	@echo "Armature: articulated models in OpenSCAD and build123d"
@@ -341,6 +341,9 @@ test: system ## Run make lint and make docs, then the test suite (after writing 
 	  || rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests; that is a failure" >&2; exit 1; fi; \
 	exit $$rc
+
+test-wide: system ## make test with ARMATURE_WIDE=1: each per-model check of a writer, reader or engine on every model, every pose of the per-pose ones (docs/make.md; far longer)
+	@ARMATURE_WIDE=1 $(MAKE) --no-print-directory test
 
 # The site of docs/ (mkdocs.yml), built only to check it: --strict makes a
 # broken link or anchor (mkdocs.yml's validation) fail. Never --quiet: it

@@ -167,13 +167,11 @@ def kit_cache(tmp_path_factory):
 
 
 WIDE = os.environ.get("ARMATURE_WIDE") == "1"
-"""``ARMATURE_WIDE=1``: the slowest consumers on every case, not one a model
-(:func:`format_models`: every model's, not :data:`FORMAT_MODELS`'; FreeCAD reads every shipped pose's STEP,
-not each model's first; PrusaSlicer
-slices both implementations' 3MFs, not one a model) and three random poses a
-model, not one (docs/make.md, "make test"). ``make test`` runs one of each so
-that it keeps under five minutes; a change to a format or a slicer setting
-is worth a wide run."""
+"""``ARMATURE_WIDE=1`` (``make test-wide``): each check that repeats one code path over many cases on
+every case (:func:`format_models`: every model, not :data:`FORMAT_MODELS`; :func:`sampled_model_poses`:
+every shipped pose, not one a model; FreeCAD reads every shipped pose's STEP, PrusaSlicer slices both
+implementations' 3MFs, three random poses a model). ``make test`` runs a few of each so that it keeps under
+five minutes (docs/make.md, "make test"); the comparison of every model in every pose is never cut."""
 
 FORMAT_MODELS = ("robot_arm", "car", "humanoid", "traffic")
 """The models a per-model check of a file format, a reader or another engine runs on in ``make test``
