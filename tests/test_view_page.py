@@ -41,14 +41,11 @@ from armature.kinematics import chain
 from armature.view import assets, server, static
 
 from browser import camera, drag, open_page, part_point, save_as, set_by_sliders, status, worlds
-from conftest import SEED, WIDE, cli_main, format_models
+from conftest import SEED, cli_main
 
-NAMED = ("robot_arm", "car", "humanoid", "tray", "solar_system", "traffic")
+MODELS = ("robot_arm", "car", "humanoid", "tray", "solar_system", "traffic")
 """The models the issue names; the crowd and the hotel have the same page (docs/view.md) and their
 descriptions are held to their trees in tests/test_view_description.py."""
-MODELS = tuple(m for m in NAMED if WIDE or m in (*format_models(), "solar_system"))
-"""The models the page's per-model checks run on: in ``make test`` :func:`conftest.format_models`' and the
-solar system (the periods: formula joints the page computes itself); every named one with ``ARMATURE_WIDE=1``."""
 TOLERANCE = 1e-6
 """mm: how closely each matrixWorld entry equals the kit's."""
 RANDOM_POSES = 3
