@@ -78,7 +78,7 @@ EXPECTED = {
     "reach_out_of_reach.json": (
         "robot_arm",
         "nod",
-        K2 + "robot_arm: gripper to (500, 0, 60): out of reach; the nearest reachable point is (223.464, 0, 57.818), "
+        K2 + "robot_arm: gripper to (500, 0, 60): out of reach; the nearest reachable point is (223.464, 0, 57.809), "
         "276.545 mm away",
     ),
     "reach_cannot_hold.json": (

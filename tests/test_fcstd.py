@@ -1,8 +1,7 @@
 """armature.freecad.fcstd: the parametric FreeCAD document, checked by the real freecadcmd.
 
-The documents of the robot arm, the car, the humanoid, the traffic and the
-crowd (of 1 and 10 figures; every model's and every count's, the stadium's
-too, with ``ARMATURE_LARGE=1``) are written once and opened by ONE
+Every model's documents (the crowd's of 1 and 10 figures; the stadium's
+too with ``ARMATURE_LARGE=1``) are written once and opened by ONE
 freecadcmd run, which chooses every pose of each document's ``Pose`` list,
 recomputes, and reports every frame's global placement (the model's
 ``App::Part``, a node's ``App::LinkGroup``): FreeCAD's own nesting and
@@ -29,11 +28,10 @@ LARGE = os.environ.get("ARMATURE_LARGE") == "1"
 SUITE_COUNTS = {} if LARGE else {"crowd": [1, 10]}
 """The scenes' documents in the suite: the crowd's stadium (1000 figures) only with ``ARMATURE_LARGE=1``
 (and in bench/fcstd.py's table)."""
-MODELS = sorted({m for m, _ in model_poses()}) if LARGE else ["car", "crowd", "humanoid", "robot_arm", "traffic"]
+MODELS = sorted({m for m, _ in model_poses()})
 """The models whose documents the suite writes, opens, poses and compares in
-every shipped pose: the robot arm, the car, the humanoid, the traffic and
-the crowd (its documents of 1 and 10 figures); with ``ARMATURE_LARGE=1``
-every model's (the tray's, the solar system's, the hotel's too)."""
+every shipped pose: every model (the crowd's documents of 1 and 10 figures;
+its stadium's 1000 with ``ARMATURE_LARGE=1``)."""
 
 
 @pytest.fixture(scope="session")
