@@ -229,22 +229,16 @@ def snapshot(folder: Path) -> dict[str, str]:
 
 def cli_main(*argv: str) -> int:
     """``armature ARGV`` in this process (``cli.main``: the command's own code,
-    without a new interpreter's imports); pytest's SIGTERM and SIGINT handlers,
-    which the command replaces, are put back, and argparse's refusal
-    (``SystemExit``) is returned as its exit code."""
-    import signal
-
+    without a new interpreter's imports; it gives back pytest's SIGTERM and
+    SIGINT handlers and the engine, test_cli holds that), argparse's refusal
+    (``SystemExit``) returned as its exit code."""
     from armature.cli import app
 
-    saved = {sig: signal.getsignal(sig) for sig in (signal.SIGTERM, signal.SIGINT)}
     try:
         return app.main(list(argv))
     except SystemExit as stop:
         assert isinstance(stop.code, int), stop.code
         return stop.code
-    finally:
-        for sig, handler in saved.items():
-            signal.signal(sig, handler)
 
 
 def tool(name: str, package: str | None = None) -> str:

@@ -166,3 +166,19 @@ def test_a_run_in_this_process_gives_back_its_engine_and_signal_handlers(pose, c
     assert engine_choice.forced() is None
     assert engine_choice.choose("mesh", note=False).backend == "manifold"
     assert (signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)) == handlers
+
+
+@pytest.mark.parametrize(
+    "argv, option",
+    [
+        (["render", "robot_arm", "wave", "--out", "x.png", "--size", "200"], "--size"),
+        (["render", "robot_arm", "wave", "--out", "x.png", "--size=-20x10"], "--size"),
+        (["simulate", "robot_arm", "pick_and_place", "--video", "webp", "--video-size", "64by48"], "--video-size"),
+    ],
+)
+def test_a_bad_picture_size_is_one_line_exit_2_naming_its_option(argv, option, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert app.main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"armature: error: {option} ") and "WIDTHxHEIGHT" in err[0], err
+    assert list(tmp_path.iterdir()) == []

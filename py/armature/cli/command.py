@@ -94,14 +94,13 @@ def deflection(text: str) -> float:
     return value
 
 
-def size(text: str) -> tuple[int, int]:
-    """``--size WIDTHxHEIGHT`` in pixels.
+def size(text: str, option: str = "--size") -> tuple[int, int]:
+    """``WIDTHxHEIGHT`` in pixels, the value of ``option`` (``--size``, ``--video-size``).
 
     Raises:
         InvalidValue: not two whole numbers joined by ``x``.
     """
-    try:
-        width, height = (int(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise InvalidValue(f"--size {text!r}: give WIDTHxHEIGHT, like 480x480") from None
-    return width, height
+    parts = text.lower().split("x")
+    if len(parts) != 2 or not all(p.isdigit() for p in parts):
+        raise InvalidValue(f"{option} {text!r}: give WIDTHxHEIGHT in pixels, like 480x480")
+    return int(parts[0]), int(parts[1])

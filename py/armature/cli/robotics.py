@@ -3,15 +3,15 @@
 from __future__ import annotations
 
 import argparse
-import importlib
+from collections.abc import Callable
 from pathlib import Path
 
 from armature.cli import command
 from armature.cli.command import Command
 
 
-def _robot_file(name: str, suffix: str, help: str) -> Command:
-    """The subcommand ``name`` writing a robot's file of ``suffix`` and its meshes with ``armature.robots.<name>``
+def _robot_file(name: str, suffix: str, help: str, write: Callable[[str, Path | None], Path]) -> Command:
+    """The subcommand ``name`` writing a robot's file of ``suffix`` and its meshes with ``write(model, out)``
     (``urdf`` and ``mjcf``: one shape, two formats)."""
 
     def arguments(p: argparse.ArgumentParser) -> None:
@@ -25,11 +25,22 @@ def _robot_file(name: str, suffix: str, help: str) -> Command:
         )
 
     def run(args: argparse.Namespace) -> int:
-        writer = importlib.import_module(f"armature.robots.{name}")
-        print(writer.write(args.model, args.out))
+        print(write(args.model, args.out))
         return 0
 
     return Command(name, help, arguments, run)
+
+
+def _urdf(model: str, out: Path | None) -> Path:
+    from armature.robots import urdf
+
+    return urdf.write(model, out)
+
+
+def _mjcf(model: str, out: Path | None) -> Path:
+    from armature.robots import mjcf
+
+    return mjcf.write(model, out)
 
 
 def _simulate_arguments(p: argparse.ArgumentParser) -> None:
@@ -90,7 +101,7 @@ def _simulate(args: argparse.Namespace) -> int:
         feedforward=args.feedforward,
         on_floor=args.floor,
         video_format=args.video,
-        video_size=runs.video_size(args.video_size),
+        video_size=command.size(args.video_size, "--video-size"),
     )
     print(simulate.format_report(report))
     if args.video:
@@ -101,8 +112,10 @@ def _simulate(args: argparse.Namespace) -> int:
 
 
 COMMANDS = (
-    _robot_file("urdf", ".urdf", "write the model's URDF: links, joints, limits and inertials, meshes in metres"),
-    _robot_file("mjcf", ".xml", "write the model's MuJoCo model: bodies, joints, servos, inertials, meshes"),
+    _robot_file(
+        "urdf", ".urdf", "write the model's URDF: links, joints, limits and inertials, meshes in metres", _urdf
+    ),
+    _robot_file("mjcf", ".xml", "write the model's MuJoCo model: bodies, joints, servos, inertials, meshes", _mjcf),
     Command(
         "simulate",
         "drive the MJCF's servos through an animation in MuJoCo (with feed-forward; on a floor; as a video); "

@@ -71,18 +71,6 @@ def require_sim(offscreen: bool = False) -> None:
         ) from None
 
 
-def video_size(text: str) -> tuple[int, int]:
-    """``WxH`` (``--video-size``) as (width, height) pixels.
-
-    Raises:
-        InvalidValue: not two whole numbers joined by ``x``.
-    """
-    parts = text.lower().split("x")
-    if len(parts) != 2 or not all(p.isdigit() for p in parts):
-        raise InvalidValue(f"--video-size {text!r}: give the width and height in pixels, like 640x480")
-    return int(parts[0]), int(parts[1])
-
-
 def run_command(
     model: str,
     name: str,
