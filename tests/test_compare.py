@@ -261,26 +261,28 @@ def test_part_surface_build123d_to_openscad_alone_fails(monkeypatch):
     assert report.parts[-1].failed_figures == [B_TO_A]
 
 
-def _rendered(model, pose_name, part, tmp_path):
-    """OpenSCAD's posed part: its symbol's mesh (the run's, cached: the instanced mesh is OpenSCAD's own
-    render of the part, test_symbols) placed by OpenSCAD's world matrix of the node."""
+def _openscad_posed(model, pose_name, parts):
+    """OpenSCAD's posed parts, name -> mesh: each symbol's mesh (the run's, cached: the instanced mesh is
+    OpenSCAD's own render of the part, test_symbols) placed by OpenSCAD's world matrix of the node (one CSG
+    run for all of them)."""
     from armature.exports import symbols
 
-    ((mesh, matrix),) = compare.openscad_parts(model, poses.resolve(model, pose_name), [part]).values()
-    return symbols.place(mesh, matrix)
+    placed = compare.openscad_parts(model, poses.resolve(model, pose_name), list(parts))
+    assert sorted(placed) == sorted(parts), f"OpenSCAD's tree lacks {sorted(set(parts) - set(placed))}"
+    return {n: symbols.place(mesh, matrix) for n, (mesh, matrix) in placed.items()}
 
 
 def _inside_out(mesh):
     return trimesh.Trimesh(mesh.vertices, mesh.faces[:, ::-1], process=False)
 
 
-def test_part_symmetric_difference_alone_fails(tmp_path):
+def test_part_symmetric_difference_alone_fails():
     """An inside-out mesh lies exactly on the other surface: only the volume sees it."""
     from armature.hierarchy.tree import posed_parts
 
     solid = posed_parts(robot_arm.build(poses.resolve("robot_arm", "wave")))["upper_arm"]
     report = surfaces.compare_shape(
-        "upper_arm", _inside_out(_rendered("robot_arm", "wave", "upper_arm", tmp_path)), solid
+        "upper_arm", _inside_out(_openscad_posed("robot_arm", "wave", ["upper_arm"])["upper_arm"]), solid
     )
     assert report.failed_figures == [VOLUME_FIGURE], report.figures
 
@@ -299,21 +301,21 @@ def test_whole_surface_openscad_to_build123d_alone_fails(tmp_path, monkeypatch):
     assert report.whole is not None and report.whole.failed_figures == [A_TO_B]
 
 
-def test_whole_surface_build123d_to_openscad_alone_fails(tmp_path):
+def test_whole_surface_build123d_to_openscad_alone_fails():
     from armature.hierarchy.tree import posed_parts
 
     solids = posed_parts(robot_arm.build(poses.resolve("robot_arm", "wave")))
-    scad_whole = surfaces.union_meshes([_rendered("robot_arm", "wave", n, tmp_path) for n in solids])
+    scad_whole = surfaces.union_meshes(list(_openscad_posed("robot_arm", "wave", solids).values()))
     fused = union([*list(solids.values()), frames.translate((0, 0, -10)) * cube((1, 1, 1))])
     report = surfaces.compare_shape("whole", scad_whole, fused, compare.WHOLE_SAMPLE_SPACING)
     assert report.failed_figures == [B_TO_A], report.figures
 
 
-def test_whole_symmetric_difference_alone_fails(tmp_path):
+def test_whole_symmetric_difference_alone_fails():
     from armature.hierarchy.tree import posed_parts
 
     solids = posed_parts(robot_arm.build(poses.resolve("robot_arm", "wave")))
-    scad_whole = surfaces.union_meshes([_rendered("robot_arm", "wave", n, tmp_path) for n in solids])
+    scad_whole = surfaces.union_meshes(list(_openscad_posed("robot_arm", "wave", solids).values()))
     report = surfaces.compare_shape(
         "whole", _inside_out(scad_whole), union(list(solids.values())), compare.WHOLE_SAMPLE_SPACING
     )
