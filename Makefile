@@ -370,9 +370,10 @@ $(ANIMATIONS_STAMP): $(wildcard poses/*.json scad/*.scad) $(SCAD_LIB) py/armatur
 animate: setup ## Write OUT/<model>-<animation>.glb, an animated glTF: MODEL=... ANIM=... [FPS=24] [POSES=file.json]
 	$(ARMATURE) animate "$$MODEL" "$$ANIM" --out="$$OUT" $(if $(FPS),--fps="$$FPS") $(if $(POSES),--poses="$$POSES")
 
-bench: setup-test ## Time exports and comparisons (each OpenSCAD engine, the crowd at 1 to 1000 figures, the hotel's 200 rooms, FreeCAD's documents beside the STEP, the reach solver beside Pinocchio's, the kit's shortcuts, the browser page's slider, the comparison's soundness on random poses); prints tables
+bench: setup-test ## Time exports and comparisons (each OpenSCAD engine, the wasm engine served, the crowd at 1 to 1000 figures, the hotel's 200 rooms, FreeCAD's documents beside the STEP, the reach solver beside Pinocchio's, the kit's shortcuts, the browser page's slider, the comparison's soundness on random poses); prints tables
 	$(VENV)/bin/python bench/bench.py
 	$(VENV)/bin/python bench/engines.py
+	$(VENV)/bin/python bench/wasm_server.py
 	$(VENV)/bin/python bench/crowd.py
 	$(VENV)/bin/python bench/hotel.py
 	$(VENV)/bin/python bench/fcstd.py

@@ -109,49 +109,66 @@ def _start_export(out):
     )
 
 
-def _wait_for_openscad_temporary(out, proc, limit=60):
+def _openscad_runs(proc) -> list[int]:
+    """The OpenSCAD runs of the export ``proc`` at this moment: its children that are in a run, as the
+    engine in use shows one: a wasm engine's server in a run (its process title, ``openscad-wasm running``:
+    :mod:`armature.scad.wasm_server`) or a process of its own (``openscad --hardwarnings ...``, as the
+    runner starts it)."""
+    choice = engine_choice.choose("mesh", note=False)
+    pattern = "^openscad-wasm running" if choice.engine.kind == "wasm" else re.escape(" ".join(choice.argv()))
+    out = subprocess.run(["pgrep", "-P", str(proc.pid), "-f", pattern], capture_output=True, text=True)
+    return [int(pid) for pid in out.stdout.split()]
+
+
+def _openscad_processes(proc) -> list[int]:
+    """Every OpenSCAD process of the export ``proc`` at this moment, in a run or not (a wasm engine's idle
+    servers too)."""
+    out = subprocess.run(["pgrep", "-P", str(proc.pid), "-f", "openscad"], capture_output=True, text=True)
+    return [int(pid) for pid in out.stdout.split()]
+
+
+def _wait_for_a_run(proc, limit=60) -> list[int]:
+    """The export's OpenSCAD runs (:func:`_openscad_runs`), once there is one."""
     deadline = time.monotonic() + limit
     while time.monotonic() < deadline:
-        if _openscad_children(out):
-            return
+        if runs := _openscad_runs(proc):
+            return runs
         assert proc.poll() is None, proc.communicate()
         time.sleep(0.02)
-    raise AssertionError("OpenSCAD never started writing")
+    raise AssertionError("OpenSCAD never started a run")
 
 
-def _openscad_children(out):
-    """The OpenSCAD runs of an export into ``out`` (its symbols and its CSG
-    tree, written into the export's own temporary folder): the engine in
-    use, as the runner starts it (``openscad --hardwarnings ...`` or
-    ``node openscad_wasm.mjs --hardwarnings ...``). Other tests' runs, in
-    another xdist worker, write elsewhere."""
-    pattern = (
-        re.escape(" ".join(engine_choice.choose("mesh", note=False).argv()))
-        + ".*"
-        + re.escape(str(out.parent / "export-work"))
-    )
-    out = subprocess.run(["pgrep", "-f", pattern], capture_output=True, text=True, encoding="utf-8", errors="replace")
-    return out.stdout.split()
+def _ended(pid: int, within: float = 10) -> bool:
+    """Whether process ``pid`` has ended (no longer there, or a zombie) within ``within`` seconds."""
+    deadline = time.monotonic() + within
+    while time.monotonic() < deadline:
+        try:
+            with open(f"/proc/{pid}/stat") as stat:
+                if stat.read().rsplit(") ", 1)[1].startswith("Z"):
+                    return True
+        except FileNotFoundError:
+            return True
+        time.sleep(0.05)
+    return False
 
 
 def test_sigterm_mid_export_leaves_the_earlier_export_and_no_temporary(exports_dir):
     before = snapshot(exports_dir)
     proc = _start_export(exports_dir)
-    _wait_for_openscad_temporary(exports_dir, proc)
+    seen = [*_wait_for_a_run(proc), *_openscad_processes(proc)]
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 128 + signal.SIGTERM
     assert "stopped by signal" in err
     assert snapshot(exports_dir) == before
-    assert _openscad_children(exports_dir) == []
+    assert all(_ended(pid) for pid in seen), "every OpenSCAD process of the export ended with it"
 
 
 def test_openscad_killed_mid_run_fails_the_export_and_leaves_no_temporary(exports_dir):
     before = snapshot(exports_dir)
     proc = _start_export(exports_dir)
-    _wait_for_openscad_temporary(exports_dir, proc)
-    for pid in _openscad_children(exports_dir):
-        os.kill(int(pid), signal.SIGKILL)
+    for pid in _wait_for_a_run(proc):
+        os.kill(pid, signal.SIGKILL)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 2
     assert "OpenSCAD failed" in err and len(err.strip().splitlines()) == 1

@@ -31,7 +31,7 @@ from pathlib import Path
 from armature import atomic, errors
 from armature.errors import InvalidValue
 from armature.hierarchy.joints import customizer_names
-from armature.scad import engine_choice
+from armature.scad import engine_choice, wasm_server
 from armature.scad.engines import MIN_VERSION, OpenSCAD, OpenSCADError, check_version, find  # noqa: F401
 
 DEFAULT_TIMEOUT = float(os.environ.get("ARMATURE_OPENSCAD_TIMEOUT", "600"))
@@ -213,21 +213,28 @@ def cancel_all() -> None:
         for proc in list(_running):
             with contextlib.suppress(ProcessLookupError):
                 os.killpg(proc.pid, signal.SIGKILL)  # its thread reaps it
+    wasm_server.close_all()
 
 
 def execute(cmd: list[str], timeout: float, scad: Path, env: dict[str, str] | None = None) -> str:
     """Run one OpenSCAD command line strictly and return its log.
 
+    A run of the wasm engine goes to a server that stays loaded
+    (:mod:`armature.scad.wasm_server`), any other to a process of its own;
+    both are bound by ``timeout`` and stopped by :func:`cancel_all`.
+
     Args:
         cmd: the command line.
         timeout: seconds before it is killed.
-        scad: the file it reads, named in the errors.
+        scad: the file it reads, named in the errors; its folder is the run's.
         env: its environment (default this process's).
 
     Raises:
         OpenSCADError: it failed, warned, or ran out of time.
         Cancelled: the kit is stopping (a signal).
     """
+    if wasm_server.serves(cmd):
+        return _served(cmd, timeout, scad, env)
     with _running_lock:
         if atomic.is_cancelled():
             raise atomic.Cancelled(f"{scad}: not started, stopping")
@@ -249,6 +256,33 @@ def execute(cmd: list[str], timeout: float, scad: Path, env: dict[str, str] | No
             _running.discard(proc)
 
 
+def _served(cmd: list[str], timeout: float, scad: Path, env: dict[str, str] | None) -> str:
+    """:func:`execute` of a wasm run, on a server."""
+
+    def started(proc: subprocess.Popen) -> None:
+        with _running_lock:
+            _running.add(proc)
+        if atomic.is_cancelled():  # the signal came while the run was handed over: its server goes
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(proc.pid, signal.SIGKILL)
+
+    def ended(proc: subprocess.Popen) -> None:
+        with _running_lock:
+            _running.discard(proc)
+
+    if atomic.is_cancelled():
+        raise atomic.Cancelled(f"{scad}: not started, stopping")
+    try:
+        answer = wasm_server.run(cmd, scad.parent, env, timeout, started, ended)
+    except wasm_server.TimedOut:
+        raise OpenSCADError(f"{scad}: OpenSCAD ran longer than {timeout:g} s and was stopped") from None
+    except wasm_server.Died as exc:
+        if atomic.is_cancelled():
+            raise atomic.Cancelled(f"{scad}: OpenSCAD stopped") from None
+        raise OpenSCADError(f"{scad}: OpenSCAD failed ({exc.reason})") from None
+    return _checked(answer.status, answer.log, scad)
+
+
 def _kill(proc: subprocess.Popen) -> None:
     with contextlib.suppress(ProcessLookupError):
         os.killpg(proc.pid, signal.SIGKILL)
@@ -264,11 +298,20 @@ def _wait(proc: subprocess.Popen, timeout: float, scad: Path) -> str:
     except BaseException:  # Ctrl-C or SIGTERM: take OpenSCAD down too; the caller cleans up
         _kill(proc)
         raise
-    log = (stdout or "") + (stderr or "")
+    return _checked(proc.returncode, (stdout or "") + (stderr or ""), scad)
+
+
+def _checked(status: int, log: str, scad: Path) -> str:
+    """``log``, when the run of ``scad`` exited 0 with no ``ERROR:`` or ``WARNING:`` line.
+
+    Raises:
+        Cancelled: the kit is stopping (the run was killed for it).
+        OpenSCADError: a non-zero status, or such a line.
+    """
     if atomic.is_cancelled():
         raise atomic.Cancelled(f"{scad}: OpenSCAD stopped")
     bad = [line for line in log.splitlines() if line.startswith(("ERROR:", "WARNING:"))]
-    if proc.returncode != 0 or bad:
-        lines = bad or log.strip().splitlines()[-1:] or [f"exit {proc.returncode}"]
-        raise OpenSCADError(f"{scad}: OpenSCAD failed (exit {proc.returncode}): {'; '.join(lines[:3])}")
+    if status != 0 or bad:
+        lines = bad or log.strip().splitlines()[-1:] or [f"exit {status}"]
+        raise OpenSCADError(f"{scad}: OpenSCAD failed (exit {status}): {'; '.join(lines[:3])}")
     return log
