@@ -220,6 +220,20 @@ def sampled_model_poses() -> list[tuple[str, str]]:
     return drawn
 
 
+def ended(pid: int, within: float = 10) -> bool:
+    """Whether process ``pid`` has ended (no longer there, or a zombie) within ``within`` seconds."""
+    deadline = time.monotonic() + within
+    while time.monotonic() < deadline:
+        try:
+            with open(f"/proc/{pid}/stat") as stat:
+                if stat.read().rsplit(") ", 1)[1].startswith("Z"):
+                    return True
+        except FileNotFoundError:
+            return True
+        time.sleep(0.05)
+    return False
+
+
 def snapshot(folder: Path) -> dict[str, str]:
     """File name -> sha256 of everything in ``folder`` (hidden files too)."""
     if not folder.exists():

@@ -13,7 +13,7 @@ import pytest
 from armature import atomic
 from armature.scad import engine_choice, engines
 
-from conftest import ROOT, snapshot
+from conftest import ROOT, ended, snapshot
 
 
 def test_target_renames_on_success_and_keeps_permissions(tmp_path):
@@ -138,20 +138,6 @@ def _wait_for_a_run(proc, limit=60) -> list[int]:
     raise AssertionError("OpenSCAD never started a run")
 
 
-def _ended(pid: int, within: float = 10) -> bool:
-    """Whether process ``pid`` has ended (no longer there, or a zombie) within ``within`` seconds."""
-    deadline = time.monotonic() + within
-    while time.monotonic() < deadline:
-        try:
-            with open(f"/proc/{pid}/stat") as stat:
-                if stat.read().rsplit(") ", 1)[1].startswith("Z"):
-                    return True
-        except FileNotFoundError:
-            return True
-        time.sleep(0.05)
-    return False
-
-
 def test_sigterm_mid_export_leaves_the_earlier_export_and_no_temporary(exports_dir):
     before = snapshot(exports_dir)
     proc = _start_export(exports_dir)
@@ -161,7 +147,7 @@ def test_sigterm_mid_export_leaves_the_earlier_export_and_no_temporary(exports_d
     assert proc.returncode == 128 + signal.SIGTERM
     assert "stopped by signal" in err
     assert snapshot(exports_dir) == before
-    assert all(_ended(pid) for pid in seen), "every OpenSCAD process of the export ended with it"
+    assert all(ended(pid) for pid in seen), "every OpenSCAD process of the export ended with it"
 
 
 def test_openscad_killed_mid_run_fails_the_export_and_leaves_no_temporary(exports_dir):

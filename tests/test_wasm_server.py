@@ -19,7 +19,7 @@ import pytest
 
 from armature.scad import engine_choice, engines, openscad, wasm_server
 
-from conftest import ROOT, snapshot
+from conftest import ROOT, ended, snapshot
 
 SLOW = "reps = 100;\ns = [for (j = [0:reps - 1]) for (i = [0:99999]) sin(i)];\necho(len(s));\ncube(1);\n"
 """A run that takes about 4 s a hundred ``reps`` (a list comprehension: no geometry to speak of)."""
@@ -43,19 +43,6 @@ def _served(choice: engine_choice.Choice, out: Path, scad: Path, *defines: str, 
 
 def _servers() -> set[int]:
     return {p.pid for p in wasm_server.idle_servers()}
-
-
-def _gone(pid: int, within: float = 10) -> bool:
-    """Whether process ``pid`` has ended (or is a zombie) within ``within`` seconds."""
-    deadline = time.monotonic() + within
-    while time.monotonic() < deadline:
-        try:
-            if Path(f"/proc/{pid}/stat").read_text().split(") ", 1)[1].startswith("Z"):
-                return True
-        except FileNotFoundError:
-            return True
-        time.sleep(0.05)
-    return False
 
 
 @pytest.fixture(autouse=True)
@@ -109,7 +96,7 @@ def test_a_server_that_died_between_runs_is_replaced(wasm, tmp_path):
     _served(wasm, tmp_path / "a.stl", scad)
     (first,) = _servers()
     os.kill(first, signal.SIGKILL)
-    assert _gone(first)
+    assert ended(first)
     _served(wasm, tmp_path / "b.stl", scad)
     assert (tmp_path / "b.stl").stat().st_size > 0
     assert _servers() - {first} and first not in _servers()
@@ -148,7 +135,7 @@ def test_a_server_killed_during_a_run_fails_that_run_in_one_line_and_writes_noth
     assert "OpenSCAD failed (the wasm engine's Node process ended mid-run (killed by SIGKILL))" in message, message
     assert len(message.splitlines()) == 1
     assert snapshot(out) == before, "the earlier file stays, no temporary"
-    assert pids and _gone(pids[0]) and pids[0] not in _servers()
+    assert pids and ended(pids[0]) and pids[0] not in _servers()
 
 
 def test_a_run_past_its_time_limit_is_stopped_with_its_server(wasm, tmp_path):
@@ -162,7 +149,7 @@ def test_a_run_past_its_time_limit_is_stopped_with_its_server(wasm, tmp_path):
         openscad.run(scad, tmp_path / "slow.stl", {"reps": 1000}, timeout=1)
     watcher.join()
     assert time.monotonic() - started < 30, "stopped at its limit, not at the end of the run"
-    assert pids and _gone(pids[0]) and _servers() == set()
+    assert pids and ended(pids[0]) and _servers() == set()
     assert list(tmp_path.iterdir()) == [scad]
 
 
@@ -189,8 +176,8 @@ def test_runs_at_once_get_a_server_each(wasm, tmp_path):
 
 def test_cancelling_stops_a_served_run_and_lets_every_server_go(wasm, tmp_path):
     """The kit stopping (SIGTERM, Ctrl-C: :func:`armature.scad.openscad.cancel_all`) kills the server in a run
-    and lets the idle one go; the run raises Cancelled and writes nothing. In a process of its own: the
-    cancelling is for the whole process."""
+    at once (the run raises Cancelled and writes nothing); the idle one ends with the process. In a process
+    of its own: the cancelling is for the whole process."""
     (tmp_path / "cube.scad").write_text("cube(1);\n")
     (tmp_path / "slow.scad").write_text(SLOW)
     script = f"""
@@ -207,6 +194,8 @@ def cancel_when_running():
                              capture_output=True, text=True).stdout.split()
         if out:
             print("running", out[0], flush=True)
+            global asked
+            asked = time.monotonic()
             openscad.cancel_all()
             return
         time.sleep(0.02)
@@ -214,7 +203,7 @@ threading.Thread(target=cancel_when_running).start()
 try:
     openscad.run({str(tmp_path / "slow.scad")!r}, {str(tmp_path / "slow.stl")!r}, {{"reps": 1000}})
 except atomic.Cancelled as exc:
-    print("cancelled", exc, flush=True)
+    print("cancelled", round(time.monotonic() - asked, 1), flush=True)
 """
     proc = subprocess.run(
         [sys.executable, "-c", script], capture_output=True, text=True, timeout=120, stdin=subprocess.DEVNULL
@@ -224,7 +213,8 @@ except atomic.Cancelled as exc:
     assert said.keys() == {"idle", "running", "cancelled"}, proc.stdout
     servers, running = {int(p) for p in said["idle"].split()}, int(said["running"])
     assert len(servers) == 2 and running in servers, "two cubes at once made two servers; the slow run took one"
-    assert all(_gone(p) for p in servers)
+    assert float(said["cancelled"]) < 10, "the run in progress (40 s of work) was stopped at once"
+    assert all(ended(p) for p in servers)
     assert not (tmp_path / "slow.stl").exists()
 
 
@@ -245,4 +235,4 @@ def test_the_servers_end_with_their_process(wasm, tmp_path, end):
     )
     assert proc.returncode == (-signal.SIGKILL if end == "is killed" else 0), proc.stderr
     (pid,) = [int(p) for p in proc.stdout.split()]
-    assert _gone(pid), f"server {pid} outlived its process"
+    assert ended(pid), f"server {pid} outlived its process"

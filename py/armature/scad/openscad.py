@@ -49,7 +49,9 @@ given; 2021.01 takes undef silently. The camera changes no mesh, tree or log."""
 Value = float | int | bool | str
 
 _running: set[subprocess.Popen] = set()
-_running_lock = threading.Lock()
+_running_lock = threading.RLock()
+"""Held to start or end a run; :func:`cancel_all` takes it from a signal handler, which runs in the main
+thread, perhaps while that thread holds it (re-entrant: no deadlock)."""
 
 
 def checked_value(name: str, value: Value) -> Value:
@@ -213,7 +215,6 @@ def cancel_all() -> None:
         for proc in list(_running):
             with contextlib.suppress(ProcessLookupError):
                 os.killpg(proc.pid, signal.SIGKILL)  # its thread reaps it
-    wasm_server.close_all()
 
 
 def execute(cmd: list[str], timeout: float, scad: Path, env: dict[str, str] | None = None) -> str:

@@ -21,7 +21,8 @@ command line; it keeps its contract (a time limit, the kit's cancelling):
 - a run past its time limit kills its server (:class:`TimedOut`);
 - the servers end with the process: at its exit, or when their stdin closes
   (the process killed); each is the leader of its own process group, which
-  :func:`armature.scad.openscad.cancel_all` kills when the kit stops;
+  :func:`armature.scad.openscad.cancel_all` kills when the kit stops during
+  its run;
 - ``ARMATURE_OPENSCAD_SERVE=0`` turns the servers off: one Node process a run.
 """
 
@@ -294,7 +295,8 @@ def idle_servers() -> Iterator[subprocess.Popen]:
 
 
 def close_all() -> None:
-    """Let every idle server of this process go (the kit's exit and its stopping)."""
+    """Let every idle server of this process go (at the process's exit; not from a signal handler: it takes
+    the servers' lock)."""
     with _lock:
         _forget_after_fork()
         servers = [s for group in _idle.values() for s in group]
