@@ -31,6 +31,16 @@ sys.path.insert(0, str(ROOT / "py"))
 DEFAULT_POSES = {"robot_arm": "wave", "humanoid": "wave", "car": "cruise", "traffic": "single"}
 
 
+def cpu_loop() -> float:
+    """Seconds of 30 million additions in Python: this machine's speed at the moment (1.5 to 11 s here; the
+    benches print it beside their tables)."""
+    start = time.perf_counter()
+    total = 0
+    for i in range(30_000_000):
+        total += i
+    return time.perf_counter() - start
+
+
 def timed(fn, repeat: int) -> float:
     """Median wall-clock seconds of ``repeat`` calls of ``fn``."""
     times = []

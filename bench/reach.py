@@ -39,6 +39,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "py"))
 
+from bench import cpu_loop  # noqa: E402
+
 CHAINS = (
     ("robot_arm", "gripper"),
     ("humanoid", "left_lower_arm"),
@@ -46,15 +48,6 @@ CHAINS = (
     ("humanoid", "left_lower_leg"),
     ("humanoid", "right_lower_leg"),
 )
-
-
-def cpu_loop() -> float:
-    """Seconds of the brief's fixed CPU loop (2-3.5 on a quiet machine)."""
-    start = time.time()
-    s = 0
-    for i in range(30_000_000):
-        s += i
-    return time.time() - start
 
 
 def targets(model: str, node: str, count: int, rng: random.Random) -> list[np.ndarray]:

@@ -17,12 +17,14 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import statistics
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
+
+from bench import cpu_loop
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -42,20 +44,11 @@ print(json.dumps({"symbols": len(names), "seconds": time.perf_counter() - start}
 """
 
 
-def cpu_loop() -> float:
-    """Seconds of 30 million additions in Python: this machine's speed at the moment."""
-    start = time.perf_counter()
-    total = 0
-    for i in range(30_000_000):
-        total += i
-    return time.perf_counter() - start
-
-
 def measure(model: str, served: bool, engines_cache: Path) -> dict:
     """One fresh process's times for ``model``, its cache empty but for the engine probes."""
     with tempfile.TemporaryDirectory(prefix="armature-bench-") as cache:
         if engines_cache.is_dir():
-            subprocess.run(["cp", "-r", str(engines_cache), cache], check=True)
+            shutil.copytree(engines_cache, Path(cache) / "engines")
         env = {**os.environ, "ARMATURE_CACHE": cache, "ARMATURE_OPENSCAD_SERVE": "1" if served else "0"}
         out = subprocess.run(
             [sys.executable, "-c", JOB, model], env=env, cwd=ROOT, capture_output=True, text=True, check=True

@@ -3,8 +3,8 @@ OpenSCAD 2025.01.19).
 
 Each served run is the command line's run: the same bytes out, a fresh OpenSCAD (nothing of one run seen
 by the next), the time limit, the kit's cancelling; a server that dies between runs is replaced, one that
-dies during a run fails that run in one line; the servers end with their process. ``make setup`` installs
-the engine: these tests fail (never skip) where it is missing.
+dies during a run fails that run in one line; one past its runs or memory is let go; the servers end with
+their process. ``make setup`` installs the engine: these tests fail (never skip) where it is missing.
 """
 
 import os
@@ -100,6 +100,29 @@ def test_a_server_that_died_between_runs_is_replaced(wasm, tmp_path):
     _served(wasm, tmp_path / "b.stl", scad)
     assert (tmp_path / "b.stl").stat().st_size > 0
     assert _servers() - {first} and first not in _servers()
+
+
+@pytest.mark.parametrize("bound", ["runs", "memory"])
+def test_a_server_past_its_bound_is_let_go_and_a_new_one_serves(wasm, tmp_path, monkeypatch, bound):
+    """After :data:`MAX_JOBS` runs, or past :data:`MAX_RSS` bytes after a run, a server is let go (it ends)
+    and the next run starts a new one."""
+    if bound == "runs":
+        monkeypatch.setattr(wasm_server, "MAX_JOBS", 2)
+    else:
+        monkeypatch.setattr(wasm_server, "MAX_RSS", 1)
+    scad = tmp_path / "cube.scad"
+    scad.write_text("cube(1);\n")
+    seen = []
+    for n in range(3):
+        _served(wasm, tmp_path / f"{n}.stl", scad)
+        seen.append(_servers())
+    if bound == "runs":
+        (first,) = seen[0]
+        assert seen[1] == set() and ended(first), "let go after its second run"
+        assert len(seen[2]) == 1 and first not in seen[2]
+    else:
+        assert seen == [set(), set(), set()], "every server past 1 byte after its run"
+    assert all((tmp_path / f"{n}.stl").stat().st_size > 0 for n in range(3))
 
 
 def _when_running(pids: list[int], act, within: float = 60) -> None:

@@ -280,7 +280,7 @@ def _served(cmd: list[str], timeout: float, scad: Path, env: dict[str, str] | No
     except wasm_server.Died as exc:
         if atomic.is_cancelled():
             raise atomic.Cancelled(f"{scad}: OpenSCAD stopped") from None
-        raise OpenSCADError(f"{scad}: OpenSCAD failed ({exc.reason})") from None
+        raise OpenSCADError(f"{scad}: OpenSCAD failed ({exc})") from None
     return _checked(answer.status, answer.log, scad)
 
 

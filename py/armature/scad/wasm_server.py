@@ -38,7 +38,7 @@ import subprocess
 import tempfile
 import threading
 import time
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO
@@ -54,11 +54,7 @@ SERVE_ENV = "ARMATURE_OPENSCAD_SERVE"
 
 
 class Died(RuntimeError):
-    """The server ended during the run (killed, or Node failed): its ``reason`` says how."""
-
-    def __init__(self, reason: str) -> None:
-        super().__init__(reason)
-        self.reason = reason
+    """The server ended during the run (killed, or Node failed); the message says how."""
 
 
 class TimedOut(RuntimeError):
@@ -286,12 +282,11 @@ def _forget_after_fork() -> None:
         _owner = os.getpid()
 
 
-def idle_servers() -> Iterator[subprocess.Popen]:
+def idle_servers() -> list[subprocess.Popen]:
     """The processes of this process's idle servers."""
     with _lock:
         _forget_after_fork()
-        servers = [s.proc for group in _idle.values() for s in group]
-    yield from servers
+        return [s.proc for group in _idle.values() for s in group]
 
 
 def close_all() -> None:
